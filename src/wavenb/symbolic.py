@@ -1,0 +1,233 @@
+"""Symbolic derivation of the beam element and support matrices (eqs. 1–4, 28–30).
+
+Everything numeric in :mod:`wavenb` about one beam element or one support comes from
+here; :mod:`wavenb.element` only evaluates the expressions derived below.
+
+State ordering
+--------------
+The state at a node is ``[y, θ, V, M]``: the displacement vector ``q = [y, θ]`` and the
+internal force vector ``f = [V, M]`` (shear first, then moment), ordered so that each force
+is work-conjugate to the displacement in the same position.  Eq. (1),
+``Z [q_i; q_{i+1}] = [f_i; −f_{i+1}]``, then fixes the sign: ``f_i`` is the force that the
+material left of node ``i`` applies to the material right of it.  For a continuous beam this
+is ``V = EI y'''`` and ``M = −EI y''``.  The paper prints ``f = [m, f]`` (moment first) in
+eq. (30); under our ordering the support matrix of eq. (30) has its two spring rows swapped,
+which :func:`support_transfer_matrix` derives.
+
+Dimensionless form
+------------------
+With ``ξ = x/l`` the Hermite shape functions give ``M = ρA l D M̂ D`` and
+``K = EI(1 + jε)/l³ D K̂ D`` with ``D = diag(1, l, 1, l)``, so the impedance of eq. (2) is
+``Z = EI'/l³ D (K̂ − μ M̂) D`` with ``EI' = EI(1 + jε)`` and the single frequency parameter
+``μ = ω² ρA l⁴ / EI'``.  The transfer matrix of eq. (4) is then
+``T = S T̂(μ) S⁻¹`` with ``S = diag(1, 1/l, EI'/l³, EI'/l²)``; ``T̂`` is a 4×4 matrix of
+rational functions of one variable, cheap to derive and well scaled to evaluate.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+
+import sympy as sp
+
+__all__ = [
+    "symbols",
+    "hermite_shape_functions",
+    "dimensionless_mass_matrix",
+    "dimensionless_stiffness_matrix",
+    "mass_matrix",
+    "stiffness_matrix",
+    "paper_mass_matrix",
+    "paper_stiffness_matrix",
+    "impedance_matrix",
+    "transfer_matrix_from_impedance",
+    "paper_transfer_matrix",
+    "dimensionless_transfer_matrix",
+    "state_scaling",
+    "support_transfer_matrix",
+    "paper_support_matrix",
+    "symplectic_form",
+    "is_symplectic",
+]
+
+# Symbols shared by every expression of the module.
+x, xi = sp.symbols("x xi", real=True)
+l, EI, rhoA, omega = sp.symbols("l EI rhoA omega", positive=True)  # noqa: E741
+eps = sp.Symbol("epsilon", nonnegative=True)
+mu = sp.Symbol("mu")
+k1, k2 = sp.symbols("k1 k2", nonnegative=True)
+
+
+def symbols() -> dict[str, sp.Symbol]:
+    """Return the symbols used by the derivation, by name."""
+    return {
+        "x": x, "xi": xi, "l": l, "EI": EI, "rhoA": rhoA, "omega": omega,
+        "epsilon": eps, "mu": mu, "k1": k1, "k2": k2,
+    }
+
+
+@cache
+def hermite_shape_functions(dimensionless: bool = False) -> sp.Matrix:
+    """Hermite cubic shape functions of a beam element, column ``N`` with ``y = Nᵀ q``.
+
+    The nodal displacements are ``q = [y_i, θ_i, y_{i+1}, θ_{i+1}]``.  Each function is
+    the cubic that takes the value 1 in its own degree of freedom and 0 in the other three;
+    it is found here by solving those interpolation conditions, not typed in.
+
+    Parameters
+    ----------
+    dimensionless : bool
+        If true, functions of ``ξ = x/l`` for the rotations scaled by ``l`` (so that all four
+        are free of ``l``); otherwise functions of ``x`` on ``[0, l]``.
+    """
+    c = sp.symbols("c0:4")
+    var, length = (xi, 1) if dimensionless else (x, l)
+    cubic = sum(ci * var**i for i, ci in enumerate(c))
+    slope = sp.diff(cubic, var)
+    conditions = [cubic.subs(var, 0), slope.subs(var, 0),
+                  cubic.subs(var, length), slope.subs(var, length)]
+    functions = []
+    for dof in range(4):
+        targets = [1 if i == dof else 0 for i in range(4)]
+        sol = sp.solve([cond - t for cond, t in zip(conditions, targets, strict=True)], c)
+        functions.append(sp.expand(cubic.subs(sol)))
+    return sp.Matrix(functions)
+
+
+@cache
+def dimensionless_mass_matrix() -> sp.Matrix:
+    """``M̂ = ∫₀¹ N Nᵀ dξ`` so that ``M = ρA l D M̂ D`` (eq. 28)."""
+    n = hermite_shape_functions(dimensionless=True)
+    return sp.integrate(n * n.T, (xi, 0, 1))
+
+
+@cache
+def dimensionless_stiffness_matrix() -> sp.Matrix:
+    """``K̂ = ∫₀¹ N'' N''ᵀ dξ`` so that ``K = EI(1 + jε)/l³ D K̂ D`` (eq. 29)."""
+    b = hermite_shape_functions(dimensionless=True).diff(xi, 2)
+    return sp.integrate(b * b.T, (xi, 0, 1))
+
+
+@cache
+def mass_matrix() -> sp.Matrix:
+    """Consistent mass matrix ``M = ∫ ρA N Nᵀ dx`` of one element, eq. (28)."""
+    n = hermite_shape_functions()
+    return sp.integrate(rhoA * n * n.T, (x, 0, l)).applyfunc(sp.factor)
+
+
+@cache
+def stiffness_matrix() -> sp.Matrix:
+    """Stiffness ``K = (1 + jε) ∫ EI N'' N''ᵀ dx`` with hysteretic damping, eq. (29)."""
+    b = hermite_shape_functions().diff(x, 2)
+    return ((1 + sp.I * eps) * sp.integrate(EI * b * b.T, (x, 0, l))).applyfunc(sp.factor)
+
+
+def paper_mass_matrix() -> sp.Matrix:
+    """Eq. (28) exactly as printed, for comparison only (never used numerically)."""
+    return (rhoA * l / 420) * sp.Matrix([
+        [156, 22 * l, 54, -13 * l],
+        [22 * l, 4 * l**2, 13 * l, -3 * l**2],
+        [54, 13 * l, 156, -22 * l],
+        [-13 * l, -3 * l**2, -22 * l, 4 * l**2],
+    ])
+
+
+def paper_stiffness_matrix() -> sp.Matrix:
+    """Eq. (29) exactly as printed, for comparison only (never used numerically)."""
+    return (2 * EI * (1 + sp.I * eps) / l**3) * sp.Matrix([
+        [6, 3 * l, -6, 3 * l],
+        [3 * l, 2 * l**2, -3 * l, l**2],
+        [-6, -3 * l, 6, -3 * l],
+        [3 * l, l**2, -3 * l, 2 * l**2],
+    ])
+
+
+@cache
+def impedance_matrix() -> sp.Matrix:
+    """Impedance ``Z = −ω² M + jω C + K`` of eq. (2), with ``C = 0`` (hysteretic damping)."""
+    return -omega**2 * mass_matrix() + stiffness_matrix()
+
+
+def transfer_matrix_from_impedance(z: sp.Matrix) -> sp.Matrix:
+    """Solve eq. (1) for the right-hand state: ``[q_{i+1}; f_{i+1}] = T [q_i; f_i]`` (eq. 3).
+
+    Eq. (1) reads ``z11 q_i + z12 q_{i+1} = f_i`` and ``z21 q_i + z22 q_{i+1} = −f_{i+1}``.
+    Collecting the unknowns ``[q_{i+1}; f_{i+1}]`` on the left gives the linear system
+    ``A [q_{i+1}; f_{i+1}] = B [q_i; f_i]`` which is solved here by LU decomposition.
+    """
+    p = z.shape[0] // 2
+    z11, z12, z21, z22 = z[:p, :p], z[:p, p:], z[p:, :p], z[p:, p:]
+    zero, one = sp.zeros(p), sp.eye(p)
+    a = sp.Matrix(sp.BlockMatrix([[z12, zero], [z22, one]]))
+    b = sp.Matrix(sp.BlockMatrix([[-z11, one], [-z21, zero]]))
+    return a.LUsolve(b)
+
+
+def paper_transfer_matrix(z: sp.Matrix) -> sp.Matrix:
+    """Eq. (4) as printed, built from the blocks of ``z``; for comparison only."""
+    p = z.shape[0] // 2
+    z11, z12, z21, z22 = z[:p, :p], z[:p, p:], z[p:, :p], z[p:, p:]
+    iz12 = z12.inv()
+    return sp.Matrix(sp.BlockMatrix([
+        [-iz12 * z11, iz12],
+        [-z21 + z22 * iz12 * z11, -z22 * iz12],
+    ]))
+
+
+@cache
+def dimensionless_transfer_matrix() -> sp.Matrix:
+    """``T̂(μ)`` from ``Ẑ = K̂ − μ M̂`` through eq. (1); ``T = S T̂ S⁻¹`` (eqs. 3–4)."""
+    z_hat = dimensionless_stiffness_matrix() - mu * dimensionless_mass_matrix()
+    return transfer_matrix_from_impedance(z_hat).applyfunc(sp.factor)
+
+
+def state_scaling() -> sp.Matrix:
+    """``S = diag(1, 1/l, EI'/l³, EI'/l²)`` mapping the dimensionless state to ``[y, θ, V, M]``."""
+    ei = EI * (1 + sp.I * eps)
+    return sp.diag(1, 1 / l, ei / l**3, ei / l**2)
+
+
+def frequency_parameter() -> sp.Expr:
+    """``μ = ω² ρA l⁴ / (EI (1 + jε))``, the only frequency dependence of ``T̂``."""
+    return omega**2 * rhoA * l**4 / (EI * (1 + sp.I * eps))
+
+
+@cache
+def support_transfer_matrix() -> sp.Matrix:
+    """Transfer matrix across an elastic support, derived from the equilibrium of the node.
+
+    The node carries a deflection spring ``k1`` and a rotational spring ``k2``.  Let ``f⁻``
+    be the internal force just left of the node and ``f⁺`` just right of it.  The node
+    receives ``+f⁻`` from the left material, ``−f⁺`` from the right material and the spring
+    reactions ``−k1 y`` and ``−k2 θ``; its equilibrium fixes ``f⁺``.  The displacements are
+    continuous.  In the ordering ``[y, θ, V, M]`` the result is eq. (30) with its two spring
+    rows exchanged (the paper orders ``f = [m, f]``).
+    """
+    y, th, v_left, m_left, v_right, m_right = sp.symbols("y theta V_l M_l V_r M_r")
+    equilibrium = [v_left - v_right - k1 * y, m_left - m_right - k2 * th]
+    sol = sp.solve(equilibrium, [v_right, m_right], dict=True)[0]
+    state_in = [y, th, v_left, m_left]
+    state_out = [y, th, sol[v_right], sol[m_right]]
+    return sp.Matrix([[sp.diff(out, var) for var in state_in] for out in state_out])
+
+
+def paper_support_matrix() -> sp.Matrix:
+    """Eq. (30) as printed, in the paper's ordering ``[y, θ, m, f]``; for comparison only."""
+    return sp.Matrix([[1, 0, 0, 0], [0, 1, 0, 0], [0, -k2, 1, 0], [-k1, 0, 0, 1]])
+
+
+def paper_to_package_permutation() -> sp.Matrix:
+    """Permutation ``P`` with ``[y, θ, V, M] = P [y, θ, m, f]``."""
+    return sp.Matrix([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 0, 1], [0, 0, 1, 0]])
+
+
+def symplectic_form(p: int = 2) -> sp.Matrix:
+    """``𝒥 = [[0, I], [−I, 0]]`` for the state ``[q; f]`` with ``p`` displacements."""
+    return sp.Matrix(sp.BlockMatrix([[sp.zeros(p), sp.eye(p)], [-sp.eye(p), sp.zeros(p)]]))
+
+
+def is_symplectic(t: sp.Matrix) -> bool:
+    """Check ``Tᵀ 𝒥 T = 𝒥`` symbolically (entries cancelled to zero)."""
+    j = symplectic_form(t.shape[0] // 2)
+    residual = (t.T * j * t - j).applyfunc(sp.cancel)
+    return residual == sp.zeros(*t.shape)
