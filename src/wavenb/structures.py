@@ -1,0 +1,274 @@
+"""The multispan beam of section 4: a wave model and an independent global FE model.
+
+The structure (CONVENTIONS.md): ``N`` identical beam elements (spans) of length ``l``; node 0
+is free and carries the force actuator ``u``, the displacement sensor ``y = y_0`` and the
+disturbance force; nodes ``1 … N−1`` are elastic supports (``k1``, ``k2``); node ``N`` is
+clamped.
+
+:class:`MultiSpanBeam` computes forced responses from the wave relations only:
+
+- propagation through an element by ``Ẽ`` (eq. 14),
+- scattering at each support by the reflection/transmission matrices of ``R`` (eq. 32),
+- reflection at the clamped end,
+- the actuator end by ``S0``, ``V0`` (eqs. 33–34).
+
+Reflection matrices are combined recursively from the clamped end towards node 0 (a Riccati
+recursion, every quantity bounded by the passivity of the structure), so the result stays
+accurate for long chains and high frequencies where the plain transfer-matrix product
+overflows.  Nothing ``(nf, N, …)``-sized is stored unless responses at interior nodes are
+requested.
+
+:func:`fe_receptance` solves the assembled global FE model, used only to validate.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .element import (
+    PAPER_BEAM,
+    PAPER_SUPPORT,
+    BeamParameters,
+    SupportParameters,
+    as_frequencies,
+    impedance,
+    support_transfer_matrix,
+)
+from .scattering import SHEAR, blocks, clamped_right_end, force_boundary, support_scattering
+from .waves import WaveDecomposition, element_waves
+
+__all__ = [
+    "MultiSpanBeam",
+    "WaveModel",
+    "Compensator",
+    "fractional_compensator",
+    "fe_receptance",
+    "fe_dynamic_stiffness",
+    "natural_frequencies",
+]
+
+Compensator = Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
+"""A compensator as a function of the Laplace variable ``s`` (array in, array out)."""
+
+
+def fractional_compensator(gain: float, exponent: float = 1.5) -> Compensator:
+    """``P(s) = g s^α`` with the principal branch (eq. 39 has ``α = 3/2``)."""
+    gain = float(gain)
+    if not np.isfinite(gain):
+        raise ValueError(f"gain must be finite, got {gain!r}")
+    if not np.isfinite(exponent):
+        raise ValueError(f"exponent must be finite, got {exponent!r}")
+
+    def P(s: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        return gain * np.asarray(s, dtype=complex) ** exponent
+
+    return P
+
+
+@dataclass(frozen=True)
+class MultiSpanBeam:
+    """``n_spans`` identical elements, free at node 0, supports at 1…N−1, clamped at node N.
+
+    Parameters
+    ----------
+    n_spans : int
+        Number of spans ``N ≥ 1`` (the paper: 10).
+    beam : BeamParameters
+        The element (one span is one element).
+    support : SupportParameters
+        The springs at every interior node.
+    """
+
+    n_spans: int = 10
+    beam: BeamParameters = field(default=PAPER_BEAM)
+    support: SupportParameters = field(default=PAPER_SUPPORT)
+
+    def __post_init__(self) -> None:
+        n = self.n_spans
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+            raise ValueError(f"n_spans must be a positive integer, got {n!r}")
+        object.__setattr__(self, "n_spans", int(n))
+        if not isinstance(self.beam, BeamParameters):
+            raise ValueError("beam must be a BeamParameters")
+        if not isinstance(self.support, SupportParameters):
+            raise ValueError("support must be a SupportParameters")
+
+    @property
+    def length(self) -> float:
+        """Total length ``N l`` in m."""
+        return self.n_spans * self.beam.length
+
+    def waves(self, omega: ArrayLike) -> WaveModel:
+        """The wave model at the frequencies ``omega`` (rad/s)."""
+        return WaveModel(self, as_frequencies(omega))
+
+    def receptance(self, omega: ArrayLike, compensator: Compensator | None = None
+                   ) -> NDArray[np.complex128]:
+        """Free-end receptance ``y_0/f`` (m/N) from the wave model, open or closed loop.
+
+        With a compensator ``P``, the force at node 0 is ``u = P y_0 + f`` (Figure 6).
+        """
+        return self.waves(omega).receptance(compensator)
+
+
+class WaveModel:
+    """Wave relations of a :class:`MultiSpanBeam` at a set of frequencies."""
+
+    def __init__(self, structure: MultiSpanBeam, omega: NDArray[np.float64]) -> None:
+        self.structure = structure
+        self.omega = omega
+
+    @cached_property
+    def decomposition(self) -> WaveDecomposition:
+        """Waves of one element (eqs. 5–13)."""
+        return element_waves(self.omega, self.structure.beam)
+
+    @cached_property
+    def actuator_end(self):
+        """``S0``, ``V0`` at node 0 for a shear force (eqs. 33–34)."""
+        return force_boundary(self.decomposition.Y_tilde, SHEAR)
+
+    def reflections(self, keep: bool = False) -> NDArray[np.complex128] | list:
+        """Reflection ``ã_i = R_i b̃_i`` just right of each node, from the clamped end back.
+
+        Returns ``R_0`` (shape ``(..., 2, 2)``); with ``keep=True`` the list
+        ``[R_0, …, R_{N−1}]`` together with the list of support transmissions.
+        """
+        dec = self.decomposition
+        e_t = dec.E_tilde
+        yt = dec.Y_tilde
+        r = clamped_right_end(yt)  # at node N, left side: ã_N = r b̃_N
+        supp = support_scattering(yt, support_transfer_matrix(self.structure.support))
+        kept, transmissions = [], []
+        n = self.structure.n_spans
+        for node in range(n - 1, -1, -1):
+            r = e_t @ r @ e_t  # across element `node`: from its right end to its left end
+            if keep:
+                kept.append(r)
+            if node == 0:
+                break
+            if keep:
+                transmissions.append(supp.transmitted(r))
+            r = supp.reflection_seen_from_left(r)
+        if keep:
+            return kept[::-1], transmissions[::-1]
+        return r
+
+    def _node0_waves(self, compensator: Compensator | None):
+        """Waves at node 0 for a unit disturbance force, open or closed loop."""
+        r0 = self.reflections()
+        end = self.actuator_end
+        blk = blocks(self.decomposition.Y_tilde)
+        eye = np.eye(2)
+        b_unit = np.linalg.solve(eye - end.S @ r0, end.V)  # b̃_0 per unit u, (..., 2, 1)
+        a_unit = r0 @ b_unit
+        q_unit = blk.M_b @ b_unit + blk.M_a @ a_unit
+        h = q_unit[..., 0, 0]
+        if compensator is None:
+            scale = np.ones_like(h)
+        else:
+            p = np.asarray(compensator(1j * self.omega), dtype=complex)
+            scale = 1.0 / (1.0 - h * p)  # u = f / (1 − H P)
+        return b_unit[..., 0] * scale[..., None], a_unit[..., 0] * scale[..., None], h * scale
+
+    def receptance(self, compensator: Compensator | None = None) -> NDArray[np.complex128]:
+        """``y_0/f`` at node 0 (m/N); closed loop ``u = P y_0 + f`` if a compensator is given."""
+        return self._node0_waves(compensator)[2]
+
+    def node_displacements(self, nodes: Sequence[int] | None = None,
+                           compensator: Compensator | None = None) -> NDArray[np.complex128]:
+        """Displacements ``q = [y, θ]`` at ``nodes`` per unit force at node 0, ``(nf, len, 2)``.
+
+        Walks the right-going waves from node 0 through every element and support with the
+        stored reflections; memory ``O(nf · max(nodes))``.
+        """
+        n = self.structure.n_spans
+        nodes = list(range(n + 1)) if nodes is None else [int(k) for k in nodes]
+        for k in nodes:
+            if not 0 <= k <= n:
+                raise ValueError(f"node {k} is outside the structure (0 … {n})")
+        dec = self.decomposition
+        blk = blocks(dec.Y_tilde)
+        e_t = dec.E_tilde
+        reflections, transmissions = self.reflections(keep=True)
+        b, _, _ = self._node0_waves(compensator)
+        out = np.zeros(self.omega.shape + (len(nodes), 2), dtype=complex)
+        last = max(nodes)
+        for node in range(last + 1):
+            if node == n:
+                q = np.zeros(self.omega.shape + (2,), dtype=complex)
+            else:
+                a = (reflections[node] @ b[..., None])[..., 0]
+                q = (blk.M_b @ b[..., None] + blk.M_a @ a[..., None])[..., 0]
+            for j, k in enumerate(nodes):
+                if k == node:
+                    out[..., j, :] = q
+            if node < n - 1:
+                b = (e_t @ b[..., None])[..., 0]  # to the left side of node+1
+                b = (transmissions[node] @ b[..., None])[..., 0]  # across support node+1
+        return out
+
+
+def fe_dynamic_stiffness(structure: MultiSpanBeam, omega: ArrayLike) -> NDArray[np.complex128]:
+    """Assembled global dynamic stiffness of the free dofs, ``(..., 2N, 2N)`` (dense).
+
+    Dofs ``[y_0, θ_0, …, y_{N−1}, θ_{N−1}]`` (node N is clamped and removed).  The support
+    springs add ``diag(k1, k2)`` at nodes ``1 … N−1``.  Built directly from the element
+    impedance of eq. (2), independently of the transfer-matrix and wave machinery.
+    """
+    omega = as_frequencies(omega, allow_zero=True)
+    n = structure.n_spans
+    z = impedance(omega, structure.beam)
+    kglob = np.zeros(omega.shape + (2 * n + 2, 2 * n + 2), dtype=complex)
+    for e in range(n):
+        kglob[..., 2 * e: 2 * e + 4, 2 * e: 2 * e + 4] += z
+    springs = np.array([structure.support.k1, structure.support.k2])
+    for node in range(1, n):
+        idx = np.arange(2 * node, 2 * node + 2)
+        kglob[..., idx, idx] += springs
+    return kglob[..., : 2 * n, : 2 * n]
+
+
+def fe_receptance(structure: MultiSpanBeam, omega: ArrayLike,
+                  compensator: Compensator | None = None, node: int = 0
+                  ) -> NDArray[np.complex128]:
+    """Receptance ``y_node/f`` (force at node 0) from the global FE model, for validation.
+
+    The compensator ``u = P y_0`` enters as a boundary impedance: ``−P(jω)`` is added to
+    the ``y_0`` diagonal of the dynamic stiffness.  Dense batched solve; intended for
+    ``N`` up to a few hundred (memory ``nf · (2N)²``), use chunks of ``omega`` beyond.
+    """
+    n = structure.n_spans
+    if not 0 <= int(node) < n + 1:
+        raise ValueError(f"node {node} is outside the structure (0 … {n})")
+    omega = as_frequencies(omega, allow_zero=True)
+    kglob = fe_dynamic_stiffness(structure, omega)
+    if compensator is not None:
+        kglob[..., 0, 0] -= np.asarray(compensator(1j * omega), dtype=complex)
+    rhs = np.zeros(omega.shape + (2 * n, 1), dtype=complex)
+    rhs[..., 0, 0] = 1.0
+    if node == n:
+        return np.zeros(omega.shape, dtype=complex)
+    return np.linalg.solve(kglob, rhs)[..., 2 * int(node), 0]
+
+
+def natural_frequencies(structure: MultiSpanBeam, count: int | None = None) -> NDArray:
+    """Undamped natural frequencies (Hz) of the global FE model, ascending.
+
+    Generalised eigenproblem ``K φ = ω² M φ`` of the assembled model (``ε`` ignored).
+    """
+    from scipy.linalg import eigh
+
+    undamped = BeamParameters(structure.beam.EI, structure.beam.rhoA, structure.beam.length, 0.0)
+    s0 = MultiSpanBeam(structure.n_spans, undamped, structure.support)
+    k = fe_dynamic_stiffness(s0, 0.0).real
+    # Mass: difference of dynamic stiffness at ω = 1 and ω = 0 is −M.
+    m = k - fe_dynamic_stiffness(s0, 1.0).real
+    w2 = eigh(k, m, eigvals_only=True)
+    f = np.sqrt(np.clip(w2, 0, None)) / (2 * np.pi)
+    return f if count is None else f[:count]
