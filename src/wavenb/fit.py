@@ -1,0 +1,339 @@
+"""Power-law fits ``H(s) ≈ c s^α`` of frequency-response data (the model of eqs. 37–38).
+
+The paper fits every entry of the real-Jordan scattering relations (eqs. 33–36, Figure 5) with a
+single term ``c s^α`` — e.g. ``V₁ = 5.0e−4 s^{−3/2}``, ``G = 1.0e−3 s^{−3/2}`` — and designs the
+compensator of eq. (39) from those terms. :func:`fit_power_law` identifies ``α`` from the data
+(log–log regression of ``|H|`` on ``ω`` within a frequency band) and then ``c`` by least squares
+of ``H ≈ c (jω)^α`` (principal branch, ``(jω)^α = ω^α e^{jαπ/2}``).
+
+Frequencies are passed as angular frequencies ``omega`` [rad/s]; the fit band is given in Hz
+(``band_hz``), as in the data files and the paper's figures.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "PowerLaw",
+    "PowerLawFit",
+    "fit_power_law",
+    "fit_power_law_array",
+    "round_exponent",
+]
+
+
+@dataclass(frozen=True)
+class PowerLaw:
+    """A single power-law term ``coefficient · s^exponent``.
+
+    Attributes
+    ----------
+    coefficient : float
+        Real coefficient ``c``.
+    exponent : float
+        Exponent ``α``.
+    """
+
+    coefficient: float
+    exponent: float
+
+    def __call__(self, s: npt.ArrayLike) -> np.ndarray:
+        """Evaluate ``c s^α`` with the principal branch (``(jω)^α = ω^α e^{jαπ/2}``).
+
+        Parameters
+        ----------
+        s : array_like
+            Complex Laplace variable (e.g. ``1j * omega``), any shape.
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex values, shape of ``s``. A zero coefficient gives exact zeros.
+        """
+        s = np.asarray(s, dtype=complex)
+        if self.coefficient == 0.0:
+            return np.zeros(s.shape, dtype=complex)
+        return self.coefficient * np.power(s, self.exponent)
+
+    def to_json(self) -> dict[str, float]:
+        """``{"coefficient": c, "exponent": α}`` (the entry format of ``data/model.json``)."""
+        return {"coefficient": float(self.coefficient), "exponent": float(self.exponent)}
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> PowerLaw:
+        """Inverse of :meth:`to_json`; extra keys are ignored."""
+        try:
+            return cls(float(data["coefficient"]), float(data["exponent"]))
+        except (KeyError, TypeError) as exc:
+            raise ValueError(f"not a power-law entry: {data!r}") from exc
+
+
+@dataclass(frozen=True)
+class PowerLawFit:
+    """Result of :func:`fit_power_law`.
+
+    Attributes
+    ----------
+    power_law : PowerLaw
+        Fitted model ``Re(c) s^α``.
+    complex_coefficient : complex
+        Least-squares complex coefficient ``c`` of ``H ≈ c (jω)^α``.
+    phase_error : float
+        Angle [rad] between ``c`` and the real axis, in ``(−π/2, π/2]``: how far the data are
+        from a *real* power law (0 for a physical real transfer function ``c s^α``).
+    residual_rms : float
+        ``‖H − Re(c)(jω)^α‖₂ / ‖H‖₂`` over the band (0 for a zero entry).
+    residual_max : float
+        ``max |H − Re(c)(jω)^α| / |H|`` over the band.
+    exponent_stderr : float
+        Standard error of the regression slope ``α`` (0 for an exact power law).
+    band_hz : tuple of float
+        The fit band [Hz].
+    n_points : int
+        Number of samples in the band.
+    is_zero : bool
+        ``True`` when ``H`` is identically zero in the band; then ``power_law`` is
+        ``PowerLaw(0.0, 0.0)``.
+    """
+
+    power_law: PowerLaw
+    complex_coefficient: complex
+    phase_error: float
+    residual_rms: float
+    residual_max: float
+    exponent_stderr: float
+    band_hz: tuple[float, float]
+    n_points: int
+    is_zero: bool = False
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON-serialisable summary: the power law plus the fit diagnostics."""
+        out: dict[str, Any] = self.power_law.to_json()
+        out.update(
+            {
+                "complex_coefficient": [
+                    float(self.complex_coefficient.real),
+                    float(self.complex_coefficient.imag),
+                ],
+                "phase_error": float(self.phase_error),
+                "residual_rms": float(self.residual_rms),
+                "residual_max": float(self.residual_max),
+                "exponent_stderr": float(self.exponent_stderr),
+                "band_hz": [float(self.band_hz[0]), float(self.band_hz[1])],
+                "n_points": int(self.n_points),
+                "is_zero": bool(self.is_zero),
+            }
+        )
+        return out
+
+
+def _validate(
+    omega: npt.ArrayLike, H: npt.ArrayLike, band_hz: tuple[float, float]
+) -> tuple[np.ndarray, np.ndarray, tuple[float, float], np.ndarray]:
+    omega = np.asarray(omega, dtype=float)
+    H = np.asarray(H, dtype=complex)
+    if omega.ndim != 1 or omega.size == 0:
+        raise ValueError("omega must be a non-empty 1-D array")
+    if H.shape[0] != omega.shape[0]:
+        raise ValueError(f"H has {H.shape[0]} rows, omega has {omega.shape[0]} samples")
+    if not np.all(np.isfinite(omega)):
+        raise ValueError("omega contains non-finite values")
+    if not np.all(np.isfinite(H)):
+        raise ValueError("H contains non-finite values")
+    if np.any(omega <= 0):
+        raise ValueError("omega must be positive")
+    try:
+        lo, hi = (float(b) for b in band_hz)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"band_hz must be a pair of numbers, got {band_hz!r}") from exc
+    if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
+        raise ValueError(f"band_hz must satisfy 0 < low < high, got {band_hz!r}")
+    f = omega / (2 * np.pi)
+    tol = 1e-12
+    if lo < f.min() * (1 - tol) or hi > f.max() * (1 + tol):
+        raise ValueError(
+            f"band_hz {band_hz!r} is outside the data range [{f.min():g}, {f.max():g}] Hz"
+        )
+    mask = (f >= lo * (1 - tol)) & (f <= hi * (1 + tol))
+    if np.count_nonzero(mask) < 3:
+        raise ValueError(f"band_hz {band_hz!r} holds {np.count_nonzero(mask)} samples, need 3")
+    return omega, H, (lo, hi), mask
+
+
+def _check_options(weighting: str, zero_atol: float) -> None:
+    if weighting not in ("relative", "absolute"):
+        raise ValueError(f"weighting must be 'relative' or 'absolute', got {weighting!r}")
+    if not (np.isfinite(zero_atol) and zero_atol >= 0):
+        raise ValueError(f"zero_atol must be finite and >= 0, got {zero_atol!r}")
+
+
+def _fit_one(
+    w: np.ndarray,
+    h: np.ndarray,
+    band: tuple[float, float],
+    weighting: Literal["relative", "absolute"],
+    zero_atol: float,
+) -> PowerLawFit:
+    n = w.size
+    mag = np.abs(h)
+    if np.max(mag) <= zero_atol:
+        return PowerLawFit(
+            power_law=PowerLaw(0.0, 0.0),
+            complex_coefficient=0j,
+            phase_error=0.0,
+            residual_rms=0.0,
+            residual_max=0.0,
+            exponent_stderr=0.0,
+            band_hz=band,
+            n_points=n,
+            is_zero=True,
+        )
+    nz = mag > 0
+    if np.count_nonzero(nz) < 3:
+        raise ValueError("H has fewer than 3 non-zero samples in the band")
+    x = np.log(w[nz])
+    y = np.log(mag[nz])
+    xm = x.mean()
+    sxx = np.sum((x - xm) ** 2)
+    alpha = float(np.sum((x - xm) * (y - y.mean())) / sxx)
+    resid = y - y.mean() - alpha * (x - xm)
+    dof = x.size - 2
+    stderr = float(np.sqrt(np.sum(resid**2) / dof / sxx)) if dof > 0 else float("nan")
+
+    p = np.power(1j * w[nz], alpha)
+    wts = 1.0 / mag[nz] ** 2 if weighting == "relative" else np.ones(x.size)
+    c = complex(np.sum(wts * np.conj(p) * h[nz]) / np.sum(wts * np.abs(p) ** 2))
+    creal = float(c.real)
+    phase = float(np.angle(c * np.sign(creal))) if creal != 0 else float(np.pi / 2)
+    err = np.abs(h - creal * np.power(1j * w, alpha))
+    return PowerLawFit(
+        power_law=PowerLaw(creal, alpha),
+        complex_coefficient=c,
+        phase_error=phase,
+        residual_rms=float(np.linalg.norm(err) / np.linalg.norm(h)),
+        residual_max=float(np.max(err[nz] / mag[nz])),
+        exponent_stderr=stderr,
+        band_hz=band,
+        n_points=n,
+    )
+
+
+def fit_power_law(
+    omega: npt.ArrayLike,
+    H: npt.ArrayLike,
+    band_hz: tuple[float, float],
+    weighting: Literal["relative", "absolute"] = "relative",
+    zero_atol: float = 0.0,
+) -> PowerLawFit:
+    """Fit ``H(jω) ≈ c (jω)^α`` inside a frequency band (the fits of eqs. 37–38).
+
+    1. ``α``: least-squares slope of ``log|H|`` against ``log ω`` over the band, with its
+       standard error.
+    2. ``c``: linear least squares of ``H ≈ c (jω)^α`` (complex ``c``); with
+       ``weighting="relative"`` (default) each sample is weighted by ``1/|H|²`` so that all
+       decades of a steep power law count equally, ``"absolute"`` is the plain least squares.
+    3. The model keeps ``Re(c)`` (a real transfer function has a real coefficient); the angle
+       of ``c`` from the real axis is reported as ``phase_error``.
+
+    If ``max |H| <= zero_atol`` in the band (default: ``H`` identically zero),
+    ``PowerLaw(0, 0)`` is returned with ``is_zero=True``. Isolated exact zeros are left out of
+    the regression and of the relative weights (they still count in ``residual_rms``).
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies [rad/s], 1-D, positive.
+    H : array_like
+        Complex frequency response at ``omega``, same length.
+    band_hz : tuple of float
+        ``(f_low, f_high)`` in Hz, inside the data range and holding at least 3 samples.
+    weighting : {"relative", "absolute"}
+        Weighting of the coefficient least squares.
+    zero_atol : float
+        Absolute threshold below which the entry is reported as zero (e.g. the ``~1e−20``
+        rounding residue of an entry that vanishes analytically). Default 0.
+
+    Returns
+    -------
+    PowerLawFit
+
+    Raises
+    ------
+    ValueError
+        Empty or mismatched arrays, non-finite values, non-positive ``omega``, a band outside
+        the data or with fewer than 3 samples, or fewer than 3 non-zero samples of ``H``.
+    """
+    _check_options(weighting, zero_atol)
+    omega, H, band, mask = _validate(omega, H, band_hz)
+    if H.ndim != 1:
+        raise ValueError("H must be 1-D; use fit_power_law_array for matrix-valued data")
+    return _fit_one(omega[mask], H[mask], band, weighting, float(zero_atol))
+
+
+def fit_power_law_array(
+    omega: npt.ArrayLike,
+    H: npt.ArrayLike,
+    band_hz: tuple[float, float],
+    weighting: Literal["relative", "absolute"] = "relative",
+    zero_atol: float = 0.0,
+) -> Any:
+    """Entry-wise :func:`fit_power_law` of array-valued data ``H`` of shape ``(n_freq, ...)``.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies [rad/s], shape ``(n_freq,)``.
+    H : array_like
+        Shape ``(n_freq, ...)``, e.g. ``S`` ``(n_freq, 2, 2)``, ``V`` ``(n_freq, 2)``.
+    band_hz : tuple of float
+        Fit band [Hz].
+    weighting : {"relative", "absolute"}
+        See :func:`fit_power_law`.
+    zero_atol : float
+        See :func:`fit_power_law`.
+
+    Returns
+    -------
+    PowerLawFit or nested list of PowerLawFit
+        Nested lists mirroring ``H.shape[1:]`` (a single fit for 1-D ``H``).
+    """
+    _check_options(weighting, zero_atol)
+    omega, H, band, mask = _validate(omega, H, band_hz)
+    w = omega[mask]
+    Hb = H[mask]
+
+    def build(idx: tuple[int, ...]) -> Any:
+        depth = len(idx)
+        if depth == Hb.ndim - 1:
+            return _fit_one(w, Hb[(slice(None), *idx)], band, weighting, float(zero_atol))
+        return [build((*idx, i)) for i in range(Hb.shape[depth + 1])]
+
+    return build(())
+
+
+def round_exponent(alpha: float, denominator: int = 2) -> tuple[float, float]:
+    """Nearest multiple of ``1/denominator`` to an identified exponent, and the distance.
+
+    Parameters
+    ----------
+    alpha : float
+        Identified exponent, e.g. ``-1.4998``.
+    denominator : int
+        Grid ``1/denominator`` (2: half-integers, as the ``s^{±3/2}`` terms of eqs. 37–38).
+
+    Returns
+    -------
+    nearest, distance : float
+        E.g. ``round_exponent(-1.4998) == (-1.5, 0.0002)`` (up to rounding).
+    """
+    if int(denominator) != denominator or denominator < 1:
+        raise ValueError(f"denominator must be a positive integer, got {denominator!r}")
+    if not np.isfinite(alpha):
+        raise ValueError(f"alpha must be finite, got {alpha!r}")
+    nearest = round(float(alpha) * denominator) / denominator
+    return float(nearest), float(abs(float(alpha) - nearest))
