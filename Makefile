@@ -1,0 +1,85 @@
+# wavenb — build, workbook and test entry points (GNU make).
+#
+#   make .venv       create .venv from environment.txt (full lock) and install wavenb editable
+#   make workbook    execute notebooks/NN_*.ipynb in order, in place (they write data/ and figures/)
+#   make test        unit tests, then nbval on the notebooks (stored outputs are compared)
+#   make bench       run benchmarks/bench_frf.py
+#   make lint        ruff on src, tests, benchmarks
+#   make clean-venv  remove .venv
+
+SHELL := bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := test
+.DELETE_ON_ERROR:
+
+VENV  := .venv
+PY    := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+BOOTSTRAP_PYTHON ?= $(shell command -v python3.11 2>/dev/null || command -v python3)
+
+NOTEBOOKS = $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
+
+# Deterministic, headless, and the venv's own Jupyter kernel for every recipe.
+export PYTHONHASHSEED := 0
+export SOURCE_DATE_EPOCH := 0
+export OMP_NUM_THREADS := 1
+export OPENBLAS_NUM_THREADS := 1
+export MKL_NUM_THREADS := 1
+export JUPYTER_PLATFORM_DIRS := 1
+export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
+export JUPYTER_PREFER_ENV_PATH := 1
+
+NBCONVERT_FLAGS := --to notebook --execute --inplace \
+	--ExecutePreprocessor.kernel_name=python3 \
+	--ExecutePreprocessor.timeout=1200 \
+	--ExecutePreprocessor.record_timing=False
+
+NBVAL_FLAGS := --nbval --nbval-current-env \
+	--nbval-sanitize-with notebooks/sanitize.cfg -p no:cacheprovider
+
+.PHONY: .venv workbook test bench lint clean-venv nb nbval
+
+.venv: $(STAMP)
+
+$(STAMP): environment.txt pyproject.toml
+	@test -n "$(BOOTSTRAP_PYTHON)" || { echo "no python3.11 or python3 found" >&2; exit 1; }
+	"$(BOOTSTRAP_PYTHON)" -m venv $(VENV)
+	$(PY) -m pip install --upgrade pip
+	$(PY) -m pip install -r environment.txt
+	$(PY) -m pip install --no-deps -e .
+	$(PY) -m ipykernel install --sys-prefix --name python3
+	touch $@
+
+workbook: $(STAMP)
+	@nbs="$(NOTEBOOKS)"; \
+	if [ -z "$$nbs" ]; then echo "workbook: no notebooks/NN_*.ipynb yet, nothing to execute"; exit 0; fi; \
+	for nb in $$nbs; do \
+		echo "workbook: executing $$nb"; \
+		$(PY) -m jupyter nbconvert $(NBCONVERT_FLAGS) "$$nb"; \
+	done
+
+test: $(STAMP)
+	$(PY) -m pytest -p no:cacheprovider tests
+	@# nbval: pytest's exit 5 (nothing collected) is only acceptable while there is no notebook
+	@# at all, and then pytest is not run, so that its last line is not "no tests ran".
+	@if [ -z "$(wildcard notebooks/*.ipynb)" ]; then \
+		echo "test: no notebooks yet, nbval step skipped"; \
+	else \
+		$(PY) -m pytest $(NBVAL_FLAGS) notebooks/; \
+	fi
+
+# One notebook at a time while developing: make nb NB=notebooks/05_x.ipynb ; make nbval NB=...
+nb: $(STAMP)
+	$(PY) -m jupyter nbconvert $(NBCONVERT_FLAGS) "$(NB)"
+
+nbval: $(STAMP)
+	$(PY) -m pytest $(NBVAL_FLAGS) "$(NB)"
+
+bench: $(STAMP)
+	$(PY) benchmarks/bench_frf.py
+
+lint: $(STAMP)
+	$(PY) -m ruff check $(wildcard src tests benchmarks)
+
+clean-venv:
+	rm -rf $(VENV)

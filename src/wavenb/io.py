@@ -1,0 +1,430 @@
+"""Deterministic, atomic file input/output for the workbook's data files.
+
+Every writer here goes through :func:`atomic_write_bytes`: the content is written to a
+temporary file in the target's directory, flushed and fsynced, then moved over the target
+with :func:`os.replace`. A failure at any point leaves the old file (if any) untouched and
+removes the temporary file.
+
+CSV files follow ``CONVENTIONS.md``: one header line, comma separated, one row per entry,
+floats written with ``%.17g`` (exact round trip for float64), ``\\n`` line endings, no
+complex values (split them with :func:`complex_columns`).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+__all__ = [
+    "atomic_write_bytes",
+    "atomic_write_text",
+    "complex_columns",
+    "data_path",
+    "figure_path",
+    "read_csv",
+    "read_json",
+    "repo_root",
+    "write_csv",
+    "write_json",
+]
+
+_FLOAT_FORMAT = "%.17g"
+
+
+# --------------------------------------------------------------------------------------
+# Atomic writes
+# --------------------------------------------------------------------------------------
+
+
+def _current_umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically.
+
+    Parameters
+    ----------
+    path
+        Target file. Missing parent directories are created.
+    data
+        The complete new content of the file.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Notes
+    -----
+    The data go to a temporary file in the same directory, which is flushed, fsynced and
+    then renamed over the target with :func:`os.replace`. On any error the temporary file is
+    removed, the exception propagates, and an existing target is left unchanged. The new file
+    keeps the permission bits of the file it replaces, or gets ``0o666 & ~umask``.
+    """
+    if not isinstance(data, bytes | bytearray | memoryview):
+        raise TypeError(f"data must be bytes, not {type(data).__name__}")
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        mode = target.stat().st_mode & 0o777
+    except FileNotFoundError:
+        mode = 0o666 & ~_current_umask()
+
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.chmod(tmp_name, mode)
+        os.replace(tmp_name, target)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp_name)
+        raise
+    _fsync_directory(target.parent)
+    return target
+
+
+def _fsync_directory(directory: Path) -> None:
+    """Best-effort fsync of a directory so that a rename is durable."""
+    try:
+        dir_fd = os.open(directory, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(dir_fd)
+    except OSError:
+        pass
+    finally:
+        os.close(dir_fd)
+
+
+def atomic_write_text(path: str | os.PathLike[str], text: str, encoding: str = "utf-8") -> Path:
+    """Write ``text`` to ``path`` atomically, without newline translation.
+
+    Parameters
+    ----------
+    path
+        Target file. Missing parent directories are created.
+    text
+        The complete new content; line endings are written exactly as given.
+    encoding
+        Text encoding, UTF-8 by default.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
+    if not isinstance(text, str):
+        raise TypeError(f"text must be str, not {type(text).__name__}")
+    return atomic_write_bytes(path, text.encode(encoding))
+
+
+# --------------------------------------------------------------------------------------
+# CSV
+# --------------------------------------------------------------------------------------
+
+
+def complex_columns(name: str, z: ArrayLike) -> dict[str, np.ndarray]:
+    """Split a complex column into its real and imaginary parts.
+
+    Parameters
+    ----------
+    name
+        Base column name, e.g. ``"S11"``.
+    z
+        Complex (or real) one-dimensional data.
+
+    Returns
+    -------
+    dict
+        ``{name + "_re": z.real, name + "_im": z.imag}`` as float64 arrays.
+
+    Examples
+    --------
+    >>> cols = {"freq_hz": f, **complex_columns("open", h)}  # doctest: +SKIP
+    """
+    arr = np.asarray(z)
+    return {
+        f"{name}_re": np.real(arr).astype(np.float64),
+        f"{name}_im": np.imag(arr).astype(np.float64),
+    }
+
+
+def _check_name(name: object) -> str:
+    if not isinstance(name, str) or not name:
+        raise ValueError(f"column name must be a non-empty string, got {name!r}")
+    if any(ch in name for ch in ',"\r\n') or name != name.strip():
+        raise ValueError(
+            f"column name {name!r} must not contain commas, quotes, line breaks, "
+            "or leading/trailing whitespace"
+        )
+    return name
+
+
+def _as_float_column(name: str, values: ArrayLike) -> np.ndarray:
+    arr = np.asarray(values)
+    if np.iscomplexobj(arr):
+        raise ValueError(
+            f"column {name!r} is complex; split it with complex_columns({name!r}, z) "
+            f"into {name}_re/{name}_im"
+        )
+    if arr.dtype.kind not in "biuf":
+        raise ValueError(f"column {name!r} has non-numeric dtype {arr.dtype}")
+    if arr.ndim != 1:
+        raise ValueError(f"column {name!r} must be one-dimensional, got shape {arr.shape}")
+    arr = arr.astype(np.float64)
+    finite = np.isfinite(arr)
+    if not finite.all():
+        bad = int(np.flatnonzero(~finite)[0])
+        raise ValueError(f"column {name!r} has a non-finite value {arr[bad]!r} at row {bad}")
+    return arr
+
+
+def write_csv(path: str | os.PathLike[str], columns: Mapping[str, ArrayLike]) -> Path:
+    """Write columns of real numbers to a CSV file, deterministically and atomically.
+
+    Parameters
+    ----------
+    path
+        Target file. Missing parent directories are created.
+    columns
+        Ordered mapping from column name to one-dimensional real data. All columns must
+        have the same length. The mapping's order is the column order in the file.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Raises
+    ------
+    ValueError
+        If there are no columns, a name is invalid, a column is complex, non-numeric, not
+        one-dimensional, contains NaN or infinity, or the lengths differ. The message names
+        the offending column. Nothing is written in that case.
+
+    Notes
+    -----
+    The file is ASCII: a header ``name1,name2,...`` followed by one line per row, each value
+    formatted with ``%.17g`` (so that ``float(text)`` gives back the same float64), and
+    every line ends with ``\\n``. The same input always gives the same bytes.
+    """
+    if not isinstance(columns, Mapping) or len(columns) == 0:
+        raise ValueError("write_csv needs a non-empty mapping of columns")
+    names = [_check_name(name) for name in columns]
+    arrays = [_as_float_column(name, columns[name]) for name in names]
+    n_rows = arrays[0].shape[0]
+    for name, arr in zip(names, arrays, strict=True):
+        if arr.shape[0] != n_rows:
+            raise ValueError(
+                f"column {name!r} has {arr.shape[0]} rows but column {names[0]!r} has {n_rows}"
+            )
+
+    fmt = _FLOAT_FORMAT.__mod__
+    lines = [",".join(names)]
+    lines.extend(
+        ",".join(map(fmt, row)) for row in zip(*(arr.tolist() for arr in arrays), strict=True)
+    )
+    text = "\n".join(lines) + "\n"
+    return atomic_write_bytes(path, text.encode("ascii"))
+
+
+def read_csv(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
+    """Read a CSV file written by :func:`write_csv` (or of the same shape).
+
+    Parameters
+    ----------
+    path
+        File to read.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Column name to float64 array, in file order.
+
+    Raises
+    ------
+    ValueError
+        If the file is empty, the header has duplicate or empty names, a row has the wrong
+        number of fields, or a field is not a number.
+    """
+    text = Path(path).read_text(encoding="utf-8")
+    lines = text.splitlines()
+    if not lines or not lines[0].strip():
+        raise ValueError(f"{path}: empty CSV file (no header line)")
+    names = [name.strip() for name in lines[0].split(",")]
+    if any(not name for name in names):
+        raise ValueError(f"{path}: empty column name in header {lines[0]!r}")
+    if len(set(names)) != len(names):
+        raise ValueError(f"{path}: duplicate column names in header {lines[0]!r}")
+
+    rows: list[list[float]] = []
+    for lineno, line in enumerate(lines[1:], start=2):
+        if not line.strip():
+            continue
+        fields = line.split(",")
+        if len(fields) != len(names):
+            raise ValueError(f"{path}:{lineno}: expected {len(names)} fields, found {len(fields)}")
+        try:
+            rows.append([float(field) for field in fields])
+        except ValueError as exc:
+            raise ValueError(f"{path}:{lineno}: {exc}") from None
+
+    table = np.array(rows, dtype=np.float64).reshape(len(rows), len(names))
+    return {name: table[:, k].copy() for k, name in enumerate(names)}
+
+
+# --------------------------------------------------------------------------------------
+# JSON
+# --------------------------------------------------------------------------------------
+
+
+def _json_default(obj: Any) -> Any:
+    """Convert numpy scalars and arrays to plain Python; refuse everything else."""
+    if isinstance(obj, np.ndarray | np.generic) and not np.iscomplexobj(obj):
+        if obj.dtype.kind in "biuf":
+            return obj.tolist()
+    raise TypeError(f"Object of type {type(obj).__name__} is not JSON serializable")
+
+
+def _refuse_constant(name: str) -> float:
+    raise ValueError(f"non-finite JSON constant {name} is not allowed")
+
+
+def write_json(path: str | os.PathLike[str], obj: Any) -> Path:
+    """Write ``obj`` as JSON, atomically and deterministically.
+
+    Parameters
+    ----------
+    path
+        Target file. Missing parent directories are created.
+    obj
+        JSON-serialisable data. Real numpy scalars and arrays are converted to Python
+        numbers and lists. Floats are written with :func:`repr`, so they round-trip.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Raises
+    ------
+    TypeError
+        If ``obj`` contains something that cannot be serialised (complex numbers included).
+    ValueError
+        If ``obj`` contains NaN or infinity.
+
+    Notes
+    -----
+    Output uses ``indent=2``, ``allow_nan=False`` and ends with a newline. Nothing is written
+    if serialisation fails.
+    """
+    text = json.dumps(obj, indent=2, allow_nan=False, default=_json_default) + "\n"
+    return atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def read_json(path: str | os.PathLike[str]) -> Any:
+    """Read a JSON file.
+
+    Parameters
+    ----------
+    path
+        File to read.
+
+    Returns
+    -------
+    object
+        The decoded data.
+
+    Raises
+    ------
+    ValueError
+        If the file is not valid JSON or contains ``NaN``/``Infinity``.
+    """
+    text = Path(path).read_text(encoding="utf-8")
+    return json.loads(text, parse_constant=_refuse_constant)
+
+
+# --------------------------------------------------------------------------------------
+# Repository paths
+# --------------------------------------------------------------------------------------
+
+
+def _is_repo_root(directory: Path) -> bool:
+    return (directory / "pyproject.toml").is_file() and (directory / "src" / "wavenb").is_dir()
+
+
+def repo_root() -> Path:
+    """Locate the wavenb repository root.
+
+    The root is the first directory, searching upwards from the current working directory,
+    that holds both ``pyproject.toml`` and ``src/wavenb``. If there is none (e.g. when run
+    from elsewhere), the search is repeated upwards from this module's own location, which
+    finds the checkout of an editable install.
+
+    Returns
+    -------
+    pathlib.Path
+        Absolute path of the repository root.
+
+    Raises
+    ------
+    FileNotFoundError
+        If neither search finds a repository root (e.g. a non-editable install run outside
+        a checkout).
+    """
+    starts = (Path.cwd().resolve(), Path(__file__).resolve().parent)
+    for start in starts:
+        for candidate in (start, *start.parents):
+            if _is_repo_root(candidate):
+                return candidate
+    raise FileNotFoundError(
+        "cannot locate the wavenb repository root (a directory with pyproject.toml and "
+        "src/wavenb) above the working directory or the package"
+    )
+
+
+def data_path(name: str | os.PathLike[str]) -> Path:
+    """Return ``<repo root>/data/<name>``.
+
+    Parameters
+    ----------
+    name
+        File name relative to the data folder, e.g. ``"fig6_frf.csv"``.
+
+    Returns
+    -------
+    pathlib.Path
+        Absolute path (the file and folder need not exist yet).
+    """
+    return repo_root() / "data" / name
+
+
+def figure_path(name: str | os.PathLike[str]) -> Path:
+    """Return ``<repo root>/figures/<name>``.
+
+    Parameters
+    ----------
+    name
+        File name relative to the figures folder, e.g. ``"fig6_frf.png"``.
+
+    Returns
+    -------
+    pathlib.Path
+        Absolute path (the file and folder need not exist yet).
+    """
+    return repo_root() / "figures" / name

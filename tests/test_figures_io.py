@@ -1,0 +1,129 @@
+"""Tests for wavenb.figures: style and byte-identical PNG/PDF output."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+
+from wavenb import figures
+
+matplotlib.use("Agg")
+
+
+def _make_figure() -> plt.Figure:
+    figures.use_style()
+    fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True)
+    f = np.geomspace(1.0, 1e4, 400)
+    h = 1.0 / (1.0 - (f / 300.0) ** 2 + 0.02j * f / 300.0)
+    ax1.loglog(f, np.abs(h), label=r"$|y_0/f|$")
+    ax1.legend()
+    ax2.semilogx(f, np.degrees(np.angle(h)))
+    ax2.set_xlabel("frequency / Hz  (µ, −, ω)")
+    ax1.set_title("Receptance")
+    return fig
+
+
+def test_use_style_sets_deterministic_params() -> None:
+    figures.use_style()
+    rc = matplotlib.rcParams
+    assert rc["font.sans-serif"][0] == "DejaVu Sans"
+    assert rc["svg.hashsalt"] == figures.STYLE["svg.hashsalt"]
+    assert rc["figure.dpi"] == 150 and rc["savefig.dpi"] == 150
+    assert rc["pdf.compression"] == figures.STYLE["pdf.compression"]
+
+
+def test_save_figure_writes_png_and_pdf(tmp_path: Path) -> None:
+    fig = _make_figure()
+    try:
+        paths = figures.save_figure(fig, "demo", tmp_path / "out")
+    finally:
+        plt.close(fig)
+    assert paths == [tmp_path / "out" / "demo.png", tmp_path / "out" / "demo.pdf"]
+    png, pdf = (p.read_bytes() for p in paths)
+    assert png.startswith(b"\x89PNG\r\n\x1a\n")
+    assert pdf.startswith(b"%PDF-")
+    assert b"Software" not in png and b"matplotlib" not in png.lower()
+    assert b"/CreationDate" not in pdf and b"/Producer" not in pdf and b"/Creator" not in pdf
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["demo.pdf", "demo.png"]
+
+
+def test_save_figure_byte_identical_in_process(tmp_path: Path) -> None:
+    fig = _make_figure()
+    try:
+        first = [p.read_bytes() for p in figures.save_figure(fig, "a", tmp_path)]
+        second = [p.read_bytes() for p in figures.save_figure(fig, "a", tmp_path)]
+    finally:
+        plt.close(fig)
+    fig = _make_figure()
+    try:
+        third = [p.read_bytes() for p in figures.save_figure(fig, "b", tmp_path)]
+    finally:
+        plt.close(fig)
+    assert first == second
+    assert first == third
+
+
+_SCRIPT = textwrap.dedent(
+    """
+    import sys
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from wavenb import figures
+
+    figures.use_style()
+    fig, ax = plt.subplots()
+    f = np.geomspace(1.0, 1e4, 300)
+    ax.loglog(f, 1.0 / np.abs(1.0 - (f / 250.0) ** 2 + 1e-3j), label="open")
+    ax.set_xlabel("frequency / Hz")
+    ax.set_ylabel(r"$|y_0/f|$ / m N$^{-1}$")
+    ax.legend()
+    figures.save_figure(fig, "proc", sys.argv[1])
+    """
+)
+
+
+@pytest.mark.parametrize("seeds", [("1", "2")])
+def test_save_figure_byte_identical_across_processes(tmp_path: Path, seeds: tuple) -> None:
+    outputs = []
+    for k, seed in enumerate(seeds):
+        out = tmp_path / f"run{k}"
+        env = dict(os.environ, PYTHONHASHSEED=seed, MPLBACKEND="Agg")
+        env.pop("SOURCE_DATE_EPOCH", None)
+        subprocess.run([sys.executable, "-c", _SCRIPT, str(out)], check=True, env=env)
+        outputs.append([(out / f"proc.{ext}").read_bytes() for ext in ("png", "pdf")])
+    assert outputs[0] == outputs[1]
+
+
+@pytest.mark.parametrize("stem", ["", "a/b", "../x", "fig.png", "fig.PDF", "."])
+def test_save_figure_rejects_bad_stem(tmp_path: Path, stem: str) -> None:
+    fig = plt.figure()
+    try:
+        with pytest.raises(ValueError):
+            figures.save_figure(fig, stem, tmp_path)
+    finally:
+        plt.close(fig)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_save_figure_default_directory(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    root = tmp_path / "checkout"
+    (root / "src" / "wavenb").mkdir(parents=True)
+    (root / "pyproject.toml").write_text("")
+    monkeypatch.chdir(root)
+    fig = plt.figure()
+    try:
+        paths = figures.save_figure(fig, "default")
+    finally:
+        plt.close(fig)
+    assert paths[0] == root.resolve() / "figures" / "default.png"
+    assert paths[1].is_file()
