@@ -30,12 +30,16 @@ __all__ = [
     "impedance",
     "frequency_parameter",
     "state_scaling",
+    "dimensionless_transfer_matrix",
     "transfer_matrix",
+    "transfer_matrix_laplace",
     "support_transfer_matrix",
 ]
 
 
 def _check_finite(name: str, value: float) -> float:
+    if isinstance(value, (bool, np.bool_, str, bytes)):
+        raise ValueError(f"{name} must be a real number, got {value!r}")
     try:
         value = float(value)
     except (TypeError, ValueError):
@@ -178,7 +182,7 @@ def mass_matrix(beam: BeamParameters) -> NDArray[np.float64]:
 
 def stiffness_matrix(beam: BeamParameters, eps: float | None = None) -> NDArray[np.complex128]:
     """Hysteretic stiffness ``K (1 + jε)`` of one element, eq. (29), shape ``(4, 4)``."""
-    eps = beam.eps if eps is None else eps
+    eps = beam.eps if eps is None else _check_nonnegative("eps", eps)
     return _numeric()["K"](beam.length, beam.EI, eps)
 
 
