@@ -18,18 +18,26 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from itertools import permutations
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .continuous import time_averaged_power
-from .element import BeamParameters, as_frequencies, transfer_matrix
+from .element import (
+    BeamParameters,
+    as_frequencies,
+    dimensionless_transfer_matrix,
+    state_scaling,
+    transfer_matrix,
+)
 
 __all__ = [
     "Q_TILDE",
     "Q_TILDE_INV",
     "UNIT_TOLERANCE",
     "CONDITION_WARNING",
+    "POWER_TOLERANCE",
     "WaveConditioningWarning",
     "WaveDecomposition",
     "decompose",
@@ -38,6 +46,15 @@ __all__ = [
     "alpha_beta",
     "transition",
     "chain_relation",
+    "pair_cosines",
+    "stop_band_edges",
+    "stop_bands",
+    "fe_wavenumbers",
+    "dispersion_error",
+    "departure_frequency",
+    "EigenvalueContinuation",
+    "half_circle_path",
+    "continue_eigenvalues",
 ]
 
 Q_TILDE = np.array([[1.0, 1.0j], [1.0, -1.0j]])
@@ -48,8 +65,19 @@ Q_TILDE_INV = np.linalg.inv(Q_TILDE)
 UNIT_TOLERANCE = 1e-6
 """``|log|λ||`` below which a wave counts as undamped and power flow decides its direction."""
 
-CONDITION_WARNING = 1e8
-"""Condition number of the (scaled) eigenvector matrix above which a warning is issued."""
+CONDITION_WARNING = 1e6
+"""Condition number of the (scaled) eigenvector matrix above which a warning is issued.
+
+At a stop-band edge of an undamped element ``T`` is defective (double eigenvalue ``±1``);
+in floating point the double eigenvalue is split by about ``√u ≈ 1e-8``, so the computed
+condition number there is only ``1e7``–``1e8``.  The threshold sits well below that and far
+above what a damped element reaches (``ε = 1e-7`` caps it near ``4e3``, even exactly at an
+edge).
+"""
+
+POWER_TOLERANCE = 1e-6
+"""Normalised power flow ``|P| / (½ ω Σ|f_i||q_i|)`` below which the sign of an undamped
+wave's power flow is treated as undetermined (coalescing pair at a stop-band edge)."""
 
 
 class WaveConditioningWarning(RuntimeWarning):
@@ -71,12 +99,18 @@ class WaveDecomposition:
         2-norm condition number of the eigenvector matrix in balanced (scaled) coordinates.
     omega : ndarray or None
         Frequencies the decomposition was made at, if given.
+    undecided : ndarray of bool, shape (...), or None
+        ``True`` where an undamped reciprocal pair had no measurable power flow (it coalesces
+        at ``λ = ±1``, a stop-band edge): the split of that pair is then a convention (smaller
+        modulus, then smaller phase, taken as right-going) and a
+        :class:`WaveConditioningWarning` is issued.
     """
 
     eigenvalues: NDArray[np.complex128]
     Y: NDArray[np.complex128]
     condition: NDArray[np.float64]
     omega: NDArray[np.float64] | None = None
+    undecided: NDArray[np.bool_] | None = None
 
     @property
     def p(self) -> int:
@@ -131,8 +165,10 @@ class WaveDecomposition:
 
     @property
     def ill_conditioned(self) -> NDArray[np.bool_]:
-        """Frequencies where ``condition`` exceeds :data:`CONDITION_WARNING`."""
-        return self.condition > CONDITION_WARNING
+        """Frequencies where ``condition`` exceeds :data:`CONDITION_WARNING` or the split of a
+        coalescing undamped pair was undecided."""
+        flag = self.condition > CONDITION_WARNING
+        return flag if self.undecided is None else flag | self.undecided
 
     def to_waves(self, state: ArrayLike, real_jordan: bool = True) -> NDArray[np.complex128]:
         """Wave vector ``w̃ = Ỹ⁻¹ [q; f]`` (or ``w = Y⁻¹ [q; f]``), state shape ``(..., 2p)``."""
@@ -208,20 +244,39 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     # Direction of each wave: modulus where it is decisive, power flow where |λ| ≈ 1.
     log_mod = np.log(np.abs(lam))
     undamped = np.abs(log_mod) <= UNIT_TOLERANCE
+    decided = ~undamped
+    right = log_mod < 0
     if np.any(undamped):
         if omega is None:
             raise ValueError("undamped waves (|λ| = 1) need omega to be classified by power flow")
         om = np.asarray(omega, dtype=float)
-        power = time_averaged_power(om[..., None] if om.ndim else om, vec, axis=-2)
-        right = np.where(undamped, power > 0, log_mod < 0)
-    else:
-        right = log_mod < 0
-    n_right = right.sum(axis=-1)
-    if np.any(n_right != p):
-        bad = np.flatnonzero(n_right.ravel() != p)
+        om_b = om[..., None] if om.ndim else om
+        power = time_averaged_power(om_b, vec, axis=-2)
+        # Power relative to its Cauchy–Schwarz bound ½ ω Σ|f_i||q_i|: a number in [0, 1]
+        # whose sign is trustworthy only well above round-off (it vanishes where a pair
+        # coalesces at λ = ±1, i.e. at a stop-band edge).
+        bound = 0.5 * np.abs(om_b) * np.sum(np.abs(vec[..., :p, :]) * np.abs(vec[..., p:, :]),
+                                            axis=-2)
+        flow = np.abs(power) / np.where(bound > 0, bound, 1.0)
+        by_power = undamped & (flow > POWER_TOLERANCE)
+        right = np.where(by_power, power > 0, right)
+        decided = decided | by_power
+    n_right = (right & decided).sum(axis=-1)
+    n_left = (~right & decided).sum(axis=-1)
+    if np.any(n_right > p) or np.any(n_left > p):
+        bad = np.flatnonzero(((n_right > p) | (n_left > p)).ravel())
         raise ValueError(f"could not split the waves into {p} right- and {p} left-going ones "
                          f"at {bad.size} frequencies (first index {bad[0]})")
-
+    undecided = ~decided
+    if np.any(undecided):
+        # Coalescing undamped pair (stop-band edge): no direction can be read off; take the
+        # smaller modulus (then the smaller phase) as right-going so that the count balances,
+        # and flag the frequency (a warning is issued below).
+        key = np.where(decided, np.where(right, -np.inf, np.inf), log_mod)
+        tie = np.lexsort((np.angle(lam), key), axis=-1)
+        rank = np.argsort(tie, axis=-1)
+        right = np.where(decided, right, rank < p)
+    undecided_any = np.any(undecided, axis=-1)
     # Right-going first, ordered by decreasing modulus (ties: negative imaginary part first).
     key_mod = np.where(right, -np.abs(lam), np.inf)
     order_right = np.lexsort((lam.imag, np.round(key_mod, 12)), axis=-1)[..., :p]
@@ -239,10 +294,14 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     Y = Y / Y[..., :1, :]
 
     result = WaveDecomposition(eigenvalues=eigenvalues, Y=Y, condition=condition,
-                               omega=None if omega is None else np.asarray(omega, dtype=float))
-    if warn and np.any(result.ill_conditioned):
-        where = np.flatnonzero(result.ill_conditioned.ravel())
-        msg = f"wave decomposition ill-conditioned (cond > {CONDITION_WARNING:.0e}) at "
+                               omega=None if omega is None else np.asarray(omega, dtype=float),
+                               undecided=undecided_any)
+    flagged = result.ill_conditioned | undecided_any
+    if warn and np.any(flagged):
+        where = np.flatnonzero(flagged.ravel())
+        msg = (f"wave decomposition ill-conditioned (eigenvector condition > "
+               f"{CONDITION_WARNING:.0e}, or an undamped pair without measurable power flow: "
+               f"a reciprocal pair λ, 1/λ coalesces, as at a stop-band edge) at ")
         if omega is not None:
             om = np.broadcast_to(result.omega, result.condition.shape).ravel()
             f_hz = om[where] / (2 * np.pi)
@@ -255,8 +314,6 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
 
 def _assign(mismatch: NDArray) -> NDArray:
     """Best one-to-one assignment (rows → columns) minimising the total mismatch, p ≤ 3."""
-    from itertools import permutations
-
     p = mismatch.shape[-1]
     perms = np.array(list(permutations(range(p))))
     cost = np.stack([mismatch[..., np.arange(p), perm].sum(axis=-1) for perm in perms], axis=-1)
@@ -298,3 +355,300 @@ def chain_relation(E_tilde: ArrayLike, n: int) -> NDArray[np.complex128]:
     out[..., :p, :p] = en
     out[..., p:, p:] = en
     return out
+
+
+# ----------------------------------------------------------------------------------------------
+# Dispersion of one element: pair invariants, stop bands, departure from the continuous beam
+# ----------------------------------------------------------------------------------------------
+
+
+def pair_cosines(T: ArrayLike) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+    """``c = (λ + 1/λ)/2`` of the two reciprocal pairs of a ``4 × 4`` symplectic ``T``.
+
+    ``det T = 1`` and the reciprocal pairing make the characteristic polynomial palindromic,
+    ``λ⁴ − t₁λ³ + t₂λ² − t₁λ + 1`` with ``t₁ = tr T`` and ``t₂ = ½(t₁² − tr T²)``; dividing by
+    ``λ²`` gives ``4c² − 2t₁c + t₂ − 2 = 0`` (eq. 8: each pair ``λ, 1/λ`` is one root ``c``).
+    A pair propagates without decay iff its ``c`` is real with ``|c| ≤ 1`` (``c = cos kl``);
+    it coalesces (``λ = 1/λ = ±1``, a stop-band edge) iff ``c = ±1``.
+
+    Returns
+    -------
+    c_large, c_small : ndarray, shape (...)
+        The root of larger and of smaller modulus (the evanescent and, below the first stop
+        band, the propagating pair).
+    """
+    T = np.asarray(T, dtype=complex)
+    if T.shape[-2:] != (4, 4):
+        raise ValueError(f"pair_cosines needs 4 × 4 transfer matrices, got {T.shape}")
+    t1 = np.trace(T, axis1=-2, axis2=-1)
+    t2 = 0.5 * (t1**2 - np.trace(T @ T, axis1=-2, axis2=-1))
+    root = np.sqrt(t1**2 - 4.0 * t2 + 8.0)
+    sign = np.where(np.real(np.conj(t1) * root) >= 0, 1.0, -1.0)
+    c_large = (t1 + sign * root) / 4.0
+    c_small = (t2 - 2.0) / (4.0 * c_large)  # Vieta: c_large c_small = (t₂ − 2)/4
+    return c_large, c_small
+
+
+def _undamped_mu(omega: NDArray, beam: BeamParameters) -> NDArray:
+    return omega**2 * beam.rhoA * beam.length**4 / beam.EI
+
+
+def _omega_of_mu(mu: ArrayLike, beam: BeamParameters) -> NDArray:
+    return np.sqrt(np.asarray(mu, dtype=float) * beam.EI / (beam.rhoA * beam.length**4))
+
+
+def _edge_function(mu: float, sign: float) -> float:
+    """``det(T̂(μ) − sign·I)`` of the undamped element (real for real ``μ``)."""
+    t_hat = dimensionless_transfer_matrix(np.array(mu, dtype=complex))
+    return float(np.real(np.linalg.det(t_hat - sign * np.eye(4))))
+
+
+def stop_band_edges(beam: BeamParameters, f_max: float = 1e4, f_min: float = 1e-2,
+                    points: int = 400) -> NDArray[np.float64]:
+    """Frequencies (Hz) in ``(f_min, f_max)`` where an undamped reciprocal pair coalesces.
+
+    The edges are the roots of ``det(T − I) = 0`` (``λ = 1``) and ``det(T + I) = 0``
+    (``λ = −1``), i.e. of ``c = ±1`` in :func:`pair_cosines`; ``det`` is similarity
+    invariant, so the dimensionless ``T̂(μ)`` with ``ε = 0`` is used, bracketed on a
+    logarithmic grid and refined with Brent's method to full precision.  (A complex band,
+    where the two ``c`` coalesce, does not occur for the Hermite element; :func:`stop_bands`
+    checks the discriminant.)  ``μ = ω² ρA l⁴ / EI`` at the edges is the same for every
+    Hermite element.  ``ω → 0`` is excluded: there all four eigenvalues tend to 1.
+    """
+    from scipy.optimize import brentq
+
+    if not (0 < f_min < f_max) or not np.isfinite(f_max):
+        raise ValueError(f"need 0 < f_min < f_max < inf, got f_min={f_min!r}, f_max={f_max!r}")
+    mu = _undamped_mu(2 * np.pi * np.geomspace(f_min, f_max, int(points)), beam)
+    t_hat = dimensionless_transfer_matrix(mu.astype(complex))
+    edges = []
+    for sign in (1.0, -1.0):
+        d = np.real(np.linalg.det(t_hat - sign * np.eye(4)))
+        for i in np.flatnonzero(np.sign(d[1:]) * np.sign(d[:-1]) < 0):
+            root = brentq(_edge_function, mu[i], mu[i + 1], args=(sign,),
+                          xtol=1e-13 * mu[i], rtol=4 * np.finfo(float).eps, maxiter=200)
+            edges.append(root)
+    return np.sort(_omega_of_mu(np.array(edges, dtype=float), beam) / (2 * np.pi))
+
+
+def stop_bands(beam: BeamParameters, f_max: float = 1e4, f_min: float = 1e-2
+               ) -> list[tuple[float, float]]:
+    """Stop bands (Hz) of the undamped element inside ``[f_min, f_max]``.
+
+    Between consecutive :func:`stop_band_edges` the band type is constant; a band is a stop
+    band when no pair has a real ``c`` with ``|c| ≤ 1`` (no undamped propagating wave).  A band
+    reaching ``f_max`` is returned with upper limit ``f_max``.
+    """
+    edges = stop_band_edges(beam, f_max=f_max, f_min=f_min)
+    limits = np.concatenate([[f_min], edges, [f_max]])
+    mids = np.sqrt(limits[1:] * limits[:-1])
+    c1, c2 = pair_cosines(dimensionless_transfer_matrix(
+        _undamped_mu(2 * np.pi * mids, beam).astype(complex)))
+    disc_ok = (np.abs(c1.imag) < 1e-9) & (np.abs(c2.imag) < 1e-9)
+    if not np.all(disc_ok):
+        raise ValueError("complex band (coalescing pair cosines) found; not handled")
+    propagating = (np.abs(c1.real) <= 1) | (np.abs(c2.real) <= 1)
+    bands = zip(limits[:-1], limits[1:], propagating, strict=True)
+    return [(float(lo), float(hi)) for lo, hi, prop in bands if not prop]
+
+
+def fe_wavenumbers(omega: ArrayLike, beam: BeamParameters
+                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Wavenumbers (1/m) of the undamped element's propagating and evanescent waves.
+
+    ``k_p l = arccos c_small`` and ``k_e l = arccosh c_large`` (:func:`pair_cosines`), so that
+    ``λ1 = e^{−j k_p l}`` and ``λ2 = e^{−k_e l}``; the continuous beam has ``k_p = k_e = k``.
+    Defined in the first pass band only (below the first stop-band edge, ``k_p l < π``).
+
+    Raises
+    ------
+    ValueError
+        For frequencies at or above the first stop-band edge, or ``ω ≤ 0``.
+    """
+    omega = as_frequencies(omega)
+    c_large, c_small = pair_cosines(
+        dimensionless_transfer_matrix(_undamped_mu(omega, beam).astype(complex)))
+    c_small, c_large = c_small.real, c_large.real
+    if np.any(c_small <= -1.0) or np.any(c_small > 1.0) or np.any(c_large < 1.0):
+        raise ValueError("fe_wavenumbers is defined in the first pass band only "
+                         "(below the first stop-band edge)")
+    return np.arccos(c_small) / beam.length, np.arccosh(c_large) / beam.length
+
+
+def dispersion_error(omega: ArrayLike, beam: BeamParameters
+                     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Relative wavenumber errors ``k_p/k − 1`` and ``k_e/k − 1`` of the element (first band).
+
+    ``k_p/k − 1`` is also the relative phase error of ``λ1`` against the continuous
+    ``e^{−jkl}``.  For the Hermite cubic element both are ``O((kl)⁴)``.
+    """
+    omega = as_frequencies(omega)
+    k = beam.wavenumber(omega)
+    k_p, k_e = fe_wavenumbers(omega, beam)
+    return k_p / k - 1.0, k_e / k - 1.0
+
+
+def departure_frequency(beam: BeamParameters, tolerance: float = 0.01,
+                        wave: str = "either", points: int = 400) -> float:
+    """Lowest frequency (Hz) where the element stops resembling the continuous beam.
+
+    Criterion: the relative wavenumber error of :func:`dispersion_error` first reaches
+    ``tolerance`` — for ``wave="propagating"`` the phase of ``λ1`` against ``e^{−jkl}``, for
+    ``"evanescent"`` ``log λ2`` against ``−kl``, for ``"either"`` the larger of the two.  The
+    first crossing is bracketed on a logarithmic grid below the first stop-band edge and
+    refined by Brent's method.
+
+    Raises
+    ------
+    ValueError
+        If the error stays below ``tolerance`` in the whole first pass band.
+    """
+    from scipy.optimize import brentq
+
+    if not (0 < tolerance < 1):
+        raise ValueError(f"tolerance must lie in (0, 1), got {tolerance!r}")
+    if wave not in ("either", "propagating", "evanescent"):
+        raise ValueError(f"wave must be 'either', 'propagating' or 'evanescent', got {wave!r}")
+    edge = stop_band_edges(beam)
+    f_hi = edge[0] * (1 - 1e-9) if edge.size else 1e4
+    f_lo = float(_omega_of_mu(1e-4, beam)) / (2 * np.pi)
+
+    def excess(f_hz: ArrayLike) -> NDArray:
+        e_p, e_e = dispersion_error(2 * np.pi * np.asarray(f_hz, dtype=float), beam)
+        err = {"propagating": np.abs(e_p), "evanescent": np.abs(e_e),
+               "either": np.maximum(np.abs(e_p), np.abs(e_e))}[wave]
+        return err - tolerance
+
+    grid = np.geomspace(f_lo, f_hi, int(points))
+    above = np.flatnonzero(excess(grid) >= 0)
+    if above.size == 0:
+        raise ValueError(f"the {wave} wavenumber error stays below {tolerance} "
+                         "in the first pass band")
+    i = above[0]
+    return float(brentq(lambda f: float(excess(np.array([f]))[0]), grid[i - 1], grid[i],
+                        xtol=1e-12, rtol=1e-13))
+
+
+# ----------------------------------------------------------------------------------------------
+# Analytic continuation of the eigenvalues off the imaginary axis (eq. 9)
+# ----------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class EigenvalueContinuation:
+    """Eigenvalues and eigenvectors of ``T(s)`` followed continuously along paths in ``s``.
+
+    Attributes
+    ----------
+    s : ndarray, shape (..., m)
+        The path(s); the path parameter is the last axis.
+    eigenvalues : ndarray, shape (..., m, 4)
+        ``[λ1, λ2, λ3, λ4]`` along each path, labelled at the start ``s = jω`` as
+        :func:`decompose` labels them (``λ3 = 1/λ1``, ``λ4 = 1/λ2``).
+    Y : ndarray, shape (..., m, 4, 4)
+        Eigenvectors in the same order, displacement component 1.
+    """
+
+    s: NDArray[np.complex128]
+    eigenvalues: NDArray[np.complex128]
+    Y: NDArray[np.complex128]
+
+    @property
+    def lam1(self) -> NDArray[np.complex128]:
+        """Continuation of ``λ1``."""
+        return self.eigenvalues[..., 0]
+
+    @property
+    def lam2(self) -> NDArray[np.complex128]:
+        """Continuation of ``λ2``."""
+        return self.eigenvalues[..., 1]
+
+    @property
+    def alpha(self) -> NDArray[np.complex128]:
+        """Continuation of ``α = (λ1 + λ2)/2``."""
+        return alpha_beta(self.lam1, self.lam2)[0]
+
+    @property
+    def beta(self) -> NDArray[np.complex128]:
+        """Continuation of ``β = (λ1 − λ2)/(2j)``."""
+        return alpha_beta(self.lam1, self.lam2)[1]
+
+    @property
+    def Y_tilde(self) -> NDArray[np.complex128]:
+        """Continuation of ``Ỹ = Y diag(Q̃, Q̃)`` (eq. 13)."""
+        return self.Y @ np.kron(np.eye(2), Q_TILDE)
+
+
+def half_circle_path(omega: ArrayLike, points: int = 401) -> NDArray[np.complex128]:
+    """``s = ω e^{jφ}``, ``φ`` from ``π/2`` to ``−π/2``: from ``jω`` to ``−jω`` through the
+    right half plane at constant ``|s| = ω``; shape ``(*omega.shape, points)``."""
+    omega = as_frequencies(omega)
+    if int(points) < 3:
+        raise ValueError(f"points must be at least 3, got {points!r}")
+    phi = np.linspace(np.pi / 2, -np.pi / 2, int(points))
+    return omega[..., None] * np.exp(1j * phi)
+
+
+def continue_eigenvalues(path_s: ArrayLike, beam: BeamParameters) -> EigenvalueContinuation:
+    """Follow the eigenvalues of ``T(s)`` (``element.transfer_matrix_laplace``) along paths.
+
+    Each path starts on the positive imaginary axis, ``s₀ = jω``, where the eigenvalues are
+    labelled by :func:`decompose` (``λ1``, ``λ2``, ``1/λ1``, ``1/λ2``).  All points are
+    eigen-solved at once (batched); between consecutive points the labels are carried by
+    the assignment minimising the total eigenvalue displacement, and a step is accepted only
+    if every eigenvalue moved by less than half the smallest gap between eigenvalues, so the
+    assignment is unambiguous.  ``T(s)`` is analytic in ``s`` (``μ ∝ s²``), so this follows
+    the analytic continuation of each ``λ_i(s)``.
+
+    Parameters
+    ----------
+    path_s : array_like, shape (..., m)
+        Paths in the ``s`` plane, parameter along the last axis, e.g. :func:`half_circle_path`.
+    beam : BeamParameters
+        Must have ``eps = 0``: the hysteretic factor ``1 + jε`` is not analytic in ``s``.
+
+    Raises
+    ------
+    ValueError
+        If ``beam.eps ≠ 0``, a path does not start at ``jω`` (``ω > 0``), or a step is too
+        coarse for an unambiguous assignment (use more points).
+    """
+    if beam.eps != 0.0:
+        raise ValueError("continue_eigenvalues needs beam.eps = 0 (1 + jε is not analytic in s)")
+    s = np.asarray(path_s, dtype=complex)
+    if s.ndim < 1 or s.shape[-1] < 2:
+        raise ValueError("path_s must have at least two points along its last axis")
+    if not np.all(np.isfinite(s)):
+        raise ValueError("path_s must be finite")
+    s0 = s[..., 0]
+    if np.any(np.abs(s0.real) > 1e-12 * np.abs(s0)) or np.any(s0.imag <= 0):
+        raise ValueError("every path must start on the positive imaginary axis, s = jω, ω > 0")
+    # Dimensionless eigen-solve (T = S T̂ S⁻¹ with real S for ε = 0), then back to [y, θ, V, M].
+    scale = state_scaling(beam).real
+    t_hat = dimensionless_transfer_matrix(_undamped_mu(-1j * s, beam).astype(complex))
+    lam, vec = np.linalg.eig(t_hat)
+    start = element_waves(s0.imag, beam, warn=False)
+    # Label the eigenvalues at s₀ like the wave decomposition does.
+    d0 = np.abs(lam[..., 0, :, None] - start.eigenvalues[..., None, :])
+    order = np.argmin(d0, axis=-2)  # for each label, the index of the matching eigenvalue
+    m = s.shape[-1]
+    perms = np.array(list(permutations(range(4))))
+    # Step k → k+1: cost of assigning eigenvalue perm[i] at k+1 to eigenvalue i at k.
+    prev, nxt = lam[..., :-1, :], lam[..., 1:, :]
+    moves = np.abs(nxt[..., perms] - prev[..., None, :])  # (..., m-1, 24, 4)
+    best = np.argmin(moves.sum(axis=-1), axis=-1)
+    step_perm = perms[best]  # (..., m-1, 4): index at k+1 of the eigenvalue labelled i at k
+    moved = np.take_along_axis(moves, best[..., None, None], axis=-2)[..., 0, :].max(axis=-1)
+    gap = np.abs(prev[..., :, None] - prev[..., None, :]) + np.diag(np.full(4, np.inf))
+    if np.any(moved >= 0.5 * gap.min(axis=(-2, -1))):
+        raise ValueError("continuation step too coarse for an unambiguous eigenvalue "
+                         "assignment; use more points along the path")
+    labels = np.empty(s.shape + (4,), dtype=int)
+    labels[..., 0, :] = order
+    for k in range(m - 1):  # sequential along the path only (composition of permutations)
+        labels[..., k + 1, :] = np.take_along_axis(step_perm[..., k, :], labels[..., k, :],
+                                                   axis=-1)
+    eigenvalues = np.take_along_axis(lam, labels, axis=-1)
+    Y = np.take_along_axis(vec, labels[..., None, :], axis=-1) * scale[:, None]
+    Y = Y / Y[..., :1, :]
+    return EigenvalueContinuation(s=s, eigenvalues=eigenvalues, Y=Y)
