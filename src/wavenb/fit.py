@@ -24,6 +24,15 @@ __all__ = [
     "fit_power_law",
     "fit_power_law_array",
     "round_exponent",
+    "ENTRY_NAMES",
+    "fit_coefficient",
+    "model_relative_error",
+    "FreeEndModelFit",
+    "fit_free_end_model",
+    "free_end_model_from_json",
+    "ReproductionRow",
+    "reproduction_table",
+    "format_reproduction_table",
 ]
 
 
@@ -337,3 +346,236 @@ def round_exponent(alpha: float, denominator: int = 2) -> tuple[float, float]:
         raise ValueError(f"alpha must be finite, got {alpha!r}")
     nearest = round(float(alpha) * denominator) / denominator
     return float(nearest), float(abs(float(alpha) - nearest))
+
+
+# --------------------------------------------------------------------------------------
+# The whole free-end model of eqs. (37)–(38)
+# --------------------------------------------------------------------------------------
+
+#: Entry names of the free-end model, in the column order of ``data/fig5_scattering.csv``.
+ENTRY_NAMES: tuple[str, ...] = ("S11", "S12", "S21", "S22", "V1", "V2", "J1", "J2", "G")
+
+
+def fit_coefficient(
+    omega: npt.ArrayLike,
+    H: npt.ArrayLike,
+    exponent: float,
+    band_hz: tuple[float, float],
+    weighting: Literal["relative", "absolute"] = "relative",
+) -> complex:
+    """Least-squares complex ``c`` of ``H ≈ c (jω)^exponent`` in a band, the exponent given.
+
+    Used to restate an identified power law with its exponent rounded (e.g. to the nearest
+    half). Same weighting as step 2 of :func:`fit_power_law`.
+    """
+    _check_options(weighting, 0.0)
+    if not np.isfinite(exponent):
+        raise ValueError(f"exponent must be finite, got {exponent!r}")
+    omega, H, _, mask = _validate(omega, H, band_hz)
+    w, h = omega[mask], H[mask]
+    nz = np.abs(h) > 0
+    if np.count_nonzero(nz) == 0:
+        return 0j
+    p = np.power(1j * w[nz], float(exponent))
+    wts = 1.0 / np.abs(h[nz]) ** 2 if weighting == "relative" else np.ones(p.size)
+    return complex(np.sum(wts * np.conj(p) * h[nz]) / np.sum(wts * np.abs(p) ** 2))
+
+
+def model_relative_error(law: PowerLaw, omega: npt.ArrayLike, H: npt.ArrayLike) -> np.ndarray:
+    """``|H − c (jω)^α| / |H|`` pointwise: how far a fitted term departs from the data."""
+    omega = np.asarray(omega, dtype=float)
+    H = np.asarray(H, dtype=complex)
+    return np.abs(H - law(1j * omega)) / np.abs(H)
+
+
+@dataclass(frozen=True)
+class FreeEndModelFit:
+    """Power-law fits of all nine free-end entries (eqs. 37–38), see :func:`fit_free_end_model`.
+
+    Attributes
+    ----------
+    fits : dict of str to PowerLawFit
+        One fit per entry of :data:`ENTRY_NAMES`.
+    nearest_half : dict of str to PowerLaw
+        The same entries restated with the exponent rounded to the nearest half and the
+        coefficient refitted for that exponent (:func:`fit_coefficient`, real part).
+    band_hz : tuple of float
+        The fit band [Hz].
+    weighting : str
+        Weighting of the coefficient least squares.
+    """
+
+    fits: dict[str, PowerLawFit]
+    nearest_half: dict[str, PowerLaw]
+    band_hz: tuple[float, float]
+    weighting: str
+
+    @property
+    def power_laws(self) -> dict[str, PowerLaw]:
+        """The identified terms ``c s^α`` by entry name."""
+        return {name: fit.power_law for name, fit in self.fits.items()}
+
+    def layout(self, laws: dict[str, PowerLaw] | None = None) -> dict[str, Any]:
+        """``{"S": [[…], […]], "V": […], "J": […], "G": …}`` of ``PowerLaw`` (default: fitted)."""
+        p = self.power_laws if laws is None else laws
+        return {"S": [[p["S11"], p["S12"]], [p["S21"], p["S22"]]], "V": [p["V1"], p["V2"]],
+                "J": [p["J1"], p["J2"]], "G": p["G"]}
+
+    def to_json(self, extra: dict[str, Any] | None = None) -> dict[str, Any]:
+        """The ``"fit"`` entry of ``data/model.json`` (layout of CONVENTIONS.md).
+
+        Every entry holds ``coefficient`` and ``exponent`` as identified (full precision),
+        plus its diagnostics (:meth:`PowerLawFit.to_json`), ``exponent_nearest_half`` and
+        ``coefficient_at_nearest_half``. ``extra`` keys are added at the top level.
+        """
+
+        def entry(name: str) -> dict[str, Any]:
+            out = self.fits[name].to_json()
+            out["exponent_nearest_half"] = self.nearest_half[name].exponent
+            out["coefficient_at_nearest_half"] = self.nearest_half[name].coefficient
+            return out
+
+        out: dict[str, Any] = {
+            "S": [[entry("S11"), entry("S12")], [entry("S21"), entry("S22")]],
+            "V": [entry("V1"), entry("V2")],
+            "J": [entry("J1"), entry("J2")],
+            "G": entry("G"),
+            "band_hz": [float(self.band_hz[0]), float(self.band_hz[1])],
+            "weighting": self.weighting,
+            "entry_meaning": "coefficient * s**exponent, s = j*omega (rad/s), principal branch",
+        }
+        if extra:
+            out.update(extra)
+        return out
+
+
+def fit_free_end_model(
+    omega: npt.ArrayLike,
+    entries: dict[str, npt.ArrayLike],
+    band_hz: tuple[float, float],
+    weighting: Literal["relative", "absolute"] = "relative",
+) -> FreeEndModelFit:
+    """Fit every entry of the free-end relations with ``c s^α`` (the model of eqs. 37–38).
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies [rad/s], 1-D.
+    entries : dict
+        Complex frequency responses by name, all of :data:`ENTRY_NAMES` (e.g.
+        ``wavenb.scattering.FreeEndRelations.columns()``).
+    band_hz : tuple of float
+        Fit band [Hz].
+    weighting : {"relative", "absolute"}
+        See :func:`fit_power_law`.
+
+    Returns
+    -------
+    FreeEndModelFit
+    """
+    missing = [name for name in ENTRY_NAMES if name not in entries]
+    if missing:
+        raise ValueError(f"entries lack {missing}")
+    fits = {name: fit_power_law(omega, entries[name], band_hz, weighting)
+            for name in ENTRY_NAMES}
+    halves = {}
+    for name, fit in fits.items():
+        alpha = round_exponent(fit.power_law.exponent)[0]
+        c = fit_coefficient(omega, entries[name], alpha, band_hz, weighting)
+        halves[name] = PowerLaw(float(c.real), alpha)
+    return FreeEndModelFit(fits=fits, nearest_half=halves, band_hz=fits["G"].band_hz,
+                           weighting=weighting)
+
+
+def free_end_model_from_json(data: dict[str, Any]) -> dict[str, Any]:
+    """Read the ``"fit"`` entry of ``data/model.json`` back into ``PowerLaw`` objects.
+
+    Returns ``{"S": [[PowerLaw, PowerLaw], [PowerLaw, PowerLaw]], "V": [..], "J": [..],
+    "G": PowerLaw}``.
+    """
+    try:
+        return {"S": [[PowerLaw.from_json(e) for e in row] for row in data["S"]],
+                "V": [PowerLaw.from_json(e) for e in data["V"]],
+                "J": [PowerLaw.from_json(e) for e in data["J"]],
+                "G": PowerLaw.from_json(data["G"])}
+    except (KeyError, TypeError) as exc:
+        raise ValueError(f"not a free-end model: {exc}") from exc
+
+
+# --------------------------------------------------------------------------------------
+# Reproduction table
+# --------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ReproductionRow:
+    """One printed coefficient of the paper next to ours (see :func:`reproduction_table`)."""
+
+    name: str
+    paper_text: str
+    paper: PowerLaw
+    ours: PowerLaw
+    ratio: float
+    verdict: str
+
+
+def _printed_half_unit(text: str) -> float:
+    """Half a unit in the last printed digit of a number such as ``"5.0e-4"`` or ``"1e-13"``."""
+    mant, _, exp = text.strip().lower().lstrip("+-").partition("e")
+    decimals = len(mant.split(".")[1]) if "." in mant else 0
+    return 0.5 * 10.0 ** (-decimals) * 10.0 ** (int(exp) if exp else 0)
+
+
+def reproduction_table(
+    ours: dict[str, PowerLaw], quoted: dict[str, tuple[str, float]]
+) -> list[ReproductionRow]:
+    """Compare printed power laws ``{name: (coefficient as printed, exponent)}`` with ours.
+
+    Verdicts, in this order:
+
+    - ``"exponent differs"`` if our exponent rounded to the nearest half is not the paper's;
+    - ``"agrees"`` if our coefficient rounds to the printed one (within half a unit of its
+      last printed digit);
+    - ``"opposite sign"`` if the signs differ;
+    - ``"close"`` if the ratio ours/paper lies within 10 % of 1;
+    - ``"differs"`` otherwise.
+
+    Parameters
+    ----------
+    ours : dict of str to PowerLaw
+        Our identified terms.
+    quoted : dict of str to (str, float)
+        The paper's printed coefficient (as a string, to know its printed precision) and
+        exponent, by entry name.
+
+    Returns
+    -------
+    list of ReproductionRow
+    """
+    rows = []
+    for name, (text, exponent) in quoted.items():
+        paper = PowerLaw(float(text), float(exponent))
+        mine = ours[name]
+        ratio = mine.coefficient / paper.coefficient
+        if round_exponent(mine.exponent)[0] != paper.exponent:
+            verdict = "exponent differs"
+        elif abs(mine.coefficient - paper.coefficient) <= _printed_half_unit(text) * (1 + 1e-12):
+            verdict = "agrees"
+        elif ratio < 0:
+            verdict = "opposite sign"
+        elif abs(ratio - 1) <= 0.1:
+            verdict = "close"
+        else:
+            verdict = "differs"
+        rows.append(ReproductionRow(name, text, paper, mine, float(ratio), verdict))
+    return rows
+
+
+def format_reproduction_table(rows: list[ReproductionRow]) -> str:
+    """Plain-text table of :func:`reproduction_table` rows (4 significant digits)."""
+    lines = [f"{'entry':<6}{'paper':>18}{'ours':>24}{'ours/paper':>12}  verdict"]
+    for r in rows:
+        paper = f"{r.paper_text} s^{r.paper.exponent:g}"
+        mine = f"{r.ours.coefficient:.4g} s^{r.ours.exponent:.4f}"
+        lines.append(f"{r.name:<6}{paper:>18}{mine:>24}{r.ratio:>12.4f}  {r.verdict}")
+    return "\n".join(lines)

@@ -17,7 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .waves import transition
+from .element import BeamParameters, as_frequencies, transfer_matrix
+from .waves import Q_TILDE, Q_TILDE_INV, element_waves, transition
 
 __all__ = [
     "WaveBlocks",
@@ -35,6 +36,13 @@ __all__ = [
     "support_scattering",
     "SHEAR",
     "MOMENT",
+    "FreeEndRelations",
+    "free_end_relations",
+    "to_complex_waves",
+    "support_propagating_coefficients",
+    "continuum_phase_error",
+    "continuum_limit_frequency",
+    "propagating_band",
 ]
 
 SHEAR = np.array([[1.0], [0.0]])
@@ -196,3 +204,159 @@ def support_scattering(Y_tilde: ArrayLike, F: ArrayLike) -> SupportScattering:
     r_left = -t_rl @ r21
     return SupportScattering(r_left=r_left, t_left_to_right=r11 + r12 @ r_left,
                              r_right=r12 @ t_rl, t_right_to_left=t_rl)
+
+
+# ----------------------------------------------------------------------------------------------
+# The free end of section 4 and its comparison with the continuous beam
+# ----------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class FreeEndRelations:
+    """The free-end relations of eqs. (33)–(36) as frequency-response data.
+
+    ``b̃_0 = S ã_0 + V u`` and ``y_0 = J ã_0 + G u`` with ``u`` a shear force at node 0 (the
+    paper's ``[0 1]ᵀ`` of eq. 34 is :data:`SHEAR` in the package ordering ``[V, M]``), all in
+    the real-Jordan basis with eigenvectors scaled to ``y = 1``.
+
+    Attributes
+    ----------
+    omega : ndarray, shape (nf,)
+        Angular frequencies [rad/s].
+    S : ndarray, shape (nf, 2, 2)
+        ``S0`` of eq. (34).
+    V : ndarray, shape (nf, 2)
+        ``V0`` of eq. (34) [1/N].
+    J : ndarray, shape (nf, 2)
+        ``J`` of eq. (36) [m].
+    G : ndarray, shape (nf,)
+        ``G`` of eq. (36) [m/N], the end receptance of the semi-infinite element chain.
+    """
+
+    omega: NDArray[np.float64]
+    S: NDArray[np.complex128]
+    V: NDArray[np.complex128]
+    J: NDArray[np.complex128]
+    G: NDArray[np.complex128]
+
+    def columns(self) -> dict[str, NDArray[np.complex128]]:
+        """The nine entries by name (``S11 … S22, V1, V2, J1, J2, G``), each shape ``(nf,)``."""
+        return {
+            "S11": self.S[:, 0, 0], "S12": self.S[:, 0, 1],
+            "S21": self.S[:, 1, 0], "S22": self.S[:, 1, 1],
+            "V1": self.V[:, 0], "V2": self.V[:, 1],
+            "J1": self.J[:, 0], "J2": self.J[:, 1],
+            "G": self.G,
+        }
+
+
+def free_end_relations(omega: ArrayLike, beam: BeamParameters) -> FreeEndRelations:
+    """``S0, V0`` (eqs. 33–34) and ``J, G`` (eqs. 35–36) of a free end driven by a shear force.
+
+    The end node is the left node of an element of ``beam`` (the paper models the free end as
+    a beam element); the sensor is the collocated displacement ``y_0`` (``s = n``,
+    ``C = [1 0]``).
+
+    Parameters
+    ----------
+    omega : array_like, shape (nf,)
+        Angular frequencies [rad/s], positive.
+    beam : BeamParameters
+        The element.
+
+    Returns
+    -------
+    FreeEndRelations
+    """
+    omega = as_frequencies(omega)
+    if omega.ndim != 1:
+        raise ValueError(f"omega must be one-dimensional, got shape {omega.shape}")
+    dec = element_waves(omega, beam)
+    end = force_boundary(dec.Y_tilde, SHEAR)
+    rel = sensor_relation(dec.Y_tilde, dec.E_tilde, end, 0, np.array([[1.0, 0.0]]))
+    return FreeEndRelations(omega=omega, S=end.S, V=end.V[..., 0], J=rel.J[..., 0, :],
+                            G=rel.G[..., 0, 0])
+
+
+def to_complex_waves(M_tilde: ArrayLike) -> NDArray[np.complex128]:
+    """Move a ``(..., 2, 2)`` wave relation from the real-Jordan to the complex basis.
+
+    ``b = Q̃ b̃`` (eq. 12), so a relation ``b̃_out = M̃ b̃_in`` becomes ``M = Q̃ M̃ Q̃⁻¹``; index
+    0 is then the propagating wave (``λ1``), index 1 the evanescent one (``λ2``).
+    """
+    return Q_TILDE @ np.asarray(M_tilde, dtype=complex) @ Q_TILDE_INV
+
+
+def support_propagating_coefficients(Y_tilde: ArrayLike, F: ArrayLike
+                                     ) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+    """Reflection ``r`` and transmission ``t`` of the propagating wave at a support (eq. 32).
+
+    A unit propagating wave ``b_1 = 1`` arriving from the left (no evanescent part) leaves
+    the support as ``a_1 = r`` (reflected, propagating) and ``b_1⁺ = t`` (transmitted,
+    propagating); the evanescent waves it also excites carry no power.  Both are the
+    ``(0, 0)`` entries of :func:`to_complex_waves` applied to ``r_left`` and
+    ``t_left_to_right`` of :func:`support_scattering`.  The support is symmetric, so waves
+    arriving from the right see the same coefficients.
+
+    Returns
+    -------
+    r, t : ndarray, shape (...)
+    """
+    sc = support_scattering(Y_tilde, F)
+    return to_complex_waves(sc.r_left)[..., 0, 0], to_complex_waves(sc.t_left_to_right)[..., 0, 0]
+
+
+def continuum_phase_error(omega: ArrayLike, beam: BeamParameters) -> NDArray[np.float64]:
+    """Relative error of the element's propagation phase against the continuous beam.
+
+    ``−arg λ1 / (k l) − 1`` with ``λ1`` the propagating eigenvalue of one element (eq. 7)
+    and ``k l`` the continuous Euler–Bernoulli phase per element length; meaningful below
+    the element's first stop band (``k l < π``).
+    """
+    omega = as_frequencies(omega)
+    dec = element_waves(omega, beam, warn=False)
+    return -np.angle(dec.lam1) / (beam.wavenumber(omega) * beam.length) - 1.0
+
+
+def continuum_limit_frequency(beam: BeamParameters, tolerance: float = 0.01,
+                              f_max_hz: float = 1e5) -> float:
+    """Lowest frequency [Hz] at which ``|continuum_phase_error|`` reaches ``tolerance``.
+
+    Below it the element's propagating wave travels with the continuous beam's wavenumber to
+    within ``tolerance``: the element still "resembles" the Euler–Bernoulli beam.  Found on
+    a log grid from 1e-3 Hz and refined with Brent's method.
+    """
+    from scipy.optimize import brentq
+
+    if not (np.isfinite(tolerance) and 0 < tolerance < 1):
+        raise ValueError(f"tolerance must lie in (0, 1), got {tolerance!r}")
+    f = np.logspace(-3, np.log10(f_max_hz), 2001)
+    # only below the first stop band, where −arg λ1 is the phase per element
+    kl = beam.wavenumber(2 * np.pi * f) * beam.length
+    f = f[kl < 0.99 * np.pi]
+    err = np.abs(continuum_phase_error(2 * np.pi * f, beam))
+    above = np.flatnonzero(err >= tolerance)
+    if above.size == 0:
+        raise ValueError(f"the phase error stays below {tolerance!r} up to the first stop band")
+    i = int(above[0])
+    if i == 0:
+        return float(f[0])
+
+    def g(fh: float) -> float:
+        return float(abs(continuum_phase_error(2 * np.pi * fh, beam))) - tolerance
+
+    return float(brentq(g, f[i - 1], f[i], xtol=1e-12, rtol=1e-12))
+
+
+def propagating_band(omega: ArrayLike, beam: BeamParameters, tolerance: float = 1e-6
+                     ) -> NDArray[np.bool_]:
+    """``True`` where the undamped element carries a propagating wave (``|λ1| = 1``).
+
+    Evaluated on the element with ``ε = 0``: outside this band (the element's stop bands,
+    where ``λ1`` and ``λ2`` are both evanescent) a "propagating-wave" reflection or
+    transmission coefficient has no meaning.
+    """
+    omega = as_frequencies(omega)
+    undamped = BeamParameters(beam.EI, beam.rhoA, beam.length, 0.0)
+    lam = np.linalg.eigvals(transfer_matrix(omega, undamped))
+    return np.any(np.abs(np.abs(lam) - 1.0) < tolerance, axis=-1)

@@ -1,0 +1,226 @@
+"""Tests of the multispan wave model against the global FE assembly (wavenb.structures)."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from wavenb import continuous
+from wavenb.element import (
+    PAPER_BEAM,
+    PAPER_SUPPORT,
+    BeamParameters,
+    SupportParameters,
+    support_transfer_matrix,
+    transfer_matrix,
+)
+from wavenb.fit import free_end_model_from_json
+from wavenb.io import data_path, read_csv, read_json
+from wavenb.scattering import free_end_relations
+from wavenb.structures import (
+    MultiSpanBeam,
+    fe_dynamic_stiffness,
+    fe_receptance,
+    natural_frequencies,
+)
+from wavenb.waves import WaveConditioningWarning
+
+PAPER = MultiSpanBeam()
+
+
+def stop_bands_hz(beam: BeamParameters, support: SupportParameters, f_hz: np.ndarray
+                  ) -> np.ndarray:
+    """Mask of the undamped periodic cell (support + element) having no propagating wave."""
+    undamped = BeamParameters(beam.EI, beam.rhoA, beam.length, 0.0)
+    cell = transfer_matrix(2 * np.pi * f_hz, undamped) @ support_transfer_matrix(support)
+    lam = np.linalg.eigvals(cell)
+    return ~np.any(np.abs(np.abs(lam) - 1) < 1e-7, axis=-1)
+
+
+def stop_band_midpoints() -> list[float]:
+    f = np.logspace(0, 4, 4001)
+    stop = stop_bands_hz(PAPER_BEAM, PAPER_SUPPORT, f)
+    edges = np.flatnonzero(np.diff(stop.astype(int))) + 1
+    runs = np.split(np.arange(f.size), edges)
+    return [float(np.sqrt(f[r[0]] * f[r[-1]])) for r in runs if stop[r[0]] and r.size > 2]
+
+
+def rel_err(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.abs(a - b) / np.abs(b)
+
+
+def test_the_paper_beam_has_stop_bands() -> None:
+    mids = stop_band_midpoints()
+    # the soft supports make the very low frequencies a stop band; the element adds two more
+    assert len(mids) >= 3
+    assert mids[0] < 10.0 and any(1400 < m < 1700 for m in mids) and mids[-1] > 7000
+
+
+def test_wave_model_equals_fe_across_the_range() -> None:
+    f = np.logspace(0, 4, 401)
+    omega = 2 * np.pi * f
+    assert np.max(rel_err(PAPER.receptance(omega), fe_receptance(PAPER, omega))) < 1e-9
+
+
+def test_wave_model_equals_fe_in_the_stop_bands() -> None:
+    mids = np.array(stop_band_midpoints())
+    f = np.concatenate([mids, mids * 0.97, mids * 1.03])
+    f = f[(f >= 1.0) & (f <= 1e4)]
+    omega = 2 * np.pi * f
+    assert np.all(stop_bands_hz(PAPER_BEAM, PAPER_SUPPORT, f))
+    assert np.max(rel_err(PAPER.receptance(omega), fe_receptance(PAPER, omega))) < 1e-9
+
+
+@pytest.mark.parametrize("f_hz", [2.0, 12.0, 150.0, 1555.0, 3000.0, 9000.0])
+def test_wave_model_equals_fe_at_interior_nodes(f_hz: float) -> None:
+    omega = np.array([2 * np.pi * f_hz])
+    q = PAPER.waves(omega).node_displacements()
+    y_fe = np.stack([fe_receptance(PAPER, omega, node=k) for k in range(PAPER.n_spans + 1)], -1)
+    scale = np.max(np.abs(y_fe))
+    np.testing.assert_allclose(q[..., 0], y_fe, rtol=0, atol=1e-9 * scale)
+    assert np.all(q[..., -1, :] == 0)  # clamped end
+
+
+def test_wave_model_equals_fe_at_a_resonance() -> None:
+    """At the first natural frequency (ε = 1e-7) both solves are ill-conditioned.
+
+    cond(K) ≈ 1e11 there, so each solve is only good to ~1e-5 relative; we check that they
+    still agree to that level (and resolve the same peak).
+    """
+    f1 = natural_frequencies(PAPER, 1)
+    omega = 2 * np.pi * f1
+    h, h_fe = PAPER.receptance(omega), fe_receptance(PAPER, omega)
+    assert np.abs(h_fe[0]) > 1e-2  # a sharp peak: far above the off-resonance 1e-5 m/N
+    cond = np.linalg.cond(fe_dynamic_stiffness(PAPER, omega))
+    assert np.max(rel_err(h, h_fe)) < max(1e-6, 1e-15 * float(cond[0]))
+
+
+def test_wave_model_with_compensator_equals_fe() -> None:
+    from wavenb.structures import fractional_compensator
+
+    omega = 2 * np.pi * np.logspace(0, 4, 97)
+    P = fractional_compensator(-2.3e3, 1.5)
+    assert np.max(rel_err(PAPER.receptance(omega, P), fe_receptance(PAPER, omega, P))) < 1e-9
+
+
+def test_long_chain_stays_finite_and_matches_fe() -> None:
+    chain = MultiSpanBeam(150, PAPER_BEAM, PAPER_SUPPORT)
+    omega = 2 * np.pi * np.array([3.0, 400.0, 9000.0])
+    h = chain.receptance(omega)
+    assert np.all(np.isfinite(h))
+    assert np.max(rel_err(h, fe_receptance(chain, omega))) < 1e-8
+
+
+def test_natural_frequencies_are_singular_points_and_match_the_continuous_beam() -> None:
+    fn = natural_frequencies(PAPER, 10)
+    assert np.all(np.diff(fn) > 0)
+    undamped = MultiSpanBeam(10, BeamParameters(2e6, 89.0, 0.4, 0.0), PAPER_SUPPORT)
+    sv = np.linalg.svd(fe_dynamic_stiffness(undamped, 2 * np.pi * fn), compute_uv=False)
+    assert np.all(sv[:, -1] / sv[:, 0] < 1e-10)
+    ref = continuous.multispan_natural_frequencies(2e6, 89.0, 0.4, 10, 1e5, 1e5, 4)
+    np.testing.assert_allclose(fn[:4], ref, rtol=2e-3)  # FE converges from above
+    assert np.all(fn[:4] >= ref * (1 - 1e-9))
+
+
+# ---------------------------------------------------------------------------------------------
+# Reciprocity and the wave model over random physical parameters (hypothesis)
+# ---------------------------------------------------------------------------------------------
+
+
+def _fe_solve(structure: MultiSpanBeam, omega: np.ndarray, node: int) -> np.ndarray:
+    """Displacements y_0 … y_{N−1} for a unit force at ``node`` (global FE)."""
+    K = fe_dynamic_stiffness(structure, omega)
+    rhs = np.zeros(omega.shape + (K.shape[-1], 1), dtype=complex)
+    rhs[..., 2 * node, 0] = 1.0
+    return np.linalg.solve(K, rhs)[..., 0::2, 0]
+
+
+params = dict(
+    EI=st.floats(1e4, 1e8),
+    rhoA=st.floats(1.0, 500.0),
+    length=st.floats(0.1, 2.0),
+    eps=st.floats(0.0, 0.05),
+    k1=st.floats(0.0, 1e7),
+    k2=st.floats(0.0, 1e7),
+    n=st.integers(1, 6),
+)
+KL = np.array([0.07, 0.4, 1.3, 2.6, 3.23, 4.5, 6.5])  # 3.23: inside the element's stop band
+# Near the static limit (k l = 0.07) with supports much stiffer than the span (k1 l³/EI up to
+# 1e4) the wave basis is ill-conditioned and the agreement drops to 1e-6 … 2e-5 (measured);
+# elsewhere it is ~1e-12.  The bound at k l = 0.07 is therefore loose on purpose.
+RTOL = np.where(KL < 0.1, 1e-4, 1e-8)
+
+
+def _omega(beam: BeamParameters) -> np.ndarray:
+    return (KL / beam.length) ** 2 * np.sqrt(beam.EI / beam.rhoA)
+
+
+@settings(max_examples=30)
+@given(**params, data=st.data())
+def test_property_reciprocity(EI, rhoA, length, eps, k1, k2, n, data) -> None:
+    beam = BeamParameters(EI, rhoA, length, eps)
+    structure = MultiSpanBeam(n, beam, SupportParameters(k1, k2))
+    omega = _omega(beam)
+    i = data.draw(st.integers(0, n - 1))
+    j = data.draw(st.integers(0, n - 1))
+    y_i = _fe_solve(structure, omega, i)  # force at i
+    y_j = _fe_solve(structure, omega, j)
+    scale = np.maximum(np.abs(y_i[..., j]), np.abs(y_j[..., i]))
+    np.testing.assert_allclose(y_i[..., j], y_j[..., i], rtol=0, atol=1e-9 * scale.max())
+    # the wave model's y_j / f_0 equals the FE model's y_0 / f_j
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", WaveConditioningWarning)
+        q = structure.waves(omega).node_displacements([j])[..., 0, 0]
+    y0_fe = _fe_solve(structure, omega, j)[..., 0]
+    assert np.all(np.abs(q - y0_fe) <= RTOL * np.abs(y0_fe) + 1e-12 * np.abs(y0_fe).max())
+
+
+@settings(max_examples=30)
+@given(**params)
+def test_property_wave_model_equals_fe(EI, rhoA, length, eps, k1, k2, n) -> None:
+    beam = BeamParameters(EI, rhoA, length, eps)
+    structure = MultiSpanBeam(n, beam, SupportParameters(k1, k2))
+    omega = _omega(beam)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", WaveConditioningWarning)
+        h = structure.receptance(omega)
+    h_fe = fe_receptance(structure, omega)
+    assert np.all(rel_err(h, h_fe) <= RTOL)
+
+
+# ---------------------------------------------------------------------------------------------
+# The committed data files of notebook 05
+# ---------------------------------------------------------------------------------------------
+
+FIG5_COLUMNS = ["freq_hz"] + [f"{n}_{p}" for n in
+                              ("S11", "S12", "S21", "S22", "V1", "V2", "J1", "J2", "G")
+                              for p in ("re", "im")]
+
+
+@pytest.mark.skipif(not data_path("fig5_scattering.csv").exists(), reason="run notebook 05")
+def test_committed_fig5_csv_follows_conventions_and_matches_the_library() -> None:
+    data = read_csv(data_path("fig5_scattering.csv"))
+    assert list(data) == FIG5_COLUMNS
+    f = data["freq_hz"]
+    assert f.size >= 1000 and f[0] == 1.0 and f[-1] == 1e4 and np.all(np.diff(f) > 0)
+    rel = free_end_relations(2 * np.pi * f, PAPER_BEAM)
+    for name, z in rel.columns().items():
+        stored = data[f"{name}_re"] + 1j * data[f"{name}_im"]
+        scale = np.abs(z).max() if name in ("S21", "V2") else np.abs(z)
+        assert np.all(np.abs(stored - z) <= 1e-9 * scale)
+
+
+@pytest.mark.skipif(not data_path("model.json").exists(), reason="run notebook 05")
+def test_committed_model_json_fit_reads_as_power_laws() -> None:
+    fit = read_json(data_path("model.json")).get("fit")
+    if fit is None:
+        pytest.skip("no 'fit' in model.json yet")
+    model = free_end_model_from_json(fit)
+    assert len(model["S"]) == 2 and all(len(r) == 2 for r in model["S"])
+    assert model["G"].exponent == pytest.approx(-1.5, abs=0.01)
+    lo, hi = fit["band_hz"]
+    assert 0 < lo < hi
