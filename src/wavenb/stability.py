@@ -1,0 +1,286 @@
+"""Closed-loop stability of ``u = P y_0 + f`` with the fractional compensator ``P = g s^{3/2}``.
+
+The paper leaves stability open (end of section 3).  Three independent checks live here; all
+take the open-loop plant ``H(s) = y_0/u`` of a causal (viscously damped) model, see
+:mod:`wavenb.statespace`:
+
+1. **Nyquist** (:func:`nyquist_count`).  From ``y = H u`` and ``u = P y + f``:
+   ``y = H/(1 − P H) f``, so the return difference is ``F(s) = 1 − P(s) H(s) = 1 + L(s)`` with
+   loop gain ``L = −P H`` in the usual negative-feedback form.  ``F`` is analytic in the open
+   right half plane (``H`` has no poles there, ``s^{3/2}`` on the principal branch has its cut
+   on the negative real axis), ``F → 1`` at the branch point ``s → 0`` and for ``|s| → ∞``.
+   The number of closed-loop roots in the right half plane is then
+   ``Z = −[arg F(j∞) − arg F(j0⁺)]/π`` (the contour up the imaginary axis and back through the
+   right half plane, with conjugate symmetry ``F(−jω) = F(jω)*``).
+2. **Exact fractional roots** (:func:`fractional_roots`).  With ``w = s^{1/q}`` the
+   characteristic equation ``det(s² M + s C + K − g s^{p/q} e_0 e_0ᵀ) = 0`` is a polynomial
+   eigenvalue problem in ``w``; by Matignon's theorem the loop is stable iff every root has
+   ``|arg w| > π/(2q)``.  No rational approximation is involved.
+3. **Passivity / phase bound** (:func:`passivity_check`).  ``L = Z_c Y`` with the controller's
+   velocity impedance ``Z_c = −P/s`` and the structure's velocity admittance ``Y = s H``.  A
+   passive structure has ``|arg Y| ≤ π/2`` in the closed right half plane; for ``g < 0``,
+   ``Z_c = |g| s^{1/2}`` has ``|arg Z_c| ≤ π/4``.  So ``|arg L| ≤ 3π/4 < π`` and ``F ≠ 0``
+   for every ``g < 0``: a phase margin of at least ``π/4``, whatever the gain.
+
+The fourth check, eigenvalues of the state-space closed loop with an Oustaloup controller, is
+:func:`wavenb.statespace.closed_loop` + :func:`wavenb.statespace.eigenvalues`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.linalg import eigvals
+
+from .statespace import FEMatrices, receptance
+
+__all__ = [
+    "return_difference",
+    "NyquistResult",
+    "nyquist_count",
+    "FractionalRoots",
+    "fractional_roots",
+    "PassivityResult",
+    "passivity_check",
+    "phase_bound",
+]
+
+
+def return_difference(fe: FEMatrices, damping: NDArray[np.float64],
+                      compensator: Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
+                      ) -> Callable[[NDArray[np.complex128]], NDArray[np.complex128]]:
+    """``F(s) = 1 − P(s) H(s)`` for the FE plant with viscous damping (batched in ``s``)."""
+
+    def f(s: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        s = np.asarray(s, dtype=complex)
+        return 1.0 - np.asarray(compensator(s)) * receptance(fe, damping, s)
+
+    return f
+
+
+@dataclass(frozen=True)
+class NyquistResult:
+    """Outcome of :func:`nyquist_count`.
+
+    Attributes
+    ----------
+    omega : ndarray
+        The (adaptively refined) frequency grid, rad/s, ascending.
+    value : ndarray
+        ``F(jω)`` on it.
+    phase : ndarray
+        Continuous ``arg F(jω)`` (starts at the principal value at ``ω_min``).
+    count : int
+        ``Z``, the number of closed-loop roots in the closed right half plane.
+    resolved : bool
+        Every step of the phase is below the requested ``max_step``.
+    end_distance : (float, float)
+        ``|F − 1| = |L|`` at ``ω_min`` and ``ω_max``; both below 1 makes the count unambiguous
+        (the truncated parts of the contour cannot circle the origin).
+    min_distance : float
+        ``min |F(jω)| = min |1 + L(jω)|``, the distance of the loop gain from ``−1``.
+    """
+
+    omega: NDArray[np.float64]
+    value: NDArray[np.complex128]
+    phase: NDArray[np.float64]
+    count: int
+    resolved: bool
+    end_distance: tuple[float, float]
+    min_distance: float
+
+    @property
+    def valid(self) -> bool:
+        """The count is trustworthy: phase resolved and both ends inside ``|F − 1| < 1``."""
+        return self.resolved and max(self.end_distance) < 1.0
+
+
+def nyquist_count(f: Callable[[NDArray[np.complex128]], NDArray[np.complex128]],
+                  omega_min: float, omega_max: float,
+                  poles: ArrayLike | None = None, points: int = 2000,
+                  max_step: float = 0.2, max_rounds: int = 40) -> NyquistResult:
+    """Closed-loop right-half-plane roots from the winding of ``F(jω)``, ``ω ∈ [ω_min, ω_max]``.
+
+    Parameters
+    ----------
+    f : callable
+        Return difference ``F(s) = 1 + L(s)``, analytic in the open right half plane and real
+        on the real axis; vectorised in ``s``.
+    omega_min, omega_max : float
+        Ends of the half axis (rad/s): small enough / large enough that ``|L| < 1`` there.
+    poles : array_like, optional
+        Open-loop poles near the axis (e.g. the plant's eigenvalues).  Around each pole with
+        ``Im λ > 0`` the grid gets ``Im λ + |Re λ| tan θ`` on a uniform ``θ`` grid, which
+        resolves the half turn of phase of a lightly damped resonance.
+    points : int
+        Size of the initial logarithmic grid.
+    max_step : float
+        Largest accepted change of ``arg F`` between neighbouring points (rad).  Intervals with
+        a larger step are bisected (geometric midpoint), at most ``max_rounds`` times.
+
+    Returns
+    -------
+    NyquistResult
+        ``count = −round(Δarg/(2π))·2`` with ``Δarg`` the continuous phase change.
+    """
+    if not 0 < omega_min < omega_max:
+        raise ValueError("need 0 < omega_min < omega_max")
+    grid = [np.geomspace(omega_min, omega_max, int(points))]
+    if poles is not None:
+        lam = np.asarray(poles, dtype=complex).ravel()
+        lam = lam[(lam.imag > 0) & (lam.imag > omega_min) & (lam.imag < omega_max)]
+        theta = np.linspace(-1.55, 1.55, 63)
+        for p in lam:
+            width = max(abs(p.real), 1e-12 * abs(p))
+            grid.append(p.imag + width * np.tan(theta))
+    omega = np.unique(np.concatenate(grid))
+    omega = omega[(omega >= omega_min) & (omega <= omega_max)]
+    value = np.asarray(f(1j * omega), dtype=complex)
+    resolved = False
+    for _ in range(max_rounds):
+        step = np.angle(value[1:] / value[:-1])
+        bad = np.abs(step) > max_step
+        if not np.any(bad):
+            resolved = True
+            break
+        mid = np.sqrt(omega[:-1][bad] * omega[1:][bad])
+        new = np.asarray(f(1j * mid), dtype=complex)
+        omega = np.concatenate([omega, mid])
+        value = np.concatenate([value, new])
+        order = np.argsort(omega)
+        omega, value = omega[order], value[order]
+    step = np.angle(value[1:] / value[:-1])
+    phase = np.angle(value[0]) + np.concatenate([[0.0], np.cumsum(step)])
+    turns = int(np.round((phase[-1] - phase[0]) / (2 * np.pi)))
+    ends = (float(abs(value[0] - 1)), float(abs(value[-1] - 1)))
+    return NyquistResult(omega, value, phase, -2 * turns, resolved, ends,
+                         float(np.min(np.abs(value))))
+
+
+@dataclass(frozen=True)
+class FractionalRoots:
+    """Roots of the fractional characteristic equation (:func:`fractional_roots`).
+
+    Attributes
+    ----------
+    w : ndarray
+        All finite roots in ``w = s^{1/q}``.
+    q : int
+        Commensurate order denominator (``α = p/q``).
+    s : ndarray
+        Roots on the principal sheet (``|arg w| < π/q``), mapped to ``s = w^q``: the closed-loop
+        poles of the fractional system.
+    margin : float
+        ``min |arg w| − π/(2q)``: positive iff stable (Matignon).
+    unstable : int
+        Number of roots with ``|arg w| ≤ π/(2q)`` (in the closed right half plane of ``s``).
+    """
+
+    w: NDArray[np.complex128]
+    q: int
+    s: NDArray[np.complex128]
+    margin: float
+    unstable: int
+
+
+def fractional_roots(fe: FEMatrices, damping: NDArray[np.float64], gain: float,
+                     exponent: float = 1.5, max_denominator: int = 8) -> FractionalRoots:
+    """Exact closed-loop poles of ``(s² M + s C + K) q = e_0 (g s^α y_0 + f)``.
+
+    ``α = p/q`` (rational, ``q ≤ max_denominator``); with ``w = s^{1/q}`` the matrix polynomial
+    ``w^{2q} M + w^q C + K − g w^p e_0 e_0ᵀ`` is linearised to a generalised eigenproblem of
+    size ``d · 2N``, ``d = max(2q, p)``.
+    """
+    frac = Fraction(float(exponent)).limit_denominator(max_denominator)
+    if abs(float(frac) - exponent) > 1e-12 or frac < 0:
+        raise ValueError(f"exponent must be a non-negative fraction p/q with q ≤ "
+                         f"{max_denominator}, got {exponent!r}")
+    p, q = frac.numerator, frac.denominator
+    n = fe.n_dofs
+    e0 = np.zeros((n, n))
+    e0[0, 0] = 1.0
+    degree = max(2 * q, p)
+    coeff = [np.zeros((n, n)) for _ in range(degree + 1)]
+    coeff[2 * q] += fe.mass
+    coeff[q] += damping
+    coeff[0] += fe.stiffness
+    coeff[p] -= gain * e0
+    # Balance: s = ω0 ŝ (ω0² = ‖K‖/‖M‖) and a diagonal dof scaling, then w = ω0^{1/q} ŵ.
+    omega0 = np.sqrt(np.linalg.norm(fe.stiffness, 2) / np.linalg.norm(fe.mass, 2))
+    dscale = 1.0 / np.sqrt(np.abs(np.diag(fe.stiffness)))
+    coeff = [omega0 ** (k / q) * (dscale[:, None] * c * dscale[None, :])
+             for k, c in enumerate(coeff)]
+    norm = max(np.linalg.norm(c, 2) for c in coeff)
+    coeff = [c / norm for c in coeff]
+    big_a = np.zeros((degree * n, degree * n))
+    big_b = np.eye(degree * n)
+    for k in range(degree - 1):
+        big_a[k * n:(k + 1) * n, (k + 1) * n:(k + 2) * n] = np.eye(n)
+    for k in range(degree):
+        big_a[(degree - 1) * n:, k * n:(k + 1) * n] = -coeff[k]
+    big_b[(degree - 1) * n:, (degree - 1) * n:] = coeff[degree]
+    w = eigvals(big_a, big_b)
+    w = w[np.isfinite(w)] * omega0 ** (1.0 / q)
+    arg = np.abs(np.angle(w))
+    principal = w[arg < np.pi / q]
+    s = principal**q
+    s = s[np.lexsort((s.imag, np.abs(s)))]
+    return FractionalRoots(w, q, s, float(np.min(arg) - np.pi / (2 * q)),
+                           int(np.sum(arg <= np.pi / (2 * q))))
+
+
+def phase_bound(values: ArrayLike) -> float:
+    """``max |arg z|`` over the samples (rad); ``≤ π/2`` on the axis is positive realness."""
+    return float(np.max(np.abs(np.angle(np.asarray(values, dtype=complex)))))
+
+
+@dataclass(frozen=True)
+class PassivityResult:
+    """Phase bounds on the imaginary axis (:func:`passivity_check`), all in rad.
+
+    Attributes
+    ----------
+    admittance_phase : float
+        ``max |arg Y(jω)|`` of the structure's velocity admittance ``Y = jω H``.
+    impedance_phase : float
+        ``max |arg Z_c(jω)|`` of the controller's velocity impedance ``Z_c = −P/(jω)``.
+    loop_phase : float
+        ``max |arg L(jω)|``, ``L = Z_c Y = −P H``.
+    min_real_impedance : float
+        ``min Re Z_c(jω)/|Z_c(jω)|`` (cosine of the phase; ≥ 0 means passive controller).
+    """
+
+    admittance_phase: float
+    impedance_phase: float
+    loop_phase: float
+    min_real_impedance: float
+
+    @property
+    def phase_margin(self) -> float:
+        """``π − max |arg L|``: positive means ``L`` never reaches ``−1``."""
+        return float(np.pi - self.loop_phase)
+
+    @property
+    def passive(self) -> bool:
+        """Both sides positive real on the samples and ``|arg L| < π``."""
+        return (self.admittance_phase <= np.pi / 2 + 1e-9
+                and self.impedance_phase <= np.pi / 2 + 1e-9 and self.phase_margin > 0)
+
+
+def passivity_check(plant_receptance: ArrayLike, compensator_values: ArrayLike,
+                    omega: ArrayLike) -> PassivityResult:
+    """Phase bounds of ``Y = jω H``, ``Z_c = −P/(jω)`` and ``L = −P H`` on ``s = jω``.
+
+    ``plant_receptance`` is ``H(jω)`` and ``compensator_values`` is ``P(jω)`` on ``omega``.
+    """
+    omega = np.asarray(omega, dtype=float)
+    h = np.asarray(plant_receptance, dtype=complex)
+    p = np.asarray(compensator_values, dtype=complex)
+    y = 1j * omega * h
+    z = -p / (1j * omega)
+    return PassivityResult(phase_bound(y), phase_bound(z), phase_bound(z * y),
+                           float(np.min(z.real / np.abs(z))))

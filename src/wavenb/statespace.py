@@ -1,0 +1,600 @@
+"""State-space model of the multispan beam and a rational approximation of ``s^α``.
+
+The paper stops at frequency responses and leaves closed-loop stability open (end of
+section 3).  A time-domain, finite-dimensional model is needed both for an eigenvalue proof of
+stability and for time simulation.  This module builds it from the same element matrices as
+the wave model (eqs. 28–29) and the same supports (eq. 30):
+
+* :func:`fe_matrices` assembles the global mass ``M``, the stiffness ``K`` (elements + support
+  springs) and the element part ``K_e`` that carries the loss factor, for the free dofs
+  ``[y_0, θ_0, …, y_{N−1}, θ_{N−1}]`` (node ``N`` clamped), exactly as
+  :func:`wavenb.structures.fe_dynamic_stiffness` does for the hysteretic model.
+* Hysteretic damping ``K_e (1 + jε)`` is not causal (its impulse response starts before the
+  impulse), so it has no state-space realisation.  :func:`viscous_damping` returns a causal
+  substitute: stiffness-proportional ``C = (ε/ω_ref) K_e``, which reproduces the hysteretic
+  dissipative force exactly at ``ω = ω_ref`` (``jω C = jε K_e`` there), or Rayleigh
+  ``C = a M + b K_e`` matched to the modal loss ``ε/2`` at two frequencies.
+* :func:`beam_state_space` realises ``(s² M + s C + K) q = e_0 u`` with ``x = [q, q̇]``.
+* :func:`oustaloup` is Oustaloup's recursive approximation of ``s^ν`` (``|ν| < 1``) on a band
+  ``[ω_b, ω_h]``: interlaced real zeros and poles, hence proper, stable and minimum phase.
+* :func:`fractional_compensator_state_space` approximates ``P(s) = g s^α`` (eq. 39,
+  ``α = 3/2``) by ``g · R(s) · (s ω_f/(s + ω_f))^m`` with ``m = ⌊α⌋`` and ``R ≈ s^{α−m}``;
+  the first-order roll-off at ``ω_f`` makes the integer part proper.
+* :func:`closed_loop` closes ``u = P y_0 + f`` (Figure 6), :func:`modal_damping` gives
+  ``ζ = −Re λ/|λ|``, and :func:`simulate` integrates the state equations exactly for a
+  piecewise-linear input (first-order hold).
+
+Models are returned as :class:`control.StateSpace` (python-control) so that they plug into
+``hinfsyn``/``feedback``; everything here uses only their ``A, B, C, D`` arrays.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from typing import Literal
+
+import control
+import numpy as np
+import sympy as sp
+from numpy.typing import ArrayLike, NDArray
+
+from . import symbolic as sym
+from .element import mass_matrix, stiffness_matrix
+from .structures import MultiSpanBeam
+
+__all__ = [
+    "FEMatrices",
+    "fe_matrices",
+    "viscous_damping",
+    "undamped_frequencies",
+    "receptance",
+    "beam_state_space",
+    "OustaloupApproximation",
+    "oustaloup",
+    "FractionalApproximation",
+    "fractional_approximation",
+    "fractional_compensator_state_space",
+    "closed_loop",
+    "frequency_response",
+    "eigenvalues",
+    "modal_damping",
+    "ModalDamping",
+    "raised_cosine_pulse",
+    "simulate",
+    "mechanical_energy",
+    "displacement_field",
+]
+
+
+# --------------------------------------------------------------------------------------------
+# Finite-element matrices and causal damping
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class FEMatrices:
+    """Global matrices of the free dofs ``[y_0, θ_0, …, y_{N−1}, θ_{N−1}]``.
+
+    Attributes
+    ----------
+    mass : ndarray, (2N, 2N)
+        Consistent mass (eq. 28 assembled).
+    stiffness : ndarray, (2N, 2N)
+        Element stiffness (eq. 29 with ``ε = 0``) plus the support springs ``diag(k1, k2)``.
+    element_stiffness : ndarray, (2N, 2N)
+        The element part only, the part the loss factor ``ε`` multiplies.
+    eps : float
+        The element loss factor ``ε``.
+    """
+
+    mass: NDArray[np.float64]
+    stiffness: NDArray[np.float64]
+    element_stiffness: NDArray[np.float64]
+    eps: float
+
+    @property
+    def n_dofs(self) -> int:
+        """Number of free dofs ``2N``."""
+        return self.mass.shape[0]
+
+
+def fe_matrices(structure: MultiSpanBeam | None = None) -> FEMatrices:
+    """Assemble ``M``, ``K`` and ``K_e`` of a :class:`~wavenb.structures.MultiSpanBeam`.
+
+    Same assembly as :func:`wavenb.structures.fe_dynamic_stiffness`: ``N`` elements, springs
+    at nodes ``1 … N−1``, node ``N`` clamped and removed.
+    """
+    structure = MultiSpanBeam() if structure is None else structure
+    n = structure.n_spans
+    me = mass_matrix(structure.beam)
+    ke = stiffness_matrix(structure.beam, eps=0.0).real
+    m = np.zeros((2 * n + 2, 2 * n + 2))
+    k_el = np.zeros_like(m)
+    for e in range(n):
+        m[2 * e: 2 * e + 4, 2 * e: 2 * e + 4] += me
+        k_el[2 * e: 2 * e + 4, 2 * e: 2 * e + 4] += ke
+    k = k_el.copy()
+    for node in range(1, n):
+        k[2 * node, 2 * node] += structure.support.k1
+        k[2 * node + 1, 2 * node + 1] += structure.support.k2
+    free = slice(0, 2 * n)
+    return FEMatrices(m[free, free], k[free, free], k_el[free, free], structure.beam.eps)
+
+
+def viscous_damping(fe: FEMatrices, omega_ref: float | tuple[float, float],
+                    kind: Literal["stiffness", "rayleigh"] = "stiffness"
+                    ) -> NDArray[np.float64]:
+    """Causal viscous substitute for the hysteretic damping ``jε K_e`` (eq. 29).
+
+    Parameters
+    ----------
+    fe : FEMatrices
+        From :func:`fe_matrices`.
+    omega_ref : float or (float, float)
+        ``kind="stiffness"``: the frequency (rad/s) where ``jω C = jε K_e`` holds exactly, so a
+        mode at ``ω_r`` gets ``ζ_r ≈ ε ω_r / (2 ω_ref)`` instead of the hysteretic ``ε/2``.
+        ``kind="rayleigh"``: two frequencies ``(ω_1, ω_2)`` where ``ζ = ε/2`` exactly.
+    kind : {"stiffness", "rayleigh"}
+        ``C = (ε/ω_ref) K_e`` or ``C = a M + b K_e`` with ``a = ε ω_1 ω_2/(ω_1+ω_2)``,
+        ``b = ε/(ω_1+ω_2)``.
+
+    Returns
+    -------
+    ndarray, (2N, 2N)
+        Symmetric positive semi-definite ``C``.
+    """
+    if kind == "stiffness":
+        w = float(omega_ref)  # type: ignore[arg-type]
+        if not np.isfinite(w) or w <= 0:
+            raise ValueError(f"omega_ref must be positive, got {omega_ref!r}")
+        return (fe.eps / w) * fe.element_stiffness
+    if kind == "rayleigh":
+        w1, w2 = (float(w) for w in omega_ref)  # type: ignore[union-attr]
+        if not (0 < w1 < w2 and np.isfinite(w2)):
+            raise ValueError(f"need 0 < omega_1 < omega_2, got {omega_ref!r}")
+        a = fe.eps * w1 * w2 / (w1 + w2)
+        b = fe.eps / (w1 + w2)
+        return a * fe.mass + b * fe.element_stiffness
+    raise ValueError(f"kind must be 'stiffness' or 'rayleigh', got {kind!r}")
+
+
+def undamped_frequencies(fe: FEMatrices) -> NDArray[np.float64]:
+    """Undamped natural frequencies ``ω_r`` (rad/s) of ``K φ = ω² M φ``, ascending."""
+    from scipy.linalg import eigh
+
+    return np.sqrt(eigh(fe.stiffness, fe.mass, eigvals_only=True))
+
+
+def receptance(fe: FEMatrices, damping: NDArray[np.float64], s: ArrayLike,
+               node: int = 0) -> NDArray[np.complex128]:
+    """``y_node/f_0`` of the viscously damped FE model at complex ``s`` (batched solve).
+
+    ``(s² M + s C + K) q = e_0``; this is the open-loop plant ``H(s)`` of the stability
+    analysis, evaluated directly (no state-space realisation involved).
+    """
+    s = np.asarray(s, dtype=complex)
+    z = (s**2)[..., None, None] * fe.mass + s[..., None, None] * damping + fe.stiffness
+    rhs = np.zeros(s.shape + (fe.n_dofs, 1), dtype=complex)
+    rhs[..., 0, 0] = 1.0
+    return np.linalg.solve(z, rhs)[..., 2 * int(node), 0]
+
+
+def beam_state_space(fe: FEMatrices, damping: NDArray[np.float64],
+                     full_output: bool = False) -> control.StateSpace:
+    """State-space realisation of ``(s² M + s C + K) q = e_0 u``, ``x = [q, q̇]``.
+
+    Parameters
+    ----------
+    fe : FEMatrices
+        Mass and stiffness.
+    damping : ndarray
+        A causal viscous damping matrix (:func:`viscous_damping`; zeros for none).
+    full_output : bool
+        ``False``: one output ``y_0`` (the displacement sensor).  ``True``: outputs are all
+        states, ``[y_0, θ_0, …, ẏ_0, θ̇_0, …]`` (first output still ``y_0``).
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``u`` (force at node 0 along ``+y``), strictly proper.
+    """
+    n = fe.n_dofs
+    minv = np.linalg.inv(fe.mass)
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ fe.stiffness, -minv @ damping]])
+    b = np.zeros((2 * n, 1))
+    b[n:, 0] = minv[:, 0]
+    names = [f"{c}{i // 2}" for i in range(n) for c in (("y", "theta")[i % 2],)]
+    states = names + [f"d{x}" for x in names]
+    if full_output:
+        c = np.eye(2 * n)
+        outputs = states
+    else:
+        c = np.zeros((1, 2 * n))
+        c[0, 0] = 1.0
+        outputs = ["y0"]
+    d = np.zeros((c.shape[0], 1))
+    return control.ss(a, b, c, d, inputs=["u"], outputs=outputs, states=states,
+                      name="beam")
+
+
+# --------------------------------------------------------------------------------------------
+# Oustaloup approximation of s^ν and of the compensator g s^α
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class OustaloupApproximation:
+    """``R(s) = k ∏ (s + z_i)/(s + p_i) ≈ s^ν`` on ``[ω_b, ω_h]``.
+
+    Attributes
+    ----------
+    nu : float
+        The exponent ``ν``, ``|ν| < 1``.
+    band : (float, float)
+        ``(ω_b, ω_h)`` in rad/s.
+    zeros, poles : ndarray
+        Positive corner frequencies; the transfer function has zeros at ``−zeros`` and poles at
+        ``−poles``.
+    gain : float
+        ``k``, chosen so that ``|R(jω_c)| = ω_c^ν`` at the band's geometric centre.
+    """
+
+    nu: float
+    band: tuple[float, float]
+    zeros: NDArray[np.float64]
+    poles: NDArray[np.float64]
+    gain: float
+
+    def __call__(self, s: ArrayLike) -> NDArray[np.complex128]:
+        """Evaluate ``R(s)`` (any shape)."""
+        s = np.asarray(s, dtype=complex)[..., None]
+        return self.gain * np.prod((s + self.zeros) / (s + self.poles), axis=-1)
+
+    def is_interlaced(self) -> bool:
+        """Real zeros and poles strictly alternate along the negative axis.
+
+        For ``ν > 0`` (zero first) the function is then an RL-type driving-point impedance,
+        hence positive real; for ``ν < 0`` an RC-type one.  Either way it is stable and
+        minimum phase.
+        """
+        first, second = (self.zeros, self.poles) if self.nu >= 0 else (self.poles, self.zeros)
+        seq = np.empty(2 * first.size)
+        seq[0::2], seq[1::2] = first, second
+        return bool(np.all(seq > 0) and np.all(np.diff(seq) > 0))
+
+    def state_space(self) -> control.StateSpace:
+        """Cascade of first-order sections ``(s+z)/(s+p) = 1 + (z−p)/(s+p)`` (well conditioned)."""
+        sections = [(-p, 1.0, z - p, 1.0) for z, p in zip(self.zeros, self.poles, strict=True)]
+        a, b, c, d = _cascade(sections)
+        return control.ss(a, b * self.gain, c, d * self.gain, name="oustaloup")
+
+
+def oustaloup(nu: float, omega_low: float, omega_high: float, n_pairs: int
+              ) -> OustaloupApproximation:
+    """Oustaloup's recursive approximation of ``s^ν`` on ``[ω_b, ω_h]`` (rad/s).
+
+    ``n_pairs`` zero/pole pairs, geometrically spaced: for ``k = 0 … n−1``
+    ``z_k = ω_b r^{(k + ½ − ν/2)/n}``, ``p_k = ω_b r^{(k + ½ + ν/2)/n}`` with
+    ``r = ω_h/ω_b``.  The phase ripples around ``νπ/2`` inside the band and goes to 0 outside
+    it (``R`` is biproper: it rolls off to constants ``R(0)`` and ``R(∞)``).  The approximation
+    is accurate only well inside the band; use a band a decade or more wider than the
+    frequencies that matter.
+    """
+    nu = float(nu)
+    if not -1.0 < nu < 1.0:
+        raise ValueError(f"nu must be in (-1, 1), got {nu!r}")
+    if not (0 < omega_low < omega_high and np.isfinite(omega_high)):
+        raise ValueError("need 0 < omega_low < omega_high")
+    if int(n_pairs) < 1:
+        raise ValueError("n_pairs must be at least 1")
+    n = int(n_pairs)
+    r = omega_high / omega_low
+    k = np.arange(n)
+    zeros = omega_low * r ** ((k + 0.5 - nu / 2) / n)
+    poles = omega_low * r ** ((k + 0.5 + nu / 2) / n)
+    wc = np.sqrt(omega_low * omega_high)
+    unit = np.abs(np.prod((1j * wc + zeros) / (1j * wc + poles)))
+    return OustaloupApproximation(nu, (float(omega_low), float(omega_high)), zeros, poles,
+                                  float(wc**nu / unit))
+
+
+@dataclass(frozen=True)
+class FractionalApproximation:
+    """Proper rational approximation ``P̂(s) = g R(s) (s ω_f/(s+ω_f))^m`` of ``g s^α``.
+
+    Attributes
+    ----------
+    gain : float
+        ``g``.
+    exponent : float
+        ``α = m + ν``, ``m = ⌊α⌋ ≥ 0``.
+    fractional : OustaloupApproximation or None
+        ``R ≈ s^ν`` (``None`` when ``ν = 0``).
+    rolloff : float
+        ``ω_f`` (rad/s) of the first-order roll-off applied to each integer power of ``s``.
+    """
+
+    gain: float
+    exponent: float
+    fractional: OustaloupApproximation | None
+    rolloff: float
+
+    @property
+    def integer_part(self) -> int:
+        """``m = ⌊α⌋``."""
+        return int(np.floor(self.exponent))
+
+    def __call__(self, s: ArrayLike) -> NDArray[np.complex128]:
+        """Evaluate ``P̂(s)``."""
+        s = np.asarray(s, dtype=complex)
+        out = self.gain * (s * self.rolloff / (s + self.rolloff)) ** self.integer_part
+        if self.fractional is not None:
+            out = out * self.fractional(s)
+        return out
+
+    def velocity_impedance(self, s: ArrayLike) -> NDArray[np.complex128]:
+        """``Ẑ(s) = −P̂(s)/s``: with ``u = P̂ y_0 = −Ẑ v_0`` the controller is a damper ``Ẑ``."""
+        s = np.asarray(s, dtype=complex)
+        return -self(s) / s
+
+    def state_space(self, feedback: Literal["velocity", "displacement"] = "velocity"
+                    ) -> control.StateSpace:
+        """Realisation as a cascade of first-order sections, output ``u``.
+
+        ``feedback="displacement"``: input ``y0``, ``P̂(s)`` itself (biproper when ``m ≥ 1``).
+        ``feedback="velocity"``: input ``v0 = ẏ_0``, the transfer ``P̂(s)/s``, in which one
+        roll-off factor becomes the low-pass ``ω_f/(s+ω_f)``: the same loop, without the
+        cancellation ``ω_f − ω_f²/(s+ω_f)`` of a realised differentiator, so its frequency
+        response is accurate to round-off.  :func:`closed_loop` accepts either (by input name).
+        """
+        wf = self.rolloff
+        m = self.integer_part
+        high_pass = (-wf, 1.0, -wf * wf, wf)  # s ω_f/(s + ω_f)
+        low_pass = (-wf, 1.0, wf, 0.0)  # ω_f/(s + ω_f)
+        if feedback == "displacement":
+            sections = [high_pass] * m
+            name = "y0"
+        elif feedback == "velocity":
+            if m < 1:
+                raise ValueError("velocity feedback needs an exponent of at least 1")
+            sections = [low_pass] + [high_pass] * (m - 1)
+            name = "v0"
+        else:
+            raise ValueError(f"feedback must be 'velocity' or 'displacement', got {feedback!r}")
+        g = self.gain
+        if self.fractional is not None:
+            f = self.fractional
+            sections += [(-p, 1.0, z - p, 1.0) for z, p in zip(f.zeros, f.poles, strict=True)]
+            g = g * f.gain
+        if not sections:
+            a, b, c, d = np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1))
+        else:
+            a, b, c, d = _cascade(sections)
+        return control.ss(a, b, g * c, g * d, inputs=[name], outputs=["u"], name="compensator")
+
+
+def fractional_approximation(gain: float, exponent: float = 1.5,
+                             band: tuple[float, float] = (2 * np.pi * 1e-2, 2 * np.pi * 1e6),
+                             n_pairs: int = 16, rolloff: float | None = None
+                             ) -> FractionalApproximation:
+    """Proper rational approximation of ``g s^α`` (``α ≥ 0``), see :class:`FractionalApproximation`.
+
+    The defaults (band 0.01 Hz – 1 MHz, two pairs per decade, roll-off at the band's upper
+    edge) keep ``P̂`` within a fraction of a percent and a fraction of a degree of
+    ``g s^{3/2}`` over 1 Hz – 10 kHz (checked in ``tests/test_statespace.py``).
+    """
+    exponent = float(exponent)
+    if not (np.isfinite(exponent) and exponent >= 0):
+        raise ValueError(f"exponent must be finite and non-negative, got {exponent!r}")
+    m = int(np.floor(exponent))
+    nu = exponent - m
+    frac = oustaloup(nu, band[0], band[1], n_pairs) if nu > 0 else None
+    wf = float(band[1] if rolloff is None else rolloff)
+    if not (np.isfinite(wf) and wf > 0):
+        raise ValueError("rolloff must be positive")
+    return FractionalApproximation(float(gain), exponent, frac, wf)
+
+
+def fractional_compensator_state_space(gain: float, exponent: float = 1.5,
+                                       band: tuple[float, float] = (2 * np.pi * 1e-2,
+                                                                    2 * np.pi * 1e6),
+                                       n_pairs: int = 16, rolloff: float | None = None,
+                                       feedback: Literal["velocity", "displacement"] = "velocity"
+                                       ) -> control.StateSpace:
+    """Realisation of :func:`fractional_approximation` (input ``v0`` or ``y0``, output ``u``)."""
+    approx = fractional_approximation(gain, exponent, band, n_pairs, rolloff)
+    return approx.state_space(feedback)
+
+
+def _cascade(sections):
+    """Series connection of SISO sections ``(a, b, c, d)`` (scalars), first section first."""
+    n = len(sections)
+    a = np.zeros((n, n))
+    b = np.zeros((n, 1))
+    c = np.zeros((1, n))
+    d_total = 1.0
+    for i, (ai, bi, _ci, di) in enumerate(sections):
+        # x_i' = a_i x_i + b_i w_{i-1},  w_i = c_i x_i + d_i w_{i-1},  w_{-1} = input.
+        # w_{i-1} = sum_j c_j (prod_{k=j+1}^{i-1} d_k) x_j + (prod_{k<i} d_k) input
+        a[i, i] = ai
+        for j in range(i):
+            a[i, j] = bi * sections[j][2] * np.prod([sections[k][3] for k in range(j + 1, i)])
+        b[i, 0] = bi * d_total
+        d_total *= di
+    for j in range(n):
+        c[0, j] = sections[j][2] * np.prod([sections[k][3] for k in range(j + 1, n)])
+    return a, b, c, np.array([[d_total]])
+
+
+# --------------------------------------------------------------------------------------------
+# Interconnection, frequency response, eigenvalues
+# --------------------------------------------------------------------------------------------
+
+
+def closed_loop(plant: control.StateSpace, compensator: control.StateSpace | None = None
+                ) -> control.StateSpace:
+    """Close ``u = P y_0 + f`` (positive feedback as in Figure 6).
+
+    ``plant``: input ``u``, first output ``y_0`` (strictly proper); ``compensator``: input
+    ``y0`` (or ``v0``, the velocity ``ẏ_0``), output ``u_c`` (proper).  The result has input
+    ``f`` and the plant's outputs, and states ``[x_plant, x_compensator]``.  ``None`` gives the
+    open loop with input ``f``.
+    """
+    ap, bp, cp, dp = (np.asarray(x, dtype=float) for x in (plant.A, plant.B, plant.C, plant.D))
+    if np.any(dp != 0):
+        raise ValueError("the plant must be strictly proper")
+    names = list(plant.output_labels)
+    if compensator is None:
+        return control.ss(ap, bp, cp, dp, inputs=["f"], outputs=names, name="open_loop")
+    ac, bc, cc, dc = (np.asarray(x, dtype=float) for x in
+                      (compensator.A, compensator.B, compensator.C, compensator.D))
+    c0 = cp[:1, :]
+    if list(compensator.input_labels) == ["v0"]:
+        # v0 = d/dt y_0 = C_0 A x, valid because C_0 B = 0 (relative degree two).
+        if np.any(np.abs(c0 @ bp) > 0):
+            raise ValueError("velocity feedback needs a plant with C_0 B = 0")
+        c0 = c0 @ ap
+    a = np.block([[ap + bp @ dc @ c0, bp @ cc], [bc @ c0, ac]])
+    b = np.vstack([bp, np.zeros((ac.shape[0], 1))])
+    c = np.hstack([cp, np.zeros((cp.shape[0], ac.shape[0]))])
+    return control.ss(a, b, c, np.zeros((cp.shape[0], 1)), inputs=["f"], outputs=names,
+                      name="closed_loop")
+
+
+def frequency_response(system: control.StateSpace, omega: ArrayLike) -> NDArray[np.complex128]:
+    """``C (jωI − A)⁻¹ B + D`` batched over ``omega`` (rad/s), shape ``(nf, n_out, n_in)``."""
+    omega = np.asarray(omega, dtype=float)
+    a, b, c, d = (np.asarray(x, dtype=float) for x in (system.A, system.B, system.C, system.D))
+    n = a.shape[0]
+    z = 1j * omega[..., None, None] * np.eye(n) - a
+    x = np.linalg.solve(z, np.broadcast_to(b, omega.shape + b.shape).astype(complex))
+    return c @ x + d
+
+
+def eigenvalues(system: control.StateSpace) -> NDArray[np.complex128]:
+    """Eigenvalues of ``A``, sorted by modulus then imaginary part."""
+    lam = np.linalg.eigvals(np.asarray(system.A, dtype=float))
+    return lam[np.lexsort((lam.imag, np.abs(lam)))]
+
+
+@dataclass(frozen=True)
+class ModalDamping:
+    """Oscillatory eigenvalues ``λ`` (``Im λ > 0``) with ``f_n = |λ|/2π`` and ``ζ = −Re λ/|λ|``."""
+
+    eigenvalues: NDArray[np.complex128]
+    natural_frequency_hz: NDArray[np.float64]
+    damping_ratio: NDArray[np.float64]
+
+
+def modal_damping(lam: ArrayLike, fmax_hz: float | None = None) -> ModalDamping:
+    """Damping ratios ``ζ = −Re λ/|λ|`` of the complex eigenvalues (one per conjugate pair).
+
+    Real eigenvalues (overdamped or controller states) are left out; the result is sorted by
+    ``|λ|`` and limited to ``|λ|/2π ≤ fmax_hz`` if given.
+    """
+    lam = np.asarray(lam, dtype=complex).ravel()
+    scale = np.maximum(np.abs(lam), 1e-300)
+    osc = lam[lam.imag > 1e-9 * scale]
+    osc = osc[np.argsort(np.abs(osc))]
+    fn = np.abs(osc) / (2 * np.pi)
+    if fmax_hz is not None:
+        keep = fn <= fmax_hz
+        osc, fn = osc[keep], fn[keep]
+    return ModalDamping(osc, fn, -osc.real / np.abs(osc))
+
+
+# --------------------------------------------------------------------------------------------
+# Time domain
+# --------------------------------------------------------------------------------------------
+
+
+def raised_cosine_pulse(t: ArrayLike, duration: float, amplitude: float = 1.0
+                        ) -> NDArray[np.float64]:
+    """``A (1 − cos(2πt/T))/2`` for ``0 ≤ t ≤ T``, zero elsewhere (spectrum's first zero at 2/T)."""
+    t = np.asarray(t, dtype=float)
+    inside = (t >= 0) & (t <= duration)
+    return np.where(inside, 0.5 * amplitude * (1 - np.cos(2 * np.pi * t / duration)), 0.0)
+
+
+def simulate(system: control.StateSpace, t: ArrayLike, force: ArrayLike
+             ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Response from rest to ``force(t)`` on a uniform grid, exact for piecewise-linear input.
+
+    Discretises ``ẋ = A x + B f`` with the matrix exponential of the augmented matrix
+    (first-order hold), so the step size only limits how the input is sampled, not stability
+    or accuracy of the modes.  Returns ``(x, y)`` of shapes ``(nt, n_states)``,
+    ``(nt, n_outputs)``.
+    """
+    from scipy.linalg import expm
+
+    t = np.asarray(t, dtype=float)
+    f = np.asarray(force, dtype=float)
+    dt = np.diff(t)
+    if t.ndim != 1 or t.size < 2 or not np.allclose(dt, dt[0], rtol=1e-9, atol=0):
+        raise ValueError("t must be a uniform grid of at least two points")
+    h = dt[0]
+    a, b, c, d = (np.asarray(x, dtype=float) for x in (system.A, system.B, system.C, system.D))
+    n = a.shape[0]
+    # expm([[A h, B h, 0], [0, 0, I], [0, 0, 0]]) holds Φ, Γ0, Γ1 (first-order hold).
+    big = np.zeros((n + 2, n + 2))
+    big[:n, :n] = a * h
+    big[:n, n] = b[:, 0] * h
+    big[n, n + 1] = 1.0
+    e = expm(big)
+    phi, g1, g2 = e[:n, :n], e[:n, n], e[:n, n + 1]
+    gam0 = g1 - g2  # weight of f_k
+    gam1 = g2       # weight of f_{k+1}
+    x = np.zeros((t.size, n))
+    drive = np.outer(f[:-1], gam0) + np.outer(f[1:], gam1)
+    for k in range(t.size - 1):
+        x[k + 1] = phi @ x[k] + drive[k]
+    y = x @ c.T + np.outer(f, d[:, 0])
+    return x, y
+
+
+def mechanical_energy(fe: FEMatrices, q: ArrayLike, v: ArrayLike) -> NDArray[np.float64]:
+    """``½ vᵀ M v + ½ qᵀ K q`` for rows of ``q``, ``v`` (shape ``(..., 2N)``)."""
+    q = np.asarray(q, dtype=float)
+    v = np.asarray(v, dtype=float)
+    return 0.5 * np.einsum("...i,ij,...j->...", v, fe.mass, v) + \
+        0.5 * np.einsum("...i,ij,...j->...", q, fe.stiffness, q)
+
+
+@cache
+def _shape_functions():
+    n = sym.hermite_shape_functions(dimensionless=True)
+    return sp.lambdify(sym.xi, list(n), modules="numpy")
+
+
+def displacement_field(structure: MultiSpanBeam, q: ArrayLike, points_per_element: int = 8
+                       ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Deflection along the beam from nodal dofs by the Hermite shape functions.
+
+    Parameters
+    ----------
+    structure : MultiSpanBeam
+        Geometry (node ``N`` clamped).
+    q : array_like, (..., 2N)
+        Free dofs ``[y_0, θ_0, …]`` (e.g. one row per time step).
+    points_per_element : int
+        Evaluation points per element (the right node is added once at the end).
+
+    Returns
+    -------
+    x : ndarray, (N·p + 1,)
+        Positions from the free end (m).
+    y : ndarray, (..., N·p + 1)
+        Deflection.
+    """
+    q = np.asarray(q, dtype=float)
+    n, length = structure.n_spans, structure.beam.length
+    full = np.concatenate([q, np.zeros(q.shape[:-1] + (2,))], axis=-1)  # clamped node N
+    xi = np.linspace(0.0, 1.0, points_per_element, endpoint=False)
+    shape = np.array([np.broadcast_to(v, xi.shape) for v in _shape_functions()(xi)])  # (4, p)
+    scale = np.array([1.0, length, 1.0, length])[:, None]  # rotations scaled by l
+    nmat = shape * scale
+    pieces = [full[..., 2 * e: 2 * e + 4] @ nmat for e in range(n)]
+    y = np.concatenate(pieces + [full[..., 2 * n: 2 * n + 1]], axis=-1)
+    x = np.concatenate([(e + xi) * length for e in range(n)] + [np.array([n * length])])
+    return x, y
