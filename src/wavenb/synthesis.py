@@ -1,0 +1,677 @@
+"""State-space H∞ synthesis on a rational approximation of the scattering plant (beyond the paper).
+
+The paper poses the compensator design as the H∞ problem of eqs. (24)–(27) but solves it
+analytically for the power-law model of eqs. (37)–(38), obtaining ``P = g s^{3/2}`` (eq. 39).
+This module solves the same problem with a standard state-space solver:
+
+1. :func:`oustaloup` — Oustaloup's recursive rational approximation of ``s^α`` over a band
+   (biproper, real, stable and minimum phase: poles and zeros on the negative real axis);
+2. :class:`PowerLawPlant` — the fitted model ``[b̃; y] = [[S̃, V], [J, G]] [ã; u]`` of
+   eqs. (33)–(38), every entry ``c s^α`` (``data/model.json["fit"]``);
+3. :class:`RationalPlant` — that model with every fractional power replaced by its
+   Oustaloup approximation (one shared block per exponent, driven by ``u``), and the
+   generalized plant of eq. (27) with weights ``W1`` (constant) and ``W2 = ρ G(s)``;
+4. :func:`synthesize` — ``control.hinfsyn`` (SLICOT ``sb10ad``, γ-iteration) on it;
+5. :func:`analytic_controller` and :func:`closed_loop_scattering` — the analytic design on
+   the same rational plant and the closed-loop scattering ``D`` of eq. (26) for any plant
+   data and compensator, to compare γ and frequency responses.
+
+Conventions: ``s = jω``, principal branch for ``s^α``; state ordering ``[y, θ, V, M]`` and the
+shear actuator :data:`wavenb.scattering.SHEAR` (the paper's ``[0 1]ᵀ`` of eq. 34).  Note that
+the paper's eq. (26) lacks the compensator: the closed loop of eq. (27) with ``u = P y`` is
+``D = [W1 S̃; 0] + [W1 V; W2] P (I − G P)⁻¹ J``.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .continuous import free_end_scattering
+from .element import PAPER_BEAM, BeamParameters, as_frequencies
+from .fit import PowerLaw, fit_power_law_array, round_exponent
+from .scattering import SHEAR, force_boundary, sensor_relation
+from .waves import element_waves
+
+__all__ = [
+    "RationalApproximation",
+    "oustaloup",
+    "evaluate_state_space",
+    "PlantData",
+    "plant_data",
+    "PowerLawPlant",
+    "RationalPlant",
+    "rational_plant",
+    "closed_loop_scattering",
+    "analytic_gain_optimum",
+    "analytic_controller",
+    "SynthesisResult",
+    "synthesize",
+    "hinf_norm",
+    "lft_closed_loop",
+    "noncollocated_receptance",
+    "least_squares_compensator",
+]
+
+
+# ----------------------------------------------------------------------------------------------
+# Rational approximation of s^α
+# ----------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class RationalApproximation:
+    """``R(s) = gain · Π_k (s + z_k)/(s + p_k)`` approximating ``s^α`` on a band.
+
+    Attributes
+    ----------
+    alpha : float
+        The approximated exponent.
+    band : tuple of float
+        ``(ω_b, ω_h)`` in rad/s, the approximation band.
+    zeros, poles : ndarray
+        Corner frequencies ``z_k``, ``p_k > 0`` (the zeros and poles are at ``−z_k``, ``−p_k``).
+    gain : float
+        Real gain.
+    """
+
+    alpha: float
+    band: tuple[float, float]
+    zeros: NDArray[np.float64]
+    poles: NDArray[np.float64]
+    gain: float
+
+    @property
+    def order(self) -> int:
+        """Number of states."""
+        return int(self.poles.size)
+
+    def __call__(self, s: ArrayLike) -> NDArray[np.complex128]:
+        """Evaluate ``R(s)`` (any shape of complex ``s``)."""
+        s = np.asarray(s, dtype=complex)
+        out = np.full(s.shape, self.gain, dtype=complex)
+        for z, p in zip(self.zeros, self.poles, strict=True):
+            out *= (s + z) / (s + p)
+        return out
+
+    def inverse(self) -> RationalApproximation:
+        """``1/R(s)``, the approximation of ``s^{−α}`` (stable since ``R`` is minimum phase)."""
+        return RationalApproximation(-self.alpha, self.band, self.poles.copy(),
+                                     self.zeros.copy(), 1.0 / self.gain)
+
+    def relative_error(self, omega: ArrayLike) -> NDArray[np.complex128]:
+        """``R(jω) / (jω)^α − 1`` (complex: magnitude and phase error together)."""
+        s = 1j * as_frequencies(omega)
+        return self(s) / s**self.alpha - 1.0
+
+    def realization(self) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+        """Real diagonal (modal) state-space ``(A, B, C, D)``, symmetrically scaled.
+
+        Partial fractions ``R(s) = gain + Σ_k r_k/(s + p_k)`` with
+        ``r_k = gain Π_j (z_j − p_k) / Π_{j≠k} (p_j − p_k)`` (distinct real poles), realised
+        with ``A = diag(−p_k)``, ``B_k = √|r_k|``, ``C_k = sign(r_k) √|r_k|`` so that input and
+        output maps are of equal size.
+        """
+        p, z = self.poles, self.zeros
+        if np.unique(p).size != p.size:
+            raise ValueError("the modal realization needs distinct poles")
+        diff = p[None, :] - p[:, None]  # p_j − p_k
+        np.fill_diagonal(diff, 1.0)
+        r = self.gain * np.prod(z[None, :] - p[:, None], axis=1) / np.prod(diff, axis=1)
+        A = np.diag(-p)
+        B = np.sqrt(np.abs(r))[:, None]
+        C = (np.sign(r) * np.sqrt(np.abs(r)))[None, :]
+        D = np.array([[self.gain]])
+        return A, B, C, D
+
+
+def oustaloup(alpha: float, band: tuple[float, float], order: int) -> RationalApproximation:
+    """Oustaloup's recursive approximation of ``s^α`` on ``band = (ω_b, ω_h)`` rad/s.
+
+    With ``n = order`` sections and ``r = ω_h/ω_b``, ``k = 1 … n``::
+
+        z_k = ω_b r^{(2k − 1 − α)/(2n)},   p_k = ω_b r^{(2k − 1 + α)/(2n)},   gain = ω_h^α,
+
+    i.e. the zeros and poles are spread geometrically over the band (for ``|α| > 1`` they
+    no longer alternate, but the mean slope ``20 α`` dB/decade and the mean phase ``απ/2``
+    are kept).  The result is biproper, real, stable and minimum phase; ``1/R`` is the
+    approximation of ``s^{−α}`` with the same corners.  Accuracy inside the band improves
+    with ``n`` per decade; see :meth:`RationalApproximation.relative_error`.
+    """
+    lo, hi = (float(b) for b in band)
+    if not (0 < lo < hi and np.isfinite(hi)):
+        raise ValueError(f"band must satisfy 0 < ω_b < ω_h, got {band!r}")
+    if isinstance(order, bool) or int(order) != order or order < 1:
+        raise ValueError(f"order must be a positive integer, got {order!r}")
+    if not np.isfinite(alpha) or alpha == 0:
+        raise ValueError(f"alpha must be finite and non-zero, got {alpha!r}")
+    n = int(order)
+    k = np.arange(1, n + 1)
+    ratio = hi / lo
+    zeros = lo * ratio ** ((2 * k - 1 - alpha) / (2 * n))
+    poles = lo * ratio ** ((2 * k - 1 + alpha) / (2 * n))
+    return RationalApproximation(float(alpha), (lo, hi), zeros, poles, hi**alpha)
+
+
+def evaluate_state_space(A: ArrayLike, B: ArrayLike, C: ArrayLike, D: ArrayLike,
+                         s: ArrayLike) -> NDArray[np.complex128]:
+    """``C (sI − A)⁻¹ B + D`` at every ``s`` (batched solve), shape ``(*s.shape, p, m)``."""
+    A, B, C, D = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (A, B, C, D))
+    s = np.asarray(s, dtype=complex)
+    n = A.shape[0]
+    if n == 0:
+        return np.broadcast_to(D, s.shape + D.shape).astype(complex)
+    lhs = s[..., None, None] * np.eye(n) - A
+    x = np.linalg.solve(lhs, np.broadcast_to(B, s.shape + B.shape))
+    return C @ x + D
+
+
+def _controller_response(K: Any, s: ArrayLike) -> NDArray[np.complex128]:
+    """SISO frequency response of a ``control.StateSpace`` (or anything with A, B, C, D)."""
+    return evaluate_state_space(K.A, K.B, K.C, K.D, s)[..., 0, 0]
+
+
+# ----------------------------------------------------------------------------------------------
+# Plant data and models
+# ----------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class PlantData:
+    """Frequency-response data of ``b̃ = S̃ ã_s + V u``, ``y = J ã_s + G u`` (eqs. 21–23).
+
+    Shapes ``S (nf, 2, 2)``, ``V (nf, 2)``, ``J (nf, 2)``, ``G (nf,)``; ``omega (nf,)``.
+    """
+
+    omega: NDArray[np.float64]
+    S: NDArray[np.complex128]
+    V: NDArray[np.complex128]
+    J: NDArray[np.complex128]
+    G: NDArray[np.complex128]
+
+
+def plant_data(omega: ArrayLike, beam: BeamParameters = PAPER_BEAM, cells: int = 0
+               ) -> PlantData:
+    """Plant data from the wave model of one element: free end, shear actuator at node 0.
+
+    ``cells = s − n`` is the distance of the displacement sensor from the actuated end in
+    elements (eqs. 19–23; ``cells = 0`` is the collocated eqs. 33–36).  The sensor must lie
+    in a stretch of identical elements (for the paper's beam: ``cells ≤ 1``, node 1 being
+    the first support; the waves ``ã_s`` are those just left of node ``s``).
+    """
+    omega = as_frequencies(omega)
+    dec = element_waves(omega, beam)
+    end = force_boundary(dec.Y_tilde, SHEAR)
+    rel = sensor_relation(dec.Y_tilde, dec.E_tilde, end, cells, np.array([[1.0, 0.0]]))
+    return PlantData(omega, rel.S_tilde, end.V[..., 0], rel.J[..., 0, :], rel.G[..., 0, 0])
+
+
+def _structural_zeros(beam: BeamParameters) -> dict[str, NDArray[np.bool_]]:
+    """Entries that vanish identically for the continuous free end (computed, not typed)."""
+    ref = free_end_scattering(1.0, beam.EI, beam.rhoA)
+    scale = max(np.max(np.abs(ref.S)), 1.0)
+    return {"S": np.abs(ref.S) < 1e-12 * scale,
+            "V": np.abs(ref.V) < 1e-12 * np.max(np.abs(ref.V)),
+            "J": np.abs(ref.J) < 1e-12 * np.max(np.abs(ref.J))}
+
+
+@dataclass(frozen=True)
+class PowerLawPlant:
+    """The power-law model of eqs. (37)–(38): every entry ``c s^α`` (:class:`PowerLaw`).
+
+    Attributes
+    ----------
+    S : tuple of tuple of PowerLaw
+        2×2 reflection ``S̃`` (eq. 33).
+    V : tuple of PowerLaw
+        Actuator vector (eq. 33).
+    J : tuple of PowerLaw
+        Incident-wave row of the sensor (eq. 35).
+    G : PowerLaw
+        Actuator-to-sensor receptance (eq. 35).
+    """
+
+    S: tuple[tuple[PowerLaw, PowerLaw], tuple[PowerLaw, PowerLaw]]
+    V: tuple[PowerLaw, PowerLaw]
+    J: tuple[PowerLaw, PowerLaw]
+    G: PowerLaw
+
+    @classmethod
+    def from_json(cls, fit: dict[str, Any], rounded: bool = True) -> PowerLawPlant:
+        """From ``data/model.json["fit"]`` (CONVENTIONS.md).
+
+        With ``rounded=True`` an entry carrying ``exponent_nearest_half`` and
+        ``coefficient_at_nearest_half`` (the half-integer model of eqs. 37–38, coefficient
+        refitted for the rounded exponent) is read through those keys; otherwise, or when
+        they are absent, ``coefficient`` and ``exponent`` are used.
+        """
+        def law(e: dict[str, Any]) -> PowerLaw:
+            if rounded and "exponent_nearest_half" in e and "coefficient_at_nearest_half" in e:
+                return PowerLaw(float(e["coefficient_at_nearest_half"]),
+                                float(e["exponent_nearest_half"]))
+            return PowerLaw.from_json(e)
+
+        S = tuple(tuple(law(e) for e in row) for row in fit["S"])
+        return cls(S=S, V=tuple(law(e) for e in fit["V"]),  # type: ignore[arg-type]
+                   J=tuple(law(e) for e in fit["J"]), G=law(fit["G"]))
+
+    @classmethod
+    def fit(cls, data: PlantData, band_hz: tuple[float, float]) -> PowerLawPlant:
+        """Fit every entry of ``data`` with :func:`wavenb.fit.fit_power_law_array`.
+
+        Exponents are rounded to the nearest half-integer (as eqs. 37–38) and the
+        coefficient refitted for the rounded exponent by least squares; a scratch model for
+        development and tests (the notebooks use ``data/model.json["fit"]``).
+        """
+        def one(h: NDArray) -> PowerLaw:
+            f = fit_power_law_array(data.omega, h, band_hz)
+            alpha, _ = round_exponent(f.power_law.exponent)
+            band = (data.omega >= 2 * np.pi * band_hz[0]) & (data.omega <= 2 * np.pi * band_hz[1])
+            basis = (1j * data.omega[band]) ** alpha
+            c = np.vdot(basis / np.abs(h[band]), h[band] / np.abs(h[band])) / np.vdot(
+                basis / np.abs(h[band]), basis / np.abs(h[band]))
+            return PowerLaw(float(c.real), float(alpha))
+
+        S = tuple(tuple(one(data.S[:, i, j]) for j in range(2)) for i in range(2))
+        return cls(S=S, V=(one(data.V[:, 0]), one(data.V[:, 1])),  # type: ignore[arg-type]
+                   J=(one(data.J[:, 0]), one(data.J[:, 1])), G=one(data.G))
+
+    def evaluate(self, s: ArrayLike) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+        """``S (…, 2, 2)``, ``V (…, 2)``, ``J (…, 2)``, ``G (…)`` at complex ``s``."""
+        s = np.asarray(s, dtype=complex)
+        S = np.stack([np.stack([e(s) for e in row], -1) for row in self.S], -2)
+        V = np.stack([e(s) for e in self.V], -1)
+        J = np.stack([e(s) for e in self.J], -1)
+        return S, V, J, self.G(s)
+
+    def neglect_structural_zeros(self, beam: BeamParameters = PAPER_BEAM) -> PowerLawPlant:
+        """Set to zero the entries that vanish for a uniform continuous beam (as section 4).
+
+        The paper drops the ``10⁻¹³ s³`` and ``−4·10⁻¹⁷ s^{3/2}`` terms of eq. (37) because the
+        uniform beam has exact zeros there (:func:`wavenb.continuous.free_end_scattering`:
+        ``S̃ = [[1, 2], [0, −1]]``, ``Ṽ = [v s^{−3/2}, 0]``).
+        """
+        zero = PowerLaw(0.0, 0.0)
+        mask = _structural_zeros(beam)
+        S = tuple(tuple(zero if mask["S"][i, j] else self.S[i][j] for j in range(2))
+                  for i in range(2))
+        V = tuple(zero if mask["V"][i] else self.V[i] for i in range(2))
+        J = tuple(zero if mask["J"][i] else self.J[i] for i in range(2))
+        return PowerLawPlant(S=S, V=V, J=J, G=self.G)  # type: ignore[arg-type]
+
+
+def _group_exponents(terms: Sequence[PowerLaw]) -> list[float]:
+    alphas: list[float] = []
+    for t in terms:
+        if t.coefficient != 0.0 and t.exponent != 0.0:
+            if not any(abs(t.exponent - a) < 1e-9 for a in alphas):
+                alphas.append(t.exponent)
+    return alphas
+
+
+@dataclass(frozen=True)
+class RationalPlant:
+    """Finite-dimensional real approximation of a :class:`PowerLawPlant` (eq. 27's plant).
+
+    The ``ã`` columns (``S̃``, ``J``) must be constants (exponent 0, as eqs. 37–38 after the
+    structural zeros are dropped); each distinct exponent ``α`` of the ``u`` column
+    (``V``, ``G``) is one Oustaloup block ``R_α(s) ≈ s^α`` driven by ``u``, shared by the
+    entries with that exponent and by the weight ``W2 = ρ G``.
+    """
+
+    model: PowerLawPlant
+    blocks: dict[float, RationalApproximation]
+    band_hz: tuple[float, float]
+
+    @property
+    def order(self) -> int:
+        """Number of states of the plant."""
+        return sum(b.order for b in self.blocks.values())
+
+    def _term(self, term: PowerLaw, s: NDArray) -> NDArray:
+        if term.coefficient == 0.0:
+            return np.zeros(s.shape, dtype=complex)
+        if term.exponent == 0.0:
+            return np.full(s.shape, term.coefficient, dtype=complex)
+        return term.coefficient * self._block(term.exponent)(s)
+
+    def _block(self, alpha: float) -> RationalApproximation:
+        for a, blk in self.blocks.items():
+            if abs(a - alpha) < 1e-9:
+                return blk
+        raise KeyError(alpha)
+
+    def evaluate(self, s: ArrayLike) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+        """``S (…, 2, 2)``, ``V (…, 2)``, ``J (…, 2)``, ``G (…)`` of the rational plant."""
+        s = np.asarray(s, dtype=complex)
+        m = self.model
+        S = np.stack([np.stack([self._term(e, s) for e in row], -1) for row in m.S], -2)
+        V = np.stack([self._term(e, s) for e in m.V], -1)
+        J = np.stack([self._term(e, s) for e in m.J], -1)
+        return S, V, J, self._term(m.G, s)
+
+    def generalized_plant(self, W1: ArrayLike, rho: float) -> Any:
+        """Generalized plant of eq. (27) as a ``control.StateSpace``.
+
+        Inputs ``[ã_1, ã_2, u]``, outputs ``[W1 b̃ (r rows), W2 u, y]`` with ``W2 = ρ G(s)``:
+        the control effort is measured by the displacement it alone would produce at the
+        end, times ``ρ`` (with ``G ∝ s^{−3/2}`` this is ``W2 = w·R_{−3/2}(s)``).
+        """
+        import control
+
+        W1 = np.atleast_2d(np.asarray(W1, dtype=float))
+        if W1.shape[1] != 2:
+            raise ValueError(f"W1 must have two columns, got shape {W1.shape}")
+        if not (np.isfinite(rho) and rho >= 0):
+            raise ValueError(f"rho must be finite and non-negative, got {rho!r}")
+        m = self.model
+        for t in [e for row in m.S for e in row] + list(m.J):
+            if t.coefficient != 0.0 and t.exponent != 0.0:
+                raise ValueError("the ã columns (S̃, J) must be constant for this realization")
+        S0 = np.array([[e.coefficient for e in row] for row in m.S])
+        J0 = np.array([[e.coefficient for e in m.J]])
+        # Output map of the u column: rows [b̃1, b̃2, W2 u, y] as combinations of blocks.
+        u_terms = [m.V[0], m.V[1], PowerLaw(rho * m.G.coefficient, m.G.exponent), m.G]
+        As, Bs, Cs, Ds = [], [], [], np.zeros((4, 1))
+        for alpha, blk in self.blocks.items():
+            a, b, c, d = blk.realization()
+            coeff = np.array([[t.coefficient if (t.coefficient != 0.0
+                                                 and abs(t.exponent - alpha) < 1e-9) else 0.0]
+                              for t in u_terms])
+            As.append(a)
+            Bs.append(b)
+            Cs.append(coeff @ c)
+            Ds = Ds + coeff @ d
+        for row, t in enumerate(u_terms):  # constant terms of the u column
+            if t.coefficient != 0.0 and t.exponent == 0.0:
+                Ds[row, 0] += t.coefficient
+        from scipy.linalg import block_diag
+
+        A = block_diag(*As)
+        Bu = np.vstack(Bs)
+        Cu = np.hstack(Cs)  # (4, n)
+        n = A.shape[0]
+        r = W1.shape[0]
+        # Outputs z = [W1 b̃; W2 u], y.
+        Ob = np.vstack([W1 @ Cu[:2], Cu[2:3], Cu[3:4]])
+        D_a = np.vstack([W1 @ S0, np.zeros((1, 2)), J0])
+        D_u = np.vstack([W1 @ Ds[:2], Ds[2:3], Ds[3:4]])
+        B = np.hstack([np.zeros((n, 2)), Bu])
+        D = np.hstack([D_a, D_u])
+        names_z = [f"z{i + 1}" for i in range(r)] + ["W2u"]
+        return control.ss(A, B, Ob, D, inputs=["a1", "a2", "u"], outputs=names_z + ["y"])
+
+
+def rational_plant(model: PowerLawPlant, band_hz: tuple[float, float] = (1.0, 1e3),
+                   order_per_decade: float = 1.2, margin_decades: float = 1.5
+                   ) -> RationalPlant:
+    """Replace every fractional power of ``model`` by an Oustaloup approximation.
+
+    Each block approximates ``s^α`` on ``band_hz`` widened by ``margin_decades`` on both
+    sides (so that the edge effects of the recursion fall outside ``band_hz``), with
+    ``ceil(order_per_decade × decades)`` sections.
+    """
+    lo, hi = band_hz
+    if not 0 < lo < hi:
+        raise ValueError(f"band_hz must satisfy 0 < low < high, got {band_hz!r}")
+    w_lo = 2 * np.pi * lo / 10**margin_decades
+    w_hi = 2 * np.pi * hi * 10**margin_decades
+    order = int(np.ceil(order_per_decade * np.log10(w_hi / w_lo) - 1e-9))
+    terms = list(model.V) + [model.G]
+    blocks = {alpha: oustaloup(alpha, (w_lo, w_hi), order) for alpha in _group_exponents(terms)}
+    return RationalPlant(model=model, blocks=blocks, band_hz=(float(lo), float(hi)))
+
+
+# ----------------------------------------------------------------------------------------------
+# Closed loop, analytic design, synthesis
+# ----------------------------------------------------------------------------------------------
+
+
+def closed_loop_scattering(S: ArrayLike, V: ArrayLike, J: ArrayLike, G: ArrayLike,
+                           P: ArrayLike, W1: ArrayLike, W2: ArrayLike) -> NDArray[np.complex128]:
+    """``D`` of eq. (26) with the compensator: ``[W1 (S̃ + V Q J); W2 Q J]``, ``Q = P/(1 − G P)``.
+
+    Batched over the leading (frequency) axes: ``S (…, 2, 2)``, ``V (…, 2)``, ``J (…, 2)``,
+    ``G, P, W2 (…)``, ``W1 (r, 2)``; returns ``(…, r + 1, 2)``.
+    """
+    S, V, J = (np.asarray(x, dtype=complex) for x in (S, V, J))
+    G, P, W2 = (np.asarray(x, dtype=complex) for x in (G, P, W2))
+    W1 = np.atleast_2d(np.asarray(W1, dtype=float))
+    Q = P / (1.0 - G * P)
+    reflected = S + (V * Q[..., None])[..., :, None] * J[..., None, :]
+    top = W1 @ reflected
+    bottom = (W2 * Q)[..., None, None] * J[..., None, :]
+    return np.concatenate([top, bottom], axis=-2)
+
+
+def _sigma_max(D: NDArray) -> NDArray[np.float64]:
+    return np.linalg.svd(D, compute_uv=False)[..., 0]
+
+
+def analytic_gain_optimum(model: PowerLawPlant, W1: ArrayLike, rho: float,
+                          bounds: tuple[float, float] = (-1e5, 1e5)) -> tuple[float, float]:
+    """Best real gain ``g`` of ``P = g s^{−α_G}`` for the power-law model, and its γ.
+
+    With ``V ∝ G ∝ s^{α_G}``, constant ``S̃``, ``J`` and ``W2 = ρ G`` the closed loop ``D`` of
+    :func:`closed_loop_scattering` is frequency independent, so the H∞ problem reduces to
+    minimising ``σ̄(D(g))`` over the real ``g`` (bounded scalar search, then refined).
+    Returns ``(g, γ)``.
+    """
+    from scipy.optimize import minimize_scalar
+
+    s = np.array([1j])
+    S, V, J, G = model.evaluate(s)
+    alpha = -model.G.exponent
+
+    def gamma(g: float) -> float:
+        P = g * s**alpha
+        return float(_sigma_max(closed_loop_scattering(S, V, J, G, P, W1, rho * G))[0])
+
+    grid = np.concatenate([-np.logspace(-2, np.log10(-bounds[0]), 400)[::-1],
+                           np.logspace(-2, np.log10(bounds[1]), 400)])
+    vals = np.array([gamma(g) for g in grid])
+    i = int(np.argmin(vals))
+    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
+    res = minimize_scalar(gamma, bounds=(min(lo, hi), max(lo, hi)), method="bounded",
+                          options={"xatol": 1e-10 * max(abs(lo), abs(hi)), "maxiter": 500})
+    return float(res.x), float(res.fun)
+
+
+def analytic_controller(gain: float, plant: RationalPlant) -> Any:
+    """The analytic design ``g s^{−α_G}`` realised as ``g / R_{α_G}(s)`` (``control.StateSpace``).
+
+    On the rational plant ``G R⁻¹`` and ``V R⁻¹`` are then constants, so the closed loop is
+    exactly the frequency-independent ``D(g)`` of the analytic criterion, and the cancelled
+    poles/zeros of ``R`` are stable: this proper, stable controller is admissible for the
+    H∞ problem and its ``‖D‖∞`` bounds the optimum from above.
+    """
+    import control
+
+    inv = plant._block(plant.model.G.exponent).inverse()
+    A, B, C, D = inv.realization()
+    return control.ss(A, B * gain, C, D * gain, inputs=["y"], outputs=["u"])
+
+
+def hinf_norm(sys: Any, frequency_scale: float = 1.0) -> float:
+    """H∞ norm of a stable ``control.StateSpace`` (SLICOT ``ab13dd`` via python-control).
+
+    ``frequency_scale`` ``ω_c`` rescales time (``A/ω_c``, ``B/ω_c``) before the computation,
+    which leaves the norm unchanged but conditions systems with widely spread poles.
+    """
+    import control
+
+    scaled = control.ss(sys.A / frequency_scale, sys.B / frequency_scale, sys.C, sys.D)
+    return float(control.norm(scaled, p="inf", tol=1e-10))
+
+
+@dataclass(frozen=True)
+class SynthesisResult:
+    """Output of :func:`synthesize`.
+
+    Attributes
+    ----------
+    controller : control.StateSpace
+        ``K(s)`` with ``u = K y`` in physical units (N/m).
+    gamma : float
+        Achieved ``‖D‖∞`` of the closed loop on the rational plant, *verified*
+        independently (:func:`lft_closed_loop`, :func:`hinf_norm`), not the solver's claim.
+    gamma_bracket : tuple of float
+        ``(γ_infeasible, γ_feasible)`` at the end of the bisection.
+    closed_loop : control.StateSpace
+        ``ã → [W1 b̃; W2 u]`` with the controller (on the rational plant).
+    plant : control.StateSpace
+        The generalized plant of eq. (27).
+    attempts : int
+        Number of solver calls.
+    """
+
+    controller: Any
+    gamma: float
+    gamma_bracket: tuple[float, float]
+    closed_loop: Any
+    plant: Any
+    attempts: int
+
+    def compensator(self, s: ArrayLike) -> NDArray[np.complex128]:
+        """``K(s)`` at complex ``s`` (for :meth:`wavenb.structures.MultiSpanBeam.receptance`)."""
+        return _controller_response(self.controller, s)
+
+
+def synthesize(plant: RationalPlant, W1: ArrayLike, rho: float, rtol: float = 1e-4,
+               gamma_start: float = 10.0) -> SynthesisResult:
+    """H∞ synthesis on the plant of eq. (27) by a verified γ-bisection.
+
+    Each step asks SLICOT ``sb10ad`` (the routine behind ``control.hinfsyn``, via slycot) for
+    a suboptimal controller at a fixed ``γ`` (``job=4``) and accepts it only if the closed
+    loop, rebuilt independently, is stable with ``‖D‖∞ ≤ γ (1 + 10⁻⁶)``; the bisection stops
+    when the bracket is narrower than ``rtol``.  (``control.hinfsyn`` itself runs the
+    routine's own γ-iteration from ``γ = 10¹⁰⁰``, which on this plant — gains spread over many
+    decades by ``s^{−3/2}`` — returned controllers far from optimal with a misreported γ.)
+    Before the solver, time is scaled by the band centre ``ω_c``, the control input by
+    ``κ = 1/|G(jω_c)|``, and the plant is balanced (``control.balred`` keeping every
+    state); the returned controller is in physical units.
+    """
+    import control
+    from slycot import sb10ad
+
+    P = plant.generalized_plant(W1, rho)
+    wc = 2 * np.pi * np.sqrt(plant.band_hz[0] * plant.band_hz[1])
+    kappa = 1.0 / abs(plant.evaluate(np.array([1j * wc]))[3][0])
+    scale_in = np.diag([1.0, 1.0, kappa])
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", category=FutureWarning, module="control")
+        Ps = control.ss(P.A / wc, P.B @ scale_in / wc, P.C, P.D @ scale_in)
+        Pb = control.balred(Ps, Ps.nstates, method="truncate")
+    n, m, p = Pb.nstates, Pb.ninputs, Pb.noutputs
+    attempts = 0
+
+    def attempt(gam: float):
+        nonlocal attempts
+        attempts += 1
+        try:
+            out = sb10ad(n, m, p, 1, 1, gam, Pb.A, Pb.B, Pb.C, Pb.D, job=4)
+        except Exception:  # noqa: BLE001 - slycot raises several types for "no controller"
+            return None
+        K = control.ss(out[1] * wc, out[2] * wc, kappa * out[3], kappa * out[4],
+                       inputs=["y"], outputs=["u"])
+        try:
+            CL = lft_closed_loop(P, K)
+        except ValueError:
+            return None
+        if np.max(np.linalg.eigvals(CL.A / wc).real) >= 0:
+            return None
+        norm = hinf_norm(CL, wc)
+        if not norm <= gam * (1 + 1e-6):
+            return None
+        return K, CL, norm
+
+    hi = float(gamma_start)
+    best = attempt(hi)
+    while best is None:
+        hi *= 2.0
+        if hi > 1e8:
+            raise RuntimeError("no stabilizing H∞ controller found")
+        best = attempt(hi)
+    hi = min(hi, best[2])
+    lo = 0.0
+    while hi - lo > rtol * hi:
+        mid = 0.5 * (lo + hi) if lo > 0 else 0.5 * hi
+        res = attempt(mid)
+        if res is None:
+            lo = mid
+        else:
+            best = res
+            hi = min(mid, res[2])
+    K, CL, norm = best
+    return SynthesisResult(controller=K, gamma=float(norm), gamma_bracket=(lo, hi),
+                           closed_loop=CL, plant=P, attempts=attempts)
+
+
+def lft_closed_loop(plant: Any, controller: Any) -> Any:
+    """``ã → z`` of the generalized plant closed by ``u = K y`` (lower LFT, one u, one y).
+
+    Assembled directly (python-control's ``lft`` rejects this well-posed loop by a
+    rank test that is not scale invariant: ``D22 ≈ 10⁻¹³`` against ``D_K ≈ 10¹³``).
+    """
+    import control
+
+    A, B, C, D = plant.A, plant.B, plant.C, plant.D
+    Ak, Bk, Ck, Dk = controller.A, controller.B, controller.C, controller.D
+    B1, B2 = B[:, :-1], B[:, -1:]
+    C1, C2 = C[:-1], C[-1:]
+    D11, D12, D21, D22 = D[:-1, :-1], D[:-1, -1:], D[-1:, :-1], D[-1:, -1:]
+    # u = Ck xk + Dk y, y = C2 x + D21 w + D22 u  =>  (1 − Dk D22) u = Ck xk + Dk (C2 x + D21 w)
+    e = 1.0 - float((Dk @ D22)[0, 0])
+    if abs(e) < 1e-12:
+        raise ValueError("the loop is not well posed (1 − D_K D22 = 0)")
+    u_x, u_xk, u_w = Dk @ C2 / e, Ck / e, Dk @ D21 / e
+    y_x, y_xk, y_w = C2 + D22 @ u_x, D22 @ u_xk, D21 + D22 @ u_w
+    Acl = np.block([[A + B2 @ u_x, B2 @ u_xk], [Bk @ y_x, Ak + Bk @ y_xk]])
+    Bcl = np.vstack([B1 + B2 @ u_w, Bk @ y_w])
+    Ccl = np.hstack([C1 + D12 @ u_x, D12 @ u_xk])
+    Dcl = D11 + D12 @ u_w
+    return control.ss(Acl, Bcl, Ccl, Dcl)
+
+
+# ----------------------------------------------------------------------------------------------
+# Non-collocated sensor (eqs. 19–23)
+# ----------------------------------------------------------------------------------------------
+
+
+def least_squares_compensator(data: PlantData, W1: ArrayLike) -> NDArray[np.complex128]:
+    """Pointwise best complex compensator ``P(jω)`` for ``W2 = 0`` and a one-row ``W1``.
+
+    Then ``D = W1 S̃ + (W1 V) Q J`` is a row and ``σ̄(D) = ‖D‖₂``, minimised over complex
+    ``Q`` by least squares: ``Q* = −(W1 S̃) J^H / ((W1 V) J J^H)``, ``P* = Q*/(1 + G Q*)``.
+    This is the unconstrained (in general non-causal) ideal; with ``cells = 0`` and the
+    power-law plant it is ``g s^{3/2}`` exactly.
+    """
+    W1 = np.atleast_2d(np.asarray(W1, dtype=float))
+    if W1.shape[0] != 1:
+        raise ValueError("least_squares_compensator needs a one-row W1")
+    a = (W1 @ data.S)[..., 0, :]
+    b = (data.V @ W1[0])
+    jj = np.sum(np.abs(data.J) ** 2, axis=-1)
+    q = -np.sum(a * np.conj(data.J), axis=-1) / (b * jj)
+    return q / (1.0 + data.G * q)
+
+
+def noncollocated_receptance(structure: Any, omega: ArrayLike, compensator: Any,
+                             sensor_node: int) -> NDArray[np.complex128]:
+    """Free-end ``y_0/f`` from the wave model with ``u = P y_s + f`` (sensor at node ``s``).
+
+    With the open-loop receptances ``H_00 = y_0/f`` and ``H_s0 = y_s/f`` (force at node 0)
+    from :meth:`wavenb.structures.WaveModel.node_displacements`, ``y_s = H_s0 (P y_s + f)``
+    gives ``y_0/f = H_00 / (1 − H_s0 P)``.
+    """
+    omega = as_frequencies(omega)
+    wm = structure.waves(omega)
+    q = wm.node_displacements([0, int(sensor_node)])
+    h00, hs0 = q[..., 0, 0], q[..., 1, 0]
+    p = np.asarray(compensator(1j * omega), dtype=complex)
+    return h00 / (1.0 - hs0 * p)

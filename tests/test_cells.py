@@ -1,0 +1,105 @@
+"""Tests of wavenb.cells: condensed cells against the element, the FE mesh and the continuum."""
+
+import numpy as np
+import pytest
+
+from wavenb import continuous
+from wavenb.cells import (
+    CellChain,
+    CondensedCell,
+    chain_impedance,
+    condensed_impedance,
+    lambda1_error,
+    peak_attenuation_study,
+    transfer_from_impedance,
+)
+from wavenb.element import PAPER_BEAM, PAPER_SUPPORT, impedance, transfer_matrix
+from wavenb.structures import MultiSpanBeam, fe_receptance, fractional_compensator
+
+W = 2 * np.pi * np.logspace(0, 4, 60)
+
+
+def test_transfer_from_impedance_equals_element_transfer_matrix():
+    t = transfer_from_impedance(impedance(W, PAPER_BEAM))
+    ref = transfer_matrix(W, PAPER_BEAM)
+    scale = np.max(np.abs(ref), axis=(-2, -1), keepdims=True)
+    assert np.max(np.abs(t - ref) / scale) < 1e-9
+
+
+def test_one_element_cell_is_the_element():
+    assert np.array_equal(condensed_impedance(W, PAPER_BEAM, 1), impedance(W, PAPER_BEAM))
+
+
+def test_condensation_reproduces_static_end_stiffness_of_the_continuum():
+    # At ω = 0 cubic Hermite elements are exact for a uniform beam: any m gives the same cell.
+    z1 = condensed_impedance(0.0, PAPER_BEAM, 1).real
+    for m in (2, 3, 5):
+        zm = condensed_impedance(0.0, PAPER_BEAM, m).real
+        assert np.allclose(zm, z1, rtol=1e-9, atol=1e-9 * np.abs(z1).max())
+
+
+def test_condensed_cell_equals_direct_solve_of_the_chain():
+    # Force-free interior: the condensed impedance maps end displacements to end forces.
+    m = 3
+    z = chain_impedance(W[:5], PAPER_BEAM, m)
+    zc = condensed_impedance(W[:5], PAPER_BEAM, m)
+    n = z.shape[-1]
+    q_end = np.array([1.0, 0.3, -0.2, 0.7])
+    b = np.r_[0, 1, n - 2, n - 1]
+    i = np.arange(2, n - 2)
+    q_int = -np.linalg.solve(z[:, i[:, None], i], (z[:, i[:, None], b] @ q_end)[..., None])[..., 0]
+    f_end = z[:, b[:, None], b] @ q_end + (z[:, b[:, None], i] @ q_int[..., None])[..., 0]
+    assert np.allclose(zc @ q_end, f_end, rtol=1e-9)
+
+
+@pytest.mark.parametrize("m", [1, 2, 3])
+def test_cell_chain_wave_model_equals_assembled_mesh(m):
+    chain = CellChain(6, CondensedCell(PAPER_BEAM, m))
+    h_wave = chain.receptance(W)
+    h_fe = chain.fe_receptance(W)
+    assert np.max(np.abs(h_wave - h_fe) / np.abs(h_fe)) < 1e-6
+
+
+def test_m1_chain_equals_structures_fe():
+    chain = CellChain(10)
+    P = fractional_compensator(-2000.0)
+    assert np.allclose(chain.fe_receptance(W, P), fe_receptance(MultiSpanBeam(), W, P), rtol=1e-12)
+
+
+def test_lambda1_converges_like_m_to_the_minus_four():
+    errs = np.array([lambda1_error(2 * np.pi * np.array([300.0, 1000.0]), PAPER_BEAM, m)[0]
+                     for m in (2, 4, 8)])
+    slopes = np.log(errs[1:] / errs[:-1]) / np.log(2.0)
+    assert np.all(slopes < -3.7) and np.all(slopes > -4.3)
+
+
+def test_natural_frequencies_converge_to_continuous_beam():
+    ref = continuous.multispan_natural_frequencies(PAPER_BEAM.EI, PAPER_BEAM.rhoA,
+                                                   PAPER_BEAM.length, 10, PAPER_SUPPORT.k1,
+                                                   PAPER_SUPPORT.k2, 10)
+    errs = [np.max(np.abs(CellChain(10, CondensedCell(PAPER_BEAM, m)).natural_frequencies(10)
+                          / ref - 1)) for m in (1, 2, 4)]
+    assert errs[0] > errs[1] > errs[2]
+    assert errs[2] < 1e-3
+    # Rayleigh–Ritz: the FE frequencies bound the exact ones from above.
+    f2 = CellChain(10, CondensedCell(PAPER_BEAM, 2)).natural_frequencies(10)
+    assert np.all(f2 >= ref * (1 - 1e-9))
+
+
+def test_noncollocated_fe_feedback_with_sensor_at_node_zero_is_collocated():
+    P = fractional_compensator(-2300.0)
+    chain = CellChain(10)
+    h = chain.fe_receptance(W, P, sensor_node=0)
+    assert np.allclose(h, fe_receptance(MultiSpanBeam(), W, P))
+
+
+def test_attenuation_study_shapes_and_sign():
+    st = peak_attenuation_study([1e5], [2, 4], fractional_compensator(-2300.0), grid_points=50)
+    assert st.attenuation_db.shape == (1, 2)
+    assert np.all(st.attenuation_db > 0)
+    assert np.all(st.modes >= 1)
+
+
+def test_invalid_element_count():
+    with pytest.raises(ValueError):
+        CondensedCell(PAPER_BEAM, 0)
