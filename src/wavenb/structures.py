@@ -37,6 +37,8 @@ from .element import (
     SupportParameters,
     as_frequencies,
     impedance,
+    mass_matrix,
+    stiffness_matrix,
     support_transfer_matrix,
 )
 from .scattering import SHEAR, blocks, clamped_right_end, force_boundary, support_scattering
@@ -129,16 +131,29 @@ class WaveModel:
         return element_waves(self.omega, self.structure.beam)
 
     @cached_property
+    def _y_tilde(self) -> NDArray[np.complex128]:
+        """``Ỹ`` of the decomposition, formed once."""
+        return self.decomposition.Y_tilde
+
+    @cached_property
     def actuator_end(self):
         """``S0``, ``V0`` at node 0 for a shear force (eqs. 33–34)."""
-        return force_boundary(self.decomposition.Y_tilde, SHEAR)
+        return force_boundary(self._y_tilde, SHEAR)
 
     def reflections(self, keep: bool = False) -> NDArray[np.complex128] | list:
         """Reflection ``ã_i = R_i b̃_i`` just right of each node, from the clamped end back.
 
         Returns ``R_0`` (shape ``(..., 2, 2)``); with ``keep=True`` the list
         ``[R_0, …, R_{N−1}]`` together with the list of support transmissions.
+
+        ``R_0`` alone is computed by repeated squaring of the wave scattering matrix of one
+        repeating cell (support followed by an element) with the Redheffer star product, so
+        its cost grows like ``log N``; every star product combines bounded (passive)
+        reflections and transmissions, so nothing overflows.  ``keep=True`` walks the chain
+        node by node (a Riccati recursion, cost linear in ``N``).
         """
+        if not keep:
+            return self._r0
         dec = self.decomposition
         e_t = dec.E_tilde
         yt = dec.Y_tilde
@@ -148,33 +163,128 @@ class WaveModel:
         n = self.structure.n_spans
         for node in range(n - 1, -1, -1):
             r = e_t @ r @ e_t  # across element `node`: from its right end to its left end
-            if keep:
-                kept.append(r)
+            kept.append(r)
             if node == 0:
                 break
-            if keep:
-                transmissions.append(supp.transmitted(r))
+            transmissions.append(supp.transmitted(r))
             r = supp.reflection_seen_from_left(r)
-        if keep:
-            return kept[::-1], transmissions[::-1]
-        return r
+        return kept[::-1], transmissions[::-1]
+
+    # Stacks of 2 × 2 matrices are held as (2, 2, nf) arrays (frequency last, contiguous) and
+    # multiplied entry by entry: for such tiny matrices this is ~30× faster than np.matmul
+    # or np.linalg.solve on (nf, 2, 2) stacks.
+
+    @staticmethod
+    def _mm2(a: NDArray[np.complex128], b: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        """``a @ b`` for ``(r, 2, ...)`` and ``(2, m, ...)`` stacks (inner dimension 2)."""
+        out = np.empty((a.shape[0], b.shape[1]) + np.broadcast_shapes(a.shape[2:], b.shape[2:]),
+                       dtype=complex)
+        for i in range(a.shape[0]):
+            for k in range(b.shape[1]):
+                np.multiply(a[i, 0], b[0, k], out=out[i, k])
+                out[i, k] += a[i, 1] * b[1, k]
+        return out
+
+    @staticmethod
+    def _inv2(a: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        """Inverse of ``(2, 2, ...)`` stacks of ``2 × 2`` matrices by the adjugate."""
+        out = np.empty_like(a)
+        inv_det = 1.0 / (a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0])
+        np.multiply(a[1, 1], inv_det, out=out[0, 0])
+        np.multiply(a[0, 0], inv_det, out=out[1, 1])
+        np.multiply(a[0, 1], -inv_det, out=out[0, 1])
+        np.multiply(a[1, 0], -inv_det, out=out[1, 0])
+        return out
+
+    @classmethod
+    def _one_minus(cls, a: NDArray[np.complex128], b: NDArray[np.complex128]
+                   ) -> NDArray[np.complex128]:
+        """``(I − a b)⁻¹`` for ``(2, 2, ...)`` stacks."""
+        m = cls._mm2(a, b)
+        np.negative(m, out=m)
+        m[0, 0] += 1.0
+        m[1, 1] += 1.0
+        return cls._inv2(m)
+
+    @classmethod
+    def _star(cls, left: tuple, right: tuple) -> tuple:
+        """Redheffer star product of two wave two-ports ``(r_l, t_lr, r_r, t_rl)``.
+
+        Each two-port relates ``ã_L = r_l b̃_L + t_rl ã_R`` and ``b̃_R = t_lr b̃_L + r_r ã_R``
+        (the convention of :class:`wavenb.scattering.SupportScattering`); ``left`` lies to
+        the left of ``right``.  Entries are ``(2, 2, ...)`` stacks.
+        """
+        mm = cls._mm2
+        ra_l, ta_lr, ra_r, ta_rl = left
+        rb_l, tb_lr, rb_r, tb_rl = right
+        m1 = cls._one_minus(ra_r, rb_l)
+        x = mm(m1, ta_lr)
+        y = mm(m1, mm(ra_r, tb_rl))
+        return (ra_l + mm(ta_rl, mm(rb_l, x)), mm(tb_lr, x), rb_r + mm(tb_lr, y),
+                mm(ta_rl, tb_rl + mm(rb_l, y)))
+
+    @staticmethod
+    def _stack(m: ArrayLike) -> NDArray[np.complex128]:
+        """``(..., r, c)`` → contiguous ``(r, c, ...)``."""
+        return np.ascontiguousarray(np.moveaxis(np.asarray(m, dtype=complex), (-2, -1), (0, 1)))
+
+    @cached_property
+    def _r0(self) -> NDArray[np.complex128]:
+        """``R_0`` as ``(..., 2, 2)``."""
+        return np.moveaxis(self._r0_stacked, (0, 1), (-2, -1))
+
+    @cached_property
+    def _r0_stacked(self) -> NDArray[np.complex128]:
+        """``R_0 = Ẽ ⋆ (support ⋆ Ẽ)^{⋆(N−1)} ⋆ r_clamped``, by repeated squaring, ``(2, 2, ...)``.
+        """
+        stack, mm = self._stack, self._mm2
+        dec = self.decomposition
+        yt = self._y_tilde
+        e_t = stack(dec.E_tilde)
+        zero = np.zeros_like(e_t)
+        element = (zero, e_t, zero, e_t)  # no reflection; Ẽ both ways (eq. 14)
+        supp = support_scattering(yt, support_transfer_matrix(self.structure.support))
+        cell = self._star((stack(supp.r_left), stack(supp.t_left_to_right),
+                           stack(supp.r_right), stack(supp.t_right_to_left)), element)
+        chain = element
+        k = self.structure.n_spans - 1
+        while k:
+            if k & 1:
+                chain = self._star(chain, cell)
+            k >>= 1
+            if k:
+                cell = self._star(cell, cell)
+        r_l, t_lr, r_r, t_rl = chain
+        # Clamped end (q = 0) at node N, left side: ã_N = r b̃_N with r = −M_a⁻¹ M_b.
+        blk = blocks(yt)
+        load = -mm(self._inv2(stack(blk.M_a)), stack(blk.M_b))
+        return r_l + mm(t_rl, mm(load, mm(self._one_minus(r_r, load), t_lr)))
+
+    @cached_property
+    def _open_loop(self) -> tuple:
+        """``b̃_0``, ``ã_0`` (shape ``(..., 2)``) and ``y_0`` per unit force ``u`` at node 0.
+
+        ``b̃_0 = S0 ã_0 + V0 u`` (eq. 33) with ``ã_0 = R_0 b̃_0`` gives
+        ``b̃_0 = (I − S0 R_0)⁻¹ V0 u``.
+        """
+        stack, mm = self._stack, self._mm2
+        r0 = self._r0_stacked
+        end = self.actuator_end
+        blk = blocks(self._y_tilde)
+        b_unit = mm(self._one_minus(stack(end.S), r0), stack(end.V))  # (2, 1, ...)
+        a_unit = mm(r0, b_unit)
+        h = (mm(stack(blk.M_b[..., :1, :]), b_unit) + mm(stack(blk.M_a[..., :1, :]), a_unit))
+        return (np.moveaxis(b_unit[:, 0], 0, -1), np.moveaxis(a_unit[:, 0], 0, -1), h[0, 0])
 
     def _node0_waves(self, compensator: Compensator | None):
         """Waves at node 0 for a unit disturbance force, open or closed loop."""
-        r0 = self.reflections()
-        end = self.actuator_end
-        blk = blocks(self.decomposition.Y_tilde)
-        eye = np.eye(2)
-        b_unit = np.linalg.solve(eye - end.S @ r0, end.V)  # b̃_0 per unit u, (..., 2, 1)
-        a_unit = r0 @ b_unit
-        q_unit = blk.M_b @ b_unit + blk.M_a @ a_unit
-        h = q_unit[..., 0, 0]
+        b_open, a_open, h = self._open_loop
         if compensator is None:
             scale = np.ones_like(h)
         else:
             p = np.asarray(compensator(1j * self.omega), dtype=complex)
             scale = 1.0 / (1.0 - h * p)  # u = f / (1 − H P)
-        return b_unit[..., 0] * scale[..., None], a_unit[..., 0] * scale[..., None], h * scale
+        return b_open * scale[..., None], a_open * scale[..., None], h * scale
 
     def receptance(self, compensator: Compensator | None = None) -> NDArray[np.complex128]:
         """``y_0/f`` at node 0 (m/N); closed loop ``u = P y_0 + f`` if a compensator is given."""
@@ -222,16 +332,21 @@ def fe_dynamic_stiffness(structure: MultiSpanBeam, omega: ArrayLike) -> NDArray[
     impedance of eq. (2), independently of the transfer-matrix and wave machinery.
     """
     omega = as_frequencies(omega, allow_zero=True)
+    return _assemble(structure, impedance(omega, structure.beam), with_springs=True)
+
+
+def _assemble(structure: MultiSpanBeam, element: NDArray, with_springs: bool) -> NDArray:
+    """Add the element matrix ``(..., 4, 4)`` over all spans (and the support springs)."""
     n = structure.n_spans
-    z = impedance(omega, structure.beam)
-    kglob = np.zeros(omega.shape + (2 * n + 2, 2 * n + 2), dtype=complex)
+    glob = np.zeros(element.shape[:-2] + (2 * n + 2, 2 * n + 2), dtype=element.dtype)
     for e in range(n):
-        kglob[..., 2 * e: 2 * e + 4, 2 * e: 2 * e + 4] += z
-    springs = np.array([structure.support.k1, structure.support.k2])
-    for node in range(1, n):
-        idx = np.arange(2 * node, 2 * node + 2)
-        kglob[..., idx, idx] += springs
-    return kglob[..., : 2 * n, : 2 * n]
+        glob[..., 2 * e: 2 * e + 4, 2 * e: 2 * e + 4] += element
+    if with_springs:
+        springs = np.array([structure.support.k1, structure.support.k2])
+        for node in range(1, n):
+            idx = np.arange(2 * node, 2 * node + 2)
+            glob[..., idx, idx] += springs
+    return glob[..., : 2 * n, : 2 * n]
 
 
 def fe_receptance(structure: MultiSpanBeam, omega: ArrayLike,
@@ -264,11 +379,8 @@ def natural_frequencies(structure: MultiSpanBeam, count: int | None = None) -> N
     """
     from scipy.linalg import eigh
 
-    undamped = BeamParameters(structure.beam.EI, structure.beam.rhoA, structure.beam.length, 0.0)
-    s0 = MultiSpanBeam(structure.n_spans, undamped, structure.support)
-    k = fe_dynamic_stiffness(s0, 0.0).real
-    # Mass: difference of dynamic stiffness at ω = 1 and ω = 0 is −M.
-    m = k - fe_dynamic_stiffness(s0, 1.0).real
+    k = _assemble(structure, stiffness_matrix(structure.beam, eps=0.0).real, with_springs=True)
+    m = _assemble(structure, mass_matrix(structure.beam), with_springs=False)
     w2 = eigh(k, m, eigvals_only=True)
     f = np.sqrt(np.clip(w2, 0, None)) / (2 * np.pi)
     return f if count is None else f[:count]
