@@ -257,7 +257,9 @@ def test_support_matrix_from_two_element_assembly(omega: float) -> None:
 
 
 @pytest.mark.parametrize("name", ["EI", "rhoA", "length"])
-@pytest.mark.parametrize("value", [0.0, -1.0, math.nan, math.inf, -math.inf, "abc", "1e5", True, None])
+@pytest.mark.parametrize(
+    "value", [0.0, -1.0, math.nan, math.inf, -math.inf, "abc", "1e5", True, None]
+)
 def test_beam_parameters_reject_bad_positive(name: str, value: object) -> None:
     with pytest.raises(ValueError, match=name):
         el.BeamParameters(**{name: value})
