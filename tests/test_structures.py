@@ -176,7 +176,11 @@ def test_property_reciprocity(EI, rhoA, length, eps, k1, k2, n, data) -> None:
         warnings.simplefilter("ignore", WaveConditioningWarning)
         q = structure.waves(omega).node_displacements([j])[..., 0, 0]
     y0_fe = _fe_solve(structure, omega, j)[..., 0]
-    assert np.all(np.abs(q - y0_fe) <= RTOL * np.abs(y0_fe) + 1e-12 * np.abs(y0_fe).max())
+    # Normwise error: relative to the largest nodal displacement at each frequency.  A node
+    # next to a very stiff support moves orders of magnitude less than the rest of the beam, and
+    # no solver (wave or FE) resolves such a component to a relative accuracy of its own.
+    scale = np.abs(_fe_solve(structure, omega, 0)).max(axis=-1)
+    assert np.all(np.abs(q - y0_fe) <= RTOL * scale)
 
 
 @settings(max_examples=30)
