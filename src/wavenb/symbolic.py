@@ -96,32 +96,46 @@ def hermite_shape_functions(dimensionless: bool = False) -> sp.Matrix:
     return sp.Matrix(functions)
 
 
+def integrate_polynomial(integrand: sp.Matrix, var: sp.Symbol, lower: sp.Expr, upper: sp.Expr
+                         ) -> sp.Matrix:
+    """Exact integral of a matrix of polynomials in ``var`` (the shape-function products).
+
+    Equivalent to ``sympy.integrate`` entry by entry, but through ``Poly`` antiderivatives,
+    which is about a hundred times faster for these integrands.
+    """
+    def entry(expr: sp.Expr) -> sp.Expr:
+        antiderivative = sp.Poly(sp.expand(expr), var).integrate()
+        return sp.expand(antiderivative.eval(upper) - antiderivative.eval(lower))
+
+    return integrand.applyfunc(entry)
+
+
 @cache
 def dimensionless_mass_matrix() -> sp.Matrix:
     """``M̂ = ∫₀¹ N Nᵀ dξ`` so that ``M = ρA l D M̂ D`` (eq. 28)."""
     n = hermite_shape_functions(dimensionless=True)
-    return sp.integrate(n * n.T, (xi, 0, 1))
+    return integrate_polynomial(n * n.T, xi, 0, 1)
 
 
 @cache
 def dimensionless_stiffness_matrix() -> sp.Matrix:
     """``K̂ = ∫₀¹ N'' N''ᵀ dξ`` so that ``K = EI(1 + jε)/l³ D K̂ D`` (eq. 29)."""
     b = hermite_shape_functions(dimensionless=True).diff(xi, 2)
-    return sp.integrate(b * b.T, (xi, 0, 1))
+    return integrate_polynomial(b * b.T, xi, 0, 1)
 
 
 @cache
 def mass_matrix() -> sp.Matrix:
     """Consistent mass matrix ``M = ∫ ρA N Nᵀ dx`` of one element, eq. (28)."""
     n = hermite_shape_functions()
-    return sp.integrate(rhoA * n * n.T, (x, 0, l)).applyfunc(sp.factor)
+    return (rhoA * integrate_polynomial(n * n.T, x, 0, l)).applyfunc(sp.factor)
 
 
 @cache
 def stiffness_matrix() -> sp.Matrix:
     """Stiffness ``K = (1 + jε) ∫ EI N'' N''ᵀ dx`` with hysteretic damping, eq. (29)."""
     b = hermite_shape_functions().diff(x, 2)
-    return ((1 + sp.I * eps) * sp.integrate(EI * b * b.T, (x, 0, l))).applyfunc(sp.factor)
+    return ((1 + sp.I * eps) * EI * integrate_polynomial(b * b.T, x, 0, l)).applyfunc(sp.factor)
 
 
 def paper_mass_matrix() -> sp.Matrix:
