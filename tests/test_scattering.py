@@ -122,14 +122,17 @@ def test_lossless_right_end_conserves_propagating_power(reflection) -> None:
     np.testing.assert_allclose(-p_out, p_in, rtol=1e-10)
 
 
-@settings(max_examples=25)
-@given(
+# Strategies shared by the lossless (eps = 0) property tests: beam data and the product kl.
+LOSSLESS_BEAM = dict(
     EI=st.floats(1e3, 1e8),
     rhoA=st.floats(1.0, 1e3),
     length=st.floats(0.05, 2.0),
     kl=st.sampled_from([0.1, 0.6, 1.5, 2.5, 4.5, 6.0]),
-    which=st.sampled_from(["free", "clamped"]),
 )
+
+
+@settings(max_examples=25)
+@given(**LOSSLESS_BEAM, which=st.sampled_from(["free", "clamped"]))
 def test_property_lossless_ends_conserve_power(EI, rhoA, length, kl, which) -> None:
     beam = BeamParameters(EI, rhoA, length, 0.0)
     omega = omega_for_kl(np.array([kl]), beam)
@@ -139,14 +142,7 @@ def test_property_lossless_ends_conserve_power(EI, rhoA, length, kl, which) -> N
 
 
 @settings(max_examples=25)
-@given(
-    EI=st.floats(1e3, 1e8),
-    rhoA=st.floats(1.0, 1e3),
-    length=st.floats(0.05, 2.0),
-    kl=st.sampled_from([0.1, 0.6, 1.5, 2.5, 4.5, 6.0]),
-    k1=st.floats(0.0, 1e7),
-    k2=st.floats(0.0, 1e7),
-)
+@given(**LOSSLESS_BEAM, k1=st.floats(0.0, 1e7), k2=st.floats(0.0, 1e7))
 def test_property_lossless_support_conserves_power(EI, rhoA, length, kl, k1, k2) -> None:
     """Power left of a support (incident + reflected, full states) equals power right of it."""
     beam = BeamParameters(EI, rhoA, length, 0.0)

@@ -46,6 +46,10 @@ def test_oustaloup_error_in_band(alpha):
     A, B, C, D = r.realization()
     assert np.allclose(evaluate_state_space(A, B, C, D, s)[..., 0, 0], r(s), rtol=1e-6)
     assert np.allclose(r.inverse()(s) * r(s), 1.0)
+    # Geometric placement: normalising |R| at the band centre gives the same gain ω_h^α.
+    wc = np.sqrt(r.band[0] * r.band[1])
+    assert r.normalized_at(wc).gain == pytest.approx(r.gain, rel=1e-12)
+    assert abs(r.normalized_at(wc)(1j * wc)) == pytest.approx(wc**alpha, rel=1e-12)
 
 
 def test_rational_plant_matches_wave_data_in_band(rplant):

@@ -10,6 +10,7 @@ Modules follow the paper:
 - :mod:`wavenb.structures` — the multispan beam, wave model and global FE model
 - :mod:`wavenb.fit` — power-law models of the scattering data (eqs. 37–38)
 - :mod:`wavenb.compensator` — the H∞ problem and the analytic design (eqs. 23–27, 39)
+- :mod:`wavenb.rational` — Oustaloup's rational approximation of ``s^α`` (beyond the paper)
 - :mod:`wavenb.continuous` — the continuous Euler–Bernoulli beam, for validation
 - :mod:`wavenb.figures`, :mod:`wavenb.io` — figures and data files
 

@@ -35,14 +35,15 @@ import sympy as sp
 from numpy.typing import ArrayLike, NDArray
 
 from . import symbolic as sym
+from ._validation import check_instance, check_positive_int
 from .element import (
     PAPER_BEAM,
     PAPER_SUPPORT,
     BeamParameters,
     SupportParameters,
-    _lambdify_matrix,
     as_frequencies,
     impedance,
+    lambdify_matrix,
 )
 from .structures import Compensator, WaveModel
 from .waves import WaveDecomposition, decompose
@@ -69,7 +70,7 @@ def _transfer_from_impedance_numeric():
     z = sp.Matrix(4, 4, lambda i, j: symbols[names[i][j]])
     t = sym.transfer_matrix_from_impedance(z)
     args = tuple(symbols[f"z{i}{j}"] for i in range(4) for j in range(i, 4))
-    return _lambdify_matrix(t, args)
+    return lambdify_matrix(t, args)
 
 
 def transfer_from_impedance(Z: ArrayLike) -> NDArray[np.complex128]:
@@ -97,9 +98,7 @@ def transfer_from_impedance(Z: ArrayLike) -> NDArray[np.complex128]:
 
 
 def _check_elements(m: object) -> int:
-    if isinstance(m, bool) or not isinstance(m, (int, np.integer)) or m < 1:
-        raise ValueError(f"the number of elements per cell must be a positive integer, got {m!r}")
-    return int(m)
+    return check_positive_int("the number of elements per cell", m)
 
 
 def _sub_element(span: BeamParameters, m: int) -> BeamParameters:
@@ -171,8 +170,7 @@ class CondensedCell:
     elements: int = 1
 
     def __post_init__(self) -> None:
-        if not isinstance(self.span, BeamParameters):
-            raise ValueError("span must be a BeamParameters")
+        check_instance("span", self.span, BeamParameters)
         object.__setattr__(self, "elements", _check_elements(self.elements))
 
     @property
@@ -220,14 +218,9 @@ class CellChain:
     support: SupportParameters = field(default=PAPER_SUPPORT)
 
     def __post_init__(self) -> None:
-        n = self.n_spans
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-            raise ValueError(f"n_spans must be a positive integer, got {n!r}")
-        object.__setattr__(self, "n_spans", int(n))
-        if not isinstance(self.cell, CondensedCell):
-            raise ValueError("cell must be a CondensedCell")
-        if not isinstance(self.support, SupportParameters):
-            raise ValueError("support must be a SupportParameters")
+        object.__setattr__(self, "n_spans", check_positive_int("n_spans", self.n_spans))
+        check_instance("cell", self.cell, CondensedCell)
+        check_instance("support", self.support, SupportParameters)
 
     @property
     def beam(self) -> BeamParameters:

@@ -42,6 +42,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._validation import check_finite, check_finite_array
 from .fit import PowerLaw
 
 __all__ = [
@@ -82,25 +83,6 @@ __all__ = [
 
 Weight = ArrayLike | Callable[[NDArray[np.complex128]], ArrayLike] | None
 Compensator = ArrayLike | Callable[[NDArray[np.complex128]], ArrayLike]
-
-
-def _finite(name: str, value: ArrayLike) -> NDArray:
-    arr = np.asarray(value)
-    if arr.dtype.kind not in "biufc":
-        raise ValueError(f"{name} must be numeric, got dtype {arr.dtype}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite")
-    return arr
-
-
-def _finite_scalar(name: str, value: float) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
-    if not np.isfinite(x):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return x
 
 
 PAPER_VALUES: dict[str, Any] = {
@@ -171,8 +153,8 @@ def _power_law_from(data: Any, name: str) -> PowerLaw:
         term = PowerLaw.from_json(dict(data))
     else:
         raise ValueError(f"{name}: expected a {{'coefficient', 'exponent'}} entry, got {data!r}")
-    _finite_scalar(f"{name}.coefficient", term.coefficient)
-    _finite_scalar(f"{name}.exponent", term.exponent)
+    check_finite(f"{name}.coefficient", term.coefficient)
+    check_finite(f"{name}.exponent", term.exponent)
     return term
 
 
@@ -267,9 +249,9 @@ class FittedModel:
         """
         if exponent is None:
             exponent = round(-2.0 * self.G.exponent) / 2.0
-        a = _finite_scalar("exponent", exponent)
-        tol = _finite_scalar("tol", tol)
-        f_ref = _finite_scalar("f_ref_hz", f_ref_hz)
+        a = check_finite("exponent", exponent)
+        tol = check_finite("tol", tol)
+        f_ref = check_finite("f_ref_hz", f_ref_hz)
         s_ref = 2j * np.pi * f_ref
         dropped: list[DroppedTerm] = []
 
@@ -327,8 +309,8 @@ class FittedModel:
 
 def power_weight(w: float, exponent: float) -> Callable[[NDArray[np.complex128]], NDArray]:
     """A scalar weight ``W(s) = w s^exponent`` (e.g. ``W2 = w s^{−3/2}``), principal branch."""
-    w = _finite_scalar("w", w)
-    exponent = _finite_scalar("exponent", exponent)
+    w = check_finite("w", w)
+    exponent = check_finite("exponent", exponent)
 
     def W(s: NDArray[np.complex128]) -> NDArray[np.complex128]:
         return w * np.power(np.asarray(s, dtype=complex), exponent)
@@ -341,7 +323,7 @@ def _as_matrix_response(name: str, value: Any, s: NDArray, rows: int | None, col
     """Evaluate a weight/compensator (callable of s, scalar, matrix or per-frequency array)."""
     if callable(value):
         value = value(s)
-    arr = np.asarray(_finite(name, value), dtype=complex)
+    arr = np.asarray(check_finite_array(name, value), dtype=complex)
     nf = s.shape[0]
     if arr.ndim == 0:
         arr = arr * np.ones((nf, 1, 1))
@@ -400,18 +382,18 @@ def closed_loop_map(S_tilde: ArrayLike, V: ArrayLike, J: ArrayLike, G: ArrayLike
     -------
     ndarray, (n_freq, k1 + k2, p)
     """
-    S_t = np.asarray(_finite("S_tilde", S_tilde), dtype=complex)
-    V = np.asarray(_finite("V", V), dtype=complex)
-    J = np.asarray(_finite("J", J), dtype=complex)
-    G = np.asarray(_finite("G", G), dtype=complex)
-    P = np.asarray(_finite("P", P), dtype=complex)
+    S_t = np.asarray(check_finite_array("S_tilde", S_tilde), dtype=complex)
+    V = np.asarray(check_finite_array("V", V), dtype=complex)
+    J = np.asarray(check_finite_array("J", J), dtype=complex)
+    G = np.asarray(check_finite_array("G", G), dtype=complex)
+    P = np.asarray(check_finite_array("P", P), dtype=complex)
     p, m, r = S_t.shape[-1], V.shape[-1], J.shape[-2]
     if (S_t.shape[-2:] != (p, p) or V.shape[-2] != p or J.shape[-1] != p
             or G.shape[-2:] != (r, m) or P.shape[-2:] != (m, r)):
         raise ValueError("inconsistent shapes: need S̃ (p,p), V (p,m), J (r,p), G (r,m), P (m,r); "
                          f"got {S_t.shape}, {V.shape}, {J.shape}, {G.shape}, {P.shape}")
-    W1 = np.eye(p) if W1 is None else np.asarray(_finite("W1", W1), dtype=complex)
-    W2 = np.zeros((m, m)) if W2 is None else np.asarray(_finite("W2", W2), dtype=complex)
+    W1 = np.eye(p) if W1 is None else np.asarray(check_finite_array("W1", W1), dtype=complex)
+    W2 = np.zeros((m, m)) if W2 is None else np.asarray(check_finite_array("W2", W2), dtype=complex)
     if W1.shape[-1] != p or W2.shape[-1] != m:
         raise ValueError(f"W1 must have {p} columns and W2 {m}; got {W1.shape}, {W2.shape}")
     loop = np.linalg.solve(np.eye(r) - G @ P, J)  # y per unit ã
@@ -449,13 +431,13 @@ class GeneralizedPlant:
     W2: NDArray[np.complex128] = field(default=None)  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
-        s = np.atleast_1d(np.asarray(_finite("s", self.s), dtype=complex))
+        s = np.atleast_1d(np.asarray(check_finite_array("s", self.s), dtype=complex))
         if s.ndim != 1:
             raise ValueError("s must be one-dimensional")
         nf = s.shape[0]
         arrays = {}
         for name in ("S_tilde", "V", "J", "G"):
-            arr = np.asarray(_finite(name, getattr(self, name)), dtype=complex)
+            arr = np.asarray(check_finite_array(name, getattr(self, name)), dtype=complex)
             if arr.ndim == 2:
                 arr = np.broadcast_to(arr, (nf,) + arr.shape)
             if arr.ndim != 3 or arr.shape[0] != nf:
@@ -501,7 +483,7 @@ class GeneralizedPlant:
 
 def sigma_max(D: ArrayLike) -> NDArray[np.float64]:
     """Largest singular value ``σ̄(D(jω))`` per frequency, shape ``(n_freq,)``."""
-    D = np.asarray(_finite("D", D))
+    D = np.asarray(check_finite_array("D", D))
     return np.linalg.svd(D, compute_uv=False)[..., 0]
 
 
@@ -577,7 +559,7 @@ def constant_closed_loop(model: ConstantLoopModel, gain: float, W1: ArrayLike | 
 
     ``D = [W1 (S0 + μ v j0ᵀ); w2 μ j0ᵀ]`` with ``μ = g / (1 − γ g)``.
     """
-    g = _finite_scalar("gain", gain)
+    g = check_finite("gain", gain)
     den = 1.0 - model.gamma * g
     if den == 0.0:
         raise ValueError("1 − γ g = 0: the loop is singular at this gain")
@@ -599,7 +581,7 @@ def propagating_reflection(S_tilde: ArrayLike) -> NDArray[np.complex128]:
     """
     from .waves import Q_TILDE, Q_TILDE_INV
 
-    S = np.asarray(_finite("S_tilde", S_tilde), dtype=complex)
+    S = np.asarray(check_finite_array("S_tilde", S_tilde), dtype=complex)
     return (Q_TILDE @ S @ Q_TILDE_INV)[..., 0, 0]
 
 
@@ -642,10 +624,10 @@ def analytic_design(model: FittedModel | ConstantLoopModel, criterion: str = "fr
     if criterion not in CRITERIA:
         raise ValueError(f"criterion must be one of {sorted(CRITERIA)}, got {criterion!r}")
     cm = model.frequency_independent() if isinstance(model, FittedModel) else model
-    W1a = np.eye(2) if W1 is None else np.asarray(_finite("W1", W1), dtype=float)
+    W1a = np.eye(2) if W1 is None else np.asarray(check_finite_array("W1", W1), dtype=float)
     if W1a.shape != (2, 2):
         raise ValueError(f"W1 must be 2×2, got {W1a.shape}")
-    w2 = _finite_scalar("w2", w2)
+    w2 = check_finite("w2", w2)
     if not np.any(np.outer(cm.v, cm.j0)):
         raise ValueError("v j0ᵀ = 0: the compensator does not act on the scattering")
     gamma = cm.gamma
@@ -696,7 +678,7 @@ def actuator_power(P: Compensator, omega: ArrayLike) -> NDArray[np.float64]:
     ``Π = ½ Re(u · conj(jω y)) = ½ |y|² Re(P(jω) · (−jω))``.  For ``P = g s^{3/2}``,
     ``Π / |y|² = g ω^{5/2} / (2√2)``: ``g < 0`` extracts power from the beam.
     """
-    omega = np.asarray(_finite("omega", omega), dtype=float)
+    omega = np.asarray(check_finite_array("omega", omega), dtype=float)
     s = 1j * omega.ravel()
     p = evaluate_compensator(P, s)[:, 0, 0].reshape(omega.shape)
     return 0.5 * np.real(p * np.conj(1j * omega))
@@ -709,8 +691,8 @@ def scan_gain(plant: GeneralizedPlant, gains: ArrayLike, exponent: float = 1.5,
     ``rows`` selects rows of ``D`` (e.g. ``[0]`` for the reflected ``b̃₁`` only, the same as
     ``W1 = diag(1, 0)``).  Batched over gains and frequencies.
     """
-    g = np.atleast_1d(np.asarray(_finite("gains", gains), dtype=float))
-    exponent = _finite_scalar("exponent", exponent)
+    g = np.atleast_1d(np.asarray(check_finite_array("gains", gains), dtype=float))
+    exponent = check_finite("exponent", exponent)
     base = np.power(plant.s, exponent)
     P = g[:, None, None, None] * base[None, :, None, None]
     D = closed_loop_map(plant.S_tilde[None], plant.V[None], plant.J[None], plant.G[None], P,
@@ -734,7 +716,7 @@ def weight_for_gain(model: FittedModel | ConstantLoopModel, target_gain: float,
     """
     from scipy.optimize import brentq
 
-    target = _finite_scalar("target_gain", target_gain)
+    target = check_finite("target_gain", target_gain)
     cm = model.frequency_independent() if isinstance(model, FittedModel) else model
 
     def h(logw: float) -> float:
@@ -864,9 +846,9 @@ def refine_peaks(response: Callable[[NDArray[np.float64]], ArrayLike], f_guess: 
     f_peak, h_peak : ndarray
         Peak frequencies (Hz) and ``|H|`` there.
     """
-    f0 = np.atleast_1d(np.asarray(_finite("f_guess", f_guess), dtype=float))
-    delta = np.broadcast_to(np.asarray(_finite("rel_halfwidth", rel_halfwidth), dtype=float),
-                            f0.shape)
+    f0 = np.atleast_1d(np.asarray(check_finite_array("f_guess", f_guess), dtype=float))
+    delta = np.broadcast_to(
+        np.asarray(check_finite_array("rel_halfwidth", rel_halfwidth), dtype=float), f0.shape)
     if np.any(f0 <= 0) or np.any(delta <= 0) or np.any(delta >= 1):
         raise ValueError("need f_guess > 0 and 0 < rel_halfwidth < 1")
 
@@ -894,7 +876,7 @@ def refine_peaks(response: Callable[[NDArray[np.float64]], ArrayLike], f_guess: 
 
 def grid_local_maxima(H: ArrayLike) -> NDArray[np.intp]:
     """Indices of strict interior local maxima of ``|H|`` on a grid."""
-    m = np.abs(np.asarray(_finite("H", H)))
+    m = np.abs(np.asarray(check_finite_array("H", H)))
     return np.flatnonzero((m[1:-1] > m[:-2]) & (m[1:-1] > m[2:])) + 1
 
 
@@ -908,13 +890,14 @@ def resonance_grid(f_min: float, f_max: float, n_log: int, peaks: ArrayLike,
     (``w = rel_width``, e.g. the loss factor: the half-power bandwidth of a hysteretic mode
     is ``≈ ε f_n``).  The result is ascending and unique, restricted to ``[f_min, f_max]``.
     """
-    f_min = _finite_scalar("f_min", f_min)
-    f_max = _finite_scalar("f_max", f_max)
+    f_min = check_finite("f_min", f_min)
+    f_max = check_finite("f_max", f_max)
     if not 0 < f_min < f_max or int(n_log) != n_log or n_log < 2:
         raise ValueError("need 0 < f_min < f_max and an integer n_log >= 2")
-    peaks = np.atleast_1d(np.asarray(_finite("peaks", peaks), dtype=float))
-    w = np.broadcast_to(np.asarray(_finite("rel_width", rel_width), dtype=float), peaks.shape)
-    k = np.asarray(_finite("offsets", offsets), dtype=float)
+    peaks = np.atleast_1d(np.asarray(check_finite_array("peaks", peaks), dtype=float))
+    w = np.broadcast_to(np.asarray(check_finite_array("rel_width", rel_width), dtype=float),
+                        peaks.shape)
+    k = np.asarray(check_finite_array("offsets", offsets), dtype=float)
     base = np.logspace(np.log10(f_min), np.log10(f_max), int(n_log))
     base[0], base[-1] = f_min, f_max
     near = peaks[:, None] * (1 + np.concatenate([-k, k])[None, :] * w[:, None])
@@ -984,15 +967,15 @@ def fit_mode(f: ArrayLike, H: ArrayLike, band: tuple[float, float], f_target: fl
     ValueError
         Bad arguments, too few samples, or no complex pole pair in the fit.
     """
-    f = np.asarray(_finite("f", f), dtype=float)
-    H = np.asarray(_finite("H", H), dtype=complex)
+    f = np.asarray(check_finite_array("f", f), dtype=float)
+    H = np.asarray(check_finite_array("H", H), dtype=complex)
     if f.shape != H.shape or f.ndim != 1:
         raise ValueError("f and H must be 1-D arrays of the same length")
     if int(order) != order or order < 2 or order % 2:
         raise ValueError(f"order must be an even integer >= 2, got {order!r}")
     order = int(order)
-    lo, hi = (_finite_scalar("band", x) for x in band)
-    f_target = _finite_scalar("f_target", f_target)
+    lo, hi = (check_finite("band", x) for x in band)
+    f_target = check_finite("f_target", f_target)
     sel = (f >= lo) & (f <= hi)
     if np.count_nonzero(sel) < 2 * order + 2:
         raise ValueError(f"band {band!r} holds {np.count_nonzero(sel)} samples, "
@@ -1028,8 +1011,8 @@ def identify_modes(response: Callable[[NDArray[np.float64]], ArrayLike], f_peaks
 
     The response is evaluated once for all windows (one vectorised call).
     """
-    fp = np.atleast_1d(np.asarray(_finite("f_peaks", f_peaks), dtype=float))
-    rel_window = _finite_scalar("rel_window", rel_window)
+    fp = np.atleast_1d(np.asarray(check_finite_array("f_peaks", f_peaks), dtype=float))
+    rel_window = check_finite("rel_window", rel_window)
     if not 0 < rel_window < 1:
         raise ValueError("rel_window must lie in (0, 1)")
     x = np.linspace(-rel_window, rel_window, int(n_points))
@@ -1045,8 +1028,8 @@ def half_power_damping(f: ArrayLike, H: ArrayLike, f_peak: float, h_peak: float)
     ``f1 < f_peak < f2`` are where ``|H|`` first falls to ``h_peak / √2`` on either side
     (log-linear interpolation on the grid).  Returns ``nan`` if a side never falls that low.
     """
-    f = np.asarray(_finite("f", f), dtype=float)
-    m = np.abs(np.asarray(_finite("H", H)))
+    f = np.asarray(check_finite_array("f", f), dtype=float)
+    m = np.abs(np.asarray(check_finite_array("H", H)))
     target = float(h_peak) / np.sqrt(2.0)
     ip = int(np.searchsorted(f, f_peak))
     below = np.flatnonzero(m[:ip] < target)
@@ -1087,10 +1070,10 @@ class PeakReduction:
 def peak_reductions(f: ArrayLike, H_open: ArrayLike, H_closed: ArrayLike,
                     f_peaks: ArrayLike) -> list[PeakReduction]:
     """Peak reduction in dB at each open-loop resonance ``f_peaks`` (grid must contain them)."""
-    f = np.asarray(_finite("f", f), dtype=float)
-    mo = np.abs(np.asarray(_finite("H_open", H_open)))
-    mc = np.abs(np.asarray(_finite("H_closed", H_closed)))
-    fp = np.atleast_1d(np.asarray(_finite("f_peaks", f_peaks), dtype=float))
+    f = np.asarray(check_finite_array("f", f), dtype=float)
+    mo = np.abs(np.asarray(check_finite_array("H_open", H_open)))
+    mc = np.abs(np.asarray(check_finite_array("H_closed", H_closed)))
+    fp = np.atleast_1d(np.asarray(check_finite_array("f_peaks", f_peaks), dtype=float))
     idx = np.searchsorted(f, fp)
     if np.any(idx >= f.size) or not np.allclose(f[np.minimum(idx, f.size - 1)], fp,
                                                 rtol=1e-15, atol=0):

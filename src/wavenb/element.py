@@ -9,7 +9,7 @@ The state ordering is ``[y, θ, V, M]`` (see :mod:`wavenb.symbolic`).
 
 from __future__ import annotations
 
-import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
 
@@ -18,6 +18,7 @@ import sympy as sp
 from numpy.typing import ArrayLike, NDArray
 
 from . import symbolic as sym
+from ._validation import check_nonnegative, check_positive
 
 __all__ = [
     "BeamParameters",
@@ -34,33 +35,8 @@ __all__ = [
     "transfer_matrix",
     "transfer_matrix_laplace",
     "support_transfer_matrix",
+    "lambdify_matrix",
 ]
-
-
-def _check_finite(name: str, value: float) -> float:
-    if isinstance(value, (bool, np.bool_, str, bytes)):
-        raise ValueError(f"{name} must be a real number, got {value!r}")
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return value
-
-
-def _check_positive(name: str, value: float) -> float:
-    value = _check_finite(name, value)
-    if value <= 0.0:
-        raise ValueError(f"{name} must be positive, got {value!r}")
-    return value
-
-
-def _check_nonnegative(name: str, value: float) -> float:
-    value = _check_finite(name, value)
-    if value < 0.0:
-        raise ValueError(f"{name} must be non-negative, got {value!r}")
-    return value
 
 
 @dataclass(frozen=True)
@@ -85,10 +61,10 @@ class BeamParameters:
     eps: float = 1.0e-7
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "EI", _check_positive("EI", self.EI))
-        object.__setattr__(self, "rhoA", _check_positive("rhoA", self.rhoA))
-        object.__setattr__(self, "length", _check_positive("length", self.length))
-        object.__setattr__(self, "eps", _check_nonnegative("eps", self.eps))
+        object.__setattr__(self, "EI", check_positive("EI", self.EI))
+        object.__setattr__(self, "rhoA", check_positive("rhoA", self.rhoA))
+        object.__setattr__(self, "length", check_positive("length", self.length))
+        object.__setattr__(self, "eps", check_nonnegative("eps", self.eps))
 
     @property
     def complex_rigidity(self) -> complex:
@@ -109,8 +85,8 @@ class SupportParameters:
     k2: float = 1.0e5
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "k1", _check_nonnegative("k1", self.k1))
-        object.__setattr__(self, "k2", _check_nonnegative("k2", self.k2))
+        object.__setattr__(self, "k1", check_nonnegative("k1", self.k1))
+        object.__setattr__(self, "k2", check_nonnegative("k2", self.k2))
 
 
 PAPER_BEAM = BeamParameters()
@@ -147,8 +123,24 @@ def as_frequencies(omega: ArrayLike, name: str = "omega", allow_zero: bool = Fal
     return arr
 
 
-def _lambdify_matrix(expr: sp.Matrix, args: tuple[sp.Symbol, ...]):
-    """Lambdify a matrix entry by entry, returning a function that broadcasts to (..., n, m)."""
+def lambdify_matrix(expr: sp.Matrix, args: tuple[sp.Symbol, ...]
+                    ) -> Callable[..., NDArray[np.complex128]]:
+    """Numeric, batched version of a sympy matrix (how every matrix of this module is built).
+
+    Parameters
+    ----------
+    expr : sympy.Matrix
+        ``n × m`` matrix expression in the symbols ``args``.
+    args : tuple of sympy.Symbol
+        The arguments, in call order.
+
+    Returns
+    -------
+    callable
+        ``f(*values)`` evaluating every entry (lambdified with common-subexpression
+        elimination); the values broadcast against each other and the result has shape
+        ``(*broadcast_shape, n, m)``, complex.
+    """
     rows, cols = expr.shape
     funcs = [[sp.lambdify(args, expr[i, j], modules="numpy", cse=True) for j in range(cols)]
              for i in range(rows)]
@@ -168,10 +160,10 @@ def _lambdify_matrix(expr: sp.Matrix, args: tuple[sp.Symbol, ...]):
 def _numeric():
     s = sym
     return {
-        "M": _lambdify_matrix(s.mass_matrix(), (s.l, s.rhoA)),
-        "K": _lambdify_matrix(s.stiffness_matrix(), (s.l, s.EI, s.eps)),
-        "T_hat": _lambdify_matrix(s.dimensionless_transfer_matrix(), (s.mu,)),
-        "F": _lambdify_matrix(s.support_transfer_matrix(), (s.k1, s.k2)),
+        "M": lambdify_matrix(s.mass_matrix(), (s.l, s.rhoA)),
+        "K": lambdify_matrix(s.stiffness_matrix(), (s.l, s.EI, s.eps)),
+        "T_hat": lambdify_matrix(s.dimensionless_transfer_matrix(), (s.mu,)),
+        "F": lambdify_matrix(s.support_transfer_matrix(), (s.k1, s.k2)),
     }
 
 
@@ -182,7 +174,7 @@ def mass_matrix(beam: BeamParameters) -> NDArray[np.float64]:
 
 def stiffness_matrix(beam: BeamParameters, eps: float | None = None) -> NDArray[np.complex128]:
     """Hysteretic stiffness ``K (1 + jε)`` of one element, eq. (29), shape ``(4, 4)``."""
-    eps = beam.eps if eps is None else _check_nonnegative("eps", eps)
+    eps = beam.eps if eps is None else check_nonnegative("eps", eps)
     return _numeric()["K"](beam.length, beam.EI, eps)
 
 

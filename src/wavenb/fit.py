@@ -18,6 +18,8 @@ from typing import Any, Literal
 import numpy as np
 import numpy.typing as npt
 
+from ._validation import check_finite, check_nonnegative
+
 __all__ = [
     "PowerLaw",
     "PowerLawFit",
@@ -177,8 +179,7 @@ def _validate(
 def _check_options(weighting: str, zero_atol: float) -> None:
     if weighting not in ("relative", "absolute"):
         raise ValueError(f"weighting must be 'relative' or 'absolute', got {weighting!r}")
-    if not (np.isfinite(zero_atol) and zero_atol >= 0):
-        raise ValueError(f"zero_atol must be finite and >= 0, got {zero_atol!r}")
+    check_nonnegative("zero_atol", zero_atol)
 
 
 def _fit_one(
@@ -342,8 +343,7 @@ def round_exponent(alpha: float, denominator: int = 2) -> tuple[float, float]:
     """
     if int(denominator) != denominator or denominator < 1:
         raise ValueError(f"denominator must be a positive integer, got {denominator!r}")
-    if not np.isfinite(alpha):
-        raise ValueError(f"alpha must be finite, got {alpha!r}")
+    check_finite("alpha", alpha)
     nearest = round(float(alpha) * denominator) / denominator
     return float(nearest), float(abs(float(alpha) - nearest))
 
@@ -369,8 +369,7 @@ def fit_coefficient(
     half). Same weighting as step 2 of :func:`fit_power_law`.
     """
     _check_options(weighting, 0.0)
-    if not np.isfinite(exponent):
-        raise ValueError(f"exponent must be finite, got {exponent!r}")
+    check_finite("exponent", exponent)
     omega, H, _, mask = _validate(omega, H, band_hz)
     w, h = omega[mask], H[mask]
     nz = np.abs(h) > 0

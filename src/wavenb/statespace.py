@@ -16,7 +16,8 @@ the wave model (eqs. 28–29) and the same supports (eq. 30):
   ``C = a M + b K_e`` matched to the modal loss ``ε/2`` at two frequencies.
 * :func:`beam_state_space` realises ``(s² M + s C + K) q = e_0 u`` with ``x = [q, q̇]``.
 * :func:`oustaloup` is Oustaloup's recursive approximation of ``s^ν`` (``|ν| < 1``) on a band
-  ``[ω_b, ω_h]``: interlaced real zeros and poles, hence proper, stable and minimum phase.
+  ``[ω_b, ω_h]``: interlaced real zeros and poles, hence proper, stable and minimum phase
+  (:func:`wavenb.rational.oustaloup`, the implementation shared with :mod:`wavenb.synthesis`).
 * :func:`fractional_compensator_state_space` approximates ``P(s) = g s^α`` (eq. 39,
   ``α = 3/2``) by ``g · R(s) · (s ω_f/(s + ω_f))^m`` with ``m = ⌊α⌋`` and ``R ≈ s^{α−m}``;
   the first-order roll-off at ``ω_f`` makes the integer part proper.
@@ -40,7 +41,10 @@ import sympy as sp
 from numpy.typing import ArrayLike, NDArray
 
 from . import symbolic as sym
+from ._validation import check_nonnegative, check_positive
 from .element import mass_matrix, stiffness_matrix
+from .rational import RationalApproximation, cascade
+from .rational import oustaloup as _oustaloup
 from .structures import MultiSpanBeam
 
 __all__ = [
@@ -50,7 +54,6 @@ __all__ = [
     "undamped_frequencies",
     "receptance",
     "beam_state_space",
-    "OustaloupApproximation",
     "oustaloup",
     "FractionalApproximation",
     "fractional_approximation",
@@ -145,9 +148,7 @@ def viscous_damping(fe: FEMatrices, omega_ref: float | tuple[float, float],
         Symmetric positive semi-definite ``C``.
     """
     if kind == "stiffness":
-        w = float(omega_ref)  # type: ignore[arg-type]
-        if not np.isfinite(w) or w <= 0:
-            raise ValueError(f"omega_ref must be positive, got {omega_ref!r}")
+        w = check_positive("omega_ref", omega_ref)  # type: ignore[arg-type]
         return (fe.eps / w) * fe.element_stiffness
     if kind == "rayleigh":
         w1, w2 = (float(w) for w in omega_ref)  # type: ignore[union-attr]
@@ -223,80 +224,25 @@ def beam_state_space(fe: FEMatrices, damping: NDArray[np.float64],
 # --------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class OustaloupApproximation:
-    """``R(s) = k ∏ (s + z_i)/(s + p_i) ≈ s^ν`` on ``[ω_b, ω_h]``.
-
-    Attributes
-    ----------
-    nu : float
-        The exponent ``ν``, ``|ν| < 1``.
-    band : (float, float)
-        ``(ω_b, ω_h)`` in rad/s.
-    zeros, poles : ndarray
-        Positive corner frequencies; the transfer function has zeros at ``−zeros`` and poles at
-        ``−poles``.
-    gain : float
-        ``k``, chosen so that ``|R(jω_c)| = ω_c^ν`` at the band's geometric centre.
-    """
-
-    nu: float
-    band: tuple[float, float]
-    zeros: NDArray[np.float64]
-    poles: NDArray[np.float64]
-    gain: float
-
-    def __call__(self, s: ArrayLike) -> NDArray[np.complex128]:
-        """Evaluate ``R(s)`` (any shape)."""
-        s = np.asarray(s, dtype=complex)[..., None]
-        return self.gain * np.prod((s + self.zeros) / (s + self.poles), axis=-1)
-
-    def is_interlaced(self) -> bool:
-        """Real zeros and poles strictly alternate along the negative axis.
-
-        For ``ν > 0`` (zero first) the function is then an RL-type driving-point impedance,
-        hence positive real; for ``ν < 0`` an RC-type one.  Either way it is stable and
-        minimum phase.
-        """
-        first, second = (self.zeros, self.poles) if self.nu >= 0 else (self.poles, self.zeros)
-        seq = np.empty(2 * first.size)
-        seq[0::2], seq[1::2] = first, second
-        return bool(np.all(seq > 0) and np.all(np.diff(seq) > 0))
-
-    def state_space(self) -> control.StateSpace:
-        """Cascade of first-order sections ``(s+z)/(s+p) = 1 + (z−p)/(s+p)`` (well conditioned)."""
-        sections = [(-p, 1.0, z - p, 1.0) for z, p in zip(self.zeros, self.poles, strict=True)]
-        a, b, c, d = _cascade(sections)
-        return control.ss(a, b * self.gain, c, d * self.gain, name="oustaloup")
-
-
 def oustaloup(nu: float, omega_low: float, omega_high: float, n_pairs: int
-              ) -> OustaloupApproximation:
-    """Oustaloup's recursive approximation of ``s^ν`` on ``[ω_b, ω_h]`` (rad/s).
+              ) -> RationalApproximation:
+    """Oustaloup's approximation of ``s^ν``, ``0 < |ν| < 1``, on ``[ω_b, ω_h]`` (rad/s).
 
-    ``n_pairs`` zero/pole pairs, geometrically spaced: for ``k = 0 … n−1``
-    ``z_k = ω_b r^{(k + ½ − ν/2)/n}``, ``p_k = ω_b r^{(k + ½ + ν/2)/n}`` with
-    ``r = ω_h/ω_b``.  The phase ripples around ``νπ/2`` inside the band and goes to 0 outside
-    it (``R`` is biproper: it rolls off to constants ``R(0)`` and ``R(∞)``).  The approximation
-    is accurate only well inside the band; use a band a decade or more wider than the
-    frequencies that matter.
+    :func:`wavenb.rational.oustaloup` with ``n_pairs`` zero/pole pairs, restricted to
+    ``|ν| < 1``, where the corners interlace (:meth:`RationalApproximation.is_interlaced`).
+    For ``k = 0 … n−1``: ``z_k = ω_b r^{(k + ½ − ν/2)/n}``, ``p_k = ω_b r^{(k + ½ + ν/2)/n}``
+    with ``r = ω_h/ω_b``.  The phase ripples around ``νπ/2`` inside the band and goes to 0
+    outside it (``R`` is biproper: it rolls off to constants ``R(0)`` and ``R(∞)``).  The
+    approximation is accurate only well inside the band; use a band a decade or more wider
+    than the frequencies that matter.
     """
     nu = float(nu)
     if not -1.0 < nu < 1.0:
         raise ValueError(f"nu must be in (-1, 1), got {nu!r}")
-    if not (0 < omega_low < omega_high and np.isfinite(omega_high)):
-        raise ValueError("need 0 < omega_low < omega_high")
-    if int(n_pairs) < 1:
-        raise ValueError("n_pairs must be at least 1")
-    n = int(n_pairs)
-    r = omega_high / omega_low
-    k = np.arange(n)
-    zeros = omega_low * r ** ((k + 0.5 - nu / 2) / n)
-    poles = omega_low * r ** ((k + 0.5 + nu / 2) / n)
-    wc = np.sqrt(omega_low * omega_high)
-    unit = np.abs(np.prod((1j * wc + zeros) / (1j * wc + poles)))
-    return OustaloupApproximation(nu, (float(omega_low), float(omega_high)), zeros, poles,
-                                  float(wc**nu / unit))
+    # Gain normalised numerically at the centre (equal to ω_h^ν up to round-off); this
+    # evaluation is the one the stored stability results were computed with.
+    return _oustaloup(nu, (omega_low, omega_high), n_pairs).normalized_at(
+        np.sqrt(float(omega_low) * float(omega_high)))
 
 
 @dataclass(frozen=True)
@@ -309,7 +255,7 @@ class FractionalApproximation:
         ``g``.
     exponent : float
         ``α = m + ν``, ``m = ⌊α⌋ ≥ 0``.
-    fractional : OustaloupApproximation or None
+    fractional : RationalApproximation or None
         ``R ≈ s^ν`` (``None`` when ``ν = 0``).
     rolloff : float
         ``ω_f`` (rad/s) of the first-order roll-off applied to each integer power of ``s``.
@@ -317,7 +263,7 @@ class FractionalApproximation:
 
     gain: float
     exponent: float
-    fractional: OustaloupApproximation | None
+    fractional: RationalApproximation | None
     rolloff: float
 
     @property
@@ -365,12 +311,12 @@ class FractionalApproximation:
         g = self.gain
         if self.fractional is not None:
             f = self.fractional
-            sections += [(-p, 1.0, z - p, 1.0) for z, p in zip(f.zeros, f.poles, strict=True)]
+            sections += f.sections()
             g = g * f.gain
         if not sections:
             a, b, c, d = np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1))
         else:
-            a, b, c, d = _cascade(sections)
+            a, b, c, d = cascade(sections)
         return control.ss(a, b, g * c, g * d, inputs=[name], outputs=["u"], name="compensator")
 
 
@@ -384,15 +330,11 @@ def fractional_approximation(gain: float, exponent: float = 1.5,
     edge) keep ``P̂`` within a fraction of a percent and a fraction of a degree of
     ``g s^{3/2}`` over 1 Hz – 10 kHz (checked in ``tests/test_statespace.py``).
     """
-    exponent = float(exponent)
-    if not (np.isfinite(exponent) and exponent >= 0):
-        raise ValueError(f"exponent must be finite and non-negative, got {exponent!r}")
+    exponent = check_nonnegative("exponent", exponent)
     m = int(np.floor(exponent))
     nu = exponent - m
     frac = oustaloup(nu, band[0], band[1], n_pairs) if nu > 0 else None
-    wf = float(band[1] if rolloff is None else rolloff)
-    if not (np.isfinite(wf) and wf > 0):
-        raise ValueError("rolloff must be positive")
+    wf = check_positive("rolloff", band[1] if rolloff is None else rolloff)
     return FractionalApproximation(float(gain), exponent, frac, wf)
 
 
@@ -405,26 +347,6 @@ def fractional_compensator_state_space(gain: float, exponent: float = 1.5,
     """Realisation of :func:`fractional_approximation` (input ``v0`` or ``y0``, output ``u``)."""
     approx = fractional_approximation(gain, exponent, band, n_pairs, rolloff)
     return approx.state_space(feedback)
-
-
-def _cascade(sections):
-    """Series connection of SISO sections ``(a, b, c, d)`` (scalars), first section first."""
-    n = len(sections)
-    a = np.zeros((n, n))
-    b = np.zeros((n, 1))
-    c = np.zeros((1, n))
-    d_total = 1.0
-    for i, (ai, bi, _ci, di) in enumerate(sections):
-        # x_i' = a_i x_i + b_i w_{i-1},  w_i = c_i x_i + d_i w_{i-1},  w_{-1} = input.
-        # w_{i-1} = sum_j c_j (prod_{k=j+1}^{i-1} d_k) x_j + (prod_{k<i} d_k) input
-        a[i, i] = ai
-        for j in range(i):
-            a[i, j] = bi * sections[j][2] * np.prod([sections[k][3] for k in range(j + 1, i)])
-        b[i, 0] = bi * d_total
-        d_total *= di
-    for j in range(n):
-        c[0, j] = sections[j][2] * np.prod([sections[k][3] for k in range(j + 1, n)])
-    return a, b, c, np.array([[d_total]])
 
 
 # --------------------------------------------------------------------------------------------

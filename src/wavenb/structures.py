@@ -12,11 +12,17 @@ clamped.
 - reflection at the clamped end,
 - the actuator end by ``S0``, ``V0`` (eqs. 33–34).
 
-Reflection matrices are combined recursively from the clamped end towards node 0 (a Riccati
-recursion, every quantity bounded by the passivity of the structure), so the result stays
-accurate for long chains and high frequencies where the plain transfer-matrix product
-overflows.  Nothing ``(nf, N, …)``-sized is stored unless responses at interior nodes are
-requested.
+The free-end receptance needs only the reflection ``R_0`` seen at node 0.  One repeating
+cell (a support followed by an element) is a wave two-port (reflections and transmissions
+from both sides); the chain ``Ẽ ⋆ cell^{⋆(N−1)}`` is formed by repeated squaring with the
+Redheffer star product ``⋆`` and closed by the clamped-end reflection, so the cost grows
+like ``log N`` (:meth:`WaveModel.reflections`).  Every star product combines bounded
+(passive) reflections and transmissions, so the result stays accurate for long chains and
+high frequencies where the plain transfer-matrix product overflows.  Responses at interior
+nodes (:meth:`WaveModel.node_displacements`) instead walk the chain node by node from the
+clamped end towards node 0 (a Riccati recursion, cost linear in ``N``), keeping the
+reflection and support transmission at every node; nothing ``(nf, N, …)``-sized is stored
+otherwise.
 
 :func:`fe_receptance` solves the assembled global FE model, used only to validate.
 """
@@ -30,6 +36,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._validation import check_finite, check_instance, check_positive_int
 from .element import (
     PAPER_BEAM,
     PAPER_SUPPORT,
@@ -60,11 +67,8 @@ Compensator = Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
 
 def fractional_compensator(gain: float, exponent: float = 1.5) -> Compensator:
     """``P(s) = g s^α`` with the principal branch (eq. 39 has ``α = 3/2``)."""
-    gain = float(gain)
-    if not np.isfinite(gain):
-        raise ValueError(f"gain must be finite, got {gain!r}")
-    if not np.isfinite(exponent):
-        raise ValueError(f"exponent must be finite, got {exponent!r}")
+    gain = check_finite("gain", gain)
+    check_finite("exponent", exponent)
 
     def P(s: NDArray[np.complex128]) -> NDArray[np.complex128]:
         return gain * np.asarray(s, dtype=complex) ** exponent
@@ -91,14 +95,9 @@ class MultiSpanBeam:
     support: SupportParameters = field(default=PAPER_SUPPORT)
 
     def __post_init__(self) -> None:
-        n = self.n_spans
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-            raise ValueError(f"n_spans must be a positive integer, got {n!r}")
-        object.__setattr__(self, "n_spans", int(n))
-        if not isinstance(self.beam, BeamParameters):
-            raise ValueError("beam must be a BeamParameters")
-        if not isinstance(self.support, SupportParameters):
-            raise ValueError("support must be a SupportParameters")
+        object.__setattr__(self, "n_spans", check_positive_int("n_spans", self.n_spans))
+        check_instance("beam", self.beam, BeamParameters)
+        check_instance("support", self.support, SupportParameters)
 
     @property
     def length(self) -> float:

@@ -5,7 +5,8 @@ analytically for the power-law model of eqs. (37)–(38), obtaining ``P = g s^{3
 This module solves the same problem with a standard state-space solver:
 
 1. :func:`oustaloup` — Oustaloup's recursive rational approximation of ``s^α`` over a band
-   (biproper, real, stable and minimum phase: poles and zeros on the negative real axis);
+   (biproper, real, stable and minimum phase: poles and zeros on the negative real axis;
+   implemented in :mod:`wavenb.rational`, re-exported here);
 2. :class:`PowerLawPlant` — the fitted model ``[b̃; y] = [[S̃, V], [J, G]] [ã; u]`` of
    eqs. (33)–(38), every entry ``c s^α`` (``data/model.json["fit"]``);
 3. :class:`RationalPlant` — that model with every fractional power replaced by its
@@ -32,9 +33,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._validation import check_nonnegative
 from .continuous import free_end_scattering
 from .element import PAPER_BEAM, BeamParameters, as_frequencies
 from .fit import PowerLaw, fit_power_law_array, round_exponent
+from .rational import RationalApproximation, oustaloup
 from .scattering import SHEAR, force_boundary, sensor_relation
 from .waves import element_waves
 
@@ -57,105 +60,6 @@ __all__ = [
     "noncollocated_receptance",
     "least_squares_compensator",
 ]
-
-
-# ----------------------------------------------------------------------------------------------
-# Rational approximation of s^α
-# ----------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class RationalApproximation:
-    """``R(s) = gain · Π_k (s + z_k)/(s + p_k)`` approximating ``s^α`` on a band.
-
-    Attributes
-    ----------
-    alpha : float
-        The approximated exponent.
-    band : tuple of float
-        ``(ω_b, ω_h)`` in rad/s, the approximation band.
-    zeros, poles : ndarray
-        Corner frequencies ``z_k``, ``p_k > 0`` (the zeros and poles are at ``−z_k``, ``−p_k``).
-    gain : float
-        Real gain.
-    """
-
-    alpha: float
-    band: tuple[float, float]
-    zeros: NDArray[np.float64]
-    poles: NDArray[np.float64]
-    gain: float
-
-    @property
-    def order(self) -> int:
-        """Number of states."""
-        return int(self.poles.size)
-
-    def __call__(self, s: ArrayLike) -> NDArray[np.complex128]:
-        """Evaluate ``R(s)`` (any shape of complex ``s``)."""
-        s = np.asarray(s, dtype=complex)
-        out = np.full(s.shape, self.gain, dtype=complex)
-        for z, p in zip(self.zeros, self.poles, strict=True):
-            out *= (s + z) / (s + p)
-        return out
-
-    def inverse(self) -> RationalApproximation:
-        """``1/R(s)``, the approximation of ``s^{−α}`` (stable since ``R`` is minimum phase)."""
-        return RationalApproximation(-self.alpha, self.band, self.poles.copy(),
-                                     self.zeros.copy(), 1.0 / self.gain)
-
-    def relative_error(self, omega: ArrayLike) -> NDArray[np.complex128]:
-        """``R(jω) / (jω)^α − 1`` (complex: magnitude and phase error together)."""
-        s = 1j * as_frequencies(omega)
-        return self(s) / s**self.alpha - 1.0
-
-    def realization(self) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-        """Real diagonal (modal) state-space ``(A, B, C, D)``, symmetrically scaled.
-
-        Partial fractions ``R(s) = gain + Σ_k r_k/(s + p_k)`` with
-        ``r_k = gain Π_j (z_j − p_k) / Π_{j≠k} (p_j − p_k)`` (distinct real poles), realised
-        with ``A = diag(−p_k)``, ``B_k = √|r_k|``, ``C_k = sign(r_k) √|r_k|`` so that input and
-        output maps are of equal size.
-        """
-        p, z = self.poles, self.zeros
-        if np.unique(p).size != p.size:
-            raise ValueError("the modal realization needs distinct poles")
-        diff = p[None, :] - p[:, None]  # p_j − p_k
-        np.fill_diagonal(diff, 1.0)
-        r = self.gain * np.prod(z[None, :] - p[:, None], axis=1) / np.prod(diff, axis=1)
-        A = np.diag(-p)
-        B = np.sqrt(np.abs(r))[:, None]
-        C = (np.sign(r) * np.sqrt(np.abs(r)))[None, :]
-        D = np.array([[self.gain]])
-        return A, B, C, D
-
-
-def oustaloup(alpha: float, band: tuple[float, float], order: int) -> RationalApproximation:
-    """Oustaloup's recursive approximation of ``s^α`` on ``band = (ω_b, ω_h)`` rad/s.
-
-    With ``n = order`` sections and ``r = ω_h/ω_b``, ``k = 1 … n``::
-
-        z_k = ω_b r^{(2k − 1 − α)/(2n)},   p_k = ω_b r^{(2k − 1 + α)/(2n)},   gain = ω_h^α,
-
-    i.e. the zeros and poles are spread geometrically over the band (for ``|α| > 1`` they
-    no longer alternate, but the mean slope ``20 α`` dB/decade and the mean phase ``απ/2``
-    are kept).  The result is biproper, real, stable and minimum phase; ``1/R`` is the
-    approximation of ``s^{−α}`` with the same corners.  Accuracy inside the band improves
-    with ``n`` per decade; see :meth:`RationalApproximation.relative_error`.
-    """
-    lo, hi = (float(b) for b in band)
-    if not (0 < lo < hi and np.isfinite(hi)):
-        raise ValueError(f"band must satisfy 0 < ω_b < ω_h, got {band!r}")
-    if isinstance(order, bool) or int(order) != order or order < 1:
-        raise ValueError(f"order must be a positive integer, got {order!r}")
-    if not np.isfinite(alpha) or alpha == 0:
-        raise ValueError(f"alpha must be finite and non-zero, got {alpha!r}")
-    n = int(order)
-    k = np.arange(1, n + 1)
-    ratio = hi / lo
-    zeros = lo * ratio ** ((2 * k - 1 - alpha) / (2 * n))
-    poles = lo * ratio ** ((2 * k - 1 + alpha) / (2 * n))
-    return RationalApproximation(float(alpha), (lo, hi), zeros, poles, hi**alpha)
 
 
 def evaluate_state_space(A: ArrayLike, B: ArrayLike, C: ArrayLike, D: ArrayLike,
@@ -367,8 +271,7 @@ class RationalPlant:
         W1 = np.atleast_2d(np.asarray(W1, dtype=float))
         if W1.shape[1] != 2:
             raise ValueError(f"W1 must have two columns, got shape {W1.shape}")
-        if not (np.isfinite(rho) and rho >= 0):
-            raise ValueError(f"rho must be finite and non-negative, got {rho!r}")
+        check_nonnegative("rho", rho)
         m = self.model
         for t in [e for row in m.S for e in row] + list(m.J):
             if t.coefficient != 0.0 and t.exponent != 0.0:

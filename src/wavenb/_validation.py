@@ -1,0 +1,75 @@
+"""Argument checks shared by the wavenb modules (private).
+
+Every check raises :class:`ValueError` with a message that names the parameter and the rule
+it breaks (``"EI must be positive, got -1.0"``), and returns the validated value.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "check_finite",
+    "check_positive",
+    "check_nonnegative",
+    "check_positive_int",
+    "check_instance",
+    "check_finite_array",
+]
+
+
+def check_finite(name: str, value: float) -> float:
+    """``value`` as a finite Python float (booleans and strings are rejected)."""
+    if isinstance(value, (bool, np.bool_, str, bytes)):
+        raise ValueError(f"{name} must be a real number, got {value!r}")
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a real number, got {value!r}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return value
+
+
+def check_positive(name: str, value: float) -> float:
+    """``value`` as a finite float ``> 0``."""
+    value = check_finite(name, value)
+    if value <= 0.0:
+        raise ValueError(f"{name} must be positive, got {value!r}")
+    return value
+
+
+def check_nonnegative(name: str, value: float) -> float:
+    """``value`` as a finite float ``≥ 0``."""
+    value = check_finite(name, value)
+    if value < 0.0:
+        raise ValueError(f"{name} must be non-negative, got {value!r}")
+    return value
+
+
+def check_positive_int(name: str, value: Any) -> int:
+    """``value`` as an ``int ≥ 1``; it must be a Python or NumPy integer (not a bool)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    return int(value)
+
+
+def check_instance(name: str, value: Any, cls: type) -> Any:
+    """``value`` itself if it is an instance of ``cls``."""
+    if not isinstance(value, cls):
+        raise ValueError(f"{name} must be a {cls.__name__}")
+    return value
+
+
+def check_finite_array(name: str, value: ArrayLike) -> NDArray:
+    """``value`` as a numeric array with only finite entries."""
+    arr = np.asarray(value)
+    if arr.dtype.kind not in "biufc":
+        raise ValueError(f"{name} must be numeric, got dtype {arr.dtype}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite")
+    return arr

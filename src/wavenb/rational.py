@@ -1,0 +1,185 @@
+"""Oustaloup's rational approximation of ``s^α`` and its state-space realisations.
+
+One implementation serves both finite-dimensional models of the workbook (beyond the paper,
+whose compensator ``P = g s^{3/2}`` of eq. 39 is irrational):
+
+* :mod:`wavenb.statespace` realises ``g s^{3/2} ≈ g R_{1/2}(s) · s ω_f/(s + ω_f)`` for the
+  closed-loop eigenvalues and the time simulation;
+* :mod:`wavenb.synthesis` replaces each fractional power of the fitted scattering plant
+  (eqs. 37–38) by ``R_α(s)`` for the state-space H∞ synthesis.
+
+:func:`oustaloup` places the zeros and poles geometrically over the band, so ``R`` is real,
+biproper, stable and minimum phase; :meth:`RationalApproximation.state_space` realises it as a
+cascade of first-order sections (:func:`cascade`) and :meth:`RationalApproximation.realization`
+in real diagonal (modal) form.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .element import as_frequencies
+
+__all__ = ["RationalApproximation", "oustaloup", "cascade"]
+
+
+@dataclass(frozen=True)
+class RationalApproximation:
+    """``R(s) = gain · Π_k (s + z_k)/(s + p_k)`` approximating ``s^α`` on a band.
+
+    Attributes
+    ----------
+    alpha : float
+        The approximated exponent.
+    band : tuple of float
+        ``(ω_b, ω_h)`` in rad/s, the approximation band.
+    zeros, poles : ndarray
+        Corner frequencies ``z_k``, ``p_k > 0`` (the zeros and poles are at ``−z_k``, ``−p_k``).
+    gain : float
+        Real gain.
+    """
+
+    alpha: float
+    band: tuple[float, float]
+    zeros: NDArray[np.float64]
+    poles: NDArray[np.float64]
+    gain: float
+
+    @property
+    def order(self) -> int:
+        """Number of states."""
+        return int(self.poles.size)
+
+    def __call__(self, s: ArrayLike) -> NDArray[np.complex128]:
+        """Evaluate ``R(s)`` (any shape of complex ``s``)."""
+        s = np.asarray(s, dtype=complex)
+        out = np.full(s.shape, self.gain, dtype=complex)
+        for z, p in zip(self.zeros, self.poles, strict=True):
+            out *= (s + z) / (s + p)
+        return out
+
+    def inverse(self) -> RationalApproximation:
+        """``1/R(s)``, the approximation of ``s^{−α}`` (stable since ``R`` is minimum phase)."""
+        return RationalApproximation(-self.alpha, self.band, self.poles.copy(),
+                                     self.zeros.copy(), 1.0 / self.gain)
+
+    def relative_error(self, omega: ArrayLike) -> NDArray[np.complex128]:
+        """``R(jω) / (jω)^α − 1`` (complex: magnitude and phase error together)."""
+        s = 1j * as_frequencies(omega)
+        return self(s) / s**self.alpha - 1.0
+
+    def normalized_at(self, omega: float) -> RationalApproximation:
+        """The same corners with the gain set so that ``|R(jω)| = ω^α`` at ``omega`` (rad/s).
+
+        With the geometric placement of :func:`oustaloup`, ``ω = √(ω_b ω_h)`` gives
+        ``gain = ω_h^α`` in exact arithmetic; the two evaluations differ by round-off only.
+        """
+        omega = float(omega)
+        unit = np.abs(np.prod((1j * omega + self.zeros) / (1j * omega + self.poles)))
+        return replace(self, gain=float(omega**self.alpha / unit))
+
+    def is_interlaced(self) -> bool:
+        """Real zeros and poles strictly alternate along the negative axis.
+
+        For ``0 < α < 1`` (zero first) the function is then an RL-type driving-point impedance,
+        hence positive real; for ``−1 < α < 0`` an RC-type one.  Either way it is stable and
+        minimum phase.  For ``|α| > 1`` the corners no longer alternate.
+        """
+        first, second = ((self.zeros, self.poles) if self.alpha >= 0
+                         else (self.poles, self.zeros))
+        seq = np.empty(2 * first.size)
+        seq[0::2], seq[1::2] = first, second
+        return bool(np.all(seq > 0) and np.all(np.diff(seq) > 0))
+
+    def sections(self) -> list[tuple[float, float, float, float]]:
+        """First-order sections ``(s+z)/(s+p) = 1 + (z−p)/(s+p)`` as ``(a, b, c, d)`` (no gain)."""
+        return [(-p, 1.0, z - p, 1.0) for z, p in zip(self.zeros, self.poles, strict=True)]
+
+    def state_space(self) -> Any:
+        """Cascade of the first-order :meth:`sections` (well conditioned), as control.StateSpace."""
+        import control
+
+        a, b, c, d = cascade(self.sections())
+        return control.ss(a, b * self.gain, c, d * self.gain, name="oustaloup")
+
+    def realization(self) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+        """Real diagonal (modal) state-space ``(A, B, C, D)``, symmetrically scaled.
+
+        Partial fractions ``R(s) = gain + Σ_k r_k/(s + p_k)`` with
+        ``r_k = gain Π_j (z_j − p_k) / Π_{j≠k} (p_j − p_k)`` (distinct real poles), realised
+        with ``A = diag(−p_k)``, ``B_k = √|r_k|``, ``C_k = sign(r_k) √|r_k|`` so that input and
+        output maps are of equal size.
+        """
+        p, z = self.poles, self.zeros
+        if np.unique(p).size != p.size:
+            raise ValueError("the modal realization needs distinct poles")
+        diff = p[None, :] - p[:, None]  # p_j − p_k
+        np.fill_diagonal(diff, 1.0)
+        r = self.gain * np.prod(z[None, :] - p[:, None], axis=1) / np.prod(diff, axis=1)
+        A = np.diag(-p)
+        B = np.sqrt(np.abs(r))[:, None]
+        C = (np.sign(r) * np.sqrt(np.abs(r)))[None, :]
+        D = np.array([[self.gain]])
+        return A, B, C, D
+
+
+def oustaloup(alpha: float, band: tuple[float, float], order: int) -> RationalApproximation:
+    """Oustaloup's recursive approximation of ``s^α`` on ``band = (ω_b, ω_h)`` rad/s.
+
+    With ``n = order`` sections and ``r = ω_h/ω_b``, ``k = 1 … n``::
+
+        z_k = ω_b r^{(2k − 1 − α)/(2n)},   p_k = ω_b r^{(2k − 1 + α)/(2n)},   gain = ω_h^α,
+
+    i.e. the zeros and poles are spread geometrically over the band (for ``|α| > 1`` they
+    no longer alternate, but the mean slope ``20 α`` dB/decade and the mean phase ``απ/2``
+    are kept).  This gain makes ``|R(jω_c)| = ω_c^α`` at the band's geometric centre
+    ``ω_c = √(ω_b ω_h)`` (see :meth:`RationalApproximation.normalized_at`).  The phase
+    ripples around ``απ/2`` inside the band and goes to 0 outside it (``R`` rolls off to the
+    constants ``R(0)`` and ``R(∞)``), so the approximation is accurate only well inside the
+    band: use a band a decade or more wider than the frequencies that matter.  The result is
+    real, stable and minimum phase; ``1/R`` is the approximation of ``s^{−α}`` with the same
+    corners.  Accuracy inside the band improves with ``n`` per decade; see
+    :meth:`RationalApproximation.relative_error`.
+    """
+    lo, hi = (float(b) for b in band)
+    if not (0 < lo < hi and np.isfinite(hi)):
+        raise ValueError(f"band must satisfy 0 < ω_b < ω_h, got {band!r}")
+    if isinstance(order, bool) or int(order) != order or order < 1:
+        raise ValueError(f"order must be a positive integer, got {order!r}")
+    if not np.isfinite(alpha) or alpha == 0:
+        raise ValueError(f"alpha must be finite and non-zero, got {alpha!r}")
+    n = int(order)
+    k = np.arange(1, n + 1)
+    ratio = hi / lo
+    zeros = lo * ratio ** ((2 * k - 1 - alpha) / (2 * n))
+    poles = lo * ratio ** ((2 * k - 1 + alpha) / (2 * n))
+    return RationalApproximation(float(alpha), (lo, hi), zeros, poles, hi**alpha)
+
+
+def cascade(sections: Sequence[tuple[float, float, float, float]]
+            ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """Series connection of SISO sections ``(a, b, c, d)`` (scalars), first section first.
+
+    Section ``i`` is ``x_i' = a_i x_i + b_i w_{i−1}``, ``w_i = c_i x_i + d_i w_{i−1}`` with
+    ``w_{−1}`` the input; returns ``(A, B, C, D)`` of the chain, states in section order.
+    """
+    n = len(sections)
+    a = np.zeros((n, n))
+    b = np.zeros((n, 1))
+    c = np.zeros((1, n))
+    d_total = 1.0
+    for i, (ai, bi, _ci, di) in enumerate(sections):
+        # w_{i-1} = sum_j c_j (prod_{k=j+1}^{i-1} d_k) x_j + (prod_{k<i} d_k) input
+        a[i, i] = ai
+        for j in range(i):
+            a[i, j] = bi * sections[j][2] * np.prod([sections[k][3] for k in range(j + 1, i)])
+        b[i, 0] = bi * d_total
+        d_total *= di
+    for j in range(n):
+        c[0, j] = sections[j][2] * np.prod([sections[k][3] for k in range(j + 1, n)])
+    return a, b, c, np.array([[d_total]])
