@@ -1161,7 +1161,7 @@ def reproduction_report(fit: FittedModel, gain: float, exponent: float,
             verdict = "exponent differs"
         eq = "38" if name in ("G", "J1", "J2") else "37"
         rows.append(ReportRow(f"eq. ({eq}) {name}", f"{c_p:.2g} s^{e_p:g}",
-                              f"{term.coefficient:.4g} s^{term.exponent:.4f}", ratio, verdict))
+                              f"{term.coefficient:.4g} s^{term.exponent:.4g}", ratio, verdict))
     c_p, e_p = paper["P"]
     ratio, verdict = _ratio_verdict(gain, c_p, rel)
     rows.append(ReportRow("eq. (39) P", f"{c_p:.2g} s^{e_p:g}",
