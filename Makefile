@@ -29,10 +29,13 @@ export JUPYTER_PLATFORM_DIRS := 1
 export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
 export JUPYTER_PREFER_ENV_PATH := 1
 
+# CoalesceStreams runs after execution: how a kernel splits printed text into stream messages
+# depends on timing, and merging them keeps the stored notebook identical from run to run.
 NBCONVERT_FLAGS := --to notebook --execute --inplace \
 	--ExecutePreprocessor.kernel_name=python3 \
 	--ExecutePreprocessor.timeout=1200 \
-	--ExecutePreprocessor.record_timing=False
+	--ExecutePreprocessor.record_timing=False \
+	--NotebookExporter.preprocessors="['nbconvert.preprocessors.CoalesceStreamsPreprocessor']"
 
 NBVAL_FLAGS := --nbval --nbval-current-env \
 	--nbval-sanitize-with notebooks/sanitize.cfg -p no:cacheprovider

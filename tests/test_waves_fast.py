@@ -1,0 +1,202 @@
+"""The closed-form split of a 4 × 4 symplectic transfer matrix against ``numpy.linalg.eig``.
+
+``decompose(method="auto")`` (the default) splits ``4 × 4`` transfer matrices with the
+palindromic characteristic polynomial and adjugate eigenvectors and falls back to LAPACK
+where its own accuracy checks fail; ``method="eig"`` is LAPACK throughout.  Both are backward
+stable, so they must agree within first-order perturbation bounds built from the backward
+error (a few ``u``), the eigenvector condition number and the eigenvalue separation.
+"""
+
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from wavenb.element import BeamParameters, transfer_matrix
+from wavenb.structures import MultiSpanBeam
+from wavenb.waves import (
+    FAST_CONDITION_LIMIT,
+    FAST_RESIDUAL_LIMIT,
+    WaveConditioningWarning,
+    _condition_unit_columns,
+    _eigen_split,
+    _symplectic4_split,
+    decompose,
+    element_waves,
+    stop_band_edges,
+)
+
+EPS = np.finfo(float).eps
+OMEGA = 2 * np.pi * np.geomspace(1.0, 1e4, 2000)
+EDGES = stop_band_edges(BeamParameters())
+
+
+def _balanced(omega, beam):
+    k = beam.wavenumber(omega)
+    d = np.stack([np.ones_like(k), k, beam.EI * k**3, beam.EI * k**2], axis=-1)
+    t = transfer_matrix(omega, beam)
+    return t, d, t * d[..., None, :] / d[..., :, None]
+
+
+def _both(omega, beam):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", WaveConditioningWarning)
+        fast = element_waves(omega, beam)
+        ref = element_waves(omega, beam, method="eig")
+    return fast, ref
+
+
+def _assert_agree(omega, beam, factor=128.0):
+    """Fast and LAPACK splits agree within perturbation bounds, decisions identical."""
+    fast, ref = _both(omega, beam)
+    _, d, t_bal = _balanced(omega, beam)
+    norm = np.linalg.norm(t_bal, 2, axis=(-2, -1))
+    cond = ref.condition
+    # same classification, order and flags
+    assert np.array_equal(fast.undecided, ref.undecided)
+    assert np.array_equal(fast.ill_conditioned, ref.ill_conditioned)
+    # eigenvalues (Bauer–Fike with both backward errors of order u): |Δλ| ≲ cond u ‖T‖
+    dlam = np.abs(fast.eigenvalues - ref.eigenvalues)
+    assert np.all(dlam <= factor * EPS * (cond * norm)[..., None])
+    # eigenvectors in balanced coordinates: ‖Δv‖/‖v‖ ≲ cond u / sep, sep = min gap / ‖T‖
+    yf, yr = fast.Y / d[..., :, None], ref.Y / d[..., :, None]
+    dy = np.linalg.norm(yf - yr, axis=-2) / np.linalg.norm(yr, axis=-2)
+    lam = ref.eigenvalues
+    gap = np.abs(lam[..., :, None] - lam[..., None, :]) + np.diag(np.full(4, np.inf))
+    sep = gap.min(axis=-1) / norm[..., None]
+    assert np.all(dy * sep <= factor * EPS * cond[..., None])
+    # the condition number itself (exact to about u cond² on the fast path)
+    assert np.allclose(fast.condition, cond, rtol=1e-8, atol=0)
+    return fast, ref
+
+
+@pytest.mark.parametrize("eps", [1e-7, 0.0, 1e-3])
+def test_fast_split_is_used_and_agrees_on_the_workbook_grid(eps):
+    beam = BeamParameters(eps=eps)
+    _, _, t_bal = _balanced(OMEGA, beam)
+    kept = _eigen_split(t_bal, "auto")[3]
+    assert kept.mean() > 0.99  # the comparison below really exercises the closed form
+    fast, ref = _assert_agree(OMEGA, beam)
+    # the split is to round-off: relative eigenvalue and eigenvector differences are tiny
+    assert np.abs(fast.eigenvalues - ref.eigenvalues).max() < 1e-11
+    assert np.allclose(fast.Y[:, 0], 1.0, rtol=0, atol=4 * EPS)  # y = 1 scaling
+
+
+def test_fast_split_residual_is_round_off():
+    # independent of LAPACK: T Y = Y Λ with the computed eigenvalues, backward error ~ u
+    beam = BeamParameters()
+    t, d, t_bal = _balanced(OMEGA, beam)
+    lam, vec, _, backward = _symplectic4_split(t_bal)
+    r = t_bal @ vec - vec * lam[..., None, :]
+    ratio = np.linalg.norm(r, axis=-2).max(axis=-1) / np.linalg.norm(t_bal, axis=(-2, -1))
+    assert np.abs(backward - ratio).max() < 2 * EPS  # both are residuals up to rounding
+    # a few u almost everywhere; slightly more within ~0.3 % of a stop-band edge, where the
+    # single Newton step has not fully converged (those frequencies are redone with LAPACK)
+    assert np.median(ratio) < 1e-15 and (ratio <= FAST_RESIDUAL_LIMIT).mean() > 0.99
+    assert np.all(ratio < 1e-13)
+    # reciprocal pairs λ1 λ3 = λ2 λ4 = 1, to the normwise accuracy u ‖T‖ of the (Newton
+    # polished) eigenvalues
+    w = element_waves(OMEGA, beam)
+    norm = np.linalg.norm(t_bal, 2, axis=(-2, -1))
+    for i, j in ((0, 2), (1, 3)):
+        prod = np.abs(w.eigenvalues[:, i] * w.eigenvalues[:, j] - 1)
+        assert np.all(prod <= 64 * EPS * norm**2)
+
+
+@pytest.mark.parametrize("eps", [0.0, 1e-7])
+def test_at_and_near_stop_band_edges(eps):
+    beam = BeamParameters(eps=eps)
+    offsets = np.array([-1e-4, -1e-6, -1e-8, 0.0, 1e-8, 1e-6, 1e-4])
+    om = 2 * np.pi * (EDGES[:, None] * (1 + offsets)).ravel()
+    fast, ref = _assert_agree(om, beam)
+    # exactly at the edges the pair coalesces: LAPACK's numbers, bit for bit
+    at = 2 * np.pi * EDGES
+    f_at, r_at = _both(at, beam)
+    assert np.array_equal(f_at.eigenvalues, r_at.eigenvalues)
+    assert np.array_equal(f_at.Y, r_at.Y)
+    assert np.array_equal(f_at.condition, r_at.condition)
+    _, _, t_bal = _balanced(at, beam)
+    assert not np.any(_eigen_split(t_bal, "auto")[3])
+    assert np.all(r_at.condition > FAST_CONDITION_LIMIT)
+
+
+def test_undamped_edges_still_warn_on_the_default_path():
+    with pytest.warns(WaveConditioningWarning):
+        w = element_waves(2 * np.pi * EDGES, BeamParameters(eps=0.0))
+    assert np.all(w.ill_conditioned)
+
+
+def test_low_frequencies():
+    om = 2 * np.pi * np.geomspace(1e-3, 1.0, 200)
+    _assert_agree(om, BeamParameters())
+    _assert_agree(om, BeamParameters(eps=0.0))
+
+
+def test_receptance_fast_equals_eig(monkeypatch):
+    import wavenb.structures as structures
+
+    structure = MultiSpanBeam(10)
+    fast = structure.receptance(OMEGA)
+    original = structures.element_waves
+
+    def lapack(omega, beam, warn=True):
+        return original(omega, beam, warn=warn, method="eig")
+
+    monkeypatch.setattr(structures, "element_waves", lapack)
+    ref = structure.receptance(OMEGA)
+    assert np.abs(fast - ref).max() <= 1e-9 * np.abs(ref).max()
+    assert np.all(np.abs(fast - ref) <= 1e-8 * np.abs(ref))
+
+
+def test_non_symplectic_matrix_falls_back_or_agrees():
+    # no palindromic polynomial: the closed form's checks must catch it (or Newton lands on
+    # the true eigenvalues); either way the result is LAPACK's to round-off
+    rng = np.random.default_rng(3)
+    s = rng.standard_normal((50, 4, 4)) + 1j * rng.standard_normal((50, 4, 4))
+    lam = np.array([0.5, 0.3j, 2.5, -4.0])
+    t = s @ (lam[:, None] * np.linalg.inv(s))
+    fast = decompose(t, warn=False)
+    ref = decompose(t, warn=False, method="eig")
+    assert np.allclose(fast.eigenvalues, ref.eigenvalues, rtol=0, atol=1e-10)
+    assert np.allclose(fast.Y, ref.Y, rtol=1e-8, atol=1e-8)
+    assert np.allclose(np.sort_complex(fast.eigenvalues), np.sort_complex(lam), atol=1e-10)
+
+
+def test_other_sizes_use_lapack_and_method_is_validated():
+    t2 = np.array([[2.0, 1.0], [1.0, 1.0]])  # symplectic 2 × 2 (det 1), p = 1
+    fast, ref = decompose(t2), decompose(t2, method="eig")
+    assert np.array_equal(fast.eigenvalues, ref.eigenvalues) and np.array_equal(fast.Y, ref.Y)
+    with pytest.raises(ValueError, match="method"):
+        decompose(t2, method="qr")
+
+
+def test_condition_from_gram_matrix_matches_svd():
+    rng = np.random.default_rng(7)
+    v = rng.standard_normal((400, 4, 4)) + 1j * rng.standard_normal((400, 4, 4))
+    # spread the conditioning from 1 to ~1e3 by mixing with a unitary matrix
+    q = np.linalg.qr(v)[0]
+    t = np.geomspace(1e-3, 1.0, 400)[:, None, None]
+    v = q * (1 - t) + v * t * np.geomspace(1e-3, 1, 4)
+    v = v / np.linalg.norm(v, axis=-2, keepdims=True)
+    ref = np.linalg.cond(v)
+    got = _condition_unit_columns([[v[:, i, j] for j in range(4)] for i in range(4)])
+    ok = ref < 1e3
+    assert ok.sum() > 200 and ref.min() < 1.01 and ref[ok].max() > 1e2
+    assert np.allclose(got[ok], ref[ok], rtol=1e-9, atol=0)
+    unitary = _condition_unit_columns([[q[:, i, j] for j in range(4)] for i in range(4)])
+    assert np.allclose(unitary, 1.0, rtol=1e-14, atol=0)
+    eye = _condition_unit_columns([[np.full(3, float(i == j), dtype=complex) for j in range(4)]
+                                   for i in range(4)])
+    assert np.allclose(eye, 1.0, rtol=1e-15)
+
+
+@settings(max_examples=40, deadline=None)
+@given(EI=st.floats(1e2, 1e9), rhoA=st.floats(1e-1, 1e4), length=st.floats(1e-2, 10.0),
+       eps=st.one_of(st.just(0.0), st.floats(1e-9, 1e-1)), kl_max=st.floats(0.5, 12.0))
+def test_random_beams_fast_equals_eig(EI, rhoA, length, eps, kl_max):
+    beam = BeamParameters(EI=EI, rhoA=rhoA, length=length, eps=eps)
+    kl = np.geomspace(0.02, kl_max, 97)
+    omega = (kl / length) ** 2 * np.sqrt(EI / rhoA)
+    _assert_agree(omega, beam)
