@@ -34,8 +34,6 @@ from wavenb.scattering import (
     SHEAR,
     clamped_left_end,
     clamped_right_end,
-    continuum_limit_frequency,
-    continuum_phase_error,
     force_boundary,
     free_end_relations,
     free_left_end,
@@ -47,7 +45,7 @@ from wavenb.scattering import (
     to_complex_waves,
 )
 from wavenb.structures import MultiSpanBeam, fe_dynamic_stiffness
-from wavenb.waves import Q_TILDE, element_waves
+from wavenb.waves import Q_TILDE, departure_frequency, dispersion_error, element_waves
 
 UNDAMPED = BeamParameters(PAPER_BEAM.EI, PAPER_BEAM.rhoA, PAPER_BEAM.length, 0.0)
 
@@ -271,16 +269,24 @@ def test_propagating_band_matches_the_stop_band_of_t() -> None:
     assert band.tolist() == [True, True, False, True]
 
 
-def test_continuum_limit_frequency() -> None:
-    f1 = continuum_limit_frequency(PAPER_BEAM, 0.01)
-    assert abs(abs(continuum_phase_error(2 * np.pi * f1, PAPER_BEAM)) - 0.01) < 1e-9
+def test_propagating_departure_frequency() -> None:
+    # The fit band of notebook 05 ends where λ1's phase is 1 % off the continuous beam.
+    f1 = departure_frequency(PAPER_BEAM, 0.01, "propagating")
+    assert abs(abs(dispersion_error(2 * np.pi * f1, PAPER_BEAM)[0]) - 0.01) < 1e-9
     f_lower = np.linspace(1.0, f1, 50)[:-1]
-    assert np.all(np.abs(continuum_phase_error(2 * np.pi * f_lower, PAPER_BEAM)) < 0.01)
+    assert np.all(np.abs(dispersion_error(2 * np.pi * f_lower, PAPER_BEAM)[0]) < 0.01)
+    # the same phase error read directly off the damped element's λ1
+    lam1 = element_waves(2 * np.pi * f_lower, PAPER_BEAM, warn=False).lam1
+    kl = PAPER_BEAM.wavenumber(2 * np.pi * f_lower) * PAPER_BEAM.length
+    np.testing.assert_allclose(-np.angle(lam1) / kl - 1.0,
+                               dispersion_error(2 * np.pi * f_lower, PAPER_BEAM)[0],
+                               rtol=1e-4, atol=1e-12)
     # dimensional analysis: the limit depends on k·l only, so f ∝ √(EI/ρA) / l²
     other = BeamParameters(4 * PAPER_BEAM.EI, PAPER_BEAM.rhoA, 2 * PAPER_BEAM.length, 1e-7)
-    assert continuum_limit_frequency(other, 0.01) == pytest.approx(f1 * 2 / 4, rel=1e-8)
+    assert departure_frequency(other, 0.01, "propagating") == pytest.approx(f1 * 2 / 4,
+                                                                             rel=1e-8)
     with pytest.raises(ValueError):
-        continuum_limit_frequency(PAPER_BEAM, 1.5)
+        departure_frequency(PAPER_BEAM, 1.5, "propagating")
 
 
 # ---------------------------------------------------------------------------------------------

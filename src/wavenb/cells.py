@@ -45,7 +45,7 @@ from .element import (
     impedance,
     lambdify_matrix,
 )
-from .structures import Compensator, WaveModel
+from .structures import Compensator, WaveModel, assemble_chain
 from .waves import WaveDecomposition, decompose
 
 __all__ = [
@@ -114,11 +114,7 @@ def chain_impedance(omega: ArrayLike, span: BeamParameters, elements: int
     """
     m = _check_elements(elements)
     omega = as_frequencies(omega, allow_zero=True)
-    z = impedance(omega, _sub_element(span, m))
-    out = np.zeros(omega.shape + (2 * m + 2, 2 * m + 2), dtype=complex)
-    for e in range(m):
-        out[..., 2 * e: 2 * e + 4, 2 * e: 2 * e + 4] += z
-    return out
+    return assemble_chain(impedance(omega, _sub_element(span, m)), m, clamp_end=False)
 
 
 def condensed_impedance(omega: ArrayLike, span: BeamParameters, elements: int
@@ -250,16 +246,8 @@ class CellChain:
         """
         m = self.cell.elements
         omega = as_frequencies(omega, allow_zero=True)
-        n_el = self.n_spans * m
-        z = impedance(omega, self.cell.element)
-        k = np.zeros(omega.shape + (2 * n_el + 2, 2 * n_el + 2), dtype=complex)
-        for e in range(n_el):
-            k[..., 2 * e: 2 * e + 4, 2 * e: 2 * e + 4] += z
-        springs = np.array([self.support.k1, self.support.k2])
-        for node in range(1, self.n_spans):
-            idx = np.arange(2 * m * node, 2 * m * node + 2)
-            k[..., idx, idx] += springs
-        return k[..., : 2 * n_el, : 2 * n_el]
+        return assemble_chain(impedance(omega, self.cell.element), self.n_spans * m,
+                              (self.support.k1, self.support.k2), spring_stride=m)
 
     def fe_receptance(self, omega: ArrayLike, compensator: Compensator | None = None,
                       sensor_node: int = 0, node: int = 0) -> NDArray[np.complex128]:
@@ -299,16 +287,9 @@ class CellChain:
         m = self.cell.elements
         n_el = self.n_spans * m
         el = self.cell.element
-        ke, me = stiffness_matrix(el, eps=0.0).real, mass_matrix(el)
-        k = np.zeros((2 * n_el + 2, 2 * n_el + 2))
-        mass = np.zeros_like(k)
-        for e in range(n_el):
-            k[2 * e: 2 * e + 4, 2 * e: 2 * e + 4] += ke
-            mass[2 * e: 2 * e + 4, 2 * e: 2 * e + 4] += me
-        for node in range(1, self.n_spans):
-            k[2 * m * node, 2 * m * node] += self.support.k1
-            k[2 * m * node + 1, 2 * m * node + 1] += self.support.k2
-        k, mass = k[: 2 * n_el, : 2 * n_el], mass[: 2 * n_el, : 2 * n_el]
+        k = assemble_chain(stiffness_matrix(el, eps=0.0).real, n_el,
+                           (self.support.k1, self.support.k2), spring_stride=m)
+        mass = assemble_chain(mass_matrix(el), n_el)
         w2 = eigh(0.5 * (k + k.T), 0.5 * (mass + mass.T), eigvals_only=True)
         f = np.sqrt(np.clip(w2, 0, None)) / (2 * np.pi)
         return f if count is None else f[:count]

@@ -40,8 +40,6 @@ __all__ = [
     "free_end_relations",
     "to_complex_waves",
     "support_propagating_coefficients",
-    "continuum_phase_error",
-    "continuum_limit_frequency",
     "propagating_band",
 ]
 
@@ -304,48 +302,6 @@ def support_propagating_coefficients(Y_tilde: ArrayLike, F: ArrayLike
     """
     sc = support_scattering(Y_tilde, F)
     return to_complex_waves(sc.r_left)[..., 0, 0], to_complex_waves(sc.t_left_to_right)[..., 0, 0]
-
-
-def continuum_phase_error(omega: ArrayLike, beam: BeamParameters) -> NDArray[np.float64]:
-    """Relative error of the element's propagation phase against the continuous beam.
-
-    ``−arg λ1 / (k l) − 1`` with ``λ1`` the propagating eigenvalue of one element (eq. 7)
-    and ``k l`` the continuous Euler–Bernoulli phase per element length; meaningful below
-    the element's first stop band (``k l < π``).
-    """
-    omega = as_frequencies(omega)
-    dec = element_waves(omega, beam, warn=False)
-    return -np.angle(dec.lam1) / (beam.wavenumber(omega) * beam.length) - 1.0
-
-
-def continuum_limit_frequency(beam: BeamParameters, tolerance: float = 0.01,
-                              f_max_hz: float = 1e5) -> float:
-    """Lowest frequency [Hz] at which ``|continuum_phase_error|`` reaches ``tolerance``.
-
-    Below it the element's propagating wave travels with the continuous beam's wavenumber to
-    within ``tolerance``: the element still "resembles" the Euler–Bernoulli beam.  Found on
-    a log grid from 1e-3 Hz and refined with Brent's method.
-    """
-    from scipy.optimize import brentq
-
-    if not (np.isfinite(tolerance) and 0 < tolerance < 1):
-        raise ValueError(f"tolerance must lie in (0, 1), got {tolerance!r}")
-    f = np.logspace(-3, np.log10(f_max_hz), 2001)
-    # only below the first stop band, where −arg λ1 is the phase per element
-    kl = beam.wavenumber(2 * np.pi * f) * beam.length
-    f = f[kl < 0.99 * np.pi]
-    err = np.abs(continuum_phase_error(2 * np.pi * f, beam))
-    above = np.flatnonzero(err >= tolerance)
-    if above.size == 0:
-        raise ValueError(f"the phase error stays below {tolerance!r} up to the first stop band")
-    i = int(above[0])
-    if i == 0:
-        return float(f[0])
-
-    def g(fh: float) -> float:
-        return float(abs(continuum_phase_error(2 * np.pi * fh, beam))) - tolerance
-
-    return float(brentq(g, f[i - 1], f[i], xtol=1e-12, rtol=1e-12))
 
 
 def propagating_band(omega: ArrayLike, beam: BeamParameters, tolerance: float = 1e-6

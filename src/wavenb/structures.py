@@ -58,6 +58,7 @@ __all__ = [
     "fractional_compensator",
     "fe_receptance",
     "fe_dynamic_stiffness",
+    "assemble_chain",
     "natural_frequencies",
 ]
 
@@ -135,6 +136,11 @@ class WaveModel:
         return self.decomposition.Y_tilde
 
     @cached_property
+    def _support(self):
+        """Reflection and transmission of one support in wave coordinates (eq. 32)."""
+        return support_scattering(self._y_tilde, support_transfer_matrix(self.structure.support))
+
+    @cached_property
     def actuator_end(self):
         """``S0``, ``V0`` at node 0 for a shear force (eqs. 33–34)."""
         return force_boundary(self._y_tilde, SHEAR)
@@ -153,11 +159,9 @@ class WaveModel:
         """
         if not keep:
             return self._r0
-        dec = self.decomposition
-        e_t = dec.E_tilde
-        yt = dec.Y_tilde
-        r = clamped_right_end(yt)  # at node N, left side: ã_N = r b̃_N
-        supp = support_scattering(yt, support_transfer_matrix(self.structure.support))
+        e_t = self.decomposition.E_tilde
+        r = clamped_right_end(self._y_tilde)  # at node N, left side: ã_N = r b̃_N
+        supp = self._support
         kept, transmissions = [], []
         n = self.structure.n_spans
         for node in range(n - 1, -1, -1):
@@ -242,7 +246,7 @@ class WaveModel:
         e_t = stack(dec.E_tilde)
         zero = np.zeros_like(e_t)
         element = (zero, e_t, zero, e_t)  # no reflection; Ẽ both ways (eq. 14)
-        supp = support_scattering(yt, support_transfer_matrix(self.structure.support))
+        supp = self._support
         cell = self._star((stack(supp.r_left), stack(supp.t_left_to_right),
                            stack(supp.r_right), stack(supp.t_right_to_left)), element)
         chain = element
@@ -301,9 +305,8 @@ class WaveModel:
         for k in nodes:
             if not 0 <= k <= n:
                 raise ValueError(f"node {k} is outside the structure (0 … {n})")
-        dec = self.decomposition
-        blk = blocks(dec.Y_tilde)
-        e_t = dec.E_tilde
+        blk = blocks(self._y_tilde)
+        e_t = self.decomposition.E_tilde
         reflections, transmissions = self.reflections(keep=True)
         b, _, _ = self._node0_waves(compensator)
         out = np.zeros(self.omega.shape + (len(nodes), 2), dtype=complex)
@@ -331,21 +334,30 @@ def fe_dynamic_stiffness(structure: MultiSpanBeam, omega: ArrayLike) -> NDArray[
     impedance of eq. (2), independently of the transfer-matrix and wave machinery.
     """
     omega = as_frequencies(omega, allow_zero=True)
-    return _assemble(structure, impedance(omega, structure.beam), with_springs=True)
+    return assemble_chain(impedance(omega, structure.beam), structure.n_spans,
+                          (structure.support.k1, structure.support.k2))
 
 
-def _assemble(structure: MultiSpanBeam, element: NDArray, with_springs: bool) -> NDArray:
-    """Add the element matrix ``(..., 4, 4)`` over all spans (and the support springs)."""
-    n = structure.n_spans
+def assemble_chain(element: NDArray, n_elements: int,
+                   springs: tuple[float, float] | None = None, spring_stride: int = 1,
+                   clamp_end: bool = True) -> NDArray:
+    """Add a ``(..., 4, 4)`` element matrix over a chain of ``n_elements`` equal elements.
+
+    Dofs ``[y_0, θ_0, …, y_n, θ_n]``.  ``springs = (k1, k2)`` are added at every
+    ``spring_stride``-th interior node (``spring_stride``, ``2·spring_stride``, … ``< n``);
+    with ``clamp_end`` the last node's dofs are removed (clamped).  Shape
+    ``(..., 2n + 2, 2n + 2)``, or ``(..., 2n, 2n)`` when clamped.
+    """
+    n = int(n_elements)
     glob = np.zeros(element.shape[:-2] + (2 * n + 2, 2 * n + 2), dtype=element.dtype)
     for e in range(n):
         glob[..., 2 * e: 2 * e + 4, 2 * e: 2 * e + 4] += element
-    if with_springs:
-        springs = np.array([structure.support.k1, structure.support.k2])
-        for node in range(1, n):
+    if springs is not None:
+        values = np.array(springs, dtype=float)
+        for node in range(spring_stride, n, spring_stride):
             idx = np.arange(2 * node, 2 * node + 2)
-            glob[..., idx, idx] += springs
-    return glob[..., : 2 * n, : 2 * n]
+            glob[..., idx, idx] += values
+    return glob[..., : 2 * n, : 2 * n] if clamp_end else glob
 
 
 def fe_receptance(structure: MultiSpanBeam, omega: ArrayLike,
@@ -378,8 +390,9 @@ def natural_frequencies(structure: MultiSpanBeam, count: int | None = None) -> N
     """
     from scipy.linalg import eigh
 
-    k = _assemble(structure, stiffness_matrix(structure.beam, eps=0.0).real, with_springs=True)
-    m = _assemble(structure, mass_matrix(structure.beam), with_springs=False)
+    k = assemble_chain(stiffness_matrix(structure.beam, eps=0.0).real, structure.n_spans,
+                       (structure.support.k1, structure.support.k2))
+    m = assemble_chain(mass_matrix(structure.beam), structure.n_spans)
     w2 = eigh(k, m, eigvals_only=True)
     f = np.sqrt(np.clip(w2, 0, None)) / (2 * np.pi)
     return f if count is None else f[:count]
