@@ -29,8 +29,7 @@ import scipy.sparse
 import scipy.sparse.linalg
 from numpy.typing import NDArray
 
-from wavenb.element import impedance, support_transfer_matrix, transfer_matrix
-from wavenb.structures import MultiSpanBeam
+from wavenb import MultiSpanBeam, impedance, support_transfer_matrix, transfer_matrix
 
 Compensator = Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
 

@@ -35,7 +35,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import baselines  # noqa: E402
 
-from wavenb.structures import MultiSpanBeam, fractional_compensator  # noqa: E402
+from wavenb import MultiSpanBeam
+from wavenb.structures import fractional_compensator  # noqa: E402
 
 
 def _cpu_model() -> str:

@@ -3,18 +3,25 @@
 import numpy as np
 import pytest
 
-from wavenb import continuous
-from wavenb.cells import (
+from wavenb import (
     CellChain,
     CondensedCell,
+    MultiSpanBeam,
     chain_impedance,
     condensed_impedance,
+    fe_receptance,
+    fractional_compensator,
+    impedance,
     lambda1_error,
+    natural_frequencies,
+    paper,
     peak_attenuation_study,
     transfer_from_impedance,
+    transfer_matrix,
 )
-from wavenb.element import PAPER_BEAM, PAPER_SUPPORT, impedance, transfer_matrix
-from wavenb.structures import MultiSpanBeam, fe_receptance, fractional_compensator
+from wavenb import reference as cont
+from wavenb.paper import BEAM as PAPER_BEAM
+from wavenb.paper import SUPPORT as PAPER_SUPPORT
 
 W = 2 * np.pi * np.logspace(0, 4, 60)
 
@@ -54,16 +61,16 @@ def test_condensed_cell_equals_direct_solve_of_the_chain():
 
 @pytest.mark.parametrize("m", [1, 2, 3])
 def test_cell_chain_wave_model_equals_assembled_mesh(m):
-    chain = CellChain(6, CondensedCell(PAPER_BEAM, m))
+    chain = CellChain(6, CondensedCell(PAPER_BEAM, m), PAPER_SUPPORT)
     h_wave = chain.receptance(W)
-    h_fe = chain.fe_receptance(W)
+    h_fe = fe_receptance(chain, W)
     assert np.max(np.abs(h_wave - h_fe) / np.abs(h_fe)) < 1e-6
 
 
 def test_m1_chain_equals_structures_fe():
-    chain = CellChain(10)
+    chain = CellChain(10, CondensedCell(paper.BEAM, 1), paper.SUPPORT)
     P = fractional_compensator(-2000.0)
-    assert np.allclose(chain.fe_receptance(W, P), fe_receptance(MultiSpanBeam(), W, P), rtol=1e-12)
+    assert np.allclose(fe_receptance(chain, W, P), fe_receptance(paper.beam(), W, P), rtol=1e-12)
 
 
 def test_lambda1_converges_like_m_to_the_minus_four():
@@ -74,27 +81,28 @@ def test_lambda1_converges_like_m_to_the_minus_four():
 
 
 def test_natural_frequencies_converge_to_continuous_beam():
-    ref = continuous.multispan_natural_frequencies(PAPER_BEAM.EI, PAPER_BEAM.rhoA,
+    ref = cont.multispan_natural_frequencies(PAPER_BEAM.EI, PAPER_BEAM.rhoA,
                                                    PAPER_BEAM.length, 10, PAPER_SUPPORT.k1,
                                                    PAPER_SUPPORT.k2, 10)
-    errs = [np.max(np.abs(CellChain(10, CondensedCell(PAPER_BEAM, m)).natural_frequencies(10)
+    errs = [np.max(np.abs(natural_frequencies(CellChain(10, CondensedCell(PAPER_BEAM, m), PAPER_SUPPORT), 10)
                           / ref - 1)) for m in (1, 2, 4)]
     assert errs[0] > errs[1] > errs[2]
     assert errs[2] < 1e-3
     # Rayleigh–Ritz: the FE frequencies bound the exact ones from above.
-    f2 = CellChain(10, CondensedCell(PAPER_BEAM, 2)).natural_frequencies(10)
+    f2 = natural_frequencies(CellChain(10, CondensedCell(PAPER_BEAM, 2), PAPER_SUPPORT), 10)
     assert np.all(f2 >= ref * (1 - 1e-9))
 
 
 def test_noncollocated_fe_feedback_with_sensor_at_node_zero_is_collocated():
     P = fractional_compensator(-2300.0)
-    chain = CellChain(10)
-    h = chain.fe_receptance(W, P, sensor_node=0)
-    assert np.allclose(h, fe_receptance(MultiSpanBeam(), W, P))
+    chain = CellChain(10, CondensedCell(paper.BEAM, 1), paper.SUPPORT)
+    h = fe_receptance(chain, W, P, sensor_node=0)
+    assert np.allclose(h, fe_receptance(paper.beam(), W, P))
 
 
 def test_attenuation_study_shapes_and_sign():
-    st = peak_attenuation_study([1e5], [2, 4], fractional_compensator(-2300.0), grid_points=50)
+    st = peak_attenuation_study([1e5], [2, 4], fractional_compensator(-2300.0), (1.0, 1e3),
+                                beam=PAPER_BEAM, grid_points=50)
     assert st.attenuation_db.shape == (1, 2)
     assert np.all(st.attenuation_db > 0)
     assert np.all(st.modes >= 1)

@@ -11,10 +11,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wavenb import cli
-from wavenb.element import BeamParameters, SupportParameters
+from wavenb import (
+    BeamParameters,
+    MultiSpanBeam,
+    SupportParameters,
+    cli,
+    fe_receptance,
+    fractional_compensator,
+    paper,
+)
 from wavenb.io import read_csv, write_csv
-from wavenb.structures import MultiSpanBeam, fe_receptance, fractional_compensator
 
 HEADER = "freq_hz,receptance_re,receptance_im"
 
@@ -40,7 +46,7 @@ def _parse(text: str) -> tuple[np.ndarray, np.ndarray]:
 
 def _library(freq: np.ndarray, spans: int = 10, gain: float | None = None,
              beam: BeamParameters | None = None, support: SupportParameters | None = None):
-    structure = MultiSpanBeam(spans, beam or BeamParameters(), support or SupportParameters())
+    structure = MultiSpanBeam(spans, beam or paper.BEAM, support or paper.SUPPORT)
     comp = None if gain is None else fractional_compensator(gain, 1.5)
     return structure.receptance(2 * np.pi * freq, comp)
 

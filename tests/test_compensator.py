@@ -6,54 +6,54 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wavenb import compensator as C
-from wavenb import continuous, scattering, structures
-from wavenb.element import PAPER_BEAM
-from wavenb.fit import PowerLaw
-from wavenb.waves import element_waves
+import wavenb as wn
+from wavenb import PowerLaw, element_waves, natural_frequencies, paper
+from wavenb import reference as cont
+from wavenb.paper import BEAM as PAPER_BEAM
+from wavenb.symbolic import design as symd
 
 EI, RHOA = PAPER_BEAM.EI, PAPER_BEAM.rhoA
 
 
 @pytest.fixture(scope="module")
-def continuous_model() -> C.FittedModel:
+def continuous_model() -> wn.FittedModel:
     """The exact power laws of the continuous beam's free end (independent of the FE model)."""
-    return C.FittedModel.from_power_laws(continuous.free_end_power_laws(EI, RHOA))
+    return wn.FittedModel.from_power_laws(cont.free_end_power_laws(EI, RHOA))
 
 
 @pytest.fixture(scope="module")
-def fe_plant() -> C.GeneralizedPlant:
+def fe_plant() -> wn.GeneralizedPlant:
     """Frequency-response data S̃, V, J, G of the FE element's free end, 1–100 Hz."""
     f = np.logspace(0, 2, 121)
     w = 2 * np.pi * f
     dec = element_waves(w, PAPER_BEAM)
-    end = scattering.force_boundary(dec.Y_tilde, scattering.SHEAR)
-    sr = scattering.sensor_relation(dec.Y_tilde, dec.E_tilde, end, 0, np.array([[1.0, 0.0]]))
-    return C.GeneralizedPlant(1j * w, sr.S_tilde, sr.V, sr.J, sr.G)
+    end = wn.force_boundary(dec.Y_tilde, wn.SHEAR)
+    sr = wn.sensor_relation(dec.Y_tilde, dec.E_tilde, end, 0, np.array([[1.0, 0.0]]))
+    return wn.GeneralizedPlant(1j * w, sr.S_tilde, sr.V, sr.J, sr.G)
 
 
 # --- closed-loop FRF --------------------------------------------------------------------------
 
 
 def test_closed_loop_receptance_wave_model_equals_fe_assembly() -> None:
-    beam = structures.MultiSpanBeam()
-    fn = structures.natural_frequencies(beam, 12)
+    beam = paper.beam()
+    fn = wn.natural_frequencies(beam, 12)
     f = np.concatenate([np.logspace(0, 4, 37), fn, fn * (1 + 1e-7)])
     w = 2 * np.pi * f
     for g in (-2300.0, -770.0, 500.0):
-        P = structures.fractional_compensator(g)
+        P = wn.fractional_compensator(g)
         wave = beam.receptance(w, P)
-        fe = structures.fe_receptance(beam, w, P)
+        fe = wn.fe_receptance(beam, w, P)
         assert np.max(np.abs(wave - fe) / np.abs(fe)) < 1e-8
 
 
 def test_closed_loop_receptance_formula_against_fe_open_loop() -> None:
     """y/f = H/(1 − H P) with H the open-loop FE receptance (independent of the wave model)."""
-    beam = structures.MultiSpanBeam()
+    beam = paper.beam()
     w = 2 * np.pi * np.logspace(0, 3, 25)
-    P = structures.fractional_compensator(-2300.0)
-    h = structures.fe_receptance(beam, w)
-    closed = structures.fe_receptance(beam, w, P)
+    P = wn.fractional_compensator(-2300.0)
+    h = wn.fe_receptance(beam, w)
+    closed = wn.fe_receptance(beam, w, P)
     np.testing.assert_allclose(closed, h / (1 - h * P(1j * w)), rtol=1e-9)
 
 
@@ -63,8 +63,8 @@ def test_closed_loop_receptance_formula_against_fe_open_loop() -> None:
 def test_zero_compensator_gives_weighted_open_loop_scattering(fe_plant) -> None:
     rng = np.random.default_rng(1)
     W1 = rng.normal(size=(2, 2))
-    W2 = C.power_weight(3.0e-4, -1.5)
-    plant = C.GeneralizedPlant(fe_plant.s, fe_plant.S_tilde, fe_plant.V, fe_plant.J,
+    W2 = wn.power_weight(3.0e-4, -1.5)
+    plant = wn.GeneralizedPlant(fe_plant.s, fe_plant.S_tilde, fe_plant.V, fe_plant.J,
                                fe_plant.G, W1, W2)
     D = plant.closed_loop(lambda s: np.zeros_like(s))
     np.testing.assert_array_equal(D[:, :2, :], W1 @ fe_plant.S_tilde)
@@ -81,7 +81,7 @@ def test_closed_loop_map_solves_the_loop_equations() -> None:
 
     S, V, J, G, P = cplx(nf, p, p), cplx(nf, p, m), cplx(nf, r, p), cplx(nf, r, m), cplx(nf, m, r)
     W1, W2 = cplx(nf, 2, p), cplx(nf, m, m)
-    D = C.closed_loop_map(S, V, J, G, P, W1, W2)
+    D = wn.closed_loop_map(S, V, J, G, P, W1, W2)
     for k in range(nf):
         a = cplx(p)
         # unknowns [u, y]: u − P y = 0, y − G u = J a
@@ -94,16 +94,16 @@ def test_closed_loop_map_solves_the_loop_equations() -> None:
 def test_fractional_compensator_makes_model_loop_frequency_independent(continuous_model) -> None:
     s = 2j * np.pi * np.logspace(0, 4, 9)
     g = -2000.0
-    plant = C.GeneralizedPlant.from_model(continuous_model, s, W2=C.power_weight(1e-4, -1.5))
-    D = plant.closed_loop(structures.fractional_compensator(g))
+    plant = wn.GeneralizedPlant.from_model(continuous_model, s, W2=wn.power_weight(1e-4, -1.5))
+    D = plant.closed_loop(wn.fractional_compensator(g))
     cm = continuous_model.frequency_independent()
-    expected = C.constant_closed_loop(cm, g, w2=1e-4)
+    expected = wn.constant_closed_loop(cm, g, w2=1e-4)
     np.testing.assert_allclose(D, np.broadcast_to(expected, D.shape), rtol=1e-10, atol=1e-14)
 
 
 def test_generalized_plant_matrix_blocks(continuous_model) -> None:
     s = np.array([2j * np.pi * 10.0])
-    plant = C.GeneralizedPlant.from_model(continuous_model, s, W1=2 * np.eye(2))
+    plant = wn.GeneralizedPlant.from_model(continuous_model, s, W1=2 * np.eye(2))
     M = plant.matrix()[0]
     assert M.shape == (2 + 1 + 1, 3)
     np.testing.assert_allclose(M[:2, :2], 2 * plant.S_tilde[0])
@@ -116,25 +116,25 @@ def test_generalized_plant_matrix_blocks(continuous_model) -> None:
 
 def test_continuous_beam_designs_match_hand_derivation(continuous_model) -> None:
     """S̃ = [[1,2],[0,−1]], J = [4,4], γ = 2v: S̃_cl row 1 = [1 + 4κ, 2 + 4κ], κ = vg/(1 − 2vg)."""
-    v = continuous.free_end_power_laws(EI, RHOA)["V"][0].coefficient
-    frob = C.analytic_design(continuous_model, "frobenius")
+    v = cont.free_end_power_laws(EI, RHOA)["V"][0].coefficient
+    frob = wn.analytic_design(continuous_model, "frobenius")
     assert frob.gain == pytest.approx(-1.5 / v, rel=1e-12)  # κ = −3/8
-    np.testing.assert_allclose(C.constant_closed_loop(continuous_model.frequency_independent(),
+    np.testing.assert_allclose(wn.constant_closed_loop(continuous_model.frequency_independent(),
                                                       frob.gain)[:2],
                                [[-0.5, 0.5], [0.0, -1.0]], atol=1e-12)
-    assert C.analytic_design(continuous_model, "cancel_s11").gain == pytest.approx(-0.5 / v)
-    prop = C.analytic_design(continuous_model, "propagating")
+    assert wn.analytic_design(continuous_model, "cancel_s11").gain == pytest.approx(-0.5 / v)
+    prop = wn.analytic_design(continuous_model, "propagating")
     assert prop.gain == pytest.approx(-0.5 / v, rel=1e-12)
     assert prop.value == pytest.approx(0.5, rel=1e-12)
-    row = C.analytic_design(continuous_model, "hinf", W1=np.diag([1.0, 0.0]))
+    row = wn.analytic_design(continuous_model, "hinf", W1=np.diag([1.0, 0.0]))
     assert row.gain == pytest.approx(frob.gain, rel=1e-6)
     assert row.value == pytest.approx(np.sqrt(0.5), rel=1e-9)
-    full = C.analytic_design(continuous_model, "hinf")
+    full = wn.analytic_design(continuous_model, "hinf")
     assert not full.attained and full.value == pytest.approx(1.0, abs=1e-6)
 
 
 def test_symbolic_derivation_agrees() -> None:
-    out = C.symbolic_closed_loop()
+    out = symd.symbolic_closed_loop()
     v = out["symbols"]["v"]
     assert out["D_s_free"]
     assert sp.simplify(out["beam"]["gain_frobenius"] + sp.Rational(3, 2) / v) == 0
@@ -149,11 +149,11 @@ def test_symbolic_derivation_agrees() -> None:
 def test_analytic_optimum_minimises_numerical_hinf_norm(fe_plant, continuous_model, criterion,
                                                         W1, w2, rows) -> None:
     """‖D‖∞ from the FE frequency-response data is larger on both sides of the optimum."""
-    design = C.analytic_design(continuous_model, criterion, W1=W1, w2=w2)
+    design = wn.analytic_design(continuous_model, criterion, W1=W1, w2=w2)
     assert design.attained
-    plant = C.GeneralizedPlant(fe_plant.s, fe_plant.S_tilde, fe_plant.V, fe_plant.J,
-                               fe_plant.G, W1, C.power_weight(w2, -1.5))
-    norms = C.scan_gain(plant, design.gain * np.array([0.97, 1.0, 1.03]), 1.5, rows)
+    plant = wn.GeneralizedPlant(fe_plant.s, fe_plant.S_tilde, fe_plant.V, fe_plant.J,
+                               fe_plant.G, W1, wn.power_weight(w2, -1.5))
+    norms = wn.scan_gain(plant, design.gain * np.array([0.97, 1.0, 1.03]), 1.5, rows)
     assert norms[1] < norms[0] and norms[1] < norms[2]
     assert norms[1] == pytest.approx(design.value, rel=1e-3)
 
@@ -161,28 +161,28 @@ def test_analytic_optimum_minimises_numerical_hinf_norm(fe_plant, continuous_mod
 def test_actuator_power_sign() -> None:
     w = np.array([3.0, 100.0])
     for g in (-5.0, 2.0):
-        p = C.actuator_power(structures.fractional_compensator(g), w)
+        p = wn.actuator_power(wn.fractional_compensator(g), w)
         np.testing.assert_allclose(p, g * w**2.5 / (2 * np.sqrt(2)), rtol=1e-12)
 
 
 def test_propagating_reflection_of_free_end_is_lossless() -> None:
     w = 2 * np.pi * np.array([1.0, 50.0])
-    S = continuous.free_end_scattering(w, EI, RHOA).S
-    np.testing.assert_allclose(np.abs(C.propagating_reflection(S)), 1.0, rtol=1e-12)
+    S = cont.free_end_scattering(w, EI, RHOA).S
+    np.testing.assert_allclose(np.abs(wn.propagating_reflection(S)), 1.0, rtol=1e-12)
 
 
 def test_fitted_model_json_round_trip_and_reduction(continuous_model) -> None:
-    again = C.FittedModel.from_json(continuous_model.to_json())
+    again = wn.FittedModel.from_json(continuous_model.to_json())
     assert again == continuous_model
     data = continuous_model.to_json()
     data["S"][1][0] = {"coefficient": 1e-13, "exponent": 3.0}
-    cm = C.FittedModel.from_json(data).frequency_independent()
+    cm = wn.FittedModel.from_json(data).frequency_independent()
     assert [d.name for d in cm.dropped] == ["S21"]
     expected = 20 * np.log10(1e-13 * (2 * np.pi * 1e3) ** 3)
     assert cm.dropped[0].level_db == pytest.approx(expected, rel=1e-12)
     data["V"][0]["coefficient_at_nearest_half"] = 7e-4
     data["V"][0]["exponent_nearest_half"] = -1.5
-    assert C.FittedModel.from_json(data).frequency_independent().v[0] == 7e-4
+    assert wn.FittedModel.from_json(data).frequency_independent().v[0] == 7e-4
 
 
 # --- FRF analysis -----------------------------------------------------------------------------
@@ -194,16 +194,16 @@ def sdof(f, fn=37.0, zeta=0.0, eta=0.0, a=1.0, b=0.0):
 
 
 def test_peak_finder_finds_exact_peak_of_sharp_mode() -> None:
-    fp, hp = C.refine_peaks(lambda f: sdof(f, eta=1e-7), [37.0 * (1 + 3e-5)], 1e-4)
+    fp, hp = wn.refine_peaks(lambda f: sdof(f, eta=1e-7), [37.0 * (1 + 3e-5)], 1e-4)
     assert fp[0] == pytest.approx(37.0, rel=1e-12)  # hysteretic: peak exactly at f_n
     assert hp[0] == pytest.approx(1 / (1e-7 * (2 * np.pi * 37.0) ** 2), rel=1e-9)
-    fp, _ = C.refine_peaks(lambda f: sdof(f, zeta=0.05), [36.0], 0.1)
+    fp, _ = wn.refine_peaks(lambda f: sdof(f, zeta=0.05), [36.0], 0.1)
     # a broad maximum is flat to round-off over ~√eps: relative accuracy ~1e-8
     assert fp[0] == pytest.approx(37.0 * np.sqrt(1 - 2 * 0.05**2), rel=1e-7)
 
 
 def test_resonance_grid_properties() -> None:
-    f = C.resonance_grid(1.0, 1e4, 1000, [10.19, 35.5], 1e-7)
+    f = wn.resonance_grid(1.0, 1e4, 1000, [10.19, 35.5], 1e-7)
     assert f[0] == 1.0 and f[-1] == 1e4 and f.size >= 1000
     assert np.all(np.diff(f) > 0)
     assert 10.19 in f and 35.5 in f
@@ -213,13 +213,13 @@ def test_resonance_grid_properties() -> None:
 @pytest.mark.parametrize("zeta", [0.002, 0.05, 0.3])
 def test_damping_estimator_recovers_synthetic_mode(zeta) -> None:
     f = np.linspace(30.0, 44.0, 301)
-    fit = C.fit_mode(f, sdof(f, zeta=zeta, b=3e-6), (30.0, 44.0), 37.0, order=2)
+    fit = wn.fit_mode(f, sdof(f, zeta=zeta, b=3e-6), (30.0, 44.0), 37.0, order=2)
     assert fit.zeta == pytest.approx(zeta, rel=1e-8)
     assert fit.f_n == pytest.approx(37.0, rel=1e-10)
     # three modes, the higher-order model isolates the middle one
     f = np.linspace(25.0, 50.0, 801)
     H = sdof(f, 20.0, 0.1) + sdof(f, 37.0, zeta, a=-2.0) + sdof(f, 60.0, 0.02)
-    fit = C.fit_mode(f, H, (25.0, 50.0), 37.0, order=6)
+    fit = wn.fit_mode(f, H, (25.0, 50.0), 37.0, order=6)
     assert fit.zeta == pytest.approx(zeta, rel=1e-6)
     assert fit.residual < 1e-8
 
@@ -227,24 +227,24 @@ def test_damping_estimator_recovers_synthetic_mode(zeta) -> None:
 def test_half_power_damping_of_light_mode() -> None:
     f = np.linspace(36.0, 38.0, 20001)
     h = sdof(f, zeta=0.005)
-    fp, hp = C.refine_peaks(lambda x: sdof(x, zeta=0.005), [37.0], 0.01)
-    assert C.half_power_damping(f, h, fp[0], hp[0]) == pytest.approx(0.005, rel=1e-3)
+    fp, hp = wn.refine_peaks(lambda x: sdof(x, zeta=0.005), [37.0], 0.01)
+    assert wn.half_power_damping(f, h, fp[0], hp[0]) == pytest.approx(0.005, rel=1e-3)
 
 
 def test_peak_reductions_synthetic() -> None:
     f = np.unique(np.concatenate([np.linspace(20, 60, 401), [37.0]]))
-    red = C.peak_reductions(f, sdof(f, eta=1e-3), sdof(f, zeta=0.1), [37.0])[0]
+    red = wn.peak_reductions(f, sdof(f, eta=1e-3), sdof(f, zeta=0.1), [37.0])[0]
     expected = 20 * np.log10(abs(sdof(37.0, eta=1e-3)) / abs(sdof(37.0, zeta=0.1)))
     assert red.at_peak_db == pytest.approx(expected, rel=1e-12)
     assert red.peak_to_peak_db <= red.at_peak_db
 
 
 def test_report_rows(continuous_model) -> None:
-    rows = C.reproduction_report(continuous_model, -2300.0, 1.5, {"S21": -40.0}, 8,
+    rows = paper.reproduction_report(continuous_model, -2300.0, 1.5, {"S21": -40.0}, 8,
                                  {"x": 16.0}, [30.0, 40.0], [0.01, 0.4], 5e-8)
-    table = C.format_report(rows)
+    table = paper.format_report(rows)
     assert "eq. (39) P" in table and "agrees" in table
-    assert C.markdown_report(rows).count("\n") == len(rows) + 1
+    assert paper.markdown_report(rows).count("\n") == len(rows) + 1
 
 
 # --- validation -------------------------------------------------------------------------------
@@ -252,33 +252,33 @@ def test_report_rows(continuous_model) -> None:
 
 def test_validation_errors(continuous_model, fe_plant) -> None:
     with pytest.raises(ValueError):
-        structures.fractional_compensator(np.nan)
+        wn.fractional_compensator(np.nan)
     with pytest.raises(ValueError):
-        C.analytic_design(continuous_model, "nonsense")
+        wn.analytic_design(continuous_model, "nonsense")
     with pytest.raises(ValueError):
-        C.analytic_design(continuous_model, "hinf", W1=np.eye(3))
+        wn.analytic_design(continuous_model, "hinf", W1=np.eye(3))
     with pytest.raises(ValueError):
-        C.analytic_design(continuous_model, "hinf", w2=np.inf)
+        wn.analytic_design(continuous_model, "hinf", w2=np.inf)
     with pytest.raises(ValueError):
-        C.power_weight(np.nan, -1.5)
+        wn.power_weight(np.nan, -1.5)
     with pytest.raises(ValueError):
-        C.FittedModel.from_json({"S": [], "V": [], "J": []})
+        wn.FittedModel.from_json({"S": [], "V": [], "J": []})
     bad = continuous_model.to_json()
     bad["G"] = {"coefficient": np.inf, "exponent": -1.5}
     with pytest.raises(ValueError):
-        C.FittedModel.from_json(bad)
+        wn.FittedModel.from_json(bad)
     with pytest.raises(ValueError):
-        C.closed_loop_map(np.eye(2)[None], np.ones((1, 3, 1)), np.ones((1, 1, 2)),
+        wn.closed_loop_map(np.eye(2)[None], np.ones((1, 3, 1)), np.ones((1, 1, 2)),
                           np.ones((1, 1, 1)), np.ones((1, 1, 1)))
     with pytest.raises(ValueError):
         fe_plant.closed_loop(np.full(fe_plant.s.shape, np.nan))
     with pytest.raises(ValueError):
-        C.constant_closed_loop(continuous_model.frequency_independent(),
+        wn.constant_closed_loop(continuous_model.frequency_independent(),
                                1.0 / continuous_model.G.coefficient)
     with pytest.raises(ValueError):
-        C.fit_mode(np.arange(5.0), np.ones(5), (0.0, 4.0), 2.0)
+        wn.fit_mode(np.arange(5.0), np.ones(5), (0.0, 4.0), 2.0)
     with pytest.raises(ValueError):
-        C.refine_peaks(lambda f: f, [10.0], 1.5)
+        wn.refine_peaks(lambda f: f, [10.0], 1.5)
     with pytest.raises(ValueError):
-        C.FittedModel(continuous_model.S, continuous_model.V, continuous_model.J,
+        wn.FittedModel(continuous_model.S, continuous_model.V, continuous_model.J,
                       PowerLaw(1.0, 0.0)).frequency_independent()

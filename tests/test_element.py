@@ -7,6 +7,7 @@ independent two-element finite-element assembly.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -15,22 +16,24 @@ import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
 
-from wavenb import element as el
-from wavenb import symbolic as sym
+import wavenb as wn
+from wavenb import _validation as _v
+from wavenb import paper
+from wavenb.symbolic import derivation as sym
 
 J4 = np.block([[np.zeros((2, 2)), np.eye(2)], [-np.eye(2), np.zeros((2, 2))]])
 
 beams = st.builds(
-    el.BeamParameters,
+    wn.BeamParameters,
     EI=st.floats(1.0e2, 1.0e8),
     rhoA=st.floats(1.0e-1, 1.0e4),
     length=st.floats(1.0e-2, 1.0e1),
     eps=st.floats(0.0, 0.2),
 )
-supports = st.builds(el.SupportParameters, k1=st.floats(0.0, 1.0e9), k2=st.floats(0.0, 1.0e9))
+supports = st.builds(wn.SupportParameters, k1=st.floats(0.0, 1.0e9), k2=st.floats(0.0, 1.0e9))
 
 
-def omega_for_mu(mu: float, beam: el.BeamParameters) -> float:
+def omega_for_mu(mu: float, beam: wn.BeamParameters) -> float:
     """Angular frequency at which the (undamped) frequency parameter ω² ρA l⁴/EI equals mu."""
     return math.sqrt(mu * beam.EI / (beam.rhoA * beam.length**4))
 
@@ -48,9 +51,9 @@ def symplectic_residual_ok(t: np.ndarray, rtol: float) -> bool:
 
 
 @given(beams)
-def test_cantilever_tip_stiffness(beam: el.BeamParameters) -> None:
+def test_cantilever_tip_stiffness(beam: wn.BeamParameters) -> None:
     """Element clamped at node 0, tip moment free: tip force / tip deflection = 3EI'/l³."""
-    k = el.stiffness_matrix(beam)
+    k = wn.stiffness_matrix(beam)
     k_tip = k[2:, 2:]
     stiffness = 1.0 / np.linalg.inv(k_tip)[0, 0]
     expected = 3.0 * beam.EI * (1 + 1j * beam.eps) / beam.length**3
@@ -58,7 +61,7 @@ def test_cantilever_tip_stiffness(beam: el.BeamParameters) -> None:
 
 
 def test_cantilever_tip_stiffness_paper_beam() -> None:
-    k = el.stiffness_matrix(el.PAPER_BEAM, eps=0.0)
+    k = wn.stiffness_matrix(paper.BEAM, eps=0.0)
     # static condensation of the tip rotation: k_yy − k_yθ k_θθ⁻¹ k_θy
     condensed = k[2, 2] - k[2, 3] * k[3, 2] / k[3, 3]
     assert condensed.real == pytest.approx(3 * 2.0e6 / 0.4**3, rel=1e-13)
@@ -66,8 +69,8 @@ def test_cantilever_tip_stiffness_paper_beam() -> None:
 
 
 @given(beams)
-def test_total_mass_and_rotary_inertia(beam: el.BeamParameters) -> None:
-    m = el.mass_matrix(beam)
+def test_total_mass_and_rotary_inertia(beam: wn.BeamParameters) -> None:
+    m = wn.mass_matrix(beam)
     translation = np.array([1.0, 0.0, 1.0, 0.0])
     rotation = np.array([0.0, 1.0, beam.length, 1.0])  # y = x about node 0
     assert translation @ m @ translation == pytest.approx(beam.rhoA * beam.length, rel=1e-12)
@@ -76,20 +79,20 @@ def test_total_mass_and_rotary_inertia(beam: el.BeamParameters) -> None:
 
 
 @given(beams)
-def test_rigid_motions_cost_no_strain_energy(beam: el.BeamParameters) -> None:
-    k = el.stiffness_matrix(beam)
+def test_rigid_motions_cost_no_strain_energy(beam: wn.BeamParameters) -> None:
+    k = wn.stiffness_matrix(beam)
     for r in (np.array([1.0, 0.0, 1.0, 0.0]), np.array([0.0, 1.0, beam.length, 1.0])):
         assert np.all(np.abs(k @ r) <= 1e-12 * (np.abs(k) @ np.abs(r)))
 
 
 def test_impedance_is_eq2_and_batched() -> None:
-    beam = el.PAPER_BEAM
+    beam = paper.BEAM
     omega = np.array([[0.0, 10.0], [100.0, 1000.0]])
-    z = el.impedance(omega, beam)
+    z = wn.impedance(omega, beam)
     assert z.shape == (2, 2, 4, 4)
-    expected = -(omega**2)[..., None, None] * el.mass_matrix(beam) + el.stiffness_matrix(beam)
+    expected = -(omega**2)[..., None, None] * wn.mass_matrix(beam) + wn.stiffness_matrix(beam)
     np.testing.assert_allclose(z, expected, rtol=1e-15)
-    np.testing.assert_array_equal(z[0, 0], el.stiffness_matrix(beam))
+    np.testing.assert_array_equal(z[0, 0], wn.stiffness_matrix(beam))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -97,7 +100,7 @@ def test_impedance_is_eq2_and_batched() -> None:
 # ---------------------------------------------------------------------------------------------
 
 
-def exact_transfer_matrix(omega: float, beam: el.BeamParameters, printed: bool) -> np.ndarray:
+def exact_transfer_matrix(omega: float, beam: wn.BeamParameters, printed: bool) -> np.ndarray:
     """T at the exact binary values of the float inputs: eq. (1) solved (or eq. (4)) in sympy."""
     values = {sym.EI: sp.Rational(beam.EI), sym.rhoA: sp.Rational(beam.rhoA),
               sym.l: sp.Rational(beam.length), sym.eps: sp.Rational(beam.eps),
@@ -110,28 +113,28 @@ def exact_transfer_matrix(omega: float, beam: el.BeamParameters, printed: bool) 
 @pytest.mark.parametrize("freq_hz", [1.0, 37.0, 1.0e3, 1.0e4])
 @pytest.mark.parametrize("printed", [False, True])
 def test_transfer_matrix_matches_exact_symbolic(freq_hz: float, printed: bool) -> None:
-    beam = el.PAPER_BEAM
+    beam = paper.BEAM
     omega = 2 * math.pi * freq_hz
-    numeric = el.transfer_matrix(np.array([omega]), beam)[0]
+    numeric = wn.transfer_matrix(np.array([omega]), beam)[0]
     exact = exact_transfer_matrix(omega, beam, printed)
     np.testing.assert_allclose(numeric, exact, rtol=1e-12, atol=0)
 
 
 def test_transfer_matrix_matches_exact_symbolic_other_beam() -> None:
-    beam = el.BeamParameters(EI=3.7e3, rhoA=2.3, length=1.7, eps=0.03)
+    beam = wn.BeamParameters(EI=3.7e3, rhoA=2.3, length=1.7, eps=0.03)
     omega = 2 * math.pi * 5.0
-    numeric = el.transfer_matrix(omega, beam)
+    numeric = wn.transfer_matrix(omega, beam)
     np.testing.assert_allclose(numeric, exact_transfer_matrix(omega, beam, False),
                                rtol=1e-12, atol=0)
 
 
 def test_transfer_matrix_solves_eq1_numerically() -> None:
-    beam = el.PAPER_BEAM
+    beam = paper.BEAM
     omega = 2 * math.pi * np.array([3.0, 300.0, 3000.0])
-    t = el.transfer_matrix(omega, beam)
-    z = el.impedance(omega, beam)
+    t = wn.transfer_matrix(omega, beam)
+    z = wn.impedance(omega, beam)
     rng = np.random.default_rng(1)
-    left = rng.standard_normal(4) * el.state_scaling(beam)  # a state of physical magnitude
+    left = rng.standard_normal(4) * wn.state_scaling(beam)  # a state of physical magnitude
     right = t @ left
     lhs = z @ np.concatenate([np.broadcast_to(left[:2], (3, 2)), right[:, :2]], axis=-1)[..., None]
     rhs = np.concatenate([np.broadcast_to(left[2:], (3, 2)), -right[:, 2:]], axis=-1)
@@ -141,10 +144,10 @@ def test_transfer_matrix_solves_eq1_numerically() -> None:
 
 
 def test_transfer_matrix_laplace_on_imaginary_axis() -> None:
-    beam = el.PAPER_BEAM
+    beam = paper.BEAM
     omega = np.array([1.0, 50.0, 5000.0])
-    np.testing.assert_allclose(el.transfer_matrix_laplace(1j * omega, beam),
-                               el.transfer_matrix(omega, beam), rtol=1e-13)
+    np.testing.assert_allclose(wn.transfer_matrix_laplace(1j * omega, beam),
+                               wn.transfer_matrix(omega, beam), rtol=1e-13)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -155,29 +158,29 @@ def test_transfer_matrix_laplace_on_imaginary_axis() -> None:
 @given(st.floats(1e-3, 1e4), st.floats(-0.2, 0.2))
 def test_dimensionless_transfer_matrix_symplectic(mu_abs: float, phase: float) -> None:
     mu = mu_abs * np.exp(1j * phase)
-    t_hat = el.dimensionless_transfer_matrix(mu)
+    t_hat = wn.dimensionless_transfer_matrix(mu)
     assert symplectic_residual_ok(t_hat, 1e-12)
     assert abs(np.linalg.det(t_hat) - 1.0) <= 1e-14 * np.linalg.cond(t_hat)
 
 
 @given(beams, st.floats(1e-3, 1e3))
-def test_transfer_matrix_symplectic_and_unimodular(beam: el.BeamParameters, mu: float) -> None:
-    t = el.transfer_matrix(omega_for_mu(mu, beam), beam)
+def test_transfer_matrix_symplectic_and_unimodular(beam: wn.BeamParameters, mu: float) -> None:
+    t = wn.transfer_matrix(omega_for_mu(mu, beam), beam)
     assert symplectic_residual_ok(t, 1e-12)
     # det is invariant under the diagonal state scaling; judge round-off on the balanced matrix
-    s = el.state_scaling(beam)
+    s = wn.state_scaling(beam)
     balanced = t * s[None, :] / s[:, None]
     assert abs(np.linalg.det(t) - 1.0) <= 1e-14 * np.linalg.cond(balanced)
 
 
 @given(supports)
-def test_support_matrix_symplectic_and_unimodular(support: el.SupportParameters) -> None:
-    f = el.support_transfer_matrix(support)
+def test_support_matrix_symplectic_and_unimodular(support: wn.SupportParameters) -> None:
+    f = wn.support_transfer_matrix(support)
     assert symplectic_residual_ok(f, 1e-15)
     # unit lower triangular, so det F = 1 exactly ...
     assert np.all(np.triu(f, 1) == 0.0) and np.all(np.diag(f) == 1.0)
     # ... and LU agrees on the balanced matrix S⁻¹ F S (springs made dimensionless by a beam)
-    s = el.state_scaling(el.PAPER_BEAM)
+    s = wn.state_scaling(paper.BEAM)
     balanced = f * s[None, :] / s[:, None]
     assert abs(np.linalg.det(balanced) - 1.0) <= 1e-15 * np.linalg.cond(balanced)
 
@@ -189,8 +192,8 @@ def reciprocal_partner(eigenvalues: np.ndarray) -> np.ndarray:
 
 
 @given(beams.filter(lambda b: b.eps >= 1e-3), st.floats(1e-2, 1e3))
-def test_eigenvalues_in_reciprocal_pairs(beam: el.BeamParameters, mu: float) -> None:
-    t = el.transfer_matrix(omega_for_mu(mu, beam), beam)
+def test_eigenvalues_in_reciprocal_pairs(beam: wn.BeamParameters, mu: float) -> None:
+    t = wn.transfer_matrix(omega_for_mu(mu, beam), beam)
     lam = np.linalg.eigvals(t)
     partner, mismatch = reciprocal_partner(lam)
     assert np.all(partner != np.arange(4))  # no eigenvalue is its own partner (damped, |λ| ≠ 1)
@@ -201,7 +204,7 @@ def test_eigenvalues_in_reciprocal_pairs(beam: el.BeamParameters, mu: float) -> 
 
 def test_eigenvalues_reciprocal_at_paper_beam() -> None:
     omega = 2 * math.pi * np.logspace(0, 4, 41)
-    lam = np.linalg.eigvals(el.transfer_matrix(omega, el.PAPER_BEAM))
+    lam = np.linalg.eigvals(wn.transfer_matrix(omega, paper.BEAM))
     for row in lam:
         partner, mismatch = reciprocal_partner(row)
         assert np.all(partner[partner] == np.arange(4))
@@ -214,8 +217,8 @@ def test_eigenvalues_reciprocal_at_paper_beam() -> None:
 
 
 def test_support_matrix_spring_jumps() -> None:
-    support = el.SupportParameters(k1=3.0e5, k2=7.0e4)
-    f = el.support_transfer_matrix(support)
+    support = wn.SupportParameters(k1=3.0e5, k2=7.0e4)
+    f = wn.support_transfer_matrix(support)
     y, theta, shear, moment = 2.0e-3, -5.0e-4, 11.0, -13.0
     out = f @ np.array([y, theta, shear, moment])
     np.testing.assert_allclose(out, [y, theta, shear - 3.0e5 * y, moment - 7.0e4 * theta],
@@ -230,9 +233,9 @@ def test_support_matrix_from_two_element_assembly(omega: float) -> None:
     internal forces on either side of node 1 follow from eq. (1) applied to each element.
     The jump across node 1 must be ``F`` applied to the left state: shear −k1 y, moment −k2 θ.
     """
-    beam = el.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-3)
-    support = el.SupportParameters(k1=4.0e7, k2=3.0e6)
-    z = el.impedance(np.array(omega), beam)
+    beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-3)
+    support = wn.SupportParameters(k1=4.0e7, k2=3.0e6)
+    z = wn.impedance(np.array(omega), beam)
     glob = np.zeros((6, 6), dtype=complex)
     glob[0:4, 0:4] += z
     glob[2:6, 2:6] += z
@@ -245,7 +248,7 @@ def test_support_matrix_from_two_element_assembly(omega: float) -> None:
     f_right_of_node1 = (z @ q[2:6])[:2]  # eq. (1), element 1: f_1 in the first block
     state_left = np.concatenate([q[2:4], f_left_of_node1])
     state_right = np.concatenate([q[2:4], f_right_of_node1])
-    np.testing.assert_allclose(el.support_transfer_matrix(support) @ state_left, state_right,
+    np.testing.assert_allclose(wn.support_transfer_matrix(support) @ state_left, state_right,
                                rtol=1e-9, atol=1e-9 * np.max(np.abs(state_right)))
     assert f_right_of_node1[0] - f_left_of_node1[0] == pytest.approx(-support.k1 * q[2],
                                                                      rel=1e-9)
@@ -262,17 +265,17 @@ def test_support_matrix_from_two_element_assembly(omega: float) -> None:
 )
 def test_beam_parameters_reject_bad_positive(name: str, value: object) -> None:
     with pytest.raises(ValueError, match=name):
-        el.BeamParameters(**{name: value})
+        wn.BeamParameters(**{name: value})
 
 
 @pytest.mark.parametrize("value", [-1e-9, math.nan, math.inf, "abc", "0.1", True, None])
 def test_beam_parameters_reject_bad_eps(value: object) -> None:
     with pytest.raises(ValueError, match="eps"):
-        el.BeamParameters(eps=value)
+        dataclasses.replace(paper.BEAM, eps=value)
 
 
 def test_beam_parameters_accept_zero_eps_and_convert() -> None:
-    beam = el.BeamParameters(EI=1, rhoA=2, length=3, eps=0)
+    beam = wn.BeamParameters(EI=1, rhoA=2, length=3, eps=0)
     assert (beam.EI, beam.rhoA, beam.length, beam.eps) == (1.0, 2.0, 3.0, 0.0)
     assert isinstance(beam.EI, float)
 
@@ -281,28 +284,28 @@ def test_beam_parameters_accept_zero_eps_and_convert() -> None:
 @pytest.mark.parametrize("value", [-1.0, math.nan, math.inf, "abc", "1e5", False, None])
 def test_support_parameters_reject(name: str, value: object) -> None:
     with pytest.raises(ValueError, match=name):
-        el.SupportParameters(**{name: value})
+        wn.SupportParameters(**{name: value})
 
 
 def test_support_parameters_accept_zero() -> None:
-    f = el.support_transfer_matrix(el.SupportParameters(k1=0.0, k2=0.0))
+    f = wn.support_transfer_matrix(wn.SupportParameters(k1=0.0, k2=0.0))
     np.testing.assert_array_equal(f, np.eye(4))
 
 
 @pytest.mark.parametrize("value", [[], [1.0, math.nan], [math.inf], [0.0], [-3.0], "abc"])
 def test_as_frequencies_rejects(value: object) -> None:
     with pytest.raises(ValueError, match="omega"):
-        el.as_frequencies(value)
+        _v.as_frequencies(value)
 
 
 def test_as_frequencies_zero_allowed_only_on_request() -> None:
-    np.testing.assert_array_equal(el.as_frequencies([0.0, 1.0], allow_zero=True), [0.0, 1.0])
+    np.testing.assert_array_equal(_v.as_frequencies([0.0, 1.0], allow_zero=True), [0.0, 1.0])
     with pytest.raises(ValueError, match="omega"):
-        el.as_frequencies([-1.0], allow_zero=True)
+        _v.as_frequencies([-1.0], allow_zero=True)
 
 
 def test_transfer_matrix_rejects_bad_frequencies() -> None:
     with pytest.raises(ValueError, match="omega"):
-        el.transfer_matrix([math.nan], el.PAPER_BEAM)
+        wn.transfer_matrix([math.nan], paper.BEAM)
     with pytest.raises(ValueError, match="omega"):
-        el.transfer_matrix([], el.PAPER_BEAM)
+        wn.transfer_matrix([], paper.BEAM)

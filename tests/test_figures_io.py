@@ -13,13 +13,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from wavenb import figures
+from wavenb import plotting
 
 matplotlib.use("Agg")
 
 
 def _make_figure() -> plt.Figure:
-    figures.use_style()
+    plotting.use_style()
     fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True)
     f = np.geomspace(1.0, 1e4, 400)
     h = 1.0 / (1.0 - (f / 300.0) ** 2 + 0.02j * f / 300.0)
@@ -32,18 +32,18 @@ def _make_figure() -> plt.Figure:
 
 
 def test_use_style_sets_deterministic_params() -> None:
-    figures.use_style()
+    plotting.use_style()
     rc = matplotlib.rcParams
     assert rc["font.sans-serif"][0] == "DejaVu Sans"
-    assert rc["svg.hashsalt"] == figures.STYLE["svg.hashsalt"]
+    assert rc["svg.hashsalt"] == plotting.STYLE["svg.hashsalt"]
     assert rc["figure.dpi"] == 150 and rc["savefig.dpi"] == 150
-    assert rc["pdf.compression"] == figures.STYLE["pdf.compression"]
+    assert rc["pdf.compression"] == plotting.STYLE["pdf.compression"]
 
 
 def test_save_figure_writes_png_and_pdf(tmp_path: Path) -> None:
     fig = _make_figure()
     try:
-        paths = figures.save_figure(fig, "demo", tmp_path / "out")
+        paths = plotting.save_figure(fig, "demo", tmp_path / "out")
     finally:
         plt.close(fig)
     assert paths == [tmp_path / "out" / "demo.png", tmp_path / "out" / "demo.pdf"]
@@ -58,13 +58,13 @@ def test_save_figure_writes_png_and_pdf(tmp_path: Path) -> None:
 def test_save_figure_byte_identical_in_process(tmp_path: Path) -> None:
     fig = _make_figure()
     try:
-        first = [p.read_bytes() for p in figures.save_figure(fig, "a", tmp_path)]
-        second = [p.read_bytes() for p in figures.save_figure(fig, "a", tmp_path)]
+        first = [p.read_bytes() for p in plotting.save_figure(fig, "a", tmp_path)]
+        second = [p.read_bytes() for p in plotting.save_figure(fig, "a", tmp_path)]
     finally:
         plt.close(fig)
     fig = _make_figure()
     try:
-        third = [p.read_bytes() for p in figures.save_figure(fig, "b", tmp_path)]
+        third = [p.read_bytes() for p in plotting.save_figure(fig, "b", tmp_path)]
     finally:
         plt.close(fig)
     assert first == second
@@ -78,16 +78,15 @@ _SCRIPT = textwrap.dedent(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
-    from wavenb import figures
 
-    figures.use_style()
+    plotting.use_style()
     fig, ax = plt.subplots()
     f = np.geomspace(1.0, 1e4, 300)
     ax.loglog(f, 1.0 / np.abs(1.0 - (f / 250.0) ** 2 + 1e-3j), label="open")
     ax.set_xlabel("frequency / Hz")
     ax.set_ylabel(r"$|y_0/f|$ / m N$^{-1}$")
     ax.legend()
-    figures.save_figure(fig, "proc", sys.argv[1])
+    plotting.save_figure(fig, "proc", sys.argv[1])
     """
 )
 
@@ -109,7 +108,7 @@ def test_save_figure_rejects_bad_stem(tmp_path: Path, stem: str) -> None:
     fig = plt.figure()
     try:
         with pytest.raises(ValueError):
-            figures.save_figure(fig, stem, tmp_path)
+            plotting.save_figure(fig, stem, tmp_path)
     finally:
         plt.close(fig)
     assert list(tmp_path.iterdir()) == []
@@ -122,7 +121,7 @@ def test_save_figure_default_directory(tmp_path: Path, monkeypatch: pytest.Monke
     monkeypatch.chdir(root)
     fig = plt.figure()
     try:
-        paths = figures.save_figure(fig, "default")
+        paths = plotting.save_figure(fig, "default")
     finally:
         plt.close(fig)
     assert paths[0] == root.resolve() / "figures" / "default.png"

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wavenb.fit import PowerLaw, PowerLawFit, fit_power_law, fit_power_law_array, round_exponent
+from wavenb import PowerLaw, PowerLawFit, fit_power_law, fit_power_law_array, round_exponent
 
 OMEGA = 2 * np.pi * np.logspace(0, 4, 500)
 

@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from wavenb import io as wio
+from wavenb import paper
 
 EXTREMES = np.array(
     [
@@ -301,13 +302,13 @@ def test_repo_root_from_cwd(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> 
     sub = root / "notebooks" / "deeper"
     sub.mkdir(parents=True)
     monkeypatch.chdir(sub)
-    assert wio.repo_root() == root.resolve()
-    assert wio.data_path("fig6_frf.csv") == root.resolve() / "data" / "fig6_frf.csv"
-    assert wio.figure_path("fig6_frf.png") == root.resolve() / "figures" / "fig6_frf.png"
+    assert paper.repo_root() == root.resolve()
+    assert paper.data_path("fig6_frf.csv") == root.resolve() / "data" / "fig6_frf.csv"
+    assert paper.figure_path("fig6_frf.png") == root.resolve() / "figures" / "fig6_frf.png"
 
 
 def test_repo_root_falls_back_to_package(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(tmp_path)
-    root = wio.repo_root()
+    root = paper.repo_root()
     assert (root / "pyproject.toml").is_file()
     assert (root / "src" / "wavenb" / "io.py").is_file()

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from wavenb.io import repo_root
+from wavenb.paper import repo_root
 
 NOTEBOOKS = sorted((repo_root() / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 

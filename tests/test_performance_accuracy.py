@@ -16,8 +16,15 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from wavenb.element import BeamParameters, SupportParameters, impedance
-from wavenb.structures import MultiSpanBeam, fe_receptance, fractional_compensator
+from wavenb import (
+    BeamParameters,
+    MultiSpanBeam,
+    SupportParameters,
+    fe_receptance,
+    fractional_compensator,
+    impedance,
+    paper,
+)
 
 GAIN = -2300.0
 F_MIN, F_MAX = 1.0, 1.0e4
@@ -56,7 +63,7 @@ def _rel(h: np.ndarray, ref: np.ndarray) -> float:
 
 
 def test_banded_reference_matches_dense_fe():
-    structure = MultiSpanBeam(7, support=SupportParameters(3e4, 2e5))
+    structure = MultiSpanBeam(7, paper.BEAM, SupportParameters(3e4, 2e5))
     omega = _grid(60)
     comp = fractional_compensator(GAIN)
     for c in (None, comp):
@@ -67,7 +74,7 @@ def test_banded_reference_matches_dense_fe():
 @pytest.mark.parametrize("n_spans", [1, 2, 3, 10, 64, 65, 200])
 @pytest.mark.parametrize("closed", [False, True])
 def test_wave_model_matches_fe_across_the_range(n_spans, closed):
-    structure = MultiSpanBeam(n_spans)
+    structure = paper.beam(n_spans)
     omega = _grid(120 if n_spans <= 65 else 60)
     comp = fractional_compensator(GAIN) if closed else None
     h = structure.receptance(omega, comp)
@@ -80,7 +87,7 @@ def test_wave_model_matches_fe_across_the_range(n_spans, closed):
 @pytest.mark.parametrize("closed", [False, True])
 def test_wave_model_at_1000_spans_up_to_10khz(closed):
     """Issue 7 target: relative error ≤ 1e-8 at 1000 spans, 1 Hz … 10 kHz."""
-    structure = MultiSpanBeam(1000)
+    structure = paper.beam(1000)
     omega = _grid(50)
     assert omega[-1] == 2 * np.pi * F_MAX
     comp = fractional_compensator(GAIN) if closed else None
@@ -101,7 +108,7 @@ def test_other_parameters_at_scale():
 
 def test_doubling_equals_node_by_node_recursion():
     """``R_0`` by repeated squaring equals the node-by-node Riccati recursion."""
-    model = MultiSpanBeam(1000).waves(_grid(40))
+    model = paper.beam(1000).waves(_grid(40))
     r0 = model.reflections()
     r_nodes, _ = model.reflections(keep=True)
     assert np.max(np.abs(r0 - r_nodes[0])) < 1e-9 * np.max(np.abs(r0))
@@ -112,7 +119,7 @@ def test_memory_and_time_do_not_grow_with_the_chain():
     omega = _grid(500)
     peaks, times = [], []
     for n in (10, 100_000):
-        structure = MultiSpanBeam(n)
+        structure = paper.beam(n)
         structure.receptance(omega[:3])  # warm caches (lambdified element matrices)
         tracemalloc.start()
         start = time.perf_counter()

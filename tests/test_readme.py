@@ -2,7 +2,7 @@
 
 import re
 
-from wavenb.io import data_path, repo_root
+from wavenb.paper import data_path, repo_root
 
 
 def test_readme_quotes_the_reproduction_report() -> None:

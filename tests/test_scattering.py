@@ -10,42 +10,41 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wavenb import continuous
-from wavenb.element import (
-    PAPER_BEAM,
-    PAPER_SUPPORT,
-    BeamParameters,
-    SupportParameters,
-    impedance,
-    support_transfer_matrix,
-    transfer_matrix,
-)
-from wavenb.fit import (
+import wavenb as wn
+from wavenb import (
     ENTRY_NAMES,
-    PowerLaw,
-    fit_coefficient,
-    fit_free_end_model,
-    format_reproduction_table,
-    free_end_model_from_json,
-    reproduction_table,
-)
-from wavenb.io import complex_columns, read_csv, read_json, write_csv, write_json
-from wavenb.scattering import (
+    Q_TILDE,
     SHEAR,
+    BeamParameters,
+    MultiSpanBeam,
+    PowerLaw,
+    SupportParameters,
     clamped_left_end,
     clamped_right_end,
+    departure_frequency,
+    dispersion_error,
+    element_waves,
+    fe_dynamic_stiffness,
+    fit_coefficient,
+    fit_free_end_model,
     force_boundary,
     free_end_relations,
     free_left_end,
     free_right_end,
+    impedance,
     propagating_band,
     sensor_relation,
     support_propagating_coefficients,
     support_scattering,
+    support_transfer_matrix,
     to_complex_waves,
+    transfer_matrix,
 )
-from wavenb.structures import MultiSpanBeam, fe_dynamic_stiffness
-from wavenb.waves import Q_TILDE, departure_frequency, dispersion_error, element_waves
+from wavenb import reference as cont
+from wavenb.io import complex_columns, read_csv, read_json, write_csv, write_json
+from wavenb.paper import BEAM as PAPER_BEAM
+from wavenb.paper import SUPPORT as PAPER_SUPPORT
+from wavenb.paper import format_reproduction_table, reproduction_table
 
 UNDAMPED = BeamParameters(PAPER_BEAM.EI, PAPER_BEAM.rhoA, PAPER_BEAM.length, 0.0)
 
@@ -69,7 +68,7 @@ PASS_KL = np.array([0.05, 0.3, 1.0, 2.0, 2.8, 4.0, 5.5])
 
 
 def power(omega, state):
-    return continuous.time_averaged_power(omega, state)
+    return ref.time_averaged_power(omega, state)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -229,7 +228,7 @@ def test_sensor_relation_rejects_negative_cells() -> None:
 def test_free_end_relations_tend_to_the_continuous_beam() -> None:
     omega = 2 * np.pi * np.array([1.0, 2.0, 5.0])
     rel = free_end_relations(omega, PAPER_BEAM)
-    ref = continuous.free_end_scattering(omega, PAPER_BEAM.complex_rigidity, PAPER_BEAM.rhoA)
+    ref = cont.free_end_scattering(omega, PAPER_BEAM.complex_rigidity, PAPER_BEAM.rhoA)
     np.testing.assert_allclose(rel.S, np.broadcast_to([[1, 2], [0, -1]], rel.S.shape),
                                atol=1e-8)
     np.testing.assert_allclose(rel.J, 4.0, rtol=1e-8)
@@ -312,7 +311,7 @@ def test_whole_model_fit_recovers_synthetic_power_laws(tmp_path) -> None:
     js = model.to_json({"note": "x"})
     assert js["note"] == "x" and js["band_hz"] == [1.0, 900.0]
     path = write_json(tmp_path / "model.json", {"fit": js, "controller": {"gain": 1.0}})
-    back = free_end_model_from_json(read_json(path)["fit"])
+    back = wn.FittedModel.from_json(read_json(path)["fit"]).to_json()
     assert back == model.layout()
     assert json.loads(path.read_text())["controller"] == {"gain": 1.0}
     with pytest.raises(ValueError):

@@ -3,18 +3,18 @@
 import numpy as np
 import pytest
 
-from wavenb import stability as sb
-from wavenb import statespace as ss
-from wavenb import structures as st
+import wavenb as wn
+from wavenb import paper
+from wavenb.control import statespace as ss
 
 PAPER_GAIN = -2.3e3  # eq. (39); the notebooks use the gain fitted in notebook 06
 
 
 @pytest.fixture(scope="module")
 def model():
-    fe = ss.fe_matrices(st.MultiSpanBeam())
-    c = ss.viscous_damping(fe, 2 * np.pi * 100.0)
-    plant = ss.beam_state_space(fe, c)
+    fe = wn.fe_matrices(paper.beam())
+    c = wn.viscous_damping(fe, 2 * np.pi * 100.0)
+    plant = wn.beam_state_space(fe, c)
     return fe, c, plant, ss.eigenvalues(plant)
 
 
@@ -31,14 +31,14 @@ def test_nyquist_on_synthetic_rational_functions():
     def f_good(s):
         return (s**2 + 0.2 * s + 4.0) / (s**2 + 0.5 * s + 9.0)
 
-    bad = sb.nyquist_count(f_bad, 1e-4, 1e6)
-    good = sb.nyquist_count(f_good, 1e-4, 1e6, poles=[-0.25 + 2.98j])
+    bad = wn.nyquist_count(f_bad, 1e-4, 1e6)
+    good = wn.nyquist_count(f_good, 1e-4, 1e6, poles=[-0.25 + 2.98j])
     assert bad.count == 2 and good.count == 0
     assert bad.resolved and good.resolved
 
 
 def _single_dof(m, c, k):
-    return ss.FEMatrices(np.array([[m]]), np.array([[k]]), np.array([[k]]), 0.0), \
+    return wn.FEMatrices(np.array([[m]]), np.array([[k]]), np.array([[k]]), 0.0), \
         np.array([[c]])
 
 
@@ -49,11 +49,11 @@ def test_single_dof_fractional_loop_three_ways(g):
     fe, damp = _single_dof(m, c, k)
     w = np.roots([m, -g, c, 0.0, k])
     expected = int(np.sum(np.abs(np.angle(w)) <= np.pi / 4))
-    roots = sb.fractional_roots(fe, damp, g)
+    roots = wn.fractional_roots(fe, damp, g)
     assert roots.unstable == expected
     assert np.sort_complex(roots.w) == pytest.approx(np.sort_complex(w), rel=1e-8)
-    f = sb.return_difference(fe, damp, st.fractional_compensator(g))
-    nyq = sb.nyquist_count(f, 1e-6, 1e12, poles=np.roots([m, c, k]))
+    f = wn.return_difference(fe, damp, wn.fractional_compensator(g))
+    nyq = wn.nyquist_count(f, 1e-6, 1e12, poles=np.roots([m, c, k]))
     assert nyq.valid
     assert nyq.count == expected
     assert (expected > 0) == (g > 0)  # negative g damps, positive g excites
@@ -61,10 +61,10 @@ def test_single_dof_fractional_loop_three_ways(g):
 
 def test_designed_gain_is_stable_by_all_arguments(model):
     fe, c, plant, lam = model
-    f = sb.return_difference(fe, c, st.fractional_compensator(PAPER_GAIN))
-    nyq = sb.nyquist_count(f, 1e-4, 1e14, poles=lam)
+    f = wn.return_difference(fe, c, wn.fractional_compensator(PAPER_GAIN))
+    nyq = wn.nyquist_count(f, 1e-4, 1e14, poles=lam)
     assert nyq.valid and nyq.count == 0
-    roots = sb.fractional_roots(fe, c, PAPER_GAIN)
+    roots = wn.fractional_roots(fe, c, PAPER_GAIN)
     assert roots.unstable == 0 and roots.margin > 0
     assert np.all(roots.s.real < 0)
     cl = ss.closed_loop(plant, ss.fractional_compensator_state_space(PAPER_GAIN))
@@ -79,7 +79,7 @@ def test_designed_gain_is_stable_by_all_arguments(model):
 @pytest.mark.parametrize("g", [-2.3e1, -2.3e4, -2.3e5])
 def test_other_negative_gains_stable(model, g):
     fe, c, plant, lam = model
-    assert sb.fractional_roots(fe, c, g).unstable == 0
+    assert wn.fractional_roots(fe, c, g).unstable == 0
     cl = ss.closed_loop(plant, ss.fractional_compensator_state_space(g))
     assert np.max(ss.eigenvalues(cl).real) < 0
 
@@ -87,10 +87,10 @@ def test_other_negative_gains_stable(model, g):
 def test_positive_gain_is_detected_unstable(model):
     fe, c, plant, lam = model
     g = -PAPER_GAIN
-    f = sb.return_difference(fe, c, st.fractional_compensator(g))
-    nyq = sb.nyquist_count(f, 1e-4, 1e14, poles=lam)
+    f = wn.return_difference(fe, c, wn.fractional_compensator(g))
+    nyq = wn.nyquist_count(f, 1e-4, 1e14, poles=lam)
     assert nyq.valid and nyq.count > 0
-    assert sb.fractional_roots(fe, c, g).unstable == nyq.count
+    assert wn.fractional_roots(fe, c, g).unstable == nyq.count
     cl = ss.closed_loop(plant, ss.fractional_compensator_state_space(g))
     assert np.max(ss.eigenvalues(cl).real) > 0
 
@@ -98,14 +98,14 @@ def test_positive_gain_is_detected_unstable(model):
 def test_passivity_bounds(model):
     fe, c, _, _ = model
     omega = np.geomspace(1e-3, 1e12, 5000)
-    h = ss.receptance(fe, c, 1j * omega)
-    good = sb.passivity_check(h, st.fractional_compensator(PAPER_GAIN)(1j * omega), omega)
+    h = wn.receptance(fe, c, 1j * omega)
+    good = wn.passivity_check(h, wn.fractional_compensator(PAPER_GAIN)(1j * omega), omega)
     assert good.admittance_phase <= np.pi / 2 + 1e-9  # passive structure
     assert good.impedance_phase == pytest.approx(np.pi / 4, abs=1e-12)  # |g| s^{1/2}
     assert good.loop_phase <= 3 * np.pi / 4 + 1e-9 and good.passive
-    bad = sb.passivity_check(h, st.fractional_compensator(-PAPER_GAIN)(1j * omega), omega)
+    bad = wn.passivity_check(h, wn.fractional_compensator(-PAPER_GAIN)(1j * omega), omega)
     assert bad.min_real_impedance < 0 and not bad.passive
     approx = ss.fractional_approximation(PAPER_GAIN)
-    rat = sb.passivity_check(h, approx(1j * omega), omega)
+    rat = wn.passivity_check(h, approx(1j * omega), omega)
     assert rat.min_real_impedance >= 0 and rat.passive
     assert approx.fractional.is_interlaced()

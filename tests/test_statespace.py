@@ -1,27 +1,29 @@
 """State-space model, causal damping, Oustaloup approximation and time simulation."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
-from wavenb import statespace as ss
-from wavenb import structures as st
-from wavenb.element import BeamParameters, SupportParameters
+import wavenb as wn
+from wavenb import BeamParameters, SupportParameters, natural_frequencies, paper
+from wavenb.control import statespace as ss
 
 
 @pytest.fixture(scope="module")
 def beam():
-    return st.MultiSpanBeam()
+    return paper.beam()
 
 
 @pytest.fixture(scope="module")
 def fe(beam):
-    return ss.fe_matrices(beam)
+    return wn.fe_matrices(beam)
 
 
 def test_fe_matrices_reproduce_global_dynamic_stiffness(beam, fe):
     """−ω²M + K(1+jε on the elements) equals the independent global assembly."""
     omega = np.array([0.0, 37.0, 2.0e3, 4.0e4])
-    z = st.fe_dynamic_stiffness(beam, omega)
+    z = wn.fe_dynamic_stiffness(beam, omega)
     mine = (-(omega**2)[:, None, None] * fe.mass + fe.stiffness
             + 1j * fe.eps * fe.element_stiffness)
     assert np.max(np.abs(mine - z)) <= 1e-12 * np.max(np.abs(z))
@@ -30,39 +32,39 @@ def test_fe_matrices_reproduce_global_dynamic_stiffness(beam, fe):
 
 
 def test_state_space_frf_equals_fe_frf(fe):
-    c = ss.viscous_damping(fe, 2 * np.pi * 100.0)
-    plant = ss.beam_state_space(fe, c)
+    c = wn.viscous_damping(fe, 2 * np.pi * 100.0)
+    plant = wn.beam_state_space(fe, c)
     omega = 2 * np.pi * np.geomspace(1.0, 1e4, 400)
     h_ss = ss.frequency_response(plant, omega)[:, 0, 0]
-    h_fe = ss.receptance(fe, c, 1j * omega)
+    h_fe = wn.receptance(fe, c, 1j * omega)
     assert np.max(np.abs(h_ss / h_fe - 1)) < 1e-7
-    full = ss.beam_state_space(fe, c, full_output=True)
+    full = wn.beam_state_space(fe, c, full_output=True)
     h_nodes = ss.frequency_response(full, omega[:50])[:, : fe.n_dofs : 2, 0]
     for node in (0, 3, 9):
-        ref = ss.receptance(fe, c, 1j * omega[:50], node=node)
+        ref = wn.receptance(fe, c, 1j * omega[:50], node=node)
         assert np.max(np.abs(h_nodes[:, node] / ref - 1)) < 1e-7
 
 
 def test_stiffness_proportional_damping_is_exact_at_omega_ref(beam, fe):
     """At ω_ref the causal model and the hysteretic one have the same dynamic stiffness."""
     w_ref = 2 * np.pi * 123.0
-    c = ss.viscous_damping(fe, w_ref)
-    h_visc = ss.receptance(fe, c, 1j * np.array([w_ref]))
-    h_hyst = st.fe_receptance(beam, np.array([w_ref]))
+    c = wn.viscous_damping(fe, w_ref)
+    h_visc = wn.receptance(fe, c, 1j * np.array([w_ref]))
+    h_hyst = wn.fe_receptance(beam, np.array([w_ref]))
     assert abs(h_visc[0] / h_hyst[0] - 1) < 1e-9
     # away from ω_ref they differ, so the test above can fail
     w = 2 * np.pi * np.array([35.527])
-    assert abs(ss.receptance(fe, c, 1j * w)[0] / st.fe_receptance(beam, w)[0] - 1) > 1e-9
+    assert abs(wn.receptance(fe, c, 1j * w)[0] / wn.fe_receptance(beam, w)[0] - 1) > 1e-9
 
 
 def test_rayleigh_damping_matches_loss_factor_at_two_modes():
     eps = 2e-2
-    beam = st.MultiSpanBeam(4, BeamParameters(eps=eps), SupportParameters())
-    fe = ss.fe_matrices(beam)
-    fn = st.natural_frequencies(beam)
+    beam = wn.MultiSpanBeam(4, dataclasses.replace(paper.BEAM, eps=eps), paper.SUPPORT)
+    fe = wn.fe_matrices(beam)
+    fn = wn.natural_frequencies(beam)
     w1, w2 = 2 * np.pi * fn[0], 2 * np.pi * fn[3]
-    c = ss.viscous_damping(fe, (w1, w2), kind="rayleigh")
-    md = ss.modal_damping(ss.eigenvalues(ss.beam_state_space(fe, c)))
+    c = wn.viscous_damping(fe, (w1, w2), kind="rayleigh")
+    md = ss.modal_damping(ss.eigenvalues(wn.beam_state_space(fe, c)))
     # ζ = ε/2 where matched (the small support springs are not multiplied by ε)
     for k in (0, 3):
         assert md.damping_ratio[k] == pytest.approx(eps / 2, rel=2e-2)
@@ -81,7 +83,7 @@ def test_modal_damping_of_single_dof():
 @pytest.mark.parametrize("nu", [0.5, -0.5, 0.3])
 def test_oustaloup_matches_power_inside_band(nu):
     lo, hi = 2 * np.pi * 1e-2, 2 * np.pi * 1e6
-    approx = ss.oustaloup(nu, lo, hi, 16)
+    approx = wn.oustaloup(nu, lo, hi, 16)
     omega = 2 * np.pi * np.geomspace(1.0, 1e4, 500)  # two decades inside each edge
     ratio = approx(1j * omega) / (1j * omega) ** nu
     assert np.max(np.abs(np.abs(ratio) - 1)) < 2e-3
@@ -97,7 +99,7 @@ def test_oustaloup_matches_power_inside_band(nu):
 
 
 def test_oustaloup_fails_outside_band():
-    approx = ss.oustaloup(0.5, 2 * np.pi * 1.0, 2 * np.pi * 1e3, 6)
+    approx = wn.oustaloup(0.5, 2 * np.pi * 1.0, 2 * np.pi * 1e3, 6)
     omega = np.array([2 * np.pi * 1e5])
     assert abs(approx(1j * omega)[0] / np.sqrt(1j * omega[0]) - 1) > 0.5
 
@@ -106,7 +108,7 @@ def test_compensator_approximation(fe):
     g = -2.3e3
     approx = ss.fractional_approximation(g, 1.5)
     omega = 2 * np.pi * np.geomspace(1.0, 1e4, 500)
-    exact = st.fractional_compensator(g, 1.5)(1j * omega)
+    exact = wn.fractional_compensator(g, 1.5)(1j * omega)
     ratio = approx(1j * omega) / exact
     assert np.max(np.abs(np.abs(ratio) - 1)) < 1e-3
     assert np.max(np.abs(np.angle(ratio))) < np.deg2rad(1.0)
@@ -117,9 +119,9 @@ def test_compensator_approximation(fe):
         assert np.max(np.abs(h / approx(1j * omega) - 1)) < tol
     assert np.all(np.linalg.eigvals(disp.A).real < 0)
     # closed loop FRF against the direct formula H/(1 − P̂ H)
-    c = ss.viscous_damping(fe, 2 * np.pi * 100.0)
-    plant = ss.beam_state_space(fe, c)
-    h = ss.receptance(fe, c, 1j * omega)
+    c = wn.viscous_damping(fe, 2 * np.pi * 100.0)
+    plant = wn.beam_state_space(fe, c)
+    h = wn.receptance(fe, c, 1j * omega)
     direct = h / (1 - approx(1j * omega) * h)
     for comp in (vel, disp):
         cl = ss.closed_loop(plant, comp)
@@ -143,12 +145,12 @@ def test_simulate_single_dof_step():
 
 def test_energy_balance_undamped(fe):
     """Energy after the pulse equals the work of the force, and then stays constant."""
-    plant = ss.beam_state_space(fe, np.zeros_like(fe.mass), full_output=True)
+    plant = wn.beam_state_space(fe, np.zeros_like(fe.mass), full_output=True)
     t = np.linspace(0.0, 0.02, 4001)
     f = ss.raised_cosine_pulse(t, 2e-3)
     x, _ = ss.simulate(plant, t, f)
     n = fe.n_dofs
-    energy = ss.mechanical_energy(fe, x[:, :n], x[:, n:])
+    energy = wn.mechanical_energy(fe, x[:, :n], x[:, n:])
     v0 = x[:, n]
     work = np.sum(0.5 * (f[1:] * v0[1:] + f[:-1] * v0[:-1]) * np.diff(t))
     after = energy[t > 2.5e-3]
@@ -158,12 +160,12 @@ def test_energy_balance_undamped(fe):
 
 def test_displacement_field_exact_for_cantilever():
     """Hermite interpolation of the FE static tip-load solution is the exact cubic."""
-    beam = st.MultiSpanBeam(5, BeamParameters(), SupportParameters(0.0, 0.0))
-    fe = ss.fe_matrices(beam)
+    beam = wn.MultiSpanBeam(5, paper.BEAM, SupportParameters(0.0, 0.0))
+    fe = wn.fe_matrices(beam)
     rhs = np.zeros(fe.n_dofs)
     rhs[0] = 1.0
     q = np.linalg.solve(fe.stiffness, rhs)
-    x, y = ss.displacement_field(beam, q, 7)
+    x, y = wn.displacement_field(beam, q, 7)
     ei, length = beam.beam.EI, beam.length
     exact = (2 * length**3 - 3 * length**2 * x + x**3) / (6 * ei)
     assert np.max(np.abs(y - exact)) < 1e-12 * np.max(np.abs(exact))
@@ -172,11 +174,11 @@ def test_displacement_field_exact_for_cantilever():
 
 def test_input_validation(fe):
     with pytest.raises(ValueError):
-        ss.oustaloup(1.5, 1.0, 10.0, 3)
+        wn.oustaloup(1.5, 1.0, 10.0, 3)
     with pytest.raises(ValueError):
-        ss.viscous_damping(fe, -1.0)
+        wn.viscous_damping(fe, -1.0)
     with pytest.raises(ValueError):
-        ss.viscous_damping(fe, (10.0, 1.0), kind="rayleigh")
+        wn.viscous_damping(fe, (10.0, 1.0), kind="rayleigh")
     with pytest.raises(ValueError):
-        ss.simulate(ss.beam_state_space(fe, np.zeros_like(fe.mass)), np.array([0, 1, 3.0]),
+        ss.simulate(wn.beam_state_space(fe, np.zeros_like(fe.mass)), np.array([0, 1, 3.0]),
                     np.zeros(3))

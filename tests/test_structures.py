@@ -9,27 +9,27 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wavenb import continuous
-from wavenb.element import (
-    PAPER_BEAM,
-    PAPER_SUPPORT,
+import wavenb as wn
+from wavenb import (
     BeamParameters,
+    MultiSpanBeam,
     SupportParameters,
+    WaveConditioningWarning,
+    fe_dynamic_stiffness,
+    fe_receptance,
+    free_end_relations,
+    natural_frequencies,
+    paper,
     support_transfer_matrix,
     transfer_matrix,
 )
-from wavenb.fit import free_end_model_from_json
-from wavenb.io import data_path, read_csv, read_json
-from wavenb.scattering import free_end_relations
-from wavenb.structures import (
-    MultiSpanBeam,
-    fe_dynamic_stiffness,
-    fe_receptance,
-    natural_frequencies,
-)
-from wavenb.waves import WaveConditioningWarning
+from wavenb import reference as cont
+from wavenb.io import read_csv, read_json
+from wavenb.paper import BEAM as PAPER_BEAM
+from wavenb.paper import SUPPORT as PAPER_SUPPORT
+from wavenb.paper import data_path
 
-PAPER = MultiSpanBeam()
+PAPER = paper.beam()
 
 
 def stop_bands_hz(beam: BeamParameters, support: SupportParameters, f_hz: np.ndarray
@@ -100,7 +100,7 @@ def test_wave_model_equals_fe_at_a_resonance() -> None:
 
 
 def test_wave_model_with_compensator_equals_fe() -> None:
-    from wavenb.structures import fractional_compensator
+    from wavenb import fractional_compensator
 
     omega = 2 * np.pi * np.logspace(0, 4, 97)
     P = fractional_compensator(-2.3e3, 1.5)
@@ -121,7 +121,7 @@ def test_natural_frequencies_are_singular_points_and_match_the_continuous_beam()
     undamped = MultiSpanBeam(10, BeamParameters(2e6, 89.0, 0.4, 0.0), PAPER_SUPPORT)
     sv = np.linalg.svd(fe_dynamic_stiffness(undamped, 2 * np.pi * fn), compute_uv=False)
     assert np.all(sv[:, -1] / sv[:, 0] < 1e-10)
-    ref = continuous.multispan_natural_frequencies(2e6, 89.0, 0.4, 10, 1e5, 1e5, 4)
+    ref = cont.multispan_natural_frequencies(2e6, 89.0, 0.4, 10, 1e5, 1e5, 4)
     np.testing.assert_allclose(fn[:4], ref, rtol=2e-3)  # FE converges from above
     assert np.all(fn[:4] >= ref * (1 - 1e-9))
 
@@ -223,7 +223,7 @@ def test_committed_model_json_fit_reads_as_power_laws() -> None:
     fit = read_json(data_path("model.json")).get("fit")
     if fit is None:
         pytest.skip("no 'fit' in model.json yet")
-    model = free_end_model_from_json(fit)
+    model = wn.FittedModel.from_json(fit)
     assert len(model["S"]) == 2 and all(len(r) == 2 for r in model["S"])
     assert model["G"].exponent == pytest.approx(-1.5, abs=0.01)
     lo, hi = fit["band_hz"]

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from wavenb import symbolic as sym
+from wavenb.symbolic import derivation as sym
 
 L, EI, RHOA, EPS, OMEGA, MU = sym.l, sym.EI, sym.rhoA, sym.eps, sym.omega, sym.mu
 K1, K2 = sym.k1, sym.k2

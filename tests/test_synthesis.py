@@ -3,19 +3,24 @@
 import numpy as np
 import pytest
 
-from wavenb.cells import CellChain
-from wavenb.structures import MultiSpanBeam, fractional_compensator
-from wavenb.synthesis import (
-    PowerLawPlant,
-    analytic_controller,
+import wavenb as wn
+from wavenb import (
+    CellChain,
+    CondensedCell,
+    MultiSpanBeam,
     analytic_gain_optimum,
-    closed_loop_scattering,
+    fe_receptance,
+    fractional_compensator,
+    noncollocated_receptance,
+    oustaloup,
+    paper,
+)
+from wavenb.control.synthesis import (
+    analytic_controller,
     evaluate_state_space,
     hinf_norm,
     least_squares_compensator,
     lft_closed_loop,
-    noncollocated_receptance,
-    oustaloup,
     plant_data,
     rational_plant,
     synthesize,
@@ -28,7 +33,9 @@ W1 = np.array([[1.0, 0.0]])
 @pytest.fixture(scope="module")
 def model():
     w = 2 * np.pi * np.logspace(0, 3, 300)
-    return PowerLawPlant.fit(plant_data(w), (1.0, 100.0)).neglect_structural_zeros()
+    data = plant_data(w, paper.BEAM)
+    return wn.FittedModel.fit(data.omega, data.S, data.V, data.J, data.G, (1.0, 100.0)).without(
+        paper.structural_zeros())
 
 
 @pytest.fixture(scope="module")
@@ -54,7 +61,7 @@ def test_oustaloup_error_in_band(alpha):
 
 def test_rational_plant_matches_wave_data_in_band(rplant):
     w = 2 * np.pi * np.logspace(0, 2, 100)
-    d = plant_data(w)
+    d = plant_data(w, paper.BEAM)
     _, V, J, G = rplant.evaluate(1j * w)
     assert np.max(np.abs(G / d.G - 1)) < 0.05
     assert np.max(np.abs(V[:, 0] / d.V[:, 0] - 1)) < 0.05
@@ -101,7 +108,7 @@ def test_analytic_controller_gives_constant_closed_loop(model, rplant):
     S, V, J, G = rplant.evaluate(1j * np.logspace(-1, 5, 50))
     K = analytic_controller(g, rplant)
     P = evaluate_state_space(K.A, K.B, K.C, K.D, 1j * np.logspace(-1, 5, 50))[..., 0, 0]
-    D = closed_loop_scattering(S, V, J, G, P, W1, 0.3 * G)
+    D = wn.closed_loop_map(S, V, J, G, P[:, None, None], W1, 0.3 * G)
     sv = np.linalg.svd(D, compute_uv=False)[:, 0]
     assert np.allclose(sv, gamma, rtol=1e-6)
 
@@ -109,7 +116,7 @@ def test_analytic_controller_gives_constant_closed_loop(model, rplant):
 def test_least_squares_compensator_collocated_is_power_law(model):
     s = 1j * 2 * np.pi * np.logspace(0, 2, 20)
     S, V, J, G = model.evaluate(s)
-    from wavenb.synthesis import PlantData
+    from wavenb.control.synthesis import PlantData
 
     p = least_squares_compensator(PlantData(s.imag, S, V, J, G), W1)
     g, _ = analytic_gain_optimum(model, W1, 0.0)
@@ -119,9 +126,9 @@ def test_least_squares_compensator_collocated_is_power_law(model):
 def test_noncollocated_wave_model_matches_fe():
     w = 2 * np.pi * np.logspace(0, 4, 300)
     P = fractional_compensator(-2300.0)
-    h = noncollocated_receptance(MultiSpanBeam(), w, P, sensor_node=1)
-    h_fe = CellChain(10).fe_receptance(w, P, sensor_node=1)
+    h = noncollocated_receptance(paper.beam(), w, P, sensor_node=1)
+    h_fe = fe_receptance(CellChain(10, CondensedCell(paper.BEAM, 1), paper.SUPPORT), w, P, sensor_node=1)
     assert np.max(np.abs(h - h_fe) / np.abs(h_fe)) < 1e-8
     # and the collocated special case equals the wave model's closed loop
-    hc = noncollocated_receptance(MultiSpanBeam(), w, P, sensor_node=0)
-    assert np.allclose(hc, MultiSpanBeam().receptance(w, P), rtol=1e-10)
+    hc = noncollocated_receptance(paper.beam(), w, P, sensor_node=0)
+    assert np.allclose(hc, paper.beam().receptance(w, P), rtol=1e-10)

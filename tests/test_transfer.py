@@ -3,19 +3,24 @@
 import numpy as np
 import pytest
 
-from wavenb.element import BeamParameters, SupportParameters, transfer_matrix
-from wavenb.structures import MultiSpanBeam, fe_receptance
-from wavenb.transfer import (
+from wavenb import (
+    BeamParameters,
+    MultiSpanBeam,
+    SupportParameters,
     chain_product,
+    chain_relation,
     clamped_free_receptance_product,
     clamped_free_receptance_waves,
+    element_waves,
+    fe_receptance,
+    paper,
     product_growth,
+    transfer_matrix,
     transfer_to_scattering,
     wave_transfer,
 )
-from wavenb.waves import chain_relation, element_waves
 
-BEAM = BeamParameters()
+BEAM = paper.BEAM
 FREE = SupportParameters(0.0, 0.0)
 
 

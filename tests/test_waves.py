@@ -1,15 +1,15 @@
 """Tests of the wave decomposition (eqs. 5–13), stop bands and analytic continuation."""
 
+import dataclasses
 import warnings
 
 import numpy as np
 import pytest
 from scipy.linalg import eigh
 
-from wavenb import continuous
-from wavenb.element import BeamParameters, mass_matrix, stiffness_matrix, transfer_matrix
-from wavenb.waves import (
+from wavenb import (
     Q_TILDE,
+    BeamParameters,
     WaveConditioningWarning,
     chain_relation,
     continue_eigenvalues,
@@ -17,14 +17,19 @@ from wavenb.waves import (
     dispersion_error,
     element_waves,
     half_circle_path,
+    mass_matrix,
     pair_cosines,
+    paper,
+    stiffness_matrix,
     stop_band_edges,
     stop_bands,
+    transfer_matrix,
     transition,
 )
+from wavenb import reference as cont
 
-BEAM = BeamParameters()
-UNDAMPED = BeamParameters(eps=0.0)
+BEAM = paper.BEAM
+UNDAMPED = dataclasses.replace(paper.BEAM, eps=0.0)
 OMEGA = 2 * np.pi * np.geomspace(1.0, 1e4, 301)
 
 
@@ -71,9 +76,9 @@ def test_y_scaling_and_order(waves):
 
 @pytest.mark.parametrize("eps", [0.0, 1e-7, 1e-3])
 def test_classification_agrees_with_power_flow(eps):
-    beam = BeamParameters(eps=eps)
+    beam = dataclasses.replace(paper.BEAM, eps=eps)
     w = element_waves(OMEGA, beam)
-    power = continuous.time_averaged_power(OMEGA[:, None], w.Y, axis=-2)
+    power = ref.time_averaged_power(OMEGA[:, None], w.Y, axis=-2)
     f = OMEGA / (2 * np.pi)
     propagating = np.ones(f.shape, bool)  # pass bands, away from the edges
     for lo, hi in stop_bands(BEAM):
@@ -122,7 +127,7 @@ def test_low_frequency_dispersion_fourth_order():
         slope = np.polyfit(np.log(kl[:20]), np.log(err[:20]), 1)[0]
         assert abs(slope - 4.0) < 0.05
     # continuous eigenvalues overlay: error shrinks as (kl)^5 in λ1
-    lam1_c, _ = continuous.wave_eigenvalues(om, UNDAMPED.EI, UNDAMPED.rhoA, UNDAMPED.length)
+    lam1_c, _ = cont.wave_eigenvalues(om, UNDAMPED.EI, UNDAMPED.rhoA, UNDAMPED.length)
     d = np.abs(w.lam1 - lam1_c)
     assert np.polyfit(np.log(kl[:20]), np.log(d[:20]), 1)[0] == pytest.approx(5.0, abs=0.05)
     # the library's dispersion_error gives the same numbers from the pair cosines
@@ -153,7 +158,7 @@ def test_eps_zero_equals_vanishing_damping_away_from_edges():
     with warnings.catch_warnings():
         warnings.simplefilter("error", WaveConditioningWarning)
         w0 = element_waves(om, UNDAMPED)
-        w1 = element_waves(om, BeamParameters(eps=1e-12))
+        w1 = element_waves(om, dataclasses.replace(paper.BEAM, eps=1e-12))
     assert np.allclose(w0.eigenvalues, w1.eigenvalues, rtol=0, atol=1e-9)
     assert np.allclose(w0.Y, w1.Y, rtol=1e-8, atol=0)
 
@@ -223,7 +228,7 @@ def test_continuation_swaps_lambda_keeps_alpha_beta():
     assert np.allclose(c.beta[:, -1], np.conj(c.beta[:, 0]), atol=1e-12)
     assert np.allclose(c.Y_tilde[:, -1], np.conj(c.Y_tilde[:, 0]), rtol=1e-9)
     # continuous closed form along the same path; FE agrees within its (kl)^4 error
-    l1, l2 = continuous.real_jordan_eigenvalues(c.s, UNDAMPED.EI, UNDAMPED.rhoA, UNDAMPED.length)
+    l1, l2 = cont.real_jordan_eigenvalues(c.s, UNDAMPED.EI, UNDAMPED.rhoA, UNDAMPED.length)
     assert np.allclose(l1[:, -1], np.conj(l2[:, 0]))
     assert np.abs(c.lam1[0] - l1[0]).max() < 1e-5
     # on the positive real axis (middle of the half circle) alpha, beta are real

@@ -7,6 +7,7 @@ stable, so they must agree within first-order perturbation bounds built from the
 error (a few ``u``), the eigenvector condition number and the eigenvalue separation.
 """
 
+import dataclasses
 import warnings
 
 import numpy as np
@@ -14,23 +15,27 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wavenb.element import BeamParameters, transfer_matrix
-from wavenb.structures import MultiSpanBeam
-from wavenb.waves import (
-    FAST_CONDITION_LIMIT,
-    FAST_RESIDUAL_LIMIT,
+from wavenb import (
+    BeamParameters,
+    MultiSpanBeam,
     WaveConditioningWarning,
-    _condition_unit_columns,
-    _eigen_split,
-    _symplectic4_split,
     decompose,
     element_waves,
+    paper,
     stop_band_edges,
+    transfer_matrix,
+)
+from wavenb.waves._symplectic4 import (
+    FAST_CONDITION_LIMIT,
+    FAST_RESIDUAL_LIMIT,
+    _condition_unit_columns,
+    _symplectic4_split,
+    eigen_split,
 )
 
 EPS = np.finfo(float).eps
 OMEGA = 2 * np.pi * np.geomspace(1.0, 1e4, 2000)
-EDGES = stop_band_edges(BeamParameters())
+EDGES = stop_band_edges(paper.BEAM)
 
 
 def _balanced(omega, beam):
@@ -74,9 +79,9 @@ def _assert_agree(omega, beam, factor=128.0):
 
 @pytest.mark.parametrize("eps", [1e-7, 0.0, 1e-3])
 def test_fast_split_is_used_and_agrees_on_the_workbook_grid(eps):
-    beam = BeamParameters(eps=eps)
+    beam = dataclasses.replace(paper.BEAM, eps=eps)
     _, _, t_bal = _balanced(OMEGA, beam)
-    kept = _eigen_split(t_bal, "auto")[3]
+    kept = eigen_split(t_bal, "auto")[3]
     assert kept.mean() > 0.99  # the comparison below really exercises the closed form
     fast, ref = _assert_agree(OMEGA, beam)
     # the split is to round-off: relative eigenvalue and eigenvector differences are tiny
@@ -86,7 +91,7 @@ def test_fast_split_is_used_and_agrees_on_the_workbook_grid(eps):
 
 def test_fast_split_residual_is_round_off():
     # independent of LAPACK: T Y = Y Λ with the computed eigenvalues, backward error ~ u
-    beam = BeamParameters()
+    beam = paper.BEAM
     t, d, t_bal = _balanced(OMEGA, beam)
     lam, vec, _, backward = _symplectic4_split(t_bal)
     r = t_bal @ vec - vec * lam[..., None, :]
@@ -107,7 +112,7 @@ def test_fast_split_residual_is_round_off():
 
 @pytest.mark.parametrize("eps", [0.0, 1e-7])
 def test_at_and_near_stop_band_edges(eps):
-    beam = BeamParameters(eps=eps)
+    beam = dataclasses.replace(paper.BEAM, eps=eps)
     offsets = np.array([-1e-4, -1e-6, -1e-8, 0.0, 1e-8, 1e-6, 1e-4])
     om = 2 * np.pi * (EDGES[:, None] * (1 + offsets)).ravel()
     fast, ref = _assert_agree(om, beam)
@@ -118,26 +123,26 @@ def test_at_and_near_stop_band_edges(eps):
     assert np.array_equal(f_at.Y, r_at.Y)
     assert np.array_equal(f_at.condition, r_at.condition)
     _, _, t_bal = _balanced(at, beam)
-    assert not np.any(_eigen_split(t_bal, "auto")[3])
+    assert not np.any(eigen_split(t_bal, "auto")[3])
     assert np.all(r_at.condition > FAST_CONDITION_LIMIT)
 
 
 def test_undamped_edges_still_warn_on_the_default_path():
     with pytest.warns(WaveConditioningWarning):
-        w = element_waves(2 * np.pi * EDGES, BeamParameters(eps=0.0))
+        w = element_waves(2 * np.pi * EDGES, dataclasses.replace(paper.BEAM, eps=0.0))
     assert np.all(w.ill_conditioned)
 
 
 def test_low_frequencies():
     om = 2 * np.pi * np.geomspace(1e-3, 1.0, 200)
-    _assert_agree(om, BeamParameters())
-    _assert_agree(om, BeamParameters(eps=0.0))
+    _assert_agree(om, paper.BEAM)
+    _assert_agree(om, dataclasses.replace(paper.BEAM, eps=0.0))
 
 
 def test_receptance_fast_equals_eig(monkeypatch):
     import wavenb.structures as structures
 
-    structure = MultiSpanBeam(10)
+    structure = paper.beam(10)
     fast = structure.receptance(OMEGA)
     original = structures.element_waves
 

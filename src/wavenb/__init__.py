@@ -1,21 +1,74 @@
-"""wavenb — a reproducible workbook for *A wave-based controller design for general flexible
-structures*.
+"""wavenb — travelling waves of finite-element cells, their scattering, and wave-based
+control, reproducing *A wave-based controller design for general flexible structures*.
 
-Modules follow the paper:
+``import wavenb as wn`` gives the curated names of the pipeline, loaded on first use so that
+``import wavenb`` itself costs almost nothing; ``from wavenb import paper`` gives the paper's
+example.  The subpackages follow the paper's chain:
 
-- :mod:`wavenb.symbolic` — sympy derivation of the element and support matrices (eqs. 1–4, 28–30)
-- :mod:`wavenb.element` — their numeric, frequency-batched evaluation
-- :mod:`wavenb.waves` — travelling waves and the real-Jordan form (eqs. 5–15)
-- :mod:`wavenb.scattering` — scattering and sensor relations (eqs. 16–22, 32–36)
-- :mod:`wavenb.structures` — the multispan beam, wave model and global FE model
-- :mod:`wavenb.fit` — power-law models of the scattering data (eqs. 37–38)
-- :mod:`wavenb.compensator` — the H∞ problem and the analytic design (eqs. 23–27, 39)
-- :mod:`wavenb.rational` — Oustaloup's rational approximation of ``s^α`` (beyond the paper)
-- :mod:`wavenb.continuous` — the continuous Euler–Bernoulli beam, for validation
-- :mod:`wavenb.figures`, :mod:`wavenb.io` — figures and data files
+- :mod:`wavenb.model` — parameters, the element from generated code, assembly, condensed
+  cells (eqs. 1–4, 28–30);
+- :mod:`wavenb.waves` — wave split, real-Jordan form, transitional relation (eqs. 5–15);
+- :mod:`wavenb.scattering` — boundaries, supports, two-ports (eqs. 16–22, 32–36);
+- :mod:`wavenb.structures` — the wave-model chain and the independent global FE;
+- :mod:`wavenb.control` — power-law models, eq. (26), the analytic design (eqs. 23–27,
+  37–39), rational approximations, state space, synthesis;
+- :mod:`wavenb.analysis` — frequency-response analysis, the state-space beam, stability,
+  studies;
 
-State ordering throughout: ``[y, θ, V, M]`` (displacement, slope, shear force, bending
-moment), with the internal-force sign of eq. (1).
+and beside them :mod:`wavenb.reference` (the exact continuous beam, for validation only),
+:mod:`wavenb.paper` (the example), :mod:`wavenb.symbolic` (the sympy derivation and the code
+generator), :mod:`wavenb.conventions`, :mod:`wavenb.io`, :mod:`wavenb.plotting` and
+:mod:`wavenb.cli`.
+
+The conventions (state ordering ``[y, θ, V, M]``, signs, wave order and scaling) are stated
+in the README and in :mod:`wavenb.conventions`.
+
+Examples
+--------
+>>> import numpy as np
+>>> import wavenb as wn
+>>> from wavenb import paper
+>>> omega = 2 * np.pi * np.array([10.0, 100.0])
+>>> h_wave = paper.beam().receptance(omega)
+>>> h_fe = wn.fe_receptance(paper.beam(), omega)
+>>> bool(np.allclose(h_wave, h_fe, rtol=1e-9, atol=0))
+True
 """
 
+from importlib import import_module
+
 __version__ = "0.1.0"
+
+_SUBPACKAGES = ("conventions", "model", "waves", "scattering", "structures", "control",
+                "analysis")
+_MODULES = {"paper", "reference", "symbolic", "io", "plotting", "cli", *_SUBPACKAGES}
+
+# The curated names: every public name of the pipeline subpackages (their ``__all__``),
+# resolved on first access.  ``Compensator`` is the same object in structures and control.
+_NAMES: dict[str, str] = {}
+
+
+def _index() -> dict[str, str]:
+    if not _NAMES:
+        from ._names import NAMES
+
+        _NAMES.update(NAMES)
+    return _NAMES
+
+
+def __getattr__(name: str):
+    if name in _MODULES:
+        return import_module(f"{__name__}.{name}")
+    where = _index().get(name)
+    if where is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(import_module(f"{__name__}.{where}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | _MODULES | set(_index()))
+
+
+__all__ = ["__version__"]

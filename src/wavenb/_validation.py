@@ -19,6 +19,8 @@ __all__ = [
     "check_positive_int",
     "check_instance",
     "check_finite_array",
+    "as_frequencies",
+    "check_nonnegative_int",
 ]
 
 
@@ -73,3 +75,42 @@ def check_finite_array(name: str, value: ArrayLike) -> NDArray:
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be finite")
     return arr
+
+
+def as_frequencies(omega: ArrayLike, name: str = "omega", allow_zero: bool = False
+                   ) -> NDArray[np.float64]:
+    """Validate angular frequencies once, at a public boundary: a non-empty, finite, real array.
+
+    Booleans, strings, complex values (even with a zero imaginary part) and NaN are refused,
+    so that nothing is silently dropped; ``ω > 0`` unless ``allow_zero`` (then ``ω ≥ 0``).
+
+    Raises
+    ------
+    ValueError
+        Naming ``name`` and the rule that failed.
+    """
+    arr = np.asarray(omega)
+    if arr.dtype.kind == "c":
+        raise ValueError(f"{name} must be real (rad/s), got a complex array")
+    if arr.dtype.kind not in "iuf":
+        raise ValueError(f"{name} must be real numbers, got {omega!r}")
+    arr = arr.astype(float)
+    if arr.size == 0:
+        raise ValueError(f"{name} must not be empty")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite")
+    if allow_zero:
+        if np.any(arr < 0):
+            raise ValueError(f"{name} must be non-negative")
+    elif np.any(arr <= 0):
+        raise ValueError(
+            f"{name} must be positive (the wave decomposition has no static limit; "
+            "use the global finite-element model for ω = 0)")
+    return arr
+
+
+def check_nonnegative_int(name: str, value: Any) -> int:
+    """``value`` as an ``int ≥ 0``; a Python or NumPy integer (not a bool, not a float)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+        raise ValueError(f"{name} must be a non-negative integer, got {value!r}")
+    return int(value)

@@ -1,7 +1,7 @@
 """Command line: ``python -m wavenb frf`` (console script ``wavenb frf``).
 
 Prints or writes the free-end receptance ``y_0/f`` (m/N) of the N-span beam of
-CONVENTIONS.md (free at node 0, elastic supports at nodes ``1 … N−1``, clamped at node ``N``),
+the README (free at node 0, elastic supports at nodes ``1 … N−1``, clamped at node ``N``),
 open loop or in closed loop with ``u = g s^{3/2} y_0 + f`` (Figure 6), on a log-spaced grid
 that includes both ends.  The response comes from the wave model
 (:meth:`wavenb.structures.MultiSpanBeam.receptance`), batched over frequency in chunks.
@@ -110,7 +110,8 @@ def _count(minimum: int):
 
 def build_parser() -> argparse.ArgumentParser:
     """The ``wavenb`` argument parser (sub-command ``frf``)."""
-    from .element import PAPER_BEAM, PAPER_SUPPORT
+    from .paper.example import BEAM as PAPER_BEAM
+    from .paper.example import SUPPORT as PAPER_SUPPORT
 
     parser = _Parser(
         prog=PROG, allow_abbrev=False,
@@ -195,10 +196,9 @@ def compute_frf(args: argparse.Namespace, progress: bool = True) -> tuple[NDArra
 
     Library ``ValueError``\\ s propagate (the caller turns them into one-line messages).
     """
-    from tqdm import tqdm
-
-    from .element import BeamParameters, SupportParameters
-    from .structures import MultiSpanBeam, fractional_compensator
+    from .control.compensators import fractional_compensator
+    from .model.parameters import BeamParameters, SupportParameters
+    from .structures.chain import MultiSpanBeam
 
     freq = frequency_grid(args.fmin, args.fmax, args.points)
     beam = BeamParameters(EI=args.EI, rhoA=args.rhoA, length=args.span_length, eps=args.eps)
@@ -206,18 +206,43 @@ def compute_frf(args: argparse.Namespace, progress: bool = True) -> tuple[NDArra
     compensator = None if args.gain is None else fractional_compensator(args.gain, 1.5)
     omega = 2.0 * np.pi * freq
     h = np.empty(freq.shape, dtype=complex)
-    structure.receptance(omega[:1])  # one-off set-up (lambdified element matrices), unbarred
-    with tqdm(total=freq.size, unit="freq", desc=f"{PROG} frf", file=sys.stderr,
-              delay=2.0, disable=not progress, leave=False) as bar:
-        for start in range(0, freq.size, CHUNK):
-            stop = min(start + CHUNK, freq.size)
-            h[start:stop] = structure.receptance(omega[start:stop], compensator)
-            bar.update(stop - start)
+    bar = _Progress(freq.size, enabled=progress)
+    for start in range(0, freq.size, CHUNK):
+        stop = min(start + CHUNK, freq.size)
+        h[start:stop] = structure.receptance(omega[start:stop], compensator)
+        bar.update(stop)
+    bar.close()
     if not np.all(np.isfinite(h)):
         bad = freq[~np.isfinite(h)]
         raise ValueError(f"the receptance is not finite at f = {bad[0]:.6g} Hz "
                          f"({bad.size} frequencies)")
     return freq, h
+
+
+class _Progress:
+    """A one-line progress indicator on standard error, on a terminal only and after 2 s.
+
+    Logs and pipes get nothing (no carriage returns); the line is erased when done.
+    """
+
+    def __init__(self, total: int, enabled: bool = True, delay: float = 2.0) -> None:
+        import time
+
+        self._time = time.monotonic
+        self.total, self.start, self.delay = total, self._time(), delay
+        self.enabled = enabled and sys.stderr.isatty()
+        self.shown = False
+
+    def update(self, done: int) -> None:
+        if self.enabled and self._time() - self.start >= self.delay:
+            sys.stderr.write(f"\r{PROG} frf: {100 * done // self.total:3d} %")
+            sys.stderr.flush()
+            self.shown = True
+
+    def close(self) -> None:
+        if self.shown:
+            sys.stderr.write("\r" + " " * 20 + "\r")
+            sys.stderr.flush()
 
 
 def format_csv(freq: NDArray, h: NDArray) -> str:

@@ -27,8 +27,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .scattering import SHEAR, blocks, clamped_right_end, force_boundary
-from .waves import WaveDecomposition, transition
+from .boundaries import SHEAR, blocks, clamped_right_end, force_boundary
+from ..waves import WaveDecomposition, transition
 
 __all__ = [
     "chain_product",

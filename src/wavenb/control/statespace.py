@@ -1,23 +1,9 @@
-"""State-space model of the multispan beam and a rational approximation of ``s^α``.
+"""State-space tools on python-control: the rational compensator, closed loops, modal damping
+and exact time simulation (beyond the paper).
 
-The paper stops at frequency responses and leaves closed-loop stability open (end of
-section 3).  A time-domain, finite-dimensional model is needed both for an eigenvalue proof of
-stability and for time simulation.  This module builds it from the same element matrices as
-the wave model (eqs. 28–29) and the same supports (eq. 30):
-
-* :func:`fe_matrices` assembles the global mass ``M``, the stiffness ``K`` (elements + support
-  springs) and the element part ``K_e`` that carries the loss factor, for the free dofs
-  ``[y_0, θ_0, …, y_{N−1}, θ_{N−1}]`` (node ``N`` clamped), exactly as
-  :func:`wavenb.structures.fe_dynamic_stiffness` does for the hysteretic model.
-* Hysteretic damping ``K_e (1 + jε)`` is not causal (its impulse response starts before the
-  impulse), so it has no state-space realisation.  :func:`viscous_damping` returns a causal
-  substitute: stiffness-proportional ``C = (ε/ω_ref) K_e``, which reproduces the hysteretic
-  dissipative force exactly at ``ω = ω_ref`` (``jω C = jε K_e`` there), or Rayleigh
-  ``C = a M + b K_e`` matched to the modal loss ``ε/2`` at two frequencies.
-* :func:`beam_state_space` realises ``(s² M + s C + K) q = e_0 u`` with ``x = [q, q̇]``.
 * :func:`oustaloup` is Oustaloup's recursive approximation of ``s^ν`` (``|ν| < 1``) on a band
   ``[ω_b, ω_h]``: interlaced real zeros and poles, hence proper, stable and minimum phase
-  (:func:`wavenb.rational.oustaloup`, the implementation shared with :mod:`wavenb.synthesis`).
+  (:func:`wavenb.control.rational.oustaloup`, the one implementation).
 * :func:`fractional_compensator_state_space` approximates ``P(s) = g s^α`` (eq. 39,
   ``α = 3/2``) by ``g · R(s) · (s ω_f/(s + ω_f))^m`` with ``m = ⌊α⌋`` and ``R ≈ s^{α−m}``;
   the first-order roll-off at ``ω_f`` makes the integer part proper.
@@ -25,35 +11,24 @@ the wave model (eqs. 28–29) and the same supports (eq. 30):
   ``ζ = −Re λ/|λ|``, and :func:`simulate` integrates the state equations exactly for a
   piecewise-linear input (first-order hold).
 
-Models are returned as :class:`control.StateSpace` (python-control) so that they plug into
-``hinfsyn``/``feedback``; everything here uses only their ``A, B, C, D`` arrays.
+Models are :class:`control.StateSpace` objects so that they plug into python-control; this
+module imports python-control, so import it only where that is wanted.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
 from typing import Literal
 
 import control
 import numpy as np
-import sympy as sp
 from numpy.typing import ArrayLike, NDArray
 
-from . import symbolic as sym
-from ._validation import check_nonnegative, check_positive
-from .element import mass_matrix, stiffness_matrix
+from .._validation import check_nonnegative, check_positive
 from .rational import RationalApproximation, cascade
 from .rational import oustaloup as _oustaloup
-from .structures import MultiSpanBeam
 
 __all__ = [
-    "FEMatrices",
-    "fe_matrices",
-    "viscous_damping",
-    "undamped_frequencies",
-    "receptance",
-    "beam_state_space",
     "oustaloup",
     "FractionalApproximation",
     "fractional_approximation",
@@ -61,162 +36,11 @@ __all__ = [
     "closed_loop",
     "frequency_response",
     "eigenvalues",
-    "modal_damping",
     "ModalDamping",
+    "modal_damping",
     "raised_cosine_pulse",
     "simulate",
-    "mechanical_energy",
-    "displacement_field",
 ]
-
-
-# --------------------------------------------------------------------------------------------
-# Finite-element matrices and causal damping
-# --------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class FEMatrices:
-    """Global matrices of the free dofs ``[y_0, θ_0, …, y_{N−1}, θ_{N−1}]``.
-
-    Attributes
-    ----------
-    mass : ndarray, (2N, 2N)
-        Consistent mass (eq. 28 assembled).
-    stiffness : ndarray, (2N, 2N)
-        Element stiffness (eq. 29 with ``ε = 0``) plus the support springs ``diag(k1, k2)``.
-    element_stiffness : ndarray, (2N, 2N)
-        The element part only, the part the loss factor ``ε`` multiplies.
-    eps : float
-        The element loss factor ``ε``.
-    """
-
-    mass: NDArray[np.float64]
-    stiffness: NDArray[np.float64]
-    element_stiffness: NDArray[np.float64]
-    eps: float
-
-    @property
-    def n_dofs(self) -> int:
-        """Number of free dofs ``2N``."""
-        return self.mass.shape[0]
-
-
-def fe_matrices(structure: MultiSpanBeam | None = None) -> FEMatrices:
-    """Assemble ``M``, ``K`` and ``K_e`` of a :class:`~wavenb.structures.MultiSpanBeam`.
-
-    Same assembly as :func:`wavenb.structures.fe_dynamic_stiffness`: ``N`` elements, springs
-    at nodes ``1 … N−1``, node ``N`` clamped and removed.
-    """
-    structure = MultiSpanBeam() if structure is None else structure
-    n = structure.n_spans
-    me = mass_matrix(structure.beam)
-    ke = stiffness_matrix(structure.beam, eps=0.0).real
-    m = np.zeros((2 * n + 2, 2 * n + 2))
-    k_el = np.zeros_like(m)
-    for e in range(n):
-        m[2 * e: 2 * e + 4, 2 * e: 2 * e + 4] += me
-        k_el[2 * e: 2 * e + 4, 2 * e: 2 * e + 4] += ke
-    k = k_el.copy()
-    for node in range(1, n):
-        k[2 * node, 2 * node] += structure.support.k1
-        k[2 * node + 1, 2 * node + 1] += structure.support.k2
-    free = slice(0, 2 * n)
-    return FEMatrices(m[free, free], k[free, free], k_el[free, free], structure.beam.eps)
-
-
-def viscous_damping(fe: FEMatrices, omega_ref: float | tuple[float, float],
-                    kind: Literal["stiffness", "rayleigh"] = "stiffness"
-                    ) -> NDArray[np.float64]:
-    """Causal viscous substitute for the hysteretic damping ``jε K_e`` (eq. 29).
-
-    Parameters
-    ----------
-    fe : FEMatrices
-        From :func:`fe_matrices`.
-    omega_ref : float or (float, float)
-        ``kind="stiffness"``: the frequency (rad/s) where ``jω C = jε K_e`` holds exactly, so a
-        mode at ``ω_r`` gets ``ζ_r ≈ ε ω_r / (2 ω_ref)`` instead of the hysteretic ``ε/2``.
-        ``kind="rayleigh"``: two frequencies ``(ω_1, ω_2)`` where ``ζ = ε/2`` exactly.
-    kind : {"stiffness", "rayleigh"}
-        ``C = (ε/ω_ref) K_e`` or ``C = a M + b K_e`` with ``a = ε ω_1 ω_2/(ω_1+ω_2)``,
-        ``b = ε/(ω_1+ω_2)``.
-
-    Returns
-    -------
-    ndarray, (2N, 2N)
-        Symmetric positive semi-definite ``C``.
-    """
-    if kind == "stiffness":
-        w = check_positive("omega_ref", omega_ref)  # type: ignore[arg-type]
-        return (fe.eps / w) * fe.element_stiffness
-    if kind == "rayleigh":
-        w1, w2 = (float(w) for w in omega_ref)  # type: ignore[union-attr]
-        if not (0 < w1 < w2 and np.isfinite(w2)):
-            raise ValueError(f"need 0 < omega_1 < omega_2, got {omega_ref!r}")
-        a = fe.eps * w1 * w2 / (w1 + w2)
-        b = fe.eps / (w1 + w2)
-        return a * fe.mass + b * fe.element_stiffness
-    raise ValueError(f"kind must be 'stiffness' or 'rayleigh', got {kind!r}")
-
-
-def undamped_frequencies(fe: FEMatrices) -> NDArray[np.float64]:
-    """Undamped natural frequencies ``ω_r`` (rad/s) of ``K φ = ω² M φ``, ascending."""
-    from scipy.linalg import eigh
-
-    return np.sqrt(eigh(fe.stiffness, fe.mass, eigvals_only=True))
-
-
-def receptance(fe: FEMatrices, damping: NDArray[np.float64], s: ArrayLike,
-               node: int = 0) -> NDArray[np.complex128]:
-    """``y_node/f_0`` of the viscously damped FE model at complex ``s`` (batched solve).
-
-    ``(s² M + s C + K) q = e_0``; this is the open-loop plant ``H(s)`` of the stability
-    analysis, evaluated directly (no state-space realisation involved).
-    """
-    s = np.asarray(s, dtype=complex)
-    z = (s**2)[..., None, None] * fe.mass + s[..., None, None] * damping + fe.stiffness
-    rhs = np.zeros(s.shape + (fe.n_dofs, 1), dtype=complex)
-    rhs[..., 0, 0] = 1.0
-    return np.linalg.solve(z, rhs)[..., 2 * int(node), 0]
-
-
-def beam_state_space(fe: FEMatrices, damping: NDArray[np.float64],
-                     full_output: bool = False) -> control.StateSpace:
-    """State-space realisation of ``(s² M + s C + K) q = e_0 u``, ``x = [q, q̇]``.
-
-    Parameters
-    ----------
-    fe : FEMatrices
-        Mass and stiffness.
-    damping : ndarray
-        A causal viscous damping matrix (:func:`viscous_damping`; zeros for none).
-    full_output : bool
-        ``False``: one output ``y_0`` (the displacement sensor).  ``True``: outputs are all
-        states, ``[y_0, θ_0, …, ẏ_0, θ̇_0, …]`` (first output still ``y_0``).
-
-    Returns
-    -------
-    control.StateSpace
-        Input ``u`` (force at node 0 along ``+y``), strictly proper.
-    """
-    n = fe.n_dofs
-    minv = np.linalg.inv(fe.mass)
-    a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ fe.stiffness, -minv @ damping]])
-    b = np.zeros((2 * n, 1))
-    b[n:, 0] = minv[:, 0]
-    names = [f"{c}{i // 2}" for i in range(n) for c in (("y", "theta")[i % 2],)]
-    states = names + [f"d{x}" for x in names]
-    if full_output:
-        c = np.eye(2 * n)
-        outputs = states
-    else:
-        c = np.zeros((1, 2 * n))
-        c[0, 0] = 1.0
-        outputs = ["y0"]
-    d = np.zeros((c.shape[0], 1))
-    return control.ss(a, b, c, d, inputs=["u"], outputs=outputs, states=states,
-                      name="beam")
 
 
 # --------------------------------------------------------------------------------------------
@@ -472,51 +296,4 @@ def simulate(system: control.StateSpace, t: ArrayLike, force: ArrayLike
     for k in range(t.size - 1):
         x[k + 1] = phi @ x[k] + drive[k]
     y = x @ c.T + np.outer(f, d[:, 0])
-    return x, y
-
-
-def mechanical_energy(fe: FEMatrices, q: ArrayLike, v: ArrayLike) -> NDArray[np.float64]:
-    """``½ vᵀ M v + ½ qᵀ K q`` for rows of ``q``, ``v`` (shape ``(..., 2N)``)."""
-    q = np.asarray(q, dtype=float)
-    v = np.asarray(v, dtype=float)
-    return 0.5 * np.einsum("...i,ij,...j->...", v, fe.mass, v) + \
-        0.5 * np.einsum("...i,ij,...j->...", q, fe.stiffness, q)
-
-
-@cache
-def _shape_functions():
-    n = sym.hermite_shape_functions(dimensionless=True)
-    return sp.lambdify(sym.xi, list(n), modules="numpy")
-
-
-def displacement_field(structure: MultiSpanBeam, q: ArrayLike, points_per_element: int = 8
-                       ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Deflection along the beam from nodal dofs by the Hermite shape functions.
-
-    Parameters
-    ----------
-    structure : MultiSpanBeam
-        Geometry (node ``N`` clamped).
-    q : array_like, (..., 2N)
-        Free dofs ``[y_0, θ_0, …]`` (e.g. one row per time step).
-    points_per_element : int
-        Evaluation points per element (the right node is added once at the end).
-
-    Returns
-    -------
-    x : ndarray, (N·p + 1,)
-        Positions from the free end (m).
-    y : ndarray, (..., N·p + 1)
-        Deflection.
-    """
-    q = np.asarray(q, dtype=float)
-    n, length = structure.n_spans, structure.beam.length
-    full = np.concatenate([q, np.zeros(q.shape[:-1] + (2,))], axis=-1)  # clamped node N
-    xi = np.linspace(0.0, 1.0, points_per_element, endpoint=False)
-    shape = np.array([np.broadcast_to(v, xi.shape) for v in _shape_functions()(xi)])  # (4, p)
-    scale = np.array([1.0, length, 1.0, length])[:, None]  # rotations scaled by l
-    nmat = shape * scale
-    pieces = [full[..., 2 * e: 2 * e + 4] @ nmat for e in range(n)]
-    y = np.concatenate(pieces + [full[..., 2 * n: 2 * n + 1]], axis=-1)
-    x = np.concatenate([(e + xi) * length for e in range(n)] + [np.array([n * length])])
     return x, y

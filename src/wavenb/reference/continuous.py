@@ -27,17 +27,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from math import factorial
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
 from scipy.optimize import brentq
 
-from wavenb.fit import PowerLaw
+from ..conventions import Q_TILDE, Q_TILDE_INV, state_balance, time_averaged_power
 
 __all__ = [
-    "Q_TILDE",
-    "Q_TILDE_INV",
     "FreeEndScattering",
     "clamped_clamped_count",
     "clamped_end_reflection",
@@ -55,7 +53,6 @@ __all__ = [
     "real_jordan_propagation",
     "span_dynamic_stiffness",
     "span_transfer_matrix",
-    "time_averaged_power",
     "wave_basis",
     "wave_eigenvalues",
     "wavenumber",
@@ -64,11 +61,6 @@ __all__ = [
 
 ArrayLike = npt.ArrayLike
 Basis = Literal["complex", "real_jordan"]
-
-#: ``Q̃`` of eq. (11): complex amplitudes ``b = Q̃ b̃``.
-Q_TILDE: np.ndarray = np.array([[1.0, 1.0j], [1.0, -1.0j]])
-#: ``Q̃⁻¹ = ½ [[1, 1], [−j, j]]``.
-Q_TILDE_INV: np.ndarray = 0.5 * np.array([[1.0, 1.0], [-1.0j, 1.0j]])
 
 # Dimensionless eigenvector matrix: Y = diag(1, k, EI k³, EI k²) · _Y0 (columns e^{−jkx},
 # e^{−kx}, e^{jkx}, e^{kx}; rows y, θ, V = EI y''', M = −EI y'').
@@ -217,11 +209,6 @@ def real_jordan_propagation(
 # ----------------------------------------------------------------------------------------------
 
 
-def _scale_diag(k: np.ndarray, EI: complex) -> np.ndarray:
-    """Diagonal of ``D = diag(1, k, EI k³, EI k²)`` with ``Y = D · _Y0``; shape ``(..., 4)``."""
-    return np.stack([np.ones_like(k), k, EI * k**3, EI * k**2], axis=-1)
-
-
 def wave_basis(omega: ArrayLike, EI: complex, rhoA: float) -> np.ndarray:
     """Eigenvector matrix ``Y`` of the continuous beam (eqs. 5–7) for the state ``[y, θ, V, M]``.
 
@@ -246,7 +233,7 @@ def wave_basis(omega: ArrayLike, EI: complex, rhoA: float) -> np.ndarray:
         Shape ``(..., 4, 4)``, ``[q; f] = Y [b; a]`` with amplitudes referred to the section.
     """
     k = wavenumber(omega, EI, rhoA)
-    return _scale_diag(k, EI)[..., :, None] * _Y0
+    return state_balance(k, EI)[..., :, None] * _Y0
 
 
 def real_jordan_basis(omega: ArrayLike, EI: complex, rhoA: float) -> np.ndarray:
@@ -460,48 +447,6 @@ def clamped_clamped_count(omega: ArrayLike, EI: float, rhoA: float, length: floa
 # ----------------------------------------------------------------------------------------------
 
 
-def time_averaged_power(omega: ArrayLike, state: ArrayLike, axis: int = -1) -> np.ndarray:
-    """Time-averaged power transmitted rightwards through a section, ``P = ½ Re(f · conj(jω q))``.
-
-    ``f`` (second half of the state) is the generalised force the part on the left of the
-    section applies to the part on its right (eq. 1 convention) and ``jω q`` the velocity of
-    the section, so ``f · q̇`` is the power delivered to the right part. For the continuous
-    beam, the right-going propagating wave ``y = e^{−jkx}`` carries ``P = ω EI k³ > 0``, the
-    left-going one ``−ω EI k³`` and a single evanescent wave none.
-
-    Generic in the number of degrees of freedom: the state axis has length ``2p``
-    (``[q (p), f (p)]``).
-
-    Parameters
-    ----------
-    omega : array_like
-        Angular frequency [rad/s], shape ``(...)``: it is broadcast against the *leading* axes
-        of the result (trailing singleton axes are appended as needed).
-    state : array_like
-        Complex amplitudes. Shape ``(..., 2p)`` (one state per frequency, ``axis=-1``) or
-        ``(..., 2p, m)`` (``m`` column states, e.g. the eigenvector matrix ``Y``, ``axis=-2``).
-    axis : int, optional
-        Axis of ``state`` holding ``[q, f]``. Default ``-1``.
-
-    Returns
-    -------
-    numpy.ndarray
-        Real power [W], shape of ``state`` without ``axis``.
-    """
-    st = np.moveaxis(np.asarray(state, dtype=complex), axis, -1)
-    n = st.shape[-1]
-    if n % 2:
-        raise ValueError(f"state axis must have even length [q, f], got {n}")
-    p = n // 2
-    q, f = st[..., :p], st[..., p:]
-    om = np.asarray(omega, dtype=float)
-    res_ndim = st.ndim - 1
-    if om.ndim > res_ndim:
-        raise ValueError("omega has more dimensions than the result")
-    om = om.reshape(om.shape + (1,) * (res_ndim - om.ndim))
-    return 0.5 * np.real(np.sum(f * np.conj(1j * q), axis=-1)) * om
-
-
 # ----------------------------------------------------------------------------------------------
 # Boundary scattering
 # ----------------------------------------------------------------------------------------------
@@ -640,7 +585,7 @@ def clamped_end_reflection(
     return R
 
 
-def free_end_power_laws(EI: float, rhoA: float) -> dict[str, object]:
+def free_end_power_laws(EI: float, rhoA: float) -> dict[str, Any]:
     """Exact power laws ``coefficient · s^exponent`` of the real-Jordan free-end relations.
 
     The continuous counterpart of the fitted model eqs. (37)–(38)::
@@ -650,9 +595,7 @@ def free_end_power_laws(EI: float, rhoA: float) -> dict[str, object]:
         J̃ = [4, 4]                          (s⁰)
         G = γ s^{−3/2},          γ = √2/(EI^{1/4} ρA^{3/4}) = 2v
 
-    For the paper's ``EI = 2.0e6 N m²``, ``ρA = 89 kg/m``: ``v ≈ 6.49e−4``, ``γ ≈ 1.30e−3``
-    (eq. 37–38 quote ``5.0e−4``, ``1.0e−3``, ``J = [0.4, 0.4]``). Undamped beam (real ``EI``);
-    hysteretic damping is not a power law in ``s``.
+    Undamped beam (real ``EI``); hysteretic damping is not a power law in ``s``.
 
     Parameters
     ----------
@@ -664,18 +607,23 @@ def free_end_power_laws(EI: float, rhoA: float) -> dict[str, object]:
     Returns
     -------
     dict
-        ``{"S": [[PowerLaw, PowerLaw], [PowerLaw, PowerLaw]], "V": [PowerLaw, PowerLaw],
-        "J": [PowerLaw, PowerLaw], "G": PowerLaw}`` — the layout of ``data/model.json``.
+        ``{"S": [[e, e], [e, e]], "V": [e, e], "J": [e, e], "G": e}`` with every ``e`` a
+        ``{"coefficient": c, "exponent": α}`` mapping — the layout of ``data/model.json``
+        (read it with :meth:`wavenb.control.FittedModel.from_power_laws`).
     """
     EI = float(EI)
     rhoA = float(rhoA)
     v = 1.0 / (np.sqrt(2.0) * EI**0.25 * rhoA**0.75)
-    p0 = PowerLaw(0.0, 0.0)
+
+    def law(c: float, e: float) -> dict[str, float]:
+        return {"coefficient": float(c), "exponent": float(e)}
+
+    p0 = law(0.0, 0.0)
     return {
-        "S": [[PowerLaw(1.0, 0.0), PowerLaw(2.0, 0.0)], [p0, PowerLaw(-1.0, 0.0)]],
-        "V": [PowerLaw(float(v), -1.5), p0],
-        "J": [PowerLaw(4.0, 0.0), PowerLaw(4.0, 0.0)],
-        "G": PowerLaw(float(2.0 * v), -1.5),
+        "S": [[law(1.0, 0.0), law(2.0, 0.0)], [p0, law(-1.0, 0.0)]],
+        "V": [law(v, -1.5), p0],
+        "J": [law(4.0, 0.0), law(4.0, 0.0)],
+        "G": law(2.0 * v, -1.5),
     }
 
 

@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .element import as_frequencies
+from .._validation import as_frequencies
 
 __all__ = ["RationalApproximation", "oustaloup", "cascade"]
 

@@ -2,7 +2,7 @@
 
 The paper leaves stability open (end of section 3).  Three independent checks live here; all
 take the open-loop plant ``H(s) = y_0/u`` of a causal (viscously damped) model, see
-:mod:`wavenb.statespace`:
+:mod:`wavenb.analysis.beam_model`:
 
 1. **Nyquist** (:func:`nyquist_count`).  From ``y = H u`` and ``u = P y + f``:
    ``y = H/(1 − P H) f``, so the return difference is ``F(s) = 1 − P(s) H(s) = 1 + L(s)`` with
@@ -23,7 +23,7 @@ take the open-loop plant ``H(s) = y_0/u`` of a causal (viscously damped) model, 
    for every ``g < 0``: a phase margin of at least ``π/4``, whatever the gain.
 
 The fourth check, eigenvalues of the state-space closed loop with an Oustaloup controller, is
-:func:`wavenb.statespace.closed_loop` + :func:`wavenb.statespace.eigenvalues`.
+:func:`wavenb.control.statespace.closed_loop` + :func:`wavenb.control.statespace.eigenvalues`.
 """
 
 from __future__ import annotations
@@ -36,7 +36,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.linalg import eigvals
 
-from .statespace import FEMatrices, receptance
+from ..structures.fe import FEMatrices
+from .beam_model import receptance
 
 __all__ = [
     "return_difference",

@@ -13,12 +13,15 @@ Frequencies are passed as angular frequencies ``omega`` [rad/s]; the fit band is
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import check_finite, check_nonnegative
+if TYPE_CHECKING:
+    from .model import FittedModel
+
+from .._validation import check_finite, check_nonnegative
 
 __all__ = [
     "PowerLaw",
@@ -31,10 +34,6 @@ __all__ = [
     "model_relative_error",
     "FreeEndModelFit",
     "fit_free_end_model",
-    "free_end_model_from_json",
-    "ReproductionRow",
-    "reproduction_table",
-    "format_reproduction_table",
 ]
 
 
@@ -414,6 +413,17 @@ class FreeEndModelFit:
         """The identified terms ``c s^α`` by entry name."""
         return {name: fit.power_law for name, fit in self.fits.items()}
 
+    def model(self, rounded: bool = False) -> FittedModel:
+        """The fitted model as a :class:`~wavenb.control.FittedModel`.
+
+        With ``rounded`` the exponents are the nearest halves and the coefficients refitted
+        for them (:attr:`nearest_half`).
+        """
+        from .model import FittedModel
+
+        laws = self.nearest_half if rounded else self.power_laws
+        return FittedModel.from_entries(laws, nearest_half=None if rounded else self.nearest_half)
+
     def layout(self, laws: dict[str, PowerLaw] | None = None) -> dict[str, Any]:
         """``{"S": [[…], […]], "V": […], "J": […], "G": …}`` of ``PowerLaw`` (default: fitted)."""
         p = self.power_laws if laws is None else laws
@@ -484,97 +494,3 @@ def fit_free_end_model(
         halves[name] = PowerLaw(float(c.real), alpha)
     return FreeEndModelFit(fits=fits, nearest_half=halves, band_hz=fits["G"].band_hz,
                            weighting=weighting)
-
-
-def free_end_model_from_json(data: dict[str, Any]) -> dict[str, Any]:
-    """Read the ``"fit"`` entry of ``data/model.json`` back into ``PowerLaw`` objects.
-
-    Returns ``{"S": [[PowerLaw, PowerLaw], [PowerLaw, PowerLaw]], "V": [..], "J": [..],
-    "G": PowerLaw}``.
-    """
-    try:
-        return {"S": [[PowerLaw.from_json(e) for e in row] for row in data["S"]],
-                "V": [PowerLaw.from_json(e) for e in data["V"]],
-                "J": [PowerLaw.from_json(e) for e in data["J"]],
-                "G": PowerLaw.from_json(data["G"])}
-    except (KeyError, TypeError) as exc:
-        raise ValueError(f"not a free-end model: {exc}") from exc
-
-
-# --------------------------------------------------------------------------------------
-# Reproduction table
-# --------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class ReproductionRow:
-    """One printed coefficient of the paper next to ours (see :func:`reproduction_table`)."""
-
-    name: str
-    paper_text: str
-    paper: PowerLaw
-    ours: PowerLaw
-    ratio: float
-    verdict: str
-
-
-def _printed_half_unit(text: str) -> float:
-    """Half a unit in the last printed digit of a number such as ``"5.0e-4"`` or ``"1e-13"``."""
-    mant, _, exp = text.strip().lower().lstrip("+-").partition("e")
-    decimals = len(mant.split(".")[1]) if "." in mant else 0
-    return 0.5 * 10.0 ** (-decimals) * 10.0 ** (int(exp) if exp else 0)
-
-
-def reproduction_table(
-    ours: dict[str, PowerLaw], quoted: dict[str, tuple[str, float]]
-) -> list[ReproductionRow]:
-    """Compare printed power laws ``{name: (coefficient as printed, exponent)}`` with ours.
-
-    Verdicts, in this order:
-
-    - ``"exponent differs"`` if our exponent rounded to the nearest half is not the paper's;
-    - ``"agrees"`` if our coefficient rounds to the printed one (within half a unit of its
-      last printed digit);
-    - ``"opposite sign"`` if the signs differ;
-    - ``"close"`` if the ratio ours/paper lies within 10 % of 1;
-    - ``"differs"`` otherwise.
-
-    Parameters
-    ----------
-    ours : dict of str to PowerLaw
-        Our identified terms.
-    quoted : dict of str to (str, float)
-        The paper's printed coefficient (as a string, to know its printed precision) and
-        exponent, by entry name.
-
-    Returns
-    -------
-    list of ReproductionRow
-    """
-    rows = []
-    for name, (text, exponent) in quoted.items():
-        paper = PowerLaw(float(text), float(exponent))
-        mine = ours[name]
-        ratio = mine.coefficient / paper.coefficient
-        if round_exponent(mine.exponent)[0] != paper.exponent:
-            verdict = "exponent differs"
-        elif abs(mine.coefficient - paper.coefficient) <= _printed_half_unit(text) * (1 + 1e-12):
-            verdict = "agrees"
-        elif ratio < 0:
-            verdict = "opposite sign"
-        elif abs(ratio - 1) <= 0.1:
-            verdict = "close"
-        else:
-            verdict = "differs"
-        rows.append(ReproductionRow(name, text, paper, mine, float(ratio), verdict))
-    return rows
-
-
-def format_reproduction_table(rows: list[ReproductionRow]) -> str:
-    """Plain-text table of :func:`reproduction_table` rows (4 significant digits)."""
-    lines = [f"{'entry':<6}{'paper':>18}{'ours':>24}{'ours/paper':>12}  verdict"]
-    for r in rows:
-        paper = f"{r.paper_text} s^{r.paper.exponent:g}"
-        mine = f"{r.ours.coefficient:.4g} s^{r.ours.exponent:.4f}"
-        lines.append(f"{r.name:<6}{paper:>18}{mine:>24}{r.ratio:>12.4f}  {r.verdict}")
-    return "\n".join(lines)

@@ -6,16 +6,15 @@ This module solves the same problem with a standard state-space solver:
 
 1. :func:`oustaloup` — Oustaloup's recursive rational approximation of ``s^α`` over a band
    (biproper, real, stable and minimum phase: poles and zeros on the negative real axis;
-   implemented in :mod:`wavenb.rational`, re-exported here);
-2. :class:`PowerLawPlant` — the fitted model ``[b̃; y] = [[S̃, V], [J, G]] [ã; u]`` of
-   eqs. (33)–(38), every entry ``c s^α`` (``data/model.json["fit"]``);
+   implemented in :mod:`wavenb.control.rational`);
+2. :class:`~wavenb.control.FittedModel` — the fitted model
+   ``[b̃; y] = [[S̃, V], [J, G]] [ã; u]`` of eqs. (33)–(38), every entry ``c s^α``;
 3. :class:`RationalPlant` — that model with every fractional power replaced by its
    Oustaloup approximation (one shared block per exponent, driven by ``u``), and the
    generalized plant of eq. (27) with weights ``W1`` (constant) and ``W2 = ρ G(s)``;
 4. :func:`synthesize` — ``control.hinfsyn`` (SLICOT ``sb10ad``, γ-iteration) on it;
-5. :func:`analytic_controller` and :func:`closed_loop_scattering` — the analytic design on
-   the same rational plant and the closed-loop scattering ``D`` of eq. (26) for any plant
-   data and compensator, to compare γ and frequency responses.
+5. :func:`analytic_controller` — the analytic design realised on the same rational plant, to
+   compare γ and frequency responses (eq. 26 is :func:`wavenb.control.closed_loop_map`).
 
 Conventions: ``s = jω``, principal branch for ``s^α``; state ordering ``[y, θ, V, M]`` and the
 shear actuator :data:`wavenb.scattering.SHEAR` (the paper's ``[0 1]ᵀ`` of eq. 34).  Note that
@@ -33,13 +32,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._validation import check_nonnegative
-from .continuous import free_end_scattering
-from .element import PAPER_BEAM, BeamParameters, as_frequencies
-from .fit import PowerLaw, fit_power_law_array, round_exponent
+from .._validation import as_frequencies, check_nonnegative
+from ..model.parameters import BeamParameters
+from ..scattering import SHEAR, force_boundary, sensor_relation
+from ..waves import element_waves
+from .model import FittedModel
+from .powerlaw import PowerLaw
 from .rational import RationalApproximation, oustaloup
-from .scattering import SHEAR, force_boundary, sensor_relation
-from .waves import element_waves
 
 __all__ = [
     "RationalApproximation",
@@ -47,17 +46,13 @@ __all__ = [
     "evaluate_state_space",
     "PlantData",
     "plant_data",
-    "PowerLawPlant",
     "RationalPlant",
     "rational_plant",
-    "closed_loop_scattering",
-    "analytic_gain_optimum",
     "analytic_controller",
     "SynthesisResult",
     "synthesize",
     "hinf_norm",
     "lft_closed_loop",
-    "noncollocated_receptance",
     "least_squares_compensator",
 ]
 
@@ -99,7 +94,7 @@ class PlantData:
     G: NDArray[np.complex128]
 
 
-def plant_data(omega: ArrayLike, beam: BeamParameters = PAPER_BEAM, cells: int = 0
+def plant_data(omega: ArrayLike, beam: BeamParameters, cells: int = 0
                ) -> PlantData:
     """Plant data from the wave model of one element: free end, shear actuator at node 0.
 
@@ -115,100 +110,6 @@ def plant_data(omega: ArrayLike, beam: BeamParameters = PAPER_BEAM, cells: int =
     return PlantData(omega, rel.S_tilde, end.V[..., 0], rel.J[..., 0, :], rel.G[..., 0, 0])
 
 
-def _structural_zeros(beam: BeamParameters) -> dict[str, NDArray[np.bool_]]:
-    """Entries that vanish identically for the continuous free end (computed, not typed)."""
-    ref = free_end_scattering(1.0, beam.EI, beam.rhoA)
-    scale = max(np.max(np.abs(ref.S)), 1.0)
-    return {"S": np.abs(ref.S) < 1e-12 * scale,
-            "V": np.abs(ref.V) < 1e-12 * np.max(np.abs(ref.V)),
-            "J": np.abs(ref.J) < 1e-12 * np.max(np.abs(ref.J))}
-
-
-@dataclass(frozen=True)
-class PowerLawPlant:
-    """The power-law model of eqs. (37)–(38): every entry ``c s^α`` (:class:`PowerLaw`).
-
-    Attributes
-    ----------
-    S : tuple of tuple of PowerLaw
-        2×2 reflection ``S̃`` (eq. 33).
-    V : tuple of PowerLaw
-        Actuator vector (eq. 33).
-    J : tuple of PowerLaw
-        Incident-wave row of the sensor (eq. 35).
-    G : PowerLaw
-        Actuator-to-sensor receptance (eq. 35).
-    """
-
-    S: tuple[tuple[PowerLaw, PowerLaw], tuple[PowerLaw, PowerLaw]]
-    V: tuple[PowerLaw, PowerLaw]
-    J: tuple[PowerLaw, PowerLaw]
-    G: PowerLaw
-
-    @classmethod
-    def from_json(cls, fit: dict[str, Any], rounded: bool = True) -> PowerLawPlant:
-        """From ``data/model.json["fit"]`` (CONVENTIONS.md).
-
-        With ``rounded=True`` an entry carrying ``exponent_nearest_half`` and
-        ``coefficient_at_nearest_half`` (the half-integer model of eqs. 37–38, coefficient
-        refitted for the rounded exponent) is read through those keys; otherwise, or when
-        they are absent, ``coefficient`` and ``exponent`` are used.
-        """
-        def law(e: dict[str, Any]) -> PowerLaw:
-            if rounded and "exponent_nearest_half" in e and "coefficient_at_nearest_half" in e:
-                return PowerLaw(float(e["coefficient_at_nearest_half"]),
-                                float(e["exponent_nearest_half"]))
-            return PowerLaw.from_json(e)
-
-        S = tuple(tuple(law(e) for e in row) for row in fit["S"])
-        return cls(S=S, V=tuple(law(e) for e in fit["V"]),  # type: ignore[arg-type]
-                   J=tuple(law(e) for e in fit["J"]), G=law(fit["G"]))
-
-    @classmethod
-    def fit(cls, data: PlantData, band_hz: tuple[float, float]) -> PowerLawPlant:
-        """Fit every entry of ``data`` with :func:`wavenb.fit.fit_power_law_array`.
-
-        Exponents are rounded to the nearest half-integer (as eqs. 37–38) and the
-        coefficient refitted for the rounded exponent by least squares; a scratch model for
-        development and tests (the notebooks use ``data/model.json["fit"]``).
-        """
-        def one(h: NDArray) -> PowerLaw:
-            f = fit_power_law_array(data.omega, h, band_hz)
-            alpha, _ = round_exponent(f.power_law.exponent)
-            band = (data.omega >= 2 * np.pi * band_hz[0]) & (data.omega <= 2 * np.pi * band_hz[1])
-            basis = (1j * data.omega[band]) ** alpha
-            c = np.vdot(basis / np.abs(h[band]), h[band] / np.abs(h[band])) / np.vdot(
-                basis / np.abs(h[band]), basis / np.abs(h[band]))
-            return PowerLaw(float(c.real), float(alpha))
-
-        S = tuple(tuple(one(data.S[:, i, j]) for j in range(2)) for i in range(2))
-        return cls(S=S, V=(one(data.V[:, 0]), one(data.V[:, 1])),  # type: ignore[arg-type]
-                   J=(one(data.J[:, 0]), one(data.J[:, 1])), G=one(data.G))
-
-    def evaluate(self, s: ArrayLike) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-        """``S (…, 2, 2)``, ``V (…, 2)``, ``J (…, 2)``, ``G (…)`` at complex ``s``."""
-        s = np.asarray(s, dtype=complex)
-        S = np.stack([np.stack([e(s) for e in row], -1) for row in self.S], -2)
-        V = np.stack([e(s) for e in self.V], -1)
-        J = np.stack([e(s) for e in self.J], -1)
-        return S, V, J, self.G(s)
-
-    def neglect_structural_zeros(self, beam: BeamParameters = PAPER_BEAM) -> PowerLawPlant:
-        """Set to zero the entries that vanish for a uniform continuous beam (as section 4).
-
-        The paper drops the ``10⁻¹³ s³`` and ``−4·10⁻¹⁷ s^{3/2}`` terms of eq. (37) because the
-        uniform beam has exact zeros there (:func:`wavenb.continuous.free_end_scattering`:
-        ``S̃ = [[1, 2], [0, −1]]``, ``Ṽ = [v s^{−3/2}, 0]``).
-        """
-        zero = PowerLaw(0.0, 0.0)
-        mask = _structural_zeros(beam)
-        S = tuple(tuple(zero if mask["S"][i, j] else self.S[i][j] for j in range(2))
-                  for i in range(2))
-        V = tuple(zero if mask["V"][i] else self.V[i] for i in range(2))
-        J = tuple(zero if mask["J"][i] else self.J[i] for i in range(2))
-        return PowerLawPlant(S=S, V=V, J=J, G=self.G)  # type: ignore[arg-type]
-
-
 def _group_exponents(terms: Sequence[PowerLaw]) -> list[float]:
     alphas: list[float] = []
     for t in terms:
@@ -220,7 +121,7 @@ def _group_exponents(terms: Sequence[PowerLaw]) -> list[float]:
 
 @dataclass(frozen=True)
 class RationalPlant:
-    """Finite-dimensional real approximation of a :class:`PowerLawPlant` (eq. 27's plant).
+    """Finite-dimensional real approximation of a :class:`~wavenb.control.FittedModel`.
 
     The ``ã`` columns (``S̃``, ``J``) must be constants (exponent 0, as eqs. 37–38 after the
     structural zeros are dropped); each distinct exponent ``α`` of the ``u`` column
@@ -228,7 +129,7 @@ class RationalPlant:
     entries with that exponent and by the weight ``W2 = ρ G``.
     """
 
-    model: PowerLawPlant
+    model: FittedModel
     blocks: dict[float, RationalApproximation]
     band_hz: tuple[float, float]
 
@@ -251,13 +152,14 @@ class RationalPlant:
         raise KeyError(alpha)
 
     def evaluate(self, s: ArrayLike) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-        """``S (…, 2, 2)``, ``V (…, 2)``, ``J (…, 2)``, ``G (…)`` of the rational plant."""
+        """``S̃ (…, 2, 2)``, ``V (…, 2, 1)``, ``J (…, 1, 2)``, ``G (…, 1, 1)`` of the rational
+        plant: the shapes of :meth:`wavenb.control.FittedModel.evaluate`."""
         s = np.asarray(s, dtype=complex)
         m = self.model
         S = np.stack([np.stack([self._term(e, s) for e in row], -1) for row in m.S], -2)
-        V = np.stack([self._term(e, s) for e in m.V], -1)
-        J = np.stack([self._term(e, s) for e in m.J], -1)
-        return S, V, J, self._term(m.G, s)
+        V = np.stack([self._term(e, s) for e in m.V], -1)[..., :, None]
+        J = np.stack([self._term(e, s) for e in m.J], -1)[..., None, :]
+        return S, V, J, self._term(m.G, s)[..., None, None]
 
     def generalized_plant(self, W1: ArrayLike, rho: float) -> Any:
         """Generalized plant of eq. (27) as a ``control.StateSpace``.
@@ -310,7 +212,7 @@ class RationalPlant:
         return control.ss(A, B, Ob, D, inputs=["a1", "a2", "u"], outputs=names_z + ["y"])
 
 
-def rational_plant(model: PowerLawPlant, band_hz: tuple[float, float] = (1.0, 1e3),
+def rational_plant(model: FittedModel, band_hz: tuple[float, float] = (1.0, 1e3),
                    order_per_decade: float = 1.2, margin_decades: float = 1.5
                    ) -> RationalPlant:
     """Replace every fractional power of ``model`` by an Oustaloup approximation.
@@ -333,56 +235,6 @@ def rational_plant(model: PowerLawPlant, band_hz: tuple[float, float] = (1.0, 1e
 # ----------------------------------------------------------------------------------------------
 # Closed loop, analytic design, synthesis
 # ----------------------------------------------------------------------------------------------
-
-
-def closed_loop_scattering(S: ArrayLike, V: ArrayLike, J: ArrayLike, G: ArrayLike,
-                           P: ArrayLike, W1: ArrayLike, W2: ArrayLike) -> NDArray[np.complex128]:
-    """``D`` of eq. (26) with the compensator: ``[W1 (S̃ + V Q J); W2 Q J]``, ``Q = P/(1 − G P)``.
-
-    Batched over the leading (frequency) axes: ``S (…, 2, 2)``, ``V (…, 2)``, ``J (…, 2)``,
-    ``G, P, W2 (…)``, ``W1 (r, 2)``; returns ``(…, r + 1, 2)``.
-    """
-    S, V, J = (np.asarray(x, dtype=complex) for x in (S, V, J))
-    G, P, W2 = (np.asarray(x, dtype=complex) for x in (G, P, W2))
-    W1 = np.atleast_2d(np.asarray(W1, dtype=float))
-    Q = P / (1.0 - G * P)
-    reflected = S + (V * Q[..., None])[..., :, None] * J[..., None, :]
-    top = W1 @ reflected
-    bottom = (W2 * Q)[..., None, None] * J[..., None, :]
-    return np.concatenate([top, bottom], axis=-2)
-
-
-def _sigma_max(D: NDArray) -> NDArray[np.float64]:
-    return np.linalg.svd(D, compute_uv=False)[..., 0]
-
-
-def analytic_gain_optimum(model: PowerLawPlant, W1: ArrayLike, rho: float,
-                          bounds: tuple[float, float] = (-1e5, 1e5)) -> tuple[float, float]:
-    """Best real gain ``g`` of ``P = g s^{−α_G}`` for the power-law model, and its γ.
-
-    With ``V ∝ G ∝ s^{α_G}``, constant ``S̃``, ``J`` and ``W2 = ρ G`` the closed loop ``D`` of
-    :func:`closed_loop_scattering` is frequency independent, so the H∞ problem reduces to
-    minimising ``σ̄(D(g))`` over the real ``g`` (bounded scalar search, then refined).
-    Returns ``(g, γ)``.
-    """
-    from scipy.optimize import minimize_scalar
-
-    s = np.array([1j])
-    S, V, J, G = model.evaluate(s)
-    alpha = -model.G.exponent
-
-    def gamma(g: float) -> float:
-        P = g * s**alpha
-        return float(_sigma_max(closed_loop_scattering(S, V, J, G, P, W1, rho * G))[0])
-
-    grid = np.concatenate([-np.logspace(-2, np.log10(-bounds[0]), 400)[::-1],
-                           np.logspace(-2, np.log10(bounds[1]), 400)])
-    vals = np.array([gamma(g) for g in grid])
-    i = int(np.argmin(vals))
-    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
-    res = minimize_scalar(gamma, bounds=(min(lo, hi), max(lo, hi)), method="bounded",
-                          options={"xatol": 1e-10 * max(abs(lo), abs(hi)), "maxiter": 500})
-    return float(res.x), float(res.fun)
 
 
 def analytic_controller(gain: float, plant: RationalPlant) -> Any:
@@ -464,7 +316,7 @@ def synthesize(plant: RationalPlant, W1: ArrayLike, rho: float, rtol: float = 1e
 
     P = plant.generalized_plant(W1, rho)
     wc = 2 * np.pi * np.sqrt(plant.band_hz[0] * plant.band_hz[1])
-    kappa = 1.0 / abs(plant.evaluate(np.array([1j * wc]))[3][0])
+    kappa = 1.0 / abs(plant.evaluate(np.array([1j * wc]))[3][0, 0, 0])
     scale_in = np.diag([1.0, 1.0, kappa])
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", category=FutureWarning, module="control")
@@ -541,11 +393,6 @@ def lft_closed_loop(plant: Any, controller: Any) -> Any:
     return control.ss(Acl, Bcl, Ccl, Dcl)
 
 
-# ----------------------------------------------------------------------------------------------
-# Non-collocated sensor (eqs. 19–23)
-# ----------------------------------------------------------------------------------------------
-
-
 def least_squares_compensator(data: PlantData, W1: ArrayLike) -> NDArray[np.complex128]:
     """Pointwise best complex compensator ``P(jω)`` for ``W2 = 0`` and a one-row ``W1``.
 
@@ -562,19 +409,3 @@ def least_squares_compensator(data: PlantData, W1: ArrayLike) -> NDArray[np.comp
     jj = np.sum(np.abs(data.J) ** 2, axis=-1)
     q = -np.sum(a * np.conj(data.J), axis=-1) / (b * jj)
     return q / (1.0 + data.G * q)
-
-
-def noncollocated_receptance(structure: Any, omega: ArrayLike, compensator: Any,
-                             sensor_node: int) -> NDArray[np.complex128]:
-    """Free-end ``y_0/f`` from the wave model with ``u = P y_s + f`` (sensor at node ``s``).
-
-    With the open-loop receptances ``H_00 = y_0/f`` and ``H_s0 = y_s/f`` (force at node 0)
-    from :meth:`wavenb.structures.WaveModel.node_displacements`, ``y_s = H_s0 (P y_s + f)``
-    gives ``y_0/f = H_00 / (1 − H_s0 P)``.
-    """
-    omega = as_frequencies(omega)
-    wm = structure.waves(omega)
-    q = wm.node_displacements([0, int(sensor_node)])
-    h00, hs0 = q[..., 0, 0], q[..., 1, 0]
-    p = np.asarray(compensator(1j * omega), dtype=complex)
-    return h00 / (1.0 - hs0 * p)

@@ -1,0 +1,133 @@
+"""Studies beyond the paper: convergence of condensed cells, a parameter sweep of the closed
+loop, and the non-collocated sensor.
+
+These combine the model with the reference or the global FE, so they live beside the
+pipeline rather than in it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._validation import as_frequencies
+from ..model.cells import CondensedCell
+from ..model.parameters import BeamParameters, SupportParameters
+from ..reference import wave_eigenvalues, wavenumber
+from ..structures import Compensator, MultiSpanBeam, natural_frequencies
+from ..waves import cell_waves
+
+__all__ = ["lambda1_error", "AttenuationStudy", "peak_attenuation_study",
+           "noncollocated_receptance"]
+
+
+def lambda1_error(omega: ArrayLike, span: BeamParameters, elements: int
+                  ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Error of the cell's propagating eigenvalue against the continuous ``e^{−jkl}``.
+
+    Returns ``(|λ1 − e^{−jkL}|, −arg λ1 / Re(kL) − 1)``: the absolute eigenvalue error and
+    the relative phase (wavenumber) error, ``k`` the damped continuous wavenumber
+    (:func:`wavenb.reference.wave_eigenvalues`).  The phase error is meaningful while
+    ``kL < π`` for the element (below its first stop band).
+    """
+    omega = as_frequencies(omega)
+    lam1 = cell_waves(CondensedCell(span, elements), omega, warn=False).lam1
+    ref, _ = wave_eigenvalues(omega, span.complex_rigidity, span.rhoA, span.length)
+    kl = wavenumber(omega, span.complex_rigidity, span.rhoA) * span.length
+    return np.abs(lam1 - ref), -np.angle(lam1) / kl.real - 1.0
+
+
+@dataclass(frozen=True)
+class AttenuationStudy:
+    """Result of :func:`peak_attenuation_study`, arrays indexed ``[k_index, n_index]``.
+
+    Attributes
+    ----------
+    k_values, n_values : ndarray
+        Support stiffnesses (``k1 = k2``) and span counts swept.
+    open_peak, closed_peak : ndarray
+        ``max |y₀/f|`` over the band, open loop (at the natural frequencies) and closed
+        loop (on a log grid plus the natural frequencies) [m/N].
+    attenuation_db : ndarray
+        ``20 log10(open_peak / closed_peak)``.
+    mode_attenuation_min_db, mode_attenuation_median_db : ndarray
+        Per-mode attenuation ``20 log10 |H_open(f_r)| / |H_closed(f_r)|`` at each open-loop
+        natural frequency ``f_r`` in the band: the smallest and the median over the modes.
+    modes : ndarray of int
+        Number of natural frequencies in the band.
+    """
+
+    k_values: NDArray[np.float64]
+    n_values: NDArray[np.int64]
+    open_peak: NDArray[np.float64]
+    closed_peak: NDArray[np.float64]
+    attenuation_db: NDArray[np.float64]
+    mode_attenuation_min_db: NDArray[np.float64]
+    mode_attenuation_median_db: NDArray[np.float64]
+    modes: NDArray[np.int64]
+
+
+def peak_attenuation_study(k_values: ArrayLike, n_values: ArrayLike, compensator: Compensator,
+                           band_hz: tuple[float, float],
+                           *, beam: BeamParameters, grid_points: int = 400
+                           ) -> AttenuationStudy:
+    """Closed-loop peak attenuation of the free-end receptance over a parameter grid.
+
+    For every support stiffness ``k1 = k2 = k`` and span count ``N`` the multispan beam of
+    section 4 (:class:`~wavenb.structures.MultiSpanBeam`) is evaluated, open loop at its FE
+    natural frequencies in ``band_hz`` (the open-loop peaks of a lightly damped structure)
+    and closed loop (``u = P y₀ + f``) on ``grid_points`` log-spaced frequencies plus the
+    natural frequencies.  Each structure is one batched wave-model evaluation over all its
+    frequencies; the compensator is the same for every structure (the wave design depends
+    only on the actuated end cell).
+    """
+    ks = np.atleast_1d(np.asarray(k_values, dtype=float))
+    ns = np.atleast_1d(np.asarray(n_values, dtype=int))
+    lo, hi = band_hz
+    grid = 2 * np.pi * np.logspace(np.log10(lo), np.log10(hi), int(grid_points))
+    shape = (ks.size, ns.size)
+    out = {name: np.zeros(shape) for name in ("op", "cp", "mmin", "mmed")}
+    modes = np.zeros(shape, dtype=int)
+    for i, k in enumerate(ks):
+        for j, n in enumerate(ns):
+            structure = MultiSpanBeam(int(n), beam, SupportParameters(k, k))
+            fn = natural_frequencies(structure)
+            fn = fn[(fn >= lo) & (fn <= hi)]
+            w_modes = 2 * np.pi * fn
+            omega = np.concatenate([w_modes, grid])
+            wm = structure.waves(omega)
+            h_open = np.abs(wm.receptance())
+            h_closed = np.abs(wm.receptance(compensator))
+            nm = fn.size
+            modes[i, j] = nm
+            out["op"][i, j] = np.max(h_open[:nm]) if nm else np.max(h_open)
+            out["cp"][i, j] = np.max(h_closed)
+            if nm:
+                per_mode = 20 * np.log10(h_open[:nm] / h_closed[:nm])
+                out["mmin"][i, j] = np.min(per_mode)
+                out["mmed"][i, j] = np.median(per_mode)
+            else:
+                out["mmin"][i, j] = out["mmed"][i, j] = np.nan
+    return AttenuationStudy(k_values=ks, n_values=ns, open_peak=out["op"], closed_peak=out["cp"],
+                            attenuation_db=20 * np.log10(out["op"] / out["cp"]),
+                            mode_attenuation_min_db=out["mmin"],
+                            mode_attenuation_median_db=out["mmed"], modes=modes)
+
+
+def noncollocated_receptance(structure: Any, omega: ArrayLike, compensator: Any,
+                             sensor_node: int) -> NDArray[np.complex128]:
+    """Free-end ``y_0/f`` from the wave model with ``u = P y_s + f`` (sensor at node ``s``).
+
+    With the open-loop receptances ``H_00 = y_0/f`` and ``H_s0 = y_s/f`` (force at node 0)
+    from :meth:`wavenb.structures.WaveModel.node_displacements`, ``y_s = H_s0 (P y_s + f)``
+    gives ``y_0/f = H_00 / (1 − H_s0 P)``.
+    """
+    omega = as_frequencies(omega)
+    wm = structure.waves(omega)
+    q = wm.node_displacements([0, int(sensor_node)])
+    h00, hs0 = q[..., 0, 0], q[..., 1, 0]
+    p = np.asarray(compensator(1j * omega), dtype=complex)
+    return h00 / (1.0 - hs0 * p)

@@ -1,0 +1,75 @@
+"""Control at the actuated boundary (eqs. 23–27, 37–39, and beyond the paper).
+
+- :mod:`~wavenb.control.powerlaw` — power laws ``c s^α`` and their fits to data;
+- :mod:`~wavenb.control.model` — :class:`FittedModel`, the one power-law plant model;
+- :mod:`~wavenb.control.compensators` — ``P(s)``, weights, frequency responses;
+- :mod:`~wavenb.control.plant` — eq. (26), the generalized plant of eq. (27), ``σ̄``;
+- :mod:`~wavenb.control.analytic` — the analytic design of eq. (39);
+- :mod:`~wavenb.control.rational` — Oustaloup's rational approximation of ``s^α``;
+- :mod:`~wavenb.control.statespace` and :mod:`~wavenb.control.synthesis` — python-control
+  state-space models and H∞ synthesis (imported on first use: they need python-control).
+"""
+
+from importlib import import_module
+
+from .analytic import (
+    CRITERIA,
+    Design,
+    GainOptimum,
+    analytic_design,
+    analytic_gain_optimum,
+    constant_closed_loop,
+    weight_for_gain,
+)
+from .compensators import (
+    Compensator,
+    CompensatorLike,
+    evaluate_compensator,
+    fractional_compensator,
+    power_weight,
+)
+from .model import ENTRY_LAYOUT, ConstantLoopModel, DroppedTerm, FittedModel
+from .plant import (
+    GeneralizedPlant,
+    actuator_power,
+    closed_loop_map,
+    hinf_norm_on_grid,
+    propagating_reflection,
+    scan_gain,
+    sigma_max,
+)
+from .powerlaw import (
+    ENTRY_NAMES,
+    FreeEndModelFit,
+    PowerLaw,
+    PowerLawFit,
+    fit_coefficient,
+    fit_free_end_model,
+    fit_power_law,
+    fit_power_law_array,
+    model_relative_error,
+    round_exponent,
+)
+from .rational import RationalApproximation, cascade, oustaloup
+
+_LAZY = {"statespace", "synthesis"}
+
+__all__ = [
+    "CRITERIA", "Design", "GainOptimum", "analytic_design", "analytic_gain_optimum",
+    "constant_closed_loop", "weight_for_gain",
+    "Compensator", "CompensatorLike", "evaluate_compensator", "fractional_compensator",
+    "power_weight",
+    "ENTRY_LAYOUT", "ConstantLoopModel", "DroppedTerm", "FittedModel",
+    "GeneralizedPlant", "actuator_power", "closed_loop_map", "hinf_norm_on_grid",
+    "propagating_reflection", "scan_gain", "sigma_max",
+    "ENTRY_NAMES", "FreeEndModelFit", "PowerLaw", "PowerLawFit", "fit_coefficient",
+    "fit_free_end_model", "fit_power_law", "fit_power_law_array", "model_relative_error",
+    "round_exponent",
+    "RationalApproximation", "cascade", "oustaloup",
+]
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        return import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,0 +1,91 @@
+"""Compensators ``u = P(s) y``: the fractional law of eq. (39), weights, and their responses.
+
+A compensator is a :data:`wavenb.structures.Compensator`, a callable of the Laplace variable.
+Where a frequency response is wanted, :func:`evaluate_compensator` also accepts constants,
+matrices and per-frequency data.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._validation import check_finite, check_finite_array
+from ..structures.chain import Compensator
+
+__all__ = ["Compensator", "CompensatorLike", "Weight", "fractional_compensator",
+           "power_weight", "evaluate_compensator", "as_matrix_response"]
+
+CompensatorLike = Compensator | ArrayLike
+"""A compensator or its frequency response: a callable of ``s``, a constant, a matrix, or
+per-frequency data ``(n_freq,)`` / ``(n_freq, m, r)``."""
+
+Weight = ArrayLike | Callable[[NDArray[np.complex128]], ArrayLike] | None
+"""A weight of eq. (24): ``None`` (the default), a constant or matrix, or a callable of ``s``."""
+
+
+def fractional_compensator(gain: float, exponent: float = 1.5) -> Compensator:
+    """``P(s) = g s^α`` with the principal branch (eq. 39 has ``α = 3/2``)."""
+    gain = check_finite("gain", gain)
+    check_finite("exponent", exponent)
+
+    def P(s: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        return gain * np.asarray(s, dtype=complex) ** exponent
+
+    return P
+
+
+def power_weight(w: float, exponent: float) -> Callable[[NDArray[np.complex128]], NDArray]:
+    """A scalar weight ``W(s) = w s^exponent`` (e.g. ``W2 = w s^{−3/2}``), principal branch."""
+    w = check_finite("w", w)
+    exponent = check_finite("exponent", exponent)
+
+    def W(s: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        return w * np.power(np.asarray(s, dtype=complex), exponent)
+
+    return W
+
+
+def as_matrix_response(name: str, value: Any, s: NDArray, rows: int | None, cols: int | None
+                        ) -> NDArray[np.complex128]:
+    """Evaluate a weight/compensator (callable of s, scalar, matrix or per-frequency array)."""
+    if callable(value):
+        value = value(s)
+    arr = np.asarray(check_finite_array(name, value), dtype=complex)
+    nf = s.shape[0]
+    if arr.ndim == 0:
+        arr = arr * np.ones((nf, 1, 1))
+    elif arr.ndim == 1:
+        if arr.shape[0] != nf:
+            raise ValueError(f"{name}: a 1-D response must have one value per frequency "
+                             f"({nf}), got {arr.shape[0]}")
+        arr = arr[:, None, None]
+    elif arr.ndim == 2:
+        arr = np.broadcast_to(arr, (nf,) + arr.shape)
+    elif arr.ndim != 3 or arr.shape[0] != nf:
+        raise ValueError(f"{name} must be a scalar, a matrix, or (n_freq, r, c); got {arr.shape}")
+    if rows is not None and arr.shape[1] != rows:
+        if arr.shape[1:] == (1, 1) and cols is not None and rows == cols:
+            arr = arr * np.eye(rows)
+        else:
+            raise ValueError(f"{name} must have {rows} rows, got shape {arr.shape[1:]}")
+    if cols is not None and arr.shape[2] != cols:
+        raise ValueError(f"{name} must have {cols} columns, got shape {arr.shape[1:]}")
+    return arr
+
+
+def evaluate_compensator(P: CompensatorLike, s: ArrayLike, inputs: int = 1, outputs: int = 1
+                         ) -> NDArray[np.complex128]:
+    """Frequency response ``P(s)``, shape ``(n_freq, inputs, outputs)`` (``u = P y``).
+
+    ``P`` is a callable of ``s`` (e.g. :func:`fractional_compensator`),
+    a scalar or matrix gain, or frequency-response data (``(n_freq,)`` or
+    ``(n_freq, m, r)``).
+    """
+    s = np.atleast_1d(np.asarray(s, dtype=complex))
+    if s.ndim != 1:
+        raise ValueError("s must be one-dimensional")
+    return as_matrix_response("P", P, s, inputs, outputs)

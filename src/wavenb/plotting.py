@@ -1,0 +1,118 @@
+"""Figure style and byte-reproducible saving (matplotlib is imported only by this module and
+the paper's figure functions).
+
+Call :func:`use_style` once before plotting and save with :func:`save_figure`, which writes
+``<stem>.png`` and ``<stem>.pdf`` atomically with fixed metadata, so that rerunning a
+notebook gives identical files.  The figure functions of the workbook are in
+:mod:`wavenb.paper.figures`.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+from pathlib import Path
+from typing import Any
+
+import matplotlib as mpl
+from matplotlib.figure import Figure
+
+from .io import atomic_write_bytes
+
+__all__ = ["DPI", "FIGURE_FORMATS", "STYLE", "save_figure", "use_style"]
+
+#: Resolution of saved raster figures (and of the on-screen figure).
+DPI = 150
+
+#: Formats written by :func:`save_figure`, in the order of the returned paths.
+FIGURE_FORMATS = ("png", "pdf")
+
+#: Fixed metadata per format; ``None`` removes an entry matplotlib would otherwise add.
+_METADATA: dict[str, dict[str, Any]] = {
+    "png": {"Software": None},
+    "pdf": {"Creator": None, "Producer": None, "CreationDate": None},
+}
+
+#: rcParams applied by :func:`use_style`.
+STYLE: dict[str, Any] = {
+    "font.family": "sans-serif",
+    "font.sans-serif": ["DejaVu Sans"],
+    "mathtext.fontset": "dejavusans",
+    "text.usetex": False,
+    "font.size": 9.0,
+    "axes.titlesize": 10.0,
+    "axes.labelsize": 9.0,
+    "legend.fontsize": 8.0,
+    "xtick.labelsize": 8.0,
+    "ytick.labelsize": 8.0,
+    "lines.linewidth": 1.2,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "figure.figsize": (6.4, 4.0),
+    "figure.dpi": DPI,
+    "savefig.dpi": DPI,
+    "savefig.format": "png",
+    "savefig.bbox": None,
+    "svg.hashsalt": "wavenb",
+    "svg.fonttype": "path",
+    "pdf.compression": 6,
+    "pdf.fonttype": 42,
+    "ps.fonttype": 42,
+}
+
+
+def use_style() -> None:
+    """Apply the workbook's deterministic matplotlib settings (:data:`STYLE`) globally."""
+    mpl.rcParams.update(STYLE)
+
+
+def save_figure(
+    fig: Figure,
+    stem: str,
+    directory: str | os.PathLike[str] | None = None,
+    *,
+    dpi: float = DPI,
+) -> list[Path]:
+    """Save ``fig`` as ``<stem>.png`` and ``<stem>.pdf``, reproducibly and atomically.
+
+    Parameters
+    ----------
+    fig
+        The figure to save.
+    stem
+        File name without extension, e.g. ``"fig6_frf"``. Must not contain a path separator.
+    directory
+        Target folder, created if missing; defaults to ``figures/`` under the repository
+        root (:func:`wavenb.paper.paths.figure_path`).
+    dpi
+        Resolution of the PNG (and of images embedded in the PDF).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, PNG first, then PDF.
+
+    Notes
+    -----
+    Each format is rendered into memory first and then written with
+    :func:`wavenb.io.atomic_write_bytes`, so a failure never leaves a half-written file.
+    Metadata that would change between runs (software version, creation date) is left out,
+    so the same figure gives byte-identical files in any process.
+    """
+    if not stem or stem != Path(stem).name or stem in {".", ".."}:
+        raise ValueError(f"stem must be a plain file name without directories, got {stem!r}")
+    if Path(stem).suffix.lower() in {f".{fmt}" for fmt in FIGURE_FORMATS}:
+        raise ValueError(f"stem must not carry an extension, got {stem!r}")
+    if directory is None:
+        from .paper.paths import figure_path
+
+        folder = figure_path("")
+    else:
+        folder = Path(directory)
+
+    written: list[Path] = []
+    for fmt in FIGURE_FORMATS:
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format=fmt, dpi=dpi, metadata=dict(_METADATA[fmt]))
+        written.append(atomic_write_bytes(folder / f"{stem}.{fmt}", buffer.getvalue()))
+    return written

@@ -1,0 +1,156 @@
+"""Wave two-ports and the Redheffer star product, on stacks of 2 × 2 matrices.
+
+A two-port relates the waves on its two sides by reflections and transmissions::
+
+    ã_L = r_l b̃_L + t_rl ã_R,        b̃_R = t_lr b̃_L + r_r ã_R,
+
+the convention of :class:`wavenb.scattering.SupportScattering`.  Two two-ports in a row
+combine by the star product :func:`star`; every entry stays bounded for passive parts, so
+cascades of many cells do not overflow the way a product of transfer matrices does.
+
+Stacks are held as ``(2, 2, nf)`` arrays (frequency last, contiguous) and multiplied entry by
+entry: for such small matrices this is much faster than ``np.matmul`` on ``(nf, 2, 2)``.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["TwoPort", "stack", "unstack", "mm2", "inv2", "one_minus", "star", "star_power",
+           "terminate"]
+
+
+class TwoPort(NamedTuple):
+    """Reflections and transmissions ``(r_l, t_lr, r_r, t_rl)`` as ``(2, 2, ...)`` stacks."""
+
+    r_l: NDArray[np.complex128]
+    t_lr: NDArray[np.complex128]
+    r_r: NDArray[np.complex128]
+    t_rl: NDArray[np.complex128]
+
+
+def stack(m: ArrayLike) -> NDArray[np.complex128]:
+    """``(..., r, c)`` matrices as a contiguous ``(r, c, ...)`` stack.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb.scattering.twoport import stack
+    >>> stack(np.zeros((5, 2, 2))).shape
+    (2, 2, 5)
+    """
+    return np.ascontiguousarray(np.moveaxis(np.asarray(m, dtype=complex), (-2, -1), (0, 1)))
+
+
+def unstack(m: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """A ``(r, c, ...)`` stack back as ``(..., r, c)`` matrices (inverse of :func:`stack`)."""
+    return np.moveaxis(m, (0, 1), (-2, -1))
+
+
+def mm2(a: NDArray[np.complex128], b: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """``a @ b`` for ``(r, 2, ...)`` and ``(2, m, ...)`` stacks (inner dimension 2).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb.scattering.twoport import mm2, stack, unstack
+    >>> a = np.array([[1, 2], [3, 4]])
+    >>> np.allclose(unstack(mm2(stack(a[None]), stack(a[None])))[0], a @ a)
+    True
+    """
+    out = np.empty((a.shape[0], b.shape[1]) + np.broadcast_shapes(a.shape[2:], b.shape[2:]),
+                   dtype=complex)
+    for i in range(a.shape[0]):
+        for k in range(b.shape[1]):
+            np.multiply(a[i, 0], b[0, k], out=out[i, k])
+            out[i, k] += a[i, 1] * b[1, k]
+    return out
+
+
+def inv2(a: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """Inverse of a ``(2, 2, ...)`` stack by the adjugate.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb.scattering.twoport import inv2, stack, unstack
+    >>> a = np.array([[2.0, 1.0], [1.0, 3.0]])
+    >>> np.allclose(unstack(inv2(stack(a[None])))[0], np.linalg.inv(a))
+    True
+    """
+    out = np.empty_like(a)
+    inv_det = 1.0 / (a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0])
+    np.multiply(a[1, 1], inv_det, out=out[0, 0])
+    np.multiply(a[0, 0], inv_det, out=out[1, 1])
+    np.multiply(a[0, 1], -inv_det, out=out[0, 1])
+    np.multiply(a[1, 0], -inv_det, out=out[1, 0])
+    return out
+
+
+def one_minus(a: NDArray[np.complex128], b: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """``(I − a b)⁻¹`` for ``(2, 2, ...)`` stacks (the multiple-reflection factor)."""
+    m = mm2(a, b)
+    np.negative(m, out=m)
+    m[0, 0] += 1.0
+    m[1, 1] += 1.0
+    return inv2(m)
+
+
+def star(left: TwoPort, right: TwoPort) -> TwoPort:
+    """Redheffer star product of two two-ports, ``left`` to the left of ``right``.
+
+    Examples
+    --------
+    A two-port that only transmits (``r = 0``) composes by multiplying transmissions:
+
+    >>> import numpy as np
+    >>> from wavenb.scattering.twoport import TwoPort, star, stack
+    >>> e = stack(np.diag([0.5, 0.25])[None])
+    >>> zero = np.zeros_like(e)
+    >>> chain = star(TwoPort(zero, e, zero, e), TwoPort(zero, e, zero, e))
+    >>> np.diag(chain.t_lr[:, :, 0]).real.tolist()
+    [0.25, 0.0625]
+    """
+    ra_l, ta_lr, ra_r, ta_rl = left
+    rb_l, tb_lr, rb_r, tb_rl = right
+    m1 = one_minus(ra_r, rb_l)
+    x = mm2(m1, ta_lr)
+    y = mm2(m1, mm2(ra_r, tb_rl))
+    return TwoPort(ra_l + mm2(ta_rl, mm2(rb_l, x)), mm2(tb_lr, x), rb_r + mm2(tb_lr, y),
+                   mm2(ta_rl, tb_rl + mm2(rb_l, y)))
+
+
+def star_power(cell: TwoPort, n: int, first: TwoPort) -> TwoPort:
+    """``first ⋆ cell^{⋆n}`` by repeated squaring (cost ``log n`` star products).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb.scattering.twoport import TwoPort, star_power, stack
+    >>> e = stack(np.diag([0.5, 0.5])[None]); zero = np.zeros_like(e)
+    >>> through = TwoPort(zero, e, zero, e)
+    >>> float(star_power(through, 3, through).t_lr[0, 0, 0].real)
+    0.0625
+    """
+    if isinstance(n, bool) or int(n) != n or n < 0:
+        raise ValueError(f"n must be a non-negative integer, got {n!r}")
+    chain, k = first, int(n)
+    while k:
+        if k & 1:
+            chain = star(chain, cell)
+        k >>= 1
+        if k:
+            cell = star(cell, cell)
+    return chain
+
+
+def terminate(chain: TwoPort, load: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """Reflection seen from the left of ``chain`` closed on the right by ``ã = load b̃``.
+
+    ``R = r_l + t_rl load (I − r_r load)⁻¹ t_lr``.
+    """
+    r_l, t_lr, r_r, t_rl = chain
+    return r_l + mm2(t_rl, mm2(load, mm2(one_minus(r_r, load), t_lr)))

@@ -1,0 +1,325 @@
+"""The multispan beam of section 4 and chains of condensed cells, solved by waves alone.
+
+The structure (see the README, "Conventions"): ``N`` identical beam elements (spans) of length ``l``; node 0
+is free and carries the force actuator ``u``, the displacement sensor ``y = y_0`` and the
+disturbance force; nodes ``1 … N−1`` are elastic supports (``k1``, ``k2``); node ``N`` is
+clamped.
+
+:class:`MultiSpanBeam` computes forced responses from the wave relations only:
+
+- propagation through an element by ``Ẽ`` (eq. 14),
+- scattering at each support by the reflection/transmission matrices of ``R`` (eq. 32),
+- reflection at the clamped end,
+- the actuator end by ``S0``, ``V0`` (eqs. 33–34).
+
+The free-end receptance needs only the reflection ``R_0`` seen at node 0.  One repeating
+cell (a support followed by an element) is a wave two-port (reflections and transmissions
+from both sides); the chain ``Ẽ ⋆ cell^{⋆(N−1)}`` is formed by repeated squaring with the
+Redheffer star product ``⋆`` and closed by the clamped-end reflection, so the cost grows
+like ``log N`` (:meth:`WaveModel.reflections`).  Every star product combines bounded
+(passive) reflections and transmissions, so the result stays accurate for long chains and
+high frequencies where the plain transfer-matrix product overflows.  Responses at interior
+nodes (:meth:`WaveModel.node_displacements`) instead walk the chain node by node from the
+clamped end towards node 0 (a Riccati recursion, cost linear in ``N``), keeping the
+reflection and support transmission at every node; nothing ``(nf, N, …)``-sized is stored
+otherwise.
+
+The independent global FE model that validates it is :mod:`wavenb.structures.fe`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._validation import as_frequencies, check_instance, check_positive_int
+from ..model.cells import CondensedCell
+from ..model.element import support_transfer_matrix
+from ..model.parameters import BeamParameters, SupportParameters
+from ..scattering.boundaries import SHEAR, blocks, clamped_right_end, force_boundary
+from ..scattering.supports import support_scattering
+from ..scattering.twoport import (
+    TwoPort,
+    inv2,
+    mm2,
+    one_minus,
+    stack,
+    star,
+    star_power,
+    terminate,
+    unstack,
+)
+from ..waves import WaveDecomposition, cell_waves, element_waves
+
+__all__ = ["Compensator", "MultiSpanBeam", "WaveModel", "CellChain", "CellWaveModel"]
+
+Compensator = Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
+"""A compensator ``u = P(s) y`` as a function of the Laplace variable (array in, array out).
+
+The one compensator type of the package: :func:`wavenb.control.fractional_compensator`
+returns one, and every closed-loop function accepts one.
+"""
+
+
+@dataclass(frozen=True)
+class MultiSpanBeam:
+    """``n_spans`` identical elements, free at node 0, supports at 1…N−1, clamped at node N.
+
+    Parameters
+    ----------
+    n_spans : int
+        Number of spans ``N ≥ 1``.
+    beam : BeamParameters
+        The element (one span is one element).
+    support : SupportParameters
+        The springs at every interior node.
+    """
+
+    n_spans: int
+    beam: BeamParameters
+    support: SupportParameters
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "n_spans", check_positive_int("n_spans", self.n_spans))
+        check_instance("beam", self.beam, BeamParameters)
+        check_instance("support", self.support, SupportParameters)
+
+    @property
+    def length(self) -> float:
+        """Total length ``N l`` in m."""
+        return self.n_spans * self.beam.length
+
+    @property
+    def mesh_element(self) -> BeamParameters:
+        """The element of the global FE mesh (one span is one element)."""
+        return self.beam
+
+    @property
+    def elements_per_span(self) -> int:
+        """Elements of the FE mesh per span (1)."""
+        return 1
+
+    def waves(self, omega: ArrayLike) -> WaveModel:
+        """The wave model at the frequencies ``omega`` (rad/s)."""
+        return WaveModel(self, as_frequencies(omega))
+
+    def receptance(self, omega: ArrayLike, compensator: Compensator | None = None
+                   ) -> NDArray[np.complex128]:
+        """Free-end receptance ``y_0/f`` (m/N) from the wave model, open or closed loop.
+
+        With a compensator ``P``, the force at node 0 is ``u = P y_0 + f`` (Figure 6).
+        """
+        return self.waves(omega).receptance(compensator)
+
+
+class WaveModel:
+    """Wave relations of a :class:`MultiSpanBeam` at a set of frequencies."""
+
+    def __init__(self, structure: MultiSpanBeam, omega: NDArray[np.float64]) -> None:
+        self.structure = structure
+        self.omega = omega
+
+    @cached_property
+    def decomposition(self) -> WaveDecomposition:
+        """Waves of one element (eqs. 5–13)."""
+        return element_waves(self.omega, self.structure.beam)
+
+    @cached_property
+    def _y_tilde(self) -> NDArray[np.complex128]:
+        """``Ỹ`` of the decomposition, formed once."""
+        return self.decomposition.Y_tilde
+
+    @cached_property
+    def _support(self):
+        """Reflection and transmission of one support in wave coordinates (eq. 32)."""
+        return support_scattering(self._y_tilde, support_transfer_matrix(self.structure.support))
+
+    @cached_property
+    def actuator_end(self):
+        """``S0``, ``V0`` at node 0 for a shear force (eqs. 33–34)."""
+        return force_boundary(self._y_tilde, SHEAR)
+
+    def reflections(self, keep: bool = False) -> NDArray[np.complex128] | list:
+        """Reflection ``ã_i = R_i b̃_i`` just right of each node, from the clamped end back.
+
+        Returns ``R_0`` (shape ``(..., 2, 2)``); with ``keep=True`` the list
+        ``[R_0, …, R_{N−1}]`` together with the list of support transmissions.
+
+        ``R_0`` alone is computed by repeated squaring of the wave scattering matrix of one
+        repeating cell (support followed by an element) with the Redheffer star product, so
+        its cost grows like ``log N``; every star product combines bounded (passive)
+        reflections and transmissions, so nothing overflows.  ``keep=True`` walks the chain
+        node by node (a Riccati recursion, cost linear in ``N``).
+        """
+        if not keep:
+            return self._r0
+        e_t = self.decomposition.E_tilde
+        r = clamped_right_end(self._y_tilde)  # at node N, left side: ã_N = r b̃_N
+        supp = self._support
+        kept, transmissions = [], []
+        n = self.structure.n_spans
+        for node in range(n - 1, -1, -1):
+            r = e_t @ r @ e_t  # across element `node`: from its right end to its left end
+            kept.append(r)
+            if node == 0:
+                break
+            transmissions.append(supp.transmitted(r))
+            r = supp.reflection_seen_from_left(r)
+        return kept[::-1], transmissions[::-1]
+
+    @cached_property
+    def _r0(self) -> NDArray[np.complex128]:
+        """``R_0`` as ``(..., 2, 2)``."""
+        return unstack(self._r0_stacked)
+
+    @cached_property
+    def _r0_stacked(self) -> NDArray[np.complex128]:
+        """``R_0 = Ẽ ⋆ (support ⋆ Ẽ)^{⋆(N−1)} ⋆ r_clamped``, by repeated squaring, ``(2, 2, ...)``.
+        """
+        e_t = stack(self.decomposition.E_tilde)
+        zero = np.zeros_like(e_t)
+        element = TwoPort(zero, e_t, zero, e_t)  # no reflection; Ẽ both ways (eq. 14)
+        supp = self._support
+        cell = star(TwoPort(stack(supp.r_left), stack(supp.t_left_to_right),
+                            stack(supp.r_right), stack(supp.t_right_to_left)), element)
+        chain = star_power(cell, self.structure.n_spans - 1, element)
+        # Clamped end (q = 0) at node N, left side: ã_N = r b̃_N with r = −M_a⁻¹ M_b.
+        blk = blocks(self._y_tilde)
+        load = -mm2(inv2(stack(blk.M_a)), stack(blk.M_b))
+        return terminate(chain, load)
+
+    @cached_property
+    def _open_loop(self) -> tuple:
+        """``b̃_0``, ``ã_0`` (shape ``(..., 2)``) and ``y_0`` per unit force ``u`` at node 0.
+
+        ``b̃_0 = S0 ã_0 + V0 u`` (eq. 33) with ``ã_0 = R_0 b̃_0`` gives
+        ``b̃_0 = (I − S0 R_0)⁻¹ V0 u``.
+        """
+        mm = mm2
+        r0 = self._r0_stacked
+        end = self.actuator_end
+        blk = blocks(self._y_tilde)
+        b_unit = mm(one_minus(stack(end.S), r0), stack(end.V))  # (2, 1, ...)
+        a_unit = mm(r0, b_unit)
+        h = (mm(stack(blk.M_b[..., :1, :]), b_unit) + mm(stack(blk.M_a[..., :1, :]), a_unit))
+        return (np.moveaxis(b_unit[:, 0], 0, -1), np.moveaxis(a_unit[:, 0], 0, -1), h[0, 0])
+
+    def _node0_waves(self, compensator: Compensator | None):
+        """Waves at node 0 for a unit disturbance force, open or closed loop."""
+        b_open, a_open, h = self._open_loop
+        if compensator is None:
+            scale = np.ones_like(h)
+        else:
+            p = np.asarray(compensator(1j * self.omega), dtype=complex)
+            scale = 1.0 / (1.0 - h * p)  # u = f / (1 − H P)
+        return b_open * scale[..., None], a_open * scale[..., None], h * scale
+
+    def receptance(self, compensator: Compensator | None = None) -> NDArray[np.complex128]:
+        """``y_0/f`` at node 0 (m/N); closed loop ``u = P y_0 + f`` if a compensator is given."""
+        return self._node0_waves(compensator)[2]
+
+    def node_displacements(self, nodes: Sequence[int] | None = None,
+                           compensator: Compensator | None = None) -> NDArray[np.complex128]:
+        """Displacements ``q = [y, θ]`` at ``nodes`` per unit force at node 0, ``(nf, len, 2)``.
+
+        Walks the right-going waves from node 0 through every element and support with the
+        stored reflections; memory ``O(nf · max(nodes))``.
+        """
+        n = self.structure.n_spans
+        nodes = list(range(n + 1)) if nodes is None else [int(k) for k in nodes]
+        for k in nodes:
+            if not 0 <= k <= n:
+                raise ValueError(f"node {k} is outside the structure (0 … {n})")
+        blk = blocks(self._y_tilde)
+        e_t = self.decomposition.E_tilde
+        reflections, transmissions = self.reflections(keep=True)
+        b, _, _ = self._node0_waves(compensator)
+        out = np.zeros(self.omega.shape + (len(nodes), 2), dtype=complex)
+        last = max(nodes)
+        for node in range(last + 1):
+            if node == n:
+                q = np.zeros(self.omega.shape + (2,), dtype=complex)
+            else:
+                a = (reflections[node] @ b[..., None])[..., 0]
+                q = (blk.M_b @ b[..., None] + blk.M_a @ a[..., None])[..., 0]
+            for j, k in enumerate(nodes):
+                if k == node:
+                    out[..., j, :] = q
+            if node < n - 1:
+                b = (e_t @ b[..., None])[..., 0]  # to the left side of node+1
+                b = (transmissions[node] @ b[..., None])[..., 0]  # across support node+1
+        return out
+
+
+@dataclass(frozen=True)
+class CellChain:
+    """The multispan beam of section 4 with every span a :class:`CondensedCell`.
+
+    Free at node 0 (actuator, sensor, disturbance), elastic supports at span nodes
+    ``1 … N−1``, clamped at node ``N``.  The wave model is :class:`WaveModel` with the
+    cell's waves in place of the element's; :func:`wavenb.structures.fe.fe_receptance`
+    solves the fully assembled mesh of ``N m`` elements instead (independent of
+    condensation, transfer matrices and waves).
+
+    Parameters
+    ----------
+    n_spans : int
+        Number of spans ``N ≥ 1``.
+    cell : CondensedCell
+        The span model (``m`` elements).
+    support : SupportParameters
+        Springs at every interior span node.
+    """
+
+    n_spans: int
+    cell: CondensedCell
+    support: SupportParameters
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "n_spans", check_positive_int("n_spans", self.n_spans))
+        check_instance("cell", self.cell, CondensedCell)
+        check_instance("support", self.support, SupportParameters)
+
+    @property
+    def beam(self) -> BeamParameters:
+        """The span (for :class:`~wavenb.structures.WaveModel`, which reads ``.beam``)."""
+        return self.cell.span
+
+    @property
+    def length(self) -> float:
+        """Total length ``N L`` in m."""
+        return self.n_spans * self.cell.span.length
+
+    def waves(self, omega: ArrayLike) -> CellWaveModel:
+        """Wave model at ``omega`` (rad/s)."""
+        return CellWaveModel(self, as_frequencies(omega))
+
+    def receptance(self, omega: ArrayLike, compensator: Compensator | None = None
+                   ) -> NDArray[np.complex128]:
+        """Free-end receptance ``y_0/f`` from the wave model; closed loop ``u = P y_0 + f``."""
+        return self.waves(omega).receptance(compensator)
+
+    @property
+    def mesh_element(self) -> BeamParameters:
+        """The element of the global FE mesh (``span.length / m``)."""
+        return self.cell.element
+
+    @property
+    def elements_per_span(self) -> int:
+        """Elements of the FE mesh per span, ``m``."""
+        return self.cell.elements
+
+
+class CellWaveModel(WaveModel):
+    """:class:`wavenb.structures.WaveModel` with the waves of a :class:`CondensedCell`."""
+
+    structure: CellChain
+
+    @cached_property
+    def decomposition(self) -> WaveDecomposition:
+        """Waves of one condensed cell (eqs. 5–13)."""
+        return cell_waves(self.structure.cell, self.omega)

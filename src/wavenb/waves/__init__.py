@@ -1,0 +1,42 @@
+"""Travelling waves of a transfer matrix: the split into reciprocal pairs, the real-Jordan
+form and the transitional relation (eqs. 5–15).
+
+- :mod:`~wavenb.waves.decomposition` — :func:`decompose` any ``2p × 2p`` transfer matrix,
+  :func:`element_waves` of the beam element, ``Ẽ`` and its powers (eqs. 5–15);
+- :mod:`~wavenb.waves.dispersion` — pair cosines, stop bands, the departure from the
+  continuous beam;
+- :mod:`~wavenb.waves.continuation` — the analytic continuation behind eq. (9).
+"""
+
+from .continuation import EigenvalueContinuation, continue_eigenvalues, half_circle_path
+from .decomposition import (
+    CONDITION_WARNING,
+    POWER_TOLERANCE,
+    UNIT_TOLERANCE,
+    WaveConditioningWarning,
+    WaveDecomposition,
+    alpha_beta,
+    cell_waves,
+    chain_relation,
+    decompose,
+    element_waves,
+    real_jordan_propagation,
+    transition,
+)
+from .dispersion import (
+    departure_frequency,
+    dispersion_error,
+    fe_wavenumbers,
+    pair_cosines,
+    stop_band_edges,
+    stop_bands,
+)
+
+__all__ = [
+    "CONDITION_WARNING", "POWER_TOLERANCE", "UNIT_TOLERANCE", "WaveConditioningWarning",
+    "WaveDecomposition", "alpha_beta", "chain_relation", "decompose", "element_waves", "cell_waves",
+    "real_jordan_propagation", "transition",
+    "pair_cosines", "stop_band_edges", "stop_bands", "fe_wavenumbers", "dispersion_error",
+    "departure_frequency",
+    "EigenvalueContinuation", "half_circle_path", "continue_eigenvalues",
+]

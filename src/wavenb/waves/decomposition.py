@@ -1,0 +1,364 @@
+"""Travelling waves of a transfer matrix: eigen-decomposition, pairing, real-Jordan form.
+
+Implements eqs. (5)–(15) of the paper, batched over a leading frequency axis.
+
+Conventions (binding, see the README):
+
+- right-going waves have ``|λ| < 1``; when ``|λ|`` is within :data:`UNIT_TOLERANCE` of 1
+  (no damping) the sign of the time-averaged power flow decides (positive = right-going);
+- right-going waves are the ``b`` amplitudes, left-going the ``a`` amplitudes (eqs. 14–17);
+- ``λ1`` is the right-going eigenvalue of larger modulus (the propagating wave below the first
+  stop band) and ``λ2`` the smaller; the left-going partners follow in the same order
+  (``1/λ1``, ``1/λ2``);
+- each eigenvector is scaled so that its displacement component ``y`` equals 1;
+- real-Jordan form: ``Q̃ = [[1, j], [1, −j]]``, ``[q; f] = Y Q w̃`` (eqs. 11–13).
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from itertools import permutations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._validation import as_frequencies
+from ..conventions import real_jordan_matrix, state_balance, time_averaged_power
+from ..model.element import transfer_matrix
+from ..model.cells import CondensedCell
+from ..model.parameters import BeamParameters
+from ._symplectic4 import eigen_split
+
+__all__ = [
+    "UNIT_TOLERANCE",
+    "CONDITION_WARNING",
+    "POWER_TOLERANCE",
+    "WaveConditioningWarning",
+    "WaveDecomposition",
+    "decompose",
+    "element_waves",
+    "cell_waves",
+    "real_jordan_propagation",
+    "alpha_beta",
+    "transition",
+    "chain_relation",
+]
+
+UNIT_TOLERANCE = 1e-6
+"""``|log|λ||`` below which a wave counts as undamped and power flow decides its direction."""
+
+CONDITION_WARNING = 1e6
+"""Condition number of the (scaled) eigenvector matrix above which a warning is issued.
+
+At a stop-band edge of an undamped element ``T`` is defective (double eigenvalue ``±1``);
+in floating point the double eigenvalue is split by about ``√u ≈ 1e-8``, so the computed
+condition number there is only ``1e7``–``1e8``.  The threshold sits well below that and far
+above what a damped element reaches (``ε = 1e-7`` caps it near ``4e3``, even exactly at an
+edge).
+"""
+
+POWER_TOLERANCE = 1e-6
+"""Normalised power flow ``|P| / (½ ω Σ|f_i||q_i|)`` below which the sign of an undamped
+wave's power flow is treated as undetermined (coalescing pair at a stop-band edge)."""
+
+
+class WaveConditioningWarning(RuntimeWarning):
+    """The wave decomposition is ill-conditioned (coalescing eigenvalues, stop-band edge)."""
+
+
+@dataclass(frozen=True)
+class WaveDecomposition:
+    """Waves of a transfer matrix ``T`` at each frequency (eqs. 5–13).
+
+    Attributes
+    ----------
+    eigenvalues : ndarray, shape (..., 2p)
+        ``[λ1, …, λp, 1/λ1, …, 1/λp]`` as computed (the partners are the computed
+        left-going eigenvalues, equal to ``1/λ`` to round-off).
+    Y : ndarray, shape (..., 2p, 2p)
+        Eigenvectors as columns in the same order, displacement component ``y`` equal to 1.
+    condition : ndarray, shape (...)
+        2-norm condition number of the eigenvector matrix in balanced (scaled) coordinates,
+        each eigenvector normalised to unit 2-norm (``σ_max/σ_min``; by the SVD where the
+        split was made by LAPACK, from the Gram matrix's extreme eigenvalues where it was
+        made in closed form, see :func:`decompose`; the two agree to about ``u·cond²``).
+    omega : ndarray or None
+        Frequencies the decomposition was made at, if given.
+    undecided : ndarray of bool, shape (...), or None
+        ``True`` where an undamped reciprocal pair had no measurable power flow (it coalesces
+        at ``λ = ±1``, a stop-band edge): the split of that pair is then a convention (smaller
+        modulus, then smaller phase, taken as right-going) and a
+        :class:`WaveConditioningWarning` is issued.
+    """
+
+    eigenvalues: NDArray[np.complex128]
+    Y: NDArray[np.complex128]
+    condition: NDArray[np.float64]
+    omega: NDArray[np.float64] | None = None
+    undecided: NDArray[np.bool_] | None = None
+
+    @property
+    def p(self) -> int:
+        """Number of wave pairs (half the state dimension)."""
+        return self.Y.shape[-1] // 2
+
+    @property
+    def right_eigenvalues(self) -> NDArray[np.complex128]:
+        """``[λ1, …, λp]``, shape ``(..., p)``."""
+        return self.eigenvalues[..., : self.p]
+
+    @property
+    def lam1(self) -> NDArray[np.complex128]:
+        """``λ1``: right-going, larger modulus (propagating below the first stop band)."""
+        return self.eigenvalues[..., 0]
+
+    @property
+    def lam2(self) -> NDArray[np.complex128]:
+        """``λ2``: right-going, smaller modulus (evanescent)."""
+        return self.eigenvalues[..., 1]
+
+    @property
+    def E(self) -> NDArray[np.complex128]:
+        """``E = diag(λ1, …, λp)`` of eq. (8), shape ``(..., p, p)``."""
+        lam = self.right_eigenvalues
+        return lam[..., :, None] * np.eye(self.p)
+
+    @property
+    def Q(self) -> NDArray[np.complex128]:
+        """``Q = diag(Q̃, Q̃, …)`` of eq. (12), shape ``(2p, 2p)``."""
+        return real_jordan_matrix(self.p)
+
+    @property
+    def Y_tilde(self) -> NDArray[np.complex128]:
+        """``Ỹ = Y Q`` of eq. (13): ``[q; f] = Ỹ [b̃; ã]``."""
+        return self.Y @ self.Q
+
+    @property
+    def E_tilde(self) -> NDArray[np.complex128]:
+        """``Ẽ = Q̃⁻¹ E Q̃`` of eq. (10): blocks ``[[α, −β], [β, α]]``."""
+        return real_jordan_propagation(self.right_eigenvalues)
+
+    @property
+    def alpha(self) -> NDArray[np.complex128]:
+        """``α = (λ1 + λ2)/2`` (eq. 11)."""
+        return alpha_beta(self.lam1, self.lam2)[0]
+
+    @property
+    def beta(self) -> NDArray[np.complex128]:
+        """``β = (λ1 − λ2)/(2j)`` (eq. 11)."""
+        return alpha_beta(self.lam1, self.lam2)[1]
+
+    @property
+    def ill_conditioned(self) -> NDArray[np.bool_]:
+        """Frequencies where ``condition`` exceeds :data:`CONDITION_WARNING` or the split of a
+        coalescing undamped pair was undecided."""
+        flag = self.condition > CONDITION_WARNING
+        return flag if self.undecided is None else flag | self.undecided
+
+    def to_waves(self, state: ArrayLike, real_jordan: bool = True) -> NDArray[np.complex128]:
+        """Wave vector ``w̃ = Ỹ⁻¹ [q; f]`` (or ``w = Y⁻¹ [q; f]``), state shape ``(..., 2p)``."""
+        basis = self.Y_tilde if real_jordan else self.Y
+        return np.linalg.solve(basis, np.asarray(state, dtype=complex)[..., None])[..., 0]
+
+    def to_state(self, waves: ArrayLike, real_jordan: bool = True) -> NDArray[np.complex128]:
+        """State ``[q; f] = Ỹ w̃`` (or ``Y w``), wave vector shape ``(..., 2p)``."""
+        basis = self.Y_tilde if real_jordan else self.Y
+        return (basis @ np.asarray(waves, dtype=complex)[..., None])[..., 0]
+
+
+def alpha_beta(lam1: ArrayLike, lam2: ArrayLike) -> tuple[NDArray, NDArray]:
+    """``α = (λ1 + λ2)/2`` and ``β = (λ1 − λ2)/(2j)``, so that ``λ1,2 = α ± jβ`` (eq. 11)."""
+    lam1, lam2 = np.asarray(lam1), np.asarray(lam2)
+    return (lam1 + lam2) / 2, (lam1 - lam2) / 2j
+
+
+def real_jordan_propagation(right_eigenvalues: ArrayLike) -> NDArray[np.complex128]:
+    """``Ẽ = Q̃⁻¹ diag(λ1, λ2) Q̃ = [[α, −β], [β, α]]`` per pair (eq. 10), shape ``(..., p, p)``."""
+    lam = np.asarray(right_eigenvalues, dtype=complex)
+    p = lam.shape[-1]
+    if p % 2:
+        raise ValueError("the real-Jordan form pairs right-going waves; p must be even")
+    out = np.zeros(lam.shape + (p,), dtype=complex)
+    for k in range(0, p, 2):
+        a, b = alpha_beta(lam[..., k], lam[..., k + 1])
+        out[..., k, k], out[..., k, k + 1] = a, -b
+        out[..., k + 1, k], out[..., k + 1, k + 1] = b, a
+    return out
+
+
+def _balance(T: NDArray, scale: ArrayLike | None) -> NDArray:
+    if scale is None:
+        return np.ones(T.shape[:-1])
+    return np.broadcast_to(np.asarray(scale, dtype=float), T.shape[:-1])
+
+
+def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | None = None,
+              warn: bool = True, method: str = "auto") -> WaveDecomposition:
+    """Split a transfer matrix into right- and left-going waves (eqs. 5–8).
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 2p, 2p)
+        Transfer matrix of one cell in the state ordering ``[q; f]``.
+    omega : array_like, shape (...), optional
+        Angular frequencies; needed to classify undamped waves (``|λ| = 1``) by their power
+        flow.  Without it, such a wave raises ``ValueError``.
+    scale : array_like, shape (..., 2p), optional
+        Positive state scaling ``D`` (``T`` is decomposed as ``D⁻¹ T D``) to balance units
+        before the eigen-solve.  It changes nothing but rounding.
+    warn : bool
+        Issue :class:`WaveConditioningWarning` naming the frequencies where the eigenvector
+        matrix is ill-conditioned.
+    method : {"auto", "eig"}
+        Eigen-solver.  ``"eig"``: ``numpy.linalg.eig`` (LAPACK) at every frequency.
+        ``"auto"`` (default): for ``4 × 4`` ``T`` (``p = 2``) a closed-form split that uses
+        the symplectic structure (palindromic characteristic polynomial, one Newton step,
+        eigenvectors from the adjugate of ``T − λI``), about four times faster; every
+        frequency where its backward error exceeds :data:`FAST_RESIDUAL_LIMIT` or its
+        eigenvector condition number exceeds :data:`FAST_CONDITION_LIMIT` (near a
+        coalescing pair) is redone with ``"eig"``.  Both agree to round-off; for other
+        ``p`` ``"auto"`` is ``"eig"``.
+
+    Returns
+    -------
+    WaveDecomposition
+    """
+    T = np.asarray(T, dtype=complex)
+    if T.ndim < 2 or T.shape[-1] != T.shape[-2] or T.shape[-1] % 2:
+        raise ValueError(f"T must have shape (..., 2p, 2p), got {T.shape}")
+    if not np.all(np.isfinite(T)):
+        raise ValueError("T must be finite")
+    if method not in ("auto", "eig"):
+        raise ValueError(f"method must be 'auto' or 'eig', got {method!r}")
+    p = T.shape[-1] // 2
+    d = _balance(T, scale)
+    t_bal = T * d[..., None, :] / d[..., :, None]
+    lam, vec_bal, condition, _ = eigen_split(t_bal, method)
+    vec = vec_bal * d[..., :, None]
+
+    # Direction of each wave: modulus where it is decisive, power flow where |λ| ≈ 1.
+    log_mod = np.log(np.abs(lam))
+    undamped = np.abs(log_mod) <= UNIT_TOLERANCE
+    decided = ~undamped
+    right = log_mod < 0
+    if np.any(undamped):
+        if omega is None:
+            raise ValueError("undamped waves (|λ| = 1) need omega to be classified by power flow")
+        om = np.asarray(omega, dtype=float)
+        om_b = om[..., None] if om.ndim else om
+        power = time_averaged_power(om_b, vec, axis=-2)
+        # Power relative to its Cauchy–Schwarz bound ½ ω Σ|f_i||q_i|: a number in [0, 1]
+        # whose sign is trustworthy only well above round-off (it vanishes where a pair
+        # coalesces at λ = ±1, i.e. at a stop-band edge).
+        bound = 0.5 * np.abs(om_b) * np.sum(np.abs(vec[..., :p, :]) * np.abs(vec[..., p:, :]),
+                                            axis=-2)
+        flow = np.abs(power) / np.where(bound > 0, bound, 1.0)
+        by_power = undamped & (flow > POWER_TOLERANCE)
+        right = np.where(by_power, power > 0, right)
+        decided = decided | by_power
+    n_right = (right & decided).sum(axis=-1)
+    n_left = (~right & decided).sum(axis=-1)
+    if np.any(n_right > p) or np.any(n_left > p):
+        bad = np.flatnonzero(((n_right > p) | (n_left > p)).ravel())
+        raise ValueError(f"could not split the waves into {p} right- and {p} left-going ones "
+                         f"at {bad.size} frequencies (first index {bad[0]})")
+    undecided = ~decided
+    if np.any(undecided):
+        # Coalescing undamped pair (stop-band edge): no direction can be read off; take the
+        # smaller modulus (then the smaller phase) as right-going so that the count balances,
+        # and flag the frequency (a warning is issued below).
+        key = np.where(decided, np.where(right, -np.inf, np.inf), log_mod)
+        tie = np.lexsort((np.angle(lam), key), axis=-1)
+        rank = np.argsort(tie, axis=-1)
+        right = np.where(decided, right, rank < p)
+    undecided_any = np.any(undecided, axis=-1)
+    # Right-going first, ordered by decreasing modulus (ties: negative imaginary part first).
+    key_mod = np.where(right, -np.abs(lam), np.inf)
+    order_right = np.lexsort((lam.imag, np.round(key_mod, 12)), axis=-1)[..., :p]
+    lam_r = np.take_along_axis(lam, order_right, axis=-1)
+    # Left-going: pair each right-going λ with the left-going eigenvalue closest to 1/λ.
+    left_idx = np.argsort(right, axis=-1, kind="stable")[..., :p]
+    lam_l = np.take_along_axis(lam, left_idx, axis=-1)
+    mismatch = np.abs(lam_r[..., :, None] * lam_l[..., None, :] - 1.0)
+    partner = _assign(mismatch)
+    order_left = np.take_along_axis(left_idx, partner, axis=-1)
+    order = np.concatenate([order_right, order_left], axis=-1)
+
+    eigenvalues = np.take_along_axis(lam, order, axis=-1)
+    Y = np.take_along_axis(vec, order[..., None, :], axis=-1)
+    Y = Y / Y[..., :1, :]
+
+    result = WaveDecomposition(eigenvalues=eigenvalues, Y=Y, condition=condition,
+                               omega=None if omega is None else np.asarray(omega, dtype=float),
+                               undecided=undecided_any)
+    flagged = result.ill_conditioned | undecided_any
+    if warn and np.any(flagged):
+        where = np.flatnonzero(flagged.ravel())
+        msg = (f"wave decomposition ill-conditioned (eigenvector condition > "
+               f"{CONDITION_WARNING:.0e}, or an undamped pair without measurable power flow: "
+               f"a reciprocal pair λ, 1/λ coalesces, as at a stop-band edge) at ")
+        if omega is not None:
+            om = np.broadcast_to(result.omega, result.condition.shape).ravel()
+            f_hz = om[where] / (2 * np.pi)
+            msg += "f = " + ", ".join(f"{f:.6g}" for f in f_hz[:5]) + " Hz"
+        else:
+            msg += f"indices {where[:5].tolist()}"
+        warnings.warn(msg, WaveConditioningWarning, stacklevel=2)
+    return result
+
+
+def _assign(mismatch: NDArray) -> NDArray:
+    """Best one-to-one assignment (rows → columns) minimising the total mismatch, p ≤ 3."""
+    p = mismatch.shape[-1]
+    perms = np.array(list(permutations(range(p))))
+    cost = np.stack([mismatch[..., np.arange(p), perm].sum(axis=-1) for perm in perms], axis=-1)
+    best = np.argmin(cost, axis=-1)
+    return perms[best]
+
+
+def element_waves(omega: ArrayLike, beam: BeamParameters, warn: bool = True,
+                  method: str = "auto") -> WaveDecomposition:
+    """Waves of one beam element's transfer matrix ``T(ω)`` (eqs. 5–13, section 4).
+
+    The state is balanced with ``D = diag(1, k, EI k³, EI k²)`` (``k`` the continuous
+    wavenumber) before the eigen-solve, so that all four components of an eigenvector are of
+    comparable size.  ``method`` selects the eigen-solver as in :func:`decompose`.
+    """
+    omega = as_frequencies(omega)
+    k = beam.wavenumber(omega)
+    scale = state_balance(k, beam.EI)
+    return decompose(transfer_matrix(omega, beam), omega=omega, scale=scale, warn=warn,
+                     method=method)
+
+
+def cell_waves(cell: CondensedCell, omega: ArrayLike, warn: bool = True) -> WaveDecomposition:
+    """Waves of a condensed cell's transfer matrix (eqs. 5–13), balanced like
+    :func:`element_waves` with the span's continuous wavenumber."""
+    omega = as_frequencies(omega)
+    scale = state_balance(cell.span.wavenumber(omega), cell.span.EI)
+    return decompose(cell.transfer_matrix(omega), omega=omega, scale=scale, warn=warn)
+
+
+def transition(E_tilde: ArrayLike, n: int) -> NDArray[np.complex128]:
+    """``Ẽⁿ`` by repeated squaring, batched (eq. 15); ``n ≥ 0``.  Never forms ``Ẽ⁻¹``."""
+    if int(n) != n or n < 0:
+        raise ValueError(f"number of cells must be a non-negative integer, got {n!r}")
+    return np.linalg.matrix_power(np.asarray(E_tilde, dtype=complex), int(n))
+
+
+def chain_relation(E_tilde: ArrayLike, n: int) -> NDArray[np.complex128]:
+    """Causal relation across ``n`` identical cells, eq. (15).
+
+    Returns the ``(..., 2p, 2p)`` matrix ``diag(Ẽⁿ, Ẽⁿ)`` with
+    ``[b̃_{m+1}; ã_n] = diag(Ẽⁿ, Ẽⁿ) [b̃_n; ã_{m+1}]`` for ``n = m − n + 1`` cells: the waves
+    leaving the chain are expressed through the waves entering it.
+    """
+    en = transition(E_tilde, n)
+    p = en.shape[-1]
+    out = np.zeros(en.shape[:-2] + (2 * p, 2 * p), dtype=complex)
+    out[..., :p, :p] = en
+    out[..., p:, p:] = en
+    return out
+
+

@@ -1,0 +1,194 @@
+"""Dispersion of one element: pair invariants, stop bands and the departure from the
+continuous beam (eqs. 8 and 28–29).
+
+The reciprocal pairs of a ``4 × 4`` symplectic ``T`` are summarised by their pair cosines
+``c = (λ + 1/λ)/2``; stop bands are where no pair propagates.  The comparison with the
+continuous Euler–Bernoulli beam uses only its wavenumber ``k = (ω² ρA/EI)^{1/4}``, carried by
+:class:`wavenb.model.BeamParameters`, so that this module does not depend on the reference.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._validation import as_frequencies
+from ..model.element import dimensionless_transfer_matrix
+from ..model.parameters import BeamParameters
+
+__all__ = [
+    "pair_cosines",
+    "stop_band_edges",
+    "stop_bands",
+    "fe_wavenumbers",
+    "dispersion_error",
+    "departure_frequency",
+]
+
+def pair_cosines(T: ArrayLike) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+    """``c = (λ + 1/λ)/2`` of the two reciprocal pairs of a ``4 × 4`` symplectic ``T``.
+
+    ``det T = 1`` and the reciprocal pairing make the characteristic polynomial palindromic,
+    ``λ⁴ − t₁λ³ + t₂λ² − t₁λ + 1`` with ``t₁ = tr T`` and ``t₂ = ½(t₁² − tr T²)``; dividing by
+    ``λ²`` gives ``4c² − 2t₁c + t₂ − 2 = 0`` (eq. 8: each pair ``λ, 1/λ`` is one root ``c``).
+    A pair propagates without decay iff its ``c`` is real with ``|c| ≤ 1`` (``c = cos kl``);
+    it coalesces (``λ = 1/λ = ±1``, a stop-band edge) iff ``c = ±1``.
+
+    Returns
+    -------
+    c_large, c_small : ndarray, shape (...)
+        The root of larger and of smaller modulus (the evanescent and, below the first stop
+        band, the propagating pair).
+    """
+    T = np.asarray(T, dtype=complex)
+    if T.shape[-2:] != (4, 4):
+        raise ValueError(f"pair_cosines needs 4 × 4 transfer matrices, got {T.shape}")
+    t1 = np.trace(T, axis1=-2, axis2=-1)
+    t2 = 0.5 * (t1**2 - np.trace(T @ T, axis1=-2, axis2=-1))
+    root = np.sqrt(t1**2 - 4.0 * t2 + 8.0)
+    sign = np.where(np.real(np.conj(t1) * root) >= 0, 1.0, -1.0)
+    c_large = (t1 + sign * root) / 4.0
+    c_small = (t2 - 2.0) / (4.0 * c_large)  # Vieta: c_large c_small = (t₂ − 2)/4
+    return c_large, c_small
+
+
+def _undamped_mu(omega: NDArray, beam: BeamParameters) -> NDArray:
+    return omega**2 * beam.rhoA * beam.length**4 / beam.EI
+
+
+def _omega_of_mu(mu: ArrayLike, beam: BeamParameters) -> NDArray:
+    return np.sqrt(np.asarray(mu, dtype=float) * beam.EI / (beam.rhoA * beam.length**4))
+
+
+def _edge_function(mu: float, sign: float) -> float:
+    """``det(T̂(μ) − sign·I)`` of the undamped element (real for real ``μ``)."""
+    t_hat = dimensionless_transfer_matrix(np.array(mu, dtype=complex))
+    return float(np.real(np.linalg.det(t_hat - sign * np.eye(4))))
+
+
+def stop_band_edges(beam: BeamParameters, f_max: float = 1e4, f_min: float = 1e-2,
+                    points: int = 400) -> NDArray[np.float64]:
+    """Frequencies (Hz) in ``(f_min, f_max)`` where an undamped reciprocal pair coalesces.
+
+    The edges are the roots of ``det(T − I) = 0`` (``λ = 1``) and ``det(T + I) = 0``
+    (``λ = −1``), i.e. of ``c = ±1`` in :func:`pair_cosines`; ``det`` is similarity
+    invariant, so the dimensionless ``T̂(μ)`` with ``ε = 0`` is used, bracketed on a
+    logarithmic grid and refined with Brent's method to full precision.  (A complex band,
+    where the two ``c`` coalesce, does not occur for the Hermite element; :func:`stop_bands`
+    checks the discriminant.)  ``μ = ω² ρA l⁴ / EI`` at the edges is the same for every
+    Hermite element.  ``ω → 0`` is excluded: there all four eigenvalues tend to 1.
+    """
+    from scipy.optimize import brentq
+
+    if not (0 < f_min < f_max) or not np.isfinite(f_max):
+        raise ValueError(f"need 0 < f_min < f_max < inf, got f_min={f_min!r}, f_max={f_max!r}")
+    mu = _undamped_mu(2 * np.pi * np.geomspace(f_min, f_max, int(points)), beam)
+    t_hat = dimensionless_transfer_matrix(mu.astype(complex))
+    edges = []
+    for sign in (1.0, -1.0):
+        d = np.real(np.linalg.det(t_hat - sign * np.eye(4)))
+        for i in np.flatnonzero(np.sign(d[1:]) * np.sign(d[:-1]) < 0):
+            root = brentq(_edge_function, mu[i], mu[i + 1], args=(sign,),
+                          xtol=1e-13 * mu[i], rtol=4 * np.finfo(float).eps, maxiter=200)
+            edges.append(root)
+    return np.sort(_omega_of_mu(np.array(edges, dtype=float), beam) / (2 * np.pi))
+
+
+def stop_bands(beam: BeamParameters, f_max: float = 1e4, f_min: float = 1e-2
+               ) -> list[tuple[float, float]]:
+    """Stop bands (Hz) of the undamped element inside ``[f_min, f_max]``.
+
+    Between consecutive :func:`stop_band_edges` the band type is constant; a band is a stop
+    band when no pair has a real ``c`` with ``|c| ≤ 1`` (no undamped propagating wave).  A band
+    reaching ``f_max`` is returned with upper limit ``f_max``.
+    """
+    edges = stop_band_edges(beam, f_max=f_max, f_min=f_min)
+    limits = np.concatenate([[f_min], edges, [f_max]])
+    mids = np.sqrt(limits[1:] * limits[:-1])
+    c1, c2 = pair_cosines(dimensionless_transfer_matrix(
+        _undamped_mu(2 * np.pi * mids, beam).astype(complex)))
+    disc_ok = (np.abs(c1.imag) < 1e-9) & (np.abs(c2.imag) < 1e-9)
+    if not np.all(disc_ok):
+        raise ValueError("complex band (coalescing pair cosines) found; not handled")
+    propagating = (np.abs(c1.real) <= 1) | (np.abs(c2.real) <= 1)
+    bands = zip(limits[:-1], limits[1:], propagating, strict=True)
+    return [(float(lo), float(hi)) for lo, hi, prop in bands if not prop]
+
+
+def fe_wavenumbers(omega: ArrayLike, beam: BeamParameters
+                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Wavenumbers (1/m) of the undamped element's propagating and evanescent waves.
+
+    ``k_p l = arccos c_small`` and ``k_e l = arccosh c_large`` (:func:`pair_cosines`), so that
+    ``λ1 = e^{−j k_p l}`` and ``λ2 = e^{−k_e l}``; the continuous beam has ``k_p = k_e = k``.
+    Defined in the first pass band only (below the first stop-band edge, ``k_p l < π``).
+
+    Raises
+    ------
+    ValueError
+        For frequencies at or above the first stop-band edge, or ``ω ≤ 0``.
+    """
+    omega = as_frequencies(omega)
+    c_large, c_small = pair_cosines(
+        dimensionless_transfer_matrix(_undamped_mu(omega, beam).astype(complex)))
+    c_small, c_large = c_small.real, c_large.real
+    if np.any(c_small <= -1.0) or np.any(c_small > 1.0) or np.any(c_large < 1.0):
+        raise ValueError("fe_wavenumbers is defined in the first pass band only "
+                         "(below the first stop-band edge)")
+    return np.arccos(c_small) / beam.length, np.arccosh(c_large) / beam.length
+
+
+def dispersion_error(omega: ArrayLike, beam: BeamParameters
+                     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Relative wavenumber errors ``k_p/k − 1`` and ``k_e/k − 1`` of the element (first band).
+
+    ``k_p/k − 1`` is also the relative phase error of ``λ1`` against the continuous
+    ``e^{−jkl}``.  For the Hermite cubic element both are ``O((kl)⁴)``.
+    """
+    omega = as_frequencies(omega)
+    k = beam.wavenumber(omega)
+    k_p, k_e = fe_wavenumbers(omega, beam)
+    return k_p / k - 1.0, k_e / k - 1.0
+
+
+def departure_frequency(beam: BeamParameters, tolerance: float = 0.01,
+                        wave: str = "either", points: int = 400) -> float:
+    """Lowest frequency (Hz) where the element stops resembling the continuous beam.
+
+    Criterion: the relative wavenumber error of :func:`dispersion_error` first reaches
+    ``tolerance`` — for ``wave="propagating"`` the phase of ``λ1`` against ``e^{−jkl}``, for
+    ``"evanescent"`` ``log λ2`` against ``−kl``, for ``"either"`` the larger of the two.  The
+    first crossing is bracketed on a logarithmic grid below the first stop-band edge and
+    refined by Brent's method.
+
+    Raises
+    ------
+    ValueError
+        If the error stays below ``tolerance`` in the whole first pass band.
+    """
+    from scipy.optimize import brentq
+
+    if not (0 < tolerance < 1):
+        raise ValueError(f"tolerance must lie in (0, 1), got {tolerance!r}")
+    if wave not in ("either", "propagating", "evanescent"):
+        raise ValueError(f"wave must be 'either', 'propagating' or 'evanescent', got {wave!r}")
+    edge = stop_band_edges(beam)
+    f_hi = edge[0] * (1 - 1e-9) if edge.size else 1e4
+    f_lo = float(_omega_of_mu(1e-4, beam)) / (2 * np.pi)
+
+    def excess(f_hz: ArrayLike) -> NDArray:
+        e_p, e_e = dispersion_error(2 * np.pi * np.asarray(f_hz, dtype=float), beam)
+        err = {"propagating": np.abs(e_p), "evanescent": np.abs(e_e),
+               "either": np.maximum(np.abs(e_p), np.abs(e_e))}[wave]
+        return err - tolerance
+
+    grid = np.geomspace(f_lo, f_hi, int(points))
+    above = np.flatnonzero(excess(grid) >= 0)
+    if above.size == 0:
+        raise ValueError(f"the {wave} wavenumber error stays below {tolerance} "
+                         "in the first pass band")
+    i = above[0]
+    return float(brentq(lambda f: float(excess(np.array([f]))[0]), grid[i - 1], grid[i],
+                        xtol=1e-12, rtol=1e-13))
+
+
