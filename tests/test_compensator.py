@@ -116,7 +116,7 @@ def test_generalized_plant_matrix_blocks(continuous_model) -> None:
 
 def test_continuous_beam_designs_match_hand_derivation(continuous_model) -> None:
     """S̃ = [[1,2],[0,−1]], J = [4,4], γ = 2v: S̃_cl row 1 = [1 + 4κ, 2 + 4κ], κ = vg/(1 − 2vg)."""
-    v = cont.free_end_power_laws(EI, RHOA)["V"][0].coefficient
+    v = cont.free_end_power_laws(EI, RHOA)["V"][0]["coefficient"]
     frob = wn.analytic_design(continuous_model, "frobenius")
     assert frob.gain == pytest.approx(-1.5 / v, rel=1e-12)  # κ = −3/8
     np.testing.assert_allclose(wn.constant_closed_loop(continuous_model.frequency_independent(),

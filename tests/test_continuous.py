@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import wavenb as wn
 import mpmath
 import numpy as np
 import pytest
@@ -73,7 +74,7 @@ def test_real_jordan_on_imaginary_axis() -> None:
     np.testing.assert_allclose(E[..., 0, 1], -beta, atol=1e-14)
     diag = np.zeros(w.shape + (2, 2), dtype=complex)
     diag[..., 0, 0], diag[..., 1, 1] = lam1, lam2
-    np.testing.assert_allclose(E, ref.Q_TILDE_INV @ diag @ ref.Q_TILDE, atol=1e-14)
+    np.testing.assert_allclose(E, wn.Q_TILDE_INV @ diag @ wn.Q_TILDE, atol=1e-14)
 
 
 @settings(max_examples=60, deadline=None)
@@ -154,7 +155,7 @@ def test_real_jordan_basis_block_diagonalises() -> None:
     np.testing.assert_allclose(Lt[..., :2, 2:], 0, atol=1e-9)
     np.testing.assert_allclose(Lt[..., 2:, :2], 0, atol=1e-9)
     Q = np.zeros((4, 4), dtype=complex)
-    Q[:2, :2] = Q[2:, 2:] = ref.Q_TILDE
+    Q[:2, :2] = Q[2:, 2:] = wn.Q_TILDE
     np.testing.assert_allclose(Yt, cont.wave_basis(w, EI, RHOA) @ Q)
 
 
@@ -328,17 +329,17 @@ def test_time_averaged_power_of_waves() -> None:
     w = np.array([10.0, 1e3, 1e4])
     Y = cont.wave_basis(w, EI, RHOA)
     k = cont.wavenumber(w, EI, RHOA).real
-    P = ref.time_averaged_power(w, Y, axis=-2)
+    P = wn.time_averaged_power(w, Y, axis=-2)
     assert P.shape == (3, 4)
     np.testing.assert_allclose(P[:, 0], w * EI * k**3, rtol=1e-13)
     np.testing.assert_allclose(P[:, 2], -w * EI * k**3, rtol=1e-13)
     np.testing.assert_allclose(P[:, [1, 3]] / P[:, [0]], 0, atol=1e-12)
     # one state per frequency, shape (..., 4)
-    P0 = ref.time_averaged_power(w, Y[..., :, 0])
+    P0 = wn.time_averaged_power(w, Y[..., :, 0])
     np.testing.assert_allclose(P0, P[:, 0])
     # superposition of a right- and a left-going propagating wave
     b, a = 0.7 - 0.2j, 0.3j
-    Pm = ref.time_averaged_power(w, b * Y[..., 0] + a * Y[..., 2])
+    Pm = wn.time_averaged_power(w, b * Y[..., 0] + a * Y[..., 2])
     np.testing.assert_allclose(Pm, (abs(b) ** 2 - abs(a) ** 2) * w * EI * k**3, rtol=1e-12)
 
 
@@ -348,10 +349,10 @@ def test_time_averaged_power_evanescent_pair_and_errors() -> None:
     k = cont.wavenumber(w, EI, RHOA).real
     # a decaying/growing evanescent pair carries power (Mace 1984): P = 2 ω EI k³ Im(b conj a)
     b, a = 1.0, 1j
-    P = ref.time_averaged_power(w, b * Y[..., 1] + a * Y[..., 3])
+    P = wn.time_averaged_power(w, b * Y[..., 1] + a * Y[..., 3])
     np.testing.assert_allclose(abs(P), 2 * w * EI * k**3, rtol=1e-12)
     with pytest.raises(ValueError):
-        ref.time_averaged_power(w, np.ones((1, 3)))
+        wn.time_averaged_power(w, np.ones((1, 3)))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -414,34 +415,37 @@ def test_free_end_energy_conservation() -> None:
 def test_free_end_power_laws_match_frequency_response() -> None:
     w = np.logspace(0, 5, 9)
     sc = cont.free_end_scattering(w, EI, RHOA, basis="real_jordan")
-    laws = cont.free_end_power_laws(EI, RHOA)
+    raw = cont.free_end_power_laws(EI, RHOA)
+    laws = wn.FittedModel.from_power_laws(raw)
     s = 1j * w
     for i in range(2):
         np.testing.assert_allclose(
-            sc.V[:, i] / np.abs(sc.V[:, 0]), laws["V"][i](s) / np.abs(sc.V[:, 0]), atol=1e-12
+            sc.V[:, i] / np.abs(sc.V[:, 0]), laws.V[i](s) / np.abs(sc.V[:, 0]), atol=1e-12
         )
-        np.testing.assert_allclose(sc.J[:, i], laws["J"][i](s), rtol=1e-12)
+        np.testing.assert_allclose(sc.J[:, i], laws.J[i](s), rtol=1e-12)
         for j in range(2):
-            np.testing.assert_allclose(sc.S[:, i, j], laws["S"][i][j](s), atol=1e-13)
-    np.testing.assert_allclose(sc.G, laws["G"](s), rtol=1e-12)
+            np.testing.assert_allclose(sc.S[:, i, j], laws.S[i][j](s), atol=1e-13)
+    np.testing.assert_allclose(sc.G, laws.G(s), rtol=1e-12)
     v = 1 / (np.sqrt(2) * EI**0.25 * RHOA**0.75)
-    assert laws["V"][0] == PowerLaw(v, -1.5)
-    assert laws["G"].coefficient == pytest.approx(2 * v, rel=1e-15)
-    assert laws["V"][0].coefficient == pytest.approx(6.48911e-4, rel=1e-5)
-    assert laws["G"].coefficient == pytest.approx(1.297822e-3, rel=1e-5)
+    assert laws.V[0] == PowerLaw(v, -1.5)
+    assert raw["V"][0] == {"coefficient": v, "exponent": -1.5}
+    assert laws.G.coefficient == pytest.approx(2 * v, rel=1e-15)
+    assert laws.V[0].coefficient == pytest.approx(6.48911e-4, rel=1e-5)
+    assert laws.G.coefficient == pytest.approx(1.297822e-3, rel=1e-5)
 
 
 def test_fit_recovers_exact_continuous_power_laws() -> None:
     w = 2 * np.pi * np.logspace(0, 4, 400)
     sc = cont.free_end_scattering(w, EI, RHOA, basis="real_jordan")
-    laws = cont.free_end_power_laws(EI, RHOA)
+    raw = cont.free_end_power_laws(EI, RHOA)
+    laws = wn.FittedModel.from_power_laws(raw)
     fv = fit_power_law_array(w, sc.V, (1.0, 1e3), zero_atol=1e-15)
     assert fv[1].is_zero
     fg = fit_power_law_array(w, sc.G, (1.0, 1e3))
     fs = fit_power_law_array(w, sc.S, (1.0, 1e3))
     assert fv[0].power_law.exponent == pytest.approx(-1.5, abs=1e-10)
-    assert fv[0].power_law.coefficient == pytest.approx(laws["V"][0].coefficient, rel=1e-10)
-    assert fg.power_law.coefficient == pytest.approx(laws["G"].coefficient, rel=1e-10)
+    assert fv[0].power_law.coefficient == pytest.approx(laws.V[0].coefficient, rel=1e-10)
+    assert fg.power_law.coefficient == pytest.approx(laws.G.coefficient, rel=1e-10)
     assert fs[0][1].power_law.coefficient == pytest.approx(2.0, rel=1e-10)
     assert fs[1][1].power_law.coefficient == pytest.approx(-1.0, rel=1e-10)
 

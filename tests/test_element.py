@@ -265,7 +265,7 @@ def test_support_matrix_from_two_element_assembly(omega: float) -> None:
 )
 def test_beam_parameters_reject_bad_positive(name: str, value: object) -> None:
     with pytest.raises(ValueError, match=name):
-        wn.BeamParameters(**{name: value})
+        dataclasses.replace(paper.BEAM, **{name: value})
 
 
 @pytest.mark.parametrize("value", [-1e-9, math.nan, math.inf, "abc", "0.1", True, None])
@@ -284,7 +284,7 @@ def test_beam_parameters_accept_zero_eps_and_convert() -> None:
 @pytest.mark.parametrize("value", [-1.0, math.nan, math.inf, "abc", "1e5", False, None])
 def test_support_parameters_reject(name: str, value: object) -> None:
     with pytest.raises(ValueError, match=name):
-        wn.SupportParameters(**{name: value})
+        dataclasses.replace(paper.SUPPORT, **{name: value})
 
 
 def test_support_parameters_accept_zero() -> None:

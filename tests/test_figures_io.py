@@ -78,6 +78,7 @@ _SCRIPT = textwrap.dedent(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
+    from wavenb import plotting
 
     plotting.use_style()
     fig, ax = plt.subplots()

@@ -68,7 +68,7 @@ PASS_KL = np.array([0.05, 0.3, 1.0, 2.0, 2.8, 4.0, 5.5])
 
 
 def power(omega, state):
-    return ref.time_averaged_power(omega, state)
+    return wn.time_averaged_power(omega, state)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -311,10 +311,10 @@ def test_whole_model_fit_recovers_synthetic_power_laws(tmp_path) -> None:
     js = model.to_json({"note": "x"})
     assert js["note"] == "x" and js["band_hz"] == [1.0, 900.0]
     path = write_json(tmp_path / "model.json", {"fit": js, "controller": {"gain": 1.0}})
-    back = wn.FittedModel.from_json(read_json(path)["fit"]).to_json()
-    assert back == model.layout()
+    back = wn.FittedModel.from_json(read_json(path)["fit"])
+    assert back == model.model()
     assert json.loads(path.read_text())["controller"] == {"gain": 1.0}
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="entries lack"):
         fit_free_end_model(W, {"S11": data["S11"]}, (1.0, 900.0))
 
 

@@ -221,10 +221,9 @@ def test_committed_fig5_csv_follows_conventions_and_matches_the_library() -> Non
 @pytest.mark.skipif(not data_path("model.json").exists(), reason="run notebook 05")
 def test_committed_model_json_fit_reads_as_power_laws() -> None:
     fit = read_json(data_path("model.json")).get("fit")
-    if fit is None:
-        pytest.skip("no 'fit' in model.json yet")
+    assert fit is not None, "data/model.json has no 'fit' entry"
     model = wn.FittedModel.from_json(fit)
-    assert len(model["S"]) == 2 and all(len(r) == 2 for r in model["S"])
-    assert model["G"].exponent == pytest.approx(-1.5, abs=0.01)
+    assert len(model.S) == 2 and all(len(r) == 2 for r in model.S)
+    assert model.G.exponent == pytest.approx(-1.5, abs=0.01)
     lo, hi = fit["band_hz"]
     assert 0 < lo < hi

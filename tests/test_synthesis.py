@@ -63,9 +63,9 @@ def test_rational_plant_matches_wave_data_in_band(rplant):
     w = 2 * np.pi * np.logspace(0, 2, 100)
     d = plant_data(w, paper.BEAM)
     _, V, J, G = rplant.evaluate(1j * w)
-    assert np.max(np.abs(G / d.G - 1)) < 0.05
-    assert np.max(np.abs(V[:, 0] / d.V[:, 0] - 1)) < 0.05
-    assert np.max(np.abs(J - d.J)) < 1e-3 * 4
+    assert np.max(np.abs(G[:, 0, 0] / d.G - 1)) < 0.05
+    assert np.max(np.abs(V[:, 0, 0] / d.V[:, 0] - 1)) < 0.05
+    assert np.max(np.abs(J[:, 0, :] - d.J)) < 1e-3 * 4
 
 
 def test_fitted_model_matches_continuous_beam(model):
@@ -118,7 +118,7 @@ def test_least_squares_compensator_collocated_is_power_law(model):
     S, V, J, G = model.evaluate(s)
     from wavenb.control.synthesis import PlantData
 
-    p = least_squares_compensator(PlantData(s.imag, S, V, J, G), W1)
+    p = least_squares_compensator(PlantData(s.imag, S, V[..., 0], J[..., 0, :], G[..., 0, 0]), W1)
     g, _ = analytic_gain_optimum(model, W1, 0.0)
     assert np.allclose(p, g * s**1.5, rtol=1e-6)
 

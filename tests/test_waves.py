@@ -1,5 +1,6 @@
 """Tests of the wave decomposition (eqs. 5–13), stop bands and analytic continuation."""
 
+import wavenb as wn
 import dataclasses
 import warnings
 
@@ -78,7 +79,7 @@ def test_y_scaling_and_order(waves):
 def test_classification_agrees_with_power_flow(eps):
     beam = dataclasses.replace(paper.BEAM, eps=eps)
     w = element_waves(OMEGA, beam)
-    power = ref.time_averaged_power(OMEGA[:, None], w.Y, axis=-2)
+    power = wn.time_averaged_power(OMEGA[:, None], w.Y, axis=-2)
     f = OMEGA / (2 * np.pi)
     propagating = np.ones(f.shape, bool)  # pass bands, away from the edges
     for lo, hi in stop_bands(BEAM):

@@ -12,6 +12,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._validation import check_finite, check_finite_array
+
+
+
 __all__ = ["refine_peaks", "grid_local_maxima", "resonance_grid", "ModeFit", "fit_mode",
            "identify_modes", "half_power_damping", "PeakReduction", "peak_reductions"]
 
