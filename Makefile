@@ -3,6 +3,7 @@
 #   make .venv       create .venv from environment.txt (full lock) and install wavenb editable
 #   make workbook    execute notebooks/NN_*.ipynb in order, in place (they write data/ and figures/)
 #   make test        unit tests, then nbval on the notebooks (stored outputs are compared)
+#   make generate    print the closed-form element from the sympy derivation (src/wavenb/model/_generated.py)
 #   make bench       run benchmarks/bench_frf.py
 #   make lint        ruff on src, tests, benchmarks
 #   make clean-venv  remove .venv
@@ -40,7 +41,7 @@ NBCONVERT_FLAGS := --to notebook --execute --inplace \
 NBVAL_FLAGS := --nbval --nbval-current-env \
 	--nbval-sanitize-with notebooks/sanitize.cfg -p no:cacheprovider
 
-.PHONY: .venv workbook test bench lint clean-venv nb nbval
+.PHONY: .venv workbook test bench lint clean-venv nb nbval generate
 
 .venv: $(STAMP)
 
@@ -63,6 +64,7 @@ workbook: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m pytest -p no:cacheprovider tests
+	$(PY) -m pytest -p no:cacheprovider --doctest-modules src/wavenb
 	@# nbval: pytest's exit 5 (nothing collected) is only acceptable while there is no notebook
 	@# at all, and then pytest is not run, so that its last line is not "no tests ran".
 	@if [ -z "$(wildcard notebooks/*.ipynb)" ]; then \
@@ -77,6 +79,9 @@ nb: $(STAMP)
 
 nbval: $(STAMP)
 	$(PY) -m pytest $(NBVAL_FLAGS) "$(NB)"
+
+generate: $(STAMP)
+	$(PY) -m wavenb.symbolic.codegen
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_frf.py

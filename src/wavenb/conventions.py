@@ -43,9 +43,8 @@ def real_jordan_matrix(p: int) -> NDArray[np.complex128]:
     Examples
     --------
     >>> from wavenb.conventions import real_jordan_matrix
-    >>> real_jordan_matrix(2)[:2, :2]
-    array([[ 1.+0.j,  0.+1.j],
-           [ 1.+0.j, -0.-1.j]])
+    >>> real_jordan_matrix(2)[:2, :2].tolist()
+    [[(1+0j), 1j], [(1+0j), -1j]]
     """
     if isinstance(p, bool) or int(p) != p or p < 1 or p % 2:
         raise ValueError(f"p must be a positive even integer, got {p!r}")
