@@ -5,6 +5,7 @@
 #   make test        unit tests, then nbval on the notebooks (stored outputs are compared)
 #   make bench       run benchmarks/bench_frf.py
 #   make lint        ruff on src, tests, benchmarks
+#   make site        offline HTML site in site/ from the notebooks' stored outputs (no execution)
 #   make clean-venv  remove .venv
 
 SHELL := bash
@@ -40,7 +41,7 @@ NBCONVERT_FLAGS := --to notebook --execute --inplace \
 NBVAL_FLAGS := --nbval --nbval-current-env \
 	--nbval-sanitize-with notebooks/sanitize.cfg -p no:cacheprovider
 
-.PHONY: .venv workbook test bench lint clean-venv nb nbval
+.PHONY: .venv workbook test bench lint clean-venv nb nbval site
 
 .venv: $(STAMP)
 
@@ -86,3 +87,18 @@ lint: $(STAMP)
 
 clean-venv:
 	rm -rf $(VENV)
+
+# --- offline site -------------------------------------------------------
+# MathJax comes from npm into a git-ignored folder and is copied into site/ by the builder.
+MATHJAX_VERSION := 3.2.2
+SITE_DEPS       := build/site-deps
+MATHJAX_PKG     := $(SITE_DEPS)/node_modules/mathjax
+MATHJAX_STAMP   := $(MATHJAX_PKG)/.installed-$(MATHJAX_VERSION)
+
+$(MATHJAX_STAMP):
+	@command -v npm >/dev/null || { echo "site: npm is needed to fetch MathJax (Debian: apt-get install npm)" >&2; exit 1; }
+	npm install --prefix $(SITE_DEPS) --no-save --no-package-lock --no-audit --no-fund mathjax@$(MATHJAX_VERSION)
+	touch $@
+
+site: $(STAMP) $(MATHJAX_STAMP)
+	$(PY) tools/build_site.py --mathjax $(MATHJAX_PKG) --out site
