@@ -6,6 +6,8 @@
 #   make bench       run benchmarks/bench_frf.py
 #   make lint        ruff on src, tests, benchmarks
 #   make site        offline HTML site in site/ from the notebooks' stored outputs (no execution)
+#   make browser-test  open every page of site/ in headless Chromium (tests_browser/)
+#   make browser-deps  what browser-test needs: Debian's chromium, playwright in .venv
 #   make clean-venv  remove .venv
 
 SHELL := bash
@@ -41,7 +43,7 @@ NBCONVERT_FLAGS := --to notebook --execute --inplace \
 NBVAL_FLAGS := --nbval --nbval-current-env \
 	--nbval-sanitize-with notebooks/sanitize.cfg -p no:cacheprovider
 
-.PHONY: .venv workbook test bench lint clean-venv nb nbval site
+.PHONY: .venv workbook test bench lint clean-venv nb nbval site browser-test browser-deps
 
 .venv: $(STAMP)
 
@@ -88,12 +90,14 @@ lint: $(STAMP)
 clean-venv:
 	rm -rf $(VENV)
 
-# --- offline site -------------------------------------------------------
+# --- offline site and its browser test -------------------------------------------------------
 # MathJax comes from npm into a git-ignored folder and is copied into site/ by the builder.
 MATHJAX_VERSION := 3.2.2
 SITE_DEPS       := build/site-deps
 MATHJAX_PKG     := $(SITE_DEPS)/node_modules/mathjax
 MATHJAX_STAMP   := $(MATHJAX_PKG)/.installed-$(MATHJAX_VERSION)
+BROWSER_STAMP   := $(VENV)/.browser-installed
+CHROMIUM        := /usr/bin/chromium
 
 $(MATHJAX_STAMP):
 	@command -v npm >/dev/null || { echo "site: npm is needed to fetch MathJax (Debian: apt-get install npm)" >&2; exit 1; }
@@ -102,3 +106,15 @@ $(MATHJAX_STAMP):
 
 site: $(STAMP) $(MATHJAX_STAMP)
 	$(PY) tools/build_site.py --mathjax $(MATHJAX_PKG) --out site
+
+# The browser is Debian's chromium (installed only if missing); playwright only drives it, so
+# 'playwright install' (which downloads a browser) is never run.
+$(BROWSER_STAMP): requirements-browser.txt $(STAMP)
+	@if [ ! -x $(CHROMIUM) ]; then apt-get update && apt-get install -y chromium; fi
+	$(PY) -m pip install -r requirements-browser.txt -c environment.txt
+	touch $@
+
+browser-deps: $(BROWSER_STAMP)
+
+browser-test: site $(BROWSER_STAMP)
+	$(PY) -m pytest -p no:cacheprovider tests_browser
