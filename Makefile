@@ -87,6 +87,7 @@ generate: $(STAMP)
 	$(PY) -m wavenb.symbolic.codegen
 
 bench: $(STAMP)
+	$(PY) benchmarks/bench_startup.py
 	$(PY) benchmarks/bench_frf.py
 
 lint: $(STAMP)
