@@ -46,7 +46,7 @@ def test_wavenumber_dispersion_and_damping_sign() -> None:
     assert np.all(kd.real > 0) and np.all(kd.imag < 0)
     lam1, lam2 = cont.wave_eigenvalues(w, EI * (1 + 1j * 0.01), RHOA, L)
     assert np.all(np.abs(lam1) < 1) and np.all(np.abs(lam2) < 1)
-    assert np.all(np.abs(lam1) > np.abs(lam2))  # λ1 is the larger one (CONVENTIONS)
+    assert np.all(np.abs(lam1) > np.abs(lam2))  # λ1 is the larger one (the README's wave order)
 
 
 def test_wave_eigenvalues_values_and_shape() -> None:

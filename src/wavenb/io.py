@@ -5,7 +5,7 @@ temporary file in the target's directory, flushed and fsynced, then moved over t
 with :func:`os.replace`. A failure at any point leaves the old file (if any) untouched and
 removes the temporary file.
 
-CSV files follow ``CONVENTIONS.md``: one header line, comma separated, one row per entry,
+CSV files follow the README's data-file conventions: one header line, comma separated, one row per entry,
 floats written with ``%.17g`` (exact round trip for float64), ``\\n`` line endings, no
 complex values (split them with :func:`complex_columns`).
 """

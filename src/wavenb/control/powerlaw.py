@@ -431,7 +431,7 @@ class FreeEndModelFit:
                 "J": [p["J1"], p["J2"]], "G": p["G"]}
 
     def to_json(self, extra: dict[str, Any] | None = None) -> dict[str, Any]:
-        """The ``"fit"`` entry of ``data/model.json`` (layout of CONVENTIONS.md).
+        """The ``"fit"`` entry of ``data/model.json`` (the layout the README describes).
 
         Every entry holds ``coefficient`` and ``exponent`` as identified (full precision),
         plus its diagnostics (:meth:`PowerLawFit.to_json`), ``exponent_nearest_half`` and
