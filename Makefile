@@ -91,7 +91,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_frf.py
 
 lint: $(STAMP)
-	$(PY) -m ruff check $(wildcard src tests benchmarks)
+	$(PY) -m ruff check $(wildcard src tests benchmarks tools tests_browser)
 
 clean-venv:
 	rm -rf $(VENV)

@@ -6,7 +6,6 @@ import pytest
 from wavenb import (
     CellChain,
     CondensedCell,
-    MultiSpanBeam,
     chain_impedance,
     condensed_impedance,
     fe_receptance,
@@ -84,7 +83,8 @@ def test_natural_frequencies_converge_to_continuous_beam():
     ref = cont.multispan_natural_frequencies(PAPER_BEAM.EI, PAPER_BEAM.rhoA,
                                                    PAPER_BEAM.length, 10, PAPER_SUPPORT.k1,
                                                    PAPER_SUPPORT.k2, 10)
-    errs = [np.max(np.abs(natural_frequencies(CellChain(10, CondensedCell(PAPER_BEAM, m), PAPER_SUPPORT), 10)
+    errs = [np.max(np.abs(natural_frequencies(
+        CellChain(10, CondensedCell(PAPER_BEAM, m), PAPER_SUPPORT), 10)
                           / ref - 1)) for m in (1, 2, 4)]
     assert errs[0] > errs[1] > errs[2]
     assert errs[2] < 1e-3

@@ -7,7 +7,7 @@ import pytest
 import sympy as sp
 
 import wavenb as wn
-from wavenb import PowerLaw, element_waves, natural_frequencies, paper
+from wavenb import PowerLaw, element_waves, paper
 from wavenb import reference as cont
 from wavenb.paper import BEAM as PAPER_BEAM
 from wavenb.symbolic import design as symd

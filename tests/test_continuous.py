@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import wavenb as wn
 import mpmath
 import numpy as np
 import pytest
@@ -10,6 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
 
+import wavenb as wn
 from wavenb import PowerLaw, fit_power_law_array
 from wavenb import reference as cont
 
@@ -495,7 +495,8 @@ def test_clamped_free_roots() -> None:
 
 def test_winkler_frequencies() -> None:
     f0 = cont.clamped_free_natural_frequencies(EI, RHOA, 4.0, 6)
-    np.testing.assert_allclose(cont.winkler_clamped_free_natural_frequencies(EI, RHOA, 4.0, 0, 6), f0)
+    np.testing.assert_allclose(
+        cont.winkler_clamped_free_natural_frequencies(EI, RHOA, 4.0, 0, 6), f0)
     kf = K1 / L
     fw = cont.winkler_clamped_free_natural_frequencies(EI, RHOA, 4.0, kf, 6)
     np.testing.assert_allclose((2 * np.pi * fw) ** 2, (2 * np.pi * f0) ** 2 + kf / RHOA)
@@ -539,7 +540,8 @@ def test_multispan_receptance_against_global_solve(n_spans: int) -> None:
     w = 2 * np.pi * np.array([3.0, 47.0, 333.0, 1234.0, 4321.0])
     EIc = EI * (1 + 1j * 1e-3)
     H = cont.multispan_free_end_receptance(w, EI, RHOA, L, n_spans, K1, K2, eps=1e-3)
-    Hw = cont.multispan_free_end_receptance(w, EI, RHOA, L, n_spans, K1, K2, eps=1e-3, method="wave")
+    Hw = cont.multispan_free_end_receptance(w, EI, RHOA, L, n_spans, K1, K2, eps=1e-3,
+                                            method="wave")
     ref = np.array([global_receptance(wi, EIc, n_spans, K1, K2) for wi in w])
     np.testing.assert_allclose(H, ref, rtol=1e-10)
     np.testing.assert_allclose(Hw, ref, rtol=1e-9)
@@ -607,7 +609,8 @@ def test_multispan_receptance_shapes_and_validation() -> None:
 
 def test_multispan_single_span_is_clamped_free() -> None:
     f = cont.multispan_natural_frequencies(EI, RHOA, 4.0, 1, 0.0, 0.0, 8)
-    np.testing.assert_allclose(f, cont.clamped_free_natural_frequencies(EI, RHOA, 4.0, 8), rtol=5e-15)
+    np.testing.assert_allclose(f, cont.clamped_free_natural_frequencies(EI, RHOA, 4.0, 8),
+                               rtol=5e-15)
     # an unsupported beam cut into spans is still the uniform clamped-free beam; up to kL ≈ 120,
     # where the zeros and poles of the end stiffness are within e^{−kL} (the wave polish is
     # needed for machine precision)

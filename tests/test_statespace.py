@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import wavenb as wn
-from wavenb import BeamParameters, SupportParameters, natural_frequencies, paper
+from wavenb import SupportParameters, paper
 from wavenb.control import statespace as ss
 
 

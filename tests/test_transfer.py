@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from wavenb import (
-    BeamParameters,
     MultiSpanBeam,
     SupportParameters,
     chain_product,

@@ -1,6 +1,5 @@
 """Tests of the wave decomposition (eqs. 5–13), stop bands and analytic continuation."""
 
-import wavenb as wn
 import dataclasses
 import warnings
 
@@ -8,6 +7,7 @@ import numpy as np
 import pytest
 from scipy.linalg import eigh
 
+import wavenb as wn
 from wavenb import (
     Q_TILDE,
     BeamParameters,

@@ -11,15 +11,13 @@ import dataclasses
 import warnings
 
 import numpy as np
-
-import wavenb.structures.chain as chain_module
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import wavenb.structures.chain as chain_module
 from wavenb import (
     BeamParameters,
-    MultiSpanBeam,
     WaveConditioningWarning,
     decompose,
     element_waves,
@@ -142,7 +140,6 @@ def test_low_frequencies():
 
 
 def test_receptance_fast_equals_eig(monkeypatch):
-    import wavenb.structures as structures
 
     structure = paper.beam(10)
     fast = structure.receptance(OMEGA)

@@ -5,9 +5,9 @@ temporary file in the target's directory, flushed and fsynced, then moved over t
 with :func:`os.replace`. A failure at any point leaves the old file (if any) untouched and
 removes the temporary file.
 
-CSV files follow the README's data-file conventions: one header line, comma separated, one row per entry,
-floats written with ``%.17g`` (exact round trip for float64), ``\\n`` line endings, no
-complex values (split them with :func:`complex_columns`).
+CSV files follow the README's data-file conventions: one header line, comma separated, one
+row per entry, floats written with ``%.17g`` (exact round trip for float64), ``\\n`` line
+endings, no complex values (split them with :func:`complex_columns`).
 """
 
 from __future__ import annotations
@@ -27,11 +27,8 @@ __all__ = [
     "atomic_write_bytes",
     "atomic_write_text",
     "complex_columns",
-    "data_path",
-    "figure_path",
     "read_csv",
     "read_json",
-    "repo_root",
     "write_csv",
     "write_json",
 ]

@@ -36,7 +36,12 @@ from .stability import (
     phase_bound,
     return_difference,
 )
-from .studies import AttenuationStudy, lambda1_error, noncollocated_receptance, peak_attenuation_study
+from .studies import (
+    AttenuationStudy,
+    lambda1_error,
+    noncollocated_receptance,
+    peak_attenuation_study,
+)
 
 __all__ = [
     "refine_peaks", "grid_local_maxima", "resonance_grid", "ModeFit", "fit_mode",

@@ -14,8 +14,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_finite, check_finite_array
 
-
-
 __all__ = ["refine_peaks", "grid_local_maxima", "resonance_grid", "ModeFit", "fit_mode",
            "identify_modes", "half_power_damping", "PeakReduction", "peak_reductions"]
 

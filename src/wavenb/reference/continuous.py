@@ -33,7 +33,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.optimize import brentq
 
-from ..conventions import Q_TILDE, Q_TILDE_INV, state_balance, time_averaged_power
+from ..conventions import Q_TILDE, Q_TILDE_INV, state_balance
 
 __all__ = [
     "FreeEndScattering",

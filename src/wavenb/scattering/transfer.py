@@ -27,8 +27,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .boundaries import SHEAR, blocks, clamped_right_end, force_boundary
 from ..waves import WaveDecomposition, transition
+from .boundaries import SHEAR, blocks, clamped_right_end, force_boundary
 
 __all__ = [
     "chain_product",

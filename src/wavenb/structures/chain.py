@@ -1,9 +1,9 @@
 """The multispan beam of section 4 and chains of condensed cells, solved by waves alone.
 
-The structure (see the README, "Conventions"): ``N`` identical beam elements (spans) of length ``l``; node 0
-is free and carries the force actuator ``u``, the displacement sensor ``y = y_0`` and the
-disturbance force; nodes ``1 … N−1`` are elastic supports (``k1``, ``k2``); node ``N`` is
-clamped.
+The structure (see the README, "Conventions"): ``N`` identical beam elements (spans) of
+length ``l``; node 0 is free and carries the force actuator ``u``, the displacement sensor
+``y = y_0`` and the disturbance force; nodes ``1 … N−1`` are elastic supports (``k1``,
+``k2``); node ``N`` is clamped.
 
 :class:`MultiSpanBeam` computes forced responses from the wave relations only:
 

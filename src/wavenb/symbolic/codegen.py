@@ -90,7 +90,8 @@ def _matrix_function(name: str, matrix: sp.Matrix, args: list[sp.Symbol], doc: s
 def _vector_function(name: str, exprs: list[sp.Expr], arg: sp.Symbol, doc: str) -> str:
     """Source of ``def name(arg)`` returning the stacked ``exprs``, shape ``(len, *arg.shape)``."""
     printer = _Printer()
-    lines = [f"def {name}({arg}):", f'    """{doc}"""', f"    {arg} = np.asarray({arg}, dtype=float)",
+    lines = [f"def {name}({arg}):", f'    """{doc}"""',
+             f"    {arg} = np.asarray({arg}, dtype=float)",
              f"    out = np.zeros(({len(exprs)},) + {arg}.shape)"]
     for k, expr in enumerate(exprs):
         lines.append(f"    out[{k}] = {printer.doprint(sp.expand(expr))}")

@@ -25,8 +25,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._validation import as_frequencies
 from ..conventions import real_jordan_matrix, state_balance, time_averaged_power
-from ..model.element import transfer_matrix
 from ..model.cells import CondensedCell
+from ..model.element import transfer_matrix
 from ..model.parameters import BeamParameters
 from ._symplectic4 import eigen_split
 
