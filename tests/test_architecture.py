@@ -186,3 +186,27 @@ def test_parameter_classes_have_no_paper_defaults():
         wavenb.SupportParameters()
     with pytest.raises(TypeError, match="required positional"):
         wavenb.MultiSpanBeam()
+
+
+# --- the curated namespace -----------------------------------------------------------------
+
+def test_curated_names_are_the_subpackages_public_names():
+    import importlib
+
+    from wavenb._names import NAMES
+
+    expected: dict[str, object] = {}
+    for sub in ("conventions", "model", "waves", "scattering", "structures", "control",
+                "analysis"):
+        module = importlib.import_module(f"wavenb.{sub}")
+        for name in module.__all__:
+            obj = getattr(module, name)
+            assert expected.setdefault(name, obj) is obj, f"{name} means two things"
+    assert set(NAMES) == set(expected)
+    for name, obj in expected.items():
+        assert getattr(wavenb, name) is obj
+
+
+def test_unknown_name_is_an_attribute_error():
+    with pytest.raises(AttributeError, match="no attribute 'no_such_name'"):
+        _ = wavenb.no_such_name

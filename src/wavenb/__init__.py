@@ -43,23 +43,16 @@ _SUBPACKAGES = ("conventions", "model", "waves", "scattering", "structures", "co
                 "analysis")
 _MODULES = {"paper", "reference", "symbolic", "io", "plotting", "cli", *_SUBPACKAGES}
 
-# The curated names: every public name of the pipeline subpackages (their ``__all__``),
-# resolved on first access.  ``Compensator`` is the same object in structures and control.
-_NAMES: dict[str, str] = {}
-
-
-def _index() -> dict[str, str]:
-    if not _NAMES:
-        from ._names import NAMES
-
-        _NAMES.update(NAMES)
-    return _NAMES
+# The curated names are every public name of the pipeline subpackages (their ``__all__``),
+# listed in ``_names.NAMES`` and resolved on first access.
 
 
 def __getattr__(name: str):
     if name in _MODULES:
         return import_module(f"{__name__}.{name}")
-    where = _index().get(name)
+    from ._names import NAMES
+
+    where = NAMES.get(name)
     if where is None:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
     value = getattr(import_module(f"{__name__}.{where}"), name)
@@ -68,7 +61,9 @@ def __getattr__(name: str):
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | _MODULES | set(_index()))
+    from ._names import NAMES
+
+    return sorted(set(globals()) | _MODULES | set(NAMES))
 
 
 __all__ = ["__version__"]

@@ -1,4 +1,8 @@
-"""Where each curated name of ``import wavenb as wn`` lives (kept by a test)."""
+"""Where each curated name of ``import wavenb as wn`` lives.
+
+The union of the pipeline subpackages' ``__all__``; ``tests/test_architecture.py`` checks that
+it stays so.  ``Compensator`` is the same object in structures and control; it is listed once.
+"""
 
 NAMES: dict[str, str] = {
     "Q_TILDE": "conventions",
