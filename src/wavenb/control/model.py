@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_finite
-from .powerlaw import PowerLaw, fit_coefficient, fit_power_law_array, round_exponent
+from .powerlaw import PowerLaw, fit_free_end_model
 
 __all__ = ["FittedModel", "ConstantLoopModel", "DroppedTerm", "ENTRY_LAYOUT"]
 
@@ -156,24 +156,15 @@ class FittedModel:
             band_hz: tuple[float, float]) -> FittedModel:
         """Fit every entry with ``c s^α``, exponent rounded to the nearest half (eqs. 37–38).
 
-        The exponent is identified by :func:`~wavenb.control.fit_power_law_array` in
-        ``band_hz`` and rounded to the nearest half; the coefficient is then refitted for the
-        rounded exponent (relative least squares, real part).  Shapes ``S (nf, 2, 2)``,
+        :func:`~wavenb.control.fit_free_end_model` identifies each exponent in ``band_hz``; it
+        is rounded to the nearest half and the coefficient refitted for it (relative least
+        squares, real part).  Shapes ``S (nf, 2, 2)``,
         ``V (nf, 2)``, ``J (nf, 2)``, ``G (nf,)``.
         """
-        omega = np.asarray(omega, dtype=float)
-        data = {"S11": np.asarray(S)[:, 0, 0], "S12": np.asarray(S)[:, 0, 1],
-                "S21": np.asarray(S)[:, 1, 0], "S22": np.asarray(S)[:, 1, 1],
-                "V1": np.asarray(V)[:, 0], "V2": np.asarray(V)[:, 1],
-                "J1": np.asarray(J)[:, 0], "J2": np.asarray(J)[:, 1], "G": np.asarray(G)}
-
-        def one(h: NDArray) -> PowerLaw:
-            f = fit_power_law_array(omega, h, band_hz)
-            alpha, _ = round_exponent(f.power_law.exponent)
-            c = fit_coefficient(omega, h, alpha, band_hz, "relative")
-            return PowerLaw(float(c.real), float(alpha))
-
-        return cls.from_entries({name: one(h) for name, h in data.items()})
+        S, V, J = np.asarray(S), np.asarray(V), np.asarray(J)
+        data = {"S11": S[:, 0, 0], "S12": S[:, 0, 1], "S21": S[:, 1, 0], "S22": S[:, 1, 1],
+                "V1": V[:, 0], "V2": V[:, 1], "J1": J[:, 0], "J2": J[:, 1], "G": np.asarray(G)}
+        return fit_free_end_model(omega, data, band_hz).model(rounded=True)
 
     def entries(self) -> dict[str, PowerLaw]:
         """The nine terms by entry name (``"S11"`` … ``"G"``)."""
