@@ -247,15 +247,15 @@ def analytic_gain_optimum(model: FittedModel, W1: ArrayLike, rho: float,
     alpha = -model.G.exponent
     W1 = np.atleast_2d(np.asarray(check_finite_array("W1", W1), dtype=float))
 
-    def gamma(g: float) -> float:
-        P = (g * s**alpha)[:, None, None]
-        return float(sigma_max(closed_loop_map(S, V, J, G, P, W1, rho * G))[0])
+    def gamma(g: ArrayLike) -> NDArray[np.float64]:
+        P = (np.asarray(g, dtype=float)[..., None] * s**alpha)[..., None, None]
+        return sigma_max(closed_loop_map(S, V, J, G, P, W1, rho * G))[..., 0]
 
     grid = np.concatenate([-np.logspace(-2, np.log10(-bounds[0]), 400)[::-1],
                            np.logspace(-2, np.log10(bounds[1]), 400)])
-    vals = np.array([gamma(g) for g in grid])
+    vals = gamma(grid)
     i = int(np.argmin(vals))
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
-    res = minimize_scalar(gamma, bounds=(min(lo, hi), max(lo, hi)), method="bounded",
+    res = minimize_scalar(lambda g: float(gamma(g)), bounds=(min(lo, hi), max(lo, hi)), method="bounded",
                           options={"xatol": 1e-10 * max(abs(lo), abs(hi)), "maxiter": 500})
     return GainOptimum(float(res.x), float(res.fun))

@@ -122,9 +122,9 @@ def fe_matrices(structure: Meshed) -> FEMatrices:
     m = structure.elements_per_span
     n_el = structure.n_spans * m
     el = structure.mesh_element
-    k_el = assemble_chain(stiffness_matrix(el, eps=0.0).real, n_el)
-    k = assemble_chain(stiffness_matrix(el, eps=0.0).real, n_el, _springs(structure),
-                       spring_stride=m)
+    ke = stiffness_matrix(el, eps=0.0).real
+    k_el = assemble_chain(ke, n_el)
+    k = assemble_chain(ke, n_el, _springs(structure), spring_stride=m)
     mass = assemble_chain(mass_matrix(el), n_el)
     return FEMatrices(mass, k, k_el, el.eps)
 
