@@ -109,5 +109,5 @@ def test_attenuation_study_shapes_and_sign():
 
 
 def test_invalid_element_count():
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"number of elements per cell must be a positive integer"):
         CondensedCell(PAPER_BEAM, 0)

@@ -256,7 +256,11 @@ def test_frequency_grid_rules():
     f = cli.frequency_grid(1.0, 1e4, 5)
     np.testing.assert_allclose(f, [1, 10, 100, 1000, 1e4], rtol=1e-15)
     assert f[0] == 1.0 and f[-1] == 1e4
-    for bad in ((0.0, 10.0, 5), (10.0, 1.0, 5), (1.0, 10.0, 1), (1.0, np.inf, 5),
-                (np.nan, 10.0, 5), (1.0, 10.0, 2.5)):
-        with pytest.raises(ValueError):
+    for bad, message in (((0.0, 10.0, 5), "fmin must be positive"),
+                         ((10.0, 1.0, 5), "fmax must be greater than fmin"),
+                         ((1.0, 10.0, 1), "points must be an integer"),
+                         ((1.0, np.inf, 5), "fmin and fmax must be finite"),
+                         ((np.nan, 10.0, 5), "fmin and fmax must be finite"),
+                         ((1.0, 10.0, 2.5), "points must be an integer")):
+        with pytest.raises(ValueError, match=message):
             cli.frequency_grid(*bad)

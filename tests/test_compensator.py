@@ -251,34 +251,34 @@ def test_report_rows(continuous_model) -> None:
 
 
 def test_validation_errors(continuous_model, fe_plant) -> None:
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"gain must be finite"):
         wn.fractional_compensator(np.nan)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"criterion must be one of \["):
         wn.analytic_design(continuous_model, "nonsense")
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"W1 must be 2×2"):
         wn.analytic_design(continuous_model, "hinf", W1=np.eye(3))
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"w2 must be finite"):
         wn.analytic_design(continuous_model, "hinf", w2=np.inf)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"w must be finite"):
         wn.power_weight(np.nan, -1.5)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"the fit has no entry"):
         wn.FittedModel.from_json({"S": [], "V": [], "J": []})
     bad = continuous_model.to_json()
     bad["G"] = {"coefficient": np.inf, "exponent": -1.5}
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"G\.coefficient must be finite"):
         wn.FittedModel.from_json(bad)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"inconsistent shapes: need S̃"):
         wn.closed_loop_map(np.eye(2)[None], np.ones((1, 3, 1)), np.ones((1, 1, 2)),
                           np.ones((1, 1, 1)), np.ones((1, 1, 1)))
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"P must be finite"):
         fe_plant.closed_loop(np.full(fe_plant.s.shape, np.nan))
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"1 − γ g"):
         wn.constant_closed_loop(continuous_model.frequency_independent(),
                                1.0 / continuous_model.G.coefficient)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"band \(0\.0, 4\.0\) holds 5 samples, need 14"):
         wn.fit_mode(np.arange(5.0), np.ones(5), (0.0, 4.0), 2.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"need f_guess >"):
         wn.refine_peaks(lambda f: f, [10.0], 1.5)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"V1 = PowerLaw"):
         wn.FittedModel(continuous_model.S, continuous_model.V, continuous_model.J,
                       PowerLaw(1.0, 0.0)).frequency_independent()

@@ -351,7 +351,7 @@ def test_time_averaged_power_evanescent_pair_and_errors() -> None:
     b, a = 1.0, 1j
     P = wn.time_averaged_power(w, b * Y[..., 1] + a * Y[..., 3])
     np.testing.assert_allclose(abs(P), 2 * w * EI * k**3, rtol=1e-12)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"state must have an even length"):
         wn.time_averaged_power(w, np.ones((1, 3)))
 
 
@@ -470,9 +470,9 @@ def test_clamped_end_reflection(end: str) -> None:
 
 
 def test_basis_and_end_validation() -> None:
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"basis must be"):
         cont.free_end_scattering(1.0, EI, RHOA, basis="jordan")  # type: ignore[arg-type]
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"end must be"):
         cont.clamped_end_reflection(1.0, EI, RHOA, end="middle")  # type: ignore[arg-type]
 
 
@@ -489,7 +489,7 @@ def test_clamped_free_roots() -> None:
     np.testing.assert_allclose((np.cos(beta) + 1 / np.cosh(beta)) / beta, 0, atol=1e-15)
     np.testing.assert_allclose(beta[10:], (2 * np.arange(11, 31) - 1) * np.pi / 2, rtol=1e-12)
     assert np.all(np.diff(f) > 0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"n must be a positive integer"):
         cont.clamped_free_natural_frequencies(EI, RHOA, 1.0, 0)
 
 
@@ -597,13 +597,13 @@ def test_multispan_receptance_shapes_and_validation() -> None:
     K0 = cont.multispan_condensed_stiffness(w, EI, RHOA, L, 3, K1, K2)
     assert K0.shape == (2, 3, 2, 2)
     np.testing.assert_allclose(K0, np.swapaxes(K0, -1, -2), rtol=1e-12)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"n_spans must be a positive integer"):
         cont.multispan_free_end_receptance(w, EI, RHOA, L, 0, K1, K2)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"span_length must be positive"):
         cont.multispan_free_end_receptance(w, EI, RHOA, -L, 2, K1, K2)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"method must be"):
         cont.multispan_free_end_receptance(w, EI, RHOA, L, 2, K1, K2, method="x")  # type: ignore[arg-type]
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"n must be a positive integer"):
         cont.multispan_natural_frequencies(EI, RHOA, L, 2, K1, K2, 0)
 
 

@@ -108,7 +108,7 @@ def test_save_figure_byte_identical_across_processes(tmp_path: Path, seeds: tupl
 def test_save_figure_rejects_bad_stem(tmp_path: Path, stem: str) -> None:
     fig = plt.figure()
     try:
-        with pytest.raises(ValueError):
+        with pytest.raises(ValueError, match=r"stem must be a plain file name|stem must not carry"):
             plotting.save_figure(fig, stem, tmp_path)
     finally:
         plt.close(fig)

@@ -96,14 +96,18 @@ def test_zero_entry_flagged() -> None:
     # fewer than 3 non-zero samples
     H = np.zeros(OMEGA.size, dtype=complex)
     H[[5, 6]] = 1.0
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"H has fewer than"):
         fit_power_law(OMEGA, H, (1.0, 1e3))
     # rounding residue of an analytically zero entry, flagged with zero_atol
     tiny = 1e-20 * np.cos(OMEGA)
     assert not fit_power_law(OMEGA, tiny, (1.0, 1e3)).is_zero
     assert fit_power_law(OMEGA, tiny, (1.0, 1e3), zero_atol=1e-18).is_zero
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"zero_atol must be non-negative"):
         fit_power_law(OMEGA, tiny, (1.0, 1e3), zero_atol=-1.0)
+
+
+# Each bad input is refused by a message that names the argument at fault.
+_BAD_INPUT = r"^(H contains|H has|H must be|band|omega contains|omega must be)"
 
 
 @pytest.mark.parametrize(
@@ -125,12 +129,12 @@ def test_zero_entry_flagged() -> None:
     ],
 )
 def test_validation_errors(omega: np.ndarray, H: np.ndarray, band: tuple[float, float]) -> None:
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=_BAD_INPUT):
         fit_power_law(omega, H, band)
 
 
 def test_weighting_validation() -> None:
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"weighting must be"):
         fit_power_law(OMEGA, synth(1.0, 1.0), (1.0, 10.0), weighting="l1")  # type: ignore[arg-type]
 
 
@@ -157,7 +161,7 @@ def test_json_round_trip() -> None:
     text = json.dumps(p.to_json())
     assert json.loads(text) == {"coefficient": -2.3e3, "exponent": 1.5}
     assert PowerLaw.from_json(json.loads(text)) == p
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"not a power-law entry"):
         PowerLaw.from_json({"coefficient": 1.0})
     fit = fit_power_law(OMEGA, synth(5e-4, -1.5), (1.0, 1e3))
     d = json.loads(json.dumps(fit.to_json()))
@@ -187,9 +191,9 @@ def test_round_exponent() -> None:
     assert n == 1.5 and d == pytest.approx(2e-4)
     assert round_exponent(-1.52) == (-1.5, pytest.approx(0.02))
     assert round_exponent(2.9, denominator=1) == (3.0, pytest.approx(0.1))
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"denominator must be a positive integer"):
         round_exponent(1.0, denominator=0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"alpha must be finite"):
         round_exponent(float("nan"))
 
 

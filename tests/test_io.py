@@ -146,7 +146,7 @@ def test_csv_refuses_bad_columns(tmp_path: Path, columns: dict, bad: str) -> Non
 
 
 def test_csv_refuses_empty_mapping(tmp_path: Path) -> None:
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"write_csv needs a non-empty mapping of columns"):
         wio.write_csv(tmp_path / "e.csv", {})
 
 
@@ -154,7 +154,7 @@ def test_csv_refusal_leaves_old_file(tmp_path: Path) -> None:
     path = tmp_path / "keep.csv"
     wio.write_csv(path, {"a": [1.0]})
     before = path.read_bytes()
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"column 'a' has a non-finite value np\.float"):
         wio.write_csv(path, {"a": [np.nan]})
     assert path.read_bytes() == before
     assert _files(tmp_path) == ["keep.csv"]
@@ -216,10 +216,10 @@ def test_atomic_write_interrupt_keeps_old_file(
     wio.atomic_write_text(path, "old\n")
 
     def interrupt(*args: object, **kwargs: object) -> None:
-        raise KeyboardInterrupt
+        raise KeyboardInterrupt("simulated interrupt during os.replace")
 
     monkeypatch.setattr(wio.os, "replace", interrupt)
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(KeyboardInterrupt, match=r"simulated interrupt during os\.replace"):
         wio.atomic_write_text(path, "new\n")
     monkeypatch.undo()
     assert path.read_text() == "old\n"
@@ -233,9 +233,9 @@ def test_atomic_write_text_no_newline_translation(tmp_path: Path) -> None:
 
 
 def test_atomic_write_rejects_wrong_types(tmp_path: Path) -> None:
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match=r"data must be bytes, not str"):
         wio.atomic_write_bytes(tmp_path / "x", "text")  # type: ignore[arg-type]
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match=r"text must be str, not bytes"):
         wio.atomic_write_text(tmp_path / "x", b"bytes")  # type: ignore[arg-type]
     assert _files(tmp_path) == []
 
@@ -279,7 +279,7 @@ def test_json_failure_keeps_old_file(tmp_path: Path, bad: dict, error: type) -> 
     path = tmp_path / "model.json"
     wio.write_json(path, {"ok": True})
     before = path.read_bytes()
-    with pytest.raises(error):
+    with pytest.raises(error, match=r"is not JSON serializable|not JSON compliant"):
         wio.write_json(path, bad)
     assert path.read_bytes() == before
     assert _files(tmp_path) == ["model.json"]
@@ -288,7 +288,7 @@ def test_json_failure_keeps_old_file(tmp_path: Path, bad: dict, error: type) -> 
 def test_read_json_rejects_nan(tmp_path: Path) -> None:
     path = tmp_path / "nan.json"
     path.write_text('{"x": NaN}\n')
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"non-finite JSON constant NaN is not allowed"):
         wio.read_json(path)
 
 

@@ -216,7 +216,7 @@ def test_sensor_relation_matches_fe_solve(cells: int, eps: float) -> None:
 def test_sensor_relation_rejects_negative_cells() -> None:
     dec = element_waves(np.array([10.0]), PAPER_BEAM)
     end = force_boundary(dec.Y_tilde, SHEAR)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"the sensor must be at a node s ≥ n"):
         sensor_relation(dec.Y_tilde, dec.E_tilde, end, -1)
 
 
@@ -248,7 +248,7 @@ def test_free_end_relations_columns_and_shape() -> None:
     cols = rel.columns()
     assert tuple(cols) == ENTRY_NAMES
     assert all(v.shape == (7,) for v in cols.values())
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"omega must be one-dimensional"):
         free_end_relations(np.ones((2, 2)), PAPER_BEAM)
 
 
@@ -284,7 +284,7 @@ def test_propagating_departure_frequency() -> None:
     other = BeamParameters(4 * PAPER_BEAM.EI, PAPER_BEAM.rhoA, 2 * PAPER_BEAM.length, 1e-7)
     assert departure_frequency(other, 0.01, "propagating") == pytest.approx(f1 * 2 / 4,
                                                                              rel=1e-8)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"tolerance must lie in"):
         departure_frequency(PAPER_BEAM, 1.5, "propagating")
 
 

@@ -173,12 +173,12 @@ def test_displacement_field_exact_for_cantilever():
 
 
 def test_input_validation(fe):
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"nu must be in"):
         ss.oustaloup(1.5, 1.0, 10.0, 3)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"omega_ref must be positive"):
         wn.viscous_damping(fe, -1.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"need 0 < omega_1 < omega_2"):
         wn.viscous_damping(fe, (10.0, 1.0), kind="rayleigh")
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"t must be a uniform grid"):
         ss.simulate(wn.beam_state_space(fe, np.zeros_like(fe.mass)), np.array([0, 1, 3.0]),
                     np.zeros(3))

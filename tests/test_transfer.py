@@ -27,7 +27,7 @@ def test_chain_product_is_repeated_multiplication():
     T = transfer_matrix(2 * np.pi * np.array([3.0, 300.0]), BEAM)
     assert np.allclose(chain_product(T, 3), T @ T @ T)
     assert np.allclose(chain_product(T, 0), np.eye(4))
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"number of cells must be a non-negative integer"):
         chain_product(T, 1.5)
 
 
@@ -89,7 +89,7 @@ def test_product_error_tracks_growth():
 
 def test_validation():
     w = element_waves(2 * np.pi * np.array([10.0]), BEAM)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"the clamped–free chain needs at least one cell"):
         clamped_free_receptance_waves(w, 0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"number of cells must be a non-negative integer"):
         clamped_free_receptance_product(transfer_matrix(2 * np.pi * 10.0, BEAM), -2)

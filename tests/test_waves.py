@@ -214,7 +214,7 @@ def test_transition_and_chain_relation(waves):
     assert np.allclose(transition(e, 0), np.eye(2))
     c = chain_relation(e, 4)
     assert np.allclose(c[..., :2, :2], transition(e, 4)) and np.allclose(c[..., :2, 2:], 0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"number of cells must be a non-negative integer"):
         transition(e, -1)
 
 
