@@ -256,6 +256,7 @@ def analytic_gain_optimum(model: FittedModel, W1: ArrayLike, rho: float,
     vals = gamma(grid)
     i = int(np.argmin(vals))
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
-    res = minimize_scalar(lambda g: float(gamma(g)), bounds=(min(lo, hi), max(lo, hi)), method="bounded",
+    res = minimize_scalar(lambda g: float(gamma(g)), bounds=(min(lo, hi), max(lo, hi)),
+                          method="bounded",
                           options={"xatol": 1e-10 * max(abs(lo), abs(hi)), "maxiter": 500})
     return GainOptimum(float(res.x), float(res.fun))
