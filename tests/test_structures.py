@@ -227,3 +227,20 @@ def test_committed_model_json_fit_reads_as_power_laws() -> None:
     assert model.G.exponent == pytest.approx(-1.5, abs=0.01)
     lo, hi = fit["band_hz"]
     assert 0 < lo < hi
+
+
+@pytest.mark.parametrize(("omega", "message"), [
+    ([], "omega must not be empty"),
+    ([10.0, np.nan], "omega must be finite"),
+    ([10.0, 1j], "omega must be real"),
+    ([0.0, 10.0], "omega must be positive"),
+    ([-5.0], "omega must be positive"),
+    (["a"], "omega must be real numbers"),
+    ([True], "omega must be real numbers"),
+])
+def test_wave_model_refuses_bad_frequencies(omega, message) -> None:
+    beam = wn.MultiSpanBeam(3, PAPER_BEAM, PAPER_SUPPORT)
+    with pytest.raises(ValueError, match=message):
+        beam.receptance(omega)
+    with pytest.raises(ValueError, match=message):
+        wn.WaveModel(beam, omega)

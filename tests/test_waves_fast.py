@@ -143,12 +143,12 @@ def test_receptance_fast_equals_eig(monkeypatch):
 
     structure = paper.beam(10)
     fast = structure.receptance(OMEGA)
-    original = chain_module.element_waves
+    original = chain_module._element_waves
 
     def lapack(omega, beam, warn=True):
         return original(omega, beam, warn=warn, method="eig")
 
-    monkeypatch.setattr(chain_module, "element_waves", lapack)
+    monkeypatch.setattr(chain_module, "_element_waves", lapack)
     ref = structure.receptance(OMEGA)
     assert np.abs(fast - ref).max() <= 1e-9 * np.abs(ref).max()
     assert np.all(np.abs(fast - ref) <= 1e-8 * np.abs(ref))

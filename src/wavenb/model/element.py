@@ -75,7 +75,11 @@ def transfer_matrix(omega: ArrayLike, beam: BeamParameters) -> NDArray[np.comple
 
     ``[y, θ, V, M]_{i+1} = T [y, θ, V, M]_i``.  Evaluated as ``S T̂(μ) S⁻¹``.
     """
-    omega = _v.as_frequencies(omega, allow_zero=True)
+    return _transfer_matrix(_v.as_frequencies(omega, allow_zero=True), beam)
+
+
+def _transfer_matrix(omega: NDArray, beam: BeamParameters) -> NDArray[np.complex128]:
+    """``S T̂(μ) S⁻¹`` at ``omega`` already validated by the caller (real, or complex ``−js``)."""
     scale = state_scaling(beam)
     t_hat = dimensionless_transfer_matrix(frequency_parameter(omega, beam))
     return scale[:, None] * t_hat / scale[None, :]
@@ -90,10 +94,7 @@ def transfer_matrix_laplace(s: ArrayLike, beam: BeamParameters) -> NDArray[np.co
     s = np.asarray(s, dtype=complex)
     if s.size == 0 or not np.all(np.isfinite(s)):
         raise ValueError("s must be a non-empty array of finite numbers")
-    omega = -1j * s
-    scale = state_scaling(beam)
-    t_hat = dimensionless_transfer_matrix(frequency_parameter(omega, beam))
-    return scale[:, None] * t_hat / scale[None, :]
+    return _transfer_matrix(-1j * s, beam)
 
 
 def support_transfer_matrix(support: SupportParameters) -> NDArray[np.float64]:

@@ -53,7 +53,8 @@ from ..scattering.twoport import (
     terminate,
     unstack,
 )
-from ..waves import WaveDecomposition, cell_waves, element_waves
+from ..waves import WaveDecomposition, cell_waves
+from ..waves.decomposition import _element_waves
 
 __all__ = ["Compensator", "MultiSpanBeam", "WaveModel", "CellChain", "CellWaveModel"]
 
@@ -105,7 +106,7 @@ class MultiSpanBeam:
 
     def waves(self, omega: ArrayLike) -> WaveModel:
         """The wave model at the frequencies ``omega`` (rad/s)."""
-        return WaveModel(self, as_frequencies(omega))
+        return WaveModel(self, omega)
 
     def receptance(self, omega: ArrayLike, compensator: Compensator | None = None
                    ) -> NDArray[np.complex128]:
@@ -119,14 +120,14 @@ class MultiSpanBeam:
 class WaveModel:
     """Wave relations of a :class:`MultiSpanBeam` at a set of frequencies."""
 
-    def __init__(self, structure: MultiSpanBeam, omega: NDArray[np.float64]) -> None:
+    def __init__(self, structure: MultiSpanBeam, omega: ArrayLike) -> None:
         self.structure = structure
-        self.omega = omega
+        self.omega = as_frequencies(omega)  # the one check of ω on the wave path
 
     @cached_property
     def decomposition(self) -> WaveDecomposition:
         """Waves of one element (eqs. 5–13)."""
-        return element_waves(self.omega, self.structure.beam)
+        return _element_waves(self.omega, self.structure.beam)
 
     @cached_property
     def _y_tilde(self) -> NDArray[np.complex128]:
@@ -199,13 +200,12 @@ class WaveModel:
         ``b̃_0 = S0 ã_0 + V0 u`` (eq. 33) with ``ã_0 = R_0 b̃_0`` gives
         ``b̃_0 = (I − S0 R_0)⁻¹ V0 u``.
         """
-        mm = mm2
         r0 = self._r0_stacked
         end = self.actuator_end
         blk = blocks(self._y_tilde)
-        b_unit = mm(one_minus(stack(end.S), r0), stack(end.V))  # (2, 1, ...)
-        a_unit = mm(r0, b_unit)
-        h = (mm(stack(blk.M_b[..., :1, :]), b_unit) + mm(stack(blk.M_a[..., :1, :]), a_unit))
+        b_unit = mm2(one_minus(stack(end.S), r0), stack(end.V))  # (2, 1, ...)
+        a_unit = mm2(r0, b_unit)
+        h = (mm2(stack(blk.M_b[..., :1, :]), b_unit) + mm2(stack(blk.M_a[..., :1, :]), a_unit))
         return (np.moveaxis(b_unit[:, 0], 0, -1), np.moveaxis(a_unit[:, 0], 0, -1), h[0, 0])
 
     def _node0_waves(self, compensator: Compensator | None):
@@ -296,7 +296,7 @@ class CellChain:
 
     def waves(self, omega: ArrayLike) -> CellWaveModel:
         """Wave model at ``omega`` (rad/s)."""
-        return CellWaveModel(self, as_frequencies(omega))
+        return CellWaveModel(self, omega)
 
     def receptance(self, omega: ArrayLike, compensator: Compensator | None = None
                    ) -> NDArray[np.complex128]:

@@ -15,16 +15,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import as_frequencies
-from ..conventions import real_jordan_matrix
 from ..model.element import dimensionless_transfer_matrix, state_scaling
 from ..model.parameters import BeamParameters
-from .decomposition import alpha_beta, element_waves
+from .decomposition import WavePairs, element_waves
 from .dispersion import _undamped_mu
 
 __all__ = ["EigenvalueContinuation", "half_circle_path", "continue_eigenvalues"]
 
 @dataclass(frozen=True)
-class EigenvalueContinuation:
+class EigenvalueContinuation(WavePairs):
     """Eigenvalues and eigenvectors of ``T(s)`` followed continuously along paths in ``s``.
 
     Attributes
@@ -41,31 +40,6 @@ class EigenvalueContinuation:
     s: NDArray[np.complex128]
     eigenvalues: NDArray[np.complex128]
     Y: NDArray[np.complex128]
-
-    @property
-    def lam1(self) -> NDArray[np.complex128]:
-        """Continuation of ``λ1``."""
-        return self.eigenvalues[..., 0]
-
-    @property
-    def lam2(self) -> NDArray[np.complex128]:
-        """Continuation of ``λ2``."""
-        return self.eigenvalues[..., 1]
-
-    @property
-    def alpha(self) -> NDArray[np.complex128]:
-        """Continuation of ``α = (λ1 + λ2)/2``."""
-        return alpha_beta(self.lam1, self.lam2)[0]
-
-    @property
-    def beta(self) -> NDArray[np.complex128]:
-        """Continuation of ``β = (λ1 − λ2)/(2j)``."""
-        return alpha_beta(self.lam1, self.lam2)[1]
-
-    @property
-    def Y_tilde(self) -> NDArray[np.complex128]:
-        """Continuation of ``Ỹ = Y diag(Q̃, Q̃)`` (eq. 13)."""
-        return self.Y @ real_jordan_matrix(2)
 
 
 def half_circle_path(omega: ArrayLike, points: int = 401) -> NDArray[np.complex128]:

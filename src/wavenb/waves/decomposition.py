@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._validation import as_frequencies
 from ..conventions import real_jordan_matrix, state_balance, time_averaged_power
 from ..model.cells import CondensedCell
-from ..model.element import transfer_matrix
+from ..model.element import _transfer_matrix
 from ..model.parameters import BeamParameters
 from ._symplectic4 import eigen_split
 
@@ -35,6 +35,7 @@ __all__ = [
     "CONDITION_WARNING",
     "POWER_TOLERANCE",
     "WaveConditioningWarning",
+    "WavePairs",
     "WaveDecomposition",
     "decompose",
     "element_waves",
@@ -67,8 +68,45 @@ class WaveConditioningWarning(RuntimeWarning):
     """The wave decomposition is ill-conditioned (coalescing eigenvalues, stop-band edge)."""
 
 
+class WavePairs:
+    """``λ1``, ``λ2``, ``α``, ``β`` and ``Ỹ`` read off ``eigenvalues`` and ``Y`` (eqs. 8–13).
+
+    Shared by :class:`WaveDecomposition` (at ``s = jω``) and
+    :class:`~wavenb.waves.EigenvalueContinuation` (along paths in ``s``), which store the
+    eigenvalues as ``[λ1, …, λp, 1/λ1, …, 1/λp]`` and the eigenvectors in the same order.
+    """
+
+    eigenvalues: NDArray[np.complex128]
+    Y: NDArray[np.complex128]
+
+    @property
+    def lam1(self) -> NDArray[np.complex128]:
+        """``λ1``: right-going, larger modulus (propagating below the first stop band)."""
+        return self.eigenvalues[..., 0]
+
+    @property
+    def lam2(self) -> NDArray[np.complex128]:
+        """``λ2``: right-going, smaller modulus (evanescent)."""
+        return self.eigenvalues[..., 1]
+
+    @property
+    def alpha(self) -> NDArray[np.complex128]:
+        """``α = (λ1 + λ2)/2`` (eq. 11)."""
+        return alpha_beta(self.lam1, self.lam2)[0]
+
+    @property
+    def beta(self) -> NDArray[np.complex128]:
+        """``β = (λ1 − λ2)/(2j)`` (eq. 11)."""
+        return alpha_beta(self.lam1, self.lam2)[1]
+
+    @property
+    def Y_tilde(self) -> NDArray[np.complex128]:
+        """``Ỹ = Y Q`` of eq. (13): ``[q; f] = Ỹ [b̃; ã]``."""
+        return self.Y @ real_jordan_matrix(self.Y.shape[-1] // 2)
+
+
 @dataclass(frozen=True)
-class WaveDecomposition:
+class WaveDecomposition(WavePairs):
     """Waves of a transfer matrix ``T`` at each frequency (eqs. 5–13).
 
     Attributes
@@ -109,16 +147,6 @@ class WaveDecomposition:
         return self.eigenvalues[..., : self.p]
 
     @property
-    def lam1(self) -> NDArray[np.complex128]:
-        """``λ1``: right-going, larger modulus (propagating below the first stop band)."""
-        return self.eigenvalues[..., 0]
-
-    @property
-    def lam2(self) -> NDArray[np.complex128]:
-        """``λ2``: right-going, smaller modulus (evanescent)."""
-        return self.eigenvalues[..., 1]
-
-    @property
     def E(self) -> NDArray[np.complex128]:
         """``E = diag(λ1, …, λp)`` of eq. (8), shape ``(..., p, p)``."""
         lam = self.right_eigenvalues
@@ -130,24 +158,9 @@ class WaveDecomposition:
         return real_jordan_matrix(self.p)
 
     @property
-    def Y_tilde(self) -> NDArray[np.complex128]:
-        """``Ỹ = Y Q`` of eq. (13): ``[q; f] = Ỹ [b̃; ã]``."""
-        return self.Y @ self.Q
-
-    @property
     def E_tilde(self) -> NDArray[np.complex128]:
         """``Ẽ = Q̃⁻¹ E Q̃`` of eq. (10): blocks ``[[α, −β], [β, α]]``."""
         return real_jordan_propagation(self.right_eigenvalues)
-
-    @property
-    def alpha(self) -> NDArray[np.complex128]:
-        """``α = (λ1 + λ2)/2`` (eq. 11)."""
-        return alpha_beta(self.lam1, self.lam2)[0]
-
-    @property
-    def beta(self) -> NDArray[np.complex128]:
-        """``β = (λ1 − λ2)/(2j)`` (eq. 11)."""
-        return alpha_beta(self.lam1, self.lam2)[1]
 
     @property
     def ill_conditioned(self) -> NDArray[np.bool_]:
@@ -325,10 +338,14 @@ def element_waves(omega: ArrayLike, beam: BeamParameters, warn: bool = True,
     wavenumber) before the eigen-solve, so that all four components of an eigenvector are of
     comparable size.  ``method`` selects the eigen-solver as in :func:`decompose`.
     """
-    omega = as_frequencies(omega)
-    k = beam.wavenumber(omega)
-    scale = state_balance(k, beam.EI)
-    return decompose(transfer_matrix(omega, beam), omega=omega, scale=scale, warn=warn,
+    return _element_waves(as_frequencies(omega), beam, warn, method)
+
+
+def _element_waves(omega: NDArray[np.float64], beam: BeamParameters, warn: bool = True,
+                   method: str = "auto") -> WaveDecomposition:
+    """:func:`element_waves` for ``omega`` already validated by the caller."""
+    scale = state_balance(beam.wavenumber(omega), beam.EI)
+    return decompose(_transfer_matrix(omega, beam), omega=omega, scale=scale, warn=warn,
                      method=method)
 
 
