@@ -19,7 +19,7 @@ from matplotlib.figure import Figure
 
 from .io import atomic_write_bytes
 
-__all__ = ["DPI", "FIGURE_FORMATS", "STYLE", "save_figure", "use_style"]
+__all__ = ["DPI", "FIGURE_FORMATS", "STYLE", "save_figure", "show_figure", "use_style"]
 
 #: Resolution of saved raster figures (and of the on-screen figure).
 DPI = 150
@@ -115,4 +115,68 @@ def save_figure(
         buffer = io.BytesIO()
         fig.savefig(buffer, format=fmt, dpi=dpi, metadata=dict(_METADATA[fmt]))
         written.append(atomic_write_bytes(folder / f"{stem}.{fmt}", buffer.getvalue()))
+    return written
+
+
+def show_figure(
+    fig: Figure,
+    stem: str,
+    *,
+    alt: str,
+    directory: str | os.PathLike[str] | None = None,
+    dpi: float = DPI,
+) -> list[Path]:
+    """Save ``fig`` with :func:`save_figure` and display the saved PNG once, with alt text.
+
+    This is how a notebook publishes a figure: the image shown in the notebook is the very
+    PNG written to ``figures/``, byte for byte, and it carries ``alt`` as its text
+    alternative (stored in the output's ``image/png`` metadata, which the HTML export turns
+    into the ``alt`` attribute).  The figure is then closed, so the inline backend does not
+    show it a second time.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to save and show.
+    stem : str
+        File name without extension, as for :func:`save_figure`.
+    alt : str
+        A sentence that says what the figure shows, for readers who cannot see it.  Must not
+        be empty.
+    directory : str or os.PathLike, optional
+        Target folder, as for :func:`save_figure`.
+    dpi : float, optional
+        Resolution of the PNG.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, PNG first, then PDF.
+
+    Raises
+    ------
+    ValueError
+        If ``alt`` is empty, or ``stem`` is not a plain file name.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from matplotlib.figure import Figure
+    >>> fig = Figure()
+    >>> _ = fig.subplots().plot([0, 1], [0, 1])
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     paths = show_figure(fig, "line", alt="A straight line.", directory=tmp)
+    ...     print([p.name for p in paths])  # doctest: +ELLIPSIS
+    <IPython.core.display.Image object>
+    ['line.png', 'line.pdf']
+    """
+    if not isinstance(alt, str) or not alt.strip():
+        raise ValueError("alt must be a non-empty sentence describing the figure")
+    written = save_figure(fig, stem, directory, dpi=dpi)
+    from IPython.display import Image, display
+
+    display(Image(data=written[0].read_bytes(), format="png", alt=alt.strip()))
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
     return written
