@@ -80,6 +80,8 @@ NAMES: dict[str, str] = {
     "WaveModel": "structures",
     "CellChain": "structures",
     "CellWaveModel": "structures",
+    "KL_SWITCH": "structures",
+    "low_frequency_mask": "structures",
     "fe_dynamic_stiffness": "structures",
     "fe_receptance": "structures",
     "natural_frequencies": "structures",

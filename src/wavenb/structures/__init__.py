@@ -6,9 +6,18 @@
   validate the wave model.
 """
 
-from .chain import CellChain, CellWaveModel, Compensator, MultiSpanBeam, WaveModel
+from .chain import (
+    KL_SWITCH,
+    CellChain,
+    CellWaveModel,
+    Compensator,
+    MultiSpanBeam,
+    WaveModel,
+    low_frequency_mask,
+)
 from .fe import FEMatrices, fe_dynamic_stiffness, fe_matrices, fe_receptance, natural_frequencies
 
 __all__ = ["Compensator", "MultiSpanBeam", "WaveModel", "CellChain", "CellWaveModel",
+           "KL_SWITCH", "low_frequency_mask",
            "fe_dynamic_stiffness", "fe_receptance", "natural_frequencies", "FEMatrices",
            "fe_matrices"]

@@ -24,6 +24,15 @@ clamped end towards node 0 (a Riccati recursion, cost linear in ``N``), keeping 
 reflection and support transmission at every node; nothing ``(nf, N, …)``-sized is stored
 otherwise.
 
+Near the static limit the wave basis degenerates: as ``kl → 0`` the four eigenvalues of
+``T`` (eq. 8) merge at 1 and the split into waves loses every significant digit (the
+relative error of ``y_0/f`` grows roughly like ``(kl)⁻⁵``, faster with stiff supports).
+There :meth:`WaveModel.receptance` switches, frequency by frequency, to the exact FE
+dynamic stiffness of the chain, condensed by recursive doubling (:func:`_condensed_receptance`,
+eqs. 1–2 and 28–30 only, cost ``log N``), which is stable down to and including ``ω = 0``.
+The one switch criterion is :func:`low_frequency_mask`; :attr:`WaveModel.method` tells which
+method each frequency used.
+
 The independent global FE model that validates it is :mod:`wavenb.structures.fe`.
 """
 
@@ -38,7 +47,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._validation import as_frequencies, check_instance, check_positive_int
 from ..model.cells import CondensedCell
-from ..model.element import support_transfer_matrix
+from ..model.element import impedance, support_transfer_matrix
 from ..model.parameters import BeamParameters, SupportParameters
 from ..scattering.boundaries import SHEAR, blocks, clamped_right_end, force_boundary
 from ..scattering.supports import support_scattering
@@ -56,7 +65,8 @@ from ..scattering.twoport import (
 from ..waves import WaveDecomposition, cell_waves
 from ..waves.decomposition import _element_waves
 
-__all__ = ["Compensator", "MultiSpanBeam", "WaveModel", "CellChain", "CellWaveModel"]
+__all__ = ["Compensator", "MultiSpanBeam", "WaveModel", "CellChain", "CellWaveModel",
+           "KL_SWITCH", "low_frequency_mask"]
 
 Compensator = Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
 """A compensator ``u = P(s) y`` as a function of the Laplace variable (array in, array out).
@@ -64,6 +74,106 @@ Compensator = Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
 The one compensator type of the package: :func:`wavenb.control.fractional_compensator`
 returns one, and every closed-loop function accepts one.
 """
+
+
+KL_SWITCH = 0.05
+"""Span ``kl`` below which the wave basis is not trusted (with soft supports; see
+:func:`low_frequency_mask`, which raises it for stiff supports).
+
+Measured against a 30-digit FE reference (10 spans, spans of 1e-4 m … 1e3 m, loss factor
+1e-7, supports from none to ``k1 = 1e12 N/m`` or ``k2 = 1e12 N m/rad``): the wave model's
+relative error first exceeds 1e-8 at ``kl ≈ 3e-3`` without supports, and at about
+``0.045 κ1^{1/4}`` and ``0.013 κ2^{1/3}`` with stiff ones; the switch sits a factor 2–20
+above those.
+"""
+
+
+def low_frequency_mask(omega: ArrayLike, beam: BeamParameters, support: SupportParameters
+                       ) -> NDArray[np.bool_]:
+    """Where the free-end receptance is computed by condensation rather than by waves.
+
+    The wave split of eq. (8) degenerates as ``kl → 0`` (its four eigenvalues merge at 1),
+    and the support matrix of eq. (30) in balanced wave coordinates grows like
+    ``κ1/(kl)³`` and ``κ2/(kl)``, with ``κ1 = k1 l³/EI`` and ``κ2 = k2 l/EI``.  The waves
+    are used where
+
+    .. math:: kl \\ge \\mathrm{KL\\_SWITCH} \\cdot \\max(1,\\ 2 κ_1^{1/4},\\ κ_2^{1/3}),
+
+    with ``k`` the continuous wavenumber of the (undamped) span and ``l`` its length; below
+    it (and at ``ω = 0``) :meth:`WaveModel.receptance` uses the exact FE condensation.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies (rad/s), ``ω ≥ 0``.
+    beam : BeamParameters
+        The span (its length is ``l``).
+    support : SupportParameters
+        The springs at the interior nodes.
+
+    Returns
+    -------
+    ndarray of bool, shape of ``omega``
+        ``True`` where the condensation is used.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import BeamParameters, SupportParameters
+    >>> from wavenb.structures.chain import low_frequency_mask
+    >>> beam = BeamParameters(EI=1.0, rhoA=1.0, length=1.0)
+    >>> low_frequency_mask(np.array([0.0, 1e-4, 1.0]), beam, SupportParameters(0.0, 0.0))
+    array([ True,  True, False])
+    """
+    omega = as_frequencies(omega, allow_zero=True)
+    check_instance("beam", beam, BeamParameters)
+    check_instance("support", support, SupportParameters)
+    kappa1 = support.k1 * beam.length**3 / beam.EI
+    kappa2 = support.k2 * beam.length / beam.EI
+    threshold = KL_SWITCH * max(1.0, 2.0 * kappa1**0.25, kappa2 ** (1.0 / 3.0))
+    return beam.wavenumber(omega) * beam.length < threshold
+
+
+def _condensed_receptance(z: NDArray[np.complex128], support: SupportParameters,
+                          n_spans: int) -> NDArray[np.complex128]:
+    """``y_0/f`` of ``n_spans`` spans of impedance ``z`` by recursive doubling (exact FE).
+
+    ``z`` (shape ``(nf, 4, 4)``, dofs ``[y, θ]`` of the span's left and right nodes) is the
+    span's dynamic stiffness, eq. (2) (or the condensed cell, eq. 1).  A segment is held as
+    the blocks ``[[A, B], [Bᵀ, C]]`` of its end-node dynamic stiffness; two segments joined
+    at a support node with springs ``K_s = diag(k1, k2)`` condense that node out
+    (Schur complement, ``S = C_1 + A_2 + K_s``)::
+
+        A = A_1 − B_1 S⁻¹ B_1ᵀ,  B = −B_1 S⁻¹ B_2,  Bᵀ = −B_2ᵀ S⁻¹ B_1ᵀ,  C = C_2 − B_2ᵀ S⁻¹ B_2,
+
+    so ``N`` spans take ``O(log N)`` joins, batched over frequency.  Clamping node ``N``
+    leaves ``f_0 = A q_0`` and ``y_0/f = (A⁻¹)₀₀``.  Every ``S`` is the dynamic stiffness of
+    a node of the structure with other nodes clamped: below the structure's first natural
+    frequency it has a positive definite real part (so it is stable down to ``ω = 0``).
+    """
+    zs = stack(z)
+    span = (zs[:2, :2], zs[:2, 2:], zs[2:, :2], zs[2:, 2:])
+    k1, k2 = support.k1, support.k2
+
+    def join(left, right):
+        a1, b1, bt1, c1 = left
+        a2, b2, bt2, c2 = right
+        s = c1 + a2
+        s[0, 0] += k1
+        s[1, 1] += k2
+        s_inv = inv2(s)
+        x, y = mm2(s_inv, bt1), mm2(s_inv, b2)
+        return a1 - mm2(b1, x), -mm2(b1, y), -mm2(bt2, x), c2 - mm2(bt2, y)
+
+    chain, power, k = span, span, n_spans - 1
+    while k:
+        if k & 1:
+            chain = join(chain, power)
+        k >>= 1
+        if k:
+            power = join(power, power)
+    a = chain[0]
+    return a[1, 1] / (a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0])
 
 
 @dataclass(frozen=True)
@@ -122,11 +232,37 @@ class WaveModel:
 
     def __init__(self, structure: MultiSpanBeam, omega: ArrayLike) -> None:
         self.structure = structure
-        self.omega = as_frequencies(omega)  # the one check of ω on the wave path
+        omega = as_frequencies(omega, allow_zero=True)  # the one check of ω on the wave path
+        self._shape = omega.shape  # a scalar ω is computed as a 1-element array
+        self.omega = omega.reshape(-1) if omega.ndim == 0 else omega
+
+    @cached_property
+    def _low_frequency(self) -> NDArray[np.bool_]:
+        """:func:`low_frequency_mask` at ``omega``: where the condensation is used."""
+        return low_frequency_mask(self.omega, self.structure.beam, self.structure.support)
+
+    @property
+    def method(self) -> NDArray[np.str_]:
+        """The method :meth:`receptance` uses at each frequency, shape of ``omega``.
+
+        ``"waves"`` (eqs. 14–34) or ``"condensation"`` (the exact FE dynamic stiffness by
+        recursive doubling, where the wave basis degenerates; :func:`low_frequency_mask`).
+        """
+        return np.where(self._low_frequency, "condensation", "waves").reshape(self._shape)
+
+    def _span_impedance(self, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
+        """Dynamic stiffness of one span (eq. 2) at validated ``omega``."""
+        return impedance(omega, self.structure.beam)
+
+    def _check_waves(self, what: str) -> None:
+        if np.any(self.omega == 0):
+            raise ValueError(f"omega: {what} needs ω > 0 (the wave basis has no static "
+                             "limit); receptance() handles ω = 0 by condensation")
 
     @cached_property
     def decomposition(self) -> WaveDecomposition:
         """Waves of one element (eqs. 5–13)."""
+        self._check_waves("the wave decomposition")
         return _element_waves(self.omega, self.structure.beam)
 
     @cached_property
@@ -218,9 +354,36 @@ class WaveModel:
             scale = 1.0 / (1.0 - h * p)  # u = f / (1 − H P)
         return b_open * scale[..., None], a_open * scale[..., None], h * scale
 
+    @cached_property
+    def _open_receptance(self) -> NDArray[np.complex128]:
+        """Open-loop ``y_0/f``: waves where trusted, condensation elsewhere (one mask)."""
+        low = self._low_frequency
+        if not np.any(low):
+            h = self._open_loop[2]
+        else:
+            h = np.empty(self.omega.shape, dtype=complex)
+            if not np.all(low):
+                h[~low] = type(self)(self.structure, self.omega[~low])._open_loop[2]
+            h[low] = _condensed_receptance(self._span_impedance(self.omega[low]),
+                                           self.structure.support, self.structure.n_spans)
+        if not np.all(np.isfinite(h)):
+            bad = self.omega[~np.isfinite(h)] / (2 * np.pi)
+            raise ValueError(f"omega: the receptance is not finite at f = {bad[0]:.6g} Hz "
+                             f"({bad.size} frequencies); no trustworthy value exists there")
+        return h
+
     def receptance(self, compensator: Compensator | None = None) -> NDArray[np.complex128]:
-        """``y_0/f`` at node 0 (m/N); closed loop ``u = P y_0 + f`` if a compensator is given."""
-        return self._node0_waves(compensator)[2]
+        """``y_0/f`` at node 0 (m/N); closed loop ``u = P y_0 + f`` if a compensator is given.
+
+        Computed from the waves, or by the exact FE condensation where the wave basis
+        degenerates (:attr:`method`, :func:`low_frequency_mask`); ``ω = 0`` gives the static
+        compliance.
+        """
+        h = self._open_receptance
+        if compensator is not None:
+            p = np.asarray(compensator(1j * self.omega), dtype=complex)
+            h = h / (1.0 - h * p)  # u = f / (1 − H P)
+        return h.reshape(self._shape)
 
     def node_displacements(self, nodes: Sequence[int] | None = None,
                            compensator: Compensator | None = None) -> NDArray[np.complex128]:
@@ -234,6 +397,11 @@ class WaveModel:
         for k in nodes:
             if not 0 <= k <= n:
                 raise ValueError(f"node {k} is outside the structure (0 … {n})")
+        if np.any(self._low_frequency):
+            f = self.omega[self._low_frequency] / (2 * np.pi)
+            raise ValueError(f"omega: node displacements are computed from waves only, and "
+                             f"the wave basis degenerates at f = {f[0]:.6g} Hz ({f.size} "
+                             "frequencies, low_frequency_mask); use the global FE model there")
         blk = blocks(self._y_tilde)
         e_t = self.decomposition.E_tilde
         reflections, transmissions = self.reflections(keep=True)
@@ -322,4 +490,9 @@ class CellWaveModel(WaveModel):
     @cached_property
     def decomposition(self) -> WaveDecomposition:
         """Waves of one condensed cell (eqs. 5–13)."""
+        self._check_waves("the wave decomposition")
         return cell_waves(self.structure.cell, self.omega)
+
+    def _span_impedance(self, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
+        """Condensed dynamic stiffness of one cell (eq. 1) at validated ``omega``."""
+        return self.structure.cell.impedance(omega)
