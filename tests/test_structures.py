@@ -148,11 +148,11 @@ params = dict(
     k2=st.floats(0.0, 1e7),
     n=st.integers(1, 6),
 )
-KL = np.array([0.07, 0.4, 1.3, 2.6, 3.23, 4.5, 6.5])  # 3.23: inside the element's stop band
-# Near the static limit (k l = 0.07) with supports much stiffer than the span (k1 l³/EI up to
-# 1e4) the wave basis is ill-conditioned and the agreement drops to 1e-6 … 2e-5 (measured);
-# elsewhere it is ~1e-12.  The bound at k l = 0.07 is therefore loose on purpose.
-RTOL = np.where(KL < 0.1, 1e-4, 1e-8)
+KL = np.array([0.0, 1e-8, 1e-3, 0.07, 0.4, 1.3, 2.6, 3.23, 4.5, 6.5])  # 3.23: in a stop band
+# Down to the static limit: where the wave basis degenerates (k l → 0, stiff supports) the
+# receptance and node displacements switch to the exact FE condensation
+# (wavenb.structures.low_frequency_mask), so the bound is the same at every k l.
+RTOL = np.full(KL.shape, 1e-8)
 
 
 def _omega(beam: BeamParameters) -> np.ndarray:
@@ -233,8 +233,7 @@ def test_committed_model_json_fit_reads_as_power_laws() -> None:
     ([], "omega must not be empty"),
     ([10.0, np.nan], "omega must be finite"),
     ([10.0, 1j], "omega must be real"),
-    ([0.0, 10.0], "omega must be positive"),
-    ([-5.0], "omega must be positive"),
+    ([-5.0], "omega must be non-negative"),
     (["a"], "omega must be real numbers"),
     ([True], "omega must be real numbers"),
 ])

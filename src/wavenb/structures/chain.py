@@ -97,7 +97,7 @@ def low_frequency_mask(omega: ArrayLike, beam: BeamParameters, support: SupportP
     ``κ1/(kl)³`` and ``κ2/(kl)``, with ``κ1 = k1 l³/EI`` and ``κ2 = k2 l/EI``.  The waves
     are used where
 
-    .. math:: kl \\ge \\mathrm{KL\\_SWITCH} \\cdot \\max(1,\\ 2 κ_1^{1/4},\\ κ_2^{1/3}),
+    .. math:: kl \\ge \\mathrm{KL\\_SWITCH} \\cdot \\max(1,\\ 2 κ_1^{1/4},\\ 2 κ_2^{1/3}),
 
     with ``k`` the continuous wavenumber of the (undamped) span and ``l`` its length; below
     it (and at ``ω = 0``) :meth:`WaveModel.receptance` uses the exact FE condensation.
@@ -130,7 +130,7 @@ def low_frequency_mask(omega: ArrayLike, beam: BeamParameters, support: SupportP
     check_instance("support", support, SupportParameters)
     kappa1 = support.k1 * beam.length**3 / beam.EI
     kappa2 = support.k2 * beam.length / beam.EI
-    threshold = KL_SWITCH * max(1.0, 2.0 * kappa1**0.25, kappa2 ** (1.0 / 3.0))
+    threshold = KL_SWITCH * max(1.0, 2.0 * kappa1**0.25, 2.0 * kappa2 ** (1.0 / 3.0))
     return beam.wavenumber(omega) * beam.length < threshold
 
 
@@ -174,6 +174,39 @@ def _condensed_receptance(z: NDArray[np.complex128], support: SupportParameters,
             power = join(power, power)
     a = chain[0]
     return a[1, 1] / (a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0])
+
+
+def _condensed_node_displacements(z: NDArray[np.complex128], support: SupportParameters,
+                                  n_spans: int, nodes: Sequence[int]) -> NDArray[np.complex128]:
+    """``q = [y, θ]`` at span ``nodes`` per unit force at node 0, exact FE, ``(nf, len, 2)``.
+
+    Node-by-node condensation from the clamped node ``N`` (cost linear in ``N``): with
+    ``W_i`` the stiffness at node ``i`` of everything right of it (its spring included,
+    ``W_N = ∞``), ``W_i = K_s + A − B (C + W_{i+1})⁻¹ Bᵀ`` (no spring at node 0),
+    ``q_0 = W_0⁻¹ [1, 0]ᵀ`` and ``q_{i+1} = −(C + W_{i+1})⁻¹ Bᵀ q_i``; the blocks are those
+    of :func:`_condensed_receptance`.
+    """
+    zs = stack(z)
+    a, b, bt, c = zs[:2, :2], zs[:2, 2:], zs[2:, :2], zs[2:, 2:]
+    springs = np.zeros_like(a)
+    springs[0, 0], springs[1, 1] = support.k1, support.k2
+    w = a + springs if n_spans > 1 else a  # W_{N−1}: no spring at node 0
+    steps = [None] * n_spans  # steps[i]: q_{i+1} = steps[i] q_i
+    steps[n_spans - 1] = np.zeros_like(a)
+    for node in range(n_spans - 2, -1, -1):
+        x = -mm2(inv2(c + w), bt)
+        steps[node] = x
+        w = a + mm2(b, x) + (springs if node > 0 else 0.0)
+    w_inv = inv2(w)
+    q = w_inv[:, :1]  # (2, 1, nf): q_0 for f_0 = [1, 0]
+    out = np.zeros(z.shape[:-2] + (len(nodes), 2), dtype=complex)
+    for node in range(max(nodes) + 1):
+        for j, k in enumerate(nodes):
+            if k == node:
+                out[..., j, :] = np.moveaxis(q[:, 0], 0, -1)
+        if node < n_spans:
+            q = mm2(steps[node], q)
+    return out
 
 
 @dataclass(frozen=True)
@@ -397,11 +430,19 @@ class WaveModel:
         for k in nodes:
             if not 0 <= k <= n:
                 raise ValueError(f"node {k} is outside the structure (0 … {n})")
-        if np.any(self._low_frequency):
-            f = self.omega[self._low_frequency] / (2 * np.pi)
-            raise ValueError(f"omega: node displacements are computed from waves only, and "
-                             f"the wave basis degenerates at f = {f[0]:.6g} Hz ({f.size} "
-                             "frequencies, low_frequency_mask); use the global FE model there")
+        low = self._low_frequency
+        if np.any(low):  # condensation where the wave basis degenerates (low_frequency_mask)
+            out = np.empty(self.omega.shape + (len(nodes), 2), dtype=complex)
+            if not np.all(low):
+                out[~low] = type(self)(self.structure, self.omega[~low]).node_displacements(
+                    nodes, compensator)
+            q = _condensed_node_displacements(self._span_impedance(self.omega[low]),
+                                              self.structure.support, n, nodes)
+            if compensator is not None:
+                p = np.asarray(compensator(1j * self.omega[low]), dtype=complex)
+                q = q / (1.0 - self._open_receptance[low] * p)[..., None, None]
+            out[low] = q
+            return out
         blk = blocks(self._y_tilde)
         e_t = self.decomposition.E_tilde
         reflections, transmissions = self.reflections(keep=True)
