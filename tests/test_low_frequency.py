@@ -167,3 +167,22 @@ def test_decomposition_refuses_the_static_limit():
     model = paper.beam(3).waves(np.array([0.0, 1.0]))
     with pytest.raises(ValueError, match="omega: the wave decomposition needs ω > 0"):
         _ = model.decomposition
+
+
+@pytest.mark.parametrize(("length", "k1", "k2", "f_hz"), [
+    (0.4, 1e12, 0.0, 6.0),     # κ1 = k1 l³/EI = 3.2e4, kl = 0.2
+    (0.4, 0.0, 1e12, 5.0),     # κ2 = k2 l/EI = 2e5, kl = 0.18
+    (1e3, 1e12, 0.0, 0.06),    # κ1 = 5e14, kl = 50
+])
+def test_stiff_supports_move_the_switch(length, k1, k2, f_hz):
+    """With supports much stiffer than the span the wave basis fails far above kl = 0.05;
+    the criterion's κ terms keep those frequencies on the condensation."""
+    structure = _structure(length, wn.SupportParameters(k1, k2), 4)
+    omega = 2 * np.pi * np.array([f_hz])
+    ref = mp_fe_receptance(structure, omega)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", WaveConditioningWarning)
+        waves_only = structure.waves(omega)._open_loop[2]
+    assert _rel(waves_only, ref)[0] > 1e-8  # the waves alone are not good enough here
+    assert structure.waves(omega).method.tolist() == ["condensation"]
+    assert _rel(structure.receptance(omega), ref)[0] <= 1e-10
