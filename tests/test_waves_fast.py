@@ -161,11 +161,13 @@ def test_non_symplectic_matrix_falls_back_or_agrees():
     s = rng.standard_normal((50, 4, 4)) + 1j * rng.standard_normal((50, 4, 4))
     lam = np.array([0.5, 0.3j, 2.5, -4.0])
     t = s @ (lam[:, None] * np.linalg.inv(s))
-    fast = decompose(t, warn=False)
-    ref = decompose(t, warn=False, method="eig")
-    assert np.allclose(fast.eigenvalues, ref.eigenvalues, rtol=0, atol=1e-10)
-    assert np.allclose(fast.Y, ref.Y, rtol=1e-8, atol=1e-8)
-    assert np.allclose(np.sort_complex(fast.eigenvalues), np.sort_complex(lam), atol=1e-10)
+    fast_lam = eigen_split(t, "auto")[0]
+    ref_lam = eigen_split(t, "eig")[0]
+    assert np.allclose(np.sort_complex(fast_lam), np.sort_complex(ref_lam), rtol=0, atol=1e-10)
+    assert np.allclose(np.sort_complex(fast_lam), np.sort_complex(lam), atol=1e-10)
+    # and decompose refuses such a T: its eigenvalues are not reciprocal pairs (eq. 8)
+    with pytest.raises(ValueError, match="^T( is not symplectic|: the computed eigenvalues)"):
+        decompose(t, warn=False)
 
 
 def test_other_sizes_use_lapack_and_method_is_validated():

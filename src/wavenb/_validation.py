@@ -21,6 +21,7 @@ __all__ = [
     "check_finite_array",
     "as_frequencies",
     "check_nonnegative_int",
+    "check_real_array",
 ]
 
 
@@ -114,3 +115,20 @@ def check_nonnegative_int(name: str, value: Any) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
         raise ValueError(f"{name} must be a non-negative integer, got {value!r}")
     return int(value)
+
+
+def check_real_array(name: str, value: ArrayLike) -> NDArray[np.float64]:
+    """``value`` as a float array of finite real numbers.
+
+    Complex values are refused even with a zero imaginary part (so that nothing is silently
+    dropped), and so are booleans and strings.
+    """
+    arr = np.asarray(value)
+    if arr.dtype.kind == "c":
+        raise ValueError(f"{name} must be real, got a complex array")
+    if arr.dtype.kind not in "iuf":
+        raise ValueError(f"{name} must be real numbers, got {value!r}")
+    arr = arr.astype(float)
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite")
+    return arr

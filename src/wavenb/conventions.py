@@ -18,6 +18,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._validation import check_real_array
+
 __all__ = ["Q_TILDE", "Q_TILDE_INV", "real_jordan_matrix", "state_balance",
            "time_averaged_power"]
 
@@ -117,7 +119,7 @@ def time_averaged_power(omega: ArrayLike, state: ArrayLike, axis: int = -1) -> N
         raise ValueError(f"state must have an even length [q, f] along axis, got {n}")
     p = n // 2
     q, f = st[..., :p], st[..., p:]
-    om = np.asarray(omega, dtype=float)
+    om = check_real_array("omega", omega)
     res_ndim = st.ndim - 1
     if om.ndim > res_ndim:
         raise ValueError("omega has more dimensions than the result")

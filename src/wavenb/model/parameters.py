@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import check_nonnegative, check_positive
+from .._validation import check_nonnegative, check_positive, check_real_array
 
 __all__ = ["BeamParameters", "SupportParameters"]
 
@@ -50,7 +50,7 @@ class BeamParameters:
 
     def wavenumber(self, omega: ArrayLike) -> NDArray[np.float64]:
         """Continuous Euler–Bernoulli wavenumber ``k = (ω² ρA / EI)^{1/4}`` (undamped)."""
-        omega = np.asarray(omega, dtype=float)
+        omega = check_real_array("omega", omega)
         return np.sqrt(np.abs(omega)) * (self.rhoA / self.EI) ** 0.25
 
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import as_frequencies
+from .._validation import as_frequencies, check_finite_array
 from ..model.parameters import BeamParameters
 from ..waves import element_waves, transition
 
@@ -85,8 +85,8 @@ def force_boundary(Y_tilde: ArrayLike, input_matrix: ArrayLike) -> BoundaryScatt
     With ``B = I`` this is exactly eq. (18) (``u = f_n``).  A free end is ``B`` with no
     columns.
     """
-    blk = blocks(Y_tilde)
-    b_in = np.asarray(input_matrix, dtype=complex)
+    blk = blocks(check_finite_array("Y_tilde", Y_tilde))
+    b_in = check_finite_array("input_matrix", input_matrix).astype(complex)
     p = blk.N_b.shape[-1]
     if b_in.ndim != 2 or b_in.shape[0] != p:
         raise ValueError(f"input_matrix must have shape ({p}, m), got {b_in.shape}")

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import as_frequencies
+from .._validation import as_frequencies, check_finite_array
 from ..conventions import Q_TILDE, Q_TILDE_INV
 from ..model.element import transfer_matrix
 from ..model.parameters import BeamParameters
@@ -30,8 +30,12 @@ __all__ = [
 
 def support_in_waves(Y_tilde: ArrayLike, F: ArrayLike) -> NDArray[np.complex128]:
     """``R = Ỹ⁻¹ F Ỹ`` of eq. (32): ``[b̃⁺; ã⁺] = R [b̃⁻; ã⁻]`` across a support."""
-    y = np.asarray(Y_tilde, dtype=complex)
-    return np.linalg.solve(y, np.asarray(F, dtype=complex) @ y)
+    y = check_finite_array("Y_tilde", Y_tilde).astype(complex)
+    f = check_finite_array("F", F).astype(complex)
+    if y.ndim < 2 or y.shape[-1] != y.shape[-2] or f.shape[-2:] != y.shape[-2:]:
+        raise ValueError(f"Y_tilde and F must be square matrices of one size, got shapes "
+                         f"{y.shape} and {f.shape}")
+    return np.linalg.solve(y, f @ y)
 
 
 @dataclass(frozen=True)

@@ -45,7 +45,13 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import as_frequencies, check_instance, check_positive_int
+from .._validation import (
+    as_frequencies,
+    check_finite_array,
+    check_instance,
+    check_nonnegative_int,
+    check_positive_int,
+)
 from ..model.cells import CondensedCell
 from ..model.element import impedance, support_transfer_matrix
 from ..model.parameters import BeamParameters, SupportParameters
@@ -74,6 +80,15 @@ Compensator = Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
 The one compensator type of the package: :func:`wavenb.control.fractional_compensator`
 returns one, and every closed-loop function accepts one.
 """
+
+
+def _compensator_values(compensator: Compensator, omega: NDArray[np.float64]
+                        ) -> NDArray[np.complex128]:
+    """``P(jω)``, checked: a callable returning finite values of the shape of ``omega``."""
+    if not callable(compensator):
+        raise ValueError(f"compensator must be a function of s, got {compensator!r}")
+    p = check_finite_array("compensator(s)", compensator(1j * omega)).astype(complex)
+    return np.broadcast_to(p, omega.shape)
 
 
 KL_SWITCH = 0.05
@@ -383,7 +398,7 @@ class WaveModel:
         if compensator is None:
             scale = np.ones_like(h)
         else:
-            p = np.asarray(compensator(1j * self.omega), dtype=complex)
+            p = _compensator_values(compensator, self.omega)
             scale = 1.0 / (1.0 - h * p)  # u = f / (1 − H P)
         return b_open * scale[..., None], a_open * scale[..., None], h * scale
 
@@ -414,7 +429,7 @@ class WaveModel:
         """
         h = self._open_receptance
         if compensator is not None:
-            p = np.asarray(compensator(1j * self.omega), dtype=complex)
+            p = _compensator_values(compensator, self.omega)
             h = h / (1.0 - h * p)  # u = f / (1 − H P)
         return h.reshape(self._shape)
 
@@ -426,7 +441,10 @@ class WaveModel:
         stored reflections; memory ``O(nf · max(nodes))``.
         """
         n = self.structure.n_spans
-        nodes = list(range(n + 1)) if nodes is None else [int(k) for k in nodes]
+        nodes = (list(range(n + 1)) if nodes is None
+                 else [check_nonnegative_int("nodes", k) for k in np.ravel(nodes).tolist()])
+        if not nodes:
+            raise ValueError("nodes must not be empty")
         for k in nodes:
             if not 0 <= k <= n:
                 raise ValueError(f"node {k} is outside the structure (0 … {n})")
@@ -439,10 +457,10 @@ class WaveModel:
             q = _condensed_node_displacements(self._span_impedance(self.omega[low]),
                                               self.structure.support, n, nodes)
             if compensator is not None:
-                p = np.asarray(compensator(1j * self.omega[low]), dtype=complex)
+                p = _compensator_values(compensator, self.omega[low])
                 q = q / (1.0 - self._open_receptance[low] * p)[..., None, None]
             out[low] = q
-            return out
+            return out.reshape(self._shape + out.shape[-2:])
         blk = blocks(self._y_tilde)
         e_t = self.decomposition.E_tilde
         reflections, transmissions = self.reflections(keep=True)
@@ -461,7 +479,7 @@ class WaveModel:
             if node < n - 1:
                 b = (e_t @ b[..., None])[..., 0]  # to the left side of node+1
                 b = (transmissions[node] @ b[..., None])[..., 0]  # across support node+1
-        return out
+        return out.reshape(self._shape + out.shape[-2:])
 
 
 @dataclass(frozen=True)

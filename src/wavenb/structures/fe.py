@@ -24,7 +24,7 @@ from .._validation import as_frequencies, check_nonnegative_int
 from ..model.assembly import assemble_chain
 from ..model.element import impedance, mass_matrix, stiffness_matrix
 from ..model.parameters import BeamParameters, SupportParameters
-from .chain import Compensator
+from .chain import Compensator, _compensator_values
 
 __all__ = ["Meshed", "fe_dynamic_stiffness", "fe_receptance", "natural_frequencies",
            "FEMatrices", "fe_matrices"]
@@ -79,7 +79,7 @@ def fe_receptance(structure: Meshed, omega: ArrayLike, compensator: Compensator 
         return np.zeros(omega.shape, dtype=complex)
     kglob = fe_dynamic_stiffness(structure, omega)
     if compensator is not None and sensor_node < n:
-        kglob[..., 0, 2 * m * sensor_node] -= np.asarray(compensator(1j * omega), dtype=complex)
+        kglob[..., 0, 2 * m * sensor_node] -= _compensator_values(compensator, omega)
     rhs = np.zeros(omega.shape + (kglob.shape[-1], 1), dtype=complex)
     rhs[..., 0, 0] = 1.0
     return np.linalg.solve(kglob, rhs)[..., 2 * m * node, 0]

@@ -23,7 +23,7 @@ from itertools import permutations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import as_frequencies
+from .._validation import as_frequencies, check_finite_array
 from ..conventions import real_jordan_matrix, state_balance, time_averaged_power
 from ..model.cells import CondensedCell
 from ..model.element import _transfer_matrix
@@ -34,6 +34,8 @@ __all__ = [
     "UNIT_TOLERANCE",
     "CONDITION_WARNING",
     "POWER_TOLERANCE",
+    "PAIR_TOLERANCE",
+    "SYMPLECTIC_TOLERANCE",
     "WaveConditioningWarning",
     "WavePairs",
     "WaveDecomposition",
@@ -62,6 +64,41 @@ edge).
 POWER_TOLERANCE = 1e-6
 """Normalised power flow ``|P| / (½ ω Σ|f_i||q_i|)`` below which the sign of an undamped
 wave's power flow is treated as undetermined (coalescing pair at a stop-band edge)."""
+
+PAIR_TOLERANCE = 1e-3
+"""Largest ``|λ_i λ_{i+p} − 1|`` accepted for a computed reciprocal pair (eq. 8).
+
+Measured: at most ``1e-8`` for the element and ``3e-5`` for condensed cells of up to 20
+elements (1e-8 Hz … 1e4 Hz, spans 1e-4 m … 1e3 m); a pair beyond it means the split failed
+or ``T`` is not a transfer matrix, and :func:`decompose` raises.
+"""
+
+SYMPLECTIC_TOLERANCE = 0.1
+"""Largest componentwise ``|TᵀJT − J| / (|T|ᵀ|J||T|)`` accepted, ``J = [[0, I], [−I, 0]]``.
+
+A ratio scaled entry by entry, so that it does not depend on the units of ``q`` and ``f``.
+Element transfer matrices reach ``1e-15``; those of condensed cells, formed through the
+inverse of the coupling block of the impedance, reach ``3e-2`` (measured); a matrix that is
+not symplectic (a random one, or ``2T``) gives ratios of order 1.
+"""
+
+
+def _check_symplectic(T: NDArray[np.complex128]) -> None:
+    """Raise unless ``TᵀJT = J`` within :data:`SYMPLECTIC_TOLERANCE` (scaled entry by entry)."""
+    p = T.shape[-1] // 2
+    J = np.block([[np.zeros((p, p)), np.eye(p)], [-np.eye(p), np.zeros((p, p))]])
+    Tt = np.swapaxes(T, -1, -2)
+    residual = np.abs(Tt @ J @ T - J)
+    bound = np.swapaxes(np.abs(T), -1, -2) @ np.abs(J) @ np.abs(T)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(bound > 0, residual / bound, np.where(residual > 0, np.inf, 0.0))
+    worst = np.max(ratio, axis=(-2, -1))
+    if np.any(worst > SYMPLECTIC_TOLERANCE):
+        bad = np.flatnonzero(np.ravel(worst > SYMPLECTIC_TOLERANCE))
+        raise ValueError(
+            f"T is not symplectic (TᵀJT ≠ J: scaled residual {np.ravel(worst)[bad[0]]:.3g} > "
+            f"{SYMPLECTIC_TOLERANCE:g}) at {bad.size} of {worst.size} matrices (first index "
+            f"{bad[0]}); a transfer matrix of a reciprocal cell is symplectic (eq. 8)")
 
 
 class WaveConditioningWarning(RuntimeWarning):
@@ -203,7 +240,14 @@ def real_jordan_propagation(right_eigenvalues: ArrayLike) -> NDArray[np.complex1
 def _balance(T: NDArray, scale: ArrayLike | None) -> NDArray:
     if scale is None:
         return np.ones(T.shape[:-1])
-    return np.broadcast_to(np.asarray(scale, dtype=float), T.shape[:-1])
+    scale = check_finite_array("scale", scale)
+    if scale.dtype.kind == "c" or np.any(scale <= 0):
+        raise ValueError("scale must be positive real numbers")
+    try:
+        return np.broadcast_to(scale.astype(float), T.shape[:-1])
+    except ValueError:
+        raise ValueError(f"scale must broadcast to {T.shape[:-1]}, got shape {scale.shape}"
+                         ) from None
 
 
 def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | None = None,
@@ -241,9 +285,12 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     if T.ndim < 2 or T.shape[-1] != T.shape[-2] or T.shape[-1] % 2:
         raise ValueError(f"T must have shape (..., 2p, 2p), got {T.shape}")
     if not np.all(np.isfinite(T)):
-        raise ValueError("T must be finite")
+        raise ValueError("T must be finite (no NaN or inf entries)")
     if method not in ("auto", "eig"):
         raise ValueError(f"method must be 'auto' or 'eig', got {method!r}")
+    if omega is not None:
+        omega = as_frequencies(omega)
+    _check_symplectic(T)
     p = T.shape[-1] // 2
     d = _balance(T, scale)
     t_bal = T * d[..., None, :] / d[..., :, None]
@@ -274,8 +321,9 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     n_left = (~right & decided).sum(axis=-1)
     if np.any(n_right > p) or np.any(n_left > p):
         bad = np.flatnonzero(((n_right > p) | (n_left > p)).ravel())
-        raise ValueError(f"could not split the waves into {p} right- and {p} left-going ones "
-                         f"at {bad.size} frequencies (first index {bad[0]})")
+        raise ValueError(f"T: could not split the waves into {p} right- and {p} left-going "
+                         f"ones at {bad.size} frequencies (first index {bad[0]}"
+                         + _where_hz(omega, bad[0]) + ")")
     undecided = ~decided
     if np.any(undecided):
         # Coalescing undamped pair (stop-band edge): no direction can be read off; take the
@@ -295,6 +343,15 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     lam_l = np.take_along_axis(lam, left_idx, axis=-1)
     mismatch = np.abs(lam_r[..., :, None] * lam_l[..., None, :] - 1.0)
     partner = _assign(mismatch)
+    pair_error = np.take_along_axis(mismatch, partner[..., :, None], axis=-1)[..., 0]
+    pair_error = np.max(pair_error, axis=-1)
+    if np.any(~(pair_error <= PAIR_TOLERANCE)):
+        bad = np.flatnonzero(np.ravel(~(pair_error <= PAIR_TOLERANCE)))
+        raise ValueError(
+            f"T: the computed eigenvalues are not reciprocal pairs (|λ·λ' − 1| = "
+            f"{np.ravel(pair_error)[bad[0]]:.3g} > {PAIR_TOLERANCE:g}) at {bad.size} "
+            f"frequencies (first index {bad[0]}" + _where_hz(omega, bad[0])
+            + "); the wave split cannot be trusted there")
     order_left = np.take_along_axis(left_idx, partner, axis=-1)
     order = np.concatenate([order_right, order_left], axis=-1)
 
@@ -319,6 +376,14 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
             msg += f"indices {where[:5].tolist()}"
         warnings.warn(msg, WaveConditioningWarning, stacklevel=2)
     return result
+
+
+def _where_hz(omega: NDArray | None, index: int) -> str:
+    """``", f = … Hz"`` for the flat ``index`` of ``omega``, or nothing without ``omega``."""
+    if omega is None:
+        return ""
+    flat = np.ravel(omega)
+    return f", f = {flat[index] / (2 * np.pi):.6g} Hz" if index < flat.size else ""
 
 
 def _assign(mismatch: NDArray) -> NDArray:

@@ -9,6 +9,8 @@ continuous Euler–Bernoulli beam uses only its wavenumber ``k = (ω² ρA/EI)^{
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -115,6 +117,23 @@ def stop_bands(beam: BeamParameters, f_max: float = 1e4, f_min: float = 1e-2
     return [(float(lo), float(hi)) for lo, hi, prop in bands if not prop]
 
 
+@functools.lru_cache(maxsize=1)
+def _first_edge_mu() -> float:
+    """``μ = ω² ρA l⁴/EI`` at the first stop-band edge, the same for every Hermite element."""
+    from scipy.optimize import brentq
+
+    mu = np.geomspace(1e-2, 1e6, 600)
+    t_hat = dimensionless_transfer_matrix(mu.astype(complex))
+    roots = []
+    for sign in (1.0, -1.0):
+        d = np.real(np.linalg.det(t_hat - sign * np.eye(4)))
+        i = np.flatnonzero(np.sign(d[1:]) * np.sign(d[:-1]) < 0)
+        if i.size:
+            roots.append(brentq(_edge_function, mu[i[0]], mu[i[0] + 1], args=(sign,),
+                                xtol=1e-13 * mu[i[0]], rtol=4 * np.finfo(float).eps))
+    return float(min(roots))
+
+
 def fe_wavenumbers(omega: ArrayLike, beam: BeamParameters
                    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Wavenumbers (1/m) of the undamped element's propagating and evanescent waves.
@@ -129,12 +148,16 @@ def fe_wavenumbers(omega: ArrayLike, beam: BeamParameters
         For frequencies at or above the first stop-band edge, or ``ω ≤ 0``.
     """
     omega = as_frequencies(omega)
-    c_large, c_small = pair_cosines(
-        dimensionless_transfer_matrix(_undamped_mu(omega, beam).astype(complex)))
+    mu = _undamped_mu(omega, beam)
+    c_large, c_small = pair_cosines(dimensionless_transfer_matrix(mu.astype(complex)))
     c_small, c_large = c_small.real, c_large.real
-    if np.any(c_small <= -1.0) or np.any(c_small > 1.0) or np.any(c_large < 1.0):
-        raise ValueError("fe_wavenumbers is defined in the first pass band only "
-                         "(below the first stop-band edge)")
+    # The pair cosines alone cannot tell the first pass band from a later one (there they
+    # give aliased wavenumbers), so the first edge is checked on μ itself.
+    if (np.any(mu >= _first_edge_mu()) or np.any(c_small <= -1.0) or np.any(c_small > 1.0)
+            or np.any(c_large < 1.0)):
+        f_edge = float(_omega_of_mu(_first_edge_mu(), beam)) / (2 * np.pi)
+        raise ValueError("omega: fe_wavenumbers is defined in the first pass band only, "
+                         f"below the first stop-band edge at {f_edge:.6g} Hz")
     return np.arccos(c_small) / beam.length, np.arccosh(c_large) / beam.length
 
 
