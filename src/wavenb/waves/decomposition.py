@@ -73,13 +73,15 @@ elements (1e-8 Hz … 1e4 Hz, spans 1e-4 m … 1e3 m); a pair beyond it means th
 or ``T`` is not a transfer matrix, and :func:`decompose` raises.
 """
 
-SYMPLECTIC_TOLERANCE = 0.1
+SYMPLECTIC_TOLERANCE = 1e-6
 """Largest componentwise ``|TᵀJT − J| / (|T|ᵀ|J||T|)`` accepted, ``J = [[0, I], [−I, 0]]``.
 
 A ratio scaled entry by entry, so that it does not depend on the units of ``q`` and ``f``.
-Element transfer matrices reach ``1e-15``; those of condensed cells, formed through the
-inverse of the coupling block of the impedance, reach ``3e-2`` (measured); a matrix that is
-not symplectic (a random one, or ``2T``) gives ratios of order 1.
+Measured: the element's transfer matrix (eqs. 3–4) stays below ``1e-15`` from 1e-8 Hz to
+1e5 Hz for spans of 1e-4 m … 1e3 m; a condensed cell's, formed through the inverse of the
+coupling block of its impedance, stays below ``1e-9`` for ``kl ≥ 0.05`` but reaches ``0.4``
+as ``kl → 0``, where its rounding errors are no longer symplectic and its split cannot be
+trusted; ``2T`` gives about 0.6, one entry of ``T`` changed by half about ``4e-4``.
 """
 
 
