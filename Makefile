@@ -1,7 +1,9 @@
 # wavenb — build, workbook and test entry points (GNU make).
 #
 #   make .venv       create .venv from environment.txt (full lock) and install wavenb editable
-#   make workbook    execute notebooks/NN_*.ipynb in order, in place (they write data/ and figures/)
+#   make workbook    execute every notebook (in parallel where the data files allow), in place;
+#                    they write data/ and figures/
+#   make deps        regenerate notebooks/deps.mk (which notebook waits for which)
 #   make test        unit tests, then nbval on the notebooks (stored outputs are compared)
 #   make generate    print the closed-form element from the sympy derivation (src/wavenb/model/_generated.py)
 #   make bench       run benchmarks/bench_frf.py
@@ -21,7 +23,7 @@ PY    := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 BOOTSTRAP_PYTHON ?= $(shell command -v python3.11 2>/dev/null || command -v python3)
 
-NOTEBOOKS = $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
+NOTEBOOKS = $(sort $(wildcard notebooks/[0-9][0-9]*_*.ipynb))
 
 # Deterministic, headless, and the venv's own Jupyter kernel for every recipe.
 export PYTHONHASHSEED := 0
@@ -32,14 +34,6 @@ export MKL_NUM_THREADS := 1
 export JUPYTER_PLATFORM_DIRS := 1
 export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
 export JUPYTER_PREFER_ENV_PATH := 1
-
-# CoalesceStreams runs after execution: how a kernel splits printed text into stream messages
-# depends on timing, and merging them keeps the stored notebook identical from run to run.
-NBCONVERT_FLAGS := --to notebook --execute --inplace \
-	--ExecutePreprocessor.kernel_name=python3 \
-	--ExecutePreprocessor.timeout=1200 \
-	--ExecutePreprocessor.record_timing=False \
-	--NotebookExporter.preprocessors="['nbconvert.preprocessors.CoalesceStreamsPreprocessor']"
 
 NBVAL_FLAGS := --nbval --nbval-current-env \
 	--nbval-sanitize-with notebooks/sanitize.cfg -p no:cacheprovider
@@ -57,13 +51,29 @@ $(STAMP): environment.txt pyproject.toml
 	$(PY) -m ipykernel install --sys-prefix --name python3
 	touch $@
 
+# make workbook: every notebook, each as a phony target nb-<stem>, run JOBS at a time.  A
+# notebook waits for the notebooks that write the data files it reads; notebooks/deps.mk says
+# which, generated from wavenb.paper.datafiles (make deps; a test keeps it current).  Each
+# notebook is executed in memory and written back atomically (tools/execute_notebook.py), so
+# a failure or Ctrl-C leaves it unchanged; make stops at the first failure, and exits non-zero
+# on Ctrl-C.
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+NB_TARGETS = $(addprefix nb-,$(basename $(notdir $(NOTEBOOKS))))
+
 workbook: $(STAMP)
-	@nbs="$(NOTEBOOKS)"; \
-	if [ -z "$$nbs" ]; then echo "workbook: no notebooks/NN_*.ipynb yet, nothing to execute"; exit 0; fi; \
-	for nb in $$nbs; do \
-		echo "workbook: executing $$nb"; \
-		$(PY) -m jupyter nbconvert $(NBCONVERT_FLAGS) "$$nb"; \
-	done
+	@if [ -z "$(NOTEBOOKS)" ]; then echo "workbook: no notebooks/NN_*.ipynb yet, nothing to execute"; exit 0; fi
+	@start=$$(date +%s); \
+	$(MAKE) --no-print-directory --output-sync=target -j$(JOBS) $(NB_TARGETS); \
+	echo "workbook: $(words $(NOTEBOOKS)) notebooks in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
+
+.PHONY: $(NB_TARGETS) deps
+$(NB_TARGETS): nb-%: notebooks/%.ipynb
+	@$(PY) tools/execute_notebook.py $<
+
+-include notebooks/deps.mk
+
+deps: $(STAMP)
+	$(PY) -m wavenb.paper.datafiles --make > notebooks/deps.mk
 
 test: $(STAMP)
 	$(PY) -m pytest -p no:cacheprovider tests
@@ -78,7 +88,7 @@ test: $(STAMP)
 
 # One notebook at a time while developing: make nb NB=notebooks/05_x.ipynb ; make nbval NB=...
 nb: $(STAMP)
-	$(PY) -m jupyter nbconvert $(NBCONVERT_FLAGS) "$(NB)"
+	$(PY) tools/execute_notebook.py "$(NB)"
 
 nbval: $(STAMP)
 	$(PY) -m pytest $(NBVAL_FLAGS) "$(NB)"

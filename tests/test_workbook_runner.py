@@ -1,0 +1,102 @@
+"""``make workbook``'s runner writes notebooks atomically, and Ctrl-C stops it cleanly.
+
+Each case executes a tiny notebook with ``tools/execute_notebook.py`` in a subprocess: a
+failing cell and an interrupt must leave the notebook byte-for-byte unchanged, with no
+temporary file beside it, and a non-zero exit.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from wavenb.paper.datafiles import deps_makefile, notebook_order
+from wavenb.paper.paths import repo_root
+
+ROOT = repo_root()
+RUNNER = ROOT / "tools" / "execute_notebook.py"
+
+
+def _notebook(tmp_path: Path, source: str) -> Path:
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell("x = 6 * 7\nprint(x)"), nbformat.v4.new_code_cell(source)]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
+                                 "language": "python"}
+    path = tmp_path / "case.ipynb"
+    nbformat.write(nb, path)
+    return path
+
+
+def _run(path: Path, **kwargs) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, str(RUNNER), str(path)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True, **kwargs)
+
+
+def test_success_writes_outputs(tmp_path):
+    path = _notebook(tmp_path, "print('done')")
+    proc = _run(path)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 0, err
+    assert "executed in" in out
+    nb = nbformat.read(path, as_version=4)
+    assert nb.cells[0].outputs[0]["text"] == "42\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.ipynb"]
+
+
+def test_failing_cell_leaves_the_notebook_unchanged(tmp_path):
+    path = _notebook(tmp_path, "1 / 0")
+    before = path.read_bytes()
+    proc = _run(path)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 1
+    assert "a cell failed; the notebook is unchanged" in err
+    assert path.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.ipynb"]
+
+
+def test_ctrl_c_stops_with_non_zero_exit_and_changes_nothing(tmp_path):
+    path = _notebook(tmp_path, "import time\ntime.sleep(60)")
+    before = path.read_bytes()
+    proc = _run(path)
+    # Give the kernel time to start and reach the sleeping cell, then interrupt the whole
+    # process group, as a terminal's Ctrl-C would.
+    time.sleep(6.0)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode != 0
+    assert "the notebook is unchanged" in err
+    assert path.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.ipynb"]
+
+
+def test_runner_refuses_a_missing_notebook(tmp_path):
+    proc = _run(tmp_path / "absent.ipynb")
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 2
+    assert "no such notebook" in err
+
+
+def test_deps_makefile_is_current():
+    stored = (ROOT / "notebooks" / "deps.mk").read_text(encoding="utf-8")
+    assert stored == deps_makefile(), "notebooks/deps.mk is stale: run 'make deps'"
+
+
+def test_every_dependency_is_a_notebook():
+    stems = {p.stem for p in (ROOT / "notebooks").glob("[0-9][0-9]*_*.ipynb")}
+    for nb, deps in notebook_order().items():
+        assert nb in stems, f"{nb} is in the data-file registry but is not a notebook"
+        assert set(deps) <= stems, f"{nb} depends on {set(deps) - stems}, not notebooks"
+
+
+@pytest.mark.parametrize("line", deps_makefile().splitlines()[3:])
+def test_deps_lines_have_the_make_shape(line):
+    target, _, prereqs = line.partition(": ")
+    assert target.startswith("nb-") and prereqs
+    assert all(p.startswith("nb-") for p in prereqs.split())

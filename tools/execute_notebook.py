@@ -1,0 +1,68 @@
+"""Execute one notebook and replace it atomically: ``python tools/execute_notebook.py NB.ipynb``.
+
+The notebook is executed in memory (a fresh ``python3`` kernel started in the notebook's
+folder), its printed streams are coalesced so that the stored text does not depend on how a
+kernel split it into messages, and only then is the result written: to a temporary file beside
+the notebook, flushed to disk and renamed over it (:func:`wavenb.io.atomic_write_text`).  So a
+failed cell, a full disk or Ctrl-C leaves the notebook exactly as it was, never half-written.
+
+Exit status: 0 on success; 1 if a cell fails or the file cannot be written (one line on
+stderr saying which); 130 on Ctrl-C.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+USAGE = "usage: python tools/execute_notebook.py NOTEBOOK.ipynb"
+
+
+def execute(path: Path, timeout: int = 1200) -> float:
+    """Execute ``path`` and write it back atomically; return the wall time in seconds."""
+    import nbformat
+    from nbconvert.preprocessors import CoalesceStreamsPreprocessor, ExecutePreprocessor
+
+    from wavenb.io import atomic_write_text
+
+    start = time.perf_counter()
+    nb = nbformat.read(path, as_version=4)
+    ExecutePreprocessor(timeout=timeout, kernel_name="python3", record_timing=False).preprocess(
+        nb, {"metadata": {"path": str(path.parent)}})
+    CoalesceStreamsPreprocessor().preprocess(nb, {})
+    # The same bytes as 'jupyter nbconvert --to notebook': nbformat's JSON and a final newline.
+    atomic_write_text(path, nbformat.writes(nb) + "\n")
+    return time.perf_counter() - start
+
+
+def main(argv: list[str]) -> int:
+    if len(argv) != 1 or not argv[0].endswith(".ipynb"):
+        print(USAGE, file=sys.stderr)
+        return 2
+    path = Path(argv[0])
+    if not path.is_file():
+        print(f"execute_notebook: {path}: no such notebook", file=sys.stderr)
+        return 2
+    try:
+        seconds = execute(path)
+    except KeyboardInterrupt:
+        print(f"execute_notebook: {path}: interrupted; the notebook is unchanged", file=sys.stderr)
+        return 130
+    except Exception as exc:  # a failing cell or a failed write: say which, keep the file
+        from nbclient.exceptions import CellExecutionError
+
+        if isinstance(exc, CellExecutionError):
+            print(str(exc), file=sys.stderr)
+            print(f"execute_notebook: {path}: a cell failed; the notebook is unchanged",
+                  file=sys.stderr)
+        else:
+            print(f"execute_notebook: {path}: {type(exc).__name__}: {exc}; "
+                  "the notebook is unchanged", file=sys.stderr)
+        return 1
+    print(f"workbook: {path} executed in {seconds:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
