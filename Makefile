@@ -4,7 +4,8 @@
 #   make workbook    execute every notebook (in parallel where the data files allow), in place;
 #                    they write data/ and figures/
 #   make deps        regenerate notebooks/deps.mk (which notebook waits for which)
-#   make test        unit tests, then nbval on the notebooks (stored outputs are compared)
+#   make test        unit tests, doctests and nbval on the notebooks (stored outputs compared),
+#                    in parallel over JOBS processes
 #   make generate    print the closed-form element from the sympy derivation (src/wavenb/model/_generated.py)
 #   make bench       run benchmarks/bench_frf.py
 #   make lint        ruff on src, tests, benchmarks
@@ -22,6 +23,8 @@ VENV  := .venv
 PY    := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 BOOTSTRAP_PYTHON ?= $(shell command -v python3.11 2>/dev/null || command -v python3)
+# Parallel jobs for make workbook and make test (one per core by default).
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
 NOTEBOOKS = $(sort $(wildcard notebooks/[0-9][0-9]*_*.ipynb))
 
@@ -57,7 +60,6 @@ $(STAMP): environment.txt pyproject.toml
 # notebook is executed in memory and written back atomically (tools/execute_notebook.py), so
 # a failure or Ctrl-C leaves it unchanged; make stops at the first failure, and exits non-zero
 # on Ctrl-C.
-JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 NB_TARGETS = $(addprefix nb-,$(basename $(notdir $(NOTEBOOKS))))
 
 workbook: $(STAMP)
@@ -75,16 +77,14 @@ $(NB_TARGETS): nb-%: notebooks/%.ipynb
 deps: $(STAMP)
 	$(PY) -m wavenb.paper.datafiles --make > notebooks/deps.mk
 
+# make test: the unit tests, the doctests of the package and strict nbval on every notebook,
+# in one pytest run spread over JOBS worker processes.  --dist loadscope keeps the cells of a
+# notebook together and in order on one worker (nbval runs them in one kernel).
 test: $(STAMP)
-	$(PY) -m pytest -p no:cacheprovider tests
-	$(PY) -m pytest -p no:cacheprovider --doctest-modules src/wavenb
-	@# nbval: pytest's exit 5 (nothing collected) is only acceptable while there is no notebook
-	@# at all, and then pytest is not run, so that its last line is not "no tests ran".
-	@if [ -z "$(wildcard notebooks/*.ipynb)" ]; then \
-		echo "test: no notebooks yet, nbval step skipped"; \
-	else \
-		$(PY) -m pytest $(NBVAL_FLAGS) notebooks/; \
-	fi
+	@start=$$(date +%s); \
+	$(PY) -m pytest -p no:cacheprovider -n $(JOBS) --dist loadscope \
+		tests --doctest-modules src/wavenb $(NBVAL_FLAGS) $(NOTEBOOKS); \
+	echo "test: passed in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
 
 # One notebook at a time while developing: make nb NB=notebooks/05_x.ipynb ; make nbval NB=...
 nb: $(STAMP)
