@@ -294,7 +294,7 @@ class _Point:
     x: float
     y: float
 
-    def shifted(self, dx: float) -> "_Point":
+    def shifted(self, dx: float) -> _Point:
         """Shift the point."""
         return _Point(self.x + dx, self.y)
 

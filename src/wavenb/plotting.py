@@ -19,7 +19,8 @@ from matplotlib.figure import Figure
 
 from .io import atomic_write_bytes
 
-__all__ = ["DPI", "FIGURE_FORMATS", "STYLE", "save_figure", "show_figure", "use_style"]
+__all__ = ["DPI", "FIGURE_FORMATS", "STYLE", "figure_digest", "save_figure", "show_figure",
+           "use_style"]
 
 #: Resolution of saved raster figures (and of the on-screen figure).
 DPI = 150
@@ -118,6 +119,96 @@ def save_figure(
     return written
 
 
+def figure_digest(fig: Figure, digits: int = 6) -> str:
+    """A short hash of what ``fig`` plots: its data, rounded, and its texts.
+
+    Lines, collections (markers, shaded areas), images, axis limits and scales, titles,
+    axis labels, legend entries and annotations are read from every axes and hashed
+    together, with each number rounded to ``digits`` significant digits.  Two figures that
+    plot the same numbers with the same words give the same digest, whatever the renderer;
+    a changed curve, limit or label changes it.  Printed beside a figure in a notebook, it
+    lets nbval, which does not compare images, notice a changed plot.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to read.
+    digits : int, optional
+        Significant digits kept of every number before hashing.
+
+    Returns
+    -------
+    str
+        Twelve hexadecimal digits.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> def line(y):
+    ...     fig = Figure()
+    ...     fig.subplots().plot([0.0, 1.0], y)
+    ...     return figure_digest(fig)
+    >>> line([0.0, 1.0]) == line([0.0, 1.0 + 1e-12]), line([0.0, 1.0]) == line([0.0, 1.001])
+    (True, False)
+    """
+    import hashlib
+
+    import numpy as np
+
+    if not isinstance(digits, int) or isinstance(digits, bool) or digits < 1:
+        raise ValueError(f"digits must be a positive integer, got {digits!r}")
+    h = hashlib.sha256()
+
+    def numbers(values: Any) -> None:
+        arr = np.ma.filled(np.ma.asarray(values, dtype=float), np.nan).ravel()
+        h.update(",".join(f"{v:.{digits - 1}e}" for v in arr.tolist()).encode())
+        h.update(b";")
+
+    def words(*texts: str) -> None:
+        h.update("|".join(texts).encode("utf-8"))
+        h.update(b";")
+
+    words(fig._suptitle.get_text() if fig._suptitle is not None else "")
+    for ax in fig.axes:
+        words(ax.get_title(), ax.get_xlabel(), ax.get_ylabel(), ax.get_xscale(), ax.get_yscale())
+        numbers(ax.get_xlim())
+        numbers(ax.get_ylim())
+        for ln in ax.get_lines():
+            numbers(ln.get_xydata())
+            words(ln.get_label(), str(ln.get_linestyle()), str(ln.get_marker()))
+        for coll in ax.collections:
+            numbers(coll.get_offsets())
+            for path in coll.get_paths():
+                numbers(path.vertices)
+        for img in ax.get_images():
+            numbers(img.get_array())
+        for patch in ax.patches:
+            numbers(patch.get_path().vertices)
+            numbers(patch.get_patch_transform().get_matrix())
+        for text in ax.texts:
+            words(text.get_text())
+        legend = ax.get_legend()
+        if legend is not None:
+            words(*(t.get_text() for t in legend.get_texts()))
+    return h.hexdigest()[:12]
+
+
+class _ShownFigure:
+    """The saved PNG, with alt text and a plain-text line naming the file and its digest."""
+
+    def __init__(self, png: bytes, alt: str, text: str) -> None:
+        self.png, self.alt, self.text = png, alt, text
+
+    def __repr__(self) -> str:
+        return self.text
+
+    def _repr_mimebundle_(self, include: Any = None, exclude: Any = None) -> tuple[dict, dict]:
+        import base64
+
+        data = {"image/png": base64.b64encode(self.png).decode("ascii"), "text/plain": self.text}
+        return data, {"image/png": {"alt": self.alt}}
+
+
 def show_figure(
     fig: Figure,
     stem: str,
@@ -125,14 +216,17 @@ def show_figure(
     alt: str,
     directory: str | os.PathLike[str] | None = None,
     dpi: float = DPI,
+    digest: bool = True,
 ) -> list[Path]:
     """Save ``fig`` with :func:`save_figure` and display the saved PNG once, with alt text.
 
     This is how a notebook publishes a figure: the image shown in the notebook is the very
     PNG written to ``figures/``, byte for byte, and it carries ``alt`` as its text
     alternative (stored in the output's ``image/png`` metadata, which the HTML export turns
-    into the ``alt`` attribute).  The figure is then closed, so the inline backend does not
-    show it a second time.
+    into the ``alt`` attribute).  Its plain-text form names the file and the
+    :func:`figure_digest` of what it plots, so that nbval, which compares text but not
+    images, fails when the plotted data change.  The figure is then closed, so the inline
+    backend does not show it a second time.
 
     Parameters
     ----------
@@ -147,6 +241,10 @@ def show_figure(
         Target folder, as for :func:`save_figure`.
     dpi : float, optional
         Resolution of the PNG.
+    digest : bool, optional
+        Print the data digest (default).  Pass ``False`` only for a figure whose data are
+        round-off noise, which differs in the last bits between machines; the text then says
+        so.
 
     Returns
     -------
@@ -166,16 +264,18 @@ def show_figure(
     >>> _ = fig.subplots().plot([0, 1], [0, 1])
     >>> with tempfile.TemporaryDirectory() as tmp:
     ...     paths = show_figure(fig, "line", alt="A straight line.", directory=tmp)
-    ...     print([p.name for p in paths])  # doctest: +ELLIPSIS
-    <IPython.core.display.Image object>
+    ...     print([p.name for p in paths])
+    figure line.png, data digest 8f15c6e66565
     ['line.png', 'line.pdf']
     """
     if not isinstance(alt, str) or not alt.strip():
         raise ValueError("alt must be a non-empty sentence describing the figure")
+    text = (f"figure {stem}.png, data digest {figure_digest(fig)}" if digest
+            else f"figure {stem}.png (round-off data, no digest)")
     written = save_figure(fig, stem, directory, dpi=dpi)
-    from IPython.display import Image, display
+    from IPython.display import display
 
-    display(Image(data=written[0].read_bytes(), format="png", alt=alt.strip()))
+    display(_ShownFigure(written[0].read_bytes(), alt.strip(), text))
     import matplotlib.pyplot as plt
 
     plt.close(fig)
