@@ -61,6 +61,24 @@ def transfer_from_impedance(Z: ArrayLike) -> NDArray[np.complex128]:
     Returns
     -------
     ndarray, shape (..., 4, 4)
+        Complex transfer matrices (eq. 4), state ordering ``[y, θ, V, M]``.
+
+    Raises
+    ------
+    ValueError
+        If ``Z`` does not have shape ``(..., 4, 4)``.
+
+    Examples
+    --------
+    From the element impedance it gives the element transfer matrix:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> T = wn.transfer_from_impedance(wn.impedance(omega, beam))
+    >>> bool(np.allclose(T, wn.transfer_matrix(omega, beam), rtol=1e-10, atol=0))
+    True
     """
     z = np.asarray(Z, dtype=complex)
     if z.ndim < 2 or z.shape[-2:] != (4, 4):
@@ -81,8 +99,41 @@ def chain_impedance(omega: ArrayLike, span: BeamParameters, elements: int
                     ) -> NDArray[np.complex128]:
     """Assembled impedance of ``elements`` equal elements spanning ``span.length``.
 
-    Dofs ``[y_0, θ_0, y_1, θ_1, …, y_m, θ_m]``; shape ``(..., 2m + 2, 2m + 2)``.  Every
-    element is eq. (2) with length ``span.length / elements``.
+    Every element is eq. (2) with length ``span.length / elements``; the element matrices
+    are added over the shared nodes, with no boundary condition applied.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies in rad/s, any shape, ``ω ≥ 0``.
+    span : BeamParameters
+        Material and length of the whole span; ``span.length`` is divided among the elements.
+    elements : int
+        Number of elements ``m ≥ 1``.
+
+    Returns
+    -------
+    ndarray, shape (*omega.shape, 2m + 2, 2m + 2)
+        Complex symmetric impedance on the dofs ``[y_0, θ_0, y_1, θ_1, …, y_m, θ_m]``.
+
+    Raises
+    ------
+    ValueError
+        If ``elements`` is not a positive integer or ``omega`` is invalid.
+
+    Examples
+    --------
+    A rigid translation of the free chain at ``ω = 0`` costs no force:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> span = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
+    >>> Z = wn.chain_impedance(2 * np.pi * np.array([0.0, 50.0]), span, 3)
+    >>> Z.shape
+    (2, 8, 8)
+    >>> translation = np.tile([1.0, 0.0], 4)
+    >>> bool(np.allclose(Z[0] @ translation, 0, atol=1e-6 * np.abs(Z[0]).max()))
+    True
     """
     m = _check_elements(elements)
     omega = as_frequencies(omega, allow_zero=True)
@@ -94,9 +145,39 @@ def condensed_impedance(omega: ArrayLike, span: BeamParameters, elements: int
     """Cell impedance of a span of ``elements`` elements by dynamic condensation.
 
     ``Z_cell = Z_bb − Z_bi Z_ii⁻¹ Z_ib`` (interior nodes force free), batched over the
-    frequency axes; shape ``(..., 4, 4)`` with dofs ``[y_0, θ_0, y_m, θ_m]``, i.e. eq. (1)
-    for the whole span.  Singular only at the natural frequencies of the span with both
-    ends clamped (the poles of a dynamic stiffness).
+    frequency axes: eq. (1) for the whole span.  Singular only at the natural frequencies of
+    the span with both ends clamped (the poles of a dynamic stiffness).
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies in rad/s, any shape, ``ω ≥ 0``.
+    span : BeamParameters
+        Material and length of the whole span.
+    elements : int
+        Number of elements ``m ≥ 1``; ``m = 1`` returns the element impedance of eq. (2).
+
+    Returns
+    -------
+    ndarray, shape (*omega.shape, 4, 4)
+        Complex symmetric cell impedance on the dofs ``[y_0, θ_0, y_m, θ_m]``.
+
+    Raises
+    ------
+    ValueError
+        If ``elements`` is not a positive integer or ``omega`` is invalid.
+
+    Examples
+    --------
+    Hermite cubics are exact for a statically loaded beam, so at ``ω = 0`` the condensed
+    span of four elements is the one-element stiffness:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> span = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> Z4 = wn.condensed_impedance(0.0, span, 4)
+    >>> bool(np.allclose(Z4, wn.impedance(0.0, span), rtol=1e-10, atol=0))
+    True
     """
     m = _check_elements(elements)
     z = chain_impedance(omega, span, m)
@@ -120,8 +201,37 @@ class CondensedCell:
     ----------
     span : BeamParameters
         Material and length of the whole cell (span).
-    elements : int
-        Number of elements ``m ≥ 1``; ``m = 1`` is the paper's element.
+    elements : int, optional
+        Number of elements ``m ≥ 1``; ``m = 1`` (default) is the paper's element.
+
+    Attributes
+    ----------
+    element : BeamParameters
+        One of the ``m`` elements (length ``span.length / m``).
+
+    Raises
+    ------
+    ValueError
+        If ``span`` is not a :class:`BeamParameters` or ``elements`` not a positive integer.
+
+    Examples
+    --------
+    A condensed span is a cell like any element: its transfer matrix has ``det T = 1`` and
+    equals the product of its elements' transfer matrices (eq. 3 applied ``m`` times):
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> span = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> cell = wn.CondensedCell(span, elements=4)
+    >>> print(f"{cell.element.length:.3f} m")
+    0.100 m
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> T = cell.transfer_matrix(omega)
+    >>> bool(np.allclose(np.linalg.det(T), 1.0, rtol=0, atol=1e-9))
+    True
+    >>> T4 = np.linalg.matrix_power(wn.transfer_matrix(omega, cell.element), 4)
+    >>> bool(np.allclose(T, T4, rtol=1e-9, atol=1e-9 * np.abs(T4).max()))
+    True
     """
 
     span: BeamParameters
@@ -137,9 +247,31 @@ class CondensedCell:
         return _sub_element(self.span, self.elements)
 
     def impedance(self, omega: ArrayLike) -> NDArray[np.complex128]:
-        """Condensed cell impedance (eq. 1 for the span), ``(..., 4, 4)``."""
+        """Condensed cell impedance (eq. 1 for the span), see :func:`condensed_impedance`.
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies in rad/s, any shape, ``ω ≥ 0``.
+
+        Returns
+        -------
+        ndarray, shape (*omega.shape, 4, 4)
+            Complex symmetric impedance on ``[y_0, θ_0, y_m, θ_m]``.
+        """
         return condensed_impedance(omega, self.span, self.elements)
 
     def transfer_matrix(self, omega: ArrayLike) -> NDArray[np.complex128]:
-        """Cell transfer matrix (eqs. 3–4) from the condensed impedance, ``(..., 4, 4)``."""
+        """Cell transfer matrix (eqs. 3–4) from the condensed impedance.
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies in rad/s, any shape, ``ω ≥ 0``.
+
+        Returns
+        -------
+        ndarray, shape (*omega.shape, 4, 4)
+            ``[y, θ, V, M]_m = T [y, θ, V, M]_0`` across the span.
+        """
         return transfer_from_impedance(self.impedance(omega))

@@ -28,8 +28,36 @@ class BeamParameters:
         Mass per unit length in kg/m, positive.
     length : float
         Element length ``l`` in m, positive.
-    eps : float
-        Hysteretic loss factor ``ε`` (stiffness times ``1 + jε``), finite and non-negative.
+    eps : float, optional
+        Hysteretic loss factor ``ε`` (dimensionless; the stiffness of eq. 29 is multiplied by
+        ``1 + jε``), finite and non-negative.  Default 0 (undamped).
+
+    Attributes
+    ----------
+    complex_rigidity : complex
+        ``EI (1 + jε)`` in N m², the rigidity for ``ω > 0``.
+
+    Raises
+    ------
+    ValueError
+        If a parameter is not a finite number, or ``EI``, ``rhoA``, ``length`` is not
+        positive, or ``eps`` is negative; the message names the parameter.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> ei = beam.complex_rigidity                   # EI (1 + jε)
+    >>> print(f"{ei.real:.6g} + {ei.imag:.6g}j N m²")
+    2e+06 + 0.2j N m²
+    >>> k = beam.wavenumber(2 * np.pi * 100.0)      # continuous wavenumber at 100 Hz
+    >>> print(f"k = {k:.6f} 1/m, k l = {k * beam.length:.6f}")
+    k = 2.047293 1/m, k l = 0.818917
+    >>> wn.BeamParameters(EI=-1.0, rhoA=89.0, length=0.4)
+    Traceback (most recent call last):
+    ...
+    ValueError: EI must be positive, got -1.0
     """
 
     EI: float
@@ -49,14 +77,56 @@ class BeamParameters:
         return self.EI * (1.0 + 1j * self.eps)
 
     def wavenumber(self, omega: ArrayLike) -> NDArray[np.float64]:
-        """Continuous Euler–Bernoulli wavenumber ``k = (ω² ρA / EI)^{1/4}`` (undamped)."""
+        """Continuous Euler–Bernoulli wavenumber ``k = (ω² ρA / EI)^{1/4}`` (undamped).
+
+        Used to balance the state before the wave split and to compare the element with the
+        continuous beam; the loss factor is ignored.
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequency in rad/s, any shape (the sign is ignored).
+
+        Returns
+        -------
+        ndarray
+            Wavenumber ``k`` in 1/m, the shape of ``omega``.
+        """
         omega = np.asarray(omega, dtype=float)
         return np.sqrt(np.abs(omega)) * (self.rhoA / self.EI) ** 0.25
 
 
 @dataclass(frozen=True)
 class SupportParameters:
-    """Elastic support: deflection spring ``k1`` (N/m) and rotational spring ``k2`` (N m/rad)."""
+    """Elastic support: a deflection spring and a rotational spring at one node (eq. 30).
+
+    In the state ordering ``[y, θ, V, M]`` the support changes the shear force by ``−k1 y``
+    and the bending moment by ``−k2 θ``
+    (:func:`wavenb.model.support_transfer_matrix`).
+
+    Parameters
+    ----------
+    k1 : float
+        Deflection (translational) spring constant in N/m, finite and non-negative.
+    k2 : float
+        Rotational spring constant in N m/rad, finite and non-negative.
+
+    Raises
+    ------
+    ValueError
+        If ``k1`` or ``k2`` is negative or not a finite number; the message names it.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> support = wn.SupportParameters(k1=1.0e5, k2=1.0e5)
+    >>> support.k1, support.k2
+    (100000.0, 100000.0)
+    >>> wn.SupportParameters(k1=1.0e5, k2=-1.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: k2 must be non-negative, got -1.0
+    """
 
     k1: float
     k2: float
