@@ -26,7 +26,9 @@ __all__ = ["EigenvalueContinuation", "half_circle_path", "continue_eigenvalues"]
 class EigenvalueContinuation(WavePairs):
     """Eigenvalues and eigenvectors of ``T(s)`` followed continuously along paths in ``s``.
 
-    Attributes
+    The result of :func:`continue_eigenvalues`.
+
+    Parameters
     ----------
     s : ndarray, shape (..., m)
         The path(s); the path parameter is the last axis.
@@ -35,6 +37,25 @@ class EigenvalueContinuation(WavePairs):
         :func:`decompose` labels them (``λ3 = 1/λ1``, ``λ4 = 1/λ2``).
     Y : ndarray, shape (..., m, 4, 4)
         Eigenvectors in the same order, displacement component 1.
+
+    Attributes
+    ----------
+    lam1, lam2 : ndarray, shape (..., m)
+        ``λ1`` and ``λ2`` followed along each path.
+    alpha, beta : ndarray, shape (..., m)
+        ``α`` and ``β`` of eq. (11) along each path.
+    Y_tilde : ndarray, shape (..., m, 4, 4)
+        ``Ỹ = Y Q`` of eq. (13) along each path.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
+    >>> path = wn.half_circle_path(2 * np.pi * np.array([100.0]), points=201)
+    >>> cont = wn.continue_eigenvalues(path, beam)
+    >>> cont.s.shape, cont.eigenvalues.shape, cont.Y.shape
+    ((1, 201), (1, 201, 4), (1, 201, 4, 4))
     """
 
     s: NDArray[np.complex128]
@@ -43,8 +64,40 @@ class EigenvalueContinuation(WavePairs):
 
 
 def half_circle_path(omega: ArrayLike, points: int = 401) -> NDArray[np.complex128]:
-    """``s = ω e^{jφ}``, ``φ`` from ``π/2`` to ``−π/2``: from ``jω`` to ``−jω`` through the
-    right half plane at constant ``|s| = ω``; shape ``(*omega.shape, points)``."""
+    """Half circle ``s = ω e^{jφ}``, ``φ`` from ``π/2`` to ``−π/2`` (eq. 9's two ends).
+
+    From ``jω`` to ``−jω`` through the right half plane at constant ``|s| = ω``: the path
+    along which :func:`continue_eigenvalues` follows the eigenvalues.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies in rad/s (the radius), any shape, ``ω > 0``.
+    points : int, optional
+        Points along each path, at least 3 (default 401).
+
+    Returns
+    -------
+    ndarray, shape (*omega.shape, points)
+        Complex ``s`` in rad/s, the path parameter last.
+
+    Raises
+    ------
+    ValueError
+        If ``omega`` is invalid or ``points < 3``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> path = wn.half_circle_path(np.array([2.0, 5.0]), points=5)
+    >>> path.shape
+    (2, 5)
+    >>> print(np.round(path[1, [0, 2, 4]], 6).tolist())          # jω, ω, −jω
+    [5j, (5+0j), -5j]
+    >>> bool(np.allclose(np.abs(path), [[2.0], [5.0]], rtol=1e-15, atol=0))
+    True
+    """
     omega = as_frequencies(omega)
     if int(points) < 3:
         raise ValueError(f"points must be at least 3, got {points!r}")
@@ -70,11 +123,37 @@ def continue_eigenvalues(path_s: ArrayLike, beam: BeamParameters) -> EigenvalueC
     beam : BeamParameters
         Must have ``eps = 0``: the hysteretic factor ``1 + jε`` is not analytic in ``s``.
 
+    Returns
+    -------
+    EigenvalueContinuation
+        The path(s), the labelled eigenvalues ``(..., m, 4)`` and eigenvectors
+        ``(..., m, 4, 4)``.
+
     Raises
     ------
     ValueError
         If ``beam.eps ≠ 0``, a path does not start at ``jω`` (``ω > 0``), or a step is too
         coarse for an unambiguous assignment (use more points).
+
+    Examples
+    --------
+    Eq. (9) fails for ``λ1`` and ``λ2`` separately (``λ1`` continues to the conjugate of
+    ``λ2``) but holds for ``α`` and ``β`` of the real-Jordan form:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
+    >>> path = wn.half_circle_path(2 * np.pi * np.array([100.0, 500.0]), points=201)
+    >>> cont = wn.continue_eigenvalues(path, beam)
+    >>> start, end = 0, -1                                  # s = jω and s = −jω
+    >>> bool(np.allclose(cont.lam1[:, end], cont.lam2[:, start].conj(), rtol=1e-9, atol=0))
+    True
+    >>> bool(np.allclose(cont.lam1[:, end], cont.lam1[:, start].conj(), rtol=1e-3, atol=0))
+    False
+    >>> bool(np.allclose(cont.alpha[:, end], cont.alpha[:, start].conj(), rtol=1e-9, atol=0))
+    True
+    >>> bool(np.allclose(cont.beta[:, end], cont.beta[:, start].conj(), rtol=1e-9, atol=0))
+    True
     """
     if beam.eps != 0.0:
         raise ValueError("continue_eigenvalues needs beam.eps = 0 (1 + jε is not analytic in s)")

@@ -109,7 +109,11 @@ class WavePairs:
 class WaveDecomposition(WavePairs):
     """Waves of a transfer matrix ``T`` at each frequency (eqs. 5–13).
 
-    Attributes
+    The result of :func:`decompose`, :func:`element_waves` and :func:`cell_waves`:
+    ``[q; f] = Y w`` (eq. 5) with ``w = [b; a]`` the right- and left-going amplitudes
+    (eq. 8), and ``[q; f] = Ỹ w̃`` in the real-Jordan basis (eqs. 12–13).
+
+    Parameters
     ----------
     eigenvalues : ndarray, shape (..., 2p)
         ``[λ1, …, λp, 1/λ1, …, 1/λp]`` as computed (the partners are the computed
@@ -128,6 +132,52 @@ class WaveDecomposition(WavePairs):
         at ``λ = ±1``, a stop-band edge): the split of that pair is then a convention (smaller
         modulus, then smaller phase, taken as right-going) and a
         :class:`WaveConditioningWarning` is issued.
+
+    Attributes
+    ----------
+    p : int
+        Number of wave pairs (half the state dimension).
+    lam1, lam2 : ndarray, shape (...)
+        ``λ1`` (right-going, larger modulus) and ``λ2`` (right-going, smaller modulus).
+    right_eigenvalues : ndarray, shape (..., p)
+        ``[λ1, …, λp]``.
+    alpha, beta : ndarray, shape (...)
+        ``α = (λ1 + λ2)/2`` and ``β = (λ1 − λ2)/(2j)`` of eq. (11).
+    E : ndarray, shape (..., p, p)
+        ``diag(λ1, …, λp)`` of eq. (8).
+    Q : ndarray, shape (2p, 2p)
+        ``diag(Q̃, Q̃, …)`` of eq. (12).
+    E_tilde : ndarray, shape (..., p, p)
+        ``Ẽ = Q̃⁻¹ E Q̃`` of eq. (10), blocks ``[[α, −β], [β, α]]``.
+    Y_tilde : ndarray, shape (..., 2p, 2p)
+        ``Ỹ = Y Q`` of eq. (13).
+    ill_conditioned : ndarray of bool, shape (...)
+        Where ``condition`` exceeds :data:`CONDITION_WARNING` or ``undecided`` is set.
+
+    Examples
+    --------
+    In the real-Jordan wave basis the element transfer matrix is ``diag(Ẽ, Ẽ⁻¹)``
+    (eq. 31), and the right-going eigenvalues have ``|λ| ≤ 1``:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> waves.p, waves.E_tilde.shape, waves.Y_tilde.shape
+    (2, (3, 2, 2), (3, 4, 4))
+    >>> print(np.round(np.abs(waves.lam1), 6), np.round(np.abs(waves.lam2), 6))
+    [1. 1. 1.] [0.771851 0.440966 0.078559]
+    >>> T = wn.transfer_matrix(omega, beam)
+    >>> L = np.linalg.solve(waves.Y_tilde, T @ waves.Y_tilde)
+    >>> bool(np.allclose(L[:, :2, :2], waves.E_tilde, rtol=0, atol=1e-12))
+    True
+    >>> bool(np.allclose(L[:, :2, 2:], 0, atol=1e-12))
+    True
+    >>> state = np.array([1e-3, 2e-3, 50.0, 10.0])          # [y, θ, V, M] at a node
+    >>> w_tilde = waves.to_waves(state)                      # [b̃; ã] per frequency
+    >>> bool(np.allclose(waves.to_state(w_tilde), state, rtol=1e-10, atol=0))
+    True
     """
 
     eigenvalues: NDArray[np.complex128]
@@ -170,24 +220,102 @@ class WaveDecomposition(WavePairs):
         return flag if self.undecided is None else flag | self.undecided
 
     def to_waves(self, state: ArrayLike, real_jordan: bool = True) -> NDArray[np.complex128]:
-        """Wave vector ``w̃ = Ỹ⁻¹ [q; f]`` (or ``w = Y⁻¹ [q; f]``), state shape ``(..., 2p)``."""
+        """Wave vector ``w̃ = Ỹ⁻¹ [q; f]`` (eq. 13), or ``w = Y⁻¹ [q; f]`` (eq. 5).
+
+        Parameters
+        ----------
+        state : array_like, shape (..., 2p)
+            State ``[q; f]`` (ordering ``[y, θ, V, M]`` for the beam), broadcast against the
+            frequency axes.
+        real_jordan : bool, optional
+            ``True`` (default): amplitudes ``[b̃; ã]`` in the real-Jordan basis; ``False``:
+            the complex amplitudes ``[b; a]``.
+
+        Returns
+        -------
+        ndarray, shape (..., 2p)
+            Wave amplitudes, right-going first.
+        """
         basis = self.Y_tilde if real_jordan else self.Y
         return np.linalg.solve(basis, np.asarray(state, dtype=complex)[..., None])[..., 0]
 
     def to_state(self, waves: ArrayLike, real_jordan: bool = True) -> NDArray[np.complex128]:
-        """State ``[q; f] = Ỹ w̃`` (or ``Y w``), wave vector shape ``(..., 2p)``."""
+        """State ``[q; f] = Ỹ w̃`` (eq. 13), or ``Y w`` (eq. 5): the inverse of :meth:`to_waves`.
+
+        Parameters
+        ----------
+        waves : array_like, shape (..., 2p)
+            Wave amplitudes, right-going first.
+        real_jordan : bool, optional
+            ``True`` (default): ``waves`` are ``[b̃; ã]``; ``False``: ``[b; a]``.
+
+        Returns
+        -------
+        ndarray, shape (..., 2p)
+            State ``[q; f]``.
+        """
         basis = self.Y_tilde if real_jordan else self.Y
         return (basis @ np.asarray(waves, dtype=complex)[..., None])[..., 0]
 
 
 def alpha_beta(lam1: ArrayLike, lam2: ArrayLike) -> tuple[NDArray, NDArray]:
-    """``α = (λ1 + λ2)/2`` and ``β = (λ1 − λ2)/(2j)``, so that ``λ1,2 = α ± jβ`` (eq. 11)."""
+    """``α = (λ1 + λ2)/2`` and ``β = (λ1 − λ2)/(2j)``, so that ``λ1,2 = α ± jβ`` (eq. 11).
+
+    ``α`` and ``β`` are the entries of the real-Jordan block ``[[α, −β], [β, α]]`` of eq. (10);
+    unlike ``λ1`` and ``λ2`` each satisfies eq. (9) (see :mod:`wavenb.waves.continuation`).
+
+    Parameters
+    ----------
+    lam1, lam2 : array_like
+        The two right-going eigenvalues of a pair, broadcastable shapes.
+
+    Returns
+    -------
+    alpha, beta : ndarray
+        Complex ``α`` and ``β``, the broadcast shape.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> lam1, lam2 = 0.5 + 0.1j, 0.2 - 0.3j
+    >>> alpha, beta = wn.alpha_beta(lam1, lam2)
+    >>> bool(np.isclose(alpha + 1j * beta, lam1) and np.isclose(alpha - 1j * beta, lam2))
+    True
+    """
     lam1, lam2 = np.asarray(lam1), np.asarray(lam2)
     return (lam1 + lam2) / 2, (lam1 - lam2) / 2j
 
 
 def real_jordan_propagation(right_eigenvalues: ArrayLike) -> NDArray[np.complex128]:
-    """``Ẽ = Q̃⁻¹ diag(λ1, λ2) Q̃ = [[α, −β], [β, α]]`` per pair (eq. 10), shape ``(..., p, p)``."""
+    """``Ẽ = Q̃⁻¹ diag(λ1, λ2) Q̃ = [[α, −β], [β, α]]`` per pair (eq. 10).
+
+    Parameters
+    ----------
+    right_eigenvalues : array_like, shape (..., p)
+        ``[λ1, …, λp]``, ``p`` even; consecutive entries form the pairs ``(λ1, λ2)``, ….
+
+    Returns
+    -------
+    ndarray, shape (..., p, p)
+        Block-diagonal ``Ẽ``, complex.
+
+    Raises
+    ------
+    ValueError
+        If ``p`` is odd.
+
+    Examples
+    --------
+    ``Ẽ`` is similar to ``diag(λ1, λ2)`` through ``Q̃`` of :mod:`wavenb.conventions`:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> lam = np.array([0.6 - 0.8j, 0.25])
+    >>> E_tilde = wn.real_jordan_propagation(lam)
+    >>> bool(np.allclose(wn.Q_TILDE @ E_tilde @ wn.Q_TILDE_INV, np.diag(lam), rtol=0, atol=1e-15))
+    True
+    """
     lam = np.asarray(right_eigenvalues, dtype=complex)
     p = lam.shape[-1]
     if p % 2:
@@ -236,6 +364,40 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     Returns
     -------
     WaveDecomposition
+        Eigenvalues ``[λ1, …, λp, 1/λ1, …, 1/λp]``, eigenvectors ``Y`` with ``y = 1``, the
+        condition number and the undecided flags, over the leading axes of ``T``.
+
+    Raises
+    ------
+    ValueError
+        If ``T`` is not ``(..., 2p, 2p)`` or not finite, ``method`` is unknown, an undamped
+        wave is met without ``omega``, or the waves cannot be split ``p`` and ``p``.
+
+    Warns
+    -----
+    WaveConditioningWarning
+        Where the eigenvector matrix is ill-conditioned (with ``warn=True``).
+
+    Examples
+    --------
+    Any symplectic transfer matrix splits into reciprocal pairs; for the beam element the
+    state is balanced first (as :func:`element_waves` does), otherwise the eigenvectors of
+    ``T`` in N, m and rad are too badly scaled and a warning is issued:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> T = wn.transfer_matrix(omega, beam)
+    >>> scale = wn.state_balance(beam.wavenumber(omega), beam.EI)
+    >>> waves = wn.decompose(T, omega=omega, scale=scale)
+    >>> lam = waves.eigenvalues
+    >>> bool(np.allclose(lam[:, :2] * lam[:, 2:], 1.0, rtol=0, atol=1e-10))   # λ · 1/λ
+    True
+    >>> bool(np.all(np.abs(lam[:, :2]) <= 1.0))                              # right-going
+    True
+    >>> bool(np.allclose(T @ waves.Y, waves.Y * lam[:, None, :], rtol=1e-9, atol=0))
+    True
     """
     T = np.asarray(T, dtype=complex)
     if T.ndim < 2 or T.shape[-1] != T.shape[-2] or T.shape[-1] % 2:
@@ -335,8 +497,46 @@ def element_waves(omega: ArrayLike, beam: BeamParameters, warn: bool = True,
     """Waves of one beam element's transfer matrix ``T(ω)`` (eqs. 5–13, section 4).
 
     The state is balanced with ``D = diag(1, k, EI k³, EI k²)`` (``k`` the continuous
-    wavenumber) before the eigen-solve, so that all four components of an eigenvector are of
-    comparable size.  ``method`` selects the eigen-solver as in :func:`decompose`.
+    wavenumber, :func:`wavenb.conventions.state_balance`) before the eigen-solve, so that
+    all four components of an eigenvector are of comparable size.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies in rad/s, any shape, ``ω > 0`` (the split has no static limit).
+    beam : BeamParameters
+        The element.
+    warn : bool, optional
+        Issue :class:`WaveConditioningWarning` where the split is ill-conditioned (default).
+    method : {"auto", "eig"}, optional
+        Eigen-solver, as in :func:`decompose`.
+
+    Returns
+    -------
+    WaveDecomposition
+        The waves of ``T(ω)``, over the shape of ``omega``.
+
+    Raises
+    ------
+    ValueError
+        If ``omega`` is empty, complex, not finite or not positive.
+
+    Examples
+    --------
+    Below the first stop band ``λ1`` is the propagating wave (``|λ1| = 1`` without
+    damping) and ``λ2`` the evanescent one; at low frequency both follow the continuous beam,
+    ``λ1 ≈ e^{−jkl}`` and ``λ2 ≈ e^{−kl}``:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> kl = beam.wavenumber(omega) * beam.length
+    >>> print(np.round(np.abs(waves.lam1), 9), np.round(np.angle(waves.lam1), 4), np.round(-kl, 4))
+    [1. 1.] [-0.259  -0.8188] [-0.259  -0.8189]
+    >>> print(np.round(np.abs(waves.lam2), 4), np.round(np.exp(-kl), 4))
+    [0.7719 0.441 ] [0.7719 0.4409]
     """
     return _element_waves(as_frequencies(omega), beam, warn, method)
 
@@ -350,15 +550,82 @@ def _element_waves(omega: NDArray[np.float64], beam: BeamParameters, warn: bool 
 
 
 def cell_waves(cell: CondensedCell, omega: ArrayLike, warn: bool = True) -> WaveDecomposition:
-    """Waves of a condensed cell's transfer matrix (eqs. 5–13), balanced like
-    :func:`element_waves` with the span's continuous wavenumber."""
+    """Waves of a condensed cell's transfer matrix (eqs. 5–13).
+
+    Balanced like :func:`element_waves`, with the span's continuous wavenumber; the
+    transfer matrix is :meth:`wavenb.model.CondensedCell.transfer_matrix`.
+
+    Parameters
+    ----------
+    cell : CondensedCell
+        The cell (a span of ``m`` elements).
+    omega : array_like
+        Angular frequencies in rad/s, any shape, ``ω > 0``.
+    warn : bool, optional
+        Issue :class:`WaveConditioningWarning` where the split is ill-conditioned (default).
+
+    Returns
+    -------
+    WaveDecomposition
+        The waves of the cell, over the shape of ``omega``.
+
+    Raises
+    ------
+    ValueError
+        If ``omega`` is empty, complex, not finite or not positive.
+
+    Examples
+    --------
+    With more elements per span the evanescent wave approaches the continuous beam's
+    ``e^{−kL}``:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> span = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([1000.0])
+    >>> exact = np.exp(-span.wavenumber(omega) * span.length)
+    >>> for m in (1, 4):
+    ...     lam2 = wn.cell_waves(wn.CondensedCell(span, m), omega).lam2
+    ...     print(m, f"{abs(lam2[0]):.6f}", f"{exact[0]:.6f}")
+    1 0.078559 0.075047
+    4 0.075059 0.075047
+    """
     omega = as_frequencies(omega)
     scale = state_balance(cell.span.wavenumber(omega), cell.span.EI)
     return decompose(cell.transfer_matrix(omega), omega=omega, scale=scale, warn=warn)
 
 
 def transition(E_tilde: ArrayLike, n: int) -> NDArray[np.complex128]:
-    """``Ẽⁿ`` by repeated squaring, batched (eq. 15); ``n ≥ 0``.  Never forms ``Ẽ⁻¹``."""
+    """``Ẽⁿ`` by repeated squaring, batched (eq. 15).  Never forms ``Ẽ⁻¹``.
+
+    Parameters
+    ----------
+    E_tilde : array_like, shape (..., p, p)
+        Real-Jordan propagation matrix of one cell (eq. 10).
+    n : int
+        Number of cells ``n ≥ 0``; ``n = 0`` gives the identity.
+
+    Returns
+    -------
+    ndarray, shape (..., p, p)
+        ``Ẽⁿ``, complex; bounded by ``|λ1|ⁿ ≤ 1``.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a non-negative integer.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> E = wn.element_waves(2 * np.pi * np.array([100.0, 1000.0]), beam).E_tilde
+    >>> bool(np.allclose(wn.transition(E, 3), E @ E @ E, rtol=1e-12, atol=0))
+    True
+    >>> print(np.round(wn.transition(E, 0)[0].real, 6).tolist())
+    [[1.0, 0.0], [0.0, 1.0]]
+    """
     if int(n) != n or n < 0:
         raise ValueError(f"number of cells must be a non-negative integer, got {n!r}")
     return np.linalg.matrix_power(np.asarray(E_tilde, dtype=complex), int(n))
@@ -367,9 +634,41 @@ def transition(E_tilde: ArrayLike, n: int) -> NDArray[np.complex128]:
 def chain_relation(E_tilde: ArrayLike, n: int) -> NDArray[np.complex128]:
     """Causal relation across ``n`` identical cells, eq. (15).
 
-    Returns the ``(..., 2p, 2p)`` matrix ``diag(Ẽⁿ, Ẽⁿ)`` with
-    ``[b̃_{m+1}; ã_n] = diag(Ẽⁿ, Ẽⁿ) [b̃_n; ã_{m+1}]`` for ``n = m − n + 1`` cells: the waves
-    leaving the chain are expressed through the waves entering it.
+    ``[b̃_{m+1}; ã_n] = diag(Ẽᴺ, Ẽᴺ) [b̃_n; ã_{m+1}]`` for a chain of ``N = m − n + 1`` cells
+    (the argument ``n`` of this function is that ``N``): the waves leaving the chain are
+    expressed through the waves entering it, with powers of ``Ẽ`` only (eq. 14 repeated).
+
+    Parameters
+    ----------
+    E_tilde : array_like, shape (..., p, p)
+        Real-Jordan propagation matrix of one cell (eq. 10).
+    n : int
+        Number of cells ``N ≥ 0``.
+
+    Returns
+    -------
+    ndarray, shape (..., 2p, 2p)
+        ``diag(Ẽᴺ, Ẽᴺ)``.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a non-negative integer.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> E = wn.element_waves(2 * np.pi * np.array([100.0, 1000.0]), beam).E_tilde
+    >>> X = wn.chain_relation(E, 5)
+    >>> X.shape
+    (2, 4, 4)
+    >>> E5 = wn.transition(E, 5)
+    >>> bool(np.array_equal(X[:, :2, :2], E5) and np.array_equal(X[:, 2:, 2:], E5))
+    True
+    >>> bool(np.all(X[:, :2, 2:] == 0))
+    True
     """
     en = transition(E_tilde, n)
     p = en.shape[-1]

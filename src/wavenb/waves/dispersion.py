@@ -34,11 +34,40 @@ def pair_cosines(T: ArrayLike) -> tuple[NDArray[np.complex128], NDArray[np.compl
     A pair propagates without decay iff its ``c`` is real with ``|c| ≤ 1`` (``c = cos kl``);
     it coalesces (``λ = 1/λ = ±1``, a stop-band edge) iff ``c = ±1``.
 
+    Parameters
+    ----------
+    T : array_like, shape (..., 4, 4)
+        Transfer matrices with ``det T = 1`` and reciprocal eigenvalue pairs (any cell of
+        eqs. 3–4, or the dimensionless ``T̂``; ``c`` is similarity invariant).
+
     Returns
     -------
     c_large, c_small : ndarray, shape (...)
         The root of larger and of smaller modulus (the evanescent and, below the first stop
         band, the propagating pair).
+
+    Raises
+    ------
+    ValueError
+        If ``T`` is not ``4 × 4``.
+
+    Examples
+    --------
+    The cosines agree with the eigenvalues of the wave split, ``c = cos(arg λ1)`` for the
+    propagating pair and ``c = cosh(log |λ2|)`` for the evanescent one:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> c_large, c_small = wn.pair_cosines(wn.transfer_matrix(omega, beam))
+    >>> print(np.round(c_small.real, 6), np.round(c_large.real, 6))
+    [ 0.966656  0.683104 -0.834744] [1.033719 1.354357 6.403914]
+    >>> waves = wn.element_waves(omega, beam)
+    >>> bool(np.allclose(c_small, np.cos(np.angle(waves.lam1)), rtol=1e-9, atol=0))
+    True
+    >>> bool(np.allclose(c_large, np.cosh(np.log(np.abs(waves.lam2))), rtol=1e-9, atol=0))
+    True
     """
     T = np.asarray(T, dtype=complex)
     if T.shape[-2:] != (4, 4):
@@ -77,6 +106,44 @@ def stop_band_edges(beam: BeamParameters, f_max: float = 1e4, f_min: float = 1e-
     where the two ``c`` coalesce, does not occur for the Hermite element; :func:`stop_bands`
     checks the discriminant.)  ``μ = ω² ρA l⁴ / EI`` at the edges is the same for every
     Hermite element.  ``ω → 0`` is excluded: there all four eigenvalues tend to 1.
+
+    Parameters
+    ----------
+    beam : BeamParameters
+        The element (its ``eps`` is ignored).
+    f_max : float, optional
+        Upper end of the search band in Hz (default 1e4), finite.
+    f_min : float, optional
+        Lower end of the search band in Hz (default 1e-2), ``0 < f_min < f_max``.
+    points : int, optional
+        Points of the logarithmic bracketing grid (default 400); an edge pair closer than
+        the grid spacing could be missed.
+
+    Returns
+    -------
+    ndarray, shape (n_edges,)
+        Edge frequencies in Hz, ascending.
+
+    Raises
+    ------
+    ValueError
+        If the band is not ``0 < f_min < f_max < ∞``.
+
+    Examples
+    --------
+    At every edge a reciprocal pair coalesces, ``λ = ±1``, so ``det(T ∓ I)`` vanishes:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
+    >>> edges = wn.stop_band_edges(beam, f_max=1e4)
+    >>> print([f"{f:.6g}" for f in edges])
+    ['1482.35', '1633.47', '7485.49']
+    >>> T = wn.transfer_matrix(2 * np.pi * edges, beam)
+    >>> c_large, c_small = wn.pair_cosines(T)
+    >>> residual = np.minimum.reduce([abs(abs(c) - 1) for c in (c_large, c_small)])
+    >>> bool(np.all(residual < 1e-9))
+    True
     """
     from scipy.optimize import brentq
 
@@ -101,6 +168,40 @@ def stop_bands(beam: BeamParameters, f_max: float = 1e4, f_min: float = 1e-2
     Between consecutive :func:`stop_band_edges` the band type is constant; a band is a stop
     band when no pair has a real ``c`` with ``|c| ≤ 1`` (no undamped propagating wave).  A band
     reaching ``f_max`` is returned with upper limit ``f_max``.
+
+    Parameters
+    ----------
+    beam : BeamParameters
+        The element (its ``eps`` is ignored).
+    f_max : float, optional
+        Upper end of the band in Hz (default 1e4).
+    f_min : float, optional
+        Lower end of the band in Hz (default 1e-2), ``0 < f_min < f_max``.
+
+    Returns
+    -------
+    list of (float, float)
+        ``(lower, upper)`` limits of each stop band in Hz, ascending.
+
+    Raises
+    ------
+    ValueError
+        If the band is invalid, or a complex band (coalescing pair cosines) is found.
+
+    Examples
+    --------
+    The 0.4 m element with ``EI = 2e6 N m²`` and ``ρA = 89 kg/m`` has its first stop band
+    between about 1.48 and 1.63 kHz; inside it even ``λ1`` decays:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
+    >>> bands = wn.stop_bands(beam, f_max=1e4)
+    >>> print([(f"{lo:.6g}", f"{hi:.6g}") for lo, hi in bands])
+    [('1482.35', '1633.47'), ('7485.49', '10000')]
+    >>> inside = 2 * np.pi * np.sqrt(bands[0][0] * bands[0][1])
+    >>> bool(abs(wn.element_waves(inside, beam).lam1) < 1.0 - 1e-3)
+    True
     """
     edges = stop_band_edges(beam, f_max=f_max, f_min=f_min)
     limits = np.concatenate([[f_min], edges, [f_max]])
@@ -123,10 +224,35 @@ def fe_wavenumbers(omega: ArrayLike, beam: BeamParameters
     ``λ1 = e^{−j k_p l}`` and ``λ2 = e^{−k_e l}``; the continuous beam has ``k_p = k_e = k``.
     Defined in the first pass band only (below the first stop-band edge, ``k_p l < π``).
 
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies in rad/s, any shape, ``ω > 0``, below the first stop-band edge.
+    beam : BeamParameters
+        The element (its ``eps`` is ignored).
+
+    Returns
+    -------
+    k_p, k_e : ndarray
+        Propagating and evanescent wavenumbers in 1/m, the shape of ``omega``.
+
     Raises
     ------
     ValueError
         For frequencies at or above the first stop-band edge, or ``ω ≤ 0``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0])
+    >>> k_p, k_e = wn.fe_wavenumbers(omega, beam)
+    >>> print(np.round(k_p, 5), np.round(k_e, 5), np.round(beam.wavenumber(omega), 5))
+    [0.64741 2.04698] [0.64741 2.04697] [0.64741 2.04729]
+    >>> lam1 = wn.element_waves(omega, beam).lam1
+    >>> bool(np.allclose(lam1, np.exp(-1j * k_p * beam.length), rtol=1e-9, atol=0))
+    True
     """
     omega = as_frequencies(omega)
     c_large, c_small = pair_cosines(
@@ -144,6 +270,36 @@ def dispersion_error(omega: ArrayLike, beam: BeamParameters
 
     ``k_p/k − 1`` is also the relative phase error of ``λ1`` against the continuous
     ``e^{−jkl}``.  For the Hermite cubic element both are ``O((kl)⁴)``.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies in rad/s, any shape, ``ω > 0``, below the first stop-band edge.
+    beam : BeamParameters
+        The element (its ``eps`` is ignored).
+
+    Returns
+    -------
+    propagating, evanescent : ndarray
+        ``k_p/k − 1`` and ``k_e/k − 1`` (dimensionless), the shape of ``omega``.
+
+    Raises
+    ------
+    ValueError
+        As :func:`fe_wavenumbers`.
+
+    Examples
+    --------
+    Ten times the frequency is ``√10`` times ``kl``, so about a hundred times the error:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
+    >>> e_p, e_e = wn.dispersion_error(2 * np.pi * np.array([10.0, 100.0]), beam)
+    >>> print([f"{e:.3g}" for e in e_p], [f"{e:.3g}" for e in e_e])
+    ['-1.56e-06', '-0.000153'] ['-1.56e-06', '-0.000159']
+    >>> print(f"{e_p[1] / e_p[0]:.1f}")
+    98.2
     """
     omega = as_frequencies(omega)
     k = beam.wavenumber(omega)
@@ -161,10 +317,39 @@ def departure_frequency(beam: BeamParameters, tolerance: float = 0.01,
     first crossing is bracketed on a logarithmic grid below the first stop-band edge and
     refined by Brent's method.
 
+    Parameters
+    ----------
+    beam : BeamParameters
+        The element (its ``eps`` is ignored).
+    tolerance : float, optional
+        Relative wavenumber error in ``(0, 1)`` (default 0.01, one per cent).
+    wave : {"either", "propagating", "evanescent"}, optional
+        Which wave's error is compared with ``tolerance`` (default ``"either"``).
+    points : int, optional
+        Points of the logarithmic bracketing grid (default 400).
+
+    Returns
+    -------
+    float
+        Frequency in Hz.
+
     Raises
     ------
     ValueError
-        If the error stays below ``tolerance`` in the whole first pass band.
+        If ``tolerance`` or ``wave`` is invalid, or the error stays below ``tolerance`` in the
+        whole first pass band.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
+    >>> f = wn.departure_frequency(beam, tolerance=0.01)
+    >>> print(f"{f:.2f} Hz")
+    758.94 Hz
+    >>> e_p, e_e = wn.dispersion_error(2 * np.pi * f, beam)
+    >>> print(f"{max(abs(e_p), abs(e_e)):.6f}")
+    0.010000
     """
     from scipy.optimize import brentq
 
