@@ -50,7 +50,35 @@ MOMENT = np.array([[0.0], [1.0]])
 
 @dataclass(frozen=True)
 class WaveBlocks:
-    """The four ``p × p`` blocks of ``Ỹ`` (eq. 16)."""
+    """The four ``p × p`` blocks of ``Ỹ`` (eq. 16): ``q = M_b b̃ + M_a ã``, ``f = N_b b̃ + N_a ã``.
+
+    Returned by :func:`blocks`.
+
+    Parameters
+    ----------
+    M_b : ndarray, shape (..., p, p)
+        Displacements per right-going amplitude ``b̃``.
+    M_a : ndarray, shape (..., p, p)
+        Displacements per left-going amplitude ``ã``.
+    N_b : ndarray, shape (..., p, p)
+        Forces per right-going amplitude ``b̃``.
+    N_a : ndarray, shape (..., p, p)
+        Forces per left-going amplitude ``ã``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> blk = wn.blocks(waves.Y_tilde)
+    >>> blk.M_b.shape
+    (3, 2, 2)
+    >>> top = np.concatenate([blk.M_b, blk.M_a], axis=-1)
+    >>> bool(np.array_equal(top, waves.Y_tilde[:, :2, :]))
+    True
+    """
 
     M_b: NDArray[np.complex128]
     M_a: NDArray[np.complex128]
@@ -59,7 +87,32 @@ class WaveBlocks:
 
 
 def blocks(Y_tilde: ArrayLike) -> WaveBlocks:
-    """Partition ``Ỹ`` into ``M_b, M_a, N_b, N_a`` (eq. 16)."""
+    """Partition ``Ỹ`` into ``M_b, M_a, N_b, N_a`` (eq. 16).
+
+    Parameters
+    ----------
+    Y_tilde : array_like, shape (..., 2p, 2p)
+        Real-Jordan eigenvector matrix ``Ỹ`` of one cell (eq. 13).
+
+    Returns
+    -------
+    WaveBlocks
+        The four ``(..., p, p)`` blocks (views of ``Y_tilde`` when it is a complex array).
+
+    Examples
+    --------
+    The displacement rows of a right-going wave are ``M_b``; each eigenvector has ``y = 1``,
+    so in the real-Jordan basis the first row of ``M_b`` is ``[1 + 1, j − j] = [2, 0]``:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> blk = wn.blocks(waves.Y_tilde)
+    >>> print(np.round(blk.M_b[0, 0], 12).tolist())
+    [(2+0j), 0j]
+    """
     y = np.asarray(Y_tilde, dtype=complex)
     p = y.shape[-1] // 2
     return WaveBlocks(y[..., :p, :p], y[..., :p, p:], y[..., p:, :p], y[..., p:, p:])
@@ -67,7 +120,28 @@ def blocks(Y_tilde: ArrayLike) -> WaveBlocks:
 
 @dataclass(frozen=True)
 class BoundaryScattering:
-    """``b̃ = S ã + V u`` at a left boundary (eq. 17), or ``ã = S b̃ + V u`` at a right one."""
+    """``b̃ = S ã + V u`` at a left boundary (eq. 17), or ``ã = S b̃ + V u`` at a right one.
+
+    Returned by :func:`force_boundary`.
+
+    Parameters
+    ----------
+    S : ndarray, shape (..., p, p)
+        Scattering (reflection) matrix ``S_n`` of eq. (18).
+    V : ndarray, shape (..., p, m)
+        Input matrix ``V_n`` of eq. (18): waves generated per unit input ``u`` (``m`` inputs).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> end = wn.force_boundary(waves.Y_tilde, wn.SHEAR)
+    >>> end.S.shape, end.V.shape
+    ((3, 2, 2), (3, 2, 1))
+    """
 
     S: NDArray[np.complex128]
     V: NDArray[np.complex128]
@@ -84,6 +158,42 @@ def force_boundary(Y_tilde: ArrayLike, input_matrix: ArrayLike) -> BoundaryScatt
 
     With ``B = I`` this is exactly eq. (18) (``u = f_n``).  A free end is ``B`` with no
     columns.
+
+    Parameters
+    ----------
+    Y_tilde : array_like, shape (..., 2p, 2p)
+        Real-Jordan eigenvector matrix ``Ỹ`` of the cell at the boundary (eq. 13).
+    input_matrix : array_like, shape (p, m)
+        ``B`` in ``f_n = B u``; :data:`SHEAR` for a shear-force actuator (eq. 34),
+        :data:`MOMENT` for a moment actuator.
+
+    Returns
+    -------
+    BoundaryScattering
+        ``S`` of shape ``(..., p, p)`` and ``V`` of shape ``(..., p, m)``.
+
+    Raises
+    ------
+    ValueError
+        If ``input_matrix`` does not have ``p`` rows.
+
+    Examples
+    --------
+    Whatever waves arrive, the waves ``b̃ = S ã + V u`` make the node's force
+    ``f = [V, M] = [u, 0]`` for a shear actuator:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> end = wn.force_boundary(waves.Y_tilde, wn.SHEAR)
+    >>> a = np.array([0.3, -0.2])                     # arriving (left-going) waves
+    >>> u = 2.0                                       # shear force in N
+    >>> b = end.S @ a + end.V[..., 0] * u
+    >>> state = waves.to_state(np.concatenate([b, np.broadcast_to(a, b.shape)], axis=-1))
+    >>> bool(np.allclose(state[:, 2:], [u, 0.0], rtol=0, atol=1e-6))
+    True
     """
     blk = blocks(Y_tilde)
     b_in = np.asarray(input_matrix, dtype=complex)
@@ -96,31 +206,158 @@ def force_boundary(Y_tilde: ArrayLike, input_matrix: ArrayLike) -> BoundaryScatt
 
 
 def free_left_end(Y_tilde: ArrayLike) -> NDArray[np.complex128]:
-    """Reflection ``b̃ = S ã`` at a free left end (``f = 0``)."""
+    """Reflection ``b̃ = S ã`` at a free left end (``f = 0``), eq. (18) without input.
+
+    Parameters
+    ----------
+    Y_tilde : array_like, shape (..., 2p, 2p)
+        Real-Jordan eigenvector matrix ``Ỹ`` of the cell at the end (eq. 13).
+
+    Returns
+    -------
+    ndarray, shape (..., p, p)
+        ``S = −N_b⁻¹ N_a``.
+
+    Examples
+    --------
+    A free end reflects the whole propagating wave (``|r| = 1``, in the complex basis):
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> S = wn.free_left_end(waves.Y_tilde)
+    >>> bool(np.allclose(S, wn.force_boundary(waves.Y_tilde, wn.SHEAR).S, rtol=1e-15, atol=0))
+    True
+    >>> print(np.round(np.abs(wn.to_complex_waves(S)[:, 0, 0]), 6))
+    [1. 1. 1.]
+    """
     return force_boundary(Y_tilde, np.zeros((np.shape(Y_tilde)[-1] // 2, 0))).S
 
 
 def clamped_left_end(Y_tilde: ArrayLike) -> NDArray[np.complex128]:
-    """Reflection ``b̃ = S ã`` at a clamped left end (``q = 0``): ``S = −M_b⁻¹ M_a``."""
+    """Reflection ``b̃ = S ã`` at a clamped left end (``q = 0``): ``S = −M_b⁻¹ M_a``.
+
+    Parameters
+    ----------
+    Y_tilde : array_like, shape (..., 2p, 2p)
+        Real-Jordan eigenvector matrix ``Ỹ`` of the cell at the end (eq. 13).
+
+    Returns
+    -------
+    ndarray, shape (..., p, p)
+        ``S``, complex.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> S = wn.clamped_left_end(waves.Y_tilde)
+    >>> blk = wn.blocks(waves.Y_tilde)
+    >>> a = np.array([[1.0], [0.5]])                  # arriving waves, a column
+    >>> q = blk.M_b @ (S @ a) + blk.M_a @ a            # displacement at the end
+    >>> bool(np.allclose(q, 0, atol=1e-12))
+    True
+    """
     blk = blocks(Y_tilde)
     return -np.linalg.solve(blk.M_b, blk.M_a)
 
 
 def free_right_end(Y_tilde: ArrayLike) -> NDArray[np.complex128]:
-    """Reflection ``ã = R b̃`` at a free right end (``f = 0``): ``R = −N_a⁻¹ N_b``."""
+    """Reflection ``ã = R b̃`` at a free right end (``f = 0``): ``R = −N_a⁻¹ N_b``.
+
+    Parameters
+    ----------
+    Y_tilde : array_like, shape (..., 2p, 2p)
+        Real-Jordan eigenvector matrix ``Ỹ`` of the cell at the end (eq. 13).
+
+    Returns
+    -------
+    ndarray, shape (..., p, p)
+        ``R``, complex.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> R = wn.free_right_end(waves.Y_tilde)
+    >>> blk = wn.blocks(waves.Y_tilde)
+    >>> b = np.array([[1.0], [0.5]])                  # arriving waves, a column
+    >>> f = blk.N_b @ b + blk.N_a @ (R @ b)            # force at the end
+    >>> bool(np.allclose(f, 0, atol=1e-6))
+    True
+    """
     blk = blocks(Y_tilde)
     return -np.linalg.solve(blk.N_a, blk.N_b)
 
 
 def clamped_right_end(Y_tilde: ArrayLike) -> NDArray[np.complex128]:
-    """Reflection ``ã = R b̃`` at a clamped right end (``q = 0``): ``R = −M_a⁻¹ M_b``."""
+    """Reflection ``ã = R b̃`` at a clamped right end (``q = 0``): ``R = −M_a⁻¹ M_b``.
+
+    Parameters
+    ----------
+    Y_tilde : array_like, shape (..., 2p, 2p)
+        Real-Jordan eigenvector matrix ``Ỹ`` of the cell at the end (eq. 13).
+
+    Returns
+    -------
+    ndarray, shape (..., p, p)
+        ``R``, complex.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> R = wn.clamped_right_end(waves.Y_tilde)
+    >>> blk = wn.blocks(waves.Y_tilde)
+    >>> b = np.array([[1.0], [0.5]])                  # arriving waves, a column
+    >>> q = blk.M_b @ b + blk.M_a @ (R @ b)            # displacement at the end
+    >>> bool(np.allclose(q, 0, atol=1e-12))
+    True
+    """
     blk = blocks(Y_tilde)
     return -np.linalg.solve(blk.M_a, blk.M_b)
 
 
 @dataclass(frozen=True)
 class SensorRelation:
-    """``y = J ã_s + G u`` (eq. 21), with the scattering ``b̃_n = S̃ ã_s + V u`` of eq. (23)."""
+    """``y = J ã_s + G u`` (eq. 21), with the scattering ``b̃_n = S̃ ã_s + V u`` of eq. (23).
+
+    Returned by :func:`sensor_relation`; ``r`` sensor outputs, ``m`` inputs.
+
+    Parameters
+    ----------
+    J : ndarray, shape (..., r, p)
+        Output per wave ``ã_s`` arriving at the sensor (eq. 22).
+    G : ndarray, shape (..., r, m)
+        Output per input ``u`` (eq. 22), the receptance with no wave arriving.
+    S_tilde : ndarray, shape (..., p, p)
+        ``S̃_n = S_n Ẽ^{s−n}`` of eq. (23).
+    V : ndarray, shape (..., p, m)
+        ``V_n`` of eq. (18).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> end = wn.force_boundary(waves.Y_tilde, wn.SHEAR)
+    >>> rel = wn.sensor_relation(waves.Y_tilde, waves.E_tilde, end, cells=2)
+    >>> rel.J.shape, rel.G.shape, rel.S_tilde.shape, rel.V.shape
+    ((3, 2, 2), (3, 2, 1), (3, 2, 2), (3, 2, 1))
+    """
 
     J: NDArray[np.complex128]
     G: NDArray[np.complex128]
@@ -137,6 +374,50 @@ def sensor_relation(Y_tilde: ArrayLike, E_tilde: ArrayLike, boundary: BoundarySc
     ``S̃_n = S_n Ẽ^{s−n}`` of eq. (23).  With ``cells = 0`` and ``C = [1 0]`` this is eq. (36).
     The sensor is assumed to lie in a stretch of identical cells between the boundary and
     node ``s``, with the waves ``ã_s`` arriving at it from the right.
+
+    Parameters
+    ----------
+    Y_tilde : array_like, shape (..., 2p, 2p)
+        Real-Jordan eigenvector matrix ``Ỹ`` of the cells (eq. 13).
+    E_tilde : array_like, shape (..., p, p)
+        Real-Jordan propagation matrix ``Ẽ`` of one cell (eq. 10).
+    boundary : BoundaryScattering
+        ``S_n`` and ``V_n`` of the boundary at node ``n`` (:func:`force_boundary`).
+    cells : int, optional
+        ``s − n ≥ 0``, the number of cells between the boundary and the sensor (default 0,
+        collocated).
+    output_matrix : array_like, shape (r, p), optional
+        ``C`` in ``y = C q_s``; default the identity (every displacement component).
+
+    Returns
+    -------
+    SensorRelation
+        ``J``, ``G``, ``S̃_n`` and ``V_n``.
+
+    Raises
+    ------
+    ValueError
+        If ``cells`` is not a non-negative integer or ``output_matrix`` has not ``p`` columns.
+
+    Examples
+    --------
+    With a sensor two cells away, the relation agrees with walking the waves there:
+    ``b̃_s = Ẽ² b̃_n``, ``ã_n = Ẽ² ã_s`` and ``y = M_b b̃_s + M_a ã_s`` (eq. 20):
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> end = wn.force_boundary(waves.Y_tilde, wn.SHEAR)
+    >>> rel = wn.sensor_relation(waves.Y_tilde, waves.E_tilde, end, cells=2)
+    >>> a_s, u = np.array([[0.3], [-0.2]]), 1.0          # waves arriving at the sensor
+    >>> E2 = wn.transition(waves.E_tilde, 2)
+    >>> b_s = E2 @ (end.S @ (E2 @ a_s) + end.V * u)
+    >>> blk = wn.blocks(waves.Y_tilde)
+    >>> y = blk.M_b @ b_s + blk.M_a @ a_s
+    >>> bool(np.allclose(rel.J @ a_s + rel.G * u, y, rtol=1e-10, atol=0))
+    True
     """
     if int(cells) != cells or cells < 0:
         raise ValueError(f"the sensor must be at a node s ≥ n, got s − n = {cells!r}")
@@ -165,7 +446,7 @@ class FreeEndRelations:
     paper's ``[0 1]ᵀ`` of eq. 34 is :data:`SHEAR` in the package ordering ``[V, M]``), all in
     the real-Jordan basis with eigenvectors scaled to ``y = 1``.
 
-    Attributes
+    Parameters
     ----------
     omega : ndarray, shape (nf,)
         Angular frequencies [rad/s].
@@ -177,6 +458,17 @@ class FreeEndRelations:
         ``J`` of eq. (36) [m].
     G : ndarray, shape (nf,)
         ``G`` of eq. (36) [m/N], the end receptance of the semi-infinite element chain.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> rel = wn.free_end_relations(2 * np.pi * np.array([10.0, 100.0]), beam)
+    >>> rel.S.shape, rel.V.shape, rel.J.shape, rel.G.shape
+    ((2, 2, 2), (2, 2), (2, 2), (2,))
+    >>> sorted(rel.columns())
+    ['G', 'J1', 'J2', 'S11', 'S12', 'S21', 'S22', 'V1', 'V2']
     """
 
     omega: NDArray[np.float64]
@@ -186,7 +478,14 @@ class FreeEndRelations:
     G: NDArray[np.complex128]
 
     def columns(self) -> dict[str, NDArray[np.complex128]]:
-        """The nine entries by name (``S11 … S22, V1, V2, J1, J2, G``), each shape ``(nf,)``."""
+        """The nine entries by name, the columns of ``data/fig5_scattering.csv`` (eqs. 33–36).
+
+        Returns
+        -------
+        dict of str to ndarray
+            ``S11``, ``S12``, ``S21``, ``S22``, ``V1``, ``V2``, ``J1``, ``J2``, ``G``, each
+            complex of shape ``(nf,)``.
+        """
         return {
             "S11": self.S[:, 0, 0], "S12": self.S[:, 0, 1],
             "S21": self.S[:, 1, 0], "S22": self.S[:, 1, 1],
@@ -213,6 +512,26 @@ def free_end_relations(omega: ArrayLike, beam: BeamParameters) -> FreeEndRelatio
     Returns
     -------
     FreeEndRelations
+        ``S``, ``V``, ``J`` and ``G`` over the frequencies.
+
+    Raises
+    ------
+    ValueError
+        If ``omega`` is not one-dimensional or not valid frequencies.
+
+    Examples
+    --------
+    At low frequency the element chain behaves like the continuous semi-infinite beam, whose
+    end receptance is ``−(1 + j)/(EI k³)``:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0])
+    >>> rel = wn.free_end_relations(omega, beam)
+    >>> continuous = -(1 + 1j) / (beam.EI * beam.wavenumber(omega) ** 3)
+    >>> print(np.round(np.abs(rel.G / continuous - 1), 4))
+    [0.     0.0005]
     """
     omega = as_frequencies(omega)
     if omega.ndim != 1:

@@ -50,6 +50,33 @@ def chain_product(T: ArrayLike, n: int) -> NDArray[np.complex128]:
     """Plain product ``Tⁿ`` of ``n`` identical cells (eq. 3 repeated), shape ``(..., 2p, 2p)``.
 
     Computed by repeated squaring (``numpy.linalg.matrix_power``), batched over leading axes.
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 2p, 2p)
+        Transfer matrix of one cell (eqs. 3–4).
+    n : int
+        Number of cells ``n ≥ 0``.
+
+    Returns
+    -------
+    ndarray, shape (..., 2p, 2p)
+        ``Tⁿ``, complex; may overflow for long chains (see :func:`product_growth`).
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a non-negative integer.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> T = wn.transfer_matrix(omega, beam)
+    >>> bool(np.allclose(wn.chain_product(T, 3), T @ T @ T, rtol=1e-12, atol=0))
+    True
     """
     return np.linalg.matrix_power(np.asarray(T, dtype=complex), _cells(n))
 
@@ -61,6 +88,35 @@ def product_growth(waves: WaveDecomposition, n: int) -> NDArray[np.float64]:
     ``|λ2|⁻ⁿ`` and its 2-norm condition number like ``|λ2|⁻²ⁿ``.  Anything the product has to
     resolve below ``u |λ2|⁻ⁿ`` (``u ≈ 1.1e-16``) relative to its entries is lost.  Returned
     as a logarithm so that it stays finite where ``Tⁿ`` itself overflows.
+
+    Parameters
+    ----------
+    waves : WaveDecomposition
+        The waves of one cell (``lam2`` is used).
+    n : int
+        Number of cells ``n ≥ 0``.
+
+    Returns
+    -------
+    ndarray
+        ``−n log10 |λ2|`` (decades), the shape of the frequency axes of ``waves``.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a non-negative integer.
+
+    Examples
+    --------
+    Ten elements at 1 kHz already carry eleven decades; two hundred carry over two hundred:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> print(np.round(wn.product_growth(waves, 10), 2), np.round(wn.product_growth(waves, 200), 1))
+    [ 1.12  3.56 11.05] [ 22.5  71.1 221. ]
     """
     return -_cells(n) * np.log10(np.abs(waves.lam2))
 
@@ -69,7 +125,32 @@ def wave_transfer(M: ArrayLike, waves: WaveDecomposition) -> NDArray[np.complex1
     """``Ỹ⁻¹ M Ỹ``: a state transfer matrix ``M`` in the real-Jordan wave basis (eq. 13).
 
     For ``M = T`` this is ``diag(Ẽ, Ẽ⁻¹)`` (eq. 31's ``L``); for ``M = Tⁿ`` it is
-    ``diag(Ẽⁿ, Ẽ⁻ⁿ)``.
+    ``diag(Ẽⁿ, Ẽ⁻ⁿ)``; for the support matrix ``F`` it is ``R`` of eq. (32).
+
+    Parameters
+    ----------
+    M : array_like, shape (..., 2p, 2p)
+        A state transfer matrix (e.g. ``T``, ``Tⁿ``, ``F``).
+    waves : WaveDecomposition
+        The waves whose ``Ỹ`` defines the basis.
+
+    Returns
+    -------
+    ndarray, shape (..., 2p, 2p)
+        ``Ỹ⁻¹ M Ỹ``, complex.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> L = wn.wave_transfer(wn.transfer_matrix(omega, beam), waves)
+    >>> bool(np.allclose(L[:, :2, :2], waves.E_tilde, rtol=0, atol=1e-12))
+    True
+    >>> bool(np.allclose(L[:, :2, 2:], 0, atol=1e-12) and np.allclose(L[:, 2:, :2], 0, atol=1e-12))
+    True
     """
     y = waves.Y_tilde
     return np.linalg.solve(y, np.asarray(M, dtype=complex) @ y)
@@ -86,6 +167,31 @@ def transfer_to_scattering(W: ArrayLike) -> NDArray[np.complex128]:
 
     For ``W = diag(Ẽⁿ, Ẽ⁻ⁿ)`` this is ``diag(Ẽⁿ, Ẽⁿ)``, eq. (15).  Used only to compare the
     plain product with eq. (15); the wave form itself never inverts anything.
+
+    Parameters
+    ----------
+    W : array_like, shape (..., 2p, 2p)
+        Wave transfer matrix (e.g. from :func:`wave_transfer`), ``D`` invertible.
+
+    Returns
+    -------
+    ndarray, shape (..., 2p, 2p)
+        The scattering form ``X``.
+
+    Examples
+    --------
+    From the plain product of five elements, the causal relation of eq. (15) is recovered
+    (to the round-off that ``Tⁿ`` carries):
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> W = wn.wave_transfer(wn.chain_product(wn.transfer_matrix(omega, beam), 5), waves)
+    >>> X = wn.transfer_to_scattering(W)
+    >>> bool(np.allclose(X, wn.chain_relation(waves.E_tilde, 5), rtol=0, atol=1e-9))
+    True
     """
     w = np.asarray(W, dtype=complex)
     p = w.shape[-1] // 2
@@ -110,6 +216,46 @@ def clamped_free_receptance_product(T: ArrayLike, n: int) -> NDArray[np.complex1
     wave, ``A`` is singular to working precision and the result is meaningless; where
     ``A`` is exactly singular in floating point or ``Tⁿ`` overflows, the value is not finite
     (``nan``/``inf``) rather than an exception, so that a whole frequency batch is returned.
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 4, 4)
+        Transfer matrix of one cell (eqs. 3–4).
+    n : int
+        Number of cells ``n ≥ 1``.
+
+    Returns
+    -------
+    ndarray
+        Receptance ``y_0/u`` in m/N, complex, the shape of the leading axes of ``T``; not
+        finite where the product broke down.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a positive integer or ``T`` is not ``4 × 4``.
+
+    Examples
+    --------
+    For a short chain at low frequency it agrees with the wave form; for forty elements at
+    5 kHz (a growth of some seventy decades) it does not, while the wave form still agrees
+    with the global FE model:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
+    >>> T = wn.transfer_matrix(omega, beam)
+    >>> waves = wn.element_waves(omega, beam)
+    >>> short = wn.clamped_free_receptance_product(T, 5)
+    >>> bool(np.allclose(short, wn.clamped_free_receptance_waves(waves, 5), rtol=1e-9, atol=0))
+    True
+    >>> high = 2 * np.pi * np.array([5000.0])
+    >>> chain = wn.MultiSpanBeam(40, beam, wn.SupportParameters(k1=0.0, k2=0.0))
+    >>> fe = wn.fe_receptance(chain, high)
+    >>> long = wn.clamped_free_receptance_product(wn.transfer_matrix(high, beam), 40)
+    >>> bool(np.allclose(long, fe, rtol=1e-6, atol=0))
+    False
     """
     n = _cells(n)
     if n == 0:
@@ -133,6 +279,40 @@ def clamped_free_receptance_waves(waves: WaveDecomposition, n: int) -> NDArray[n
     ``ã_0 = Ẽⁿ ã_n``.  Hence ``b̃_0 = (I − S_0 Ẽⁿ R_c Ẽⁿ)⁻¹ V_0 u`` and
     ``y_0 = [1 0] (M_b b̃_0 + M_a ã_0)``.  Every matrix involved is bounded; ``Ẽ⁻¹`` is never
     formed.
+
+    Parameters
+    ----------
+    waves : WaveDecomposition
+        The waves of one cell, ``p = 2``.
+    n : int
+        Number of cells ``n ≥ 1``.
+
+    Returns
+    -------
+    ndarray
+        Receptance ``y_0/u`` in m/N, complex, the shape of the frequency axes of ``waves``.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a positive integer.
+
+    Examples
+    --------
+    Forty elements at 5 kHz, where ``Tⁿ`` carries some seventy decades, against the global
+    FE model with every node kept:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([100.0, 5000.0])
+    >>> waves = wn.element_waves(omega, beam)
+    >>> print(np.round(wn.product_growth(waves, 40)[1], 1))
+    72.1
+    >>> chain = wn.MultiSpanBeam(40, beam, wn.SupportParameters(k1=0.0, k2=0.0))
+    >>> bool(np.allclose(wn.clamped_free_receptance_waves(waves, 40),
+    ...                  wn.fe_receptance(chain, omega), rtol=1e-9, atol=0))
+    True
     """
     n = _cells(n)
     if n == 0:

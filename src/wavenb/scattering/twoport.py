@@ -24,7 +24,35 @@ __all__ = ["TwoPort", "stack", "unstack", "mm2", "inv2", "one_minus", "star", "s
 
 
 class TwoPort(NamedTuple):
-    """Reflections and transmissions ``(r_l, t_lr, r_r, t_rl)`` as ``(2, 2, ...)`` stacks."""
+    """Reflections and transmissions ``(r_l, t_lr, r_r, t_rl)`` as ``(2, 2, ...)`` stacks.
+
+    ``ã_L = r_l b̃_L + t_rl ã_R`` and ``b̃_R = t_lr b̃_L + r_r ã_R``: a named tuple, so it
+    unpacks in this order.
+
+    Attributes
+    ----------
+    r_l : ndarray, shape (2, 2, ...)
+        Reflection of waves arriving from the left.
+    t_lr : ndarray, shape (2, 2, ...)
+        Transmission left to right.
+    r_r : ndarray, shape (2, 2, ...)
+        Reflection of waves arriving from the right.
+    t_rl : ndarray, shape (2, 2, ...)
+        Transmission right to left.
+
+    Examples
+    --------
+    One element as a two-port: no reflection, ``Ẽ`` both ways (eq. 14):
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> from wavenb.scattering.twoport import stack
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> E = stack(wn.element_waves(2 * np.pi * np.array([10.0, 100.0]), beam).E_tilde)
+    >>> element = wn.TwoPort(np.zeros_like(E), E, np.zeros_like(E), E)
+    >>> element.t_lr.shape
+    (2, 2, 2)
+    """
 
     r_l: NDArray[np.complex128]
     t_lr: NDArray[np.complex128]
@@ -102,6 +130,21 @@ def one_minus(a: NDArray[np.complex128], b: NDArray[np.complex128]) -> NDArray[n
 def star(left: TwoPort, right: TwoPort) -> TwoPort:
     """Redheffer star product of two two-ports, ``left`` to the left of ``right``.
 
+    The waves bouncing between the two are summed in closed form,
+    ``(I − r_r^L r_l^R)⁻¹``; every entry stays bounded for passive two-ports.
+
+    Parameters
+    ----------
+    left : TwoPort
+        The two-port on the left, ``(2, 2, ...)`` stacks.
+    right : TwoPort
+        The two-port on the right, stacks broadcastable with ``left``'s.
+
+    Returns
+    -------
+    TwoPort
+        The combined two-port.
+
     Examples
     --------
     A two-port that only transmits (``r = 0``) composes by multiplying transmissions:
@@ -125,6 +168,25 @@ def star(left: TwoPort, right: TwoPort) -> TwoPort:
 
 def star_power(cell: TwoPort, n: int, first: TwoPort) -> TwoPort:
     """``first ⋆ cell^{⋆n}`` by repeated squaring (cost ``log n`` star products).
+
+    Parameters
+    ----------
+    cell : TwoPort
+        The repeating two-port.
+    n : int
+        Number of repetitions ``n ≥ 0``.
+    first : TwoPort
+        The two-port on the far left of the chain.
+
+    Returns
+    -------
+    TwoPort
+        ``first`` followed by ``n`` copies of ``cell``.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a non-negative integer.
 
     Examples
     --------

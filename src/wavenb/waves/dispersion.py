@@ -190,8 +190,7 @@ def stop_bands(beam: BeamParameters, f_max: float = 1e4, f_min: float = 1e-2
 
     Examples
     --------
-    The 0.4 m element with ``EI = 2e6 N m²`` and ``ρA = 89 kg/m`` has its first stop band
-    between about 1.48 and 1.63 kHz; inside it even ``λ1`` decays:
+    Inside a stop band even ``λ1`` decays:
 
     >>> import numpy as np
     >>> import wavenb as wn
