@@ -78,6 +78,42 @@ class MultiSpanBeam:
         The element (one span is one element).
     support : SupportParameters
         The springs at every interior node.
+
+    Attributes
+    ----------
+    length : float
+        Total length ``N l`` in m.
+    mesh_element : BeamParameters
+        The element of the global FE mesh (one span is one element).
+    elements_per_span : int
+        Elements of the FE mesh per span (1).
+
+    Raises
+    ------
+    ValueError
+        If ``n_spans`` is not a positive integer, or ``beam`` / ``support`` have the wrong
+        type.
+
+    Examples
+    --------
+    The free-end receptance from waves alone agrees with the global FE model with every node
+    kept (:func:`wavenb.fe_receptance`), open loop and with a compensator ``u = P y_0``:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> support = wn.SupportParameters(k1=1.0e5, k2=1.0e5)
+    >>> structure = wn.MultiSpanBeam(n_spans=10, beam=beam, support=support)
+    >>> print(f"{structure.length:.1f} m")
+    4.0 m
+    >>> omega = 2 * np.pi * np.array([5.0, 50.0, 500.0])
+    >>> h = structure.receptance(omega)
+    >>> bool(np.allclose(h, wn.fe_receptance(structure, omega), rtol=1e-9, atol=0))
+    True
+    >>> P = lambda s: -2.3e3 * s**1.5                   # u = P(s) y_0
+    >>> h_closed = structure.receptance(omega, P)
+    >>> bool(np.allclose(h_closed, wn.fe_receptance(structure, omega, P), rtol=1e-9, atol=0))
+    True
     """
 
     n_spans: int
@@ -105,7 +141,18 @@ class MultiSpanBeam:
         return 1
 
     def waves(self, omega: ArrayLike) -> WaveModel:
-        """The wave model at the frequencies ``omega`` (rad/s)."""
+        """The wave model at the frequencies ``omega``.
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies in rad/s, any shape, ``ω > 0``.
+
+        Returns
+        -------
+        WaveModel
+            The wave relations of this structure at ``omega`` (computed on first use).
+        """
         return WaveModel(self, omega)
 
     def receptance(self, omega: ArrayLike, compensator: Compensator | None = None
@@ -113,12 +160,65 @@ class MultiSpanBeam:
         """Free-end receptance ``y_0/f`` (m/N) from the wave model, open or closed loop.
 
         With a compensator ``P``, the force at node 0 is ``u = P y_0 + f`` (Figure 6).
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies in rad/s, any shape, ``ω > 0``.
+        compensator : Compensator, optional
+            ``P(s)``, called with ``s = jω``; ``None`` (default) for the open loop.
+
+        Returns
+        -------
+        ndarray
+            Complex receptance in m/N, the shape of ``omega``.
         """
         return self.waves(omega).receptance(compensator)
 
 
 class WaveModel:
-    """Wave relations of a :class:`MultiSpanBeam` at a set of frequencies."""
+    """Wave relations of a :class:`MultiSpanBeam` at a set of frequencies.
+
+    The element's waves (eqs. 5–13), the support scattering (eq. 32), the clamped-end
+    reflection and the actuator end (eqs. 33–34) are computed once, on first use, and
+    combined with the Redheffer star product.
+
+    Parameters
+    ----------
+    structure : MultiSpanBeam
+        The structure.
+    omega : array_like
+        Angular frequencies in rad/s, any shape, ``ω > 0`` (validated here, once, for the
+        whole wave path).
+
+    Attributes
+    ----------
+    decomposition : WaveDecomposition
+        Waves of one element.
+    actuator_end : BoundaryScattering
+        ``S0`` and ``V0`` at node 0 for a shear force (eqs. 33–34).
+
+    Raises
+    ------
+    ValueError
+        If ``omega`` is empty, complex, not finite or not positive.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> omega = 2 * np.pi * np.array([5.0, 50.0, 500.0])
+    >>> model = paper.beam().waves(omega)
+    >>> model.actuator_end.S.shape, model.reflections().shape
+    ((3, 2, 2), (3, 2, 2))
+    >>> y = model.node_displacements([0, 3])[..., 0]      # y_0 and y_3 per unit force
+    >>> bool(np.allclose(y[:, 0], model.receptance(), rtol=1e-12, atol=0))
+    True
+    >>> fe = wn.fe_receptance(paper.beam(), omega, node=3)
+    >>> bool(np.allclose(y[:, 1], fe, rtol=1e-9, atol=0))
+    True
+    """
 
     def __init__(self, structure: MultiSpanBeam, omega: ArrayLike) -> None:
         self.structure = structure
@@ -147,14 +247,24 @@ class WaveModel:
     def reflections(self, keep: bool = False) -> NDArray[np.complex128] | list:
         """Reflection ``ã_i = R_i b̃_i`` just right of each node, from the clamped end back.
 
-        Returns ``R_0`` (shape ``(..., 2, 2)``); with ``keep=True`` the list
-        ``[R_0, …, R_{N−1}]`` together with the list of support transmissions.
-
         ``R_0`` alone is computed by repeated squaring of the wave scattering matrix of one
         repeating cell (support followed by an element) with the Redheffer star product, so
         its cost grows like ``log N``; every star product combines bounded (passive)
         reflections and transmissions, so nothing overflows.  ``keep=True`` walks the chain
         node by node (a Riccati recursion, cost linear in ``N``).
+
+        Parameters
+        ----------
+        keep : bool, optional
+            ``False`` (default): only ``R_0``; ``True``: the reflection at every node and the
+            transmission of every support.
+
+        Returns
+        -------
+        ndarray or tuple of two lists
+            ``R_0`` of shape ``(..., 2, 2)``; with ``keep=True`` the list
+            ``[R_0, …, R_{N−1}]`` and the list of the ``N − 1`` support transmissions
+            ``b̃`` just right of support ``i`` per ``b̃`` just left of it, each ``(..., 2, 2)``.
         """
         if not keep:
             return self._r0
@@ -219,7 +329,18 @@ class WaveModel:
         return b_open * scale[..., None], a_open * scale[..., None], h * scale
 
     def receptance(self, compensator: Compensator | None = None) -> NDArray[np.complex128]:
-        """``y_0/f`` at node 0 (m/N); closed loop ``u = P y_0 + f`` if a compensator is given."""
+        """``y_0/f`` at node 0; closed loop ``u = P y_0 + f`` if a compensator is given.
+
+        Parameters
+        ----------
+        compensator : Compensator, optional
+            ``P(s)``, called with ``s = jω``; ``None`` (default) for the open loop.
+
+        Returns
+        -------
+        ndarray
+            Complex receptance in m/N, the shape of ``omega``.
+        """
         return self._node0_waves(compensator)[2]
 
     def node_displacements(self, nodes: Sequence[int] | None = None,
@@ -228,6 +349,24 @@ class WaveModel:
 
         Walks the right-going waves from node 0 through every element and support with the
         stored reflections; memory ``O(nf · max(nodes))``.
+
+        Parameters
+        ----------
+        nodes : sequence of int, optional
+            Span nodes ``0 … N`` (default: all of them).
+        compensator : Compensator, optional
+            ``P(s)`` acting at node 0 (``u = P y_0 + f``); ``None`` (default) for the open
+            loop.
+
+        Returns
+        -------
+        ndarray, shape (*omega.shape, len(nodes), 2)
+            Complex ``[y, θ]`` in m/N and rad/N per unit disturbance force at node 0.
+
+        Raises
+        ------
+        ValueError
+            If a node lies outside ``0 … N``.
         """
         n = self.structure.n_spans
         nodes = list(range(n + 1)) if nodes is None else [int(k) for k in nodes]
@@ -273,6 +412,39 @@ class CellChain:
         The span model (``m`` elements).
     support : SupportParameters
         Springs at every interior span node.
+
+    Attributes
+    ----------
+    beam : BeamParameters
+        The span (``cell.span``).
+    length : float
+        Total length ``N L`` in m.
+    mesh_element : BeamParameters
+        The element of the global FE mesh (``span.length / m``).
+    elements_per_span : int
+        Elements of the FE mesh per span, ``m``.
+
+    Raises
+    ------
+    ValueError
+        If ``n_spans`` is not a positive integer, or ``cell`` / ``support`` have the wrong
+        type.
+
+    Examples
+    --------
+    Each span condensed from three elements, against the global FE mesh of thirty:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> span = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> support = wn.SupportParameters(k1=1.0e5, k2=1.0e5)
+    >>> chain = wn.CellChain(10, wn.CondensedCell(span, 3), support)
+    >>> chain.elements_per_span, f"{chain.mesh_element.length:.4f} m"
+    (3, '0.1333 m')
+    >>> omega = 2 * np.pi * np.array([5.0, 50.0, 500.0])
+    >>> bool(np.allclose(chain.receptance(omega), wn.fe_receptance(chain, omega),
+    ...                  rtol=1e-9, atol=0))
+    True
     """
 
     n_spans: int
@@ -295,12 +467,36 @@ class CellChain:
         return self.n_spans * self.cell.span.length
 
     def waves(self, omega: ArrayLike) -> CellWaveModel:
-        """Wave model at ``omega`` (rad/s)."""
+        """The wave model at the frequencies ``omega``.
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies in rad/s, any shape, ``ω > 0``.
+
+        Returns
+        -------
+        CellWaveModel
+            The wave relations of this chain at ``omega`` (computed on first use).
+        """
         return CellWaveModel(self, omega)
 
     def receptance(self, omega: ArrayLike, compensator: Compensator | None = None
                    ) -> NDArray[np.complex128]:
-        """Free-end receptance ``y_0/f`` from the wave model; closed loop ``u = P y_0 + f``."""
+        """Free-end receptance ``y_0/f`` from the wave model; closed loop ``u = P y_0 + f``.
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies in rad/s, any shape, ``ω > 0``.
+        compensator : Compensator, optional
+            ``P(s)``, called with ``s = jω``; ``None`` (default) for the open loop.
+
+        Returns
+        -------
+        ndarray
+            Complex receptance in m/N, the shape of ``omega``.
+        """
         return self.waves(omega).receptance(compensator)
 
     @property
@@ -315,7 +511,30 @@ class CellChain:
 
 
 class CellWaveModel(WaveModel):
-    """:class:`wavenb.structures.WaveModel` with the waves of a :class:`CondensedCell`."""
+    """:class:`wavenb.structures.WaveModel` with the waves of a :class:`CondensedCell`.
+
+    Parameters
+    ----------
+    structure : CellChain
+        The chain.
+    omega : array_like
+        Angular frequencies in rad/s, any shape, ``ω > 0``.
+
+    Attributes
+    ----------
+    decomposition : WaveDecomposition
+        Waves of one condensed cell (:func:`wavenb.waves.cell_waves`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> span = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> chain = wn.CellChain(4, wn.CondensedCell(span, 2), wn.SupportParameters(1.0e5, 1.0e5))
+    >>> model = chain.waves(2 * np.pi * np.array([20.0, 200.0]))
+    >>> type(model).__name__, model.decomposition.Y.shape
+    ('CellWaveModel', (2, 4, 4))
+    """
 
     structure: CellChain
 
