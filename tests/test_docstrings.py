@@ -43,6 +43,7 @@ _EXTRA_MODULES = (
     "wavenb.paper.report",
     "wavenb.paper.figures",
     "wavenb.paper.paths",
+    "wavenb.paper.datafiles",
 )
 
 _SECTION = re.compile(r"^(?P<title>[A-Z][A-Za-z ]+)\n-{3,}\s*$", re.MULTILINE)
