@@ -39,12 +39,13 @@ CRITERIA: dict[str, str] = {
 
 @dataclass(frozen=True)
 class Design:
-    """Result of :func:`analytic_design`.
+    """Result of :func:`analytic_design`: the gain of ``P = g s^a`` (eq. 39) and its criterion.
 
-    Attributes
+    Parameters
     ----------
     gain : float
-        ``g`` of ``P = g s^a`` (``±inf`` if the infimum is only approached as ``|g| → ∞``).
+        ``g`` of ``P = g s^a`` [N/m · s^{−a}] (``±inf`` if the infimum is only approached as
+        ``|g| → ∞``).
     exponent : float
         ``a``.
     mu : float
@@ -54,9 +55,26 @@ class Design:
     attained : bool
         ``False`` when no finite ``g`` attains the infimum.
     criterion : str
-    W1 : ndarray
+        The key of :data:`CRITERIA` that was optimised.
+    W1 : ndarray, shape (2, 2)
+        The constant weight on ``b̃``.
     w2 : float
         ``W2 = w2 s^{−a}``.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import FittedModel
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> rel = wn.free_end_relations(omega, paper.BEAM)
+    >>> model = FittedModel.fit(omega, rel.S, rel.V, rel.J, rel.G, (1.0, 1.0e3))
+    >>> from wavenb.control import analytic_design
+    >>> design = analytic_design(model, "frobenius")
+    >>> print(f"g = {design.gain:.4g}, attained: {design.attained}")
+    g = -2303, attained: True
+    >>> sorted(design.to_json())[:3]
+    ['achieved_norm', 'criterion', 'criterion_text']
     """
 
     gain: float
@@ -69,7 +87,14 @@ class Design:
     w2: float
 
     def to_json(self) -> dict[str, Any]:
-        """The ``data/model.json["controller"]`` entry."""
+        """The ``data/model.json["controller"]`` entry.
+
+        Returns
+        -------
+        dict
+            ``gain`` (full precision), ``exponent``, ``criterion`` and its text, the weights,
+            ``mu`` and ``achieved_norm``.
+        """
         return {"gain": float(self.gain), "exponent": float(self.exponent),
                 "criterion": self.criterion, "criterion_text": CRITERIA[self.criterion],
                 "weights": {"W1": np.asarray(self.W1, dtype=float).tolist(),
@@ -87,7 +112,45 @@ def constant_closed_loop(model: ConstantLoopModel, gain: float, W1: ArrayLike | 
                          w2: float = 0.0) -> NDArray[np.float64]:
     """Frequency-independent ``D(g)`` of the reduced model, shape ``(3, 2)`` (eq. 26).
 
-    ``D = [W1 (S0 + μ v j0ᵀ); w2 μ j0ᵀ]`` with ``μ = g / (1 − γ g)``.
+    ``D = [W1 (S0 + μ v j0ᵀ); w2 μ j0ᵀ]`` with ``μ = g / (1 − γ g)``: eq. (26) for the
+    power-law model of eqs. (37)–(38) closed by ``P = g s^a`` (eq. 39) and weighted by
+    ``W2 = w2 s^{−a}``.
+
+    Parameters
+    ----------
+    model : ConstantLoopModel
+        The reduced model (:meth:`FittedModel.frequency_independent`).
+    gain : float
+        ``g`` of ``P = g s^a``.
+    W1 : array_like, shape (2, 2), optional
+        Constant weight on ``b̃`` (default ``I``).
+    w2 : float
+        Coefficient of ``W2 = w2 s^{−a}`` (default 0).
+
+    Returns
+    -------
+    ndarray, shape (3, 2)
+        ``D``, real.
+
+    Raises
+    ------
+    ValueError
+        If ``gain`` is not finite or ``1 − γ g = 0``.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import FittedModel
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> rel = wn.free_end_relations(omega, paper.BEAM)
+    >>> model = FittedModel.fit(omega, rel.S, rel.V, rel.J, rel.G, (1.0, 1.0e3))
+    >>> from wavenb.control import constant_closed_loop
+    >>> cm = model.frequency_independent()
+    >>> np.array_equal(constant_closed_loop(cm, 0.0)[:2], cm.S0)  # P = 0: open loop
+    True
+    >>> constant_closed_loop(cm, -2.3e3)[:2].round(3).tolist()
+    [[-0.5, 0.5], [0.0, -1.0]]
     """
     g = check_finite("gain", gain)
     den = 1.0 - model.gamma * g
@@ -127,17 +190,43 @@ def analytic_design(model: FittedModel | ConstantLoopModel, criterion: str = "fr
     model : FittedModel or ConstantLoopModel
         A :class:`FittedModel` is reduced with :meth:`FittedModel.frequency_independent`.
     criterion : str
-        One of :data:`CRITERIA`.
-    W1 : array (2, 2), optional
+        One of :data:`CRITERIA` (default ``"frobenius"``).
+    W1 : array_like, shape (2, 2), optional
         Constant weight on ``b̃`` (default ``I``).
     w2 : float
         ``W2 = w2 s^{−a}`` (only ``"hinf"`` uses it; default 0).
+    max_loop_gain : float
+        Largest ``|γ g|`` reported as attained (default 10³).
+
+    Returns
+    -------
+    Design
+        The gain, the criterion's value and whether it is attained.
 
     Raises
     ------
     ValueError
         Unknown criterion, non-finite weights, or a model in which the compensator cannot act
         (``v j0ᵀ = 0``).
+
+    Examples
+    --------
+    The Frobenius criterion on the fitted model gives the paper's ``P = −2.3e3 s^{3/2}``
+    (eq. 39); the unweighted H∞ criterion has no finite optimum (``σ̄ → 1`` as ``|g| → ∞``):
+
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import FittedModel
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> rel = wn.free_end_relations(omega, paper.BEAM)
+    >>> model = FittedModel.fit(omega, rel.S, rel.V, rel.J, rel.G, (1.0, 1.0e3))
+    >>> from wavenb.control import analytic_design
+    >>> d = analytic_design(model, "frobenius")
+    >>> print(f"g = {d.gain:.2e}, ||W1 S_cl||_F = {d.value:.4f}")
+    g = -2.30e+03, ||W1 S_cl||_F = 1.2247
+    >>> h = analytic_design(model, "hinf")
+    >>> h.attained, h.gain, f"{h.value:.4f}"
+    (False, -inf, '1.0000')
     """
     if criterion not in CRITERIA:
         raise ValueError(f"criterion must be one of {sorted(CRITERIA)}, got {criterion!r}")
@@ -193,13 +282,42 @@ def weight_for_gain(model: FittedModel | ConstantLoopModel, target_gain: float,
                     bracket: tuple[float, float] = (1e-12, 1.0)) -> float:
     """The ``w`` of ``W2 = w s^{−a}`` (``W1 = I``) for which the H∞ design gives ``target_gain``.
 
-    Diagnostic only (which control-effort weight the paper would have needed); found with
-    Brent's method on ``log w``.
+    Diagnostic only (which control-effort weight of eq. 24 the paper would have needed for
+    its eq. 39); found with Brent's method on ``log w``.
+
+    Parameters
+    ----------
+    model : FittedModel or ConstantLoopModel
+        The plant model (a :class:`FittedModel` is reduced first).
+    target_gain : float
+        The wanted ``g`` of ``P = g s^a``.
+    bracket : tuple of float
+        ``(w_low, w_high)`` searched (default ``(1e-12, 1)``).
+
+    Returns
+    -------
+    float
+        ``w``.
 
     Raises
     ------
     ValueError
         If no ``w`` in the bracket gives the target.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import FittedModel
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> rel = wn.free_end_relations(omega, paper.BEAM)
+    >>> model = FittedModel.fit(omega, rel.S, rel.V, rel.J, rel.G, (1.0, 1.0e3))
+    >>> from wavenb.control import analytic_design, weight_for_gain
+    >>> w = weight_for_gain(model, -2.3e3)
+    >>> print(f"w = {w:.3e}")
+    w = 3.012e-04
+    >>> print(f"{analytic_design(model, 'hinf', w2=w).gain:.1f}")
+    -2300.0
     """
     from scipy.optimize import brentq
 
@@ -221,7 +339,22 @@ def weight_for_gain(model: FittedModel | ConstantLoopModel, target_gain: float,
 
 
 class GainOptimum(NamedTuple):
-    """Result of :func:`analytic_gain_optimum`."""
+    """Result of :func:`analytic_gain_optimum`.
+
+    Attributes
+    ----------
+    gain : float
+        ``g`` of ``P = g s^{−α_G}``.
+    gamma : float
+        ``σ̄(D)`` at that gain (frequency independent).
+
+    Examples
+    --------
+    >>> from wavenb.control import GainOptimum
+    >>> opt = GainOptimum(gain=-2.3e3, gamma=0.71)
+    >>> opt.gain
+    -2300.0
+    """
 
     gain: float
     """``g`` of ``P = g s^{−α_G}``."""
@@ -238,6 +371,43 @@ def analytic_gain_optimum(model: FittedModel, W1: ArrayLike, rho: float,
     problem reduces to minimising ``σ̄(D(g))`` over the real ``g``: a log-spaced scan of
     ``bounds``, then a bounded refinement around the best point.  This numeric search checks
     :func:`analytic_design` on models it does not reduce (e.g. with ``W2 = ρ G``).
+
+    Parameters
+    ----------
+    model : FittedModel
+        Power-law model (eqs. 37–38); evaluated at ``s = j``.
+    W1 : array_like, shape (k1, 2)
+        Constant weight on ``b̃``.
+    rho : float
+        ``W2 = ρ G`` (0: no control-effort weight).
+    bounds : tuple of float
+        ``(g_min, g_max)``, ``g_min < 0 < g_max``, scanned on a log grid of each sign.
+
+    Returns
+    -------
+    GainOptimum
+        ``g`` and ``σ̄(D)`` there.
+
+    Raises
+    ------
+    ValueError
+        If ``rho`` or ``W1`` is not finite.
+
+    Examples
+    --------
+    Weighting only the first reflected wave (``W1 = [1 0]``), the search finds the same gain
+    as the Frobenius design, about the paper's ``−2.3e3``:
+
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import FittedModel
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> rel = wn.free_end_relations(omega, paper.BEAM)
+    >>> model = FittedModel.fit(omega, rel.S, rel.V, rel.J, rel.G, (1.0, 1.0e3))
+    >>> from wavenb.control import analytic_gain_optimum
+    >>> opt = analytic_gain_optimum(model.without(paper.structural_zeros()), [[1.0, 0.0]], 0.0)
+    >>> print(f"g = {opt.gain:.4g}, sigma = {opt.gamma:.4f}")
+    g = -2303, sigma = 0.7071
     """
     from scipy.optimize import minimize_scalar
 

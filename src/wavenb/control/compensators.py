@@ -28,7 +28,36 @@ Weight = ArrayLike | Callable[[NDArray[np.complex128]], ArrayLike] | None
 
 
 def fractional_compensator(gain: float, exponent: float = 1.5) -> Compensator:
-    """``P(s) = g s^α`` with the principal branch (eq. 39 has ``α = 3/2``)."""
+    """The fractional compensator ``P(s) = g s^α`` with the principal branch (eq. 39, ``α = 3/2``).
+
+    With the power-law model of eqs. (37)–(38) this ``P`` makes ``G P`` and ``V P`` constant, so
+    the closed loop of eq. (26) does not depend on frequency.  The loop is ``u = P y``.
+
+    Parameters
+    ----------
+    gain : float
+        ``g`` [N/m · s^{−α}]; the paper's design is ``g = −2.3e3`` (eq. 39).
+    exponent : float
+        ``α`` (default 3/2).
+
+    Returns
+    -------
+    Compensator
+        A callable of the Laplace variable ``s`` (any shape) returning complex ``P(s)``.
+
+    Raises
+    ------
+    ValueError
+        If ``gain`` or ``exponent`` is not finite.
+
+    Examples
+    --------
+    >>> from wavenb.control import fractional_compensator
+    >>> P = fractional_compensator(-2.0e3)
+    >>> p = P(1j * 100.0)  # |P| = 2e3 · 100^1.5 = 2e6, phase −180° + 135° = −45°
+    >>> print(f"{abs(p):.3e} {np.degrees(np.angle(p)):.1f}")
+    2.000e+06 -45.0
+    """
     gain = check_finite("gain", gain)
     check_finite("exponent", exponent)
 
@@ -39,7 +68,37 @@ def fractional_compensator(gain: float, exponent: float = 1.5) -> Compensator:
 
 
 def power_weight(w: float, exponent: float) -> Callable[[NDArray[np.complex128]], NDArray]:
-    """A scalar weight ``W(s) = w s^exponent`` (e.g. ``W2 = w s^{−3/2}``), principal branch."""
+    """A scalar weight ``W(s) = w s^exponent`` (e.g. ``W2 = w s^{−3/2}``), principal branch.
+
+    The control-effort weight ``W2`` of eq. (24) in the form the analytic design of eq. (39)
+    can handle: with ``P = g s^{3/2}``, ``W2 P`` is a constant.
+
+    Parameters
+    ----------
+    w : float
+        Coefficient ``w``.
+    exponent : float
+        Exponent of ``s``.
+
+    Returns
+    -------
+    callable
+        ``W(s)``, complex, the shape of ``s``.
+
+    Raises
+    ------
+    ValueError
+        If ``w`` or ``exponent`` is not finite.
+
+    Examples
+    --------
+    >>> from wavenb.control import fractional_compensator, power_weight
+    >>> W2 = power_weight(1.0e-3, -1.5)
+    >>> P = fractional_compensator(-2.0e3)
+    >>> s = 1j * np.array([10.0, 1000.0])
+    >>> np.allclose(W2(s) * P(s), -2.0, rtol=1e-12, atol=0)  # W2 P = −2 at every frequency
+    True
+    """
     w = check_finite("w", w)
     exponent = check_finite("exponent", exponent)
 
@@ -81,9 +140,40 @@ def evaluate_compensator(P: CompensatorLike, s: ArrayLike, inputs: int = 1, outp
                          ) -> NDArray[np.complex128]:
     """Frequency response ``P(s)``, shape ``(n_freq, inputs, outputs)`` (``u = P y``).
 
-    ``P`` is a callable of ``s`` (e.g. :func:`fractional_compensator`),
-    a scalar or matrix gain, or frequency-response data (``(n_freq,)`` or
-    ``(n_freq, m, r)``).
+    One place turns every form of compensator into the batched matrices that the closed loop
+    of eq. (26) (:func:`~wavenb.control.closed_loop_map`) takes.
+
+    Parameters
+    ----------
+    P : CompensatorLike
+        A callable of ``s`` (e.g. :func:`fractional_compensator`), a scalar or matrix gain, or
+        frequency-response data (``(n_freq,)`` or ``(n_freq, m, r)``).
+    s : array_like, shape (n_freq,)
+        Laplace variable, e.g. ``1j * omega``.
+    inputs : int
+        ``m``, the number of actuator forces (rows of ``P``).
+    outputs : int
+        ``r``, the number of sensor signals (columns of ``P``).
+
+    Returns
+    -------
+    ndarray, shape (n_freq, inputs, outputs)
+        Complex response; a scalar is broadcast to every frequency (and to ``c I`` when
+        ``inputs == outputs``).
+
+    Raises
+    ------
+    ValueError
+        If ``s`` is not one-dimensional or ``P`` has the wrong shape or non-finite values.
+
+    Examples
+    --------
+    >>> from wavenb.control import evaluate_compensator, fractional_compensator
+    >>> s = 1j * np.array([1.0, 4.0])
+    >>> evaluate_compensator(fractional_compensator(1.0), s).shape
+    (2, 1, 1)
+    >>> evaluate_compensator(-3.0, s)[:, 0, 0].tolist()
+    [(-3+0j), (-3+0j)]
     """
     s = np.atleast_1d(np.asarray(s, dtype=complex))
     if s.ndim != 1:

@@ -32,8 +32,33 @@ ENTRY_LAYOUT: dict[str, tuple[str, tuple[int, ...]]] = {
 class DroppedTerm:
     """A fitted entry that is not of the form needed for a frequency-independent loop.
 
-    ``level_db`` is ``20 log10(|term| / |reference|)`` at ``f_ref_hz``, the reference being
-    the largest kept entry of the same block row (the paper's "about 40 dB at 10³ Hz").
+    Section 4 sets such "small terms" of eq. (37) to zero; :meth:`FittedModel.frequency_independent`
+    reports each one with its level relative to the kept entries.
+
+    Parameters
+    ----------
+    name : str
+        Entry name (``"S21"``, ``"V2"``, …, see :data:`ENTRY_LAYOUT`).
+    term : PowerLaw
+        The dropped term ``c s^α``.
+    f_ref_hz : float
+        Frequency [Hz] at which the level is measured.
+    level_db : float
+        ``20 log10(|term| / |reference|)`` at ``f_ref_hz``, the reference being the largest kept
+        entry of the same block row (the paper's "about 40 dB at 10³ Hz").
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import FittedModel
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> rel = wn.free_end_relations(omega, paper.BEAM)
+    >>> model = FittedModel.fit(omega, rel.S, rel.V, rel.J, rel.G, (1.0, 1.0e3))
+    >>> for d in model.frequency_independent().dropped:
+    ...     print(d.name, d.term.exponent, f"{d.level_db:.1f} dB")
+    S21 3.0 -30.1 dB
+    V2 1.5 -36.1 dB
     """
 
     name: str
@@ -47,17 +72,37 @@ class ConstantLoopModel:
     """The fitted model reduced to the terms that ``P = g s^a`` turns into constants.
 
     ``S̃ = S0``, ``V = v s^{−a}``, ``J = j0``, ``G = γ s^{−a}`` (eqs. 37–38 with the small terms
-    set to zero).
+    set to zero): with ``P = g s^a`` (eq. 39) the closed loop ``D`` of eq. (26) is then
+    frequency independent (:func:`~wavenb.control.constant_closed_loop`).
 
-    Attributes
+    Parameters
     ----------
     S0 : ndarray, shape (2, 2)
+        Constant scattering matrix ``S̃``.
     v : ndarray, shape (2,)
+        Coefficients of ``V = v s^{−a}`` [1/N · s^a].
     j0 : ndarray, shape (2,)
+        Constant ``J`` [m].
     gamma : float
+        Coefficient ``γ`` of ``G = γ s^{−a}`` [m/N · s^a].
     exponent : float
         ``a`` (3/2 for the beam): the compensator is ``g s^a``.
-    dropped : tuple of DroppedTerm
+    dropped : tuple of DroppedTerm, optional
+        The entries left out, with their levels.  Default: none.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import FittedModel
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> rel = wn.free_end_relations(omega, paper.BEAM)
+    >>> model = FittedModel.fit(omega, rel.S, rel.V, rel.J, rel.G, (1.0, 1.0e3))
+    >>> cm = model.frequency_independent()
+    >>> cm.exponent, cm.S0.round(3).tolist()
+    (1.5, [[1.0, 2.0], [0.0, -1.0]])
+    >>> print(f"gamma = {cm.gamma:.3e}, gamma / v1 = {cm.gamma / cm.v[0]:.3f}")
+    gamma = 1.303e-03, gamma / v1 = 2.000
     """
 
     S0: NDArray[np.float64]
@@ -82,12 +127,46 @@ def _power_law_from(data: Any, name: str) -> PowerLaw:
 
 @dataclass(frozen=True)
 class FittedModel:
-    """The fitted scattering model ``b̃ = S ã + V u``, ``y = J ã + G u`` (eqs. 37–38).
+    """The fitted scattering model ``b̃ = S̃ ã + V u``, ``y = J ã + G u`` (eqs. 37–38).
 
-    Every entry is a :class:`~wavenb.control.PowerLaw` ``c s^α``.  Layout as in
-    ``data/model.json`` (see the README): ``S`` 2×2, ``V`` 2, ``J`` 2, ``G`` scalar.
-    :meth:`evaluate` gives the matrices of eqs. (21) and (23) with the shapes that
-    :func:`~wavenb.control.closed_loop_map` takes.
+    Every entry is a :class:`~wavenb.control.PowerLaw` ``c s^α``, the model of eqs. (33)–(36)
+    identified from frequency-response data (:meth:`fit`) or read from the ``"fit"`` entry of
+    ``data/model.json`` (:meth:`from_json`).  Layout as in ``data/model.json`` (see the README):
+    ``S`` 2×2, ``V`` 2, ``J`` 2, ``G`` scalar.  :meth:`evaluate` gives the matrices of
+    eqs. (21) and (23) with the shapes that :func:`~wavenb.control.closed_loop_map` takes, and
+    :meth:`frequency_independent` the reduction used by the design of eq. (39).
+
+    Parameters
+    ----------
+    S : tuple of tuple of PowerLaw
+        ``S̃`` (eq. 37), 2×2, dimensionless.
+    V : tuple of PowerLaw
+        ``V`` (eq. 37), two entries [1/N].
+    J : tuple of PowerLaw
+        ``J`` (eq. 38), two entries [m].
+    G : PowerLaw
+        ``G`` (eq. 38) [m/N].
+    nearest_half : mapping of str to PowerLaw, optional
+        Refits with the exponent fixed at the nearest half-integer, by entry name.
+
+    Examples
+    --------
+    The paper's element, fitted over 1 Hz – 1 kHz: ``G ≈ 1.3e−3 s^{−3/2}`` (the paper prints
+    1.0e−3) and ``V₁ = G/2``:
+
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import FittedModel
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> rel = wn.free_end_relations(omega, paper.BEAM)
+    >>> model = FittedModel.fit(omega, rel.S, rel.V, rel.J, rel.G, (1.0, 1.0e3))
+    >>> print(f"G = {model.G.coefficient:.2e} s^{model.G.exponent}")
+    G = 1.30e-03 s^-1.5
+    >>> S, V, J, G = model.evaluate(1j * omega)
+    >>> S.shape, V.shape, J.shape, G.shape
+    ((61, 2, 2), (61, 2, 1), (61, 1, 2), (61, 1, 1))
+    >>> FittedModel.from_json(model.to_json()) == model
+    True
     """
 
     S: tuple[tuple[PowerLaw, PowerLaw], tuple[PowerLaw, PowerLaw]]
@@ -102,6 +181,18 @@ class FittedModel:
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> FittedModel:
         """Build from the ``"fit"`` entry of ``data/model.json`` (extra keys are ignored).
+
+        Parameters
+        ----------
+        data : mapping
+            ``{"S": [[e, e], [e, e]], "V": [e, e], "J": [e, e], "G": e}`` with every ``e`` a
+            ``{"coefficient", "exponent"}`` mapping or a :class:`PowerLaw`; the optional keys
+            ``coefficient_at_nearest_half`` and ``exponent_nearest_half`` of an entry fill
+            :attr:`nearest_half`.
+
+        Returns
+        -------
+        FittedModel
 
         Raises
         ------
@@ -135,15 +226,46 @@ class FittedModel:
 
     @classmethod
     def from_power_laws(cls, laws: Mapping[str, Any]) -> FittedModel:
-        """Build from a ``{"S": [[…], […]], "V": […], "J": […], "G": …}`` mapping of
-        ``{"coefficient", "exponent"}`` entries or :class:`PowerLaw` (the ``model.json`` layout,
-        e.g. :func:`wavenb.reference.free_end_power_laws`)."""
+        """Build from a ``{"S": [[…], […]], "V": […], "J": […], "G": …}`` mapping.
+
+        Parameters
+        ----------
+        laws : mapping
+            ``{"coefficient", "exponent"}`` entries or :class:`PowerLaw` in the ``model.json``
+            layout, e.g. :func:`wavenb.reference.free_end_power_laws`.
+
+        Returns
+        -------
+        FittedModel
+
+        Raises
+        ------
+        ValueError
+            As :meth:`from_json`.
+        """
         return cls.from_json(laws)
 
     @classmethod
     def from_entries(cls, laws: Mapping[str, PowerLaw],
                      nearest_half: Mapping[str, PowerLaw] | None = None) -> FittedModel:
-        """Build from terms by entry name (``"S11"`` … ``"G"``, see :data:`ENTRY_LAYOUT`)."""
+        """Build from terms by entry name (``"S11"`` … ``"G"``, see :data:`ENTRY_LAYOUT`).
+
+        Parameters
+        ----------
+        laws : mapping of str to PowerLaw
+            All nine entries by name (extra names are ignored).
+        nearest_half : mapping of str to PowerLaw, optional
+            Nearest-half refits by entry name (default: none).
+
+        Returns
+        -------
+        FittedModel
+
+        Raises
+        ------
+        ValueError
+            If an entry is missing or not finite.
+        """
         missing = [name for name in ENTRY_LAYOUT if name not in laws]
         if missing:
             raise ValueError(f"laws lacks the entries {missing}")
@@ -158,8 +280,27 @@ class FittedModel:
 
         :func:`~wavenb.control.fit_free_end_model` identifies each exponent in ``band_hz``; it
         is rounded to the nearest half and the coefficient refitted for it (relative least
-        squares, real part).  Shapes ``S (nf, 2, 2)``,
-        ``V (nf, 2)``, ``J (nf, 2)``, ``G (nf,)``.
+        squares, real part).
+
+        Parameters
+        ----------
+        omega : array_like, shape (nf,)
+            Angular frequencies [rad/s], positive.
+        S : array_like, shape (nf, 2, 2)
+            ``S̃`` of eq. (34).
+        V : array_like, shape (nf, 2)
+            ``V`` of eq. (34) [1/N].
+        J : array_like, shape (nf, 2)
+            ``J`` of eq. (36) [m].
+        G : array_like, shape (nf,)
+            ``G`` of eq. (36) [m/N].
+        band_hz : tuple of float
+            Fit band ``(f_low, f_high)`` [Hz].
+
+        Returns
+        -------
+        FittedModel
+            With half-integer exponents.
         """
         S, V, J = np.asarray(S), np.asarray(V), np.asarray(J)
         data = {"S11": S[:, 0, 0], "S12": S[:, 0, 1], "S21": S[:, 1, 0], "S22": S[:, 1, 1],
@@ -167,13 +308,25 @@ class FittedModel:
         return fit_free_end_model(omega, data, band_hz).model(rounded=True)
 
     def entries(self) -> dict[str, PowerLaw]:
-        """The nine terms by entry name (``"S11"`` … ``"G"``)."""
+        """The nine terms by entry name.
+
+        Returns
+        -------
+        dict of str to PowerLaw
+            Keys ``"S11"`` … ``"G"`` in the order of :data:`ENTRY_LAYOUT`.
+        """
         return {"S11": self.S[0][0], "S12": self.S[0][1], "S21": self.S[1][0],
                 "S22": self.S[1][1], "V1": self.V[0], "V2": self.V[1], "J1": self.J[0],
                 "J2": self.J[1], "G": self.G}
 
     def rounded(self) -> FittedModel:
-        """The model with each entry's nearest-half refit (:attr:`nearest_half`) where present."""
+        """The model with each entry's nearest-half refit (:attr:`nearest_half`) where present.
+
+        Returns
+        -------
+        FittedModel
+            Without refits of its own.
+        """
         laws = {name: self.nearest_half.get(name, term) for name, term in self.entries().items()}
         return FittedModel.from_entries(laws)
 
@@ -181,21 +334,49 @@ class FittedModel:
         """The model with the entries named ``True`` in ``zero`` set to ``0 s^0``.
 
         Section 4 drops the terms that vanish for a uniform continuous beam; the mask comes
-        from the reference (``wavenb.reference.free_end_scattering``) in the paper layer.
+        from the reference (``wavenb.reference.free_end_scattering``) in the paper layer
+        (:func:`wavenb.paper.structural_zeros`).
+
+        Parameters
+        ----------
+        zero : mapping of str to bool
+            Entry names to set to zero; names absent or ``False`` are kept.
+
+        Returns
+        -------
+        FittedModel
         """
         laws = {name: PowerLaw(0.0, 0.0) if zero.get(name, False) else term
                 for name, term in self.entries().items()}
         return FittedModel.from_entries(laws)
 
     def to_json(self) -> dict[str, Any]:
-        """The ``data/model.json`` layout."""
+        """The ``data/model.json`` layout.
+
+        Returns
+        -------
+        dict
+            ``{"S": [[e, e], [e, e]], "V": [e, e], "J": [e, e], "G": e}``, every ``e`` a
+            ``{"coefficient", "exponent"}`` mapping (without the nearest-half refits).
+        """
         return {"S": [[t.to_json() for t in row] for row in self.S],
                 "V": [t.to_json() for t in self.V],
                 "J": [t.to_json() for t in self.J],
                 "G": self.G.to_json()}
 
     def evaluate(self, s: ArrayLike) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-        """``S̃ (..., 2, 2)``, ``V (..., 2, 1)``, ``J (..., 1, 2)``, ``G (..., 1, 1)`` at ``s``."""
+        """The model's matrices of eqs. (21) and (23) at ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable, e.g. ``1j * omega``; any shape ``(...)``.
+
+        Returns
+        -------
+        S, V, J, G : ndarray
+            ``S̃ (..., 2, 2)``, ``V (..., 2, 1)``, ``J (..., 1, 2)``, ``G (..., 1, 1)``, complex.
+        """
         s = np.asarray(s, dtype=complex)
         S = np.stack([np.stack([t(s) for t in row], -1) for row in self.S], -2)
         V = np.stack([t(s) for t in self.V], -1)[..., :, None]
@@ -214,6 +395,19 @@ class FittedModel:
         relative to the kept entries of the same block row at ``f_ref_hz``.  When the fit
         carries a refit at the snapped exponent (:attr:`nearest_half`), that coefficient is
         used, so that ``c s^a`` is the least-squares fit with the exponent the loop needs.
+
+        Parameters
+        ----------
+        exponent : float, optional
+            ``a``; default ``−α_G`` rounded to the nearest half.
+        f_ref_hz : float
+            Frequency [Hz] at which the levels of the dropped terms are reported (default 10³).
+        tol : float
+            Tolerance on the exponents (default 0.05).
+
+        Returns
+        -------
+        ConstantLoopModel
 
         Raises
         ------

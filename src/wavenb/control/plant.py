@@ -38,22 +38,58 @@ def closed_loop_map(S_tilde: ArrayLike, V: ArrayLike, J: ArrayLike, G: ArrayLike
                     ) -> NDArray[np.complex128]:
     """``D = [W1 S̃; O] + [W1 V; W2] P (I − G P)⁻¹ J`` of eq. (26) (``P`` restored), batched.
 
+    The closed-loop map from the incident waves ``ã`` to the controlled output ``v`` of
+    eq. (24) when the plant of eq. (27) is closed by ``u = P y``.  The printed eq. (26) lacks
+    the ``P`` (see the module notes); with it, ``P = 0`` gives back the open-loop scattering
+    ``[W1 S̃; O]``.  All arrays are batched over the leading frequency axis.
+
     Parameters
     ----------
-    S_tilde : array, (n_freq, p, p)
-    V : array, (n_freq, p, m)
-    J : array, (n_freq, r, p)
-    G : array, (n_freq, r, m)
-    P : array, (n_freq, m, r)
-        Compensator response, ``u = P y``.
-    W1 : array, (n_freq, k1, p) or (k1, p), optional
-        Default the identity.
-    W2 : array, (n_freq, k2, m) or (k2, m), optional
-        Default ``O`` (m × m zeros).
+    S_tilde : array_like, shape (n_freq, p, p)
+        Scattering matrix ``S̃`` of eq. (23), dimensionless.
+    V : array_like, shape (n_freq, p, m)
+        Actuator-to-wave map of eq. (23) [1/N].
+    J : array_like, shape (n_freq, r, p)
+        Wave-to-sensor map of eq. (21) [m].
+    G : array_like, shape (n_freq, r, m)
+        Actuator-to-sensor receptance of eq. (21) [m/N].
+    P : array_like, shape (n_freq, m, r)
+        Compensator response, ``u = P y`` [N/m].
+    W1 : array_like, shape (n_freq, k1, p) or (k1, p), optional
+        Weight on the reflected waves; default the identity.
+    W2 : array_like, shape (n_freq, k2, m) or (k2, m), optional
+        Weight on the control effort; default ``O`` (m × m zeros).
 
     Returns
     -------
-    ndarray, (n_freq, k1 + k2, p)
+    ndarray, shape (n_freq, k1 + k2, p)
+        ``D``, complex; the first ``k1`` rows are ``W1`` times the closed-loop scattering.
+
+    Raises
+    ------
+    ValueError
+        Inconsistent shapes or non-finite values, naming the argument.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import FittedModel
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> rel = wn.free_end_relations(omega, paper.BEAM)
+    >>> model = FittedModel.fit(omega, rel.S, rel.V, rel.J, rel.G, (1.0, 1.0e3))
+    >>> from wavenb.control import closed_loop_map, evaluate_compensator, fractional_compensator
+    >>> reduced = model.without(paper.structural_zeros())  # eq. (37) without its small terms
+    >>> S, V, J, G = reduced.evaluate(1j * omega)
+    >>> D0 = closed_loop_map(S, V, J, G, np.zeros((61, 1, 1)))  # P = 0: open loop
+    >>> D0.shape, np.array_equal(D0[:, :2], S)
+    ((61, 3, 2), True)
+    >>> P = evaluate_compensator(fractional_compensator(-2.3e3), 1j * omega)
+    >>> D = closed_loop_map(S, V, J, G, P)
+    >>> np.allclose(D, D[0], rtol=1e-9, atol=0)  # with P = g s^{3/2}, D is frequency independent
+    True
+    >>> D[0, :2].real.round(3).tolist()  # the closed-loop scattering
+    [[-0.5, 0.5], [0.0, -1.0]]
     """
     S_t = np.asarray(check_finite_array("S_tilde", S_tilde), dtype=complex)
     V = np.asarray(check_finite_array("V", V), dtype=complex)
@@ -83,16 +119,48 @@ class GeneralizedPlant:
     """The generalized plant of eq. (27) on a frequency grid, with explicit weights.
 
     ``[v; y] = [[W1 S̃, W1 V], [O, W2], [J, G]] [ã; u]``.  Construct from frequency-response
-    data (``S̃, V, J, G`` of eqs. 23, 21) or from a :class:`FittedModel`.
+    data (``S̃, V, J, G`` of eqs. 23, 21) or from a :class:`FittedModel`
+    (:meth:`from_model`).  Two-dimensional blocks are broadcast to every frequency; the
+    weights are evaluated like compensators (constants, matrices, callables of ``s``).
 
-    Attributes
+    Parameters
     ----------
-    s : ndarray, (n_freq,)
+    s : array_like, shape (n_freq,)
         Laplace variable ``jω``.
-    S_tilde, V, J, G : ndarray
-        Shapes ``(n_freq, p, p)``, ``(n_freq, p, m)``, ``(n_freq, r, p)``, ``(n_freq, r, m)``.
-    W1, W2 : ndarray
-        ``(n_freq, k1, p)`` and ``(n_freq, k2, m)``.
+    S_tilde : array_like, shape (n_freq, p, p)
+        Scattering matrix ``S̃`` of eq. (23).
+    V : array_like, shape (n_freq, p, m)
+        ``V`` of eq. (23) [1/N].
+    J : array_like, shape (n_freq, r, p)
+        ``J`` of eq. (21) [m].
+    G : array_like, shape (n_freq, r, m)
+        ``G`` of eq. (21) [m/N].
+    W1 : Weight, optional
+        Weight on ``b̃``, stored as ``(n_freq, k1, p)``; default the identity.
+    W2 : Weight, optional
+        Weight on ``u``, stored as ``(n_freq, k2, m)``; default ``O`` (m × m zeros).
+
+    Raises
+    ------
+    ValueError
+        Inconsistent shapes or non-finite values.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import FittedModel
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> rel = wn.free_end_relations(omega, paper.BEAM)
+    >>> model = FittedModel.fit(omega, rel.S, rel.V, rel.J, rel.G, (1.0, 1.0e3))
+    >>> from wavenb.control import GeneralizedPlant, fractional_compensator, sigma_max
+    >>> plant = GeneralizedPlant.from_model(model, 1j * omega)
+    >>> plant.matrix().shape
+    (61, 4, 3)
+    >>> open_loop = sigma_max(plant.closed_loop(0.0))
+    >>> closed = sigma_max(plant.closed_loop(fractional_compensator(-2.3e3)))
+    >>> print(f"{open_loop.max():.4f} -> {closed.max():.4f}")
+    2.4141 -> 1.1445
     """
 
     s: NDArray[np.complex128]
@@ -133,13 +201,35 @@ class GeneralizedPlant:
     @classmethod
     def from_model(cls, model: FittedModel, s: ArrayLike, W1: Weight = None,
                    W2: Weight = None) -> GeneralizedPlant:
-        """The plant of the fitted power laws (eqs. 37–38) at ``s``."""
+        """The plant of the fitted power laws (eqs. 37–38) at ``s``.
+
+        Parameters
+        ----------
+        model : FittedModel
+            The fitted model.
+        s : array_like, shape (n_freq,)
+            Laplace variable ``jω``.
+        W1 : Weight, optional
+            Weight on ``b̃`` (default the identity).
+        W2 : Weight, optional
+            Weight on ``u`` (default zero).
+
+        Returns
+        -------
+        GeneralizedPlant
+        """
         s = np.atleast_1d(np.asarray(s, dtype=complex))
         S, V, J, G = model.evaluate(s)
         return cls(s, S, V, J, G, W1, W2)  # type: ignore[arg-type]
 
     def matrix(self) -> NDArray[np.complex128]:
-        """The block matrix of eq. (27), ``(n_freq, k1 + k2 + r, p + m)``."""
+        """The block matrix of eq. (27).
+
+        Returns
+        -------
+        ndarray, shape (n_freq, k1 + k2 + r, p + m)
+            ``[[W1 S̃, W1 V], [O, W2], [J, G]]``.
+        """
         nf, p = self.S_tilde.shape[0], self.S_tilde.shape[-1]
         k2 = self.W2.shape[-2]
         top = np.concatenate([self.W1 @ self.S_tilde, self.W1 @ self.V], -1)
@@ -148,20 +238,73 @@ class GeneralizedPlant:
         return np.concatenate([top, mid, bot], -2)
 
     def closed_loop(self, P: CompensatorLike) -> NDArray[np.complex128]:
-        """``D`` of eq. (26) for ``u = P y``; ``P`` a callable of ``s`` or response data."""
+        """``D`` of eq. (26) for ``u = P y``.
+
+        Parameters
+        ----------
+        P : CompensatorLike
+            A callable of ``s``, a constant or matrix gain, or response data (see
+            :func:`evaluate_compensator`).
+
+        Returns
+        -------
+        ndarray, shape (n_freq, k1 + k2, p)
+            The closed-loop map (:func:`closed_loop_map`).
+        """
         m, r = self.V.shape[-1], self.J.shape[-2]
         Pm = evaluate_compensator(P, self.s, m, r)
         return closed_loop_map(self.S_tilde, self.V, self.J, self.G, Pm, self.W1, self.W2)
 
 
 def sigma_max(D: ArrayLike) -> NDArray[np.float64]:
-    """Largest singular value ``σ̄(D(jω))`` per frequency, shape ``(n_freq,)``."""
+    """Largest singular value ``σ̄(D(jω))`` per frequency, the quantity of eq. (25).
+
+    Parameters
+    ----------
+    D : array_like, shape (n_freq, k, p)
+        Frequency response of a closed-loop map (e.g. :func:`closed_loop_map`); any leading
+        shape.
+
+    Returns
+    -------
+    ndarray, shape (n_freq,)
+        ``σ̄`` at each frequency.
+
+    Examples
+    --------
+    >>> from wavenb.control import sigma_max
+    >>> S0 = np.array([[1.0, 2.0], [0.0, -1.0]])  # the free end of eq. (37)
+    >>> print(f"{sigma_max(S0[None])[0]:.4f} = 1 + sqrt(2)")
+    2.4142 = 1 + sqrt(2)
+    """
     D = np.asarray(check_finite_array("D", D))
     return np.linalg.svd(D, compute_uv=False)[..., 0]
 
 
 def hinf_norm_on_grid(D: ArrayLike) -> float:
-    """``‖D‖∞ ≈ max_ω σ̄(D(jω))`` over the sampled frequencies (eq. A1)."""
+    """``‖D‖∞ ≈ max_ω σ̄(D(jω))`` over the sampled frequencies (eqs. 25, A1).
+
+    A lower bound of the true norm, exact when the grid holds the worst frequency (a
+    frequency-independent ``D``, as with the design of eq. 39).
+
+    Parameters
+    ----------
+    D : array_like, shape (n_freq, k, p)
+        Frequency response of the closed-loop map.
+
+    Returns
+    -------
+    float
+        The largest ``σ̄`` on the grid.
+
+    Examples
+    --------
+    >>> from wavenb.control import hinf_norm_on_grid
+    >>> D = np.zeros((3, 2, 2))
+    >>> D[:, 0, 0] = [0.5, 2.0, 1.0]
+    >>> hinf_norm_on_grid(D)
+    2.0
+    """
     return float(np.max(sigma_max(D)))
 
 
@@ -169,8 +312,28 @@ def hinf_norm_on_grid(D: ArrayLike) -> float:
 def propagating_reflection(S_tilde: ArrayLike) -> NDArray[np.complex128]:
     """Reflection of the propagating wave into itself, ``r11`` of ``r = Q̃ S̃ Q̃⁻¹``.
 
+    ``Q̃`` takes the real-Jordan waves of eqs. (11)–(13) back to the complex wave basis.
     Batched over leading axes.  ``|r11|²`` is the fraction of the power of an incident
     propagating wave that is reflected as a propagating wave.
+
+    Parameters
+    ----------
+    S_tilde : array_like, shape (..., 2, 2)
+        Scattering matrix in the real-Jordan basis (e.g. the closed-loop rows of ``D``).
+
+    Returns
+    -------
+    ndarray, shape (...)
+        Complex ``r11``.
+
+    Examples
+    --------
+    An uncontrolled free end reflects all the power of a propagating wave (``|r11| = 1``):
+
+    >>> from wavenb.control import propagating_reflection
+    >>> r = propagating_reflection(np.array([[1.0, 2.0], [0.0, -1.0]]))
+    >>> print(f"|r11| = {abs(r):.4f}")
+    |r11| = 1.0000
     """
     S = np.asarray(check_finite_array("S_tilde", S_tilde), dtype=complex)
     return (Q_TILDE @ S @ Q_TILDE_INV)[..., 0, 0]
@@ -180,8 +343,27 @@ def actuator_power(P: CompensatorLike, omega: ArrayLike) -> NDArray[np.float64]:
     """Time-averaged power the actuator delivers to the beam per unit ``|y|²``.
 
     With ``u = P y`` the external force along ``+y`` and the velocity ``jω y``:
-    ``Π = ½ Re(u · conj(jω y)) = ½ |y|² Re(P(jω) · (−jω))``.  For ``P = g s^{3/2}``,
-    ``Π / |y|² = g ω^{5/2} / (2√2)``: ``g < 0`` extracts power from the beam.
+    ``Π = ½ Re(u · conj(jω y)) = ½ |y|² Re(P(jω) · (−jω))``.  For ``P = g s^{3/2}``
+    (eq. 39), ``Π / |y|² = g ω^{5/2} / (2√2)``: ``g < 0`` extracts power from the beam.
+
+    Parameters
+    ----------
+    P : CompensatorLike
+        The compensator (callable of ``s``, constant, or response data).
+    omega : array_like
+        Angular frequencies [rad/s].
+
+    Returns
+    -------
+    ndarray
+        ``Π / |y|²`` [W/m²], the shape of ``omega``; negative where the actuator absorbs.
+
+    Examples
+    --------
+    >>> from wavenb.control import actuator_power, fractional_compensator
+    >>> pw = actuator_power(fractional_compensator(-1.0), np.array([1.0, 4.0]))
+    >>> print(np.round(pw * 2 * np.sqrt(2), 10))  # −ω^{5/2}
+    [ -1. -32.]
     """
     omega = np.asarray(check_finite_array("omega", omega), dtype=float)
     s = 1j * omega.ravel()
@@ -193,8 +375,39 @@ def scan_gain(plant: GeneralizedPlant, gains: ArrayLike, exponent: float = 1.5,
               rows: slice | Sequence[int] | None = None) -> NDArray[np.float64]:
     """``‖D‖∞`` on the plant's grid for ``P = g s^exponent``, for each ``g`` in ``gains``.
 
-    ``rows`` selects rows of ``D`` (e.g. ``[0]`` for the reflected ``b̃₁`` only, the same as
-    ``W1 = diag(1, 0)``).  Batched over gains and frequencies.
+    A brute-force view of the H∞ problem of eqs. (25)–(27) restricted to the compensators of
+    eq. (39).  Batched over gains and frequencies.
+
+    Parameters
+    ----------
+    plant : GeneralizedPlant
+        The plant of eq. (27) on a frequency grid.
+    gains : array_like, shape (n_gains,)
+        Gains ``g`` to try.
+    exponent : float
+        Exponent of the compensator (default 3/2).
+    rows : slice or sequence of int, optional
+        Rows of ``D`` to keep (e.g. ``[0]`` for the reflected ``b̃₁`` only, the same as
+        ``W1 = diag(1, 0)``); default all.
+
+    Returns
+    -------
+    ndarray, shape (n_gains,)
+        ``max_ω σ̄(D)`` for each gain.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import FittedModel
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> rel = wn.free_end_relations(omega, paper.BEAM)
+    >>> model = FittedModel.fit(omega, rel.S, rel.V, rel.J, rel.G, (1.0, 1.0e3))
+    >>> from wavenb.control import GeneralizedPlant, scan_gain
+    >>> plant = GeneralizedPlant.from_model(model, 1j * omega)
+    >>> norms = scan_gain(plant, [-3000.0, -2300.0, -1500.0], rows=[0])
+    >>> print(np.round(norms, 4))  # the paper's g = −2.3e3 is near the best
+    [0.7191 0.7071 0.7501]
     """
     g = np.atleast_1d(np.asarray(check_finite_array("gains", gains), dtype=float))
     exponent = check_finite("exponent", exponent)

@@ -41,12 +41,26 @@ __all__ = [
 class PowerLaw:
     """A single power-law term ``coefficient · s^exponent``.
 
-    Attributes
+    Every entry of the fitted scattering model of eqs. (37)–(38) is one such term, e.g.
+    ``G = 1.0e−3 s^{−3/2}``.  Calling the term evaluates it with the principal branch,
+    ``(jω)^α = ω^α e^{jαπ/2}``; a zero coefficient gives exact zeros.
+
+    Parameters
     ----------
     coefficient : float
-        Real coefficient ``c``.
+        Real coefficient ``c`` (its unit is that of the entry times ``s^{−α}``).
     exponent : float
         Exponent ``α``.
+
+    Examples
+    --------
+    >>> from wavenb.control import PowerLaw
+    >>> G = PowerLaw(1.0e-3, -1.5)
+    >>> h = G(1j * 100.0)  # at ω = 100 rad/s: |G| = 1e-3 · 100^-1.5, phase −3π/4
+    >>> print(f"{abs(h):.3e} {np.degrees(np.angle(h)):.1f}")
+    1.000e-06 -135.0
+    >>> G.to_json()
+    {'coefficient': 0.001, 'exponent': -1.5}
     """
 
     coefficient: float
@@ -71,12 +85,33 @@ class PowerLaw:
         return self.coefficient * np.power(s, self.exponent)
 
     def to_json(self) -> dict[str, float]:
-        """``{"coefficient": c, "exponent": α}`` (the entry format of ``data/model.json``)."""
+        """The term as ``{"coefficient": c, "exponent": α}``, an entry of ``data/model.json``.
+
+        Returns
+        -------
+        dict of str to float
+            Plain floats, ready for :func:`json.dump`.
+        """
         return {"coefficient": float(self.coefficient), "exponent": float(self.exponent)}
 
     @classmethod
     def from_json(cls, data: dict[str, Any]) -> PowerLaw:
-        """Inverse of :meth:`to_json`; extra keys are ignored."""
+        """Inverse of :meth:`to_json`; extra keys are ignored.
+
+        Parameters
+        ----------
+        data : dict
+            A mapping with the keys ``"coefficient"`` and ``"exponent"``.
+
+        Returns
+        -------
+        PowerLaw
+
+        Raises
+        ------
+        ValueError
+            If a key is missing or a value is not a number.
+        """
         try:
             return cls(float(data["coefficient"]), float(data["exponent"]))
         except (KeyError, TypeError) as exc:
@@ -85,9 +120,9 @@ class PowerLaw:
 
 @dataclass(frozen=True)
 class PowerLawFit:
-    """Result of :func:`fit_power_law`.
+    """Result of :func:`fit_power_law`: one fitted term of eqs. (37)–(38) and its diagnostics.
 
-    Attributes
+    Parameters
     ----------
     power_law : PowerLaw
         Fitted model ``Re(c) s^α``.
@@ -106,9 +141,19 @@ class PowerLawFit:
         The fit band [Hz].
     n_points : int
         Number of samples in the band.
-    is_zero : bool
+    is_zero : bool, optional
         ``True`` when ``H`` is identically zero in the band; then ``power_law`` is
-        ``PowerLaw(0.0, 0.0)``.
+        ``PowerLaw(0.0, 0.0)``.  Default ``False``.
+
+    Examples
+    --------
+    >>> from wavenb.control import fit_power_law
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 31)
+    >>> fit = fit_power_law(omega, 5.0e-4 * (1j * omega) ** -1.5, (1.0, 1.0e3))
+    >>> print(f"{fit.power_law.exponent:.4f} {fit.power_law.coefficient:.2e}")
+    -1.5000 5.00e-04
+    >>> fit.n_points, fit.is_zero, fit.residual_rms < 1e-12
+    (31, False, True)
     """
 
     power_law: PowerLaw
@@ -122,7 +167,14 @@ class PowerLawFit:
     is_zero: bool = False
 
     def to_json(self) -> dict[str, Any]:
-        """JSON-serialisable summary: the power law plus the fit diagnostics."""
+        """JSON-serialisable summary: the power law plus the fit diagnostics.
+
+        Returns
+        -------
+        dict
+            ``coefficient`` and ``exponent`` (:meth:`PowerLaw.to_json`) and every other field
+            (``complex_coefficient`` as ``[re, im]``, ``band_hz`` as a list).
+        """
         out: dict[str, Any] = self.power_law.to_json()
         out.update(
             {
@@ -270,12 +322,29 @@ def fit_power_law(
     Returns
     -------
     PowerLawFit
+        The term ``Re(c) s^α`` with its diagnostics.
 
     Raises
     ------
     ValueError
         Empty or mismatched arrays, non-finite values, non-positive ``omega``, a band outside
         the data or with fewer than 3 samples, or fewer than 3 non-zero samples of ``H``.
+
+    Examples
+    --------
+    The end receptance ``G`` of the paper's element (eq. 36) is close to ``γ s^{−3/2}`` below
+    10³ Hz (eq. 38):
+
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import fit_power_law
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> G = wn.free_end_relations(omega, paper.BEAM).G
+    >>> fit = fit_power_law(omega, G, (1.0, 1.0e3))
+    >>> print(f"alpha = {fit.power_law.exponent:.3f}, c = {fit.power_law.coefficient:.2e}")
+    alpha = -1.497, c = 1.28e-03
+    >>> print(f"{fit.phase_error:.3f} rad")
+    -0.006 rad
     """
     _check_options(weighting, zero_atol)
     omega, H, band, mask = _validate(omega, H, band_hz)
@@ -292,6 +361,8 @@ def fit_power_law_array(
     zero_atol: float = 0.0,
 ) -> Any:
     """Entry-wise :func:`fit_power_law` of array-valued data ``H`` of shape ``(n_freq, ...)``.
+
+    Used for the matrix blocks of eqs. (33)–(36), e.g. the 2×2 ``S̃`` of eq. (37).
 
     Parameters
     ----------
@@ -310,6 +381,29 @@ def fit_power_law_array(
     -------
     PowerLawFit or nested list of PowerLawFit
         Nested lists mirroring ``H.shape[1:]`` (a single fit for 1-D ``H``).
+
+    Raises
+    ------
+    ValueError
+        As :func:`fit_power_law`.
+
+    Examples
+    --------
+    The scattering matrix of the paper's free end (eq. 37): three constant entries and the
+    small ``S21 ≈ −10⁻¹³ s³`` that section 4 drops:
+
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import fit_power_law_array
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> S = wn.free_end_relations(omega, paper.BEAM).S
+    >>> fits = fit_power_law_array(omega, S, (1.0, 1.0e3))
+    >>> [[round(2 * f.power_law.exponent) / 2 for f in row] for row in fits]
+    [[0.0, 0.0], [3.0, 0.0]]
+    >>> print(f"{fits[0][0].power_law.coefficient:.3f} {fits[0][1].power_law.coefficient:.3f}")
+    1.000 2.000
+    >>> print(f"{fits[1][0].power_law.coefficient:.0e}")
+    -1e-13
     """
     _check_options(weighting, zero_atol)
     omega, H, band, mask = _validate(omega, H, band_hz)
@@ -328,6 +422,9 @@ def fit_power_law_array(
 def round_exponent(alpha: float, denominator: int = 2) -> tuple[float, float]:
     """Nearest multiple of ``1/denominator`` to an identified exponent, and the distance.
 
+    The fitted exponents of eqs. (37)–(38) are restated as half-integers (``s^{±3/2}``) before
+    the compensator of eq. (39) is designed.
+
     Parameters
     ----------
     alpha : float
@@ -338,7 +435,21 @@ def round_exponent(alpha: float, denominator: int = 2) -> tuple[float, float]:
     Returns
     -------
     nearest, distance : float
-        E.g. ``round_exponent(-1.4998) == (-1.5, 0.0002)`` (up to rounding).
+        The nearest grid value and ``|alpha − nearest|``.
+
+    Raises
+    ------
+    ValueError
+        If ``denominator`` is not a positive integer or ``alpha`` is not finite.
+
+    Examples
+    --------
+    >>> from wavenb.control import round_exponent
+    >>> nearest, distance = round_exponent(-1.4971)
+    >>> print(nearest, f"{distance:.4f}")
+    -1.5 0.0029
+    >>> round_exponent(0.34, denominator=3)[0] == 1 / 3
+    True
     """
     if int(denominator) != denominator or denominator < 1:
         raise ValueError(f"denominator must be a positive integer, got {denominator!r}")
@@ -364,8 +475,44 @@ def fit_coefficient(
 ) -> complex:
     """Least-squares complex ``c`` of ``H ≈ c (jω)^exponent`` in a band, the exponent given.
 
-    Used to restate an identified power law with its exponent rounded (e.g. to the nearest
-    half). Same weighting as step 2 of :func:`fit_power_law`.
+    Used to restate an identified power law of eqs. (37)–(38) with its exponent rounded (e.g.
+    to the nearest half). Same weighting as step 2 of :func:`fit_power_law`.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies [rad/s], 1-D, positive.
+    H : array_like
+        Complex frequency response at ``omega``, same length.
+    exponent : float
+        The fixed exponent ``α``.
+    band_hz : tuple of float
+        ``(f_low, f_high)`` in Hz, inside the data range.
+    weighting : {"relative", "absolute"}
+        ``"relative"`` weights each sample by ``1/|H|²``; ``"absolute"`` is plain least squares.
+
+    Returns
+    -------
+    complex
+        The coefficient ``c`` (0 if ``H`` vanishes in the band).  Its real part is the model's
+        coefficient; its imaginary part shows how far the data are from a real power law.
+
+    Raises
+    ------
+    ValueError
+        Bad arrays or band (see :func:`fit_power_law`), or a non-finite ``exponent``.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import fit_coefficient
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> G = wn.free_end_relations(omega, paper.BEAM).G
+    >>> c = fit_coefficient(omega, G, -1.5, (1.0, 1.0e3))
+    >>> exact = 2**0.5 / (paper.BEAM.EI**0.25 * paper.BEAM.rhoA**0.75)  # continuous beam
+    >>> print(f"{c.real:.3e} (continuous beam {exact:.3e})")
+    1.303e-03 (continuous beam 1.298e-03)
     """
     _check_options(weighting, 0.0)
     check_finite("exponent", exponent)
@@ -380,7 +527,30 @@ def fit_coefficient(
 
 
 def model_relative_error(law: PowerLaw, omega: npt.ArrayLike, H: npt.ArrayLike) -> np.ndarray:
-    """``|H − c (jω)^α| / |H|`` pointwise: how far a fitted term departs from the data."""
+    """``|H − c (jω)^α| / |H|`` pointwise: how far a fitted term departs from the data.
+
+    Parameters
+    ----------
+    law : PowerLaw
+        The fitted term ``c s^α``.
+    omega : array_like
+        Angular frequencies [rad/s].
+    H : array_like
+        Complex frequency response at ``omega``, same shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        Relative error, shape of ``omega`` (``inf`` or ``nan`` where ``H = 0``).
+
+    Examples
+    --------
+    >>> from wavenb.control import PowerLaw, model_relative_error
+    >>> omega = np.array([1.0, 10.0, 100.0])
+    >>> H = 2.0 * (1j * omega) ** 0.5
+    >>> model_relative_error(PowerLaw(2.2, 0.5), omega, H).round(6).tolist()
+    [0.1, 0.1, 0.1]
+    """
     omega = np.asarray(omega, dtype=float)
     H = np.asarray(H, dtype=complex)
     return np.abs(H - law(1j * omega)) / np.abs(H)
@@ -390,7 +560,7 @@ def model_relative_error(law: PowerLaw, omega: npt.ArrayLike, H: npt.ArrayLike) 
 class FreeEndModelFit:
     """Power-law fits of all nine free-end entries (eqs. 37–38), see :func:`fit_free_end_model`.
 
-    Attributes
+    Parameters
     ----------
     fits : dict of str to PowerLawFit
         One fit per entry of :data:`ENTRY_NAMES`.
@@ -401,6 +571,25 @@ class FreeEndModelFit:
         The fit band [Hz].
     weighting : str
         Weighting of the coefficient least squares.
+
+    Attributes
+    ----------
+    power_laws : dict of str to PowerLaw
+        The identified terms ``c s^α`` by entry name.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import fit_free_end_model
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> rel = wn.free_end_relations(omega, paper.BEAM)
+    >>> fit = fit_free_end_model(omega, rel.columns(), (1.0, 1.0e3))
+    >>> print(f"{fit.power_laws['V1'].exponent:.3f}", fit.nearest_half["V1"].exponent)
+    -1.497 -1.5
+    >>> model = fit.model(rounded=True)
+    >>> print(f"{model.G.coefficient:.3e} s^{model.G.exponent}")
+    1.303e-03 s^-1.5
     """
 
     fits: dict[str, PowerLawFit]
@@ -416,8 +605,17 @@ class FreeEndModelFit:
     def model(self, rounded: bool = False) -> FittedModel:
         """The fitted model as a :class:`~wavenb.control.FittedModel`.
 
-        With ``rounded`` the exponents are the nearest halves and the coefficients refitted
-        for them (:attr:`nearest_half`).
+        Parameters
+        ----------
+        rounded : bool
+            ``False`` (default): the identified exponents, with :attr:`nearest_half` attached as
+            the model's refits.  ``True``: the exponents are the nearest halves and the
+            coefficients refitted for them (:attr:`nearest_half`).
+
+        Returns
+        -------
+        FittedModel
+            The model of eqs. (37)–(38).
         """
         from .model import FittedModel
 
@@ -425,7 +623,19 @@ class FreeEndModelFit:
         return FittedModel.from_entries(laws, nearest_half=None if rounded else self.nearest_half)
 
     def layout(self, laws: dict[str, PowerLaw] | None = None) -> dict[str, Any]:
-        """``{"S": [[…], […]], "V": […], "J": […], "G": …}`` of ``PowerLaw`` (default: fitted)."""
+        """The terms arranged as ``{"S": [[…], […]], "V": […], "J": […], "G": …}``.
+
+        Parameters
+        ----------
+        laws : dict of str to PowerLaw, optional
+            Terms by entry name (default: the identified :attr:`power_laws`).
+
+        Returns
+        -------
+        dict
+            ``S`` 2×2, ``V`` 2, ``J`` 2 lists and ``G`` of :class:`PowerLaw`, the layout of
+            ``data/model.json``.
+        """
         p = self.power_laws if laws is None else laws
         return {"S": [[p["S11"], p["S12"]], [p["S21"], p["S22"]]], "V": [p["V1"], p["V2"]],
                 "J": [p["J1"], p["J2"]], "G": p["G"]}
@@ -435,7 +645,17 @@ class FreeEndModelFit:
 
         Every entry holds ``coefficient`` and ``exponent`` as identified (full precision),
         plus its diagnostics (:meth:`PowerLawFit.to_json`), ``exponent_nearest_half`` and
-        ``coefficient_at_nearest_half``. ``extra`` keys are added at the top level.
+        ``coefficient_at_nearest_half``.
+
+        Parameters
+        ----------
+        extra : dict, optional
+            Keys added at the top level (e.g. the frequency grid used).
+
+        Returns
+        -------
+        dict
+            JSON-serialisable mapping.
         """
 
         def entry(name: str) -> dict[str, Any]:
@@ -466,6 +686,10 @@ def fit_free_end_model(
 ) -> FreeEndModelFit:
     """Fit every entry of the free-end relations with ``c s^α`` (the model of eqs. 37–38).
 
+    Each of the nine entries of eqs. (33)–(36) is fitted by :func:`fit_power_law`; each
+    exponent is also rounded to the nearest half and its coefficient refitted
+    (:func:`round_exponent`, :func:`fit_coefficient`).
+
     Parameters
     ----------
     omega : array_like
@@ -481,6 +705,28 @@ def fit_free_end_model(
     Returns
     -------
     FreeEndModelFit
+        The nine fits and their nearest-half restatements.
+
+    Raises
+    ------
+    ValueError
+        If an entry of :data:`ENTRY_NAMES` is missing, or as :func:`fit_power_law`.
+
+    Examples
+    --------
+    The paper's element: ``V₁`` and ``G`` fall as ``s^{−3/2}`` and ``G ≈ 2 V₁`` (eqs. 37–38):
+
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import fit_free_end_model
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 61)
+    >>> rel = wn.free_end_relations(omega, paper.BEAM)
+    >>> fit = fit_free_end_model(omega, rel.columns(), (1.0, 1.0e3))
+    >>> half = fit.nearest_half
+    >>> print(half["V1"].exponent, half["G"].exponent)
+    -1.5 -1.5
+    >>> print(f"{half['G'].coefficient / half['V1'].coefficient:.3f}")
+    2.000
     """
     missing = [name for name in ENTRY_NAMES if name not in entries]
     if missing:

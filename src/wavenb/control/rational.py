@@ -32,16 +32,39 @@ __all__ = ["RationalApproximation", "oustaloup", "cascade"]
 class RationalApproximation:
     """``R(s) = gain · Π_k (s + z_k)/(s + p_k)`` approximating ``s^α`` on a band.
 
-    Attributes
+    A finite-dimensional stand-in for the fractional powers of eqs. (37)–(39) (beyond the
+    paper): :func:`oustaloup` builds it; calling it evaluates ``R(s)`` for any shape of complex
+    ``s``.
+
+    Parameters
     ----------
     alpha : float
         The approximated exponent.
     band : tuple of float
         ``(ω_b, ω_h)`` in rad/s, the approximation band.
-    zeros, poles : ndarray
-        Corner frequencies ``z_k``, ``p_k > 0`` (the zeros and poles are at ``−z_k``, ``−p_k``).
+    zeros : ndarray, shape (n,)
+        Corner frequencies ``z_k > 0`` (the zeros are at ``−z_k``).
+    poles : ndarray, shape (n,)
+        Corner frequencies ``p_k > 0`` (the poles are at ``−p_k``).
     gain : float
         Real gain.
+
+    Attributes
+    ----------
+    order : int
+        Number of states (``n``).
+
+    Examples
+    --------
+    >>> from wavenb.control import oustaloup
+    >>> R = oustaloup(0.5, (1.0e-2, 1.0e6), 16)
+    >>> R.order, R.is_interlaced()
+    (16, True)
+    >>> err = R.relative_error(np.array([1.0, 10.0, 100.0]))
+    >>> bool(np.all(np.abs(err) < 1e-2))
+    True
+    >>> np.allclose(R(1j * 10.0) * R.inverse()(1j * 10.0), 1.0, rtol=1e-12, atol=0)
+    True
     """
 
     alpha: float
@@ -64,12 +87,29 @@ class RationalApproximation:
         return out
 
     def inverse(self) -> RationalApproximation:
-        """``1/R(s)``, the approximation of ``s^{−α}`` (stable since ``R`` is minimum phase)."""
+        """``1/R(s)``, the approximation of ``s^{−α}`` (stable since ``R`` is minimum phase).
+
+        Returns
+        -------
+        RationalApproximation
+            Zeros and poles swapped, gain inverted, exponent ``−α``.
+        """
         return RationalApproximation(-self.alpha, self.band, self.poles.copy(),
                                      self.zeros.copy(), 1.0 / self.gain)
 
     def relative_error(self, omega: ArrayLike) -> NDArray[np.complex128]:
-        """``R(jω) / (jω)^α − 1`` (complex: magnitude and phase error together)."""
+        """``R(jω) / (jω)^α − 1`` (complex: magnitude and phase error together).
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies [rad/s], positive.
+
+        Returns
+        -------
+        ndarray
+            Complex relative error, the shape of ``omega``.
+        """
         s = 1j * as_frequencies(omega)
         return self(s) / s**self.alpha - 1.0
 
@@ -78,17 +118,30 @@ class RationalApproximation:
 
         With the geometric placement of :func:`oustaloup`, ``ω = √(ω_b ω_h)`` gives
         ``gain = ω_h^α`` in exact arithmetic; the two evaluations differ by round-off only.
+
+        Parameters
+        ----------
+        omega : float
+            The normalisation frequency [rad/s].
+
+        Returns
+        -------
+        RationalApproximation
         """
         omega = float(omega)
         unit = np.abs(np.prod((1j * omega + self.zeros) / (1j * omega + self.poles)))
         return replace(self, gain=float(omega**self.alpha / unit))
 
     def is_interlaced(self) -> bool:
-        """Real zeros and poles strictly alternate along the negative axis.
+        """Whether the real zeros and poles strictly alternate along the negative axis.
 
         For ``0 < α < 1`` (zero first) the function is then an RL-type driving-point impedance,
         hence positive real; for ``−1 < α < 0`` an RC-type one.  Either way it is stable and
         minimum phase.  For ``|α| > 1`` the corners no longer alternate.
+
+        Returns
+        -------
+        bool
         """
         first, second = ((self.zeros, self.poles) if self.alpha >= 0
                          else (self.poles, self.zeros))
@@ -97,11 +150,23 @@ class RationalApproximation:
         return bool(np.all(seq > 0) and np.all(np.diff(seq) > 0))
 
     def sections(self) -> list[tuple[float, float, float, float]]:
-        """First-order sections ``(s+z)/(s+p) = 1 + (z−p)/(s+p)`` as ``(a, b, c, d)`` (no gain)."""
+        """First-order sections ``(s+z)/(s+p) = 1 + (z−p)/(s+p)``, without the gain.
+
+        Returns
+        -------
+        list of tuple of float
+            One ``(a, b, c, d) = (−p, 1, z − p, 1)`` per section, for :func:`cascade`.
+        """
         return [(-p, 1.0, z - p, 1.0) for z, p in zip(self.zeros, self.poles, strict=True)]
 
     def state_space(self) -> Any:
-        """Cascade of the first-order :meth:`sections` (well conditioned), as control.StateSpace."""
+        """Cascade of the first-order :meth:`sections` (well conditioned), with the gain.
+
+        Returns
+        -------
+        control.StateSpace
+            SISO realisation of ``R(s)`` (imports python-control).
+        """
         import control
 
         a, b, c, d = cascade(self.sections())
@@ -114,6 +179,16 @@ class RationalApproximation:
         ``r_k = gain Π_j (z_j − p_k) / Π_{j≠k} (p_j − p_k)`` (distinct real poles), realised
         with ``A = diag(−p_k)``, ``B_k = √|r_k|``, ``C_k = sign(r_k) √|r_k|`` so that input and
         output maps are of equal size.
+
+        Returns
+        -------
+        A, B, C, D : ndarray
+            Shapes ``(n, n)``, ``(n, 1)``, ``(1, n)``, ``(1, 1)``.
+
+        Raises
+        ------
+        ValueError
+            If two poles coincide.
         """
         p, z = self.poles, self.zeros
         if np.unique(p).size != p.size:
@@ -144,7 +219,39 @@ def oustaloup(alpha: float, band: tuple[float, float], order: int) -> RationalAp
     band: use a band a decade or more wider than the frequencies that matter.  The result is
     real, stable and minimum phase; ``1/R`` is the approximation of ``s^{−α}`` with the same
     corners.  Accuracy inside the band improves with ``n`` per decade; see
-    :meth:`RationalApproximation.relative_error`.
+    :meth:`RationalApproximation.relative_error`.  Beyond the paper: it makes the
+    compensator of eq. (39) and the plant of eqs. (37)–(38) finite-dimensional.
+
+    Parameters
+    ----------
+    alpha : float
+        Exponent ``α``, finite and non-zero.
+    band : tuple of float
+        ``(ω_b, ω_h)`` [rad/s], ``0 < ω_b < ω_h``.
+    order : int
+        Number of zero/pole pairs ``n ≥ 1``.
+
+    Returns
+    -------
+    RationalApproximation
+
+    Raises
+    ------
+    ValueError
+        A bad band, order or exponent, naming the parameter.
+
+    Examples
+    --------
+    ``s^{3/2}`` (the compensator's power, eq. 39) to better than 2 % two decades inside the
+    band, and the magnitude exact at its centre:
+
+    >>> from wavenb.control import oustaloup
+    >>> R = oustaloup(1.5, (1.0e-1, 1.0e5), 18)
+    >>> err = R.relative_error(np.array([10.0, 100.0, 1000.0]))
+    >>> bool(np.all(np.abs(err) < 0.02)), R.is_interlaced()
+    (True, False)
+    >>> print(f"{abs(R(1j * 100.0)) / 100.0**1.5:.6f}")
+    1.000000
     """
     lo, hi = (float(b) for b in band)
     if not (0 < lo < hi and np.isfinite(hi)):
@@ -166,7 +273,30 @@ def cascade(sections: Sequence[tuple[float, float, float, float]]
     """Series connection of SISO sections ``(a, b, c, d)`` (scalars), first section first.
 
     Section ``i`` is ``x_i' = a_i x_i + b_i w_{i−1}``, ``w_i = c_i x_i + d_i w_{i−1}`` with
-    ``w_{−1}`` the input; returns ``(A, B, C, D)`` of the chain, states in section order.
+    ``w_{−1}`` the input.  Used to realise the rational approximations of eq. (39)'s
+    ``s^{3/2}`` without forming a polynomial (well conditioned).
+
+    Parameters
+    ----------
+    sections : sequence of tuple of float
+        ``(a, b, c, d)`` of each first-order section, in signal order.
+
+    Returns
+    -------
+    A, B, C, D : ndarray
+        Shapes ``(n, n)``, ``(n, 1)``, ``(1, n)``, ``(1, 1)`` of the chain, states in section
+        order.
+
+    Examples
+    --------
+    ``1/(s + 1)`` followed by ``2/(s + 2)`` is ``2/((s + 1)(s + 2))``, 1 at ``s = 0``:
+
+    >>> from wavenb.control import cascade
+    >>> A, B, C, D = cascade([(-1.0, 1.0, 1.0, 0.0), (-2.0, 1.0, 2.0, 0.0)])
+    >>> A.tolist(), D.tolist()
+    ([[-1.0, 0.0], [1.0, -2.0]], [[0.0]])
+    >>> print(f"{(C @ np.linalg.solve(-A, B))[0, 0]:.6f}")
+    1.000000
     """
     n = len(sections)
     a = np.zeros((n, n))
