@@ -52,13 +52,45 @@ def oustaloup(nu: float, omega_low: float, omega_high: float, n_pairs: int
               ) -> RationalApproximation:
     """Oustaloup's approximation of ``s^ν``, ``0 < |ν| < 1``, on ``[ω_b, ω_h]`` (rad/s).
 
-    :func:`wavenb.rational.oustaloup` with ``n_pairs`` zero/pole pairs, restricted to
-    ``|ν| < 1``, where the corners interlace (:meth:`RationalApproximation.is_interlaced`).
-    For ``k = 0 … n−1``: ``z_k = ω_b r^{(k + ½ − ν/2)/n}``, ``p_k = ω_b r^{(k + ½ + ν/2)/n}``
-    with ``r = ω_h/ω_b``.  The phase ripples around ``νπ/2`` inside the band and goes to 0
-    outside it (``R`` is biproper: it rolls off to constants ``R(0)`` and ``R(∞)``).  The
-    approximation is accurate only well inside the band; use a band a decade or more wider
-    than the frequencies that matter.
+    :func:`wavenb.control.rational.oustaloup` with ``n_pairs`` zero/pole pairs, restricted to
+    ``|ν| < 1``, where the corners interlace (:meth:`RationalApproximation.is_interlaced`),
+    and its gain normalised at the band centre.  For ``k = 0 … n−1``:
+    ``z_k = ω_b r^{(k + ½ − ν/2)/n}``, ``p_k = ω_b r^{(k + ½ + ν/2)/n}`` with ``r = ω_h/ω_b``.
+    The phase ripples around ``νπ/2`` inside the band and goes to 0 outside it (``R`` is
+    biproper: it rolls off to constants ``R(0)`` and ``R(∞)``).  The approximation is accurate
+    only well inside the band; use a band a decade or more wider than the frequencies that
+    matter.  It supplies the fractional part ``s^{1/2}`` of the compensator of eq. (39).
+
+    Parameters
+    ----------
+    nu : float
+        Exponent ``ν``, ``−1 < ν < 1``, non-zero.
+    omega_low : float
+        ``ω_b`` [rad/s], positive.
+    omega_high : float
+        ``ω_h`` [rad/s], above ``omega_low``.
+    n_pairs : int
+        Number of zero/pole pairs ``n ≥ 1``.
+
+    Returns
+    -------
+    RationalApproximation
+        Interlaced, stable and minimum phase.
+
+    Raises
+    ------
+    ValueError
+        If ``nu`` is outside ``(−1, 1)`` or zero, or the band or ``n_pairs`` is bad.
+
+    Examples
+    --------
+    >>> from wavenb.control import statespace as ss
+    >>> R = ss.oustaloup(0.5, 1e-2, 1e4, 12)
+    >>> R.is_interlaced()
+    True
+    >>> err = R.relative_error(np.array([1.0, 10.0, 100.0]))
+    >>> bool(np.all(np.abs(err) < 0.01))
+    True
     """
     nu = float(nu)
     if not -1.0 < nu < 1.0:
@@ -73,16 +105,37 @@ def oustaloup(nu: float, omega_low: float, omega_high: float, n_pairs: int
 class FractionalApproximation:
     """Proper rational approximation ``P̂(s) = g R(s) (s ω_f/(s+ω_f))^m`` of ``g s^α``.
 
-    Attributes
+    A finite-dimensional stand-in for the compensator ``P = g s^{3/2}`` of eq. (39) (beyond the
+    paper), for closed-loop eigenvalues and time simulation.  Calling it evaluates ``P̂(s)``.
+
+    Parameters
     ----------
     gain : float
-        ``g``.
+        ``g`` [N/m · s^{−α}].
     exponent : float
         ``α = m + ν``, ``m = ⌊α⌋ ≥ 0``.
     fractional : RationalApproximation or None
         ``R ≈ s^ν`` (``None`` when ``ν = 0``).
     rolloff : float
         ``ω_f`` (rad/s) of the first-order roll-off applied to each integer power of ``s``.
+
+    Attributes
+    ----------
+    integer_part : int
+        ``m = ⌊α⌋``.
+
+    Examples
+    --------
+    >>> from wavenb.control import statespace as ss
+    >>> P = ss.fractional_approximation(-1.0, 1.5, band=(1e-2, 1e5), n_pairs=14)
+    >>> P.integer_part, P.fractional.alpha
+    (1, 0.5)
+    >>> w = np.array([1.0, 10.0, 100.0])
+    >>> err = P(1j * w) / (-(1j * w) ** 1.5) - 1.0
+    >>> bool(np.all(np.abs(err) < 0.01))
+    True
+    >>> bool(np.all(P.velocity_impedance(1j * w).real > 0))  # g < 0: a passive damper
+    True
     """
 
     gain: float
@@ -104,7 +157,18 @@ class FractionalApproximation:
         return out
 
     def velocity_impedance(self, s: ArrayLike) -> NDArray[np.complex128]:
-        """``Ẑ(s) = −P̂(s)/s``: with ``u = P̂ y_0 = −Ẑ v_0`` the controller is a damper ``Ẑ``."""
+        """``Ẑ(s) = −P̂(s)/s``: with ``u = P̂ y_0 = −Ẑ v_0`` the controller is a damper ``Ẑ``.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable, any shape.
+
+        Returns
+        -------
+        ndarray
+            Complex ``Ẑ(s)`` [N s/m], the shape of ``s``.
+        """
         s = np.asarray(s, dtype=complex)
         return -self(s) / s
 
@@ -117,6 +181,21 @@ class FractionalApproximation:
         roll-off factor becomes the low-pass ``ω_f/(s+ω_f)``: the same loop, without the
         cancellation ``ω_f − ω_f²/(s+ω_f)`` of a realised differentiator, so its frequency
         response is accurate to round-off.  :func:`closed_loop` accepts either (by input name).
+
+        Parameters
+        ----------
+        feedback : {"velocity", "displacement"}
+            Which signal the compensator reads (default ``"velocity"``).
+
+        Returns
+        -------
+        control.StateSpace
+            Input ``v0`` or ``y0``, output ``u``.
+
+        Raises
+        ------
+        ValueError
+            An unknown ``feedback``, or velocity feedback with ``α < 1``.
         """
         wf = self.rolloff
         m = self.integer_part
@@ -150,9 +229,44 @@ def fractional_approximation(gain: float, exponent: float = 1.5,
                              ) -> FractionalApproximation:
     """Proper rational approximation of ``g s^α`` (``α ≥ 0``), see :class:`FractionalApproximation`.
 
-    The defaults (band 0.01 Hz – 1 MHz, two pairs per decade, roll-off at the band's upper
-    edge) keep ``P̂`` within a fraction of a percent and a fraction of a degree of
-    ``g s^{3/2}`` over 1 Hz – 10 kHz (checked in ``tests/test_statespace.py``).
+    The compensator of eq. (39) made finite-dimensional: ``α = m + ν`` is split into the
+    integer part ``m`` (each power of ``s`` rolled off at ``ω_f``) and the fractional part
+    ``ν`` (:func:`oustaloup`).  The defaults (band 0.01 Hz – 1 MHz, two pairs per decade,
+    roll-off at the band's upper edge) keep ``P̂`` within a fraction of a percent and a
+    fraction of a degree of ``g s^{3/2}`` over 1 Hz – 10 kHz (checked in
+    ``tests/test_statespace.py``).
+
+    Parameters
+    ----------
+    gain : float
+        ``g`` [N/m · s^{−α}].
+    exponent : float
+        ``α ≥ 0`` (default 3/2).
+    band : tuple of float
+        ``(ω_b, ω_h)`` [rad/s] of the Oustaloup approximation (default 0.01 Hz – 1 MHz).
+    n_pairs : int
+        Zero/pole pairs of the fractional part (default 16).
+    rolloff : float, optional
+        ``ω_f`` [rad/s]; default the band's upper edge.
+
+    Returns
+    -------
+    FractionalApproximation
+
+    Raises
+    ------
+    ValueError
+        A negative ``exponent``, a non-positive ``rolloff``, or a bad band.
+
+    Examples
+    --------
+    >>> from wavenb.control import statespace as ss
+    >>> P = ss.fractional_approximation(-2.3e3)
+    >>> w = 2 * np.pi * np.logspace(0, 4, 41)  # 1 Hz – 10 kHz
+    >>> ratio = P(1j * w) / (-2.3e3 * (1j * w) ** 1.5)
+    >>> magnitude, phase = np.abs(ratio) - 1.0, np.degrees(np.angle(ratio))
+    >>> print(f"{np.abs(magnitude).max():.1e}, {np.abs(phase).max():.2f} deg")
+    3.7e-04, 0.87 deg
     """
     exponent = check_nonnegative("exponent", exponent)
     m = int(np.floor(exponent))
@@ -168,7 +282,41 @@ def fractional_compensator_state_space(gain: float, exponent: float = 1.5,
                                        n_pairs: int = 16, rolloff: float | None = None,
                                        feedback: Literal["velocity", "displacement"] = "velocity"
                                        ) -> control.StateSpace:
-    """Realisation of :func:`fractional_approximation` (input ``v0`` or ``y0``, output ``u``)."""
+    """Realisation of :func:`fractional_approximation` (input ``v0`` or ``y0``, output ``u``).
+
+    The state-space compensator ``P̂ ≈ g s^α`` of eq. (39) for :func:`closed_loop`.
+
+    Parameters
+    ----------
+    gain : float
+        ``g`` [N/m · s^{−α}].
+    exponent : float
+        ``α ≥ 0`` (default 3/2).
+    band : tuple of float
+        ``(ω_b, ω_h)`` [rad/s] of the Oustaloup approximation.
+    n_pairs : int
+        Zero/pole pairs of the fractional part.
+    rolloff : float, optional
+        ``ω_f`` [rad/s]; default the band's upper edge.
+    feedback : {"velocity", "displacement"}
+        Input ``v0`` (default) or ``y0``, see :meth:`FractionalApproximation.state_space`.
+
+    Returns
+    -------
+    control.StateSpace
+        SISO, output ``u``.
+
+    Examples
+    --------
+    >>> from wavenb.control import statespace as ss
+    >>> K = ss.fractional_compensator_state_space(-1.0, band=(1e-2, 1e5), n_pairs=14)
+    >>> K.nstates, K.input_labels, K.output_labels
+    (15, ['v0'], ['u'])
+    >>> w = np.array([1.0, 10.0, 100.0])
+    >>> err = ss.frequency_response(K, w)[:, 0, 0] * (1j * w) / (-(1j * w) ** 1.5) - 1.0
+    >>> bool(np.all(np.abs(err) < 0.01))
+    True
+    """
     approx = fractional_approximation(gain, exponent, band, n_pairs, rolloff)
     return approx.state_space(feedback)
 
@@ -182,10 +330,43 @@ def closed_loop(plant: control.StateSpace, compensator: control.StateSpace | Non
                 ) -> control.StateSpace:
     """Close ``u = P y_0 + f`` (positive feedback as in Figure 6).
 
-    ``plant``: input ``u``, first output ``y_0`` (strictly proper); ``compensator``: input
-    ``y0`` (or ``v0``, the velocity ``ẏ_0``), output ``u_c`` (proper).  The result has input
-    ``f`` and the plant's outputs, and states ``[x_plant, x_compensator]``.  ``None`` gives the
-    open loop with input ``f``.
+    The state-space counterpart of the closed loop of Figure 6 with the compensator of
+    eq. (39) replaced by its rational approximation.
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+        Input ``u``, first output ``y_0`` (strictly proper).
+    compensator : control.StateSpace, optional
+        Input ``y0`` (or ``v0``, the velocity ``ẏ_0``), output ``u_c`` (proper).  ``None``
+        gives the open loop with input ``f``.
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``f``, the plant's outputs, states ``[x_plant, x_compensator]``.
+
+    Raises
+    ------
+    ValueError
+        If the plant is not strictly proper, or velocity feedback meets ``C_0 B ≠ 0``.
+
+    Examples
+    --------
+    A negative gain damps the oscillator: the closed-loop eigenvalues move into the left half
+    plane.
+
+    >>> import control
+    >>> from wavenb.control import statespace as ss
+    >>> plant = control.ss([[0.0, 1.0], [-100.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]],
+    ...                    inputs=["u"], outputs=["y0"])  # 1 kg on 100 N/m: ω_n = 10 rad/s
+    >>> K = ss.fractional_compensator_state_space(-1.0, band=(1e-2, 1e5), n_pairs=14)
+    >>> lam = ss.eigenvalues(ss.closed_loop(plant))  # open loop: ±10j
+    >>> lam.imag.round(9).tolist(), bool(np.all(np.abs(lam.real) < 1e-9))
+    ([-10.0, 10.0], True)
+    >>> cl = ss.closed_loop(plant, K)
+    >>> cl.input_labels, bool(ss.eigenvalues(cl).real.max() < 0)
+    (['f'], True)
     """
     ap, bp, cp, dp = (np.asarray(x, dtype=float) for x in (plant.A, plant.B, plant.C, plant.D))
     if np.any(dp != 0):
@@ -209,7 +390,30 @@ def closed_loop(plant: control.StateSpace, compensator: control.StateSpace | Non
 
 
 def frequency_response(system: control.StateSpace, omega: ArrayLike) -> NDArray[np.complex128]:
-    """``C (jωI − A)⁻¹ B + D`` batched over ``omega`` (rad/s), shape ``(nf, n_out, n_in)``."""
+    """``C (jωI − A)⁻¹ B + D`` batched over ``omega`` (rad/s).
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        Any state-space model.
+    omega : array_like, shape (nf,)
+        Angular frequencies [rad/s].
+
+    Returns
+    -------
+    ndarray, shape (nf, n_out, n_in)
+        Complex frequency response.
+
+    Examples
+    --------
+    >>> import control
+    >>> from wavenb.control import statespace as ss
+    >>> plant = control.ss([[0.0, 1.0], [-100.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]],
+    ...                    inputs=["u"], outputs=["y0"])  # 1 kg on 100 N/m: ω_n = 10 rad/s
+    >>> H = ss.frequency_response(plant, np.array([0.0, 5.0]))
+    >>> print(np.round(H[:, 0, 0].real, 6))  # 1/(k − ω² m)
+    [0.01     0.013333]
+    """
     omega = np.asarray(omega, dtype=float)
     a, b, c, d = (np.asarray(x, dtype=float) for x in (system.A, system.B, system.C, system.D))
     n = a.shape[0]
@@ -219,14 +423,54 @@ def frequency_response(system: control.StateSpace, omega: ArrayLike) -> NDArray[
 
 
 def eigenvalues(system: control.StateSpace) -> NDArray[np.complex128]:
-    """Eigenvalues of ``A``, sorted by modulus then imaginary part."""
+    """Eigenvalues of ``A``, sorted by modulus then imaginary part.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        Any state-space model.
+
+    Returns
+    -------
+    ndarray, shape (n_states,)
+        Complex eigenvalues [rad/s].
+
+    Examples
+    --------
+    >>> import control
+    >>> from wavenb.control import statespace as ss
+    >>> plant = control.ss([[0.0, 1.0], [-100.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]],
+    ...                    inputs=["u"], outputs=["y0"])  # 1 kg on 100 N/m: ω_n = 10 rad/s
+    >>> lam = ss.eigenvalues(plant)
+    >>> lam.imag.round(9).tolist(), bool(np.all(np.abs(lam.real) < 1e-9))
+    ([-10.0, 10.0], True)
+    """
     lam = np.linalg.eigvals(np.asarray(system.A, dtype=float))
     return lam[np.lexsort((lam.imag, np.abs(lam)))]
 
 
 @dataclass(frozen=True)
 class ModalDamping:
-    """Oscillatory eigenvalues ``λ`` (``Im λ > 0``) with ``f_n = |λ|/2π`` and ``ζ = −Re λ/|λ|``."""
+    """Oscillatory eigenvalues ``λ`` (``Im λ > 0``) with ``f_n = |λ|/2π`` and ``ζ = −Re λ/|λ|``.
+
+    Result of :func:`modal_damping`; all three arrays are sorted by ``|λ|``.
+
+    Parameters
+    ----------
+    eigenvalues : ndarray, shape (n_modes,)
+        The eigenvalues ``λ`` [rad/s], upper half plane.
+    natural_frequency_hz : ndarray, shape (n_modes,)
+        ``|λ|/2π`` [Hz].
+    damping_ratio : ndarray, shape (n_modes,)
+        ``ζ = −Re λ/|λ|`` (negative for an unstable mode).
+
+    Examples
+    --------
+    >>> from wavenb.control import statespace as ss
+    >>> md = ss.modal_damping([-1.0 + 10.0j, -1.0 - 10.0j, -5.0])
+    >>> print(f"{md.natural_frequency_hz[0]:.4f} Hz, zeta = {md.damping_ratio[0]:.4f}")
+    1.5995 Hz, zeta = 0.0995
+    """
 
     eigenvalues: NDArray[np.complex128]
     natural_frequency_hz: NDArray[np.float64]
@@ -237,7 +481,30 @@ def modal_damping(lam: ArrayLike, fmax_hz: float | None = None) -> ModalDamping:
     """Damping ratios ``ζ = −Re λ/|λ|`` of the complex eigenvalues (one per conjugate pair).
 
     Real eigenvalues (overdamped or controller states) are left out; the result is sorted by
-    ``|λ|`` and limited to ``|λ|/2π ≤ fmax_hz`` if given.
+    ``|λ|`` and limited to ``|λ|/2π ≤ fmax_hz`` if given.  Used to read the damping that the
+    compensator of eq. (39) adds to each mode.
+
+    Parameters
+    ----------
+    lam : array_like
+        Eigenvalues [rad/s] (e.g. :func:`eigenvalues` of a closed loop).
+    fmax_hz : float, optional
+        Keep only modes with ``|λ|/2π ≤ fmax_hz`` [Hz].
+
+    Returns
+    -------
+    ModalDamping
+
+    Examples
+    --------
+    >>> import control
+    >>> from wavenb.control import statespace as ss
+    >>> plant = control.ss([[0.0, 1.0], [-100.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]],
+    ...                    inputs=["u"], outputs=["y0"])  # 1 kg on 100 N/m: ω_n = 10 rad/s
+    >>> K = ss.fractional_compensator_state_space(-1.0, band=(1e-2, 1e5), n_pairs=14)
+    >>> md = ss.modal_damping(ss.eigenvalues(ss.closed_loop(plant, K)))
+    >>> print(f"{md.natural_frequency_hz[0]:.3f} Hz, zeta = {md.damping_ratio[0]:.3f}")
+    1.424 Hz, zeta = 0.100
     """
     lam = np.asarray(lam, dtype=complex).ravel()
     scale = np.maximum(np.abs(lam), 1e-300)
@@ -257,7 +524,30 @@ def modal_damping(lam: ArrayLike, fmax_hz: float | None = None) -> ModalDamping:
 
 def raised_cosine_pulse(t: ArrayLike, duration: float, amplitude: float = 1.0
                         ) -> NDArray[np.float64]:
-    """``A (1 − cos(2πt/T))/2`` for ``0 ≤ t ≤ T``, zero elsewhere (spectrum's first zero at 2/T)."""
+    """``A (1 − cos(2πt/T))/2`` for ``0 ≤ t ≤ T``, zero elsewhere (spectrum's first zero at 2/T).
+
+    A smooth force pulse for :func:`simulate`.
+
+    Parameters
+    ----------
+    t : array_like
+        Times [s].
+    duration : float
+        ``T`` [s].
+    amplitude : float
+        Peak value ``A`` (default 1), e.g. in N.
+
+    Returns
+    -------
+    ndarray
+        The pulse, the shape of ``t``.
+
+    Examples
+    --------
+    >>> from wavenb.control import statespace as ss
+    >>> ss.raised_cosine_pulse([0.0, 0.05, 0.1, 0.2], 0.1, amplitude=2.0).tolist()
+    [0.0, 2.0, 0.0, 0.0]
+    """
     t = np.asarray(t, dtype=float)
     inside = (t >= 0) & (t <= duration)
     return np.where(inside, 0.5 * amplitude * (1 - np.cos(2 * np.pi * t / duration)), 0.0)
@@ -269,8 +559,44 @@ def simulate(system: control.StateSpace, t: ArrayLike, force: ArrayLike
 
     Discretises ``ẋ = A x + B f`` with the matrix exponential of the augmented matrix
     (first-order hold), so the step size only limits how the input is sampled, not stability
-    or accuracy of the modes.  Returns ``(x, y)`` of shapes ``(nt, n_states)``,
-    ``(nt, n_outputs)``.
+    or accuracy of the modes.  Used for the time response of the closed loop of Figure 6
+    with the rational compensator.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        Single-input model (e.g. :func:`closed_loop`).
+    t : array_like, shape (nt,)
+        Uniform time grid [s], at least two points.
+    force : array_like, shape (nt,)
+        Input samples at ``t`` (linear in between).
+
+    Returns
+    -------
+    x, y : ndarray
+        States ``(nt, n_states)`` and outputs ``(nt, n_outputs)``.
+
+    Raises
+    ------
+    ValueError
+        If ``t`` is not a uniform grid of at least two points.
+
+    Examples
+    --------
+    The controlled oscillator rings down after a pulse; the undamped one does not:
+
+    >>> import control
+    >>> from wavenb.control import statespace as ss
+    >>> plant = control.ss([[0.0, 1.0], [-100.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]],
+    ...                    inputs=["u"], outputs=["y0"])  # 1 kg on 100 N/m: ω_n = 10 rad/s
+    >>> K = ss.fractional_compensator_state_space(-1.0, band=(1e-2, 1e5), n_pairs=14)
+    >>> t = np.linspace(0.0, 5.0, 1001)
+    >>> f = ss.raised_cosine_pulse(t, 0.1)
+    >>> _, y_open = ss.simulate(ss.closed_loop(plant), t, f)
+    >>> _, y_closed = ss.simulate(ss.closed_loop(plant, K), t, f)
+    >>> late = t > 4.0
+    >>> bool(np.abs(y_closed[late]).max() < 0.1 * np.abs(y_open[late]).max())
+    True
     """
     from scipy.linalg import expm
 

@@ -59,7 +59,35 @@ __all__ = [
 
 def evaluate_state_space(A: ArrayLike, B: ArrayLike, C: ArrayLike, D: ArrayLike,
                          s: ArrayLike) -> NDArray[np.complex128]:
-    """``C (sI − A)⁻¹ B + D`` at every ``s`` (batched solve), shape ``(*s.shape, p, m)``."""
+    """``C (sI − A)⁻¹ B + D`` at every ``s`` (batched solve).
+
+    Parameters
+    ----------
+    A : array_like, shape (n, n)
+        State matrix.
+    B : array_like, shape (n, m)
+        Input matrix.
+    C : array_like, shape (p, n)
+        Output matrix.
+    D : array_like, shape (p, m)
+        Feedthrough.
+    s : array_like
+        Laplace variable, any shape.
+
+    Returns
+    -------
+    ndarray, shape (*s.shape, p, m)
+        Complex transfer matrix (``D`` alone when ``n = 0``).
+
+    Examples
+    --------
+    ``2/(s + 1) + 0.5`` at ``s = 0`` and ``s = j``:
+
+    >>> from wavenb.control.synthesis import evaluate_state_space
+    >>> H = evaluate_state_space([[-1.0]], [[1.0]], [[2.0]], [[0.5]], np.array([0.0, 1j]))
+    >>> H.shape, H[:, 0, 0].tolist()
+    ((2, 1, 1), [(2.5+0j), (1.5-1j)])
+    """
     A, B, C, D = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (A, B, C, D))
     s = np.asarray(s, dtype=complex)
     n = A.shape[0]
@@ -84,7 +112,26 @@ def _controller_response(K: Any, s: ArrayLike) -> NDArray[np.complex128]:
 class PlantData:
     """Frequency-response data of ``b̃ = S̃ ã_s + V u``, ``y = J ã_s + G u`` (eqs. 21–23).
 
-    Shapes ``S (nf, 2, 2)``, ``V (nf, 2)``, ``J (nf, 2)``, ``G (nf,)``; ``omega (nf,)``.
+    Parameters
+    ----------
+    omega : ndarray, shape (nf,)
+        Angular frequencies [rad/s].
+    S : ndarray, shape (nf, 2, 2)
+        ``S̃`` of eq. (23), real-Jordan basis.
+    V : ndarray, shape (nf, 2)
+        ``V`` of eq. (23) [1/N].
+    J : ndarray, shape (nf, 2)
+        ``J`` of eq. (21) [m].
+    G : ndarray, shape (nf,)
+        ``G`` of eq. (21) [m/N].
+
+    Examples
+    --------
+    >>> from wavenb import paper
+    >>> from wavenb.control import synthesis as sy
+    >>> data = sy.plant_data(2 * np.pi * np.array([1.0, 10.0, 100.0]), paper.BEAM)
+    >>> data.S.shape, data.V.shape, data.J.shape, data.G.shape
+    ((3, 2, 2), (3, 2), (3, 2), (3,))
     """
 
     omega: NDArray[np.float64]
@@ -102,6 +149,32 @@ def plant_data(omega: ArrayLike, beam: BeamParameters, cells: int = 0
     elements (eqs. 19–23; ``cells = 0`` is the collocated eqs. 33–36).  The sensor must lie
     in a stretch of identical elements (for the paper's beam: ``cells ≤ 1``, node 1 being
     the first support; the waves ``ã_s`` are those just left of node ``s``).
+
+    Parameters
+    ----------
+    omega : array_like, shape (nf,)
+        Angular frequencies [rad/s], positive.
+    beam : BeamParameters
+        The element.
+    cells : int
+        Sensor distance ``s − n`` in elements (default 0, collocated).
+
+    Returns
+    -------
+    PlantData
+
+    Examples
+    --------
+    Collocated, the data are the free-end relations of eqs. (33)–(36):
+
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import synthesis as sy
+    >>> omega = 2 * np.pi * np.logspace(0, 2, 5)
+    >>> data = sy.plant_data(omega, paper.BEAM)
+    >>> rel = wn.free_end_relations(omega, paper.BEAM)
+    >>> np.allclose(data.G, rel.G, rtol=1e-12, atol=0), np.allclose(data.J, rel.J, rtol=1e-12)
+    (True, True)
     """
     omega = as_frequencies(omega)
     dec = element_waves(omega, beam)
@@ -126,7 +199,40 @@ class RationalPlant:
     The ``ã`` columns (``S̃``, ``J``) must be constants (exponent 0, as eqs. 37–38 after the
     structural zeros are dropped); each distinct exponent ``α`` of the ``u`` column
     (``V``, ``G``) is one Oustaloup block ``R_α(s) ≈ s^α`` driven by ``u``, shared by the
-    entries with that exponent and by the weight ``W2 = ρ G``.
+    entries with that exponent and by the weight ``W2 = ρ G``.  Built by
+    :func:`rational_plant`; beyond the paper, it lets a state-space solver attack the H∞
+    problem of eqs. (24)–(27).
+
+    Parameters
+    ----------
+    model : FittedModel
+        The power-law model of eqs. (37)–(38).
+    blocks : dict of float to RationalApproximation
+        One Oustaloup approximation per exponent of the ``u`` column.
+    band_hz : tuple of float
+        The band [Hz] the approximation is meant for.
+
+    Attributes
+    ----------
+    order : int
+        Number of states of the plant.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import synthesis as sy
+    >>> omega = 2 * np.pi * np.logspace(0, 2, 41)
+    >>> data = sy.plant_data(omega, paper.BEAM)
+    >>> model = wn.FittedModel.fit(data.omega, data.S, data.V, data.J, data.G, (1.0, 100.0))
+    >>> model = model.without(paper.structural_zeros())  # eq. (37) without its small terms
+    >>> plant = sy.rational_plant(model)  # 1 Hz – 1 kHz
+    >>> plant.order, list(plant.blocks)
+    (8, [-1.5])
+    >>> s = 2j * np.pi * np.logspace(0, 3, 31)
+    >>> G = plant.evaluate(s)[3]
+    >>> print(f"{np.abs(G / model.evaluate(s)[3] - 1).max():.3f}")  # within 5 % of s^(-3/2)
+    0.048
     """
 
     model: FittedModel
@@ -152,8 +258,18 @@ class RationalPlant:
         raise KeyError(alpha)
 
     def evaluate(self, s: ArrayLike) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-        """``S̃ (…, 2, 2)``, ``V (…, 2, 1)``, ``J (…, 1, 2)``, ``G (…, 1, 1)`` of the rational
-        plant: the shapes of :meth:`wavenb.control.FittedModel.evaluate`."""
+        """The rational plant's matrices, shaped as by :meth:`wavenb.control.FittedModel.evaluate`.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable, any shape ``(…)``.
+
+        Returns
+        -------
+        S, V, J, G : ndarray
+            ``S̃ (…, 2, 2)``, ``V (…, 2, 1)``, ``J (…, 1, 2)``, ``G (…, 1, 1)``, complex.
+        """
         s = np.asarray(s, dtype=complex)
         m = self.model
         S = np.stack([np.stack([self._term(e, s) for e in row], -1) for row in m.S], -2)
@@ -167,6 +283,24 @@ class RationalPlant:
         Inputs ``[ã_1, ã_2, u]``, outputs ``[W1 b̃ (r rows), W2 u, y]`` with ``W2 = ρ G(s)``:
         the control effort is measured by the displacement it alone would produce at the
         end, times ``ρ`` (with ``G ∝ s^{−3/2}`` this is ``W2 = w·R_{−3/2}(s)``).
+
+        Parameters
+        ----------
+        W1 : array_like, shape (r, 2)
+            Constant weight on ``b̃``.
+        rho : float
+            ``ρ ≥ 0`` of ``W2 = ρ G``.
+
+        Returns
+        -------
+        control.StateSpace
+            ``order`` states, inputs ``a1, a2, u``, outputs ``z1 … zr, W2u, y``.
+
+        Raises
+        ------
+        ValueError
+            If ``W1`` does not have two columns, ``rho`` is negative, or an entry of ``S̃`` or
+            ``J`` is not constant.
         """
         import control
 
@@ -219,7 +353,42 @@ def rational_plant(model: FittedModel, band_hz: tuple[float, float] = (1.0, 1e3)
 
     Each block approximates ``s^α`` on ``band_hz`` widened by ``margin_decades`` on both
     sides (so that the edge effects of the recursion fall outside ``band_hz``), with
-    ``ceil(order_per_decade × decades)`` sections.
+    ``ceil(order_per_decade × decades)`` sections.  The result makes the plant of eq. (27)
+    finite-dimensional (beyond the paper).
+
+    Parameters
+    ----------
+    model : FittedModel
+        Power-law model (eqs. 37–38) with constant ``S̃`` and ``J``.
+    band_hz : tuple of float
+        ``(f_low, f_high)`` [Hz] where the approximation must hold (default 1 Hz – 1 kHz).
+    order_per_decade : float
+        Sections per decade of the widened band (default 1.2).
+    margin_decades : float
+        Widening on each side, in decades (default 1.5).
+
+    Returns
+    -------
+    RationalPlant
+
+    Raises
+    ------
+    ValueError
+        If ``band_hz`` is not ``0 < low < high``.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import synthesis as sy
+    >>> omega = 2 * np.pi * np.logspace(0, 2, 41)
+    >>> data = sy.plant_data(omega, paper.BEAM)
+    >>> model = wn.FittedModel.fit(data.omega, data.S, data.V, data.J, data.G, (1.0, 100.0))
+    >>> model = model.without(paper.structural_zeros())  # eq. (37) without its small terms
+    >>> sy.rational_plant(model).order  # 1 Hz – 1 kHz widened to six decades
+    8
+    >>> sy.rational_plant(model, (1.0, 10.0), margin_decades=0.5).order
+    3
     """
     lo, hi = band_hz
     if not 0 < lo < hi:
@@ -241,9 +410,39 @@ def analytic_controller(gain: float, plant: RationalPlant) -> Any:
     """The analytic design ``g s^{−α_G}`` realised as ``g / R_{α_G}(s)`` (``control.StateSpace``).
 
     On the rational plant ``G R⁻¹`` and ``V R⁻¹`` are then constants, so the closed loop is
-    exactly the frequency-independent ``D(g)`` of the analytic criterion, and the cancelled
-    poles/zeros of ``R`` are stable: this proper, stable controller is admissible for the
-    H∞ problem and its ``‖D‖∞`` bounds the optimum from above.
+    exactly the frequency-independent ``D(g)`` of the analytic criterion (eq. 39), and the
+    cancelled poles/zeros of ``R`` are stable: this proper, stable controller is admissible
+    for the H∞ problem and its ``‖D‖∞`` bounds the optimum from above.
+
+    Parameters
+    ----------
+    gain : float
+        ``g`` of the analytic design (e.g. :func:`~wavenb.control.analytic_gain_optimum`).
+    plant : RationalPlant
+        The rational plant whose ``G`` block is inverted.
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``y``, output ``u``, ``plant``'s ``G``-block order.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import synthesis as sy
+    >>> omega = 2 * np.pi * np.logspace(0, 2, 41)
+    >>> data = sy.plant_data(omega, paper.BEAM)
+    >>> model = wn.FittedModel.fit(data.omega, data.S, data.V, data.J, data.G, (1.0, 100.0))
+    >>> model = model.without(paper.structural_zeros())  # eq. (37) without its small terms
+    >>> plant = sy.rational_plant(model, (1.0, 10.0), margin_decades=0.5)  # a small plant
+    >>> from wavenb.control import analytic_gain_optimum
+    >>> W1 = np.array([[1.0, 0.0]])
+    >>> g, sigma = analytic_gain_optimum(model, W1, 0.0)
+    >>> K = sy.analytic_controller(g, plant)
+    >>> closed = sy.lft_closed_loop(plant.generalized_plant(W1, 0.0), K)
+    >>> print(f"{sigma:.6f} {sy.hinf_norm(closed, 2 * np.pi * 3.0):.6f}")
+    0.707107 0.707107
     """
     import control
 
@@ -255,8 +454,31 @@ def analytic_controller(gain: float, plant: RationalPlant) -> Any:
 def hinf_norm(sys: Any, frequency_scale: float = 1.0) -> float:
     """H∞ norm of a stable ``control.StateSpace`` (SLICOT ``ab13dd`` via python-control).
 
-    ``frequency_scale`` ``ω_c`` rescales time (``A/ω_c``, ``B/ω_c``) before the computation,
-    which leaves the norm unchanged but conditions systems with widely spread poles.
+    The norm of eq. (25) for a state-space closed loop.  ``frequency_scale`` ``ω_c`` rescales
+    time (``A/ω_c``, ``B/ω_c``) before the computation, which leaves the norm unchanged but
+    conditions systems with widely spread poles.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A stable system.
+    frequency_scale : float
+        ``ω_c`` [rad/s] (default 1).
+
+    Returns
+    -------
+    float
+        ``sup_ω σ̄(H(jω))``.
+
+    Examples
+    --------
+    ``1/(s + 1)`` peaks at ``ω = 0`` with gain 1, whatever the time scale:
+
+    >>> import control
+    >>> from wavenb.control.synthesis import hinf_norm
+    >>> H = control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]])
+    >>> print(f"{hinf_norm(H):.6f} {hinf_norm(H, frequency_scale=100.0):.6f}")
+    1.000000 1.000000
     """
     import control
 
@@ -268,7 +490,7 @@ def hinf_norm(sys: Any, frequency_scale: float = 1.0) -> float:
 class SynthesisResult:
     """Output of :func:`synthesize`.
 
-    Attributes
+    Parameters
     ----------
     controller : control.StateSpace
         ``K(s)`` with ``u = K y`` in physical units (N/m).
@@ -283,6 +505,21 @@ class SynthesisResult:
         The generalized plant of eq. (27).
     attempts : int
         Number of solver calls.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import synthesis as sy
+    >>> omega = 2 * np.pi * np.logspace(0, 2, 41)
+    >>> data = sy.plant_data(omega, paper.BEAM)
+    >>> model = wn.FittedModel.fit(data.omega, data.S, data.V, data.J, data.G, (1.0, 100.0))
+    >>> model = model.without(paper.structural_zeros())  # eq. (37) without its small terms
+    >>> plant = sy.rational_plant(model, (1.0, 10.0), margin_decades=0.5)  # a small plant
+    >>> res = sy.synthesize(plant, [[1.0, 0.0]], 0.0, rtol=1e-2)
+    >>> lo, hi = res.gamma_bracket
+    >>> bool(lo <= res.gamma <= hi * (1 + 1e-6)), res.controller.input_labels
+    (True, ['y'])
     """
 
     controller: Any
@@ -293,7 +530,18 @@ class SynthesisResult:
     attempts: int
 
     def compensator(self, s: ArrayLike) -> NDArray[np.complex128]:
-        """``K(s)`` at complex ``s`` (for :meth:`wavenb.structures.MultiSpanBeam.receptance`)."""
+        """``K(s)`` at complex ``s`` (for :meth:`wavenb.structures.MultiSpanBeam.receptance`).
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable, any shape.
+
+        Returns
+        -------
+        ndarray
+            Complex ``K(s)`` [N/m], the shape of ``s``.
+        """
         return _controller_response(self.controller, s)
 
 
@@ -310,6 +558,45 @@ def synthesize(plant: RationalPlant, W1: ArrayLike, rho: float, rtol: float = 1e
     Before the solver, time is scaled by the band centre ``ω_c``, the control input by
     ``κ = 1/|G(jω_c)|``, and the plant is balanced (``control.balred`` keeping every
     state); the returned controller is in physical units.
+
+    Parameters
+    ----------
+    plant : RationalPlant
+        The rational plant (:func:`rational_plant`).
+    W1 : array_like, shape (r, 2)
+        Constant weight on ``b̃`` (eq. 24).
+    rho : float
+        ``W2 = ρ G`` (eq. 24).
+    rtol : float
+        Relative width of the final γ bracket (default 1e-4).
+    gamma_start : float
+        First ``γ`` tried; doubled until a controller is found (default 10).
+
+    Returns
+    -------
+    SynthesisResult
+
+    Raises
+    ------
+    RuntimeError
+        If no stabilizing controller is found below ``γ = 10⁸``.
+
+    Examples
+    --------
+    The state-space optimum equals the analytic one, ``σ̄ = 1/√2`` for ``W1 = [1 0]``: the
+    compensator of eq. (39) is H∞-optimal on this plant.
+
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import synthesis as sy
+    >>> omega = 2 * np.pi * np.logspace(0, 2, 41)
+    >>> data = sy.plant_data(omega, paper.BEAM)
+    >>> model = wn.FittedModel.fit(data.omega, data.S, data.V, data.J, data.G, (1.0, 100.0))
+    >>> model = model.without(paper.structural_zeros())  # eq. (37) without its small terms
+    >>> plant = sy.rational_plant(model, (1.0, 10.0), margin_decades=0.5)  # a small plant
+    >>> res = sy.synthesize(plant, [[1.0, 0.0]], 0.0, rtol=1e-2)
+    >>> print(f"gamma = {res.gamma:.4f}, 1/sqrt(2) = {1 / np.sqrt(2):.4f}")
+    gamma = 0.7071, 1/sqrt(2) = 0.7071
     """
     import control
     from slycot import sb10ad
@@ -370,8 +657,45 @@ def synthesize(plant: RationalPlant, W1: ArrayLike, rho: float, rtol: float = 1e
 def lft_closed_loop(plant: Any, controller: Any) -> Any:
     """``ã → z`` of the generalized plant closed by ``u = K y`` (lower LFT, one u, one y).
 
-    Assembled directly (python-control's ``lft`` rejects this well-posed loop by a
-    rank test that is not scale invariant: ``D22 ≈ 10⁻¹³`` against ``D_K ≈ 10¹³``).
+    The state-space form of eq. (26).  Assembled directly (python-control's ``lft`` rejects
+    this well-posed loop by a rank test that is not scale invariant: ``D22 ≈ 10⁻¹³`` against
+    ``D_K ≈ 10¹³``).
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+        Generalized plant with the control input last and the measurement last
+        (:meth:`RationalPlant.generalized_plant`).
+    controller : control.StateSpace
+        SISO ``K``, ``u = K y``.
+
+    Returns
+    -------
+    control.StateSpace
+        States ``[x_plant, x_controller]``, inputs ``ã``, outputs ``z``.
+
+    Raises
+    ------
+    ValueError
+        If the loop is not well posed (``1 − D_K D22 = 0``).
+
+    Examples
+    --------
+    A static gain ``K = 0`` leaves the open-loop map ``W1 S̃``:
+
+    >>> import control
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.control import synthesis as sy
+    >>> omega = 2 * np.pi * np.logspace(0, 2, 41)
+    >>> data = sy.plant_data(omega, paper.BEAM)
+    >>> model = wn.FittedModel.fit(data.omega, data.S, data.V, data.J, data.G, (1.0, 100.0))
+    >>> model = model.without(paper.structural_zeros())  # eq. (37) without its small terms
+    >>> plant = sy.rational_plant(model, (1.0, 10.0), margin_decades=0.5)  # a small plant
+    >>> P = plant.generalized_plant([[1.0, 0.0]], 0.0)
+    >>> open_loop = sy.lft_closed_loop(P, control.ss([], [], [], [[0.0]]))
+    >>> np.asarray(open_loop.D)[0].round(4).tolist()  # first row of S̃ = [[1, 2], [0, −1]]
+    [1.0, 2.0]
     """
     import control
 
@@ -396,10 +720,42 @@ def lft_closed_loop(plant: Any, controller: Any) -> Any:
 def least_squares_compensator(data: PlantData, W1: ArrayLike) -> NDArray[np.complex128]:
     """Pointwise best complex compensator ``P(jω)`` for ``W2 = 0`` and a one-row ``W1``.
 
-    Then ``D = W1 S̃ + (W1 V) Q J`` is a row and ``σ̄(D) = ‖D‖₂``, minimised over complex
-    ``Q`` by least squares: ``Q* = −(W1 S̃) J^H / ((W1 V) J J^H)``, ``P* = Q*/(1 + G Q*)``.
-    This is the unconstrained (in general non-causal) ideal; with ``cells = 0`` and the
-    power-law plant it is ``g s^{3/2}`` exactly.
+    Then ``D = W1 S̃ + (W1 V) Q J`` (eq. 26) is a row and ``σ̄(D) = ‖D‖₂``, minimised over
+    complex ``Q`` by least squares: ``Q* = −(W1 S̃) J^H / ((W1 V) J J^H)``,
+    ``P* = Q*/(1 + G Q*)``.  This is the unconstrained (in general non-causal) ideal; with
+    ``cells = 0`` and the power-law plant it is ``g s^{3/2}`` exactly (eq. 39).
+
+    Parameters
+    ----------
+    data : PlantData
+        Frequency-response data of the plant.
+    W1 : array_like, shape (1, 2)
+        One-row weight on ``b̃``.
+
+    Returns
+    -------
+    ndarray, shape (nf,)
+        Complex ``P*(jω)`` [N/m].
+
+    Raises
+    ------
+    ValueError
+        If ``W1`` has more than one row.
+
+    Examples
+    --------
+    On the wave data of the paper's element the ideal compensator is ``g s^{3/2}`` with
+    ``g`` close to the paper's ``−2.3e3``:
+
+    >>> from wavenb import paper
+    >>> from wavenb.control import synthesis as sy
+    >>> omega = 2 * np.pi * np.logspace(0, 2, 5)
+    >>> P = sy.least_squares_compensator(sy.plant_data(omega, paper.BEAM), [[1.0, 0.0]])
+    >>> g = P / (1j * omega) ** 1.5
+    >>> print(f"{g.real.min():.0f} to {g.real.max():.0f}")
+    -2312 to -2310
+    >>> bool(np.all(np.abs(g.imag) < 1e-3 * np.abs(g.real)))
+    True
     """
     W1 = np.atleast_2d(np.asarray(W1, dtype=float))
     if W1.shape[0] != 1:
