@@ -51,6 +51,31 @@ def viscous_damping(fe: FEMatrices, omega_ref: float | tuple[float, float],
     -------
     ndarray, (2N, 2N)
         Symmetric positive semi-definite ``C``.
+
+    Raises
+    ------
+    ValueError
+        An unknown ``kind`` or bad reference frequencies, naming the parameter.
+
+    Examples
+    --------
+    At ``ω_ref`` the viscous force equals the hysteretic one, and the damped model's end
+    receptance agrees with the hysteretic FE receptance:
+
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import undamped_frequencies, viscous_damping
+    >>> fe = wn.fe_matrices(paper.beam())
+    >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
+    >>> w1 = undamped_frequencies(fe)[0]
+    >>> np.allclose(1j * w1 * C, 1j * fe.eps * fe.element_stiffness, rtol=1e-12, atol=0)
+    True
+    >>> from wavenb.analysis import receptance
+    >>> omega = 2 * np.pi * np.array([1.0, 10.0, 100.0])
+    >>> h = receptance(fe, C, 1j * omega)
+    >>> h_hysteretic = wn.fe_receptance(paper.beam(), omega)
+    >>> bool(np.all(np.abs(h / h_hysteretic - 1) < 1e-4))
+    True
     """
     if kind == "stiffness":
         w = check_positive("omega_ref", omega_ref)  # type: ignore[arg-type]
@@ -66,7 +91,27 @@ def viscous_damping(fe: FEMatrices, omega_ref: float | tuple[float, float],
 
 
 def undamped_frequencies(fe: FEMatrices) -> NDArray[np.float64]:
-    """Undamped natural frequencies ``ω_r`` (rad/s) of ``K φ = ω² M φ``, ascending."""
+    """Undamped natural frequencies ``ω_r`` (rad/s) of ``K φ = ω² M φ``, ascending.
+
+    Parameters
+    ----------
+    fe : FEMatrices
+        Mass and stiffness of the FE model (eqs. 28–30 assembled).
+
+    Returns
+    -------
+    ndarray, shape (2N,)
+        ``ω_r`` [rad/s].
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import undamped_frequencies
+    >>> w = undamped_frequencies(wn.fe_matrices(paper.beam()))
+    >>> print(np.round(w[:3] / (2 * np.pi), 3))  # Hz
+    [10.19  35.527 93.9  ]
+    """
     from scipy.linalg import eigh
 
     return np.sqrt(eigh(fe.stiffness, fe.mass, eigvals_only=True))
@@ -77,7 +122,38 @@ def receptance(fe: FEMatrices, damping: NDArray[np.float64], s: ArrayLike,
     """``y_node/f_0`` of the viscously damped FE model at complex ``s`` (batched solve).
 
     ``(s² M + s C + K) q = e_0``; this is the open-loop plant ``H(s)`` of the stability
-    analysis, evaluated directly (no state-space realisation involved).
+    analysis, evaluated directly (no state-space realisation involved), and it may be
+    evaluated off the imaginary axis.
+
+    Parameters
+    ----------
+    fe : FEMatrices
+        Mass and stiffness.
+    damping : ndarray, shape (2N, 2N)
+        Viscous damping matrix ``C`` (:func:`viscous_damping`).
+    s : array_like
+        Laplace variable [rad/s], any shape.
+    node : int
+        Node whose displacement is returned (default 0, the driven free end).
+
+    Returns
+    -------
+    ndarray
+        Complex receptance [m/N], the shape of ``s``.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import undamped_frequencies, viscous_damping
+    >>> fe = wn.fe_matrices(paper.beam())
+    >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
+    >>> from wavenb.analysis import receptance
+    >>> h0 = receptance(fe, C, np.array([0.0]))[0]  # static: the flexibility at the tip
+    >>> print(f"{h0.real:.4e} m/N")
+    2.9528e-06 m/N
+    >>> bool(np.isclose(h0, np.linalg.inv(fe.stiffness)[0, 0], rtol=1e-12, atol=0))
+    True
     """
     s = np.asarray(s, dtype=complex)
     z = (s**2)[..., None, None] * fe.mass + s[..., None, None] * damping + fe.stiffness
@@ -89,6 +165,9 @@ def receptance(fe: FEMatrices, damping: NDArray[np.float64], s: ArrayLike,
 def beam_state_space(fe: FEMatrices, damping: NDArray[np.float64],
                      full_output: bool = False):
     """State-space realisation of ``(s² M + s C + K) q = e_0 u``, ``x = [q, q̇]``.
+
+    The FE beam of eqs. (28)–(30) as a causal, finite-dimensional plant for eigenvalue checks
+    of stability and time simulation (beyond the paper; imports python-control).
 
     Parameters
     ----------
@@ -103,7 +182,24 @@ def beam_state_space(fe: FEMatrices, damping: NDArray[np.float64],
     Returns
     -------
     control.StateSpace
-        Input ``u`` (force at node 0 along ``+y``), strictly proper.
+        Input ``u`` (force at node 0 along ``+y``), strictly proper, ``4N`` states.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import undamped_frequencies, viscous_damping
+    >>> fe = wn.fe_matrices(paper.beam())
+    >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
+    >>> from wavenb.analysis import beam_state_space, receptance
+    >>> from wavenb.control import statespace as ss
+    >>> sys = beam_state_space(fe, C)
+    >>> sys.nstates, sys.input_labels, sys.output_labels
+    (40, ['u'], ['y0'])
+    >>> omega = 2 * np.pi * np.array([1.0, 10.0, 100.0])
+    >>> H = ss.frequency_response(sys, omega)[:, 0, 0]
+    >>> bool(np.allclose(H, receptance(fe, C, 1j * omega), rtol=1e-8, atol=0))
+    True
     """
     import control
 
@@ -127,7 +223,37 @@ def beam_state_space(fe: FEMatrices, damping: NDArray[np.float64],
 
 
 def mechanical_energy(fe: FEMatrices, q: ArrayLike, v: ArrayLike) -> NDArray[np.float64]:
-    """``½ vᵀ M v + ½ qᵀ K q`` for rows of ``q``, ``v`` (shape ``(..., 2N)``)."""
+    """``½ vᵀ M v + ½ qᵀ K q`` for rows of ``q``, ``v`` (shape ``(..., 2N)``).
+
+    Kinetic plus strain energy (supports included) of the FE beam, e.g. along a simulated
+    response.
+
+    Parameters
+    ----------
+    fe : FEMatrices
+        Mass and stiffness.
+    q : array_like, shape (..., 2N)
+        Nodal displacements ``[y_0, θ_0, …]`` [m, rad].
+    v : array_like, shape (..., 2N)
+        Nodal velocities [m/s, rad/s].
+
+    Returns
+    -------
+    ndarray, shape (...)
+        Energy [J].
+
+    Examples
+    --------
+    The static deflection under a unit tip force stores ``½ f y_0`` (Clapeyron):
+
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import mechanical_energy
+    >>> fe = wn.fe_matrices(paper.beam())
+    >>> q = np.linalg.solve(fe.stiffness, np.eye(fe.n_dofs)[0])
+    >>> print(f"{mechanical_energy(fe, q, np.zeros_like(q)) / (0.5 * q[0]):.12f}")
+    1.000000000000
+    """
     q = np.asarray(q, dtype=float)
     v = np.asarray(v, dtype=float)
     return 0.5 * np.einsum("...i,ij,...j->...", v, fe.mass, v) + \
@@ -137,6 +263,8 @@ def mechanical_energy(fe: FEMatrices, q: ArrayLike, v: ArrayLike) -> NDArray[np.
 def displacement_field(structure: Meshed, q: ArrayLike, points_per_element: int = 8
                        ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Deflection along the beam from nodal dofs by the Hermite shape functions.
+
+    The element's cubic interpolation (the shape functions behind eqs. 28–29).
 
     Parameters
     ----------
@@ -153,6 +281,18 @@ def displacement_field(structure: Meshed, q: ArrayLike, points_per_element: int 
         Positions from the free end (m).
     y : ndarray, (..., N·p + 1)
         Deflection.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import displacement_field
+    >>> beam = paper.beam()
+    >>> fe = wn.fe_matrices(beam)
+    >>> q = np.linalg.solve(fe.stiffness, np.eye(fe.n_dofs)[0])  # unit tip force
+    >>> x, y = displacement_field(beam, q, points_per_element=4)
+    >>> x.shape, float(x[-1]), bool(y[0] == q[0]), float(y[-1])  # y = 0 at the clamp
+    ((41,), 4.0, True, 0.0)
     """
     q = np.asarray(q, dtype=float)
     n, length = structure.n_spans, structure.beam.length

@@ -28,7 +28,8 @@ def refine_peaks(response: Callable[[NDArray[np.float64]], ArrayLike], f_guess: 
 
     Each peak is searched in ``[f0 (1 − δ), f0 (1 + δ)]`` (``δ = rel_halfwidth``), in which
     ``|H|`` must be unimodal (choose ``δ`` below the distance to the next antiresonance);
-    the search variable is ``log f``, so the tolerance is relative.
+    the search variable is ``log f``, so the tolerance is relative.  Needed for the open-loop
+    peaks of Figure 6, whose width ``≈ ε f_n`` (``ε = 10⁻⁷``) no practical grid resolves.
 
     Parameters
     ----------
@@ -41,11 +42,29 @@ def refine_peaks(response: Callable[[NDArray[np.float64]], ArrayLike], f_guess: 
     rtol : float
         Stop when every bracket is narrower than ``rtol`` (relative).
     maxiter : int
+        Largest number of golden-section steps (default 300).
 
     Returns
     -------
     f_peak, h_peak : ndarray
         Peak frequencies (Hz) and ``|H|`` there.
+
+    Raises
+    ------
+    ValueError
+        If a guess is not positive or a half-width is outside ``(0, 1)``.
+
+    Examples
+    --------
+    One mode, ``f_n = 10`` Hz, ``ζ = 0.01``: the peak is at ``f_n √(1 − 2ζ²)`` with height
+    ``1/(2ζ√(1 − ζ²))``:
+
+    >>> from wavenb.analysis import refine_peaks
+    >>> def sdof(fn, zeta):  # receptance of one mode, normalised to 1 at f = 0
+    ...     return lambda f: 1.0 / (1.0 - (f / fn) ** 2 + 2j * zeta * f / fn)
+    >>> f_peak, h_peak = refine_peaks(sdof(10.0, 0.01), [9.9], 0.05)
+    >>> print(f"{f_peak[0]:.6f} Hz, {h_peak[0]:.6f}")
+    9.999000 Hz, 50.002500
     """
     f0 = np.atleast_1d(np.asarray(check_finite_array("f_guess", f_guess), dtype=float))
     delta = np.broadcast_to(
@@ -76,7 +95,26 @@ def refine_peaks(response: Callable[[NDArray[np.float64]], ArrayLike], f_guess: 
 
 
 def grid_local_maxima(H: ArrayLike) -> NDArray[np.intp]:
-    """Indices of strict interior local maxima of ``|H|`` on a grid."""
+    """Indices of strict interior local maxima of ``|H|`` on a grid.
+
+    The first guesses for :func:`refine_peaks`.
+
+    Parameters
+    ----------
+    H : array_like, shape (n,)
+        Samples of a frequency response on an ascending grid.
+
+    Returns
+    -------
+    ndarray of int
+        Indices ``i`` with ``|H[i−1]| < |H[i]| > |H[i+1]|``.
+
+    Examples
+    --------
+    >>> from wavenb.analysis import grid_local_maxima
+    >>> grid_local_maxima([1.0, 3.0, 2.0, 2.0, 5.0, 4.0, 6.0]).tolist()
+    [1, 4]
+    """
     m = np.abs(np.asarray(check_finite_array("H", H)))
     return np.flatnonzero((m[1:-1] > m[:-2]) & (m[1:-1] > m[2:])) + 1
 
@@ -90,6 +128,39 @@ def resonance_grid(f_min: float, f_max: float, n_log: int, peaks: ArrayLike,
     Around each peak ``f_p`` the points ``f_p (1 ± w k)`` are added for ``k`` in ``offsets``
     (``w = rel_width``, e.g. the loss factor: the half-power bandwidth of a hysteretic mode
     is ``≈ ε f_n``).  The result is ascending and unique, restricted to ``[f_min, f_max]``.
+    The grid of the data file of Figure 6.
+
+    Parameters
+    ----------
+    f_min : float
+        Lowest frequency [Hz], positive.
+    f_max : float
+        Highest frequency [Hz].
+    n_log : int
+        Points of the log-spaced base grid, ``≥ 2``.
+    peaks : array_like
+        Peak frequencies [Hz] to refine around.
+    rel_width : float or array_like
+        Relative width ``w`` of each peak.
+    offsets : array_like
+        Multiples ``k`` of ``w`` at which points are added on each side.
+
+    Returns
+    -------
+    ndarray
+        Ascending unique frequencies [Hz].
+
+    Raises
+    ------
+    ValueError
+        If ``0 < f_min < f_max`` fails or ``n_log`` is not an integer ``≥ 2``.
+
+    Examples
+    --------
+    >>> from wavenb.analysis import resonance_grid
+    >>> f = resonance_grid(1.0, 100.0, 5, [10.0], 1e-3, offsets=(1.0, 10.0))
+    >>> f.round(4).tolist()
+    [1.0, 3.1623, 9.9, 9.99, 10.0, 10.01, 10.1, 31.6228, 100.0]
     """
     f_min = check_finite("f_min", f_min)
     f_max = check_finite("f_max", f_max)
@@ -111,7 +182,7 @@ def resonance_grid(f_min: float, f_max: float, n_log: int, peaks: ArrayLike,
 class ModeFit:
     """A mode identified from an FRF by :func:`fit_mode`.
 
-    Attributes
+    Parameters
     ----------
     f_n : float
         Undamped natural frequency ``|p| / 2π`` of the identified pole ``p`` (Hz).
@@ -122,8 +193,19 @@ class ModeFit:
     residual : float
         Relative rms misfit of the rational model over the band.
     n_points : int
+        Number of samples in the fit band.
     order : int
         Denominator degree of the rational model.
+
+    Examples
+    --------
+    >>> from wavenb.analysis import fit_mode
+    >>> def sdof(fn, zeta):  # receptance of one mode, normalised to 1 at f = 0
+    ...     return lambda f: 1.0 / (1.0 - (f / fn) ** 2 + 2j * zeta * f / fn)
+    >>> f = np.linspace(8.0, 12.0, 201)
+    >>> m = fit_mode(f, sdof(10.0, 0.01)(f), (8.0, 12.0), 10.0, order=2)
+    >>> print(f"{m.f_n:.6f} Hz, zeta = {m.zeta:.6f}, {m.n_points} points")
+    10.000000 Hz, zeta = 0.010000, 201 points
     """
 
     f_n: float
@@ -144,12 +226,15 @@ def fit_mode(f: ArrayLike, H: ArrayLike, band: tuple[float, float], f_target: fl
     (Sanathanan–Koerner).  The extra pole pairs absorb the neighbouring poles and zeros of a
     driving-point FRF; ``order = 2`` is the single-mode model
     ``(n0 + n1 s + n2 s²)/(s² + 2ζω_n s + ω_n²)``.  The pole in the upper half plane nearest
-    to ``2π f_target`` (in modulus) is returned.
+    to ``2π f_target`` (in modulus) is returned.  Used to read the closed-loop damping of the
+    modes of Figure 6.
 
     Parameters
     ----------
-    f, H : array_like
-        Frequencies (Hz) and complex FRF.
+    f : array_like
+        Frequencies (Hz), 1-D.
+    H : array_like
+        Complex FRF at ``f``.
     band : (float, float)
         Fit band in Hz (at least ``2 order + 2`` samples).
     f_target : float
@@ -167,6 +252,19 @@ def fit_mode(f: ArrayLike, H: ArrayLike, band: tuple[float, float], f_target: fl
     ------
     ValueError
         Bad arguments, too few samples, or no complex pole pair in the fit.
+
+    Examples
+    --------
+    Two modes; the default order 6 absorbs the neighbour and returns the damping exactly:
+
+    >>> from wavenb.analysis import fit_mode
+    >>> def sdof(fn, zeta):  # receptance of one mode, normalised to 1 at f = 0
+    ...     return lambda f: 1.0 / (1.0 - (f / fn) ** 2 + 2j * zeta * f / fn)
+    >>> f = np.linspace(5.0, 20.0, 301)
+    >>> H = sdof(10.0, 0.01)(f) + 0.5 * sdof(30.0, 0.02)(f)
+    >>> m = fit_mode(f, H, (5.0, 20.0), 10.0)
+    >>> print(f"{m.f_n:.6f} Hz, zeta = {m.zeta:.6f}")
+    10.000000 Hz, zeta = 0.010000
     """
     f = np.asarray(check_finite_array("f", f), dtype=float)
     H = np.asarray(check_finite_array("H", H), dtype=complex)
@@ -211,6 +309,39 @@ def identify_modes(response: Callable[[NDArray[np.float64]], ArrayLike], f_peaks
     """:func:`fit_mode` of each peak on a dense local sample ``f_p (1 ± rel_window)``.
 
     The response is evaluated once for all windows (one vectorised call).
+
+    Parameters
+    ----------
+    response : callable
+        ``H(f)`` for an array of frequencies in Hz.
+    f_peaks : array_like
+        Peak frequencies [Hz].
+    rel_window : float
+        Relative half-width of each window, ``0 < rel_window < 1`` (default 0.1).
+    n_points : int
+        Samples per window (default 801).
+    order : int
+        Denominator degree of each fit (default 6).
+
+    Returns
+    -------
+    list of ModeFit
+        One per peak, in the order of ``f_peaks``.
+
+    Raises
+    ------
+    ValueError
+        If ``rel_window`` is outside ``(0, 1)``, or as :func:`fit_mode`.
+
+    Examples
+    --------
+    >>> from wavenb.analysis import identify_modes
+    >>> def sdof(fn, zeta):  # receptance of one mode, normalised to 1 at f = 0
+    ...     return lambda f: 1.0 / (1.0 - (f / fn) ** 2 + 2j * zeta * f / fn)
+    >>> def H(f):
+    ...     return sdof(10.0, 0.01)(f) + 0.5 * sdof(30.0, 0.02)(f)
+    >>> [f"{m.zeta:.4f}" for m in identify_modes(H, [10.0, 30.0], n_points=101)]
+    ['0.0100', '0.0200']
     """
     fp = np.atleast_1d(np.asarray(check_finite_array("f_peaks", f_peaks), dtype=float))
     rel_window = check_finite("rel_window", rel_window)
@@ -228,6 +359,33 @@ def half_power_damping(f: ArrayLike, H: ArrayLike, f_peak: float, h_peak: float)
 
     ``f1 < f_peak < f2`` are where ``|H|`` first falls to ``h_peak / √2`` on either side
     (log-linear interpolation on the grid).  Returns ``nan`` if a side never falls that low.
+
+    Parameters
+    ----------
+    f : array_like
+        Ascending frequencies [Hz].
+    H : array_like
+        Frequency response at ``f``.
+    f_peak : float
+        Peak frequency [Hz] (:func:`refine_peaks`).
+    h_peak : float
+        ``|H|`` at the peak.
+
+    Returns
+    -------
+    float
+        ``ζ``, or ``nan``.
+
+    Examples
+    --------
+    >>> from wavenb.analysis import half_power_damping, refine_peaks
+    >>> def sdof(fn, zeta):  # receptance of one mode, normalised to 1 at f = 0
+    ...     return lambda f: 1.0 / (1.0 - (f / fn) ** 2 + 2j * zeta * f / fn)
+    >>> H = sdof(10.0, 0.01)
+    >>> f_peak, h_peak = refine_peaks(H, [9.9], 0.05)
+    >>> f = np.linspace(5.0, 15.0, 1001)
+    >>> print(f"{half_power_damping(f, H(f), f_peak[0], h_peak[0]):.4f}")
+    0.0100
     """
     f = np.asarray(check_finite_array("f", f), dtype=float)
     m = np.abs(np.asarray(check_finite_array("H", H)))
@@ -256,6 +414,33 @@ class PeakReduction:
     ``at_peak_db = 20 log10(|H_open(f_open)| / |H_closed(f_open)|)``;
     ``peak_to_peak_db`` compares the open peak with the largest closed-loop ``|H|`` in the
     window ``window_hz`` around it (half-way, geometrically, to the neighbouring resonances).
+    The numbers behind the peak reductions of Figure 6.
+
+    Parameters
+    ----------
+    f_open : float
+        Open-loop peak frequency [Hz].
+    h_open : float
+        ``|H_open(f_open)|``.
+    h_closed_at_peak : float
+        ``|H_closed(f_open)|``.
+    h_closed_max : float
+        Largest ``|H_closed|`` in the window.
+    f_closed_max : float
+        Where it occurs [Hz].
+    at_peak_db : float
+        Reduction at ``f_open`` [dB].
+    peak_to_peak_db : float
+        Open peak over closed maximum in the window [dB].
+    window_hz : tuple of float
+        The window ``(f_low, f_high)`` [Hz].
+
+    Examples
+    --------
+    >>> from wavenb.analysis import PeakReduction
+    >>> r = PeakReduction(10.0, 500.0, 10.0, 12.0, 9.5, 33.98, 32.40, (1.0, 100.0))
+    >>> r.at_peak_db > r.peak_to_peak_db
+    True
     """
 
     f_open: float
@@ -270,7 +455,42 @@ class PeakReduction:
 
 def peak_reductions(f: ArrayLike, H_open: ArrayLike, H_closed: ArrayLike,
                     f_peaks: ArrayLike) -> list[PeakReduction]:
-    """Peak reduction in dB at each open-loop resonance ``f_peaks`` (grid must contain them)."""
+    """Peak reduction in dB at each open-loop resonance ``f_peaks`` (grid must contain them).
+
+    Parameters
+    ----------
+    f : array_like
+        Ascending frequencies [Hz], containing every ``f_peaks`` exactly.
+    H_open : array_like
+        Open-loop response at ``f``.
+    H_closed : array_like
+        Closed-loop response at ``f``.
+    f_peaks : array_like
+        Open-loop resonances [Hz], ascending.
+
+    Returns
+    -------
+    list of PeakReduction
+        One per peak.
+
+    Raises
+    ------
+    ValueError
+        If the grid does not contain every peak frequency.
+
+    Examples
+    --------
+    Raising the damping of a mode from ``ζ = 0.001`` to ``0.05`` lowers its peak by
+    ``20 log10(50) ≈ 34`` dB:
+
+    >>> from wavenb.analysis import peak_reductions
+    >>> def sdof(fn, zeta):  # receptance of one mode, normalised to 1 at f = 0
+    ...     return lambda f: 1.0 / (1.0 - (f / fn) ** 2 + 2j * zeta * f / fn)
+    >>> f = np.unique(np.concatenate([np.geomspace(1.0, 100.0, 201), [10.0]]))
+    >>> (r,) = peak_reductions(f, sdof(10.0, 0.001)(f), sdof(10.0, 0.05)(f), [10.0])
+    >>> print(f"{r.at_peak_db:.2f} dB, {r.peak_to_peak_db:.2f} dB")
+    33.98 dB, 33.98 dB
+    """
     f = np.asarray(check_finite_array("f", f), dtype=float)
     mo = np.abs(np.asarray(check_finite_array("H_open", H_open)))
     mc = np.abs(np.asarray(check_finite_array("H_closed", H_closed)))

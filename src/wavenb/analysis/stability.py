@@ -54,7 +54,41 @@ __all__ = [
 def return_difference(fe: FEMatrices, damping: NDArray[np.float64],
                       compensator: Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
                       ) -> Callable[[NDArray[np.complex128]], NDArray[np.complex128]]:
-    """``F(s) = 1 − P(s) H(s)`` for the FE plant with viscous damping (batched in ``s``)."""
+    """``F(s) = 1 − P(s) H(s)`` for the FE plant with viscous damping (batched in ``s``).
+
+    The closed loop ``u = P y_0 + f`` of Figure 6 has the characteristic function ``F``; its
+    zeros in the right half plane are the unstable closed-loop poles (:func:`nyquist_count`).
+
+    Parameters
+    ----------
+    fe : FEMatrices
+        Mass and stiffness of the beam.
+    damping : ndarray, shape (2N, 2N)
+        Causal viscous damping (:func:`~wavenb.analysis.viscous_damping`).
+    compensator : callable
+        ``P(s)``, vectorised (e.g. :func:`wavenb.control.fractional_compensator`).
+
+    Returns
+    -------
+    callable
+        ``F(s)`` for complex ``s`` of any shape.
+
+    Examples
+    --------
+    ``F → 1`` at both ends of the frequency axis, as the Nyquist count needs:
+
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import undamped_frequencies, viscous_damping
+    >>> from wavenb.control import fractional_compensator
+    >>> fe = wn.fe_matrices(paper.beam())
+    >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
+    >>> P = fractional_compensator(-2.3e3)  # eq. (39)
+    >>> from wavenb.analysis import return_difference
+    >>> F = return_difference(fe, C, P)
+    >>> print(np.round(np.abs(F(np.array([1e-2j, 1e7j])) - 1), 4))
+    [0.     0.2829]
+    """
 
     def f(s: NDArray[np.complex128]) -> NDArray[np.complex128]:
         s = np.asarray(s, dtype=complex)
@@ -67,7 +101,7 @@ def return_difference(fe: FEMatrices, damping: NDArray[np.float64],
 class NyquistResult:
     """Outcome of :func:`nyquist_count`.
 
-    Attributes
+    Parameters
     ----------
     omega : ndarray
         The (adaptively refined) frequency grid, rad/s, ascending.
@@ -84,6 +118,18 @@ class NyquistResult:
         (the truncated parts of the contour cannot circle the origin).
     min_distance : float
         ``min |F(jω)| = min |1 + L(jω)|``, the distance of the loop gain from ``−1``.
+
+    Attributes
+    ----------
+    valid : bool
+        The count is trustworthy: phase resolved and both ends inside ``|F − 1| < 1``.
+
+    Examples
+    --------
+    >>> from wavenb.analysis import nyquist_count
+    >>> res = nyquist_count(lambda s: (s + 2.0) / (s + 1.0), 1e-3, 1e4)  # no RHP zero
+    >>> res.count, res.valid, bool(res.omega.size >= 2000)
+    (0, True, True)
     """
 
     omega: NDArray[np.float64]
@@ -106,6 +152,10 @@ def nyquist_count(f: Callable[[NDArray[np.complex128]], NDArray[np.complex128]],
                   max_step: float = 0.2, max_rounds: int = 40) -> NyquistResult:
     """Closed-loop right-half-plane roots from the winding of ``F(jω)``, ``ω ∈ [ω_min, ω_max]``.
 
+    Beyond the paper, which leaves closed-loop stability open: the phase of ``F = 1 + L`` is
+    followed along the positive imaginary axis (conjugate symmetry supplies the other half),
+    the grid refined until every phase step is small.
+
     Parameters
     ----------
     f : callable
@@ -122,11 +172,39 @@ def nyquist_count(f: Callable[[NDArray[np.complex128]], NDArray[np.complex128]],
     max_step : float
         Largest accepted change of ``arg F`` between neighbouring points (rad).  Intervals with
         a larger step are bisected (geometric midpoint), at most ``max_rounds`` times.
+    max_rounds : int
+        Largest number of refinement rounds (default 40).
 
     Returns
     -------
     NyquistResult
         ``count = −round(Δarg/(2π))·2`` with ``Δarg`` the continuous phase change.
+
+    Raises
+    ------
+    ValueError
+        Unless ``0 < omega_min < omega_max``.
+
+    Examples
+    --------
+    The paper's beam with ``P = −2.3e3 s^{3/2}`` is stable; with the opposite sign all 40
+    poles cross over:
+
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import undamped_frequencies, viscous_damping
+    >>> from wavenb.control import fractional_compensator
+    >>> fe = wn.fe_matrices(paper.beam())
+    >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
+    >>> P = fractional_compensator(-2.3e3)  # eq. (39)
+    >>> from wavenb.analysis import fractional_roots, nyquist_count, return_difference
+    >>> poles = fractional_roots(fe, C, 0.0).s  # the open-loop poles
+    >>> res = nyquist_count(return_difference(fe, C, P), 1e-2, 1e7, poles=poles, points=200)
+    >>> res.count, res.valid
+    (0, True)
+    >>> wrong = return_difference(fe, C, fractional_compensator(2.3e3))
+    >>> nyquist_count(wrong, 1e-2, 1e7, poles=poles, points=200).count  # as fractional_roots
+    40
     """
     if not 0 < omega_min < omega_max:
         raise ValueError("need 0 < omega_min < omega_max")
@@ -166,7 +244,7 @@ def nyquist_count(f: Callable[[NDArray[np.complex128]], NDArray[np.complex128]],
 class FractionalRoots:
     """Roots of the fractional characteristic equation (:func:`fractional_roots`).
 
-    Attributes
+    Parameters
     ----------
     w : ndarray
         All finite roots in ``w = s^{1/q}``.
@@ -179,6 +257,20 @@ class FractionalRoots:
         ``min |arg w| − π/(2q)``: positive iff stable (Matignon).
     unstable : int
         Number of roots with ``|arg w| ≤ π/(2q)`` (in the closed right half plane of ``s``).
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import undamped_frequencies, viscous_damping
+    >>> from wavenb.control import fractional_compensator
+    >>> fe = wn.fe_matrices(paper.beam())
+    >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
+    >>> P = fractional_compensator(-2.3e3)  # eq. (39)
+    >>> from wavenb.analysis import fractional_roots
+    >>> roots = fractional_roots(fe, C, -2.3e3)
+    >>> roots.q, roots.s.size, roots.unstable, bool(roots.margin > 0)
+    (2, 40, 0, True)
     """
 
     w: NDArray[np.complex128]
@@ -194,7 +286,50 @@ def fractional_roots(fe: FEMatrices, damping: NDArray[np.float64], gain: float,
 
     ``α = p/q`` (rational, ``q ≤ max_denominator``); with ``w = s^{1/q}`` the matrix polynomial
     ``w^{2q} M + w^q C + K − g w^p e_0 e_0ᵀ`` is linearised to a generalised eigenproblem of
-    size ``d · 2N``, ``d = max(2q, p)``.
+    size ``d · 2N``, ``d = max(2q, p)``.  No rational approximation of the compensator of
+    eq. (39) is involved; stability follows from Matignon's theorem.
+
+    Parameters
+    ----------
+    fe : FEMatrices
+        Mass and stiffness of the beam.
+    damping : ndarray, shape (2N, 2N)
+        Causal viscous damping.
+    gain : float
+        ``g`` of ``P = g s^α`` [N/m · s^{−α}].
+    exponent : float
+        ``α`` (default 3/2).
+    max_denominator : int
+        Largest ``q`` accepted for ``α = p/q`` (default 8).
+
+    Returns
+    -------
+    FractionalRoots
+
+    Raises
+    ------
+    ValueError
+        If ``exponent`` is negative or not a fraction with ``q ≤ max_denominator``.
+
+    Examples
+    --------
+    With ``g < 0`` every pole is in the left half plane; with ``g > 0`` every one of them
+    crosses over (margin ``−π/4``):
+
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import undamped_frequencies, viscous_damping
+    >>> from wavenb.control import fractional_compensator
+    >>> fe = wn.fe_matrices(paper.beam())
+    >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
+    >>> P = fractional_compensator(-2.3e3)  # eq. (39)
+    >>> from wavenb.analysis import fractional_roots
+    >>> stable = fractional_roots(fe, C, -2.3e3)
+    >>> print(stable.unstable, f"{stable.s.real.max():.2f} rad/s")  # the least damped pole
+    0 -8.64 rad/s
+    >>> unstable = fractional_roots(fe, C, 2.3e3)
+    >>> print(unstable.unstable, f"{unstable.margin / np.pi:.4f} pi")
+    40 -0.2500 pi
     """
     frac = Fraction(float(exponent)).limit_denominator(max_denominator)
     if abs(float(frac) - exponent) > 1e-12 or frac < 0:
@@ -235,7 +370,24 @@ def fractional_roots(fe: FEMatrices, damping: NDArray[np.float64], gain: float,
 
 
 def phase_bound(values: ArrayLike) -> float:
-    """``max |arg z|`` over the samples (rad); ``≤ π/2`` on the axis is positive realness."""
+    """``max |arg z|`` over the samples (rad); ``≤ π/2`` on the axis is positive realness.
+
+    Parameters
+    ----------
+    values : array_like
+        Complex samples (e.g. an impedance on ``s = jω``).
+
+    Returns
+    -------
+    float
+        The largest ``|arg z|`` [rad].
+
+    Examples
+    --------
+    >>> from wavenb.analysis import phase_bound
+    >>> print(f"{phase_bound([1 + 1j, 2.0, 1j]) / np.pi:.2f} pi")
+    0.50 pi
+    """
     return float(np.max(np.abs(np.angle(np.asarray(values, dtype=complex)))))
 
 
@@ -243,7 +395,7 @@ def phase_bound(values: ArrayLike) -> float:
 class PassivityResult:
     """Phase bounds on the imaginary axis (:func:`passivity_check`), all in rad.
 
-    Attributes
+    Parameters
     ----------
     admittance_phase : float
         ``max |arg Y(jω)|`` of the structure's velocity admittance ``Y = jω H``.
@@ -253,6 +405,20 @@ class PassivityResult:
         ``max |arg L(jω)|``, ``L = Z_c Y = −P H``.
     min_real_impedance : float
         ``min Re Z_c(jω)/|Z_c(jω)|`` (cosine of the phase; ≥ 0 means passive controller).
+
+    Attributes
+    ----------
+    phase_margin : float
+        ``π − max |arg L|``: positive means ``L`` never reaches ``−1``.
+    passive : bool
+        Both sides positive real on the samples and ``|arg L| < π``.
+
+    Examples
+    --------
+    >>> from wavenb.analysis import PassivityResult
+    >>> r = PassivityResult(np.pi / 2, np.pi / 4, 3 * np.pi / 4, np.sqrt(0.5))
+    >>> r.passive, f"{r.phase_margin / np.pi:.2f} pi"
+    (True, '0.25 pi')
     """
 
     admittance_phase: float
@@ -276,7 +442,37 @@ def passivity_check(plant_receptance: ArrayLike, compensator_values: ArrayLike,
                     omega: ArrayLike) -> PassivityResult:
     """Phase bounds of ``Y = jω H``, ``Z_c = −P/(jω)`` and ``L = −P H`` on ``s = jω``.
 
-    ``plant_receptance`` is ``H(jω)`` and ``compensator_values`` is ``P(jω)`` on ``omega``.
+    A passive structure (``|arg Y| ≤ π/2``) closed by a passive controller with
+    ``|arg Z_c| ≤ π/4`` (``P = g s^{3/2}``, ``g < 0``, eq. 39) has ``|arg L| ≤ 3π/4``: a phase
+    margin of at least ``π/4`` whatever the gain.
+
+    Parameters
+    ----------
+    plant_receptance : array_like
+        ``H(jω)`` [m/N] on ``omega``.
+    compensator_values : array_like
+        ``P(jω)`` [N/m] on ``omega``.
+    omega : array_like
+        Angular frequencies [rad/s].
+
+    Returns
+    -------
+    PassivityResult
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import undamped_frequencies, viscous_damping
+    >>> from wavenb.control import fractional_compensator
+    >>> fe = wn.fe_matrices(paper.beam())
+    >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
+    >>> P = fractional_compensator(-2.3e3)  # eq. (39)
+    >>> from wavenb.analysis import passivity_check, receptance
+    >>> omega = np.geomspace(1.0, 1e5, 200)
+    >>> r = passivity_check(receptance(fe, C, 1j * omega), P(1j * omega), omega)
+    >>> r.passive, f"{r.impedance_phase / np.pi:.4f} pi", f"{r.phase_margin / np.pi:.4f} pi"
+    (True, '0.2500 pi', '0.2500 pi')
     """
     omega = np.asarray(omega, dtype=float)
     h = np.asarray(plant_receptance, dtype=complex)

@@ -31,7 +31,34 @@ def lambda1_error(omega: ArrayLike, span: BeamParameters, elements: int
     Returns ``(|λ1 − e^{−jkL}|, −arg λ1 / Re(kL) − 1)``: the absolute eigenvalue error and
     the relative phase (wavenumber) error, ``k`` the damped continuous wavenumber
     (:func:`wavenb.reference.wave_eigenvalues`).  The phase error is meaningful while
-    ``kL < π`` for the element (below its first stop band).
+    ``kL < π`` for the element (below its first stop band).  ``λ1`` is the eigenvalue of the
+    transfer matrix of eqs. (2)–(8) built from the elements of eqs. (28)–(29).
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies [rad/s], positive.
+    span : BeamParameters
+        The span (its length ``L`` is the cell length).
+    elements : int
+        Hermite elements per span, condensed into one cell.
+
+    Returns
+    -------
+    abs_error, phase_error : ndarray
+        Both the shape of ``omega``.
+
+    Examples
+    --------
+    The error falls as the fourth power of the element length (16 times per halving):
+
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import lambda1_error
+    >>> omega = 2 * np.pi * np.array([100.0])
+    >>> e1, _ = lambda1_error(omega, paper.BEAM, 1)
+    >>> e2, _ = lambda1_error(omega, paper.BEAM, 2)
+    >>> print(f"{e1[0]:.2e} {e1[0] / e2[0]:.1f}")
+    1.25e-04 15.8
     """
     omega = as_frequencies(omega)
     lam1 = cell_waves(CondensedCell(span, elements), omega, warn=False).lam1
@@ -44,20 +71,38 @@ def lambda1_error(omega: ArrayLike, span: BeamParameters, elements: int
 class AttenuationStudy:
     """Result of :func:`peak_attenuation_study`, arrays indexed ``[k_index, n_index]``.
 
-    Attributes
+    Parameters
     ----------
-    k_values, n_values : ndarray
-        Support stiffnesses (``k1 = k2``) and span counts swept.
-    open_peak, closed_peak : ndarray
-        ``max |y₀/f|`` over the band, open loop (at the natural frequencies) and closed
-        loop (on a log grid plus the natural frequencies) [m/N].
+    k_values : ndarray
+        Support stiffnesses swept (``k1 = k2``) [N/m, N m/rad].
+    n_values : ndarray
+        Span counts swept.
+    open_peak : ndarray
+        ``max |y₀/f|`` over the band, open loop (at the natural frequencies) [m/N].
+    closed_peak : ndarray
+        ``max |y₀/f|`` over the band, closed loop (on a log grid plus the natural
+        frequencies) [m/N].
     attenuation_db : ndarray
         ``20 log10(open_peak / closed_peak)``.
-    mode_attenuation_min_db, mode_attenuation_median_db : ndarray
-        Per-mode attenuation ``20 log10 |H_open(f_r)| / |H_closed(f_r)|`` at each open-loop
-        natural frequency ``f_r`` in the band: the smallest and the median over the modes.
+    mode_attenuation_min_db : ndarray
+        Smallest per-mode attenuation ``20 log10 |H_open(f_r)| / |H_closed(f_r)|`` over the
+        open-loop natural frequencies ``f_r`` in the band.
+    mode_attenuation_median_db : ndarray
+        The median of the same.
     modes : ndarray of int
         Number of natural frequencies in the band.
+
+    Examples
+    --------
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import peak_attenuation_study
+    >>> from wavenb.control import fractional_compensator
+    >>> study = peak_attenuation_study([paper.SUPPORT.k1], [2, 3], fractional_compensator(-2.3e3),
+    ...                                (1.0, 1.0e3), beam=paper.BEAM, grid_points=100)
+    >>> study.attenuation_db.shape, study.modes.tolist()
+    ((1, 2), [[2, 2]])
+    >>> bool(np.all(study.attenuation_db > 100))  # ε = 1e-7: huge open-loop peaks
+    True
     """
 
     k_values: NDArray[np.float64]
@@ -81,8 +126,39 @@ def peak_attenuation_study(k_values: ArrayLike, n_values: ArrayLike, compensator
     natural frequencies in ``band_hz`` (the open-loop peaks of a lightly damped structure)
     and closed loop (``u = P y₀ + f``) on ``grid_points`` log-spaced frequencies plus the
     natural frequencies.  Each structure is one batched wave-model evaluation over all its
-    frequencies; the compensator is the same for every structure (the wave design depends
-    only on the actuated end cell).
+    frequencies; the compensator is the same for every structure (the wave design of
+    eq. 39 depends only on the actuated end cell).
+
+    Parameters
+    ----------
+    k_values : array_like
+        Support stiffnesses ``k`` (``k1 = k2 = k``).
+    n_values : array_like of int
+        Span counts ``N``.
+    compensator : Compensator
+        ``P(s)`` (e.g. :func:`wavenb.control.fractional_compensator`).
+    band_hz : tuple of float
+        ``(f_low, f_high)`` [Hz].
+    beam : BeamParameters
+        The span (keyword only).
+    grid_points : int
+        Points of the closed-loop log grid (default 400).
+
+    Returns
+    -------
+    AttenuationStudy
+
+    Examples
+    --------
+    The paper's beam with softer and stiffer supports; eight modes lie below 1 kHz either way:
+
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import peak_attenuation_study
+    >>> from wavenb.control import fractional_compensator
+    >>> study = peak_attenuation_study([1.0e4, 1.0e5], [10], fractional_compensator(-2.3e3),
+    ...                                (1.0, 1.0e3), beam=paper.BEAM, grid_points=100)
+    >>> study.modes.ravel().tolist(), bool(np.all(study.mode_attenuation_min_db > 100))
+    ([8, 8], True)
     """
     ks = np.atleast_1d(np.asarray(k_values, dtype=float))
     ns = np.atleast_1d(np.asarray(n_values, dtype=int))
@@ -123,7 +199,36 @@ def noncollocated_receptance(structure: Any, omega: ArrayLike, compensator: Any,
 
     With the open-loop receptances ``H_00 = y_0/f`` and ``H_s0 = y_s/f`` (force at node 0)
     from :meth:`wavenb.structures.WaveModel.node_displacements`, ``y_s = H_s0 (P y_s + f)``
-    gives ``y_0/f = H_00 / (1 − H_s0 P)``.
+    gives ``y_0/f = H_00 / (1 − H_s0 P)``.  The paper's sensor at ``s ≠ n`` (eqs. 19–22).
+
+    Parameters
+    ----------
+    structure : MultiSpanBeam
+        The structure (anything with a ``waves(omega)`` wave model).
+    omega : array_like
+        Angular frequencies [rad/s].
+    compensator : callable
+        ``P(s)``.
+    sensor_node : int
+        Node ``s`` of the displacement sensor (0 is collocated).
+
+    Returns
+    -------
+    ndarray
+        Complex ``y_0/f`` [m/N], the shape of ``omega``.
+
+    Examples
+    --------
+    With the sensor at node 0 it is the collocated closed loop of Figure 6:
+
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import noncollocated_receptance
+    >>> from wavenb.control import fractional_compensator
+    >>> P = fractional_compensator(-2.3e3)
+    >>> omega = 2 * np.pi * np.logspace(0, 3, 5)
+    >>> h = noncollocated_receptance(paper.beam(), omega, P, 0)
+    >>> np.allclose(h, paper.beam().receptance(omega, P), rtol=1e-12, atol=0)
+    True
     """
     omega = as_frequencies(omega)
     wm = structure.waves(omega)
