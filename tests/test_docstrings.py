@@ -43,6 +43,7 @@ _EXTRA_MODULES = (
     "wavenb.paper.report",
     "wavenb.paper.figures",
     "wavenb.paper.paths",
+    "wavenb.paper.datafiles",
 )
 
 _SECTION = re.compile(r"^(?P<title>[A-Z][A-Za-z ]+)\n-{3,}\s*$", re.MULTILINE)
@@ -294,7 +295,7 @@ class _Point:
     x: float
     y: float
 
-    def shifted(self, dx: float) -> "_Point":
+    def shifted(self, dx: float) -> _Point:
         """Shift the point."""
         return _Point(self.x + dx, self.y)
 
