@@ -550,7 +550,7 @@ class WaveModel:
         h = self._open_receptance
         if compensator is not None:
             p = _compensator_values(compensator, self.omega)
-            h = h / (1.0 - h * p)  # u = f / (1 − H P)
+            h = h * (1.0 / (1.0 - h * p))  # u = f / (1 − H P), as in _node0_waves
         return h.reshape(self._shape)
 
     def node_displacements(self, nodes: Sequence[int] | None = None,
