@@ -88,10 +88,14 @@ trusted; ``2T`` gives about 0.6, one entry of ``T`` changed by half about ``4e-4
 def _check_symplectic(T: NDArray[np.complex128]) -> None:
     """Raise unless ``TᵀJT = J`` within :data:`SYMPLECTIC_TOLERANCE` (scaled entry by entry)."""
     p = T.shape[-1] // 2
-    J = np.block([[np.zeros((p, p)), np.eye(p)], [-np.eye(p), np.zeros((p, p))]])
-    Tt = np.swapaxes(T, -1, -2)
-    residual = np.abs(Tt @ J @ T - J)
-    bound = np.swapaxes(np.abs(T), -1, -2) @ np.abs(J) @ np.abs(T)
+    # J T = [T_f; −T_q] and |J| |T| = [|T_f|; |T_q|] (rows swapped): no product with J
+    jt = np.concatenate([T[..., p:, :], -T[..., :p, :]], axis=-2)
+    residual = np.swapaxes(T, -1, -2) @ jt
+    residual[..., :p, p:] -= np.eye(p)
+    residual[..., p:, :p] += np.eye(p)
+    residual = np.abs(residual)
+    a = np.abs(T)
+    bound = np.swapaxes(a, -1, -2) @ np.concatenate([a[..., p:, :], a[..., :p, :]], axis=-2)
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.where(bound > 0, residual / bound, np.where(residual > 0, np.inf, 0.0))
     worst = np.max(ratio, axis=(-2, -1))
@@ -417,7 +421,10 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     ------
     ValueError
         If ``T`` is not ``(..., 2p, 2p)`` or not finite, ``method`` is unknown, an undamped
-        wave is met without ``omega``, or the waves cannot be split ``p`` and ``p``.
+        wave is met without ``omega``, or the waves cannot be split ``p`` and ``p``; if ``T``
+        is not symplectic (``TᵀJT = J`` within :data:`SYMPLECTIC_TOLERANCE`, entry by
+        entry) or its computed eigenvalues are not reciprocal pairs (``|λ_i λ_{i+p} − 1|``
+        above :data:`PAIR_TOLERANCE`), so that the split could not be trusted.
 
     Warns
     -----
@@ -455,6 +462,12 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     if omega is not None:
         omega = as_frequencies(omega)
     _check_symplectic(T)
+    return _decompose(T, omega, scale, warn, method)
+
+
+def _decompose(T: NDArray[np.complex128], omega: NDArray | None, scale: ArrayLike | None,
+               warn: bool, method: str) -> WaveDecomposition:
+    """:func:`decompose` for a ``T`` and ``omega`` already validated by the caller."""
     p = T.shape[-1] // 2
     d = _balance(T, scale)
     t_bal = T * d[..., None, :] / d[..., :, None]
@@ -612,8 +625,9 @@ def _element_waves(omega: NDArray[np.float64], beam: BeamParameters, warn: bool 
                    method: str = "auto") -> WaveDecomposition:
     """:func:`element_waves` for ``omega`` already validated by the caller."""
     scale = state_balance(beam.wavenumber(omega), beam.EI)
-    return decompose(_transfer_matrix(omega, beam), omega=omega, scale=scale, warn=warn,
-                     method=method)
+    # the element's T (eqs. 3–4) is symplectic by construction (below 1e-15, measured):
+    # no TᵀJT check; the reciprocal pairing is still checked by the split
+    return _decompose(_transfer_matrix(omega, beam), omega, scale, warn, method)
 
 
 def cell_waves(cell: CondensedCell, omega: ArrayLike, warn: bool = True) -> WaveDecomposition:
