@@ -159,3 +159,10 @@ def test_scale_is_validated():
         wn.decompose(t, omega=OMEGA, scale=-np.ones(4))
     with pytest.raises(ValueError, match="^scale must be finite"):
         wn.decompose(t, omega=OMEGA, scale=np.array([1.0, np.nan, 1.0, 1.0]))
+
+
+def test_overflowing_element_is_refused_naming_the_parameters():
+    """A span so long that the element's transfer matrix overflows: one clear error."""
+    structure = wn.MultiSpanBeam(3, wn.BeamParameters(2e6, 89.0, 1e60, 1e-7), paper.SUPPORT)
+    with pytest.raises(ValueError, match="^omega, beam: the element's transfer matrix is not"):
+        structure.receptance(OMEGA)

@@ -527,7 +527,8 @@ class WaveModel:
         if not np.all(np.isfinite(h)):
             bad = self.omega[~np.isfinite(h)] / (2 * np.pi)
             raise ValueError(f"omega: the receptance is not finite at f = {bad[0]:.6g} Hz "
-                             f"({bad.size} frequencies); no trustworthy value exists there")
+                             f"({bad.size} frequencies): omega or the structure's parameters "
+                             "(EI, rhoA, length, k1, k2) are beyond what float64 represents")
         return h
 
     def receptance(self, compensator: Compensator | None = None) -> NDArray[np.complex128]:
