@@ -89,7 +89,11 @@ _SERIES_COEFFS: tuple[np.ndarray, ...] = tuple(
 
 
 def wavenumber(omega: ArrayLike, EI: complex, rhoA: float) -> np.ndarray:
-    """Flexural wavenumber ``k = (ω² ρA / EI)^{1/4}`` (principal branch).
+    """Flexural wavenumber ``k = (ω² ρA / EI)^{1/4}`` of the continuous beam (principal branch).
+
+    The free waves of ``EI y'''' − ω² ρA y = 0`` are ``e^{∓jkx}`` and ``e^{∓kx}``; ``k`` sets
+    the continuous counterparts of the element eigenvalues of eqs. (7)–(8),
+    ``λ1 = e^{−jkl}`` and ``λ2 = e^{−kl}`` (:func:`wave_eigenvalues`).
 
     Parameters
     ----------
@@ -105,6 +109,22 @@ def wavenumber(omega: ArrayLike, EI: complex, rhoA: float) -> np.ndarray:
     numpy.ndarray
         Complex wavenumber ``k`` [1/m], same shape as ``omega``. With ``EI (1 + jε)``, ε > 0,
         ``Re k > 0`` and ``Im k < 0`` so that ``e^{−jkx}`` and ``e^{−kx}`` decay to the right.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA = 1.0e4, 10.0
+    >>> omega = 2 * np.pi * 50.0
+    >>> k = cont.wavenumber(omega, EI, rhoA)
+    >>> bool(np.isclose(k**4, omega**2 * rhoA / EI))
+    True
+
+    With hysteretic damping the propagating wave decays to the right:
+
+    >>> kd = cont.wavenumber(omega, EI * (1 + 0.01j), rhoA)
+    >>> bool(kd.real > 0 and kd.imag < 0)
+    True
     """
     omega = np.asarray(omega, dtype=float)
     return np.power((omega**2 * rhoA / EI).astype(complex), 0.25)
@@ -115,20 +135,34 @@ def wave_eigenvalues(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Right-going eigenvalues of the continuous span transfer matrix (the continuous eq. 8).
 
+    Over a span of length ``l`` the right-going waves ``b`` of eq. (8) are multiplied by
+    ``E = diag(λ1, λ2)`` with ``λ1 = e^{−jkl}`` (propagating, ``|λ1| = 1`` without damping)
+    and ``λ2 = e^{−kl}`` (evanescent, real and below 1), ``k`` from :func:`wavenumber`.
+
     Parameters
     ----------
     omega : array_like
-        Angular frequency [rad/s].
-    EI, rhoA : float
-        Bending rigidity [N m²] (complex for damping) and mass per unit length [kg/m].
+        Angular frequency [rad/s], any shape.
+    EI : float or complex
+        Bending rigidity [N m²]; ``EI (1 + jε)`` for hysteretic damping.
+    rhoA : float
+        Mass per unit length [kg/m].
     length : float
         Span length ``l`` [m].
 
     Returns
     -------
     lambda1, lambda2 : numpy.ndarray
-        ``λ1 = e^{−jkl}`` (propagating wave) and ``λ2 = e^{−kl}`` (evanescent wave). The
-        left-going partners are ``1/λ1`` and ``1/λ2``.
+        ``λ1 = e^{−jkl}`` (propagating wave) and ``λ2 = e^{−kl}`` (evanescent wave), complex,
+        shape of ``omega``. The left-going partners are ``1/λ1`` and ``1/λ2``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> lam1, lam2 = cont.wave_eigenvalues(2 * np.pi * 50.0, 1.0e4, 10.0, 0.5)
+    >>> print(f"|λ1| = {abs(lam1):.6f}, |λ2| = {abs(lam2):.6f}")
+    |λ1| = 1.000000, |λ2| = 0.206809
     """
     kl = wavenumber(omega, EI, rhoA) * length
     return np.exp(-1j * kl), np.exp(-kl)
@@ -154,13 +188,33 @@ def real_jordan_eigenvalues(
     Parameters
     ----------
     s : array_like
-        Complex Laplace variable, any shape (not on the negative real axis).
-    EI, rhoA, length : float
-        Rigidity [N m²], mass per length [kg/m], span length [m].
+        Complex Laplace variable [rad/s], any shape (not on the negative real axis).
+    EI : float
+        Real bending rigidity [N m²].
+    rhoA : float
+        Mass per unit length [kg/m].
+    length : float
+        Span length ``l`` [m].
 
     Returns
     -------
     lambda1, lambda2 : numpy.ndarray
+        Complex, shape of ``s``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA, l, omega = 1.0e4, 10.0, 0.5, 2 * np.pi * 50.0
+    >>> l1, l2 = cont.real_jordan_eigenvalues(1j * omega, EI, rhoA, l)
+    >>> bool(np.allclose([l1, l2], cont.wave_eigenvalues(omega, EI, rhoA, l)))
+    True
+
+    Eq. (9) fails: ``conj λ1(jω)`` is ``λ2(−jω)``, not ``λ1(−jω)``:
+
+    >>> m1, m2 = cont.real_jordan_eigenvalues(-1j * omega, EI, rhoA, l)
+    >>> bool(np.isclose(np.conj(l1), m1)), bool(np.isclose(np.conj(l1), m2))
+    (False, True)
     """
     sigma = _sigma(s, EI, rhoA, length)
     return np.exp(-sigma * (1 + 1j)), np.exp(-sigma * (1 - 1j))
@@ -169,25 +223,47 @@ def real_jordan_eigenvalues(
 def real_jordan_alpha_beta(
     s: ArrayLike, EI: float, rhoA: float, length: float
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Real-Jordan entries ``α(s)``, ``β(s)`` of eqs. (10)–(11) for the continuous beam.
+    r"""Real-Jordan entries ``α(s)``, ``β(s)`` of eqs. (10)–(11) for the continuous beam.
 
     ``λ1 = α + jβ`` and ``λ2 = α − jβ`` (eq. 11), i.e. ``α = (λ1 + λ2)/2`` and
     ``β = (λ1 − λ2)/(2j)``. With ``σ = (l/√2)(ρA/EI)^{1/4} s^{1/2}`` (principal branch)
 
-    .. math:: α(s) = e^{−σ} \\cos σ, \\qquad β(s) = −e^{−σ} \\sin σ,
+    .. math:: α(s) = e^{−σ} \cos σ, \qquad β(s) = −e^{−σ} \sin σ,
 
     which are real for real ``s > 0`` and satisfy eq. (9): ``α(s̄) = conj α(s)``.
 
     Parameters
     ----------
     s : array_like
-        Complex Laplace variable, any shape.
-    EI, rhoA, length : float
-        Rigidity (real), mass per unit length, span length.
+        Complex Laplace variable [rad/s], any shape.
+    EI : float
+        Real bending rigidity [N m²].
+    rhoA : float
+        Mass per unit length [kg/m].
+    length : float
+        Span length ``l`` [m].
 
     Returns
     -------
     alpha, beta : numpy.ndarray
+        Complex, shape of ``s``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA, l = 1.0e4, 10.0, 0.5
+    >>> s = np.array([2.0, 1.0 + 3.0j])
+    >>> alpha, beta = cont.real_jordan_alpha_beta(s, EI, rhoA, l)
+    >>> lam1, lam2 = cont.real_jordan_eigenvalues(s, EI, rhoA, l)
+    >>> bool(np.allclose(lam1, alpha + 1j * beta) and np.allclose(lam2, alpha - 1j * beta))
+    True
+
+    Unlike ``λ1`` and ``λ2``, ``α`` and ``β`` satisfy the reality condition eq. (9):
+
+    >>> ac, bc = cont.real_jordan_alpha_beta(np.conj(s), EI, rhoA, l)
+    >>> bool(np.allclose([ac, bc], np.conj([alpha, beta])))
+    True
     """
     sigma = _sigma(s, EI, rhoA, length)
     decay = np.exp(-sigma)
@@ -197,7 +273,41 @@ def real_jordan_alpha_beta(
 def real_jordan_propagation(
     omega: ArrayLike, EI: complex, rhoA: float, length: float
 ) -> np.ndarray:
-    """``Ẽ = Q̃⁻¹ diag(λ1, λ2) Q̃ = [[α, −β], [β, α]]`` of eq. (10), shape ``(..., 2, 2)``."""
+    """Real-Jordan propagation matrix ``Ẽ = Q̃⁻¹ diag(λ1, λ2) Q̃`` of one span (eq. 10).
+
+    With ``λ1 = α + jβ`` and ``λ2 = α − jβ`` (eq. 11, ``λ1 = e^{−jkl}``, ``λ2 = e^{−kl}``),
+    ``Ẽ = [[α, −β], [β, α]]``: the right-going real-Jordan waves obey ``b̃_{i+1} = Ẽ b̃_i``
+    (eq. 14).
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequency [rad/s], any shape.
+    EI : float or complex
+        Bending rigidity [N m²]; ``EI (1 + jε)`` for hysteretic damping.
+    rhoA : float
+        Mass per unit length [kg/m].
+    length : float
+        Span length ``l`` [m].
+
+    Returns
+    -------
+    numpy.ndarray
+        ``Ẽ``, complex, shape ``(..., 2, 2)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> from wavenb.conventions import Q_TILDE, Q_TILDE_INV
+    >>> EI, rhoA, l, omega = 1.0e4, 10.0, 0.5, 2 * np.pi * 50.0
+    >>> E = cont.real_jordan_propagation(omega, EI, rhoA, l)
+    >>> lam1, lam2 = cont.wave_eigenvalues(omega, EI, rhoA, l)
+    >>> bool(np.allclose(Q_TILDE @ E @ Q_TILDE_INV, np.diag([lam1, lam2])))
+    True
+    >>> cont.real_jordan_propagation(2 * np.pi * np.array([10.0, 50.0, 100.0]), EI, rhoA, l).shape
+    (3, 2, 2)
+    """
     lam1, lam2 = wave_eigenvalues(omega, EI, rhoA, length)
     alpha = 0.5 * (lam1 + lam2)
     beta = (lam1 - lam2) / 2j
@@ -220,24 +330,73 @@ def wave_basis(omega: ArrayLike, EI: complex, rhoA: float) -> np.ndarray:
              [jEIk³,   −EIk³,   −jEIk³,     EIk³   ],
              [EIk²,    −EIk²,    EIk²,     −EIk²   ]]
 
+    They are the eigenvectors of the span transfer matrix (:func:`span_transfer_matrix`) for
+    the eigenvalues ``λ1, λ2, 1/λ1, 1/λ2`` of eq. (8).
+
     Parameters
     ----------
     omega : array_like
-        Angular frequency [rad/s].
-    EI, rhoA : float or complex
-        Rigidity and mass per unit length.
+        Angular frequency [rad/s], any shape.
+    EI : float or complex
+        Bending rigidity [N m²]; ``EI (1 + jε)`` for hysteretic damping.
+    rhoA : float
+        Mass per unit length [kg/m].
 
     Returns
     -------
     numpy.ndarray
         Shape ``(..., 4, 4)``, ``[q; f] = Y [b; a]`` with amplitudes referred to the section.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA, l, omega = 1.0e4, 10.0, 0.5, 2 * np.pi * 50.0
+    >>> Y = cont.wave_basis(omega, EI, rhoA)
+    >>> T = cont.span_transfer_matrix(omega, EI, rhoA, l)
+    >>> lam1, lam2 = cont.wave_eigenvalues(omega, EI, rhoA, l)
+    >>> bool(np.allclose(Y[0], 1.0))
+    True
+    >>> bool(np.allclose(T @ Y[:, 0], lam1 * Y[:, 0]) and np.allclose(T @ Y[:, 1], lam2 * Y[:, 1]))
+    True
     """
     k = wavenumber(omega, EI, rhoA)
     return state_balance(k, EI)[..., :, None] * _Y0
 
 
 def real_jordan_basis(omega: ArrayLike, EI: complex, rhoA: float) -> np.ndarray:
-    """``Ỹ = Y diag(Q̃, Q̃)`` of eq. (13), shape ``(..., 4, 4)``: ``[q; f] = Ỹ [b̃; ã]``."""
+    """Real-Jordan eigenvector matrix ``Ỹ = Y diag(Q̃, Q̃)`` of eq. (13).
+
+    ``[q; f] = Ỹ [b̃; ã]`` with the real-Jordan waves of eq. (12), ``b = Q̃ b̃`` and
+    ``a = Q̃ ã``, ``Q̃ = [[1, j], [1, −j]]``. In this basis the span transfer matrix becomes
+    ``diag(Ẽ, Ẽ⁻¹)`` with ``Ẽ`` of :func:`real_jordan_propagation`.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequency [rad/s], any shape.
+    EI : float or complex
+        Bending rigidity [N m²]; ``EI (1 + jε)`` for hysteretic damping.
+    rhoA : float
+        Mass per unit length [kg/m].
+
+    Returns
+    -------
+    numpy.ndarray
+        ``Ỹ``, complex, shape ``(..., 4, 4)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA, l, omega = 1.0e4, 10.0, 0.5, 2 * np.pi * 50.0
+    >>> Yt = cont.real_jordan_basis(omega, EI, rhoA)
+    >>> T = cont.span_transfer_matrix(omega, EI, rhoA, l)
+    >>> L = np.linalg.solve(Yt, T @ Yt)
+    >>> E = cont.real_jordan_propagation(omega, EI, rhoA, l)
+    >>> bool(np.allclose(L[:2, :2], E) and np.allclose(L[:2, 2:], 0.0))
+    True
+    """
     Q = np.zeros((4, 4), dtype=complex)
     Q[:2, :2] = Q_TILDE
     Q[2:, 2:] = Q_TILDE
@@ -260,16 +419,35 @@ def krylov_functions(z: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray, 
     * ``K3 = (sinh x − sin x)/(2x³)  = Σ zⁿ/(4n+3)!``
 
     entire functions of ``z``, evaluated by their series for ``|z| <= 4`` (no cancellation at
-    small ``kl``) and by the closed forms otherwise.
+    small ``kl``) and by the closed forms otherwise. They are the building blocks of the exact
+    span transfer matrix (:func:`span_transfer_matrix`, the continuous eq. 3).
 
     Parameters
     ----------
     z : array_like
-        Complex argument, any shape.
+        Complex argument ``(kl)⁴`` (dimensionless), any shape.
 
     Returns
     -------
     K0, K1, K2, K3 : numpy.ndarray
+        Complex, shape of ``z``.
+
+    Examples
+    --------
+    At ``z = 0`` the series give ``1/m!``:
+
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> [round(float(K.real), 12) for K in cont.krylov_functions(0.0)]
+    [1.0, 1.0, 0.5, 0.166666666667]
+
+    Both evaluation paths match the closed forms (``x = 1.2``: series; ``x = 2``: closed form):
+
+    >>> def closed(x):
+    ...     return [(np.cosh(x) + np.cos(x)) / 2, (np.sinh(x) + np.sin(x)) / (2 * x),
+    ...             (np.cosh(x) - np.cos(x)) / (2 * x**2), (np.sinh(x) - np.sin(x)) / (2 * x**3)]
+    >>> [bool(np.allclose(cont.krylov_functions(x**4), closed(x))) for x in (1.2, 2.0)]
+    [True, True]
     """
     z = np.asarray(z, dtype=complex)
     out = [np.empty(z.shape, dtype=complex) for _ in range(4)]
@@ -315,13 +493,33 @@ def span_transfer_matrix(omega: ArrayLike, EI: complex, rhoA: float, length: flo
     ----------
     omega : array_like
         Angular frequency [rad/s], any shape.
-    EI, rhoA, length : float or complex
-        Rigidity, mass per unit length, span length.
+    EI : float or complex
+        Bending rigidity [N m²]; ``EI (1 + jε)`` for hysteretic damping.
+    rhoA : float
+        Mass per unit length [kg/m].
+    length : float
+        Span length ``l`` [m].
 
     Returns
     -------
     numpy.ndarray
-        Shape ``(..., 4, 4)``.
+        Complex, shape ``(..., 4, 4)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA, l = 1.0e4, 10.0, 0.5
+    >>> T = cont.span_transfer_matrix(2 * np.pi * 50.0, EI, rhoA, l)
+    >>> J = np.block([[np.zeros((2, 2)), np.eye(2)], [-np.eye(2), np.zeros((2, 2))]])
+    >>> bool(np.allclose(T.T @ J @ T, J)), round(float(np.linalg.det(T).real), 9)
+    (True, 1.0)
+
+    At ``ω = 0`` it is the static relation, e.g. ``y(l) = … + l³ V₀ / (6 EI)``:
+
+    >>> T0 = cont.span_transfer_matrix(0.0, EI, rhoA, l)
+    >>> bool(np.isclose(T0[0, 2], l**3 / (6 * EI)))
+    True
     """
     z = _z_param(omega, EI, rhoA, length)
     K0, K1, K2, K3 = krylov_functions(z)
@@ -390,14 +588,33 @@ def span_dynamic_stiffness(omega: ArrayLike, EI: complex, rhoA: float, length: f
     omega : array_like
         Angular frequency [rad/s], any shape.
     EI : float or complex
-        Rigidity; ``EI (1 + jε)`` for hysteretic damping.
-    rhoA, length : float
-        Mass per unit length, span length.
+        Bending rigidity [N m²]; ``EI (1 + jε)`` for hysteretic damping.
+    rhoA : float
+        Mass per unit length [kg/m].
+    length : float
+        Span length ``l`` [m].
 
     Returns
     -------
     numpy.ndarray
-        Shape ``(..., 4, 4)``.
+        Complex, shape ``(..., 4, 4)``.
+
+    Examples
+    --------
+    At ``ω = 0``: the Hermite stiffness ``12 EI/l³`` of eq. (29), and, with node 0 clamped,
+    the cantilever's static tip compliance ``l³/(3 EI)``:
+
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA, l = 1.0e4, 10.0, 0.5
+    >>> Z0 = cont.span_dynamic_stiffness(0.0, EI, rhoA, l)
+    >>> bool(np.isclose(Z0[0, 0], 12 * EI / l**3))
+    True
+    >>> bool(np.isclose(np.linalg.inv(Z0[2:, 2:])[0, 0], l**3 / (3 * EI)))
+    True
+    >>> Z = cont.span_dynamic_stiffness(2 * np.pi * 50.0, EI, rhoA, l)
+    >>> bool(np.allclose(Z, Z.T))
+    True
     """
     z = _z_param(omega, EI, rhoA, length)
     z11, z12, z13, z14, z22, z24 = _span_stiffness_entries(z, EI, length)
@@ -419,14 +636,32 @@ def clamped_clamped_count(omega: ArrayLike, EI: float, rhoA: float, length: floa
     Parameters
     ----------
     omega : array_like
-        Angular frequency [rad/s] (real, ≥ 0).
-    EI, rhoA, length : float
-        Real rigidity, mass per unit length, span length.
+        Angular frequency [rad/s] (real, ≥ 0), any shape.
+    EI : float
+        Real bending rigidity [N m²].
+    rhoA : float
+        Mass per unit length [kg/m].
+    length : float
+        Span length ``l`` [m].
 
     Returns
     -------
     numpy.ndarray
         Integer array, shape of ``omega``.
+
+    Examples
+    --------
+    The first clamped–clamped root ``kl`` of ``cos kl cosh kl = 1``, and the count on
+    either side of it:
+
+    >>> import numpy as np
+    >>> from scipy.optimize import brentq
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA, l = 1.0e4, 10.0, 0.5
+    >>> x1 = brentq(lambda x: 1 - np.cos(x) * np.cosh(x), 4.0, 5.0)
+    >>> omega1 = (x1 / l) ** 2 * np.sqrt(EI / rhoA)
+    >>> cont.clamped_clamped_count([0.99 * omega1, 1.01 * omega1], EI, rhoA, l).tolist()
+    [0, 1]
     """
     z = _z_param(omega, EI, rhoA, length).real
     x = np.power(z, 0.25)
@@ -457,19 +692,29 @@ class FreeEndScattering:
     """Scattering and input–output relations at a free left end (eqs. 33–36).
 
     ``b = S a + V u`` (eq. 33) and ``y₀ = J a + G u`` (eq. 35), ``u`` a force along ``+y``.
+    Built by :func:`free_end_scattering`.
 
-    Attributes
+    Parameters
     ----------
     S : numpy.ndarray
-        Reflection matrix, shape ``(..., 2, 2)``.
+        Reflection matrix (dimensionless), shape ``(..., 2, 2)``.
     V : numpy.ndarray
-        Force-to-wave vector, shape ``(..., 2)``.
+        Force-to-wave vector [m/N], shape ``(..., 2)``.
     J : numpy.ndarray
-        Incident-wave-to-displacement row, shape ``(..., 2)``.
+        Incident-wave-to-displacement row (dimensionless, the waves being displacement
+        amplitudes), shape ``(..., 2)``.
     G : numpy.ndarray
-        End receptance ``y₀/u`` of the semi-infinite beam, shape ``(...)``.
-    basis : str
+        End receptance ``y₀/u`` of the semi-infinite beam [m/N], shape ``(...)``.
+    basis : {"complex", "real_jordan"}
         ``"complex"`` (``a``, ``b``) or ``"real_jordan"`` (``ã``, ``b̃``, eq. 12).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> sc = cont.free_end_scattering(2 * np.pi * np.array([10.0, 100.0]), 1.0e4, 10.0)
+    >>> sc.basis, sc.S.shape, sc.V.shape, sc.J.shape, sc.G.shape
+    ('real_jordan', (2, 2, 2), (2, 2), (2, 2), (2,))
     """
 
     S: np.ndarray
@@ -515,15 +760,37 @@ def free_end_scattering(
     omega : array_like
         Angular frequency [rad/s], any shape (``ω > 0``).
     EI : float or complex
-        Rigidity (``EI (1 + jε)`` for damping: ``S̃``, ``J̃`` unchanged, ``k`` complex).
+        Bending rigidity [N m²] (``EI (1 + jε)`` for damping: ``S̃``, ``J̃`` unchanged, ``k``
+        complex).
     rhoA : float
-        Mass per unit length.
+        Mass per unit length [kg/m].
     basis : {"real_jordan", "complex"}
         Wave basis of ``S, V, J``. ``G`` is basis independent.
 
     Returns
     -------
     FreeEndScattering
+        ``S (..., 2, 2)``, ``V (..., 2)``, ``J (..., 2)``, ``G (...)`` and the ``basis``.
+
+    Raises
+    ------
+    ValueError
+        If ``basis`` is neither ``"real_jordan"`` nor ``"complex"``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA, omega = 1.0e4, 10.0, 2 * np.pi * 50.0
+    >>> sc = cont.free_end_scattering(omega, EI, rhoA)
+    >>> bool(np.allclose(sc.S, [[1, 2], [0, -1]]) and np.allclose(sc.J, [4, 4]))
+    True
+    >>> k = cont.wavenumber(omega, EI, rhoA)
+    >>> bool(np.isclose(abs(sc.G), np.sqrt(2) / (EI * abs(k) ** 3)))
+    True
+    >>> sc_c = cont.free_end_scattering(omega, EI, rhoA, basis="complex")
+    >>> bool(np.allclose(sc_c.S, [[-1j, 1 + 1j], [1 - 1j, 1j]]))
+    True
     """
     _check_basis(basis)
     Y = wave_basis(omega, EI, rhoA)
@@ -552,7 +819,8 @@ def clamped_end_reflection(
     """Reflection matrix of a clamped end (``q = 0``).
 
     Left end: incident left-going ``a``, reflected right-going ``b = R a`` with
-    ``R = −M_b⁻¹ M_a``. Right end: incident ``b``, reflected ``a = R b`` with ``R = −M_a⁻¹ M_b``.
+    ``R = −M_b⁻¹ M_a``. Right end: incident ``b``, reflected ``a = R b`` with ``R = −M_a⁻¹ M_b``
+    (``M_b``, ``M_a`` the displacement rows of the wave basis, as in eq. 16).
     Both are, with amplitudes referred to the end section,::
 
         R = [[−j, −(1+j)], [−(1−j), j]]   (complex),    R̃ = Q̃⁻¹ R Q̃ = [[−1, 0], [−2, 1]]
@@ -562,17 +830,37 @@ def clamped_end_reflection(
     Parameters
     ----------
     omega : array_like
-        Angular frequency [rad/s].
-    EI, rhoA : float or complex
-        Rigidity and mass per unit length.
+        Angular frequency [rad/s], any shape.
+    EI : float or complex
+        Bending rigidity [N m²]; ``EI (1 + jε)`` for hysteretic damping.
+    rhoA : float
+        Mass per unit length [kg/m].
     end : {"left", "right"}
         Which end of the beam is clamped.
     basis : {"real_jordan", "complex"}
+        Wave basis of ``R``: the real-Jordan waves of eq. (12) or the complex waves.
 
     Returns
     -------
     numpy.ndarray
-        Shape ``(..., 2, 2)``.
+        Complex, shape ``(..., 2, 2)``.
+
+    Raises
+    ------
+    ValueError
+        If ``end`` or ``basis`` is not one of the values above.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> R = cont.clamped_end_reflection(2 * np.pi * 50.0, 1.0e4, 10.0)
+    >>> bool(np.allclose(R, [[-1, 0], [-2, 1]]))
+    True
+    >>> Rc = cont.clamped_end_reflection(2 * np.pi * 50.0, 1.0e4, 10.0, end="right",
+    ...                                  basis="complex")
+    >>> bool(np.allclose(Rc, [[-1j, -(1 + 1j)], [-(1 - 1j), 1j]]))
+    True
     """
     _check_basis(basis)
     if end not in ("left", "right"):
@@ -610,6 +898,25 @@ def free_end_power_laws(EI: float, rhoA: float) -> dict[str, Any]:
         ``{"S": [[e, e], [e, e]], "V": [e, e], "J": [e, e], "G": e}`` with every ``e`` a
         ``{"coefficient": c, "exponent": α}`` mapping — the layout of ``data/model.json``
         (read it with :meth:`wavenb.control.FittedModel.from_power_laws`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA = 1.0e4, 10.0
+    >>> laws = cont.free_end_power_laws(EI, rhoA)
+    >>> laws["S"][0][1]
+    {'coefficient': 2.0, 'exponent': 0.0}
+    >>> G = laws["G"]
+    >>> print(f"G = {G['coefficient']:.4g} s^{G['exponent']:g}")
+    G = 0.02515 s^-1.5
+
+    The power law is exact on the imaginary axis:
+
+    >>> omega = 2 * np.pi * 50.0
+    >>> sc = cont.free_end_scattering(omega, EI, rhoA)
+    >>> bool(np.isclose(G["coefficient"] * (1j * omega) ** G["exponent"], sc.G))
+    True
     """
     EI = float(EI)
     rhoA = float(rhoA)
@@ -693,28 +1000,52 @@ def multispan_condensed_stiffness(
     ``N`` towards node 0: starting from ``K = z₁₁`` for the last span, each support node adds
     ``diag(k1, k2)`` (eq. 30: going rightwards across the node, ``V`` changes by ``−k1 y`` and
     ``M`` by ``−k2 θ``, so ``f⁻ = f⁺ + diag(k1, k2) q``) and each span maps
-    ``K ↦ z₁₁ − z₁₂ (z₂₂ + K)⁻¹ z₂₁``. Only bounded dynamic stiffnesses are combined, so it is
-    stable for any ``kl`` and any ``N``.
+    ``K ↦ z₁₁ − z₁₂ (z₂₂ + K)⁻¹ z₂₁`` (blocks of eq. 2 from :func:`span_dynamic_stiffness`).
+    Only bounded dynamic stiffnesses are combined, so it is stable for any ``kl`` and any ``N``.
 
     Parameters
     ----------
     omega : array_like
         Angular frequency [rad/s], any shape.
-    EI, rhoA : float
-        Rigidity [N m²] and mass per unit length [kg/m].
+    EI : float
+        Real bending rigidity [N m²] (the damping enters through ``eps``).
+    rhoA : float
+        Mass per unit length [kg/m].
     span_length : float
         Span length [m].
     n_spans : int
         Number of spans ``N`` (node 0 free, nodes 1…N−1 supported, node N clamped).
-    k1, k2 : float
-        Support stiffnesses [N/m], [N m/rad].
+    k1 : float
+        Deflection stiffness of each support [N/m].
+    k2 : float
+        Rotational stiffness of each support [N m/rad].
     eps : float
-        Hysteretic loss factor, ``EI → EI (1 + jε)``.
+        Hysteretic loss factor ε (dimensionless), ``EI → EI (1 + jε)``.
 
     Returns
     -------
     numpy.ndarray
-        Shape ``(..., 2, 2)``.
+        ``K₀`` [N/m, N/rad; N, N m/rad], complex, shape ``(..., 2, 2)``.
+
+    Raises
+    ------
+    ValueError
+        If ``n_spans`` is not a positive integer or ``span_length`` is not positive.
+
+    Examples
+    --------
+    One span, statically: the inverse of ``K₀`` holds the cantilever compliance
+    ``l³/(3 EI)``:
+
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA, l = 1.0e4, 10.0, 0.5
+    >>> K0 = cont.multispan_condensed_stiffness(0.0, EI, rhoA, l, 1, 0.0, 0.0)
+    >>> bool(np.isclose(np.linalg.inv(K0)[0, 0], l**3 / (3 * EI)))
+    True
+    >>> omega = 2 * np.pi * np.array([10.0, 50.0, 100.0])
+    >>> cont.multispan_condensed_stiffness(omega, EI, rhoA, l, 4, 1e5, 1e3, eps=0.01).shape
+    (3, 2, 2)
     """
     _check_multispan(n_spans, span_length)
     om = np.asarray(omega, dtype=float)
@@ -805,20 +1136,25 @@ def multispan_free_end_receptance(
 
     Uniform Euler–Bernoulli beam of ``N`` spans, free at node 0 with the force ``u`` (along
     ``+y``), elastic supports ``k1`` (deflection) and ``k2`` (rotation) at nodes ``1…N−1``,
-    clamped at node ``N``; hysteretic damping ``EI → EI (1 + jε)``.
+    clamped at node ``N``; hysteretic damping ``EI → EI (1 + jε)``. It is the continuous
+    reference for the open-loop receptance of Figure 6.
 
     Parameters
     ----------
     omega : array_like
         Angular frequency [rad/s], any shape.
-    EI, rhoA : float
-        Rigidity [N m²] and mass per unit length [kg/m].
+    EI : float
+        Real bending rigidity [N m²] (the damping enters through ``eps``).
+    rhoA : float
+        Mass per unit length [kg/m].
     span_length : float
         Length of each span [m].
     n_spans : int
         Number of spans ``N ≥ 1``.
-    k1, k2 : float
-        Support stiffnesses [N/m] and [N m/rad].
+    k1 : float
+        Deflection stiffness of each support [N/m].
+    k2 : float
+        Rotational stiffness of each support [N m/rad].
     eps : float, optional
         Hysteretic loss factor ε (default 0).
     method : {"stiffness", "wave"}
@@ -835,6 +1171,33 @@ def multispan_free_end_receptance(
     -------
     numpy.ndarray
         Complex receptance [m/N], shape of ``omega``.
+
+    Raises
+    ------
+    ValueError
+        If ``method`` is unknown, ``n_spans`` is not a positive integer or ``span_length`` is
+        not positive.
+
+    Examples
+    --------
+    Without supports the static receptance is that of a cantilever of length ``N l``,
+    ``(N l)³/(3 EI)``:
+
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA, l = 1.0e4, 10.0, 0.5
+    >>> h0 = cont.multispan_free_end_receptance(0.0, EI, rhoA, l, 3, 0.0, 0.0)
+    >>> bool(np.isclose(h0, (3 * l) ** 3 / (3 * EI)))
+    True
+
+    The wave recursion agrees with the condensation on supported spans:
+
+    >>> omega = 2 * np.pi * np.array([5.0, 50.0, 500.0])
+    >>> args = (omega, EI, rhoA, l, 4, 1e5, 1e3)
+    >>> h = cont.multispan_free_end_receptance(*args, eps=0.01)
+    >>> h_wave = cont.multispan_free_end_receptance(*args, eps=0.01, method="wave")
+    >>> bool(np.allclose(h_wave, h, rtol=1e-9, atol=0))
+    True
     """
     _check_multispan(n_spans, span_length)
     om = np.asarray(omega, dtype=float)
@@ -867,17 +1230,41 @@ def multispan_wittrick_williams_count(
     ----------
     omega : array_like
         Angular frequency [rad/s], any shape.
-    EI, rhoA, span_length : float
-        Real rigidity, mass per length, span length.
+    EI : float
+        Real bending rigidity [N m²].
+    rhoA : float
+        Mass per unit length [kg/m].
+    span_length : float
+        Span length [m].
     n_spans : int
         Number of spans.
-    k1, k2 : float
-        Support stiffnesses (≥ 0).
+    k1 : float
+        Deflection stiffness of each support (≥ 0) [N/m].
+    k2 : float
+        Rotational stiffness of each support (≥ 0) [N m/rad].
 
     Returns
     -------
     numpy.ndarray
         Integer counts, shape of ``omega``.
+
+    Raises
+    ------
+    ValueError
+        If ``n_spans`` is not a positive integer or ``span_length`` is not positive.
+
+    Examples
+    --------
+    One span without supports is a cantilever; between its natural frequencies the count
+    steps by one:
+
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA, l = 1.0e4, 10.0, 0.5
+    >>> f = cont.clamped_free_natural_frequencies(EI, rhoA, l, 3)
+    >>> omega = 2 * np.pi * np.array([0.5 * f[0], (f[0] + f[1]) / 2, (f[1] + f[2]) / 2])
+    >>> cont.multispan_wittrick_williams_count(omega, EI, rhoA, l, 1, 0.0, 0.0).tolist()
+    [0, 1, 2]
     """
     _check_multispan(n_spans, span_length)
     om = np.asarray(omega, dtype=float)
@@ -911,12 +1298,18 @@ def multispan_natural_frequencies(
 
     Parameters
     ----------
-    EI, rhoA, span_length : float
-        Real rigidity [N m²], mass per unit length [kg/m], span length [m].
+    EI : float
+        Real bending rigidity [N m²].
+    rhoA : float
+        Mass per unit length [kg/m].
+    span_length : float
+        Span length [m].
     n_spans : int
         Number of spans.
-    k1, k2 : float
-        Support stiffnesses [N/m], [N m/rad].
+    k1 : float
+        Deflection stiffness of each support [N/m].
+    k2 : float
+        Rotational stiffness of each support [N m/rad].
     n : int
         Number of natural frequencies.
 
@@ -924,6 +1317,23 @@ def multispan_natural_frequencies(
     -------
     numpy.ndarray
         Shape ``(n,)``, ascending, in Hz.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` or ``n_spans`` is not a positive integer or ``span_length`` is not positive.
+
+    Examples
+    --------
+    Two unsupported spans make one cantilever of twice the length:
+
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA, l = 1.0e4, 10.0, 0.5
+    >>> f = cont.multispan_natural_frequencies(EI, rhoA, l, 2, 0.0, 0.0, 3)
+    >>> f_cf = cont.clamped_free_natural_frequencies(EI, rhoA, 2 * l, 3)
+    >>> bool(np.allclose(f, f_cf, rtol=1e-12, atol=0))
+    True
     """
     _check_multispan(n_spans, span_length)
     if int(n) != n or n < 1:
@@ -1028,19 +1438,39 @@ def clamped_free_natural_frequencies(EI: float, rhoA: float, L: float, n: int) -
     """Natural frequencies [Hz] of a uniform clamped–free Euler–Bernoulli beam.
 
     Roots ``βL`` of ``1 + cos βL cosh βL = 0`` (1.8751, 4.6941, 7.8548, …) solved as
-    ``cos x + sech x = 0`` (well scaled for large ``x``), ``ω = β² √(EI/ρA)``.
+    ``cos x + sech x = 0`` (well scaled for large ``x``), ``ω = β² √(EI/ρA)``. Section 4
+    compares the first frequency of the multispan beam with such uniform beams.
 
     Parameters
     ----------
-    EI, rhoA, L : float
-        Rigidity [N m²], mass per unit length [kg/m], beam length [m].
+    EI : float
+        Bending rigidity [N m²].
+    rhoA : float
+        Mass per unit length [kg/m].
+    L : float
+        Beam length [m].
     n : int
         Number of frequencies.
 
     Returns
     -------
     numpy.ndarray
-        Shape ``(n,)``, Hz.
+        Shape ``(n,)``, ascending, in Hz.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a positive integer.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA, L = 1.0e4, 10.0, 0.5
+    >>> f = cont.clamped_free_natural_frequencies(EI, rhoA, L, 3)
+    >>> beta_L = L * np.sqrt(2 * np.pi * f * np.sqrt(rhoA / EI))
+    >>> beta_L.round(4).tolist()
+    [1.8751, 4.6941, 7.8548]
     """
     beta = _clamped_free_roots(n) / L
     return beta**2 * np.sqrt(EI / rhoA) / (2 * np.pi)
@@ -1057,8 +1487,12 @@ def winkler_clamped_free_natural_frequencies(
 
     Parameters
     ----------
-    EI, rhoA, L : float
-        Rigidity [N m²], mass per unit length [kg/m], beam length [m].
+    EI : float
+        Bending rigidity [N m²].
+    rhoA : float
+        Mass per unit length [kg/m].
+    L : float
+        Beam length [m].
     kf : float
         Foundation modulus [N/m²].
     n : int
@@ -1067,7 +1501,22 @@ def winkler_clamped_free_natural_frequencies(
     Returns
     -------
     numpy.ndarray
-        Shape ``(n,)``, Hz.
+        Shape ``(n,)``, ascending, in Hz.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a positive integer.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb import reference as cont
+    >>> EI, rhoA, L, kf = 1.0e4, 10.0, 0.5, 2.0e5
+    >>> f0 = cont.clamped_free_natural_frequencies(EI, rhoA, L, 3)
+    >>> f = cont.winkler_clamped_free_natural_frequencies(EI, rhoA, L, kf, 3)
+    >>> bool(np.allclose((2 * np.pi * f) ** 2 - (2 * np.pi * f0) ** 2, kf / rhoA))
+    True
     """
     beta = _clamped_free_roots(n) / L
     return np.sqrt(EI * beta**4 / rhoA + kf / rhoA) / (2 * np.pi)
