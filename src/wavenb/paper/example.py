@@ -31,7 +31,21 @@ FIT_BAND_HZ = (1.0, 1.0e3)
 
 
 def beam(n_spans: int = N_SPANS) -> MultiSpanBeam:
-    """The example's multispan beam; ``n_spans`` gives the N-span variant of the command line.
+    """The example's multispan beam (section 4); ``n_spans`` gives the N-span variant.
+
+    Spans of :data:`BEAM` (length, ``EI``, ``ρA``, ``ε``) with the springs :data:`SUPPORT` at
+    the interior nodes: node 0 free (actuator ``u``, sensor ``y = y_0``, disturbance ``f``),
+    nodes ``1 … N−1`` supported, node ``N`` clamped, as in Figure 3.
+
+    Parameters
+    ----------
+    n_spans : int, optional
+        Number of spans ``N`` (default :data:`N_SPANS`, the paper's ten elements).
+
+    Returns
+    -------
+    wavenb.structures.MultiSpanBeam
+        The beam, ``n_spans · BEAM.length`` long.
 
     Examples
     --------
@@ -39,6 +53,8 @@ def beam(n_spans: int = N_SPANS) -> MultiSpanBeam:
     >>> b = paper.beam()
     >>> b.n_spans, b.length
     (10, 4.0)
+    >>> paper.beam(3).n_spans
+    3
     """
     return MultiSpanBeam(n_spans, BEAM, SUPPORT)
 
@@ -49,6 +65,13 @@ def structural_zeros() -> dict[str, bool]:
     Section 4 sets the small terms of eq. (37) to zero because the continuous beam has exact
     zeros there; this computes the mask from the reference (at ``ω = 1``; the zeros hold at
     every frequency) instead of typing it.
+
+    Returns
+    -------
+    dict of str to bool
+        ``True`` for each of ``"S11" … "S22"``, ``"V1"``, ``"V2"``, ``"J1"``, ``"J2"``, ``"G"``
+        that vanishes for the continuous Euler–Bernoulli beam of :data:`BEAM` (below 1e-12
+        of the largest entry of its group, i.e. zero up to rounding).
 
     Examples
     --------

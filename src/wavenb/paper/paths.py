@@ -30,6 +30,13 @@ def repo_root() -> Path:
     FileNotFoundError
         If neither search finds a repository root (e.g. a non-editable install run outside
         a checkout).
+
+    Examples
+    --------
+    >>> from wavenb import paper
+    >>> root = paper.repo_root()
+    >>> root.is_absolute(), (root / "pyproject.toml").is_file(), (root / "src" / "wavenb").is_dir()
+    (True, True, True)
     """
     starts = (Path.cwd().resolve(), Path(__file__).resolve().parent)
     for start in starts:
@@ -43,32 +50,56 @@ def repo_root() -> Path:
 
 
 def data_path(name: str | os.PathLike[str]) -> Path:
-    """Return ``<repo root>/data/<name>``.
+    """Return ``<repo root>/data/<name>``, where the notebooks write the data files.
 
     Parameters
     ----------
-    name
+    name : str or os.PathLike
         File name relative to the data folder, e.g. ``"fig6_frf.csv"``.
 
     Returns
     -------
     pathlib.Path
         Absolute path (the file and folder need not exist yet).
+
+    Raises
+    ------
+    FileNotFoundError
+        If the repository root cannot be located (see :func:`repo_root`).
+
+    Examples
+    --------
+    >>> from wavenb import paper
+    >>> path = paper.data_path("fig6_frf.csv")
+    >>> path.name, path.parent.name, path.parent.parent == paper.repo_root()
+    ('fig6_frf.csv', 'data', True)
     """
     return repo_root() / "data" / name
 
 
 def figure_path(name: str | os.PathLike[str]) -> Path:
-    """Return ``<repo root>/figures/<name>``.
+    """Return ``<repo root>/figures/<name>``, where the figures are saved.
 
     Parameters
     ----------
-    name
+    name : str or os.PathLike
         File name relative to the figures folder, e.g. ``"fig6_frf.png"``.
 
     Returns
     -------
     pathlib.Path
         Absolute path (the file and folder need not exist yet).
+
+    Raises
+    ------
+    FileNotFoundError
+        If the repository root cannot be located (see :func:`repo_root`).
+
+    Examples
+    --------
+    >>> from wavenb import paper
+    >>> path = paper.figure_path("fig6_frf.png")
+    >>> path.name, path.parent.name
+    ('fig6_frf.png', 'figures')
     """
     return repo_root() / "figures" / name

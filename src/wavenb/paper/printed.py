@@ -33,8 +33,32 @@ def paper_model(j_coefficient: float | None = None,
                 paper: Mapping[str, Any] = PAPER_VALUES) -> FittedModel:
     """The model of eqs. (37)–(38) with the paper's printed (rounded) coefficients.
 
-    ``j_coefficient`` replaces the printed ``J = [0.4, 0.4]`` (e.g. by 4, the value implied by
-    ``J = [1 0](M_b S + M_a)`` for displacement-normalised waves).
+    Every entry of ``b̃_0 = S̃_0 ã_0 + V_0 u`` and ``y = J ã_0 + G u`` is the printed
+    ``coefficient · s^exponent`` of ``paper`` (by default :data:`PAPER_VALUES`), including the
+    small terms ``S21`` and ``V2`` that section 4 later drops.
+
+    Parameters
+    ----------
+    j_coefficient : float, optional
+        Replaces the printed ``J = [0.4, 0.4]`` (e.g. by 4, the value implied by
+        ``J = [1 0](M_b S + M_a)`` for displacement-normalised waves); ``None`` keeps 0.4.
+    paper : mapping, optional
+        The printed values, ``{name: (coefficient, exponent)}`` for ``"S11"`` … ``"J2"``
+        (default :data:`PAPER_VALUES`).
+
+    Returns
+    -------
+    wavenb.control.FittedModel
+        The paper's model of eqs. (37)–(38).
+
+    Examples
+    --------
+    >>> from wavenb import paper
+    >>> model = paper.paper_model()
+    >>> model.G, model.J[0].coefficient
+    (PowerLaw(coefficient=0.001, exponent=-1.5), 0.4)
+    >>> paper.paper_model(j_coefficient=4.0).J[1].coefficient
+    4.0
     """
     def law(name: str, override: float | None = None) -> dict[str, float]:
         c, e = paper[name]

@@ -22,7 +22,32 @@ __all__ = ["ReportRow", "reproduction_report", "format_report", "markdown_report
 
 @dataclass(frozen=True)
 class ReportRow:
-    """One line of the reproduction report."""
+    """One line of the reproduction report: a number the paper prints, ours, and a verdict.
+
+    All fields are preformatted text, so that :func:`format_report` and
+    :func:`markdown_report` only lay them out.
+
+    Parameters
+    ----------
+    item : str
+        What is compared, e.g. ``"eq. (38) G"`` or ``"natural frequencies below 1 kHz"``.
+    paper : str
+        The paper's value as text, e.g. ``"0.001 s^-1.5"``.
+    ours : str
+        Our value as text.
+    ratio : str
+        ``ours/paper`` as text, or ``"—"`` where a ratio means nothing.
+    verdict : str
+        ``"agrees"``, ``"same order, differs"``, ``"differs"``, ``"exponent differs"``,
+        ``"confirmed"``, ``"weak"``, or a sentence on a margin.
+
+    Examples
+    --------
+    >>> from wavenb.paper import ReportRow
+    >>> row = ReportRow("eq. (38) J1", "0.4 s^0", "4 s^0", "10", "differs")
+    >>> row.verdict
+    'differs'
+    """
 
     item: str
     paper: str
@@ -50,28 +75,60 @@ def reproduction_report(fit: FittedModel, gain: float, exponent: float,
                         paper: Mapping[str, Any] = PAPER_VALUES) -> list[ReportRow]:
     """Rows comparing every number the paper prints with ours (eqs. 37–39, section 4).
 
+    One row per coefficient of eqs. (37)–(38) (ratio and verdict; ``"exponent differs"`` when
+    the exponents differ by more than 0.05), one for the gain of eq. (39), then the claims of
+    section 4: the level of the dropped terms at 1 kHz (about 40 dB), the number of natural
+    frequencies below 1 kHz, the deviation of the first natural frequency from uniform beams,
+    and the damping improvement (peak reductions and closed-loop damping ratios).
+
     Parameters
     ----------
     fit : FittedModel
         Our fitted model (``data/model.json["fit"]``).
-    gain, exponent : float
-        Our compensator (``data/model.json["controller"]``).
+    gain : float
+        Our compensator gain ``g`` of ``P = g s^α`` [N/m s^α] (``data/model.json["controller"]``).
+    exponent : float
+        Our compensator exponent ``α`` (dimensionless).
     small_term_db : mapping
         Level of each dropped term relative to the kept ones at 1 kHz (dB, negative).
     modes_below_1khz : int
         Our count of natural frequencies below 1 kHz.
     deviations_percent : mapping
-        First natural frequency relative to various "uniform beams", ``100 (f/f_ref − 1)``.
-    reductions_db, zetas : sequences
-        Peak reductions (dB) and closed-loop damping ratios of the resonances below 1 kHz.
+        First natural frequency relative to various "uniform beams", ``100 (f/f_ref − 1)`` [%].
+    reductions_db : sequence of float
+        Peak reductions [dB] of the resonances below 1 kHz.
+    zetas : sequence of float
+        Closed-loop damping ratios (dimensionless) of the resonances below 1 kHz.
     zeta_open : float
         Open-loop damping ratio (for the "damping improvement" factor).
     rel : float
         Relative tolerance for "agrees" on coefficients.
+    paper : mapping, optional
+        The printed values (default :data:`wavenb.paper.PAPER_VALUES`).
 
     Returns
     -------
     list of ReportRow
+        Nine coefficient rows, the gain, then the claims (one row per deviation).
+
+    Examples
+    --------
+    The exact continuous beam's power laws (:func:`wavenb.reference.free_end_power_laws`)
+    against the printed eqs. (37)–(38): ``S̃`` agrees, ``G`` comes out above the printed value
+    (the ratio is printed) and ``J`` an order of magnitude above it. The claims of section 4
+    get illustrative numbers here:
+
+    >>> from wavenb import paper
+    >>> from wavenb.control import FittedModel
+    >>> from wavenb.reference import free_end_power_laws
+    >>> fit = FittedModel.from_power_laws(free_end_power_laws(paper.BEAM.EI, paper.BEAM.rhoA))
+    >>> rows = paper.reproduction_report(
+    ...     fit, -2.3e3, 1.5, {"S21": -41.0, "V2": -39.0}, 8, {"clamped–free beam": 16.5},
+    ...     [30.0, 25.0], [0.01, 0.02], 1e-7)
+    >>> [(r.item, r.ratio, r.verdict) for r in rows if r.item in ("eq. (37) S12", "eq. (38) G")]
+    [('eq. (37) S12', '1.000', 'agrees'), ('eq. (38) G', '1.298', 'same order, differs')]
+    >>> rows[-2].ours, rows[-2].verdict
+    ('25–30 dB', 'confirmed')
     """
     rows: list[ReportRow] = []
     terms = {"S11": fit.S[0][0], "S12": fit.S[0][1], "S21": fit.S[1][0], "S22": fit.S[1][1],
@@ -115,7 +172,27 @@ def reproduction_report(fit: FittedModel, gain: float, exponent: float,
 
 
 def format_report(rows: Sequence[ReportRow]) -> str:
-    """The report as a fixed-width text table."""
+    """The report as a fixed-width text table.
+
+    Parameters
+    ----------
+    rows : sequence of ReportRow
+        Rows of :func:`reproduction_report`.
+
+    Returns
+    -------
+    str
+        A header line, a dashed rule and one line per row, columns separated by two spaces,
+        no trailing whitespace.
+
+    Examples
+    --------
+    >>> from wavenb.paper import ReportRow, format_report
+    >>> print(format_report([ReportRow("eq. (38) J1", "0.4 s^0", "4 s^0", "10", "differs")]))
+    item         paper    ours   ratio  verdict
+    -----------  -------  -----  -----  -------
+    eq. (38) J1  0.4 s^0  4 s^0  10     differs
+    """
     head = ReportRow("item", "paper", "ours", "ratio", "verdict")
     allrows = [head, *rows]
     widths = [max(len(getattr(r, k)) for r in allrows)
@@ -131,7 +208,26 @@ def format_report(rows: Sequence[ReportRow]) -> str:
 
 
 def markdown_report(rows: Sequence[ReportRow]) -> str:
-    """The report as a Markdown table (for the README)."""
+    """The report as a Markdown table (for the README).
+
+    Parameters
+    ----------
+    rows : sequence of ReportRow
+        Rows of :func:`reproduction_report`.
+
+    Returns
+    -------
+    str
+        A Markdown table with the columns item, paper, ours, ratio, verdict.
+
+    Examples
+    --------
+    >>> from wavenb.paper import ReportRow, markdown_report
+    >>> print(markdown_report([ReportRow("eq. (38) J1", "0.4 s^0", "4 s^0", "10", "differs")]))
+    | item | paper | ours | ratio | verdict |
+    |---|---|---|---|---|
+    | eq. (38) J1 | 0.4 s^0 | 4 s^0 | 10 | differs |
+    """
     out = ["| item | paper | ours | ratio | verdict |", "|---|---|---|---|---|"]
     out += [f"| {r.item} | {r.paper} | {r.ours} | {r.ratio} | {r.verdict} |" for r in rows]
     return "\n".join(out)
@@ -139,7 +235,31 @@ def markdown_report(rows: Sequence[ReportRow]) -> str:
 
 @dataclass(frozen=True)
 class ReproductionRow:
-    """One printed coefficient of the paper next to ours (see :func:`reproduction_table`)."""
+    """One printed coefficient of the paper next to ours (see :func:`reproduction_table`).
+
+    Parameters
+    ----------
+    name : str
+        Entry name, ``"S11"`` … ``"G"`` (eqs. 37–38).
+    paper_text : str
+        The coefficient as printed, e.g. ``"1.0e-3"`` (it carries the printed precision).
+    paper : PowerLaw
+        The printed term ``c s^α``.
+    ours : PowerLaw
+        Our term.
+    ratio : float
+        ``ours.coefficient / paper.coefficient``.
+    verdict : str
+        ``"agrees"``, ``"close"``, ``"opposite sign"``, ``"differs"`` or ``"exponent differs"``.
+
+    Examples
+    --------
+    >>> from wavenb.control import PowerLaw
+    >>> from wavenb.paper import reproduction_table
+    >>> row = reproduction_table({"J1": PowerLaw(4.0, 0.0)}, {"J1": ("0.4", 0.0)})[0]
+    >>> row.name, row.paper, round(row.ratio, 6), row.verdict
+    ('J1', PowerLaw(coefficient=0.4, exponent=0.0), 10.0, 'differs')
+    """
 
     name: str
     paper_text: str
@@ -173,7 +293,7 @@ def reproduction_table(
     Parameters
     ----------
     ours : dict of str to PowerLaw
-        Our identified terms.
+        Our identified terms, by entry name (at least those in ``quoted``).
     quoted : dict of str to (str, float)
         The paper's printed coefficient (as a string, to know its printed precision) and
         exponent, by entry name.
@@ -181,6 +301,21 @@ def reproduction_table(
     Returns
     -------
     list of ReproductionRow
+        One row per entry of ``quoted``, in its order.
+
+    Examples
+    --------
+    The exact continuous beam of the paper's example against the printed eqs. (37)–(38):
+
+    >>> from wavenb import paper
+    >>> from wavenb.control import FittedModel
+    >>> from wavenb.reference import free_end_power_laws
+    >>> laws = free_end_power_laws(paper.BEAM.EI, paper.BEAM.rhoA)
+    >>> ours = FittedModel.from_power_laws(laws).entries()
+    >>> rows = paper.reproduction_table(
+    ...     ours, {"S12": ("2.0", 0.0), "G": ("1.0e-3", -1.5), "J1": ("0.4", 0.0)})
+    >>> [(r.name, r.verdict, round(r.ratio, 3)) for r in rows]
+    [('S12', 'agrees', 1.0), ('G', 'differs', 1.298), ('J1', 'differs', 10.0)]
     """
     rows = []
     for name, (text, exponent) in quoted.items():
@@ -202,7 +337,27 @@ def reproduction_table(
 
 
 def format_reproduction_table(rows: list[ReproductionRow]) -> str:
-    """Plain-text table of :func:`reproduction_table` rows (4 significant digits)."""
+    """Plain-text table of :func:`reproduction_table` rows (4 significant digits).
+
+    Parameters
+    ----------
+    rows : list of ReproductionRow
+        Rows of :func:`reproduction_table`.
+
+    Returns
+    -------
+    str
+        A header line and one line per row: entry, printed term, our term, ratio, verdict.
+
+    Examples
+    --------
+    >>> from wavenb.control import PowerLaw
+    >>> from wavenb.paper import format_reproduction_table, reproduction_table
+    >>> rows = reproduction_table({"G": PowerLaw(1.2978e-3, -1.5)}, {"G": ("1.0e-3", -1.5)})
+    >>> print(format_reproduction_table(rows))
+    entry              paper                    ours  ours/paper  verdict
+    G          1.0e-3 s^-1.5      0.001298 s^-1.5000      1.2978  differs
+    """
     lines = [f"{'entry':<6}{'paper':>18}{'ours':>24}{'ours/paper':>12}  verdict"]
     for r in rows:
         paper = f"{r.paper_text} s^{r.paper.exponent:g}"
