@@ -48,13 +48,16 @@ def _current_umask() -> int:
 
 
 def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
-    """Write ``data`` to ``path`` atomically.
+    r"""Write ``data`` to ``path`` atomically.
+
+    Every writer of :mod:`wavenb.io` ends here, so a data file or figure is either the old
+    one or the complete new one, never half written.
 
     Parameters
     ----------
-    path
+    path : str or os.PathLike
         Target file. Missing parent directories are created.
-    data
+    data : bytes, bytearray or memoryview
         The complete new content of the file.
 
     Returns
@@ -62,12 +65,27 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     pathlib.Path
         The path written.
 
+    Raises
+    ------
+    TypeError
+        If ``data`` is not bytes-like (e.g. a ``str``: use :func:`atomic_write_text`).
+
     Notes
     -----
     The data go to a temporary file in the same directory, which is flushed, fsynced and
     then renamed over the target with :func:`os.replace`. On any error the temporary file is
     removed, the exception propagates, and an existing target is left unchanged. The new file
     keeps the permission bits of the file it replaces, or gets ``0o666 & ~umask``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from wavenb import io as wio
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = wio.atomic_write_bytes(Path(tmp) / "sub" / "blob.bin", b"\x00\x01")
+    ...     print(path.name, path.read_bytes(), sorted(p.name for p in path.parent.iterdir()))
+    blob.bin b'\x00\x01' ['blob.bin']
     """
     if not isinstance(data, bytes | bytearray | memoryview):
         raise TypeError(f"data must be bytes, not {type(data).__name__}")
@@ -109,21 +127,36 @@ def _fsync_directory(directory: Path) -> None:
 
 
 def atomic_write_text(path: str | os.PathLike[str], text: str, encoding: str = "utf-8") -> Path:
-    """Write ``text`` to ``path`` atomically, without newline translation.
+    r"""Write ``text`` to ``path`` atomically, without newline translation.
 
     Parameters
     ----------
-    path
+    path : str or os.PathLike
         Target file. Missing parent directories are created.
-    text
+    text : str
         The complete new content; line endings are written exactly as given.
-    encoding
+    encoding : str, optional
         Text encoding, UTF-8 by default.
 
     Returns
     -------
     pathlib.Path
         The path written.
+
+    Raises
+    ------
+    TypeError
+        If ``text`` is not a ``str``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from wavenb import io as wio
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = wio.atomic_write_text(Path(tmp) / "note.txt", "a\r\nb\n")
+    ...     print(path.read_bytes())
+    b'a\r\nb\n'
     """
     if not isinstance(text, str):
         raise TypeError(f"text must be str, not {type(text).__name__}")
@@ -138,11 +171,14 @@ def atomic_write_text(path: str | os.PathLike[str], text: str, encoding: str = "
 def complex_columns(name: str, z: ArrayLike) -> dict[str, np.ndarray]:
     """Split a complex column into its real and imaginary parts.
 
+    The data files hold no complex numbers: a complex response ``H`` becomes the two columns
+    ``H_re`` and ``H_im`` (e.g. ``open_re``, ``open_im`` of ``fig6_frf.csv``).
+
     Parameters
     ----------
-    name
+    name : str
         Base column name, e.g. ``"S11"``.
-    z
+    z : array_like
         Complex (or real) one-dimensional data.
 
     Returns
@@ -152,7 +188,11 @@ def complex_columns(name: str, z: ArrayLike) -> dict[str, np.ndarray]:
 
     Examples
     --------
-    >>> cols = {"freq_hz": f, **complex_columns("open", h)}  # doctest: +SKIP
+    >>> import numpy as np
+    >>> from wavenb import io as wio
+    >>> cols = wio.complex_columns("open", np.array([1 + 2j, 3 - 0.5j]))
+    >>> {name: values.tolist() for name, values in cols.items()}
+    {'open_re': [1.0, 3.0], 'open_im': [2.0, -0.5]}
     """
     arr = np.asarray(z)
     return {
@@ -192,13 +232,13 @@ def _as_float_column(name: str, values: ArrayLike) -> np.ndarray:
 
 
 def write_csv(path: str | os.PathLike[str], columns: Mapping[str, ArrayLike]) -> Path:
-    """Write columns of real numbers to a CSV file, deterministically and atomically.
+    r"""Write columns of real numbers to a CSV file, deterministically and atomically.
 
     Parameters
     ----------
-    path
+    path : str or os.PathLike
         Target file. Missing parent directories are created.
-    columns
+    columns : mapping of str to array_like
         Ordered mapping from column name to one-dimensional real data. All columns must
         have the same length. The mapping's order is the column order in the file.
 
@@ -218,7 +258,31 @@ def write_csv(path: str | os.PathLike[str], columns: Mapping[str, ArrayLike]) ->
     -----
     The file is ASCII: a header ``name1,name2,...`` followed by one line per row, each value
     formatted with ``%.17g`` (so that ``float(text)`` gives back the same float64), and
-    every line ends with ``\\n``. The same input always gives the same bytes.
+    every line ends with ``\n``. The same input always gives the same bytes.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> import numpy as np
+    >>> from wavenb import io as wio
+    >>> f = np.array([1.0, 10.0])
+    >>> h = np.array([1e-6 - 2e-7j, 0.1 / 3])
+    >>> columns = {"freq_hz": f, **wio.complex_columns("open", h)}
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = wio.write_csv(Path(tmp) / "frf.csv", columns)
+    ...     print(path.read_text(), end="")
+    freq_hz,open_re,open_im
+    1,9.9999999999999995e-07,-1.9999999999999999e-07
+    10,0.033333333333333333,0
+
+    A complex column is refused by name:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +ELLIPSIS
+    ...     wio.write_csv(Path(tmp) / "bad.csv", {"open": h})
+    Traceback (most recent call last):
+        ...
+    ValueError: column 'open' is complex; split it with complex_columns('open', z) ...
     """
     if not isinstance(columns, Mapping) or len(columns) == 0:
         raise ValueError("write_csv needs a non-empty mapping of columns")
@@ -245,7 +309,7 @@ def read_csv(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
 
     Parameters
     ----------
-    path
+    path : str or os.PathLike
         File to read.
 
     Returns
@@ -258,6 +322,20 @@ def read_csv(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
     ValueError
         If the file is empty, the header has duplicate or empty names, a row has the wrong
         number of fields, or a field is not a number.
+
+    Examples
+    --------
+    The ``%.17g`` format makes a write–read round trip exact:
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> import numpy as np
+    >>> from wavenb import io as wio
+    >>> x = np.array([0.1, 1 / 3, np.pi])
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     table = wio.read_csv(wio.write_csv(Path(tmp) / "x.csv", {"x": x, "x2": x**2}))
+    >>> list(table), bool(np.array_equal(table["x"], x) and np.array_equal(table["x2"], x**2))
+    (['x', 'x2'], True)
     """
     text = Path(path).read_text(encoding="utf-8")
     lines = text.splitlines()
@@ -307,9 +385,9 @@ def write_json(path: str | os.PathLike[str], obj: Any) -> Path:
 
     Parameters
     ----------
-    path
+    path : str or os.PathLike
         Target file. Missing parent directories are created.
-    obj
+    obj : object
         JSON-serialisable data. Real numpy scalars and arrays are converted to Python
         numbers and lists. Floats are written with :func:`repr`, so they round-trip.
 
@@ -329,17 +407,34 @@ def write_json(path: str | os.PathLike[str], obj: Any) -> Path:
     -----
     Output uses ``indent=2``, ``allow_nan=False`` and ends with a newline. Nothing is written
     if serialisation fails.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> import numpy as np
+    >>> from wavenb import io as wio
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = wio.write_json(Path(tmp) / "model.json",
+    ...                           {"controller": {"gain": np.float64(-2.5), "exponent": 1.5}})
+    ...     print(path.read_text(), end="")
+    {
+      "controller": {
+        "gain": -2.5,
+        "exponent": 1.5
+      }
+    }
     """
     text = json.dumps(obj, indent=2, allow_nan=False, default=_json_default) + "\n"
     return atomic_write_bytes(path, text.encode("utf-8"))
 
 
 def read_json(path: str | os.PathLike[str]) -> Any:
-    """Read a JSON file.
+    """Read a JSON file (e.g. ``data/model.json``), refusing ``NaN`` and ``Infinity``.
 
     Parameters
     ----------
-    path
+    path : str or os.PathLike
         File to read.
 
     Returns
@@ -351,6 +446,16 @@ def read_json(path: str | os.PathLike[str]) -> Any:
     ------
     ValueError
         If the file is not valid JSON or contains ``NaN``/``Infinity``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from wavenb import io as wio
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     data = wio.read_json(wio.write_json(Path(tmp) / "m.json", {"g": [0.1, 1 / 3]}))
+    >>> data["g"] == [0.1, 1 / 3]
+    True
     """
     text = Path(path).read_text(encoding="utf-8")
     return json.loads(text, parse_constant=_refuse_constant)

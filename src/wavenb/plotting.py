@@ -63,7 +63,19 @@ STYLE: dict[str, Any] = {
 
 
 def use_style() -> None:
-    """Apply the workbook's deterministic matplotlib settings (:data:`STYLE`) globally."""
+    """Apply the workbook's deterministic matplotlib settings (:data:`STYLE`) globally.
+
+    Fixed fonts (DejaVu Sans, no TeX), sizes, resolution :data:`DPI` and the SVG/PDF options
+    that make saved files byte-reproducible; call it once before building figures.
+
+    Examples
+    --------
+    >>> import matplotlib as mpl
+    >>> from wavenb import plotting
+    >>> plotting.use_style()
+    >>> mpl.rcParams["figure.dpi"] == plotting.DPI, mpl.rcParams["font.sans-serif"][0]
+    (True, 'DejaVu Sans')
+    """
     mpl.rcParams.update(STYLE)
 
 
@@ -78,20 +90,26 @@ def save_figure(
 
     Parameters
     ----------
-    fig
+    fig : matplotlib.figure.Figure
         The figure to save.
-    stem
+    stem : str
         File name without extension, e.g. ``"fig6_frf"``. Must not contain a path separator.
-    directory
+    directory : str or os.PathLike, optional
         Target folder, created if missing; defaults to ``figures/`` under the repository
         root (:func:`wavenb.paper.paths.figure_path`).
-    dpi
-        Resolution of the PNG (and of images embedded in the PDF).
+    dpi : float, optional
+        Resolution of the PNG (and of images embedded in the PDF) [dots per inch], default
+        :data:`DPI`.
 
     Returns
     -------
     list of pathlib.Path
         The files written, PNG first, then PDF.
+
+    Raises
+    ------
+    ValueError
+        If ``stem`` contains a directory or carries a ``.png``/``.pdf`` extension.
 
     Notes
     -----
@@ -99,6 +117,19 @@ def save_figure(
     :func:`wavenb.io.atomic_write_bytes`, so a failure never leaves a half-written file.
     Metadata that would change between runs (software version, creation date) is left out,
     so the same figure gives byte-identical files in any process.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from matplotlib.figure import Figure
+    >>> from wavenb import plotting
+    >>> fig = Figure(figsize=(2.0, 1.5))
+    >>> _ = fig.subplots().plot([1, 2, 3])
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     paths = plotting.save_figure(fig, "demo", tmp, dpi=50)
+    ...     png, pdf = (p.read_bytes() for p in paths)
+    ...     print([p.name for p in paths], png[1:4], b"CreationDate" in pdf)
+    ['demo.png', 'demo.pdf'] b'PNG' False
     """
     if not stem or stem != Path(stem).name or stem in {".", ".."}:
         raise ValueError(f"stem must be a plain file name without directories, got {stem!r}")
