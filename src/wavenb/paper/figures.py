@@ -27,14 +27,39 @@ def plot_support_scattering(f_hz: Any, r: Any, t: Any, balance: Any | None = Non
                             title: str = "Propagating wave at one elastic support") -> Figure:
     """``|r|`` and ``|t|`` of the propagating wave at one support (eq. 32) against frequency.
 
+    The support's junction matrix ``R`` of eq. (32) scatters an incident propagating wave
+    into a reflected (``r``) and a transmitted (``t``) one; without damping the power balance
+    ``|r|² + |t|² = 1`` holds wherever a wave propagates, and its residual can be shown on a
+    second panel.
+
     Parameters
     ----------
     f_hz : array_like
-        Frequencies [Hz].
+        Frequencies [Hz], shape ``(nf,)``.
     r, t : array_like
-        Complex reflection and transmission coefficients (NaN where no wave propagates).
+        Complex reflection and transmission coefficients (dimensionless, NaN where no wave
+        propagates), shape ``(nf,)``.
     balance : array_like, optional
         ``| |r|² + |t|² − 1 |`` of the undamped support, drawn on a second panel.
+    title : str, optional
+        Title of the first panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel, or two (magnitudes above the power balance) when ``balance`` is given.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> f = np.geomspace(1.0, 1e4, 30)
+    >>> r, t = np.full(30, 0.6 + 0j), np.full(30, 0.8j)
+    >>> fig = pfig.plot_support_scattering(f, r, t, balance=abs(abs(r)**2 + abs(t)**2 - 1))
+    >>> len(fig.axes), fig.axes[-1].get_xlabel()
+    (2, 'frequency [Hz]')
+    >>> plt.close(fig)
     """
     import matplotlib.pyplot as plt
     import numpy as np
@@ -72,19 +97,46 @@ def plot_fig5(f_hz: Any, entries: dict[str, Any], model: dict[str, Any] | None =
               continuous: dict[str, Any] | None = None) -> Figure:
     """Figure 5: magnitude of every entry of ``S0, V0, J, G`` (eqs. 33–36), log–log.
 
+    A 3×3 grid in the order ``S11 S12 S21 / S22 V1 V2 / J1 J2 G``: the responses computed
+    from the element, and optionally the fitted power laws ``c s^α`` of eqs. (37)–(38), the
+    fit band and the continuous Euler–Bernoulli values.
+
     Parameters
     ----------
     f_hz : array_like
-        Frequencies [Hz].
-    entries : dict
-        Complex responses by name (``S11 … G``).
+        Frequencies [Hz], shape ``(nf,)``.
+    entries : dict of str to array_like
+        Complex responses by name (``"S11"`` … ``"G"``), each of shape ``(nf,)``; ``V`` in
+        [m/N], ``J`` dimensionless, ``G`` in [m/N].
     model : dict of str to PowerLaw, optional
-        Fitted terms (eqs. 37–38), drawn dashed.
-    band_hz : tuple, optional
-        Fit band, shaded.
-    continuous : dict, optional
+        Fitted terms (eqs. 37–38) by name, called with ``s = 2πj f``; drawn dashed.
+    band_hz : tuple of float, optional
+        Fit band ``(low, high)`` [Hz], shaded.
+    continuous : dict of str to array_like, optional
         Continuous Euler–Bernoulli values by name, drawn dotted (names left out are skipped,
         e.g. the entries that vanish analytically).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Nine axes, titled by entry name and unit.
+
+    Examples
+    --------
+    The paper's printed model eqs. (37)–(38) (:func:`wavenb.paper.paper_model`), drawn as
+    data and as the fit over one decade inside the fit band:
+
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> from wavenb import paper
+    >>> f = np.geomspace(10.0, 100.0, 20)
+    >>> laws = paper.paper_model().entries()
+    >>> entries = {name: law(2j * np.pi * f) for name, law in laws.items()}
+    >>> fig = pfig.plot_fig5(f, entries, model=laws)
+    >>> len(fig.axes), fig.axes[-1].get_title()
+    (9, '|G| [m/N]')
+    >>> plt.close(fig)
     """
     import numpy as np
 
@@ -112,7 +164,39 @@ def plot_fig5(f_hz: Any, entries: dict[str, Any], model: dict[str, Any] | None =
 
 def plot_fig5_phase(f_hz: Any, entries: dict[str, Any], model: dict[str, Any] | None = None
                     ) -> Figure:
-    """Phase [deg] of every entry of ``S0, V0, J, G``, with the fitted terms dashed."""
+    """Phase [deg] of every entry of ``S0, V0, J, G``, with the fitted terms dashed.
+
+    The companion of :func:`plot_fig5`: a power law ``c s^α`` has the constant phase
+    ``απ/2`` (plus π for ``c < 0``), so the phase shows whether an entry of eqs. (33)–(36) is
+    one.
+
+    Parameters
+    ----------
+    f_hz : array_like
+        Frequencies [Hz], shape ``(nf,)``.
+    entries : dict of str to array_like
+        Complex responses by name (``"S11"`` … ``"G"``), each of shape ``(nf,)``.
+    model : dict of str to PowerLaw, optional
+        Fitted terms (eqs. 37–38) by name, called with ``s = 2πj f``; drawn dashed.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Nine axes, titled ``arg <name> [deg]``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> from wavenb import paper
+    >>> f = np.geomspace(10.0, 100.0, 20)
+    >>> laws = paper.paper_model().entries()
+    >>> fig = pfig.plot_fig5_phase(f, {name: law(2j * np.pi * f) for name, law in laws.items()})
+    >>> len(fig.axes), fig.axes[-1].get_title()
+    (9, 'arg G [deg]')
+    >>> plt.close(fig)
+    """
     import numpy as np
 
     f = np.asarray(f_hz, dtype=float)
@@ -154,18 +238,46 @@ def plot_fig4(f_hz: Any, lam1: Any, lam2: Any, lam1_c: Any, lam2_c: Any,
               departure_label: str = "departure") -> Figure:
     """Figure 4: modulus and phase of ``λ1`` (solid) and ``λ2`` (dashed) of one element.
 
+    The right-going eigenvalues of the element's transfer matrix ``T`` (eqs. 7–8) against
+    their continuous counterparts ``e^{−jkl}`` and ``e^{−kl}``, with the element's stop bands
+    shaded and, optionally, the frequency where the two part.
+
     Parameters
     ----------
     f_hz : array_like
-        Frequencies [Hz].
+        Frequencies [Hz], shape ``(nf,)``.
     lam1, lam2 : array_like
-        Right-going eigenvalues of the element's ``T`` (eq. 8).
+        Right-going eigenvalues of the element's ``T`` (eq. 8), shape ``(nf,)``.
     lam1_c, lam2_c : array_like
-        Continuous Euler–Bernoulli values ``e^{−jkl}`` and ``e^{−kl}``.
+        Continuous Euler–Bernoulli values ``e^{−jkl}`` and ``e^{−kl}``, shape ``(nf,)``.
     stop_bands : sequence of (float, float)
         Stop bands [Hz], shaded.
     departure_hz : float, optional
-        Frequency where the element stops resembling the continuous beam (vertical line).
+        Frequency [Hz] where the element stops resembling the continuous beam (vertical
+        line).
+    departure_label : str, optional
+        Legend label of that line.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes: ``|λ|`` above, phase/π below.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb as wn
+    >>> import wavenb.paper.figures as pfig
+    >>> from wavenb import paper, reference as cont
+    >>> f = np.geomspace(1.0, 1e4, 40)
+    >>> lam = wn.element_waves(2 * np.pi * f, paper.BEAM).right_eigenvalues
+    >>> lam_c = cont.wave_eigenvalues(2 * np.pi * f, paper.BEAM.EI, paper.BEAM.rhoA,
+    ...                               paper.BEAM.length)
+    >>> fig = pfig.plot_fig4(f, lam[:, 0], lam[:, 1], *lam_c, stop_bands=wn.stop_bands(paper.BEAM))
+    >>> [ax.get_ylabel() for ax in fig.axes]
+    ['|λ|', 'phase / π']
+    >>> plt.close(fig)
     """
     import matplotlib.pyplot as plt
     import numpy as np
@@ -197,7 +309,39 @@ def plot_fig4(f_hz: Any, lam1: Any, lam2: Any, lam1_c: Any, lam2_c: Any,
 
 def plot_dispersion_error(kl: Any, err_p: Any, err_e: Any, slope_ref: Any | None = None
                           ) -> Figure:
-    """Relative wavenumber error of the element against ``kl``, log–log (O((kl)⁴))."""
+    """Relative wavenumber error of the element against ``kl``, log–log (O((kl)⁴)).
+
+    The wavenumbers read from the element's eigenvalues (eq. 8), ``k_p`` from the phase of
+    ``λ1`` and ``k_e`` from ``log λ2``, relative to the continuous ``k``.
+
+    Parameters
+    ----------
+    kl : array_like
+        Continuous ``kl`` (dimensionless), shape ``(n,)``.
+    err_p : array_like
+        Relative error ``k_p/k − 1`` of the propagating wave, shape ``(n,)``.
+    err_e : array_like
+        Relative error ``k_e/k − 1`` of the evanescent wave, shape ``(n,)``.
+    slope_ref : array_like, optional
+        A reference curve (e.g. ``(kl)⁴/2880``), drawn dotted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One log–log axes.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> kl = np.geomspace(0.01, 1.0, 20)
+    >>> fig = pfig.plot_dispersion_error(kl, kl**4 / 2880, -kl**4 / 2880, slope_ref=kl**4 / 2880)
+    >>> ax = fig.axes[0]
+    >>> ax.get_xscale(), ax.get_yscale(), len(ax.get_lines())
+    ('log', 'log', 3)
+    >>> plt.close(fig)
+    """
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -216,7 +360,43 @@ def plot_dispersion_error(kl: Any, err_p: Any, err_e: Any, slope_ref: Any | None
 
 def plot_continuation(s_paths: Any, lam1: Any, lam2: Any, lam1_c: Any | None = None,
                       labels: Any = ()) -> Figure:
-    """Paths in the ``s`` plane and the continued ``λ1``, ``λ2`` in the ``λ`` plane (eq. 9)."""
+    """Paths in the ``s`` plane and the continued ``λ1``, ``λ2`` in the ``λ`` plane (eq. 9).
+
+    Following ``λ1(s)`` from ``s = jω`` to ``−jω`` at constant ``|s|`` shows where it ends:
+    at ``conj λ2(jω)`` rather than ``conj λ1(jω)``, so ``λ1, λ2`` violate the reality
+    condition eq. (9), the reason for the real-Jordan form of eqs. (10)–(11).
+
+    Parameters
+    ----------
+    s_paths : array_like
+        Paths in the ``s`` plane [rad/s], shape ``(npaths, m)`` (or ``(m,)`` for one).
+    lam1, lam2 : array_like
+        ``λ1``, ``λ2`` along the paths, same shape as ``s_paths``.
+    lam1_c : array_like, optional
+        The continuous ``λ1`` along the same paths, drawn dotted.
+    labels : sequence of str
+        Legend label of each path.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes: the normalised paths ``s/ω`` and the eigenvalues in the ``λ`` plane.
+
+    Examples
+    --------
+    The continuous beam's eigenvalues along a half circle through the right half plane:
+
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> from wavenb import reference as cont
+    >>> s = 2 * np.pi * 100.0 * np.exp(1j * np.linspace(np.pi / 2, -np.pi / 2, 41))
+    >>> lam1, lam2 = cont.real_jordan_eigenvalues(s, 1.0e4, 10.0, 0.5)
+    >>> fig = pfig.plot_continuation(s, lam1, lam2, labels=["100 Hz"])
+    >>> len(fig.axes), fig.axes[1].get_xlabel()
+    (2, 'Re λ')
+    >>> plt.close(fig)
+    """
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -257,7 +437,38 @@ def plot_chain_error(f_hz: Any, n_cells: Any, err_product: Any, err_waves: Any,
     """Relative error of the clamped–free chain receptance: ``Tⁿ`` vs eq. (15), vs global FE.
 
     ``err_product`` and ``err_waves`` have shape ``(len(n_cells), len(f_hz))``; non-finite
-    or larger-than-one errors are drawn as 1.
+    or larger-than-one errors are drawn as 1. The plain product of transfer matrices (eq. 3)
+    loses accuracy as ``|λ2|⁻ⁿ`` grows, the causal wave form of eqs. (14)–(15) does not.
+
+    Parameters
+    ----------
+    f_hz : array_like
+        Frequencies [Hz], shape ``(nf,)``.
+    n_cells : array_like
+        Numbers of cells, shape ``(nn,)``.
+    err_product : array_like
+        Relative error of the ``Tⁿ`` receptance, shape ``(nn, nf)``.
+    err_waves : array_like
+        Relative error of the eq. (15) receptance, shape ``(nn, nf)``.
+    boundary_n : array_like, optional
+        The ``n`` at which ``u |λ2|⁻ⁿ = 1e-6`` at each frequency, shape ``(nf,)``, drawn dashed.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two contour maps of ``log10`` of the errors and their colour bar.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> f, n = np.geomspace(1.0, 1e4, 12), np.array([1, 2, 5, 10, 20])
+    >>> err_product = 1e-16 * np.exp(n[:, None] * np.sqrt(f / 10.0))
+    >>> fig = pfig.plot_chain_error(f, n, err_product, np.full((5, 12), 1e-15))
+    >>> len(fig.axes), fig.axes[0].get_ylabel()
+    (3, 'number of cells n')
+    >>> plt.close(fig)
     """
     import matplotlib.pyplot as plt
     import numpy as np
@@ -305,7 +516,44 @@ def _compress(z: Any) -> Any:
 
 def plot_damping_model_frf(f_hz: Any, h_hyst: Any, h_visc: Any, hc_hyst: Any, hc_visc: Any,
                            f_ref_hz: float) -> Figure:
-    """Open/closed-loop FRF with hysteretic and causal viscous damping, and their difference."""
+    """Open/closed-loop FRF with hysteretic and causal viscous damping, and their difference.
+
+    The wave model carries hysteretic damping ``EI (1 + jε)``, the state-space model an
+    equivalent viscous damping matched at ``f_ref_hz``; the lower panel shows how far the two
+    receptances ``y_0/f`` differ, open and closed loop.
+
+    Parameters
+    ----------
+    f_hz : array_like
+        Frequencies [Hz], shape ``(nf,)``.
+    h_hyst, h_visc : array_like
+        Open-loop receptances [m/N] with hysteretic and with viscous damping.
+    hc_hyst, hc_visc : array_like
+        Closed-loop receptances [m/N] with hysteretic and with viscous damping.
+    f_ref_hz : float
+        Frequency [Hz] where the viscous damping matches the hysteretic one (vertical line).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes: the receptances above, the relative differences below.
+
+    Examples
+    --------
+    One mode, loss factor 0.02 against the viscous damping equal to it at 10 Hz:
+
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> f = np.geomspace(1.0, 100.0, 40)
+    >>> w, k, m, eta = 2 * np.pi * f, 1.0e4, 1.0e4 / (2 * np.pi * 10.0) ** 2, 0.02
+    >>> h_hyst = 1 / (k * (1 + 1j * eta) - m * w**2)
+    >>> h_visc = 1 / (k - m * w**2 + 1j * w * eta * k / (2 * np.pi * 10.0))
+    >>> fig = pfig.plot_damping_model_frf(f, h_hyst, h_visc, h_hyst / 2, h_visc / 2, 10.0)
+    >>> [ax.get_ylabel() for ax in fig.axes]
+    ['$|y_0/f|$ (m/N)', 'relative difference']
+    >>> plt.close(fig)
+    """
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -329,7 +577,39 @@ def plot_damping_model_frf(f_hz: Any, h_hyst: Any, h_visc: Any, hc_hyst: Any, hc
 
 
 def plot_nyquist(omega: Any, loop: Any, phase: Any, count: int) -> Figure:
-    """Nyquist plot of ``L(jω)`` (log-compressed radius) and the phase of ``1 + L``."""
+    """Nyquist plot of ``L(jω)`` (log-compressed radius) and the phase of ``1 + L``.
+
+    The radius is mapped to ``log10(1 + |L|)`` so that the sharp resonances fit on the plot;
+    the critical point −1 is marked, and the encirclement count is printed in the title.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies [rad/s], shape ``(nf,)``.
+    loop : array_like
+        Loop gain ``L(jω)`` (dimensionless), shape ``(nf,)``.
+    phase : array_like
+        Continuous (unwrapped) ``arg(1 + L)`` [rad], shape ``(nf,)``.
+    count : int
+        Encirclements ``Z`` of −1, shown in the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes: the Nyquist plot and ``arg(1 + L)/π`` against frequency.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> omega = np.geomspace(1.0, 1e3, 50)
+    >>> loop = 10.0 / (1j * omega / 10.0 + 1) ** 2
+    >>> fig = pfig.plot_nyquist(omega, loop, np.unwrap(np.angle(1 + loop)), 0)
+    >>> fig.axes[0].get_title()
+    'loop gain L = −P H; encirclements Z = 0'
+    >>> plt.close(fig)
+    """
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -355,7 +635,40 @@ def plot_nyquist(omega: Any, loop: Any, phase: Any, count: int) -> Figure:
 
 def plot_closed_loop_poles(open_poles: Any, exact_poles: Any, ss_poles: Any,
                            fmax_hz: float) -> Figure:
-    """Poles in the s-plane (frequency in Hz) and damping ratio against frequency."""
+    r"""Poles in the s-plane (frequency in Hz) and damping ratio against frequency.
+
+    Open-loop poles, closed-loop poles with the exact ``s^{3/2}`` compensator and with its
+    rational state-space approximation; only those in the upper half plane with
+    ``|λ| ≤ 2π fmax_hz`` are drawn.
+
+    Parameters
+    ----------
+    open_poles : array_like
+        Open-loop poles [rad/s], complex.
+    exact_poles : array_like
+        Closed-loop poles with ``P = g s^{3/2}`` [rad/s], complex.
+    ss_poles : array_like
+        Closed-loop poles with the rational (Oustaloup) compensator [rad/s], complex.
+    fmax_hz : float
+        Largest pole modulus drawn [Hz].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes: ``λ/2π`` in the complex plane, and ``ζ = −Re λ/|λ|`` against ``|λ|/2π``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> w_n, zeta = 2 * np.pi * np.array([10.0, 60.0]), np.array([1e-3, 0.2])
+    >>> poles = -zeta * w_n + 1j * w_n * np.sqrt(1 - zeta**2)
+    >>> fig = pfig.plot_closed_loop_poles(poles.real * 0.1 + 1j * poles.imag, poles, poles, 100.0)
+    >>> fig.axes[1].get_ylabel()
+    'damping ratio $\\zeta$'
+    >>> plt.close(fig)
+    """
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -383,7 +696,43 @@ def plot_closed_loop_poles(open_poles: Any, exact_poles: Any, ss_poles: Any,
 
 
 def plot_passivity(omega: Any, arg_y: Any, arg_z: Any, arg_z_rational: Any, arg_l: Any) -> Figure:
-    """Phases of the admittance, the controller impedance and the loop gain, with the bounds."""
+    """Phases of the admittance, the controller impedance and the loop gain, with the bounds.
+
+    A collocated force–displacement pair has a passive admittance ``Y = jω H``,
+    ``|arg Y| ≤ π/2``; the compensator's impedance ``Z_c = |g| s^{1/2}`` has phase ``π/4``, so
+    the loop phase stays within ``3π/4`` of 0. Dotted lines mark ``±π/2, ±3π/4, ±π``.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies [rad/s], shape ``(nf,)``.
+    arg_y : array_like
+        ``arg Y`` [rad].
+    arg_z : array_like
+        ``arg Z_c`` of the exact compensator [rad].
+    arg_z_rational : array_like
+        ``arg Ẑ_c`` of its rational approximation [rad].
+    arg_l : array_like
+        ``arg L`` of the loop gain [rad].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes, phases divided by π against frequency in Hz.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> omega = np.geomspace(1.0, 1e3, 40)
+    >>> arg_y = np.angle(1j * omega / (1e4 - omega**2 + 5j * omega))
+    >>> arg_z = np.full(40, np.pi / 4)
+    >>> fig = pfig.plot_passivity(omega, arg_y, arg_z, arg_z, arg_y + arg_z)
+    >>> [float(v) for v in fig.axes[0].get_ylim()]
+    [-1.05, 1.05]
+    >>> plt.close(fig)
+    """
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -407,7 +756,37 @@ def plot_passivity(omega: Any, arg_y: Any, arg_z: Any, arg_z_rational: Any, arg_
 
 
 def plot_free_end_time(t: Any, force: Any, y_open: Any, y_closed: Any) -> Figure:
-    """Free-end displacement after a force pulse, open against closed loop."""
+    """Free-end displacement after a force pulse, open against closed loop.
+
+    Parameters
+    ----------
+    t : array_like
+        Time [s], shape ``(nt,)``.
+    force : array_like
+        The force pulse ``f`` at node 0 [N], shape ``(nt,)``.
+    y_open : array_like
+        Open-loop free-end displacement ``y_0`` [m], shape ``(nt,)``.
+    y_closed : array_like
+        Closed-loop free-end displacement ``y_0`` [m], shape ``(nt,)``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes sharing the time axis (in ms): the force above, ``y_0`` in µm below.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> t = np.linspace(0.0, 0.1, 200)
+    >>> force = np.where(t < 1e-3, 1.0, 0.0)
+    >>> y = 1e-6 * np.sin(2 * np.pi * 50 * t)
+    >>> fig = pfig.plot_free_end_time(t, force, y, y * np.exp(-t / 0.01))
+    >>> [ax.get_ylabel() for ax in fig.axes]
+    ['f (N)', '$y_0$ (µm)']
+    >>> plt.close(fig)
+    """
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -429,7 +808,40 @@ def plot_space_time(t: Any, x: Any, y_open: Any, y_closed: Any,
                     label: str = "deflection (µm)", scale: float = 1e6) -> Figure:
     """Space–time images of a field along the beam (e.g. velocity), open and closed loop.
 
-    The colour scale is symmetric and clipped at the 99th percentile of the open-loop field.
+    The colour scale is symmetric and clipped at the 99th percentile of the open-loop field,
+    so that waves reflected by the compensator (or absorbed by it) show at the same scale.
+
+    Parameters
+    ----------
+    t : array_like
+        Time [s], shape ``(nt,)``.
+    x : array_like
+        Position from the free end [m], shape ``(nx,)``.
+    y_open : array_like
+        Open-loop field, shape ``(nt, nx)``, in SI units.
+    y_closed : array_like
+        Closed-loop field, shape ``(nt, nx)``.
+    label : str, optional
+        Colour-bar label, with the unit after ``scale``.
+    scale : float, optional
+        Factor applied to both fields before drawing (default ``1e6``: m to µm).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two images (open, closed loop) and their colour bar.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> t, x = np.linspace(0.0, 0.01, 30), np.linspace(0.0, 4.0, 20)
+    >>> y = 1e-6 * np.sin(2 * np.pi * (x[None, :] - 400.0 * t[:, None]))
+    >>> fig = pfig.plot_space_time(t, x, y, 0.1 * y)
+    >>> len(fig.axes), fig.axes[1].get_title()
+    (3, 'closed loop')
+    >>> plt.close(fig)
     """
     import matplotlib.pyplot as plt
     import numpy as np
@@ -451,7 +863,35 @@ def plot_space_time(t: Any, x: Any, y_open: Any, y_closed: Any,
 
 
 def plot_energy_time(t: Any, e_open: Any, e_closed: Any, work: Any | None = None) -> Figure:
-    """Mechanical energy in the structure against time (log scale)."""
+    """Mechanical energy in the structure against time (log scale).
+
+    Parameters
+    ----------
+    t : array_like
+        Time [s], shape ``(nt,)``.
+    e_open : array_like
+        Open-loop energy in the beam [J], shape ``(nt,)``.
+    e_closed : array_like
+        Closed-loop energy in the beam [J], shape ``(nt,)``.
+    work : array_like, optional
+        Work done by the force ``f`` in the closed loop [J], drawn dotted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes, time in ms, energy on a log scale.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> t = np.linspace(0.0, 0.1, 50)
+    >>> fig = pfig.plot_energy_time(t, np.full(50, 1e-3), 1e-3 * np.exp(-t / 0.01))
+    >>> fig.axes[0].get_yscale(), fig.axes[0].get_ylabel()
+    ('log', 'energy in the beam (J)')
+    >>> plt.close(fig)
+    """
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -480,8 +920,34 @@ __all__ += ["plot_damping_model_frf", "plot_nyquist", "plot_closed_loop_poles", 
 def plot_gain_scan(gains: Any, curves: dict[str, Any], markers: dict[str, float]) -> Figure:
     """‖D‖∞ against the compensator gain ``|g|`` (notebook 06).
 
-    ``curves`` maps a label to the norms at ``gains`` (g < 0); ``markers`` maps a label to a
-    gain drawn as a vertical line (the analytic optimum, the paper's value).
+    ``‖D‖∞`` of eq. (25) on the frequency grid, for ``P = g s^{3/2}`` (eq. 39) with ``g < 0``.
+
+    Parameters
+    ----------
+    gains : array_like
+        Compensator gains ``g`` (negative) [N/m s^{3/2}], shape ``(ng,)``; drawn as ``|g|``.
+    curves : dict of str to array_like
+        Label to the norms at ``gains``, each of shape ``(ng,)``.
+    markers : dict of str to float
+        Label to a gain drawn as a vertical line (the analytic optimum, the paper's value).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes, ``|g|`` on a log scale.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> from wavenb import paper
+    >>> g = -np.geomspace(1e2, 1e5, 30)
+    >>> norm = 1 + np.log10(np.abs(g) / 2e3) ** 2
+    >>> fig = pfig.plot_gain_scan(g, {"‖D‖∞": norm}, {"paper": paper.PAPER_VALUES["P"][0]})
+    >>> len(fig.axes[0].get_lines())
+    2
+    >>> plt.close(fig)
     """
     import matplotlib.pyplot as plt
     import numpy as np
@@ -502,7 +968,49 @@ def plot_gain_scan(gains: Any, curves: dict[str, Any], markers: dict[str, float]
 
 def plot_fig6(f_hz: Any, h_open: Any, h_closed: Any, peaks_open: Any | None = None,
               peaks_closed: Any | None = None) -> Figure:
-    """Figure 6: ``|y_0/f|`` at the free end, open loop (dashed) and closed loop (solid)."""
+    """Figure 6: ``|y_0/f|`` at the free end, open loop (dashed) and closed loop (solid).
+
+    The closed loop of Figure 6 is ``y_0/f = H/(1 − P H)`` with ``u = P y_0 + f`` and
+    ``P = g s^{3/2}`` (eq. 39), ``H`` the open-loop receptance.
+
+    Parameters
+    ----------
+    f_hz : array_like
+        Frequencies [Hz], shape ``(nf,)``.
+    h_open : array_like
+        Open-loop receptance ``y_0/f`` [m/N], shape ``(nf,)``.
+    h_closed : array_like
+        Closed-loop receptance [m/N], shape ``(nf,)``.
+    peaks_open : tuple of array_like, optional
+        ``(frequencies [Hz], magnitudes [m/N])`` of the located open-loop peaks, marked.
+    peaks_closed : tuple of array_like, optional
+        The same for the closed-loop peaks.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One log–log axes over ``f_hz``.
+
+    Examples
+    --------
+    The exact continuous receptance of the example beam, closed with the paper's printed
+    gain (notebook 08 proves the loop stable for every ``g < 0`` by a phase bound):
+
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> from wavenb import paper, reference as cont
+    >>> b, k = paper.BEAM, paper.SUPPORT
+    >>> f = np.geomspace(1.0, 1e4, 200)
+    >>> s = 2j * np.pi * f
+    >>> h = cont.multispan_free_end_receptance(2 * np.pi * f, b.EI, b.rhoA, b.length,
+    ...                                        paper.N_SPANS, k.k1, k.k2, eps=b.eps)
+    >>> P = paper.PAPER_VALUES["P"][0] * s**paper.COMPENSATOR_EXPONENT
+    >>> fig = pfig.plot_fig6(f, h, h / (1 - P * h))
+    >>> fig.axes[0].get_xlim() == (1.0, 1e4), fig.axes[0].get_ylabel()
+    (True, '|y₀ / f| [m/N]')
+    >>> plt.close(fig)
+    """
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -526,7 +1034,38 @@ def plot_fig6(f_hz: Any, h_open: Any, h_closed: Any, peaks_open: Any | None = No
 
 def plot_peak_reduction(f_open: Any, reduction_db: Any, f_closed: Any, zeta: Any,
                         zeta_open: Any | None = None) -> Figure:
-    """Peak reduction (dB) per resonance and closed-loop damping ratios (notebook 07)."""
+    """Peak reduction (dB) per resonance and closed-loop damping ratios (notebook 07).
+
+    Parameters
+    ----------
+    f_open : array_like
+        Open-loop resonance frequencies [Hz], shape ``(nr,)``.
+    reduction_db : array_like
+        Peak reduction of each resonance [dB], shape ``(nr,)``.
+    f_closed : array_like
+        Closed-loop resonance frequencies [Hz].
+    zeta : array_like
+        Closed-loop damping ratios (dimensionless), shape of ``f_closed``.
+    zeta_open : array_like, optional
+        Open-loop damping ratios at ``f_open``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes: reduction against frequency, damping ratios against frequency.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import wavenb.paper.figures as pfig
+    >>> f = np.array([20.0, 60.0, 150.0])
+    >>> fig = pfig.plot_peak_reduction(f, [30.0, 25.0, 20.0], 1.1 * f, [0.1, 0.05, 0.02],
+    ...                                zeta_open=np.full(3, 5e-8))
+    >>> [ax.get_ylabel() for ax in fig.axes]
+    ['peak reduction [dB]', 'damping ratio ζ']
+    >>> plt.close(fig)
+    """
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -553,7 +1092,35 @@ __all__ += ["plot_gain_scan", "plot_fig6", "plot_peak_reduction"]
 
 
 def plot_rational_approximation(f_hz: Any, errors: dict[str, Any], band_hz: Any) -> Figure:
-    """Relative errors of rational approximations against their targets (notebook 10)."""
+    """Relative errors of rational approximations against their targets (notebook 10).
+
+    E.g. an Oustaloup approximation of ``s^{3/2}`` against the exact power law, with the
+    design band shaded.
+
+    Parameters
+    ----------
+    f_hz : array_like
+        Frequencies [Hz], shape ``(nf,)``.
+    errors : dict of str to array_like
+        Label to the complex or real relative error, each of shape ``(nf,)``.
+    band_hz : tuple of float
+        Design band ``(low, high)`` [Hz], shaded.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One log–log axes (a :class:`~matplotlib.figure.Figure` not managed by pyplot).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb.paper.figures as pfig
+    >>> f = np.geomspace(1.0, 1e4, 30)
+    >>> fig = pfig.plot_rational_approximation(f, {"Oustaloup": 1e-3 * (1 + (f / 3e3) ** 2)},
+    ...                                        (10.0, 1e3))
+    >>> fig.axes[0].get_ylabel()
+    'relative error'
+    """
     import numpy as np
 
     fig = Figure(figsize=(6.4, 3.4))
@@ -569,7 +1136,34 @@ def plot_rational_approximation(f_hz: Any, errors: dict[str, Any], band_hz: Any)
 
 
 def plot_controller_comparison(f_hz: Any, responses: dict[str, Any], band_hz: Any) -> Figure:
-    """Magnitude and phase of compensators (analytic ``g s^{3/2}`` vs synthesized)."""
+    """Magnitude and phase of compensators (analytic ``g s^{3/2}`` vs synthesized).
+
+    The first response is drawn solid, the others dashed.
+
+    Parameters
+    ----------
+    f_hz : array_like
+        Frequencies [Hz], shape ``(nf,)``.
+    responses : dict of str to array_like
+        Label to the complex compensator response ``P(jω)`` [N/m], each of shape ``(nf,)``.
+    band_hz : tuple of float
+        Design band ``(low, high)`` [Hz], shaded.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes: ``|P(jω)|`` and its phase in degrees (not managed by pyplot).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb.paper.figures as pfig
+    >>> f = np.geomspace(1.0, 1e4, 30)
+    >>> p = -2.0e3 * (2j * np.pi * f) ** 1.5
+    >>> fig = pfig.plot_controller_comparison(f, {"g s^3/2": p, "scaled": 1.1 * p}, (10.0, 1e3))
+    >>> [ax.get_ylabel() for ax in fig.axes]
+    ['|P(jω)| [N/m]', 'phase [deg]']
+    """
     import numpy as np
 
     fig = Figure(figsize=(6.4, 4.6))
@@ -590,7 +1184,35 @@ def plot_controller_comparison(f_hz: Any, responses: dict[str, Any], band_hz: An
 
 def plot_frf_comparison(f_hz: Any, curves: dict[str, Any], band_hz: Any | None = None,
                         ylabel: str = "|y₀ / f| [m/N]") -> Figure:
-    """Several receptances on one log-log plot (first curve dashed: the open loop)."""
+    """Several receptances on one log-log plot (first curve dashed: the open loop).
+
+    Parameters
+    ----------
+    f_hz : array_like
+        Frequencies [Hz], shape ``(nf,)``.
+    curves : dict of str to array_like
+        Label to a complex receptance [m/N], each of shape ``(nf,)``; the first is the open
+        loop.
+    band_hz : tuple of float, optional
+        A band ``(low, high)`` [Hz] to shade.
+    ylabel : str, optional
+        Label of the vertical axis.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One log–log axes over ``f_hz`` (not managed by pyplot).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb.paper.figures as pfig
+    >>> f = np.geomspace(1.0, 1e3, 30)
+    >>> h = 1e-6 / (1 - (f / 100.0) ** 2 + 0.01j)
+    >>> fig = pfig.plot_frf_comparison(f, {"open loop": h, "closed loop": h / (1 + 10j)})
+    >>> [line.get_label() for line in fig.axes[0].get_lines()]
+    ['open loop', 'closed loop']
+    """
     import numpy as np
 
     fig = Figure(figsize=(6.4, 4.0))
@@ -610,7 +1232,36 @@ def plot_frf_comparison(f_hz: Any, curves: dict[str, Any], band_hz: Any | None =
 
 
 def plot_noncollocated(f_hz: Any, ideal: dict[str, Any], reflection: dict[str, Any]) -> Figure:
-    """Ideal compensator phase (normalised by s^{3/2}) and closed-loop |reflection| per sensor."""
+    """Ideal compensator phase (normalised by s^{3/2}) and closed-loop |reflection| per sensor.
+
+    With the sensor away from the actuator (``s > n`` in eqs. 21–22) the ideal compensator
+    is no longer ``g s^{3/2}``; the upper panel shows the phase of ``P*/s^{3/2}`` for each
+    sensor position, the lower one the closed-loop reflection ``‖W1 b̃ / ã‖`` of eq. (24).
+
+    Parameters
+    ----------
+    f_hz : array_like
+        Frequencies [Hz], shape ``(nf,)``.
+    ideal : dict of str to array_like
+        Label to the complex ideal compensator divided by ``s^{3/2}``, each of shape ``(nf,)``.
+    reflection : dict of str to array_like
+        Label to the closed-loop reflection norm (dimensionless), each of shape ``(nf,)``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes sharing the frequency axis (not managed by pyplot).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb.paper.figures as pfig
+    >>> f = np.geomspace(1.0, 1e3, 30)
+    >>> ideal = {"node 0": np.full(30, -1.0 + 0j), "node 1": -np.exp(-1j * f / 300.0)}
+    >>> fig = pfig.plot_noncollocated(f, ideal, {"node 0": np.zeros(30), "node 1": f / 1e3})
+    >>> len(fig.axes), fig.axes[1].get_xlabel()
+    (2, 'frequency [Hz]')
+    """
     import numpy as np
 
     fig = Figure(figsize=(6.4, 4.6))
@@ -630,7 +1281,35 @@ def plot_noncollocated(f_hz: Any, ideal: dict[str, Any], reflection: dict[str, A
 
 def plot_cell_convergence(m: Any, errors: dict[str, Any], slope: float | None = None,
                           ylabel: str = "|λ1 − e^{−jkl}|") -> Figure:
-    """Error against the number of elements per cell, log-log, with a reference slope."""
+    """Error against the number of elements per cell, log-log, with a reference slope.
+
+    Parameters
+    ----------
+    m : array_like
+        Elements per span, shape ``(nm,)``.
+    errors : dict of str to array_like
+        Label to the error at each ``m``, each of shape ``(nm,)``.
+    slope : float, optional
+        Slope of a dotted reference line through the first point of the first curve.
+    ylabel : str, optional
+        Label of the vertical axis.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One log–log axes (not managed by pyplot).
+
+    Examples
+    --------
+    A curve falling like ``m⁻⁴``, the order of the Hermite element's dispersion error:
+
+    >>> import numpy as np
+    >>> import wavenb.paper.figures as pfig
+    >>> m = np.array([1, 2, 4, 8])
+    >>> fig = pfig.plot_cell_convergence(m, {"1 kHz": 1e-2 * m**-4.0}, slope=-4)
+    >>> [line.get_label() for line in fig.axes[0].get_lines()]
+    ['1 kHz', 'slope -4']
+    """
     import numpy as np
 
     fig = Figure(figsize=(6.0, 3.8))
@@ -649,7 +1328,31 @@ def plot_cell_convergence(m: Any, errors: dict[str, Any], slope: float | None = 
 
 
 def plot_parameter_study(k_values: Any, n_values: Any, attenuation_db: Any) -> Figure:
-    """Closed-loop peak attenuation [dB] against support stiffness, one line per span count."""
+    """Closed-loop peak attenuation [dB] against support stiffness, one line per span count.
+
+    Parameters
+    ----------
+    k_values : array_like
+        Support stiffnesses ``k1 = k2`` [N/m, N m/rad], shape ``(nk,)``.
+    n_values : sequence of int
+        Numbers of spans ``N``, one line each.
+    attenuation_db : numpy.ndarray
+        Peak attenuation [dB], shape ``(nk, len(n_values))``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes, stiffness on a log scale (not managed by pyplot).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb.paper.figures as pfig
+    >>> k = np.geomspace(1e3, 1e7, 5)
+    >>> fig = pfig.plot_parameter_study(k, [5, 10], np.array([[30, 28]] * 5, dtype=float))
+    >>> [line.get_label() for line in fig.axes[0].get_lines()]
+    ['N = 5', 'N = 10']
+    """
     fig = Figure(figsize=(6.4, 3.8))
     ax = fig.subplots()
     for j, n in enumerate(n_values):
