@@ -92,7 +92,8 @@ def test_reference_imports_nothing_of_the_model():
 
 @pytest.mark.parametrize(("library", "owners"), [
     ("sympy", ("wavenb.symbolic",)),
-    ("matplotlib", ("wavenb.plotting", "wavenb.paper.figures")),
+    ("matplotlib", ("wavenb.plotting", "wavenb.paper.figures", "wavenb.paper.explorer")),
+    ("ipywidgets", ("wavenb.paper.explorer",)),
     ("control", ("wavenb.control.statespace", "wavenb.control.synthesis",
                  "wavenb.control.rational", "wavenb.analysis.beam_model")),
     ("slycot", ("wavenb.control.synthesis",)),

@@ -126,7 +126,7 @@ DATA_FILES: dict[str, DataFile] = {
             "model.json",
             writers=("05_scattering_figure5", "06_hinf_compensator"),
             readers=("07_closed_loop_figure6", "08_closed_loop_stability", "09_time_domain",
-                     "10_statespace_hinf", "11_generality"),
+                     "10_statespace_hinf", "11_generality", "14_frf_explorer"),
             units={
                 "fit": "each entry is coefficient·s^exponent with s in rad/s; the entry's "
                        "unit is that of its column in fig5_scattering.csv, the coefficient's "

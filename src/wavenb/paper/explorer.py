@@ -162,8 +162,12 @@ def frf_explorer(gain: float = -2300.0, points: int = 400,
 
     Examples
     --------
+    Outside a notebook the plot goes to standard output, so the example silences it:
+
+    >>> import contextlib, io
     >>> from wavenb.paper.explorer import frf_explorer
-    >>> box = frf_explorer(points=20)
+    >>> with contextlib.redirect_stdout(io.StringIO()):
+    ...     box = frf_explorer(points=20)
     >>> [w.description for w in box.children[0].children]
     ['g', 'k1 (N/m)', 'k2 (N m/rad)', 'N']
     """
