@@ -35,7 +35,8 @@ Examples
 True
 """
 
-from importlib import import_module
+from ._lazy import attach
+from ._names import NAMES
 
 __version__ = "0.1.0"
 
@@ -45,25 +46,6 @@ _MODULES = {"paper", "reference", "symbolic", "io", "plotting", "cli", *_SUBPACK
 
 # The curated names are every public name of the pipeline subpackages (their ``__all__``),
 # listed in ``_names.NAMES`` and resolved on first access.
-
-
-def __getattr__(name: str):
-    if name in _MODULES:
-        return import_module(f"{__name__}.{name}")
-    from ._names import NAMES
-
-    where = NAMES.get(name)
-    if where is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(import_module(f"{__name__}.{where}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    from ._names import NAMES
-
-    return sorted(set(globals()) | _MODULES | set(NAMES))
-
+__getattr__, __dir__ = attach(__name__, NAMES, _MODULES)
 
 __all__ = ["__version__"]

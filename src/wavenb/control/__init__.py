@@ -10,8 +10,7 @@
   state-space models and H∞ synthesis (imported on first use: they need python-control).
 """
 
-from importlib import import_module
-
+from .._lazy import attach
 from .analytic import (
     CRITERIA,
     Design,
@@ -69,7 +68,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
-    if name in _LAZY:
-        return import_module(f"{__name__}.{name}")
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__, __dir__ = attach(__name__, {}, _LAZY)

@@ -6,7 +6,7 @@ numbers.  Names are loaded on first use, so that the command line, which reads o
 example's parameters, imports nothing else.
 """
 
-from importlib import import_module
+from .._lazy import attach
 
 _WHERE = {
     **{name: "example" for name in ("BEAM", "SUPPORT", "N_SPANS", "COMPENSATOR_EXPONENT",
@@ -17,20 +17,9 @@ _WHERE = {
                                    "format_reproduction_table", "markdown_report",
                                    "reproduction_report", "reproduction_table")},
 }
-_SUBMODULES = {"example", "paths", "printed", "report", "figures"}
+_SUBMODULES = {"example", "paths", "printed", "report", "figures", "datafiles", "explorer"}
 
 __all__ = sorted(_WHERE) + ["figures"]
 
 
-def __getattr__(name: str):
-    if name in _WHERE:
-        value = getattr(import_module(f"{__name__}.{_WHERE[name]}"), name)
-        globals()[name] = value
-        return value
-    if name in _SUBMODULES:
-        return import_module(f"{__name__}.{name}")
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = attach(__name__, _WHERE, _SUBMODULES)
