@@ -7,7 +7,7 @@
 #   make test        unit tests, doctests and nbval on the notebooks (stored outputs compared),
 #                    in parallel over JOBS processes
 #   make generate    print the closed-form element from the sympy derivation (src/wavenb/model/_generated.py)
-#   make bench       run benchmarks/bench_frf.py
+#   make bench       run every benchmark (benchmarks/run_all.py) into benchmarks/RESULTS.md
 #   make lint        ruff on src, tests, benchmarks
 #   make site        offline HTML site in site/ from the notebooks' stored outputs (no execution)
 #   make browser-test  open every page of site/ in headless Chromium (tests_browser/)
@@ -97,8 +97,7 @@ generate: $(STAMP)
 	$(PY) -m wavenb.symbolic.codegen
 
 bench: $(STAMP)
-	$(PY) benchmarks/bench_startup.py
-	$(PY) benchmarks/bench_frf.py
+	$(PY) benchmarks/run_all.py
 
 lint: $(STAMP)
 	$(PY) -m ruff check $(wildcard src tests benchmarks tools tests_browser)
