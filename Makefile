@@ -28,7 +28,13 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
 NOTEBOOKS = $(sort $(wildcard notebooks/[0-9][0-9]*_*.ipynb))
 
-# Deterministic, headless, and the venv's own Jupyter kernel for every recipe.
+# Deterministic, headless, and the venv's own Jupyter kernel for every recipe.  BLAS runs on
+# one thread: a threaded BLAS may sum in a different order, which changes the last bits of a
+# result and so the bytes of data files and figures (the stored outputs are reproduced byte
+# for byte only with a fixed thread count), and the numerics are batches of small matrices,
+# for which threads cost far more than they give (a batched 120x120 solve took 0.5 s with two
+# competing OpenBLAS threads against 0.6 ms with one).  Parallelism comes from running
+# notebooks and test workers side by side (JOBS) instead.
 export PYTHONHASHSEED := 0
 export SOURCE_DATE_EPOCH := 0
 export OMP_NUM_THREADS := 1
