@@ -239,14 +239,6 @@ def test_peak_reductions_synthetic() -> None:
     assert red.peak_to_peak_db <= red.at_peak_db
 
 
-def test_report_rows(continuous_model) -> None:
-    rows = paper.reproduction_report(continuous_model, -2300.0, 1.5, {"S21": -40.0}, 8,
-                                 {"x": 16.0}, [30.0, 40.0], [0.01, 0.4], 5e-8)
-    table = paper.format_report(rows)
-    assert "eq. (39) P" in table and "agrees" in table
-    assert paper.markdown_report(rows).count("\n") == len(rows) + 1
-
-
 # --- validation -------------------------------------------------------------------------------
 
 

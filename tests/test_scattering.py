@@ -44,7 +44,6 @@ from wavenb import reference as cont
 from wavenb.io import complex_columns, read_csv, read_json, write_csv, write_json
 from wavenb.paper import BEAM as PAPER_BEAM
 from wavenb.paper import SUPPORT as PAPER_SUPPORT
-from wavenb.paper import format_reproduction_table, reproduction_table
 
 UNDAMPED = BeamParameters(PAPER_BEAM.EI, PAPER_BEAM.rhoA, PAPER_BEAM.length, 0.0)
 
@@ -321,21 +320,6 @@ def test_whole_model_fit_recovers_synthetic_power_laws(tmp_path) -> None:
 def test_fit_coefficient_with_given_exponent() -> None:
     h = 3.0e-3 * (1j * W) ** -1.5
     assert fit_coefficient(W, h, -1.5, (1.0, 1e3)) == pytest.approx(3.0e-3, rel=1e-12)
-
-
-def test_reproduction_table_verdicts() -> None:
-    ours = {"a": PowerLaw(1.04, 0.0), "b": PowerLaw(-1.3e-13, 3.0), "c": PowerLaw(4.0, 0.0),
-            "d": PowerLaw(5.3e-4, -1.5), "e": PowerLaw(5.0e-4, -1.0), "f": PowerLaw(1.3e-13, 3)}
-    quoted = {"a": ("1.0", 0.0), "b": ("1e-13", 3.0), "c": ("0.4", 0.0), "d": ("5.0e-4", -1.5),
-              "e": ("5.0e-4", -1.5), "f": ("1e-13", 3.0)}
-    rows = {r.name: r for r in reproduction_table(ours, quoted)}
-    assert rows["a"].verdict == "agrees"
-    assert rows["b"].verdict == "opposite sign"
-    assert rows["c"].verdict == "differs" and rows["c"].ratio == pytest.approx(10.0)
-    assert rows["d"].verdict == "close"
-    assert rows["e"].verdict == "exponent differs"
-    assert rows["f"].verdict == "agrees"  # one printed digit: 1e-13 ± 0.5e-13
-    assert "verdict" in format_reproduction_table(list(rows.values()))
 
 
 def test_fig5_csv_round_trip(tmp_path) -> None:

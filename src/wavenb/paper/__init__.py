@@ -12,10 +12,12 @@ _WHERE = {
     **{name: "example" for name in ("BEAM", "SUPPORT", "N_SPANS", "COMPENSATOR_EXPONENT",
                                     "FIT_BAND_HZ", "beam", "structural_zeros")},
     **{name: "paths" for name in ("data_path", "figure_path", "repo_root")},
-    **{name: "printed" for name in ("PAPER_VALUES", "paper_model")},
-    **{name: "report" for name in ("ReportRow", "ReproductionRow", "format_report",
-                                   "format_reproduction_table", "markdown_report",
-                                   "reproduction_report", "reproduction_table")},
+    **{name: "printed" for name in ("PAPER_VALUES", "paper_model", "printed_law")},
+    **{name: "report" for name in ("VERDICTS", "COEFFICIENTS", "DROPPED", "DROPPED_REFERENCE",
+                                   "ReproductionRow", "FirstFrequencyClaims", "half_unit",
+                                   "verdict_for_number", "fixed_exponent_fit",
+                                   "dropped_term_levels", "first_frequency_claims",
+                                   "reproduction_report", "format_report", "markdown_report")},
 }
 _SUBMODULES = {"example", "paths", "printed", "report", "figures"}
 

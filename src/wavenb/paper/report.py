@@ -1,8 +1,19 @@
-"""The reproduction report: every number the paper prints beside ours, with a verdict.
+"""The one reproduction report: every number the paper prints beside ours, with one verdict.
 
-Two tables: :func:`reproduction_table` compares the printed coefficients of eqs. (37)–(38)
-with ours like for like, and :func:`reproduction_report` adds the designed gain of eq. (39)
-and the claims of section 4.
+Everything that compares the paper with the workbook goes through this module, so that a
+quantity has the same number and the same verdict word in every notebook and in the README:
+
+- coefficients are compared **like for like**: the printed ``c s^α`` of eqs. (37)–(38)
+  against our coefficient refitted on the computed data with the exponent *fixed* at the
+  printed ``α`` (:func:`fixed_exponent_fit`); our freely identified exponent is shown beside
+  it;
+- the terms the paper sets to zero are measured by **one metric**
+  (:func:`dropped_term_levels`): on a fitted model at 1 kHz,
+  ``20 log10(|largest kept entry of the row| / |dropped entry|)``, one number per entry;
+- every row carries **one verdict** of :data:`VERDICTS`, decided by the rule stated there.
+
+:func:`reproduction_report` builds the rows, :func:`format_report` and
+:func:`markdown_report` print them (the README quotes the Markdown form verbatim).
 """
 
 from __future__ import annotations
@@ -12,200 +23,459 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
-from ..control.model import FittedModel
-from ..control.powerlaw import PowerLaw, round_exponent
-from .printed import PAPER_VALUES
+from ..control.powerlaw import PowerLaw, fit_coefficient, fit_power_law
+from .printed import PAPER_VALUES, printed_law
 
-__all__ = ["ReportRow", "reproduction_report", "format_report", "markdown_report",
-           "ReproductionRow", "reproduction_table", "format_reproduction_table"]
+__all__ = ["VERDICTS", "COEFFICIENTS", "DROPPED", "DROPPED_REFERENCE", "ReproductionRow",
+           "FirstFrequencyClaims", "half_unit", "verdict_for_number", "fixed_exponent_fit",
+           "dropped_term_levels", "first_frequency_claims", "reproduction_report",
+           "format_report", "markdown_report"]
 
-@dataclass(frozen=True)
-class ReportRow:
-    """One line of the reproduction report."""
+#: The verdict words of the reproduction report and the rule that assigns each one.
+#: "Rounds to the printed value" means: within half a unit of the last significant digit the
+#: paper prints (``"5.0e-4"`` → ±0.05e-4; ``"1e-13"`` → ±0.5e-13; an integer's trailing zeros
+#: are not significant, so ``"40"`` → ±5 and ``"8"`` → ±0.5), see :func:`half_unit`.
+VERDICTS: dict[str, str] = {
+    "agrees": "computed like for like, our value rounds to the printed value (or, for a "
+              "statement without a number, the quantitative test named in the row holds)",
+    "opposite sign": "computed like for like, our value has the opposite sign of the printed "
+                     "one (whatever the magnitudes)",
+    "differs": "computed like for like, same sign, but our value does not round to the "
+               "printed value (or the row's quantitative test fails)",
+    "not reproduced": "the paper does not define the quantity well enough to compute it like "
+                      "for like, and none of the candidates we computed rounds to the "
+                      "printed value (each candidate is listed with its number)",
+}
 
-    item: str
-    paper: str
-    ours: str
-    ratio: str
-    verdict: str
+#: The printed coefficients of eqs. (37)–(38), in the order of the report.
+COEFFICIENTS: tuple[str, ...] = ("S11", "S12", "S21", "S22", "V1", "V2", "G", "J1", "J2")
 
+#: The entries the paper sets to zero ("smaller than the other terms by about 40 dB").
+DROPPED: tuple[str, ...] = ("S21", "V2")
 
-def _ratio_verdict(ours: float, paper: float, rel: float) -> tuple[str, str]:
-    if paper == 0:
-        return "—", "agrees" if ours == 0 else "differs"
-    r = ours / paper
-    if abs(r - 1) <= rel:
-        return f"{r:.3f}", "agrees"
-    if abs(r - 1) <= 0.5 and r > 0:
-        return f"{r:.3f}", "same order, differs"
-    return f"{r:.3g}", "differs"
+#: The kept entries each dropped entry is measured against: the other entries of its row of
+#: ``S`` for ``S21``; ``V`` of eq. (37) is a single column, so ``V2`` is measured against the
+#: kept ``V1`` (the same units).
+DROPPED_REFERENCE: dict[str, tuple[str, ...]] = {"S21": ("S22",), "V2": ("V1",)}
 
-
-def reproduction_report(fit: FittedModel, gain: float, exponent: float,
-                        small_term_db: Mapping[str, float], modes_below_1khz: int,
-                        deviations_percent: Mapping[str, float],
-                        reductions_db: Sequence[float], zetas: Sequence[float],
-                        zeta_open: float, rel: float = 0.05,
-                        paper: Mapping[str, Any] = PAPER_VALUES) -> list[ReportRow]:
-    """Rows comparing every number the paper prints with ours (eqs. 37–39, section 4).
-
-    Parameters
-    ----------
-    fit : FittedModel
-        Our fitted model (``data/model.json["fit"]``).
-    gain, exponent : float
-        Our compensator (``data/model.json["controller"]``).
-    small_term_db : mapping
-        Level of each dropped term relative to the kept ones at 1 kHz (dB, negative).
-    modes_below_1khz : int
-        Our count of natural frequencies below 1 kHz.
-    deviations_percent : mapping
-        First natural frequency relative to various "uniform beams", ``100 (f/f_ref − 1)``.
-    reductions_db, zetas : sequences
-        Peak reductions (dB) and closed-loop damping ratios of the resonances below 1 kHz.
-    zeta_open : float
-        Open-loop damping ratio (for the "damping improvement" factor).
-    rel : float
-        Relative tolerance for "agrees" on coefficients.
-
-    Returns
-    -------
-    list of ReportRow
-    """
-    rows: list[ReportRow] = []
-    terms = {"S11": fit.S[0][0], "S12": fit.S[0][1], "S21": fit.S[1][0], "S22": fit.S[1][1],
-             "V1": fit.V[0], "V2": fit.V[1], "G": fit.G, "J1": fit.J[0], "J2": fit.J[1]}
-    for name, term in terms.items():
-        c_p, e_p = paper[name]
-        ratio, verdict = _ratio_verdict(term.coefficient, c_p, rel)
-        if abs(term.exponent - e_p) > 0.05:
-            verdict = "exponent differs"
-        eq = "38" if name in ("G", "J1", "J2") else "37"
-        rows.append(ReportRow(f"eq. ({eq}) {name}", f"{c_p:.2g} s^{e_p:g}",
-                              f"{term.coefficient:.4g} s^{term.exponent:.4g}", ratio, verdict))
-    c_p, e_p = paper["P"]
-    ratio, verdict = _ratio_verdict(gain, c_p, rel)
-    rows.append(ReportRow("eq. (39) P", f"{c_p:.2g} s^{e_p:g}",
-                          f"{gain:.5g} s^{exponent:g}", ratio, verdict))
-    worst = max(small_term_db.values())
-    best = min(small_term_db.values())
-    claim = float(paper["small_terms_db"])
-    rows.append(ReportRow(
-        "dropped terms below the kept ones at 1 kHz", f"about {claim:.0f} dB",
-        ", ".join(f"{k} {-v:.1f} dB" for k, v in small_term_db.items()), "—",
-        "agrees" if abs(-worst - claim) <= 6 and abs(-best - claim) <= 6 else
-        "smaller margin than claimed" if -worst < claim else "larger margin than claimed"))
-    n_p = int(paper["modes_below_1khz"])
-    rows.append(ReportRow("natural frequencies below 1 kHz", f"{n_p}", f"{modes_below_1khz}",
-                          "—", "agrees" if modes_below_1khz == n_p else "differs"))
-    dev_p = float(paper["first_frequency_deviation_percent"])
-    for name, dev in deviations_percent.items():
-        rows.append(ReportRow(f"1st frequency vs {name}", f"{dev_p:.0f} %", f"{dev:+.3g} %",
-                              "—", "agrees" if abs(abs(dev) - dev_p) <= 2 else "differs"))
-    red = np.asarray(reductions_db, dtype=float)
-    z = np.asarray(zetas, dtype=float)
-    rows.append(ReportRow("peak reduction below 1 kHz", str(paper["damping"]),
-                          f"{red.min():.0f}–{red.max():.0f} dB", "—",
-                          "confirmed" if red.min() > 20 else "weak"))
-    rows.append(ReportRow("closed-loop damping ratios below 1 kHz", str(paper["damping"]),
-                          f"ζ = {z.min():.3g}–{z.max():.3g} (open loop {zeta_open:.1g})", "—",
-                          "confirmed" if z.min() > 100 * zeta_open else "weak"))
-    return rows
-
-
-def format_report(rows: Sequence[ReportRow]) -> str:
-    """The report as a fixed-width text table."""
-    head = ReportRow("item", "paper", "ours", "ratio", "verdict")
-    allrows = [head, *rows]
-    widths = [max(len(getattr(r, k)) for r in allrows)
-              for k in ("item", "paper", "ours", "ratio", "verdict")]
-
-    def line(r: ReportRow) -> str:
-        return "  ".join(getattr(r, k).ljust(w) for k, w in
-                         zip(("item", "paper", "ours", "ratio", "verdict"), widths, strict=True)
-                         ).rstrip()
-
-    sep = "  ".join("-" * w for w in widths)
-    return "\n".join([line(head), sep, *(line(r) for r in rows)])
-
-
-def markdown_report(rows: Sequence[ReportRow]) -> str:
-    """The report as a Markdown table (for the README)."""
-    out = ["| item | paper | ours | ratio | verdict |", "|---|---|---|---|---|"]
-    out += [f"| {r.item} | {r.paper} | {r.ours} | {r.ratio} | {r.verdict} |" for r in rows]
-    return "\n".join(out)
+_EQUATION = {**{n: "37" for n in ("S11", "S12", "S21", "S22", "V1", "V2")},
+             **{n: "38" for n in ("G", "J1", "J2")}, "P": "39"}
 
 
 @dataclass(frozen=True)
 class ReproductionRow:
-    """One printed coefficient of the paper next to ours (see :func:`reproduction_table`)."""
-
-    name: str
-    paper_text: str
-    paper: PowerLaw
-    ours: PowerLaw
-    ratio: float
-    verdict: str
-
-
-def _printed_half_unit(text: str) -> float:
-    """Half a unit in the last printed digit of a number such as ``"5.0e-4"`` or ``"1e-13"``."""
-    mant, _, exp = text.strip().lower().lstrip("+-").partition("e")
-    decimals = len(mant.split(".")[1]) if "." in mant else 0
-    return 0.5 * 10.0 ** (-decimals) * 10.0 ** (int(exp) if exp else 0)
-
-
-def reproduction_table(
-    ours: dict[str, PowerLaw], quoted: dict[str, tuple[str, float]]
-) -> list[ReproductionRow]:
-    """Compare printed power laws ``{name: (coefficient as printed, exponent)}`` with ours.
-
-    Verdicts, in this order:
-
-    - ``"exponent differs"`` if our exponent rounded to the nearest half is not the paper's;
-    - ``"agrees"`` if our coefficient rounds to the printed one (within half a unit of its
-      last printed digit);
-    - ``"opposite sign"`` if the signs differ;
-    - ``"close"`` if the ratio ours/paper lies within 10 % of 1;
-    - ``"differs"`` otherwise.
+    """One line of the reproduction report.
 
     Parameters
     ----------
-    ours : dict of str to PowerLaw
-        Our identified terms.
-    quoted : dict of str to (str, float)
-        The paper's printed coefficient (as a string, to know its printed precision) and
-        exponent, by entry name.
+    item : str
+        What is compared, with the equation or section it comes from.
+    paper : str
+        The paper's value as printed.
+    ours : str
+        Our value, formatted.
+    free : str
+        For a coefficient, our freely identified exponent; otherwise ``"—"``.
+    ratio : str
+        ours / paper where that is meaningful, otherwise ``"—"``.
+    verdict : str
+        One key of :data:`VERDICTS`.
+    value : float
+        Our number (``nan`` for a row without one), for tests and prose.
+
+    Examples
+    --------
+    >>> ReproductionRow("x", "1.0", "1.001", "—", "1.001", "agrees", 1.001).verdict
+    'agrees'
+    """
+
+    item: str
+    paper: str
+    ours: str
+    free: str
+    ratio: str
+    verdict: str
+    value: float
+
+    def __post_init__(self) -> None:
+        if self.verdict not in VERDICTS:
+            raise ValueError(f"verdict must be one of {sorted(VERDICTS)}, got {self.verdict!r}")
+
+
+@dataclass(frozen=True)
+class FirstFrequencyClaims:
+    """The FE beam's natural frequencies and the "uniform beams" they may be compared with.
+
+    Parameters
+    ----------
+    fe_hz : ndarray
+        Natural frequencies of the FE model [Hz], ascending.
+    below_1khz : int
+        How many of them lie below 1 kHz.
+    candidates_hz : dict of str to float
+        First natural frequency of each candidate uniform beam [Hz].
+    deviations_percent : dict of str to float
+        ``100 (f_1 / f_candidate − 1)`` for each candidate.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> c = FirstFrequencyClaims(np.array([10.0]), 1, {"x": 8.0}, {"x": 25.0})
+    >>> c.deviations_percent["x"]
+    25.0
+    """
+
+    fe_hz: np.ndarray
+    below_1khz: int
+    candidates_hz: dict[str, float]
+    deviations_percent: dict[str, float]
+
+
+def half_unit(text: str) -> float:
+    """Half a unit in the last significant digit of a number as printed.
+
+    Parameters
+    ----------
+    text : str
+        The number as the paper prints it, e.g. ``"5.0e-4"``, ``"1e-13"``, ``"-2.3e3"``,
+        ``"40"``. Trailing zeros of an integer are not significant.
+
+    Returns
+    -------
+    float
+        The rounding half-width: a value agrees with ``text`` if it lies within it.
+
+    Examples
+    --------
+    >>> half_unit("5.0e-4"), half_unit("1e-13"), half_unit("-2.3e3"), half_unit("40")
+    (5e-06, 5e-14, 50.0, 5.0)
+    """
+    mant, _, exp = text.strip().lower().lstrip("+-").partition("e")
+    scale = 10.0 ** int(exp) if exp else 1.0
+    if "." in mant:
+        decimals = len(mant.split(".")[1])
+        return float(0.5 * 10.0 ** (-decimals) * scale)
+    digits = mant.lstrip("0") or "0"
+    trailing = len(digits) - len(digits.rstrip("0")) if digits != "0" else 0
+    return float(0.5 * 10.0 ** trailing * scale)
+
+
+def verdict_for_number(ours: float, printed: str) -> str:
+    """The verdict for a number computed like for like with a printed one (:data:`VERDICTS`).
+
+    Parameters
+    ----------
+    ours : float
+        Our value.
+    printed : str
+        The paper's value as printed.
+
+    Returns
+    -------
+    str
+        ``"agrees"`` if ``ours`` rounds to ``printed`` (:func:`half_unit`), ``"opposite sign"``
+        if the signs differ, ``"differs"`` otherwise.
+
+    Examples
+    --------
+    >>> verdict_for_number(0.99998, "1.0"), verdict_for_number(-1.3e-13, "1e-13")
+    ('agrees', 'opposite sign')
+    >>> verdict_for_number(6.5e-4, "5.0e-4")
+    'differs'
+    """
+    p = float(printed)
+    if abs(ours - p) <= half_unit(printed) * (1 + 1e-12):
+        return "agrees"
+    if ours * p < 0:
+        return "opposite sign"
+    return "differs"
+
+
+def fixed_exponent_fit(freq_hz: npt.ArrayLike, entries: Mapping[str, npt.ArrayLike],
+                       band_hz: tuple[float, float],
+                       paper: Mapping[str, Any] = PAPER_VALUES) -> dict[str, tuple[PowerLaw, float]]:
+    """Our coefficients refitted with the exponents fixed at the printed ones (like for like).
+
+    For each entry of :data:`COEFFICIENTS` the least-squares coefficient of
+    ``H ≈ c s^α`` in ``band_hz`` with ``α`` the paper's printed exponent (relative weighting,
+    as the model fit of eqs. 37–38), and our freely identified exponent beside it.
+
+    Parameters
+    ----------
+    freq_hz : array_like
+        Frequencies of the data [Hz], ascending.
+    entries : mapping of str to array_like
+        The complex frequency responses by entry name (``S11`` … ``G``), e.g. read from
+        ``data/fig5_scattering.csv``.
+    band_hz : tuple of float
+        The fit band [Hz] (``data/model.json["fit"]["band_hz"]``).
+    paper : mapping
+        The printed values (:data:`wavenb.paper.PAPER_VALUES`).
+
+    Returns
+    -------
+    dict of str to (PowerLaw, float)
+        ``(c s^α_printed, α_free)`` by entry name; ``c`` is the real part of the
+        least-squares complex coefficient.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> f = np.geomspace(1.0, 100.0, 50)
+    >>> h = 6.5e-4 * (2j * np.pi * f) ** -1.5
+    >>> law, free = fixed_exponent_fit(f, {"V1": h}, (1.0, 100.0),
+    ...                                {"V1": ("5.0e-4", -1.5)})["V1"]
+    >>> f"{law.coefficient:.3g} s^{law.exponent:g}, free exponent {free:.3f}"
+    '0.00065 s^-1.5, free exponent -1.500'
+    """
+    f = np.asarray(freq_hz, dtype=float)
+    omega = 2 * np.pi * f
+    out: dict[str, tuple[PowerLaw, float]] = {}
+    for name, h in entries.items():
+        if name not in paper:
+            raise ValueError(f"entries: {name!r} is not a printed coefficient")
+        exponent = float(paper[name][1])
+        c = fit_coefficient(omega, h, exponent, band_hz)
+        free = fit_power_law(omega, h, band_hz).power_law.exponent
+        out[name] = (PowerLaw(float(c.real), exponent), float(free))
+    return out
+
+
+def dropped_term_levels(laws: Mapping[str, PowerLaw], f_ref_hz: float = 1e3) -> dict[str, float]:
+    """How far each dropped term lies below the kept ones: the report's one metric [dB].
+
+    ``20 log10(|largest kept entry of the row| / |dropped entry|)`` of the model ``laws``
+    evaluated at ``s = j 2π f_ref_hz``, with the kept entries of :data:`DROPPED_REFERENCE`.
+    Positive means the dropped term is smaller (the paper's "about 40 dB").
+
+    Parameters
+    ----------
+    laws : mapping of str to PowerLaw
+        A model of eq. (37) by entry name; it must contain the names of :data:`DROPPED`
+        and of their references.
+    f_ref_hz : float
+        Where the levels are compared [Hz] (the paper's 10³ Hz).
+
+    Returns
+    -------
+    dict of str to float
+        dB below the kept entries, by dropped entry name.
+
+    Examples
+    --------
+    >>> laws = {"S21": PowerLaw(1e-2, 0.0), "S22": PowerLaw(-1.0, 0.0),
+    ...         "V2": PowerLaw(1e-3, 0.0), "V1": PowerLaw(1.0, 0.0)}
+    >>> {k: round(v, 6) for k, v in dropped_term_levels(laws).items()}
+    {'S21': 40.0, 'V2': 60.0}
+    """
+    if not np.isfinite(f_ref_hz) or f_ref_hz <= 0:
+        raise ValueError(f"f_ref_hz must be a positive frequency, got {f_ref_hz!r}")
+    s = 2j * np.pi * float(f_ref_hz)
+    out = {}
+    for name in DROPPED:
+        ref = max(abs(laws[k](s)) for k in DROPPED_REFERENCE[name])
+        out[name] = float(20 * np.log10(ref / abs(laws[name](s))))
+    return out
+
+
+def first_frequency_claims(beam: Any) -> FirstFrequencyClaims:
+    """The numbers behind section 4's two statements about natural frequencies.
+
+    "The first eight natural frequencies are below" 1 kHz, and the first one "deviates by
+    16 % from that of a uniform flexible beam". The paper does not say which uniform beam;
+    the candidates are the continuous Euler–Bernoulli beam with the same supports, the
+    clamped–free beam of the same length without supports, and that beam on a Winkler
+    foundation that smears the deflection springs (``k_f = k1 / l``). Notebook 05b derives
+    and discusses them; the report only collects the numbers.
+
+    Parameters
+    ----------
+    beam : wavenb.MultiSpanBeam
+        The multispan beam (:func:`wavenb.paper.beam`).
+
+    Returns
+    -------
+    FirstFrequencyClaims
+
+    Examples
+    --------
+    >>> from wavenb import paper
+    >>> claims = first_frequency_claims(paper.beam())
+    >>> claims.below_1khz, sorted(claims.deviations_percent)[0]
+    (8, 'clamped-free beam, Winkler supports')
+    """
+    from .. import reference as cont
+    from ..structures.fe import natural_frequencies
+
+    fe_hz = np.asarray(natural_frequencies(beam), dtype=float)
+    b, sp = beam.beam, beam.support
+    f_ms = cont.multispan_natural_frequencies(b.EI, b.rhoA, b.length, beam.n_spans,
+                                              sp.k1, sp.k2, 1)
+    f_cf = cont.clamped_free_natural_frequencies(b.EI, b.rhoA, beam.length, 1)
+    f_wk = cont.winkler_clamped_free_natural_frequencies(b.EI, b.rhoA, beam.length,
+                                                         sp.k1 / b.length, 1)
+    cand = {"continuous beam, same supports": float(f_ms[0]),
+            "clamped-free beam, no supports": float(f_cf[0]),
+            "clamped-free beam, Winkler supports": float(f_wk[0])}
+    dev = {k: float(100 * (fe_hz[0] / v - 1)) for k, v in cand.items()}
+    return FirstFrequencyClaims(fe_hz, int(np.sum(fe_hz < 1e3)), cand, dev)
+
+
+def _coefficient_row(name: str, law: PowerLaw, free: float,
+                     paper: Mapping[str, Any]) -> ReproductionRow:
+    text, exponent = paper[name]
+    p = float(text)
+    return ReproductionRow(
+        f"eq. ({_EQUATION[name]}) {name}", f"{text} s^{float(exponent):g}",
+        f"{law.coefficient:.4g} s^{law.exponent:g}", f"{free:.4g}",
+        f"{law.coefficient / p:.4g}", verdict_for_number(law.coefficient, text),
+        float(law.coefficient))
+
+
+def reproduction_report(coefficients: Mapping[str, tuple[PowerLaw, float]], gain: float,
+                        claims: FirstFrequencyClaims, reductions_db: Sequence[float],
+                        zetas_closed: Sequence[float], zeta_open: float,
+                        paper: Mapping[str, Any] = PAPER_VALUES) -> list[ReproductionRow]:
+    """Every number the paper prints in eqs. (37)–(39) and section 4, beside ours.
+
+    Rows, each with one verdict of :data:`VERDICTS`:
+
+    - the coefficients of eqs. (37)–(38), like for like (:func:`fixed_exponent_fit`);
+    - the gain of eq. (39);
+    - each dropped term's level below the kept ones at 1 kHz (:func:`dropped_term_levels`
+      on the like-for-like model), against "about 40 dB"; the paper column adds the same
+      metric on the paper's own printed coefficients;
+    - the count of natural frequencies below 1 kHz, and the "16 %" of the first one against
+      each candidate uniform beam (:func:`first_frequency_claims`): "not reproduced" unless
+      a candidate rounds to 16;
+    - "good damping improvement", with two tests: every resonance below 1 kHz loses more than
+      20 dB, and every closed-loop damping ratio there exceeds 100 times the open-loop one.
+
+    Parameters
+    ----------
+    coefficients : mapping
+        :func:`fixed_exponent_fit` of the computed free-end data.
+    gain : float
+        Our designed ``g`` (``data/model.json["controller"]["gain"]``).
+    claims : FirstFrequencyClaims
+        :func:`first_frequency_claims` of the beam.
+    reductions_db : sequence of float
+        Peak reductions at the open-loop resonances below 1 kHz [dB].
+    zetas_closed : sequence of float
+        Closed-loop damping ratios of the modes below 1 kHz.
+    zeta_open : float
+        The largest open-loop damping ratio of those modes.
+    paper : mapping
+        The printed values (:data:`wavenb.paper.PAPER_VALUES`).
 
     Returns
     -------
     list of ReproductionRow
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> laws = {n: (printed_law(n), printed_law(n).exponent) for n in COEFFICIENTS}
+    >>> claims = FirstFrequencyClaims(np.array([10.0]), 8, {"x": 8.6}, {"x": 16.3})
+    >>> rows = reproduction_report(laws, -2300.0, claims, [60.0], [0.1], 1e-8)
+    >>> sorted({r.verdict for r in rows})
+    ['agrees', 'differs']
     """
-    rows = []
-    for name, (text, exponent) in quoted.items():
-        paper = PowerLaw(float(text), float(exponent))
-        mine = ours[name]
-        ratio = mine.coefficient / paper.coefficient
-        if round_exponent(mine.exponent)[0] != paper.exponent:
-            verdict = "exponent differs"
-        elif abs(mine.coefficient - paper.coefficient) <= _printed_half_unit(text) * (1 + 1e-12):
-            verdict = "agrees"
-        elif ratio < 0:
-            verdict = "opposite sign"
-        elif abs(ratio - 1) <= 0.1:
-            verdict = "close"
-        else:
-            verdict = "differs"
-        rows.append(ReproductionRow(name, text, paper, mine, float(ratio), verdict))
+    rows = [_coefficient_row(n, *coefficients[n], paper) for n in COEFFICIENTS]
+    p_text, p_exp = paper["P"]
+    rows.append(ReproductionRow(
+        "eq. (39) P", f"{p_text} s^{float(p_exp):g}", f"{gain:.5g} s^{float(p_exp):g}", "—",
+        f"{gain / float(p_text):.4g}", verdict_for_number(gain, p_text), float(gain)))
+    ours_db = dropped_term_levels({n: law for n, (law, _) in coefficients.items()})
+    paper_db = dropped_term_levels({n: printed_law(n, paper) for n in COEFFICIENTS})
+    claim_db = str(paper["small_terms_db"])
+    for name in DROPPED:
+        ref = ", ".join(DROPPED_REFERENCE[name])
+        rows.append(ReproductionRow(
+            f"dropped {name}: dB below {ref} at 1 kHz",
+            f"about {claim_db} dB (its coefficients: {paper_db[name]:.1f} dB)",
+            f"{ours_db[name]:.1f} dB", "—", "—", verdict_for_number(ours_db[name], claim_db),
+            ours_db[name]))
+    n_text = str(paper["modes_below_1khz"])
+    rows.append(ReproductionRow(
+        "natural frequencies below 1 kHz", n_text, f"{claims.below_1khz}", "—", "—",
+        verdict_for_number(claims.below_1khz, n_text), float(claims.below_1khz)))
+    dev_text = str(paper["first_frequency_deviation_percent"])
+    any_agrees = any(verdict_for_number(abs(d), dev_text) == "agrees"
+                     for d in claims.deviations_percent.values())
+    for name, dev in claims.deviations_percent.items():
+        verdict = verdict_for_number(abs(dev), dev_text) if any_agrees else "not reproduced"
+        rows.append(ReproductionRow(f"1st natural frequency vs {name}", f"{dev_text} %",
+                                    f"{dev:+.3g} %", "—", "—", verdict, dev))
+    red = np.asarray(reductions_db, dtype=float)
+    z = np.asarray(zetas_closed, dtype=float)
+    text = str(paper["damping"])
+    rows.append(ReproductionRow(
+        "peak reduction below 1 kHz (test: all > 20 dB)", text,
+        f"{red.min():.0f}–{red.max():.0f} dB", "—", "—",
+        "agrees" if red.min() > 20 else "differs", float(red.min())))
+    rows.append(ReproductionRow(
+        "closed-loop ζ below 1 kHz (test: all > 100 × open-loop ζ)", text,
+        f"{z.min():.3g}–{z.max():.3g} (open loop ≤ {zeta_open:.2g})", "—", "—",
+        "agrees" if z.min() > 100 * zeta_open else "differs", float(z.min())))
     return rows
 
 
-def format_reproduction_table(rows: list[ReproductionRow]) -> str:
-    """Plain-text table of :func:`reproduction_table` rows (4 significant digits)."""
-    lines = [f"{'entry':<6}{'paper':>18}{'ours':>24}{'ours/paper':>12}  verdict"]
-    for r in rows:
-        paper = f"{r.paper_text} s^{r.paper.exponent:g}"
-        mine = f"{r.ours.coefficient:.4g} s^{r.ours.exponent:.4f}"
-        lines.append(f"{r.name:<6}{paper:>18}{mine:>24}{r.ratio:>12.4f}  {r.verdict}")
-    return "\n".join(lines)
+_FIELDS = ("item", "paper", "ours", "free", "ratio", "verdict")
+_HEAD = ("item", "paper", "ours (exponent as printed)", "our free exponent", "ours/paper",
+         "verdict")
+
+
+def format_report(rows: Sequence[ReproductionRow]) -> str:
+    """The report as a fixed-width text table.
+
+    Parameters
+    ----------
+    rows : sequence of ReproductionRow
+        The rows of :func:`reproduction_report`.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> print(format_report([ReproductionRow("x", "1.0", "1", "—", "1", "agrees", 1.0)]))
+    item  paper  ours (exponent as printed)  our free exponent  ours/paper  verdict
+    ----  -----  --------------------------  -----------------  ----------  -------
+    x     1.0    1                           —                  1           agrees
+    """
+    table = [_HEAD, *([getattr(r, k) for k in _FIELDS] for r in rows)]
+    widths = [max(len(line[i]) for line in table) for i in range(len(_FIELDS))]
+
+    def line(cells: Sequence[str]) -> str:
+        return "  ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)).rstrip()
+
+    return "\n".join([line(_HEAD), "  ".join("-" * w for w in widths),
+                      *(line(cells) for cells in table[1:])])
+
+
+def markdown_report(rows: Sequence[ReproductionRow]) -> str:
+    """The report as a Markdown table (``data/reproduction_report.md``, quoted by the README).
+
+    Parameters
+    ----------
+    rows : sequence of ReproductionRow
+        The rows of :func:`reproduction_report`.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> print(markdown_report([ReproductionRow("x", "1.0", "1", "—", "1", "agrees", 1.0)]))
+    | item | paper | ours (exponent as printed) | our free exponent | ours/paper | verdict |
+    |---|---|---|---|---|---|
+    | x | 1.0 | 1 | — | 1 | agrees |
+    """
+    out = ["| " + " | ".join(_HEAD) + " |", "|" + "---|" * len(_HEAD)]
+    out += ["| " + " | ".join(getattr(r, k) for k in _FIELDS) + " |" for r in rows]
+    return "\n".join(out)
