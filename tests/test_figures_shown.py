@@ -1,0 +1,82 @@
+"""Every saved figure is displayed once, as the stored PNG itself, with alt text.
+
+Read statically from the stored notebooks (nothing is executed): nbval cannot catch a figure
+that is saved but not shown, because images are not compared and the ``<Figure size …>``
+text is sanitised.  For each ``figures/*.png``:
+
+- exactly one ``image/png`` output in all of ``notebooks/NN_*.ipynb`` has exactly its bytes
+  (``plotting.show_figure`` displays the saved file, so a re-rendered or stale image fails);
+- that output carries a non-empty ``alt`` in ``output.metadata["image/png"]``.
+
+For each notebook: no output is a bare ``<Figure size …>`` text (a figure left undisplayed),
+and every ``image/png`` output has alt text.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+from pathlib import Path
+
+import pytest
+
+from wavenb.paper import repo_root
+
+ROOT = repo_root()
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
+FIGURES = sorted((ROOT / "figures").glob("*.png"))
+
+
+def _outputs(path: Path):
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    for k, cell in enumerate(nb["cells"]):
+        for out in cell.get("outputs", []):
+            yield k, out
+
+
+def _text(value) -> str:
+    return "".join(value) if isinstance(value, list) else str(value)
+
+
+def _png_outputs() -> list[tuple[str, int, bytes, dict]]:
+    found = []
+    for path in NOTEBOOKS:
+        for k, out in _outputs(path):
+            data = out.get("data", {})
+            if "image/png" in data:
+                png = base64.b64decode(_text(data["image/png"]))
+                meta = out.get("metadata", {}).get("image/png", {})
+                found.append((path.name, k, png, meta))
+    return found
+
+
+PNGS = _png_outputs()
+
+
+def test_there_are_notebooks_and_figures() -> None:
+    assert len(NOTEBOOKS) >= 8, f"notebooks missing: {[p.name for p in NOTEBOOKS]}"
+    assert len(FIGURES) >= 3, f"figures missing: {[p.name for p in FIGURES]}"
+
+
+@pytest.mark.parametrize("figure", FIGURES, ids=[p.stem for p in FIGURES])
+def test_each_saved_figure_is_shown_once_with_alt_text(figure: Path) -> None:
+    stored = figure.read_bytes()
+    shown = [(nb, k, meta) for nb, k, png, meta in PNGS if png == stored]
+    assert len(shown) == 1, (
+        f"{figure.name} is displayed {len(shown)} times as its stored bytes "
+        f"({[(nb, k) for nb, k, _ in shown]}); use plotting.show_figure(fig, stem, alt=...)")
+    nb, k, meta = shown[0]
+    alt = meta.get("alt", "")
+    assert isinstance(alt, str) and alt.strip(), f"{figure.name} ({nb}, cell {k}) has no alt text"
+
+
+@pytest.mark.parametrize("notebook", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_no_figure_is_left_undisplayed_or_without_alt(notebook: Path) -> None:
+    for k, out in _outputs(notebook):
+        data = out.get("data", {})
+        plain = _text(data.get("text/plain", ""))
+        assert not ("image/png" not in data and plain.startswith("<Figure size")), (
+            f"{notebook.name}, cell {k}: a figure is printed as text, not displayed")
+        if "image/png" in data:
+            alt = out.get("metadata", {}).get("image/png", {}).get("alt", "")
+            assert str(alt).strip(), f"{notebook.name}, cell {k}: image/png without alt text"
