@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import base64
 import json
+import sys
 from pathlib import Path
 
 import pytest
@@ -80,3 +81,29 @@ def test_no_figure_is_left_undisplayed_or_without_alt(notebook: Path) -> None:
         if "image/png" in data:
             alt = out.get("metadata", {}).get("image/png", {}).get("alt", "")
             assert str(alt).strip(), f"{notebook.name}, cell {k}: image/png without alt text"
+
+
+def test_site_template_writes_the_alt_text() -> None:
+    """tools/build_site.py's page template turns the image/png metadata's alt into <img alt>."""
+    import importlib.util
+
+    import nbformat
+
+    spec = importlib.util.spec_from_file_location("build_site", ROOT / "tools" / "build_site.py")
+    build_site = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault("build_site", build_site)  # dataclasses look their module up
+    spec.loader.exec_module(build_site)
+    png = base64.b64encode(FIGURES[0].read_bytes()).decode()
+    cell = nbformat.v4.new_code_cell("show()")
+    cell.outputs = [nbformat.v4.new_output("display_data", data={"image/png": png},
+                                           metadata={"image/png": {"alt": "a <test> figure"}}),
+                    nbformat.v4.new_output("display_data", data={"image/png": png})]
+    nb = nbformat.v4.new_notebook(cells=[cell])
+    exporter = build_site.HTMLExporter(template_name="lab",
+                                       extra_template_paths=[str(build_site.TEMPLATES)])
+    exporter.template_file = "notebook.html.j2"
+    resources = {"wavenb_nav": {"index": "index.html", "prev": None, "next": None},
+                 "wavenb_mathjax_src": "mathjax/x.js"}
+    page, _ = exporter.from_notebook_node(nb, resources=resources)
+    assert 'alt="a &lt;test&gt; figure"' in page
+    assert build_site.missing_alt_text(page) == 1

@@ -6,7 +6,10 @@ Nothing is executed: each ``notebooks/NN_*.ipynb`` is converted as stored, with 
 outputs embedded as data URIs, into ``<out>/<stem>.html``. ``<out>/index.html`` is the landing
 page: what the paper claims (``tools/site_template/claims.md``), the generated reproduction
 report ``data/reproduction_report.md``, and the reading order, whose one-line descriptions are
-taken from each notebook's first markdown cell. MathJax 3 is copied into ``<out>/mathjax/``, and
+taken from each notebook's first markdown cell. A figure's alt text, which
+``wavenb.plotting.show_figure`` stores in the output's ``image/png`` metadata, becomes the
+``alt`` attribute of its ``<img>`` (``tools/site_template/notebook.html.j2``; the stock template
+drops it); images without one are listed on standard error. MathJax 3 is copied into ``<out>/mathjax/``, and
 the build fails if any page would still load a script, style sheet, font or image from the
 network.
 """
@@ -147,6 +150,17 @@ def strip_css_comments(page_html: str) -> str:
                       page_html)
 
 
+# nbconvert writes this placeholder into every <img> that has no alt attribute of its own.
+_NO_ALT = "No description has been provided for this image"
+
+
+def missing_alt_text(page_html: str) -> int:
+    """How many images of a page lack a real text alternative (alt empty or nbconvert's stub)."""
+    alts = re.findall(r"<img\b[^>]*?\balt\s*=\s*\"([^\"]*)\"", page_html, flags=re.I | re.S)
+    images = len(re.findall(r"<img\b", page_html, flags=re.I))
+    return images - sum(1 for a in alts if a.strip() and a != _NO_ALT)
+
+
 def discover(notebook_dir: Path) -> list[Path]:
     return sorted(notebook_dir.glob(NOTEBOOK_GLOB))
 
@@ -223,6 +237,10 @@ def build(notebook_dir: Path, report: Path, mathjax_pkg: Path, out: Path) -> lis
     written.append(out / "index.html")
     written[-1].write_text(index, encoding="utf-8")
 
+    no_alt = {p.name: n for p in written if (n := missing_alt_text(p.read_text("utf-8")))}
+    if no_alt:
+        print("build_site: images without alt text (show them with plotting.show_figure): "
+              + ", ".join(f"{name} {n}" for name, n in no_alt.items()), file=sys.stderr)
     bad = {p.name: urls for p in written if (urls := external_loads(p.read_text("utf-8")))}
     if bad:
         sys.exit("build_site: pages would load from the network:\n" + "\n".join(
