@@ -1,4 +1,4 @@
-"""The one reproduction report: like-for-like coefficients, one dB metric, one verdict vocabulary."""
+"""The one reproduction report: like-for-like coefficients, one dB metric, four verdicts."""
 
 from __future__ import annotations
 

@@ -9,9 +9,9 @@ report ``data/reproduction_report.md``, and the reading order, whose one-line de
 taken from each notebook's first markdown cell. A figure's alt text, which
 ``wavenb.plotting.show_figure`` stores in the output's ``image/png`` metadata, becomes the
 ``alt`` attribute of its ``<img>`` (``tools/site_template/notebook.html.j2``; the stock template
-drops it); images without one are listed on standard error. MathJax 3 is copied into ``<out>/mathjax/``, and
-the build fails if any page would still load a script, style sheet, font or image from the
-network.
+drops it); images without one are listed on standard error. MathJax 3 is copied into
+``<out>/mathjax/``, and the build fails if any page would still load a script, style sheet,
+font or image from the network.
 """
 
 from __future__ import annotations

@@ -17,7 +17,9 @@ _WHERE = {
                                    "ReproductionRow", "FirstFrequencyClaims", "half_unit",
                                    "verdict_for_number", "fixed_exponent_fit",
                                    "dropped_term_levels", "first_frequency_claims",
-                                   "reproduction_report", "format_report", "markdown_report")},
+                                   "reproduction_report", "format_report", "markdown_report",
+                                   "README_BLOCKS", "readme_blocks", "readme_with_blocks",
+                                   "update_readme")},
 }
 _SUBMODULES = {"example", "paths", "printed", "report", "figures"}
 

@@ -31,7 +31,8 @@ from .printed import PAPER_VALUES, printed_law
 __all__ = ["VERDICTS", "COEFFICIENTS", "DROPPED", "DROPPED_REFERENCE", "ReproductionRow",
            "FirstFrequencyClaims", "half_unit", "verdict_for_number", "fixed_exponent_fit",
            "dropped_term_levels", "first_frequency_claims", "reproduction_report",
-           "format_report", "markdown_report"]
+           "format_report", "markdown_report", "README_BLOCKS", "readme_blocks",
+           "readme_with_blocks", "update_readme"]
 
 #: The verdict words of the reproduction report and the rule that assigns each one.
 #: "Rounds to the printed value" means: within half a unit of the last significant digit the
@@ -194,8 +195,8 @@ def verdict_for_number(ours: float, printed: str) -> str:
 
 
 def fixed_exponent_fit(freq_hz: npt.ArrayLike, entries: Mapping[str, npt.ArrayLike],
-                       band_hz: tuple[float, float],
-                       paper: Mapping[str, Any] = PAPER_VALUES) -> dict[str, tuple[PowerLaw, float]]:
+                       band_hz: tuple[float, float], paper: Mapping[str, Any] = PAPER_VALUES
+                       ) -> dict[str, tuple[PowerLaw, float]]:
     """Our coefficients refitted with the exponents fixed at the printed ones (like for like).
 
     For each entry of :data:`COEFFICIENTS` the least-squares coefficient of
@@ -479,3 +480,227 @@ def markdown_report(rows: Sequence[ReproductionRow]) -> str:
     out = ["| " + " | ".join(_HEAD) + " |", "|" + "---|" * len(_HEAD)]
     out += ["| " + " | ".join(getattr(r, k) for k in _FIELDS) + " |" for r in rows]
     return "\n".join(out)
+
+
+# ----------------------------------------------------------------------------------------------
+# The README's generated text
+# ----------------------------------------------------------------------------------------------
+
+#: Marked blocks of README.md that :func:`readme_blocks` generates from the data files.
+README_BLOCKS: tuple[str, ...] = ("reproduction-report", "reproduction-summary",
+                                  "beyond-the-paper")
+
+
+def _rows_by_item(report: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+    return {r["item"]: r for r in report["rows"]}
+
+
+def _row(rows: Mapping[str, Mapping[str, Any]], prefix: str) -> Mapping[str, Any]:
+    found = [r for item, r in rows.items() if item.startswith(prefix)]
+    if len(found) != 1:
+        raise ValueError(f"data/reproduction_report.json: no single row starts with {prefix!r}")
+    return found[0]
+
+
+def readme_blocks(data_dir: Any = None) -> dict[str, str]:
+    """The README's generated blocks, each computed from the committed data files.
+
+    ``reproduction-report`` is ``data/reproduction_report.md`` verbatim;
+    ``reproduction-summary`` reads ``data/reproduction_report.json``, ``data/model.json`` and
+    ``data/fig5_scattering.csv``; ``beyond-the-paper`` reads ``data/stability_summary.json``
+    and ``data/model.json``. A changed data value changes the text, so ``tests/test_readme.py``
+    fails until the README is regenerated (:func:`update_readme`).
+
+    Parameters
+    ----------
+    data_dir : path-like, optional
+        Folder of the data files; defaults to the repository's ``data/``.
+
+    Returns
+    -------
+    dict of str to str
+        Block text by name (:data:`README_BLOCKS`), each ending with a newline.
+
+    Examples
+    --------
+    >>> sorted(readme_blocks())
+    ['beyond-the-paper', 'reproduction-report', 'reproduction-summary']
+    """
+    from pathlib import Path
+
+    from .. import io as wio
+    from .. import reference as cont
+    from .example import BEAM
+    from .paths import data_path
+
+    def path(name: str) -> Path:
+        return Path(data_dir) / name if data_dir is not None else data_path(name)
+
+    table = path("reproduction_report.md").read_text(encoding="utf-8")
+    rows = _rows_by_item(wio.read_json(path("reproduction_report.json")))
+    model = wio.read_json(path("model.json"))
+    stab = wio.read_json(path("stability_summary.json"))
+    data5 = wio.read_csv(path("fig5_scattering.csv"))
+    ctl = model["controller"]
+
+    s_agree = [n for n in ("S11", "S12", "S22") if rows[f"eq. (37) {n}"]["verdict"] == "agrees"]
+    s21, v1, g_row = rows["eq. (37) S21"], rows["eq. (37) V1"], rows["eq. (38) G"]
+    j1, p_row = rows["eq. (38) J1"], rows["eq. (39) P"]
+    printed_ratio = (printed_law("J1").coefficient * printed_law("V1").coefficient
+                     / printed_law("G").coefficient)
+    ours_ratio = j1["value"] * v1["value"] / g_row["value"]
+    laws = cont.free_end_power_laws(BEAM.EI, BEAM.rhoA)
+    s1 = 2j * np.pi * data5["freq_hz"][0]
+    g_cont = laws["G"]["coefficient"] * s1 ** laws["G"]["exponent"]
+    g_data = data5["G_re"][0] + 1j * data5["G_im"][0]
+    printed_gains = ctl["gain_with_printed_coefficients"]
+    dropped = [_row(rows, f"dropped {n}") for n in DROPPED]
+    n_row = rows["natural frequencies below 1 kHz"]
+    firsts = [r for item, r in rows.items() if item.startswith("1st natural frequency vs ")]
+    red = _row(rows, "peak reduction below 1 kHz")
+    zeta = _row(rows, "closed-loop ζ below 1 kHz")
+    summary = "\n".join([
+        f"- `S0`: {', '.join(s_agree)} agree. The small `S21` term is {s21['ours']} against the "
+        f"printed {s21['paper']} ({s21['verdict']}); no change of convention we tried flips "
+        f"it alone.",
+        f"- `J`: ours {j1['ours']} against the printed {j1['paper']} ({j1['verdict']}). For "
+        f"displacement-scaled waves `J = 2·S0[0,:] + [2, 0]` exactly, and `J1·V1/G` is "
+        f"{printed_ratio:.2g} with the printed coefficients but {ours_ratio:.4g} with ours, as "
+        f"any scaling gives: we read a misprint.",
+        f"- `V1` and `G` are {v1['ratio']} and {g_row['ratio']} times the printed values "
+        f"({v1['verdict']}), and our `G` agrees with the continuous Euler–Bernoulli beam "
+        f"(`G = 2/(EI k³ (−1 + j))`) to {abs(g_data / g_cont - 1):.1g} at "
+        f"{data5['freq_hz'][0]:g} Hz. We found no normalisation, rounding or parameter "
+        f"misreading that explains the printed ones.",
+        f"- The compensator `g = {ctl['gain']:.6g}` against eq. (39)'s {p_row['paper']} "
+        f"({p_row['verdict']}). It minimises the H∞ norm of `W1 b̃0` with `W1 = diag(1, 0)`, "
+        f"`W2 = 0`: it weights `b̃1 = (b1 + b2)/2`, the mean of the reflected propagating and "
+        f"evanescent amplitudes (real-Jordan basis), not the propagating wave alone. With the "
+        f"paper's printed coefficients the same criterion gives "
+        f"{printed_gains['paper, J=4']:.4g} (with `J` = 4) or {printed_gains['paper, J=0.4']:.4g} "
+        f"(`J` as printed), so the paper's gain seems computed from accurate coefficients. The "
+        f"unweighted problem (`W1 = I`) has "
+        f"{'a' if ctl['unweighted_attained'] else 'no'} finite minimiser. Eq. (26) as printed "
+        f"lacks the factor `P` before `(I − GP)⁻¹`.",
+        "- Dropped terms, one metric (at 1 kHz, largest kept entry of the row over the dropped "
+        "entry): " + "; ".join(
+            f"{r['item'].split(':')[0].removeprefix('dropped ')} {r['ours']} ({r['verdict']})"
+            for r in dropped) + f", against the paper's \"{dropped[0]['paper']}\".",
+        f"- {n_row['ours']} natural frequencies lie below 1 kHz ({n_row['verdict']}). The "
+        f"\"{firsts[0]['paper']}\" deviation of the first one from a uniform beam is "
+        f"{firsts[0]['verdict']}: " + ", ".join(
+            f"{r['item'].removeprefix('1st natural frequency vs ')} {r['ours']}" for r in firsts)
+        + ".",
+        f"- \"Good damping improvement\" ({red['verdict']}, {zeta['verdict']}): the open-loop "
+        f"peaks below 1 kHz fall "
+        f"by {red['ours']}, and the closed-loop damping ratios are {zeta['ours']}.",
+    ]) + "\n"
+    band = model["fit"]["band_hz"]
+    beyond = "\n".join([
+        "- **Stable forced responses.** The free-end receptance of an N-span chain is computed "
+        "from the wave relations alone: a span's scattering matrix is squared repeatedly with "
+        "the Redheffer star product (bounded reflections and transmissions only), so the cost "
+        "grows like log N and nothing overflows, where the plain transfer-matrix product does "
+        "(notebook 04 measures where `Tⁿ` fails; the errors against the global FE are printed "
+        "in notebooks 04, 05 and 07).",
+        f"- **Closed-loop stability** (notebook 08), which the paper leaves open, shown with a "
+        f"causal damping model (stiffness-proportional viscous damping on the elements, matched "
+        f"to `ε` at {stab['f_ref_hz']:g} Hz; it changes the closed-loop FRF by a median "
+        f"{stab['closed_loop_frf_median_difference']:.0e}): a Nyquist count on the fractional "
+        f"loop gain with the principal branch ({stab['nyquist_count']} encirclements, closest "
+        f"approach {stab['nyquist_min_distance']:.3f}); the exact fractional closed-loop roots "
+        f"through `w = s^{{1/2}}` ({stab['exact_unstable']} of {stab['exact_roots']} unstable); "
+        f"the eigenvalues of a {stab['statespace_states']}-state model with an Oustaloup "
+        f"approximation of `s^{{1/2}}` (all in the open left half plane: "
+        f"{'yes' if stab['statespace_stable'] else 'no'}); and a passivity argument: for every "
+        f"`g < 0` the compensator is a fractional damper `−u = |g| s^{{1/2}} v_0`, positive real, "
+        f"so the loop keeps a {stab['phase_margin_deg']:.0f}° phase margin. With `g > 0` the "
+        f"exact roots include {stab['positive_gain_unstable_roots']} unstable ones.",
+        f"- **Why the open loop has less than `ε/2` of damping.** The support springs are "
+        f"undamped, so a mode's damping ratio is `η ε/2`, `η` the share of its strain energy in "
+        f"the beam: {stab['eta_below_1khz'][0]:.3f}–{stab['eta_below_1khz'][1]:.3f} below "
+        f"1 kHz (notebooks 07 and 08).",
+        "- **Time domain** (notebook 09). A force pulse at the free end: in open loop the energy "
+        "stays in the beam; with the compensator most of the pulse's work is absorbed at the "
+        "actuator (the notebook prints how much, and how fast), and the space–time plot shows "
+        "the reflections from the supports dying out.",
+        "- **State-space H∞ synthesis** (notebook 10). On a rational approximation of the "
+        "fitted plant, a γ-bisection around SLICOT's `sb10ad` reaches the analytic optimum, and "
+        "the synthesized controller is compared with `g s^{3/2}` over the model band.",
+        f"- **Generality** (notebook 11). A non-collocated sensor, general cells, convergence "
+        f"of spans built of several condensed elements to the continuous beam, and a parameter "
+        f"study. With one element per span the element's propagation phase departs from the "
+        f"continuous beam's by {100 * model['fit']['phase_error_tolerance']:g} % at "
+        f"{band[1]:.4g} Hz, the upper edge of the fit band (`data/model.json`).",
+    ]) + "\n"
+    return {"reproduction-report": table, "reproduction-summary": summary,
+            "beyond-the-paper": beyond}
+
+
+def _block_pattern(name: str) -> Any:
+    import re
+
+    return re.compile(rf"(<!-- {re.escape(name)}:start -->\n)(.*?)(<!-- {re.escape(name)}:end -->)",
+                      flags=re.S)
+
+
+def readme_with_blocks(text: str, blocks: Mapping[str, str]) -> str:
+    """``text`` with each marked block replaced by its generated content.
+
+    Parameters
+    ----------
+    text : str
+        README text with ``<!-- name:start -->`` / ``<!-- name:end -->`` markers.
+    blocks : mapping of str to str
+        Generated content by block name (:func:`readme_blocks`).
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> readme_with_blocks("a\\n<!-- x:start -->\\nold\\n<!-- x:end -->\\n", {"x": "new\\n"})
+    'a\\n<!-- x:start -->\\nnew\\n<!-- x:end -->\\n'
+    """
+    for name, content in blocks.items():
+        pattern = _block_pattern(name)
+        if len(pattern.findall(text)) != 1:
+            raise ValueError(f"text must contain exactly one block {name!r}")
+        text = pattern.sub(lambda m, c=content: m.group(1) + c + m.group(3), text)
+    return text
+
+
+def update_readme(path: Any = None) -> bool:
+    """Regenerate the README's marked blocks from the data files (:func:`readme_blocks`).
+
+    Parameters
+    ----------
+    path : path-like, optional
+        The README; defaults to the repository's ``README.md``.
+
+    Returns
+    -------
+    bool
+        Whether the file changed.
+
+    Examples
+    --------
+    >>> import shutil, tempfile, pathlib
+    >>> from wavenb.paper import repo_root
+    >>> tmp = pathlib.Path(tempfile.mkdtemp()) / "README.md"
+    >>> _ = shutil.copy(repo_root() / "README.md", tmp)
+    >>> update_readme(tmp)
+    False
+    """
+    from pathlib import Path
+
+    from .. import io as wio
+    from .paths import repo_root
+
+    target = Path(path) if path is not None else repo_root() / "README.md"
+    old = target.read_text(encoding="utf-8")
+    new = readme_with_blocks(old, readme_blocks())
+    if new != old:
+        wio.atomic_write_text(target, new)
+    return new != old
