@@ -33,7 +33,7 @@ from nbconvert.filters.markdown_mistune import markdown2html_mistune
 
 ROOT = Path(__file__).resolve().parents[1]
 TEMPLATES = Path(__file__).resolve().parent / "site_template"
-NOTEBOOK_GLOB = "[0-9][0-9]_*.ipynb"
+NOTEBOOK_GLOB = "[0-9][0-9]*_*.ipynb"  # also 05a_…, 05b_…
 MATHJAX_ENTRY = "tex-svg-full.js"  # every TeX extension built in: no on-demand loading
 FALLBACK_TITLE = "A wave-based controller design for general flexible structures"
 
@@ -94,8 +94,8 @@ def first_sentence(paragraph: str) -> str:
 
 def short_title(stem: str, heading: str) -> str:
     """The heading without a leading 'NN —' that repeats the notebook's number."""
-    number = stem[:2]
-    title = re.sub(rf"^{number}\s*[—–:-]\s*", "", heading).strip()
+    number = stem.split("_", 1)[0]
+    title = re.sub(rf"^{re.escape(number)}\s*[—–:-]\s*", "", heading).strip()
     return title or stem
 
 
