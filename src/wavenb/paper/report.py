@@ -488,7 +488,7 @@ def markdown_report(rows: Sequence[ReproductionRow]) -> str:
 
 #: Marked blocks of README.md that :func:`readme_blocks` generates from the data files.
 README_BLOCKS: tuple[str, ...] = ("reproduction-report", "reproduction-summary",
-                                  "beyond-the-paper")
+                                  "beyond-the-paper", "data-files", "benchmarks")
 
 
 def _rows_by_item(report: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
@@ -508,7 +508,9 @@ def readme_blocks(data_dir: Any = None) -> dict[str, str]:
     ``reproduction-report`` is ``data/reproduction_report.md`` verbatim;
     ``reproduction-summary`` reads ``data/reproduction_report.json``, ``data/model.json`` and
     ``data/fig5_scattering.csv``; ``beyond-the-paper`` reads ``data/stability_summary.json``
-    and ``data/model.json``. A changed data value changes the text, so ``tests/test_readme.py``
+    and ``data/model.json``; ``data-files`` is the table of
+    :func:`wavenb.paper.datafiles.readme_map`; ``benchmarks`` is ``benchmarks/RESULTS.md``
+    verbatim, as ``make bench`` last wrote it. A changed data value changes the text, so ``tests/test_readme.py``
     fails until the README is regenerated (:func:`update_readme`).
 
     Parameters
@@ -524,7 +526,7 @@ def readme_blocks(data_dir: Any = None) -> dict[str, str]:
     Examples
     --------
     >>> sorted(readme_blocks())
-    ['beyond-the-paper', 'reproduction-report', 'reproduction-summary']
+    ['benchmarks', 'beyond-the-paper', 'data-files', 'reproduction-report', 'reproduction-summary']
     """
     from pathlib import Path
 
@@ -633,8 +635,13 @@ def readme_blocks(data_dir: Any = None) -> dict[str, str]:
         f"continuous beam's by {100 * model['fit']['phase_error_tolerance']:g} % at "
         f"{band[1]:.4g} Hz, the upper edge of the fit band (`data/model.json`).",
     ]) + "\n"
+    from .datafiles import readme_map
+    from .paths import repo_root
+
+    results = repo_root() / "benchmarks" / "RESULTS.md"
     return {"reproduction-report": table, "reproduction-summary": summary,
-            "beyond-the-paper": beyond}
+            "beyond-the-paper": beyond, "data-files": readme_map(),
+            "benchmarks": results.read_text(encoding="utf-8")}
 
 
 def _block_pattern(name: str) -> Any:
