@@ -7,7 +7,7 @@
 #   make test        unit tests, doctests and nbval on the notebooks (stored outputs compared),
 #                    in parallel over JOBS processes
 #   make generate    print the closed-form element from the sympy derivation (src/wavenb/model/_generated.py)
-#   make bench       run benchmarks/bench_frf.py
+#   make bench       run every benchmark (benchmarks/run_all.py) into benchmarks/RESULTS.md
 #   make lint        ruff on src, tests, benchmarks
 #   make site        offline HTML site in site/ from the notebooks' stored outputs (no execution)
 #   make browser-test  open every page of site/ in headless Chromium (tests_browser/)
@@ -28,7 +28,13 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
 NOTEBOOKS = $(sort $(wildcard notebooks/[0-9][0-9]*_*.ipynb))
 
-# Deterministic, headless, and the venv's own Jupyter kernel for every recipe.
+# Deterministic, headless, and the venv's own Jupyter kernel for every recipe.  BLAS runs on
+# one thread: a threaded BLAS may sum in a different order, which changes the last bits of a
+# result and so the bytes of data files and figures (the stored outputs are reproduced byte
+# for byte only with a fixed thread count), and the numerics are batches of small matrices,
+# for which threads cost far more than they give (a batched 120x120 solve took 0.5 s with two
+# competing OpenBLAS threads against 0.6 ms with one).  Parallelism comes from running
+# notebooks and test workers side by side (JOBS) instead.
 export PYTHONHASHSEED := 0
 export SOURCE_DATE_EPOCH := 0
 export OMP_NUM_THREADS := 1
@@ -97,8 +103,7 @@ generate: $(STAMP)
 	$(PY) -m wavenb.symbolic.codegen
 
 bench: $(STAMP)
-	$(PY) benchmarks/bench_startup.py
-	$(PY) benchmarks/bench_frf.py
+	$(PY) benchmarks/run_all.py
 
 lint: $(STAMP)
 	$(PY) -m ruff check $(wildcard src tests benchmarks tools tests_browser)

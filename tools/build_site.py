@@ -6,9 +6,12 @@ Nothing is executed: each ``notebooks/NN_*.ipynb`` is converted as stored, with 
 outputs embedded as data URIs, into ``<out>/<stem>.html``. ``<out>/index.html`` is the landing
 page: what the paper claims (``tools/site_template/claims.md``), the generated reproduction
 report ``data/reproduction_report.md``, and the reading order, whose one-line descriptions are
-taken from each notebook's first markdown cell. MathJax 3 is copied into ``<out>/mathjax/``, and
-the build fails if any page would still load a script, style sheet, font or image from the
-network.
+taken from each notebook's first markdown cell. A figure's alt text, which
+``wavenb.plotting.show_figure`` stores in the output's ``image/png`` metadata, becomes the
+``alt`` attribute of its ``<img>`` (``tools/site_template/notebook.html.j2``; the stock template
+drops it); images without one are listed on standard error. MathJax 3 is copied into
+``<out>/mathjax/``, and the build fails if any page would still load a script, style sheet,
+font or image from the network.
 """
 
 from __future__ import annotations
@@ -30,7 +33,7 @@ from nbconvert.filters.markdown_mistune import markdown2html_mistune
 
 ROOT = Path(__file__).resolve().parents[1]
 TEMPLATES = Path(__file__).resolve().parent / "site_template"
-NOTEBOOK_GLOB = "[0-9][0-9]_*.ipynb"
+NOTEBOOK_GLOB = "[0-9][0-9]*_*.ipynb"  # also 05a_…, 05b_…
 MATHJAX_ENTRY = "tex-svg-full.js"  # every TeX extension built in: no on-demand loading
 FALLBACK_TITLE = "A wave-based controller design for general flexible structures"
 
@@ -91,8 +94,8 @@ def first_sentence(paragraph: str) -> str:
 
 def short_title(stem: str, heading: str) -> str:
     """The heading without a leading 'NN —' that repeats the notebook's number."""
-    number = stem[:2]
-    title = re.sub(rf"^{number}\s*[—–:-]\s*", "", heading).strip()
+    number = stem.split("_", 1)[0]
+    title = re.sub(rf"^{re.escape(number)}\s*[—–:-]\s*", "", heading).strip()
     return title or stem
 
 
@@ -145,6 +148,17 @@ def strip_css_comments(page_html: str) -> str:
     """Drop comments from inline style sheets (JupyterLab's cite design sources by URL there)."""
     return _STYLE.sub(lambda m: m.group(1) + _CSS_COMMENT.sub("", m.group(2)) + m.group(3),
                       page_html)
+
+
+# nbconvert writes this placeholder into every <img> that has no alt attribute of its own.
+_NO_ALT = "No description has been provided for this image"
+
+
+def missing_alt_text(page_html: str) -> int:
+    """How many images of a page lack a real text alternative (alt empty or nbconvert's stub)."""
+    alts = re.findall(r"<img\b[^>]*?\balt\s*=\s*\"([^\"]*)\"", page_html, flags=re.I | re.S)
+    images = len(re.findall(r"<img\b", page_html, flags=re.I))
+    return images - sum(1 for a in alts if a.strip() and a != _NO_ALT)
 
 
 def discover(notebook_dir: Path) -> list[Path]:
@@ -223,6 +237,10 @@ def build(notebook_dir: Path, report: Path, mathjax_pkg: Path, out: Path) -> lis
     written.append(out / "index.html")
     written[-1].write_text(index, encoding="utf-8")
 
+    no_alt = {p.name: n for p in written if (n := missing_alt_text(p.read_text("utf-8")))}
+    if no_alt:
+        print("build_site: images without alt text (show them with plotting.show_figure): "
+              + ", ".join(f"{name} {n}" for name, n in no_alt.items()), file=sys.stderr)
     bad = {p.name: urls for p in written if (urls := external_loads(p.read_text("utf-8")))}
     if bad:
         sys.exit("build_site: pages would load from the network:\n" + "\n".join(
