@@ -35,8 +35,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import baselines  # noqa: E402
 
-from wavenb import MultiSpanBeam
-from wavenb.structures import fractional_compensator  # noqa: E402
+from wavenb import fractional_compensator, paper  # noqa: E402
 
 
 def _cpu_model() -> str:
@@ -90,7 +89,7 @@ def main(argv: list[str] | None = None) -> int:
           f"{args.repeats} runs ({args.fe_repeats} for the FE loops)")
     print(f"errors: max relative error, open loop / closed loop (g = {args.gain:g}), against "
           "the banded FE solve (FE) and the extended-precision condensation (xp)")
-    MultiSpanBeam(2).receptance(omega[:4])  # warm-up: sympy lambdify of the element matrices
+    paper.beam(2).receptance(omega[:4])  # warm-up
 
     header = (f"{'N':>5}  {'method':<13} {'time [s]':>10} {'vs wave':>8}  "
               f"{'FE open':>9} {'FE closed':>9}  {'xp open':>9} {'xp closed':>9}")
@@ -99,7 +98,7 @@ def main(argv: list[str] | None = None) -> int:
     print(header)
     print("-" * len(header))
     for n in args.spans:
-        s = MultiSpanBeam(n)
+        s = paper.beam(n)
         ref_open = baselines.fe_banded(s, omega)
         ref_closed = baselines.fe_banded(s, omega, comp)
         xp_open = baselines.condensation(s, omega, dtype=np.clongdouble)
