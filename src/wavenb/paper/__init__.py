@@ -12,6 +12,7 @@ _WHERE = {
     **{name: "example" for name in ("BEAM", "SUPPORT", "N_SPANS", "COMPENSATOR_EXPONENT",
                                     "FIT_BAND_HZ", "beam", "structural_zeros")},
     **{name: "paths" for name in ("data_path", "figure_path", "repo_root")},
+    **{name: "datafiles" for name in ("DATA_FILES", "save_data")},
     **{name: "printed" for name in ("PAPER_VALUES", "paper_model", "printed_law")},
     **{name: "report" for name in ("VERDICTS", "COEFFICIENTS", "DROPPED", "DROPPED_REFERENCE",
                                    "ReproductionRow", "FirstFrequencyClaims", "half_unit",

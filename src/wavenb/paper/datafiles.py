@@ -116,7 +116,7 @@ DATA_FILES: dict[str, DataFile] = {
         DataFile(
             "fig5_scattering.csv",
             writers=("05_scattering_figure5",),
-            readers=(),
+            readers=("06_hinf_compensator", "07_closed_loop_figure6"),
             units=_FIG5_UNITS,
             description="Free-end scattering S, actuation V, sensor J and G of eqs. (33)–(36) "
                         "in the real-Jordan basis, for a unit shear force at node 0 "
@@ -152,6 +152,29 @@ DATA_FILES: dict[str, DataFile] = {
             units={"table": "each row states its own unit"},
             description="The reproduction report: the paper's numbers against ours, with a "
                         "verdict each; the README carries it verbatim.",
+        ),
+        DataFile(
+            "reproduction_report.json",
+            writers=("07_closed_loop_figure6",),
+            readers=(),
+            units={"verdicts": "words, each with the rule that assigns it",
+                   "rows": "each row's paper and ours are in the unit of its item (the "
+                           "coefficients as in model.json, levels in dB, frequencies in Hz)"},
+            description="The rows of the reproduction report, from which the README's summary "
+                        "is generated.",
+        ),
+        DataFile(
+            "stability_summary.json",
+            writers=("08_closed_loop_stability",),
+            readers=(),
+            units={"f_ref_hz": "Hz", "phase_margin_deg": "degree",
+                   "closed_loop_frf_median_difference": "1 (relative)",
+                   "nyquist_min_distance": "1", "zeta_closed_below_1khz": "1",
+                   "eta_below_1khz": "1",
+                   "counts": "nyquist_count, exact_roots, exact_unstable, statespace_states and "
+                             "positive_gain_unstable_roots are counts"},
+            description="The closed-loop stability verdicts of notebook 08, from which the "
+                        "README's 'beyond the paper' block is generated.",
         ),
     )
 }
