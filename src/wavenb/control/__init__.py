@@ -6,6 +6,8 @@
 - :mod:`~wavenb.control.plant` — eq. (26), the generalized plant of eq. (27), ``σ̄``;
 - :mod:`~wavenb.control.analytic` — the analytic design of eq. (39);
 - :mod:`~wavenb.control.rational` — Oustaloup's rational approximation of ``s^α``;
+- :mod:`~wavenb.control.realisable` — ``g s^{3/2}`` with a rational ``s^{1/2}`` and an actuator
+  roll-off;
 - :mod:`~wavenb.control.statespace` and :mod:`~wavenb.control.synthesis` — python-control
   state-space models and H∞ synthesis (imported on first use: they need python-control).
 """
@@ -51,6 +53,7 @@ from .powerlaw import (
     round_exponent,
 )
 from .rational import RationalApproximation, cascade, oustaloup
+from .realisable import RealisableController, realisable_controller
 
 _LAZY = {"statespace", "synthesis"}
 
@@ -66,6 +69,7 @@ __all__ = [
     "fit_free_end_model", "fit_power_law", "fit_power_law_array", "model_relative_error",
     "round_exponent",
     "RationalApproximation", "cascade", "oustaloup",
+    "RealisableController", "realisable_controller",
 ]
 
 
