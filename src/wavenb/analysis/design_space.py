@@ -918,6 +918,11 @@ class PulseWaves:
         Displacement of the outgoing propagating and evanescent waves [m].
     incident : ndarray, shape (nt, 2)
         Displacement of the incident propagating and evanescent waves [m].
+    power_out : ndarray, shape (nt,)
+        Square of the power-normalised outgoing propagating wave [W]: its time integral is the
+        energy that wave carries away (Parseval); a local, not an instantaneous, power.
+    power_in : ndarray, shape (nt,)
+        The same for the incident propagating wave [W].
     energy_out : ndarray, shape (nt,)
         Energy carried away from the end by the outgoing propagating wave since ``t = 0`` [J].
     energy_in : ndarray, shape (nt,)
@@ -932,7 +937,7 @@ class PulseWaves:
     >>> from wavenb.analysis.design_space import PulseWaves
     >>> z = np.zeros(3)
     >>> nw = Node0Waves(z, np.zeros((3, 2)), np.zeros((3, 2)), np.zeros((3, 4)), z)
-    >>> PulseWaves(z, z, z, z, z, np.zeros((3, 2)), np.zeros((3, 2)), z, z, nw, z).outgoing.shape
+    >>> PulseWaves(z, z, z, z, z, np.zeros((3, 2)), np.zeros((3, 2)), z, z, z, z, nw, z).outgoing.shape
     (3, 2)
     """
 
@@ -943,6 +948,8 @@ class PulseWaves:
     u: NDArray[np.float64]
     outgoing: NDArray[np.float64]
     incident: NDArray[np.float64]
+    power_out: NDArray[np.float64]
+    power_in: NDArray[np.float64]
     energy_out: NDArray[np.float64]
     energy_in: NDArray[np.float64]
     waves: Node0Waves
@@ -1019,5 +1026,6 @@ def pulse_waves(beam: MultiSpanBeam, force: ArrayLike, dt: float,
     e_out = back(nw.outgoing[:, 0] * np.sqrt(2 * np.abs(nw.power[:, 0])))
     e_in = back(nw.incident[:, 0] * np.sqrt(2 * np.abs(nw.power[:, 2])))
     t = np.arange(nt) * dt
-    return PulseWaves(t, f, y0, v0, u, out, inc, np.cumsum(e_out**2) * dt,
-                      np.cumsum(e_in**2) * dt, nw, spec[1:])
+    p_out, p_in = e_out**2, e_in**2
+    return PulseWaves(t, f, y0, v0, u, out, inc, p_out, p_in, np.cumsum(p_out) * dt,
+                      np.cumsum(p_in) * dt, nw, spec[1:])
