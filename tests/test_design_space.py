@@ -1,4 +1,4 @@
-"""The design space of P = g s^{3/2}: absorption, root locus, effort, realisable controller, waves."""
+"""Design space of P = g s^{3/2}: absorption, root locus, effort, realisable controller, waves."""
 
 from __future__ import annotations
 
@@ -165,9 +165,8 @@ def test_rational_closed_loop_matches_python_control(fe, damping):
                                               np.asarray(comp.C), np.asarray(comp.D)))
     ref = ss.eigenvalues(ss.closed_loop(wn.beam_state_space(fe, damping), comp))
     mine = np.linalg.eigvals(A)
-    key = lambda z: np.lexsort((np.round(z.imag, 3), np.round(z.real, 3)))  # noqa: E731
+    assert mine.size == ref.size
     np.testing.assert_allclose(np.sort_complex(mine), np.sort_complex(ref), rtol=1e-6, atol=1e-6)
-    assert key(mine).size == mine.size
 
 
 def test_rolloff_order_decides_stability_at_the_paper_gain(fe, damping):

@@ -786,7 +786,7 @@ def loop_margins(omega: ArrayLike, loop: ArrayLike) -> LoopMargins:
     if np.any(np.diff(w) <= 0):
         raise ValueError("omega must be strictly ascending")
     im, re = L.imag, L.real
-    k = np.nonzero((np.sign(im[:-1]) != np.sign(im[1:])))[0]
+    k = np.nonzero(np.sign(im[:-1]) != np.sign(im[1:]))[0]
     t = im[k] / (im[k] - im[k + 1])
     re_x = re[k] + t * (re[k + 1] - re[k])
     neg = re_x < 0
@@ -937,7 +937,8 @@ class PulseWaves:
     >>> from wavenb.analysis.design_space import PulseWaves
     >>> z = np.zeros(3)
     >>> nw = Node0Waves(z, np.zeros((3, 2)), np.zeros((3, 2)), np.zeros((3, 4)), z)
-    >>> PulseWaves(z, z, z, z, z, np.zeros((3, 2)), np.zeros((3, 2)), z, z, z, z, nw, z).outgoing.shape
+    >>> two = np.zeros((3, 2))
+    >>> PulseWaves(z, z, z, z, z, two, two, z, z, z, z, nw, z).outgoing.shape
     (3, 2)
     """
 

@@ -8,11 +8,13 @@ actuator follows.  :func:`realisable_controller` builds the finite-order control
 
 with ``A`` a first- or second-order actuator roll-off of bandwidth ``ω_a``.  The controller's
 velocity impedance ``Z = −P̂/s = |g| R A`` (``g < 0``) has the phase of ``s^{1/2}`` (``+π/4``)
-plus that of ``A``: with the first-order roll-off it stays within ``±π/4`` (plus the Oustaloup
-ripple), a passive damper; the second-order roll-off lags by up to ``π`` and ``Z`` loses
-positive realness above ``ω_a``, so stability then depends on the structure's own damping.  Read through the collocated
-velocity ``v_0 = s y_0`` it is ``u = K_v(s) v_0`` with ``K_v = g R A`` strictly proper, so the
-state-space realisation (:meth:`RealisableController.velocity_realization`) has no
+plus that of ``A``.  With the first-order roll-off it stays inside ``±π/2`` at every frequency
+(about ``−π/4`` above ``ω_a`` while ``R`` follows ``s^{1/2}``, tending to ``−π/2`` above ``R``'s
+band): a passive damper.  The second-order roll-off lags by up to ``π``, ``Z`` loses positive
+realness above ``ω_a``, and stability then depends on the structure's own damping.  Read through
+the collocated velocity ``v_0 = s y_0`` the controller is ``u = K_v(s) v_0`` with ``K_v = g R A``
+strictly proper, so the state-space realisation
+(:meth:`RealisableController.velocity_realization`) has no
 feed-through and no realised differentiator.  The module needs NumPy only.
 """
 
