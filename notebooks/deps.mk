@@ -7,4 +7,5 @@ nb-08_closed_loop_stability: nb-06_hinf_compensator
 nb-09_time_domain: nb-06_hinf_compensator
 nb-10_statespace_hinf: nb-06_hinf_compensator
 nb-11_generality: nb-06_hinf_compensator
+nb-13_design_space: nb-06_hinf_compensator
 nb-14_frf_explorer: nb-06_hinf_compensator

@@ -126,7 +126,8 @@ DATA_FILES: dict[str, DataFile] = {
             "model.json",
             writers=("05_scattering_figure5", "06_hinf_compensator"),
             readers=("07_closed_loop_figure6", "08_closed_loop_stability", "09_time_domain",
-                     "10_statespace_hinf", "11_generality", "14_frf_explorer"),
+                     "10_statespace_hinf", "11_generality", "13_design_space",
+                     "14_frf_explorer"),
             units={
                 "fit": "each entry is coefficient·s^exponent with s in rad/s; the entry's "
                        "unit is that of its column in fig5_scattering.csv, the coefficient's "
@@ -175,6 +176,17 @@ DATA_FILES: dict[str, DataFile] = {
                              "positive_gain_unstable_roots are counts"},
             description="The closed-loop stability verdicts of notebook 08, from which the "
                         "README's 'beyond the paper' block is generated.",
+        ),
+        DataFile(
+            "design_space.json",
+            writers=("13_design_space",),
+            readers=(),
+            units={"gains": "N/m·(rad/s)^(−1.5), as the controller gain of model.json; "
+                            "shares and damping ratios are dimensionless",
+                   "pulse": "peak force in N, peak stroke in m",
+                   "realisable": "largest real part of a closed-loop eigenvalue in 1/s"},
+            description="The design space of notebook 13: the best gains by each criterion, "
+                        "absorbed and reflected power, effort, a realisable controller.",
         ),
     )
 }
