@@ -488,7 +488,8 @@ def markdown_report(rows: Sequence[ReproductionRow]) -> str:
 
 #: Marked blocks of README.md that :func:`readme_blocks` generates from the data files.
 README_BLOCKS: tuple[str, ...] = ("reproduction-report", "reproduction-summary",
-                                  "beyond-the-paper", "data-files", "benchmarks")
+                                  "beyond-the-paper", "design-space", "data-files",
+                                  "benchmarks")
 
 
 def _rows_by_item(report: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
@@ -525,8 +526,9 @@ def readme_blocks(data_dir: Any = None) -> dict[str, str]:
 
     Examples
     --------
-    >>> sorted(readme_blocks())
-    ['benchmarks', 'beyond-the-paper', 'data-files', 'reproduction-report', 'reproduction-summary']
+    >>> sorted(readme_blocks())  # doctest: +NORMALIZE_WHITESPACE
+    ['benchmarks', 'beyond-the-paper', 'data-files', 'design-space', 'reproduction-report',
+     'reproduction-summary']
     """
     from pathlib import Path
 
@@ -638,9 +640,40 @@ def readme_blocks(data_dir: Any = None) -> dict[str, str]:
     from .datafiles import readme_map
     from .paths import repo_root
 
+    ds = wio.read_json(path("design_space.json"))
+    nb06 = next(r for r in ds["gains"] if "nb 06" in r["criterion"])
+    pulse = ds["pulse"]
+    p06 = next(v for k, v in pulse.items() if k.startswith("notebook 06"))
+    pmatch = next(v for k, v in pulse.items() if k.startswith("matched"))
+    second = [r for r in ds["realisable"] if r["rolloff_order"] == 2]
+    first = [r for r in ds["realisable"] if r["rolloff_order"] == 1]
+    design = "\n".join([
+        f"- **Beyond the paper's gain** (notebook 13, `data/design_space.json`). At the gain of "
+        f"notebook 06, g = {nb06['gain']:.1f}, the controlled end absorbs "
+        f"{nb06['absorbed_share']:.3f} of an incident propagating wave's power and reflects "
+        f"{nb06['reflected_share']:.3f}. The matched gain −1/γ = {ds['matched_gain_fitted']:.1f} "
+        f"({ds['matched_gain_continuous']:.1f} for the continuous beam) absorbs one half, the "
+        f"most a single collocated force can; over 1 Hz–1 kHz the wave model's best mean share is "
+        f"{ds['max_mean_absorption_wave_model']['share']:.4f}, at "
+        f"g = {ds['max_mean_absorption_wave_model']['gain']:.1f}.",
+        f"- The smallest damping ratio of modes 2–8 is largest, "
+        f"{ds['best_damping_min_zeta_modes_2_8']:.4f}, at g = {ds['best_damping_gain']:.1f}, "
+        f"against {nb06['min_zeta_modes_2_8']:.4f} at notebook 06's gain (exact fractional "
+        f"roots). For the 1 ms pulse of notebook 09 the actuator's peak force and stroke are "
+        f"{p06['peak_force_N']:.0f} N and {1e6 * p06['peak_stroke_m']:.1f} µm at notebook 06's "
+        f"gain, {pmatch['peak_force_N']:.0f} N and {1e6 * pmatch['peak_stroke_m']:.1f} µm at the "
+        f"matched gain.",
+        f"- A realisable controller (Oustaloup approximation of s^(1/2) and an actuator roll-off): "
+        f"with a second-order roll-off every case tried is unstable (largest growth rate "
+        f"{min(r['max_real_eigenvalue'] for r in second):.0f}–"
+        f"{max(r['max_real_eigenvalue'] for r in second):.0f} 1/s); with a first-order roll-off "
+        f"every case is stable (largest real part "
+        f"{max(r['max_real_eigenvalue'] for r in first):.3g} 1/s).",
+    ]) + "\n"
+
     results = repo_root() / "benchmarks" / "RESULTS.md"
     return {"reproduction-report": table, "reproduction-summary": summary,
-            "beyond-the-paper": beyond, "data-files": readme_map(),
+            "beyond-the-paper": beyond, "design-space": design, "data-files": readme_map(),
             "benchmarks": results.read_text(encoding="utf-8")}
 
 
