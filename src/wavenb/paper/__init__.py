@@ -17,9 +17,9 @@ _WHERE = {
                                    "format_reproduction_table", "markdown_report",
                                    "reproduction_report", "reproduction_table")},
 }
-_SUBMODULES = {"example", "paths", "printed", "report", "figures"}
+_SUBMODULES = {"example", "paths", "printed", "report", "figures", "display"}
 
-__all__ = sorted(_WHERE) + ["figures"]
+__all__ = sorted(_WHERE) + ["display", "figures"]
 
 
 def __getattr__(name: str):

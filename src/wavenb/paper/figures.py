@@ -69,7 +69,8 @@ def _fig5_axes():
 
 def plot_fig5(f_hz: Any, entries: dict[str, Any], model: dict[str, Any] | None = None,
               band_hz: tuple[float, float] | None = None,
-              continuous: dict[str, Any] | None = None) -> Figure:
+              continuous: dict[str, Any] | None = None,
+              stop_bands: Any = (), title: str | None = None) -> Figure:
     """Figure 5: magnitude of every entry of ``S0, V0, J, G`` (eqs. 33–36), log–log.
 
     Parameters
@@ -81,10 +82,14 @@ def plot_fig5(f_hz: Any, entries: dict[str, Any], model: dict[str, Any] | None =
     model : dict of str to PowerLaw, optional
         Fitted terms (eqs. 37–38), drawn dashed.
     band_hz : tuple, optional
-        Fit band, shaded.
+        Fit band, shaded plainly (:data:`FIT_BAND_STYLE`).
     continuous : dict, optional
-        Continuous Euler–Bernoulli values by name, drawn dotted (names left out are skipped,
-        e.g. the entries that vanish analytically).
+        Continuous Euler–Bernoulli values by name, drawn dashed in black on top of the element's
+        curves (names left out are skipped, e.g. the entries that vanish analytically).
+    stop_bands : sequence of (float, float), optional
+        The element's stop bands [Hz], hatched (:data:`STOP_BAND_STYLE`).
+    title : str, optional
+        Figure title; by default the Figure 5 title.
     """
     import numpy as np
 
@@ -94,19 +99,27 @@ def plot_fig5(f_hz: Any, entries: dict[str, Any], model: dict[str, Any] | None =
     for i, row in enumerate(_FIG5_LAYOUT):
         for j, name in enumerate(row):
             ax = axes[i, j]
-            ax.loglog(f, np.abs(entries[name]), label="FE element")
-            if continuous is not None and name in continuous:
-                ax.loglog(f, np.abs(continuous[name]), ":", color="k", label="Euler–Bernoulli")
-            if model is not None:
-                ax.loglog(f, np.abs(model[name](s)), "--", color="C3", label="fit c s^α")
+            _shade_bands(ax, stop_bands)
             if band_hz is not None:
-                ax.axvspan(band_hz[0], band_hz[1], color="0.9", zorder=0)
+                ax.axvspan(band_hz[0], band_hz[1], zorder=0, label="fit band", **FIT_BAND_STYLE)
+            ax.loglog(f, np.abs(entries[name]), color="C0", lw=2.0, label="FE element", zorder=2)
+            if model is not None:
+                ax.loglog(f, np.abs(model[name](s)), "-.", color="C3", lw=1.0,
+                          label="fit c s^α", zorder=3)
+            if continuous is not None and name in continuous:
+                ax.loglog(f, np.abs(continuous[name]), "--", color="k", lw=1.0,
+                          label="Euler–Bernoulli", zorder=4)
             ax.set_title(f"|{name}|{_FIG5_UNITS[name]}")
             if i == 2:
                 ax.set_xlabel("frequency [Hz]")
-    axes[0, 0].legend(loc="lower left")
-    fig.suptitle("Figure 5: free-end scattering and sensor relations (real-Jordan basis)")
-    fig.tight_layout()
+    handles: dict[str, Any] = {}
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            handles.setdefault(lab, h)
+    fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=len(handles),
+               frameon=False)
+    fig.suptitle(title or "Figure 5: free-end scattering and sensor relations (real-Jordan basis)")
+    fig.tight_layout(rect=(0.0, 0.04, 1.0, 1.0))
     return fig
 
 
@@ -144,14 +157,21 @@ __all__ += ["plot_support_scattering", "plot_fig5", "plot_fig5_phase"]
 # --------------------------------------------------------------------------------------
 
 
-def _shade_bands(ax: Any, bands: Any, label: str | None = "stop band") -> None:
+#: Shading of the element's stop bands (hatched, reddish) and of a fit band (plain, bluish):
+#: two different things, never drawn alike.
+STOP_BAND_STYLE = {"facecolor": "#f4d6d6", "edgecolor": "#c98c8c", "hatch": "//", "lw": 0.0}
+FIT_BAND_STYLE = {"facecolor": "#dde8f4", "edgecolor": "none", "lw": 0.0}
+
+
+def _shade_bands(ax: Any, bands: Any, label: str | None = "element stop band") -> None:
     for i, (lo, hi) in enumerate(bands):
-        ax.axvspan(lo, hi, color="0.85", zorder=0, label=label if i == 0 else None)
+        ax.axvspan(lo, hi, zorder=0, label=label if i == 0 else None, **STOP_BAND_STYLE)
 
 
 def plot_fig4(f_hz: Any, lam1: Any, lam2: Any, lam1_c: Any, lam2_c: Any,
               stop_bands: Any = (), departure_hz: float | None = None,
-              departure_label: str = "departure") -> Figure:
+              departure_label: str = "departure",
+              limits: Any = ()) -> Figure:
     """Figure 4: modulus and phase of ``λ1`` (solid) and ``λ2`` (dashed) of one element.
 
     Parameters
@@ -166,6 +186,11 @@ def plot_fig4(f_hz: Any, lam1: Any, lam2: Any, lam1_c: Any, lam2_c: Any,
         Stop bands [Hz], shaded.
     departure_hz : float, optional
         Frequency where the element stops resembling the continuous beam (vertical line).
+    departure_label : str, optional
+        Legend text of that line.
+    limits : sequence of (float, str), optional
+        Further vertical lines ``(frequency in Hz, legend text)``, e.g. the two 1 % accuracy
+        limits of the element, each in its own line style.
     """
     import matplotlib.pyplot as plt
     import numpy as np
@@ -176,6 +201,9 @@ def plot_fig4(f_hz: Any, lam1: Any, lam2: Any, lam1_c: Any, lam2_c: Any,
         _shade_bands(a, stop_bands)
         if departure_hz is not None:
             a.axvline(departure_hz, color="C3", lw=0.9, ls=":", label=departure_label)
+        for k, (f_lim, text) in enumerate(limits):
+            a.axvline(f_lim, color=("C3", "C2", "C4")[k % 3], lw=0.9,
+                      ls=(":", "-.", "--")[k % 3], label=text)
     _ = ax.semilogx(f_hz, np.abs(lam1), "C0-", label="λ1 element")
     _ = ax.semilogx(f_hz, np.abs(lam2), "C0--", label="λ2 element")
     _ = ax.semilogx(f_hz, np.abs(lam1_c), "C1-", lw=0.8, label=r"$e^{-jkl}$ continuous")
@@ -190,7 +218,7 @@ def plot_fig4(f_hz: Any, lam1: Any, lam2: Any, lam1_c: Any, lam2_c: Any,
     bx.set_ylabel("phase / π")
     bx.set_xlabel("frequency [Hz]")
     bx.set_ylim(-1.05, 1.05)
-    bx.legend(loc="lower left")
+    bx.legend(loc="upper left", fontsize=7)
     fig.tight_layout()
     return fig
 
