@@ -8,7 +8,7 @@ import pytest
 
 from wavenb.paper import repo_root
 
-NOTEBOOKS = sorted((repo_root() / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+NOTEBOOKS = sorted((repo_root() / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
 
 
 def _outputs(path: Path):

@@ -197,7 +197,7 @@ def test_property_wave_model_equals_fe(EI, rhoA, length, eps, k1, k2, n) -> None
 
 
 # ---------------------------------------------------------------------------------------------
-# The committed data files of notebook 05
+# The committed data files of notebooks 05a (fig5_scattering.csv) and 05b (model.json)
 # ---------------------------------------------------------------------------------------------
 
 FIG5_COLUMNS = ["freq_hz"] + [f"{n}_{p}" for n in
@@ -205,9 +205,10 @@ FIG5_COLUMNS = ["freq_hz"] + [f"{n}_{p}" for n in
                               for p in ("re", "im")]
 
 
-@pytest.mark.skipif(not data_path("fig5_scattering.csv").exists(), reason="run notebook 05")
 def test_committed_fig5_csv_follows_conventions_and_matches_the_library() -> None:
-    data = read_csv(data_path("fig5_scattering.csv"))
+    path = data_path("fig5_scattering.csv")
+    assert path.exists(), f"{path} is missing: run notebooks/05a_scattering_figure5.ipynb"
+    data = read_csv(path)
     assert list(data) == FIG5_COLUMNS
     f = data["freq_hz"]
     assert f.size >= 1000 and f[0] == 1.0 and f[-1] == 1e4 and np.all(np.diff(f) > 0)
@@ -218,9 +219,10 @@ def test_committed_fig5_csv_follows_conventions_and_matches_the_library() -> Non
         assert np.all(np.abs(stored - z) <= 1e-9 * scale)
 
 
-@pytest.mark.skipif(not data_path("model.json").exists(), reason="run notebook 05")
 def test_committed_model_json_fit_reads_as_power_laws() -> None:
-    fit = read_json(data_path("model.json")).get("fit")
+    path = data_path("model.json")
+    assert path.exists(), f"{path} is missing: run notebooks/05b_fit_reproduction.ipynb"
+    fit = read_json(path).get("fit")
     assert fit is not None, "data/model.json has no 'fit' entry"
     model = wn.FittedModel.from_json(fit)
     assert len(model.S) == 2 and all(len(r) == 2 for r in model.S)

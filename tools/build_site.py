@@ -30,7 +30,7 @@ from nbconvert.filters.markdown_mistune import markdown2html_mistune
 
 ROOT = Path(__file__).resolve().parents[1]
 TEMPLATES = Path(__file__).resolve().parent / "site_template"
-NOTEBOOK_GLOB = "[0-9][0-9]_*.ipynb"
+NOTEBOOK_GLOB = "[0-9][0-9]*_*.ipynb"
 MATHJAX_ENTRY = "tex-svg-full.js"  # every TeX extension built in: no on-demand loading
 FALLBACK_TITLE = "A wave-based controller design for general flexible structures"
 
