@@ -11,6 +11,7 @@ notebooks themselves); IPython is imported only when something is displayed.
 from __future__ import annotations
 
 import math
+
 import numpy as np
 from numpy.typing import ArrayLike
 

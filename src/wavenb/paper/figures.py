@@ -90,6 +90,21 @@ def plot_fig5(f_hz: Any, entries: dict[str, Any], model: dict[str, Any] | None =
         The element's stop bands [Hz], hatched (:data:`STOP_BAND_STYLE`).
     title : str, optional
         Figure title; by default the Figure 5 title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        A 3 × 3 grid of panels, one per entry, with one legend for the figure.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> f = np.logspace(0.0, 3.0, 7)
+    >>> names = ("S11", "S12", "S21", "S22", "V1", "V2", "J1", "J2", "G")
+    >>> fig = plot_fig5(f, {n: 1.0 + f for n in names}, band_hz=(1.0, 500.0),
+    ...                 stop_bands=[(600.0, 700.0)])
+    >>> len(fig.axes)
+    9
     """
     import numpy as np
 
@@ -191,6 +206,21 @@ def plot_fig4(f_hz: Any, lam1: Any, lam2: Any, lam1_c: Any, lam2_c: Any,
     limits : sequence of (float, str), optional
         Further vertical lines ``(frequency in Hz, legend text)``, e.g. the two 1 % accuracy
         limits of the element, each in its own line style.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels: ``|λ|`` and ``arg λ / π``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> f = np.logspace(0.0, 3.0, 7)
+    >>> lam1, lam2 = np.exp(-1j * f / 500), np.exp(-f / 500)
+    >>> fig = plot_fig4(f, lam1, lam2, lam1, lam2, stop_bands=[(100.0, 200.0)],
+    ...                 limits=[(50.0, "a 1 % limit")])
+    >>> len(fig.axes)
+    2
     """
     import matplotlib.pyplot as plt
     import numpy as np
