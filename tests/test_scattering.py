@@ -269,7 +269,7 @@ def test_propagating_band_matches_the_stop_band_of_t() -> None:
 
 
 def test_propagating_departure_frequency() -> None:
-    # The fit band of notebook 05 ends where λ1's phase is 1 % off the continuous beam.
+    # The fit band of notebook 05b ends where λ1's phase is 1 % off the continuous beam.
     f1 = departure_frequency(PAPER_BEAM, 0.01, "propagating")
     assert abs(abs(dispersion_error(2 * np.pi * f1, PAPER_BEAM)[0]) - 0.01) < 1e-9
     f_lower = np.linspace(1.0, f1, 50)[:-1]

@@ -15,7 +15,7 @@ from ..plotting import use_style
 __all__: list[str] = []
 
 # --------------------------------------------------------------------------------------
-# Notebook 05: support scattering and Figure 5 (eqs. 32–38)
+# Notebooks 05a and 05b: support scattering, Figure 5 and its fit (eqs. 32–38)
 # --------------------------------------------------------------------------------------
 
 _FIG5_LAYOUT = (("S11", "S12", "S21"), ("S22", "V1", "V2"), ("J1", "J2", "G"))
