@@ -1,10 +1,13 @@
 # wavenb — build, workbook and test entry points (GNU make).
 #
 #   make .venv       create .venv from environment.txt (full lock) and install wavenb editable
-#   make workbook    execute notebooks/NN_*.ipynb in order, in place (they write data/ and figures/)
-#   make test        unit tests, then nbval on the notebooks (stored outputs are compared)
+#   make workbook    execute every notebook (in parallel where the data files allow), in place;
+#                    they write data/ and figures/
+#   make deps        regenerate notebooks/deps.mk (which notebook waits for which)
+#   make test        unit tests, doctests and nbval on the notebooks (stored outputs compared),
+#                    in parallel over JOBS processes
 #   make generate    print the closed-form element from the sympy derivation (src/wavenb/model/_generated.py)
-#   make bench       run benchmarks/bench_frf.py
+#   make bench       run every benchmark (benchmarks/run_all.py) into benchmarks/RESULTS.md
 #   make lint        ruff on src, tests, benchmarks
 #   make site        offline HTML site in site/ from the notebooks' stored outputs (no execution)
 #   make browser-test  open every page of site/ in headless Chromium (tests_browser/)
@@ -20,10 +23,18 @@ VENV  := .venv
 PY    := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 BOOTSTRAP_PYTHON ?= $(shell command -v python3.11 2>/dev/null || command -v python3)
+# Parallel jobs for make workbook and make test (one per core by default).
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-NOTEBOOKS = $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
+NOTEBOOKS = $(sort $(wildcard notebooks/[0-9][0-9]*_*.ipynb))
 
-# Deterministic, headless, and the venv's own Jupyter kernel for every recipe.
+# Deterministic, headless, and the venv's own Jupyter kernel for every recipe.  BLAS runs on
+# one thread: a threaded BLAS may sum in a different order, which changes the last bits of a
+# result and so the bytes of data files and figures (the stored outputs are reproduced byte
+# for byte only with a fixed thread count), and the numerics are batches of small matrices,
+# for which threads cost far more than they give (a batched 120x120 solve took 0.5 s with two
+# competing OpenBLAS threads against 0.6 ms with one).  Parallelism comes from running
+# notebooks and test workers side by side (JOBS) instead.
 export PYTHONHASHSEED := 0
 export SOURCE_DATE_EPOCH := 0
 export OMP_NUM_THREADS := 1
@@ -32,14 +43,6 @@ export MKL_NUM_THREADS := 1
 export JUPYTER_PLATFORM_DIRS := 1
 export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
 export JUPYTER_PREFER_ENV_PATH := 1
-
-# CoalesceStreams runs after execution: how a kernel splits printed text into stream messages
-# depends on timing, and merging them keeps the stored notebook identical from run to run.
-NBCONVERT_FLAGS := --to notebook --execute --inplace \
-	--ExecutePreprocessor.kernel_name=python3 \
-	--ExecutePreprocessor.timeout=1200 \
-	--ExecutePreprocessor.record_timing=False \
-	--NotebookExporter.preprocessors="['nbconvert.preprocessors.CoalesceStreamsPreprocessor']"
 
 NBVAL_FLAGS := --nbval --nbval-current-env \
 	--nbval-sanitize-with notebooks/sanitize.cfg -p no:cacheprovider
@@ -57,28 +60,41 @@ $(STAMP): environment.txt pyproject.toml
 	$(PY) -m ipykernel install --sys-prefix --name python3
 	touch $@
 
-workbook: $(STAMP)
-	@nbs="$(NOTEBOOKS)"; \
-	if [ -z "$$nbs" ]; then echo "workbook: no notebooks/NN_*.ipynb yet, nothing to execute"; exit 0; fi; \
-	for nb in $$nbs; do \
-		echo "workbook: executing $$nb"; \
-		$(PY) -m jupyter nbconvert $(NBCONVERT_FLAGS) "$$nb"; \
-	done
+# make workbook: every notebook, each as a phony target nb-<stem>, run JOBS at a time.  A
+# notebook waits for the notebooks that write the data files it reads; notebooks/deps.mk says
+# which, generated from wavenb.paper.datafiles (make deps; a test keeps it current).  Each
+# notebook is executed in memory and written back atomically (tools/execute_notebook.py), so
+# a failure or Ctrl-C leaves it unchanged; make stops at the first failure, and exits non-zero
+# on Ctrl-C.
+NB_TARGETS = $(addprefix nb-,$(basename $(notdir $(NOTEBOOKS))))
 
+workbook: $(STAMP)
+	@if [ -z "$(NOTEBOOKS)" ]; then echo "workbook: no notebooks/NN_*.ipynb yet, nothing to execute"; exit 0; fi
+	@start=$$(date +%s); \
+	$(MAKE) --no-print-directory --output-sync=target -j$(JOBS) $(NB_TARGETS); \
+	echo "workbook: $(words $(NOTEBOOKS)) notebooks in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
+
+.PHONY: $(NB_TARGETS) deps
+$(NB_TARGETS): nb-%: notebooks/%.ipynb
+	@$(PY) tools/execute_notebook.py $<
+
+-include notebooks/deps.mk
+
+deps: $(STAMP)
+	$(PY) -m wavenb.paper.datafiles --make > notebooks/deps.mk
+
+# make test: the unit tests, the doctests of the package and strict nbval on every notebook,
+# in one pytest run spread over JOBS worker processes.  --dist loadscope keeps the cells of a
+# notebook together and in order on one worker (nbval runs them in one kernel).
 test: $(STAMP)
-	$(PY) -m pytest -p no:cacheprovider tests
-	$(PY) -m pytest -p no:cacheprovider --doctest-modules src/wavenb
-	@# nbval: pytest's exit 5 (nothing collected) is only acceptable while there is no notebook
-	@# at all, and then pytest is not run, so that its last line is not "no tests ran".
-	@if [ -z "$(wildcard notebooks/*.ipynb)" ]; then \
-		echo "test: no notebooks yet, nbval step skipped"; \
-	else \
-		$(PY) -m pytest $(NBVAL_FLAGS) notebooks/; \
-	fi
+	@start=$$(date +%s); \
+	$(PY) -m pytest -p no:cacheprovider -n $(JOBS) --dist loadscope \
+		tests --doctest-modules src/wavenb $(NBVAL_FLAGS) $(NOTEBOOKS); \
+	echo "test: passed in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
 
 # One notebook at a time while developing: make nb NB=notebooks/05_x.ipynb ; make nbval NB=...
 nb: $(STAMP)
-	$(PY) -m jupyter nbconvert $(NBCONVERT_FLAGS) "$(NB)"
+	$(PY) tools/execute_notebook.py "$(NB)"
 
 nbval: $(STAMP)
 	$(PY) -m pytest $(NBVAL_FLAGS) "$(NB)"
@@ -87,8 +103,7 @@ generate: $(STAMP)
 	$(PY) -m wavenb.symbolic.codegen
 
 bench: $(STAMP)
-	$(PY) benchmarks/bench_startup.py
-	$(PY) benchmarks/bench_frf.py
+	$(PY) benchmarks/run_all.py
 
 lint: $(STAMP)
 	$(PY) -m ruff check $(wildcard src tests benchmarks tools tests_browser)
