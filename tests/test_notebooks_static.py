@@ -52,3 +52,44 @@ def test_stored_outputs_are_stable(path: Path) -> None:
             assert not re.search(r" at 0x[0-9a-f]+", text), "memory address in an output"
             if out.get("name") == "stderr":
                 assert "Warning" not in text, f"warning stored in {cell['id']}"
+
+
+# --- every saved figure is shown once, as the very file, with alt text -------------------------
+
+FIGURES = sorted((repo_root() / "figures").glob("*.png"))
+_SHOWN = re.compile(r"^figure (\S+\.png)\b")
+
+
+def _shown_images() -> dict[str, list[tuple[str, dict]]]:
+    shown: dict[str, list[tuple[str, dict]]] = {}
+    for path in NOTEBOOKS:
+        for _, outs in _outputs(path):
+            for out in outs:
+                data = out.get("data", {})
+                if "image/png" not in data:
+                    continue
+                m = _SHOWN.match("".join(data.get("text/plain", "")))
+                name = m.group(1) if m else "<unnamed inline figure>"
+                shown.setdefault(name, []).append((path.name, out))
+    return shown
+
+
+@pytest.mark.parametrize("png", FIGURES, ids=lambda p: p.name)
+def test_each_saved_figure_is_displayed_once_as_the_file_with_alt_text(png: Path) -> None:
+    import base64
+
+    hits = _shown_images().get(png.name, [])
+    where = sorted(n for n, _ in hits)
+    assert len(hits) == 1, (f"{png.name} is displayed {len(hits)} times ({where}); "
+                            "show it once with plotting.show_figure")
+    _, out = hits[0]
+    alt = out.get("metadata", {}).get("image/png", {}).get("alt", "")
+    assert alt.strip(), f"{png.name} is displayed without alt text"
+    assert base64.b64decode("".join(out["data"]["image/png"])) == png.read_bytes(), (
+        f"the image shown for {png.name} is not the stored file: re-execute its notebook")
+
+
+def test_no_inline_figure_is_displayed_without_being_saved() -> None:
+    stray = _shown_images().get("<unnamed inline figure>", [])
+    where = sorted({n for n, _ in stray})
+    assert not stray, f"figures shown but not saved through show_figure in {where}"
