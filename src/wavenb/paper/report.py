@@ -1,8 +1,19 @@
-"""The reproduction report: every number the paper prints beside ours, with a verdict.
+"""The one reproduction report: every number the paper prints beside ours, with one verdict.
 
-Two tables: :func:`reproduction_table` compares the printed coefficients of eqs. (37)–(38)
-with ours like for like, and :func:`reproduction_report` adds the designed gain of eq. (39)
-and the claims of section 4.
+Everything that compares the paper with the workbook goes through this module, so that a
+quantity has the same number and the same verdict word in every notebook and in the README:
+
+- coefficients are compared **like for like**: the printed ``c s^α`` of eqs. (37)–(38)
+  against our coefficient refitted on the computed data with the exponent *fixed* at the
+  printed ``α`` (:func:`fixed_exponent_fit`); our freely identified exponent is shown beside
+  it;
+- the terms the paper sets to zero are measured by **one metric**
+  (:func:`dropped_term_levels`): on a fitted model at 1 kHz,
+  ``20 log10(|largest kept entry of the row| / |dropped entry|)``, one number per entry;
+- every row carries **one verdict** of :data:`VERDICTS`, decided by the rule stated there.
+
+:func:`reproduction_report` builds the rows, :func:`format_report` and
+:func:`markdown_report` print them (the README quotes the Markdown form verbatim).
 """
 
 from __future__ import annotations
@@ -12,355 +23,691 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
-from ..control.model import FittedModel
-from ..control.powerlaw import PowerLaw, round_exponent
-from .printed import PAPER_VALUES
+from ..control.powerlaw import PowerLaw, fit_coefficient, fit_power_law
+from .printed import PAPER_VALUES, printed_law
 
-__all__ = ["ReportRow", "reproduction_report", "format_report", "markdown_report",
-           "ReproductionRow", "reproduction_table", "format_reproduction_table"]
+__all__ = ["VERDICTS", "COEFFICIENTS", "DROPPED", "DROPPED_REFERENCE", "ReproductionRow",
+           "FirstFrequencyClaims", "half_unit", "verdict_for_number", "fixed_exponent_fit",
+           "dropped_term_levels", "first_frequency_claims", "reproduction_report",
+           "format_report", "markdown_report", "README_BLOCKS", "readme_blocks",
+           "readme_with_blocks", "update_readme"]
+
+#: The verdict words of the reproduction report and the rule that assigns each one.
+#: "Rounds to the printed value" means: within half a unit of the last significant digit the
+#: paper prints (``"5.0e-4"`` → ±0.05e-4; ``"1e-13"`` → ±0.5e-13; an integer's trailing zeros
+#: are not significant, so ``"40"`` → ±5 and ``"8"`` → ±0.5), see :func:`half_unit`.
+VERDICTS: dict[str, str] = {
+    "agrees": "computed like for like, our value rounds to the printed value (or, for a "
+              "statement without a number, the quantitative test named in the row holds)",
+    "opposite sign": "computed like for like, our value has the opposite sign of the printed "
+                     "one (whatever the magnitudes)",
+    "differs": "computed like for like, same sign, but our value does not round to the "
+               "printed value (or the row's quantitative test fails)",
+    "not reproduced": "the paper does not define the quantity well enough to compute it like "
+                      "for like, and none of the candidates we computed rounds to the "
+                      "printed value (each candidate is listed with its number)",
+}
+
+#: The printed coefficients of eqs. (37)–(38), in the order of the report.
+COEFFICIENTS: tuple[str, ...] = ("S11", "S12", "S21", "S22", "V1", "V2", "G", "J1", "J2")
+
+#: The entries the paper sets to zero ("smaller than the other terms by about 40 dB").
+DROPPED: tuple[str, ...] = ("S21", "V2")
+
+#: The kept entries each dropped entry is measured against: the other entries of its row of
+#: ``S`` for ``S21``; ``V`` of eq. (37) is a single column, so ``V2`` is measured against the
+#: kept ``V1`` (the same units).
+DROPPED_REFERENCE: dict[str, tuple[str, ...]] = {"S21": ("S22",), "V2": ("V1",)}
+
+_EQUATION = {**{n: "37" for n in ("S11", "S12", "S21", "S22", "V1", "V2")},
+             **{n: "38" for n in ("G", "J1", "J2")}, "P": "39"}
+
 
 @dataclass(frozen=True)
-class ReportRow:
-    """One line of the reproduction report: a number the paper prints, ours, and a verdict.
-
-    All fields are preformatted text, so that :func:`format_report` and
-    :func:`markdown_report` only lay them out.
+class ReproductionRow:
+    """One line of the reproduction report.
 
     Parameters
     ----------
     item : str
-        What is compared, e.g. ``"eq. (38) G"`` or ``"natural frequencies below 1 kHz"``.
+        What is compared, with the equation or section it comes from.
     paper : str
-        The paper's value as text, e.g. ``"0.001 s^-1.5"``.
+        The paper's value as printed.
     ours : str
-        Our value as text.
+        Our value, formatted.
+    free : str
+        For a coefficient, our freely identified exponent; otherwise ``"—"``.
     ratio : str
-        ``ours/paper`` as text, or ``"—"`` where a ratio means nothing.
+        ours / paper where that is meaningful, otherwise ``"—"``.
     verdict : str
-        ``"agrees"``, ``"same order, differs"``, ``"differs"``, ``"exponent differs"``,
-        ``"confirmed"``, ``"weak"``, or a sentence on a margin.
+        One key of :data:`VERDICTS`.
+    value : float
+        Our number (``nan`` for a row without one), for tests and prose.
 
     Examples
     --------
-    >>> from wavenb.paper import ReportRow
-    >>> row = ReportRow("eq. (38) J1", "0.4 s^0", "4 s^0", "10", "differs")
-    >>> row.verdict
-    'differs'
+    >>> ReproductionRow("x", "1.0", "1.001", "—", "1.001", "agrees", 1.001).verdict
+    'agrees'
     """
 
     item: str
     paper: str
     ours: str
+    free: str
     ratio: str
     verdict: str
+    value: float
 
-
-def _ratio_verdict(ours: float, paper: float, rel: float) -> tuple[str, str]:
-    if paper == 0:
-        return "—", "agrees" if ours == 0 else "differs"
-    r = ours / paper
-    if abs(r - 1) <= rel:
-        return f"{r:.3f}", "agrees"
-    if abs(r - 1) <= 0.5 and r > 0:
-        return f"{r:.3f}", "same order, differs"
-    return f"{r:.3g}", "differs"
-
-
-def reproduction_report(fit: FittedModel, gain: float, exponent: float,
-                        small_term_db: Mapping[str, float], modes_below_1khz: int,
-                        deviations_percent: Mapping[str, float],
-                        reductions_db: Sequence[float], zetas: Sequence[float],
-                        zeta_open: float, rel: float = 0.05,
-                        paper: Mapping[str, Any] = PAPER_VALUES) -> list[ReportRow]:
-    """Rows comparing every number the paper prints with ours (eqs. 37–39, section 4).
-
-    One row per coefficient of eqs. (37)–(38) (ratio and verdict; ``"exponent differs"`` when
-    the exponents differ by more than 0.05), one for the gain of eq. (39), then the claims of
-    section 4: the level of the dropped terms at 1 kHz (about 40 dB), the number of natural
-    frequencies below 1 kHz, the deviation of the first natural frequency from uniform beams,
-    and the damping improvement (peak reductions and closed-loop damping ratios).
-
-    Parameters
-    ----------
-    fit : FittedModel
-        Our fitted model (``data/model.json["fit"]``).
-    gain : float
-        Our compensator gain ``g`` of ``P = g s^α`` [N/m s^α] (``data/model.json["controller"]``).
-    exponent : float
-        Our compensator exponent ``α`` (dimensionless).
-    small_term_db : mapping
-        Level of each dropped term relative to the kept ones at 1 kHz (dB, negative).
-    modes_below_1khz : int
-        Our count of natural frequencies below 1 kHz.
-    deviations_percent : mapping
-        First natural frequency relative to various "uniform beams", ``100 (f/f_ref − 1)`` [%].
-    reductions_db : sequence of float
-        Peak reductions [dB] of the resonances below 1 kHz.
-    zetas : sequence of float
-        Closed-loop damping ratios (dimensionless) of the resonances below 1 kHz.
-    zeta_open : float
-        Open-loop damping ratio (for the "damping improvement" factor).
-    rel : float
-        Relative tolerance for "agrees" on coefficients.
-    paper : mapping, optional
-        The printed values (default :data:`wavenb.paper.PAPER_VALUES`).
-
-    Returns
-    -------
-    list of ReportRow
-        Nine coefficient rows, the gain, then the claims (one row per deviation).
-
-    Examples
-    --------
-    The exact continuous beam's power laws (:func:`wavenb.reference.free_end_power_laws`)
-    against the printed eqs. (37)–(38): ``S̃`` agrees, ``G`` comes out above the printed value
-    (the ratio is printed) and ``J`` an order of magnitude above it. The claims of section 4
-    get illustrative numbers here:
-
-    >>> from wavenb import paper
-    >>> from wavenb.control import FittedModel
-    >>> from wavenb.reference import free_end_power_laws
-    >>> fit = FittedModel.from_power_laws(free_end_power_laws(paper.BEAM.EI, paper.BEAM.rhoA))
-    >>> rows = paper.reproduction_report(
-    ...     fit, -2.3e3, 1.5, {"S21": -41.0, "V2": -39.0}, 8, {"clamped–free beam": 16.5},
-    ...     [30.0, 25.0], [0.01, 0.02], 1e-7)
-    >>> [(r.item, r.ratio, r.verdict) for r in rows if r.item in ("eq. (37) S12", "eq. (38) G")]
-    [('eq. (37) S12', '1.000', 'agrees'), ('eq. (38) G', '1.298', 'same order, differs')]
-    >>> rows[-2].ours, rows[-2].verdict
-    ('25–30 dB', 'confirmed')
-    """
-    rows: list[ReportRow] = []
-    terms = {"S11": fit.S[0][0], "S12": fit.S[0][1], "S21": fit.S[1][0], "S22": fit.S[1][1],
-             "V1": fit.V[0], "V2": fit.V[1], "G": fit.G, "J1": fit.J[0], "J2": fit.J[1]}
-    for name, term in terms.items():
-        c_p, e_p = paper[name]
-        ratio, verdict = _ratio_verdict(term.coefficient, c_p, rel)
-        if abs(term.exponent - e_p) > 0.05:
-            verdict = "exponent differs"
-        eq = "38" if name in ("G", "J1", "J2") else "37"
-        rows.append(ReportRow(f"eq. ({eq}) {name}", f"{c_p:.2g} s^{e_p:g}",
-                              f"{term.coefficient:.4g} s^{term.exponent:.4g}", ratio, verdict))
-    c_p, e_p = paper["P"]
-    ratio, verdict = _ratio_verdict(gain, c_p, rel)
-    rows.append(ReportRow("eq. (39) P", f"{c_p:.2g} s^{e_p:g}",
-                          f"{gain:.5g} s^{exponent:g}", ratio, verdict))
-    worst = max(small_term_db.values())
-    best = min(small_term_db.values())
-    claim = float(paper["small_terms_db"])
-    rows.append(ReportRow(
-        "dropped terms below the kept ones at 1 kHz", f"about {claim:.0f} dB",
-        ", ".join(f"{k} {-v:.1f} dB" for k, v in small_term_db.items()), "—",
-        "agrees" if abs(-worst - claim) <= 6 and abs(-best - claim) <= 6 else
-        "smaller margin than claimed" if -worst < claim else "larger margin than claimed"))
-    n_p = int(paper["modes_below_1khz"])
-    rows.append(ReportRow("natural frequencies below 1 kHz", f"{n_p}", f"{modes_below_1khz}",
-                          "—", "agrees" if modes_below_1khz == n_p else "differs"))
-    dev_p = float(paper["first_frequency_deviation_percent"])
-    for name, dev in deviations_percent.items():
-        rows.append(ReportRow(f"1st frequency vs {name}", f"{dev_p:.0f} %", f"{dev:+.3g} %",
-                              "—", "agrees" if abs(abs(dev) - dev_p) <= 2 else "differs"))
-    red = np.asarray(reductions_db, dtype=float)
-    z = np.asarray(zetas, dtype=float)
-    rows.append(ReportRow("peak reduction below 1 kHz", str(paper["damping"]),
-                          f"{red.min():.0f}–{red.max():.0f} dB", "—",
-                          "confirmed" if red.min() > 20 else "weak"))
-    rows.append(ReportRow("closed-loop damping ratios below 1 kHz", str(paper["damping"]),
-                          f"ζ = {z.min():.3g}–{z.max():.3g} (open loop {zeta_open:.1g})", "—",
-                          "confirmed" if z.min() > 100 * zeta_open else "weak"))
-    return rows
-
-
-def format_report(rows: Sequence[ReportRow]) -> str:
-    """The report as a fixed-width text table.
-
-    Parameters
-    ----------
-    rows : sequence of ReportRow
-        Rows of :func:`reproduction_report`.
-
-    Returns
-    -------
-    str
-        A header line, a dashed rule and one line per row, columns separated by two spaces,
-        no trailing whitespace.
-
-    Examples
-    --------
-    >>> from wavenb.paper import ReportRow, format_report
-    >>> print(format_report([ReportRow("eq. (38) J1", "0.4 s^0", "4 s^0", "10", "differs")]))
-    item         paper    ours   ratio  verdict
-    -----------  -------  -----  -----  -------
-    eq. (38) J1  0.4 s^0  4 s^0  10     differs
-    """
-    head = ReportRow("item", "paper", "ours", "ratio", "verdict")
-    allrows = [head, *rows]
-    widths = [max(len(getattr(r, k)) for r in allrows)
-              for k in ("item", "paper", "ours", "ratio", "verdict")]
-
-    def line(r: ReportRow) -> str:
-        return "  ".join(getattr(r, k).ljust(w) for k, w in
-                         zip(("item", "paper", "ours", "ratio", "verdict"), widths, strict=True)
-                         ).rstrip()
-
-    sep = "  ".join("-" * w for w in widths)
-    return "\n".join([line(head), sep, *(line(r) for r in rows)])
-
-
-def markdown_report(rows: Sequence[ReportRow]) -> str:
-    """The report as a Markdown table (for the README).
-
-    Parameters
-    ----------
-    rows : sequence of ReportRow
-        Rows of :func:`reproduction_report`.
-
-    Returns
-    -------
-    str
-        A Markdown table with the columns item, paper, ours, ratio, verdict.
-
-    Examples
-    --------
-    >>> from wavenb.paper import ReportRow, markdown_report
-    >>> print(markdown_report([ReportRow("eq. (38) J1", "0.4 s^0", "4 s^0", "10", "differs")]))
-    | item | paper | ours | ratio | verdict |
-    |---|---|---|---|---|
-    | eq. (38) J1 | 0.4 s^0 | 4 s^0 | 10 | differs |
-    """
-    out = ["| item | paper | ours | ratio | verdict |", "|---|---|---|---|---|"]
-    out += [f"| {r.item} | {r.paper} | {r.ours} | {r.ratio} | {r.verdict} |" for r in rows]
-    return "\n".join(out)
+    def __post_init__(self) -> None:
+        if self.verdict not in VERDICTS:
+            raise ValueError(f"verdict must be one of {sorted(VERDICTS)}, got {self.verdict!r}")
 
 
 @dataclass(frozen=True)
-class ReproductionRow:
-    """One printed coefficient of the paper next to ours (see :func:`reproduction_table`).
+class FirstFrequencyClaims:
+    """The FE beam's natural frequencies and the "uniform beams" they may be compared with.
 
     Parameters
     ----------
-    name : str
-        Entry name, ``"S11"`` … ``"G"`` (eqs. 37–38).
-    paper_text : str
-        The coefficient as printed, e.g. ``"1.0e-3"`` (it carries the printed precision).
-    paper : PowerLaw
-        The printed term ``c s^α``.
-    ours : PowerLaw
-        Our term.
-    ratio : float
-        ``ours.coefficient / paper.coefficient``.
-    verdict : str
-        ``"agrees"``, ``"close"``, ``"opposite sign"``, ``"differs"`` or ``"exponent differs"``.
+    fe_hz : ndarray
+        Natural frequencies of the FE model [Hz], ascending.
+    below_1khz : int
+        How many of them lie below 1 kHz.
+    candidates_hz : dict of str to float
+        First natural frequency of each candidate uniform beam [Hz].
+    deviations_percent : dict of str to float
+        ``100 (f_1 / f_candidate − 1)`` for each candidate.
 
     Examples
     --------
-    >>> from wavenb.control import PowerLaw
-    >>> from wavenb.paper import reproduction_table
-    >>> row = reproduction_table({"J1": PowerLaw(4.0, 0.0)}, {"J1": ("0.4", 0.0)})[0]
-    >>> row.name, row.paper, round(row.ratio, 6), row.verdict
-    ('J1', PowerLaw(coefficient=0.4, exponent=0.0), 10.0, 'differs')
+    >>> import numpy as np
+    >>> c = FirstFrequencyClaims(np.array([10.0]), 1, {"x": 8.0}, {"x": 25.0})
+    >>> c.deviations_percent["x"]
+    25.0
     """
 
-    name: str
-    paper_text: str
-    paper: PowerLaw
-    ours: PowerLaw
-    ratio: float
-    verdict: str
+    fe_hz: np.ndarray
+    below_1khz: int
+    candidates_hz: dict[str, float]
+    deviations_percent: dict[str, float]
 
 
-def _printed_half_unit(text: str) -> float:
-    """Half a unit in the last printed digit of a number such as ``"5.0e-4"`` or ``"1e-13"``."""
-    mant, _, exp = text.strip().lower().lstrip("+-").partition("e")
-    decimals = len(mant.split(".")[1]) if "." in mant else 0
-    return 0.5 * 10.0 ** (-decimals) * 10.0 ** (int(exp) if exp else 0)
-
-
-def reproduction_table(
-    ours: dict[str, PowerLaw], quoted: dict[str, tuple[str, float]]
-) -> list[ReproductionRow]:
-    """Compare printed power laws ``{name: (coefficient as printed, exponent)}`` with ours.
-
-    Verdicts, in this order:
-
-    - ``"exponent differs"`` if our exponent rounded to the nearest half is not the paper's;
-    - ``"agrees"`` if our coefficient rounds to the printed one (within half a unit of its
-      last printed digit);
-    - ``"opposite sign"`` if the signs differ;
-    - ``"close"`` if the ratio ours/paper lies within 10 % of 1;
-    - ``"differs"`` otherwise.
+def half_unit(text: str) -> float:
+    """Half a unit in the last significant digit of a number as printed.
 
     Parameters
     ----------
-    ours : dict of str to PowerLaw
-        Our identified terms, by entry name (at least those in ``quoted``).
-    quoted : dict of str to (str, float)
-        The paper's printed coefficient (as a string, to know its printed precision) and
-        exponent, by entry name.
+    text : str
+        The number as the paper prints it, e.g. ``"5.0e-4"``, ``"1e-13"``, ``"-2.3e3"``,
+        ``"40"``. Trailing zeros of an integer are not significant.
+
+    Returns
+    -------
+    float
+        The rounding half-width: a value agrees with ``text`` if it lies within it.
+
+    Examples
+    --------
+    >>> half_unit("5.0e-4"), half_unit("1e-13"), half_unit("-2.3e3"), half_unit("40")
+    (5e-06, 5e-14, 50.0, 5.0)
+    """
+    mant, _, exp = text.strip().lower().lstrip("+-").partition("e")
+    scale = 10.0 ** int(exp) if exp else 1.0
+    if "." in mant:
+        decimals = len(mant.split(".")[1])
+        return float(0.5 * 10.0 ** (-decimals) * scale)
+    digits = mant.lstrip("0") or "0"
+    trailing = len(digits) - len(digits.rstrip("0")) if digits != "0" else 0
+    return float(0.5 * 10.0 ** trailing * scale)
+
+
+def verdict_for_number(ours: float, printed: str) -> str:
+    """The verdict for a number computed like for like with a printed one (:data:`VERDICTS`).
+
+    Parameters
+    ----------
+    ours : float
+        Our value.
+    printed : str
+        The paper's value as printed.
+
+    Returns
+    -------
+    str
+        ``"agrees"`` if ``ours`` rounds to ``printed`` (:func:`half_unit`), ``"opposite sign"``
+        if the signs differ, ``"differs"`` otherwise.
+
+    Examples
+    --------
+    >>> verdict_for_number(0.99998, "1.0"), verdict_for_number(-1.3e-13, "1e-13")
+    ('agrees', 'opposite sign')
+    >>> verdict_for_number(6.5e-4, "5.0e-4")
+    'differs'
+    """
+    p = float(printed)
+    if abs(ours - p) <= half_unit(printed) * (1 + 1e-12):
+        return "agrees"
+    if ours * p < 0:
+        return "opposite sign"
+    return "differs"
+
+
+def fixed_exponent_fit(freq_hz: npt.ArrayLike, entries: Mapping[str, npt.ArrayLike],
+                       band_hz: tuple[float, float], paper: Mapping[str, Any] = PAPER_VALUES
+                       ) -> dict[str, tuple[PowerLaw, float]]:
+    """Our coefficients refitted with the exponents fixed at the printed ones (like for like).
+
+    For each entry of :data:`COEFFICIENTS` the least-squares coefficient of
+    ``H ≈ c s^α`` in ``band_hz`` with ``α`` the paper's printed exponent (relative weighting,
+    as the model fit of eqs. 37–38), and our freely identified exponent beside it.
+
+    Parameters
+    ----------
+    freq_hz : array_like
+        Frequencies of the data [Hz], ascending.
+    entries : mapping of str to array_like
+        The complex frequency responses by entry name (``S11`` … ``G``), e.g. read from
+        ``data/fig5_scattering.csv``.
+    band_hz : tuple of float
+        The fit band [Hz] (``data/model.json["fit"]["band_hz"]``).
+    paper : mapping
+        The printed values (:data:`wavenb.paper.PAPER_VALUES`).
+
+    Returns
+    -------
+    dict of str to (PowerLaw, float)
+        ``(c s^α_printed, α_free)`` by entry name; ``c`` is the real part of the
+        least-squares complex coefficient.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> f = np.geomspace(1.0, 100.0, 50)
+    >>> h = 6.5e-4 * (2j * np.pi * f) ** -1.5
+    >>> law, free = fixed_exponent_fit(f, {"V1": h}, (1.0, 100.0),
+    ...                                {"V1": ("5.0e-4", -1.5)})["V1"]
+    >>> f"{law.coefficient:.3g} s^{law.exponent:g}, free exponent {free:.3f}"
+    '0.00065 s^-1.5, free exponent -1.500'
+    """
+    f = np.asarray(freq_hz, dtype=float)
+    omega = 2 * np.pi * f
+    out: dict[str, tuple[PowerLaw, float]] = {}
+    for name, h in entries.items():
+        if name not in paper:
+            raise ValueError(f"entries: {name!r} is not a printed coefficient")
+        exponent = float(paper[name][1])
+        c = fit_coefficient(omega, h, exponent, band_hz)
+        free = fit_power_law(omega, h, band_hz).power_law.exponent
+        out[name] = (PowerLaw(float(c.real), exponent), float(free))
+    return out
+
+
+def dropped_term_levels(laws: Mapping[str, PowerLaw], f_ref_hz: float = 1e3) -> dict[str, float]:
+    """How far each dropped term lies below the kept ones: the report's one metric [dB].
+
+    ``20 log10(|largest kept entry of the row| / |dropped entry|)`` of the model ``laws``
+    evaluated at ``s = j 2π f_ref_hz``, with the kept entries of :data:`DROPPED_REFERENCE`.
+    Positive means the dropped term is smaller (the paper's "about 40 dB").
+
+    Parameters
+    ----------
+    laws : mapping of str to PowerLaw
+        A model of eq. (37) by entry name; it must contain the names of :data:`DROPPED`
+        and of their references.
+    f_ref_hz : float
+        Where the levels are compared [Hz] (the paper's 10³ Hz).
+
+    Returns
+    -------
+    dict of str to float
+        dB below the kept entries, by dropped entry name.
+
+    Examples
+    --------
+    >>> laws = {"S21": PowerLaw(1e-2, 0.0), "S22": PowerLaw(-1.0, 0.0),
+    ...         "V2": PowerLaw(1e-3, 0.0), "V1": PowerLaw(1.0, 0.0)}
+    >>> {k: round(v, 6) for k, v in dropped_term_levels(laws).items()}
+    {'S21': 40.0, 'V2': 60.0}
+    """
+    if not np.isfinite(f_ref_hz) or f_ref_hz <= 0:
+        raise ValueError(f"f_ref_hz must be a positive frequency, got {f_ref_hz!r}")
+    s = 2j * np.pi * float(f_ref_hz)
+    out = {}
+    for name in DROPPED:
+        ref = max(abs(laws[k](s)) for k in DROPPED_REFERENCE[name])
+        out[name] = float(20 * np.log10(ref / abs(laws[name](s))))
+    return out
+
+
+def first_frequency_claims(beam: Any) -> FirstFrequencyClaims:
+    """The numbers behind section 4's two statements about natural frequencies.
+
+    "The first eight natural frequencies are below" 1 kHz, and the first one "deviates by
+    16 % from that of a uniform flexible beam". The paper does not say which uniform beam;
+    the candidates are the continuous Euler–Bernoulli beam with the same supports, the
+    clamped–free beam of the same length without supports, and that beam on a Winkler
+    foundation that smears the deflection springs (``k_f = k1 / l``). Notebook 05b derives
+    and discusses them; the report only collects the numbers.
+
+    Parameters
+    ----------
+    beam : wavenb.MultiSpanBeam
+        The multispan beam (:func:`wavenb.paper.beam`).
+
+    Returns
+    -------
+    FirstFrequencyClaims
+
+    Examples
+    --------
+    >>> from wavenb import paper
+    >>> claims = first_frequency_claims(paper.beam())
+    >>> claims.below_1khz, sorted(claims.deviations_percent)[0]
+    (8, 'clamped-free beam, Winkler supports')
+    """
+    from .. import reference as cont
+    from ..structures.fe import natural_frequencies
+
+    fe_hz = np.asarray(natural_frequencies(beam), dtype=float)
+    b, sp = beam.beam, beam.support
+    f_ms = cont.multispan_natural_frequencies(b.EI, b.rhoA, b.length, beam.n_spans,
+                                              sp.k1, sp.k2, 1)
+    f_cf = cont.clamped_free_natural_frequencies(b.EI, b.rhoA, beam.length, 1)
+    f_wk = cont.winkler_clamped_free_natural_frequencies(b.EI, b.rhoA, beam.length,
+                                                         sp.k1 / b.length, 1)
+    cand = {"continuous beam, same supports": float(f_ms[0]),
+            "clamped-free beam, no supports": float(f_cf[0]),
+            "clamped-free beam, Winkler supports": float(f_wk[0])}
+    dev = {k: float(100 * (fe_hz[0] / v - 1)) for k, v in cand.items()}
+    return FirstFrequencyClaims(fe_hz, int(np.sum(fe_hz < 1e3)), cand, dev)
+
+
+def _coefficient_row(name: str, law: PowerLaw, free: float,
+                     paper: Mapping[str, Any]) -> ReproductionRow:
+    text, exponent = paper[name]
+    p = float(text)
+    return ReproductionRow(
+        f"eq. ({_EQUATION[name]}) {name}", f"{text} s^{float(exponent):g}",
+        f"{law.coefficient:.4g} s^{law.exponent:g}", f"{free:.4g}",
+        f"{law.coefficient / p:.4g}", verdict_for_number(law.coefficient, text),
+        float(law.coefficient))
+
+
+def reproduction_report(coefficients: Mapping[str, tuple[PowerLaw, float]], gain: float,
+                        claims: FirstFrequencyClaims, reductions_db: Sequence[float],
+                        zetas_closed: Sequence[float], zeta_open: float,
+                        paper: Mapping[str, Any] = PAPER_VALUES) -> list[ReproductionRow]:
+    """Every number the paper prints in eqs. (37)–(39) and section 4, beside ours.
+
+    Rows, each with one verdict of :data:`VERDICTS`:
+
+    - the coefficients of eqs. (37)–(38), like for like (:func:`fixed_exponent_fit`);
+    - the gain of eq. (39);
+    - each dropped term's level below the kept ones at 1 kHz (:func:`dropped_term_levels`
+      on the like-for-like model), against "about 40 dB"; the paper column adds the same
+      metric on the paper's own printed coefficients;
+    - the count of natural frequencies below 1 kHz, and the "16 %" of the first one against
+      each candidate uniform beam (:func:`first_frequency_claims`): "not reproduced" unless
+      a candidate rounds to 16;
+    - "good damping improvement", with two tests: every resonance below 1 kHz loses more than
+      20 dB, and every closed-loop damping ratio there exceeds 100 times the open-loop one.
+
+    Parameters
+    ----------
+    coefficients : mapping
+        :func:`fixed_exponent_fit` of the computed free-end data.
+    gain : float
+        Our designed ``g`` (``data/model.json["controller"]["gain"]``).
+    claims : FirstFrequencyClaims
+        :func:`first_frequency_claims` of the beam.
+    reductions_db : sequence of float
+        Peak reductions at the open-loop resonances below 1 kHz [dB].
+    zetas_closed : sequence of float
+        Closed-loop damping ratios of the modes below 1 kHz.
+    zeta_open : float
+        The largest open-loop damping ratio of those modes.
+    paper : mapping
+        The printed values (:data:`wavenb.paper.PAPER_VALUES`).
 
     Returns
     -------
     list of ReproductionRow
-        One row per entry of ``quoted``, in its order.
 
     Examples
     --------
-    The exact continuous beam of the paper's example against the printed eqs. (37)–(38):
-
-    >>> from wavenb import paper
-    >>> from wavenb.control import FittedModel
-    >>> from wavenb.reference import free_end_power_laws
-    >>> laws = free_end_power_laws(paper.BEAM.EI, paper.BEAM.rhoA)
-    >>> ours = FittedModel.from_power_laws(laws).entries()
-    >>> rows = paper.reproduction_table(
-    ...     ours, {"S12": ("2.0", 0.0), "G": ("1.0e-3", -1.5), "J1": ("0.4", 0.0)})
-    >>> [(r.name, r.verdict, round(r.ratio, 3)) for r in rows]
-    [('S12', 'agrees', 1.0), ('G', 'differs', 1.298), ('J1', 'differs', 10.0)]
+    >>> import numpy as np
+    >>> laws = {n: (printed_law(n), printed_law(n).exponent) for n in COEFFICIENTS}
+    >>> claims = FirstFrequencyClaims(np.array([10.0]), 8, {"x": 8.6}, {"x": 16.3})
+    >>> rows = reproduction_report(laws, -2300.0, claims, [60.0], [0.1], 1e-8)
+    >>> sorted({r.verdict for r in rows})
+    ['agrees', 'differs']
     """
-    rows = []
-    for name, (text, exponent) in quoted.items():
-        paper = PowerLaw(float(text), float(exponent))
-        mine = ours[name]
-        ratio = mine.coefficient / paper.coefficient
-        if round_exponent(mine.exponent)[0] != paper.exponent:
-            verdict = "exponent differs"
-        elif abs(mine.coefficient - paper.coefficient) <= _printed_half_unit(text) * (1 + 1e-12):
-            verdict = "agrees"
-        elif ratio < 0:
-            verdict = "opposite sign"
-        elif abs(ratio - 1) <= 0.1:
-            verdict = "close"
-        else:
-            verdict = "differs"
-        rows.append(ReproductionRow(name, text, paper, mine, float(ratio), verdict))
+    rows = [_coefficient_row(n, *coefficients[n], paper) for n in COEFFICIENTS]
+    p_text, p_exp = paper["P"]
+    rows.append(ReproductionRow(
+        "eq. (39) P", f"{p_text} s^{float(p_exp):g}", f"{gain:.5g} s^{float(p_exp):g}", "—",
+        f"{gain / float(p_text):.4g}", verdict_for_number(gain, p_text), float(gain)))
+    ours_db = dropped_term_levels({n: law for n, (law, _) in coefficients.items()})
+    paper_db = dropped_term_levels({n: printed_law(n, paper) for n in COEFFICIENTS})
+    claim_db = str(paper["small_terms_db"])
+    for name in DROPPED:
+        ref = ", ".join(DROPPED_REFERENCE[name])
+        rows.append(ReproductionRow(
+            f"dropped {name}: dB below {ref} at 1 kHz",
+            f"about {claim_db} dB (its coefficients: {paper_db[name]:.1f} dB)",
+            f"{ours_db[name]:.1f} dB", "—", "—", verdict_for_number(ours_db[name], claim_db),
+            ours_db[name]))
+    n_text = str(paper["modes_below_1khz"])
+    rows.append(ReproductionRow(
+        "natural frequencies below 1 kHz", n_text, f"{claims.below_1khz}", "—", "—",
+        verdict_for_number(claims.below_1khz, n_text), float(claims.below_1khz)))
+    dev_text = str(paper["first_frequency_deviation_percent"])
+    any_agrees = any(verdict_for_number(abs(d), dev_text) == "agrees"
+                     for d in claims.deviations_percent.values())
+    for name, dev in claims.deviations_percent.items():
+        verdict = verdict_for_number(abs(dev), dev_text) if any_agrees else "not reproduced"
+        rows.append(ReproductionRow(f"1st natural frequency vs {name}", f"{dev_text} %",
+                                    f"{dev:+.3g} %", "—", "—", verdict, dev))
+    red = np.asarray(reductions_db, dtype=float)
+    z = np.asarray(zetas_closed, dtype=float)
+    text = str(paper["damping"])
+    rows.append(ReproductionRow(
+        "peak reduction below 1 kHz (test: all > 20 dB)", text,
+        f"{red.min():.0f}–{red.max():.0f} dB", "—", "—",
+        "agrees" if red.min() > 20 else "differs", float(red.min())))
+    rows.append(ReproductionRow(
+        "closed-loop ζ below 1 kHz (test: all > 100 × open-loop ζ)", text,
+        f"{z.min():.3g}–{z.max():.3g} (open loop ≤ {zeta_open:.2g})", "—", "—",
+        "agrees" if z.min() > 100 * zeta_open else "differs", float(z.min())))
     return rows
 
 
-def format_reproduction_table(rows: list[ReproductionRow]) -> str:
-    """Plain-text table of :func:`reproduction_table` rows (4 significant digits).
+_FIELDS = ("item", "paper", "ours", "free", "ratio", "verdict")
+_HEAD = ("item", "paper", "ours (exponent as printed)", "our free exponent", "ours/paper",
+         "verdict")
+
+
+def format_report(rows: Sequence[ReproductionRow]) -> str:
+    """The report as a fixed-width text table.
 
     Parameters
     ----------
-    rows : list of ReproductionRow
-        Rows of :func:`reproduction_table`.
+    rows : sequence of ReproductionRow
+        The rows of :func:`reproduction_report`.
 
     Returns
     -------
     str
-        A header line and one line per row: entry, printed term, our term, ratio, verdict.
 
     Examples
     --------
-    >>> from wavenb.control import PowerLaw
-    >>> from wavenb.paper import format_reproduction_table, reproduction_table
-    >>> rows = reproduction_table({"G": PowerLaw(1.2978e-3, -1.5)}, {"G": ("1.0e-3", -1.5)})
-    >>> print(format_reproduction_table(rows))
-    entry              paper                    ours  ours/paper  verdict
-    G          1.0e-3 s^-1.5      0.001298 s^-1.5000      1.2978  differs
+    >>> print(format_report([ReproductionRow("x", "1.0", "1", "—", "1", "agrees", 1.0)]))
+    item  paper  ours (exponent as printed)  our free exponent  ours/paper  verdict
+    ----  -----  --------------------------  -----------------  ----------  -------
+    x     1.0    1                           —                  1           agrees
     """
-    lines = [f"{'entry':<6}{'paper':>18}{'ours':>24}{'ours/paper':>12}  verdict"]
-    for r in rows:
-        paper = f"{r.paper_text} s^{r.paper.exponent:g}"
-        mine = f"{r.ours.coefficient:.4g} s^{r.ours.exponent:.4f}"
-        lines.append(f"{r.name:<6}{paper:>18}{mine:>24}{r.ratio:>12.4f}  {r.verdict}")
-    return "\n".join(lines)
+    table = [_HEAD, *([getattr(r, k) for k in _FIELDS] for r in rows)]
+    widths = [max(len(line[i]) for line in table) for i in range(len(_FIELDS))]
+
+    def line(cells: Sequence[str]) -> str:
+        return "  ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)).rstrip()
+
+    return "\n".join([line(_HEAD), "  ".join("-" * w for w in widths),
+                      *(line(cells) for cells in table[1:])])
+
+
+def markdown_report(rows: Sequence[ReproductionRow]) -> str:
+    """The report as a Markdown table (``data/reproduction_report.md``, quoted by the README).
+
+    Parameters
+    ----------
+    rows : sequence of ReproductionRow
+        The rows of :func:`reproduction_report`.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> print(markdown_report([ReproductionRow("x", "1.0", "1", "—", "1", "agrees", 1.0)]))
+    | item | paper | ours (exponent as printed) | our free exponent | ours/paper | verdict |
+    |---|---|---|---|---|---|
+    | x | 1.0 | 1 | — | 1 | agrees |
+    """
+    out = ["| " + " | ".join(_HEAD) + " |", "|" + "---|" * len(_HEAD)]
+    out += ["| " + " | ".join(getattr(r, k) for k in _FIELDS) + " |" for r in rows]
+    return "\n".join(out)
+
+
+# ----------------------------------------------------------------------------------------------
+# The README's generated text
+# ----------------------------------------------------------------------------------------------
+
+#: Marked blocks of README.md that :func:`readme_blocks` generates from the data files.
+README_BLOCKS: tuple[str, ...] = ("reproduction-report", "reproduction-summary",
+                                  "beyond-the-paper", "data-files", "benchmarks")
+
+
+def _rows_by_item(report: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+    return {r["item"]: r for r in report["rows"]}
+
+
+def _row(rows: Mapping[str, Mapping[str, Any]], prefix: str) -> Mapping[str, Any]:
+    found = [r for item, r in rows.items() if item.startswith(prefix)]
+    if len(found) != 1:
+        raise ValueError(f"data/reproduction_report.json: no single row starts with {prefix!r}")
+    return found[0]
+
+
+def readme_blocks(data_dir: Any = None) -> dict[str, str]:
+    """The README's generated blocks, each computed from the committed data files.
+
+    ``reproduction-report`` is ``data/reproduction_report.md`` verbatim;
+    ``reproduction-summary`` reads ``data/reproduction_report.json``, ``data/model.json`` and
+    ``data/fig5_scattering.csv``; ``beyond-the-paper`` reads ``data/stability_summary.json``
+    and ``data/model.json``; ``data-files`` is the table of
+    :func:`wavenb.paper.datafiles.readme_map`; ``benchmarks`` is ``benchmarks/RESULTS.md``
+    verbatim, as ``make bench`` last wrote it. A changed data value changes the text, so ``tests/test_readme.py``
+    fails until the README is regenerated (:func:`update_readme`).
+
+    Parameters
+    ----------
+    data_dir : path-like, optional
+        Folder of the data files; defaults to the repository's ``data/``.
+
+    Returns
+    -------
+    dict of str to str
+        Block text by name (:data:`README_BLOCKS`), each ending with a newline.
+
+    Examples
+    --------
+    >>> sorted(readme_blocks())
+    ['benchmarks', 'beyond-the-paper', 'data-files', 'reproduction-report', 'reproduction-summary']
+    """
+    from pathlib import Path
+
+    from .. import io as wio
+    from .. import reference as cont
+    from .example import BEAM
+    from .paths import data_path
+
+    def path(name: str) -> Path:
+        return Path(data_dir) / name if data_dir is not None else data_path(name)
+
+    table = path("reproduction_report.md").read_text(encoding="utf-8")
+    rows = _rows_by_item(wio.read_json(path("reproduction_report.json")))
+    model = wio.read_json(path("model.json"))
+    stab = wio.read_json(path("stability_summary.json"))
+    data5 = wio.read_csv(path("fig5_scattering.csv"))
+    ctl = model["controller"]
+
+    s_agree = [n for n in ("S11", "S12", "S22") if rows[f"eq. (37) {n}"]["verdict"] == "agrees"]
+    s21, v1, g_row = rows["eq. (37) S21"], rows["eq. (37) V1"], rows["eq. (38) G"]
+    j1, p_row = rows["eq. (38) J1"], rows["eq. (39) P"]
+    printed_ratio = (printed_law("J1").coefficient * printed_law("V1").coefficient
+                     / printed_law("G").coefficient)
+    ours_ratio = j1["value"] * v1["value"] / g_row["value"]
+    laws = cont.free_end_power_laws(BEAM.EI, BEAM.rhoA)
+    s1 = 2j * np.pi * data5["freq_hz"][0]
+    g_cont = laws["G"]["coefficient"] * s1 ** laws["G"]["exponent"]
+    g_data = data5["G_re"][0] + 1j * data5["G_im"][0]
+    printed_gains = ctl["gain_with_printed_coefficients"]
+    dropped = [_row(rows, f"dropped {n}") for n in DROPPED]
+    n_row = rows["natural frequencies below 1 kHz"]
+    firsts = [r for item, r in rows.items() if item.startswith("1st natural frequency vs ")]
+    red = _row(rows, "peak reduction below 1 kHz")
+    zeta = _row(rows, "closed-loop ζ below 1 kHz")
+    summary = "\n".join([
+        f"- `S0`: {', '.join(s_agree)} agree. The small `S21` term is {s21['ours']} against the "
+        f"printed {s21['paper']} ({s21['verdict']}); no change of convention we tried flips "
+        f"it alone.",
+        f"- `J`: ours {j1['ours']} against the printed {j1['paper']} ({j1['verdict']}). For "
+        f"displacement-scaled waves `J = 2·S0[0,:] + [2, 0]` exactly, and `J1·V1/G` is "
+        f"{printed_ratio:.2g} with the printed coefficients but {ours_ratio:.4g} with ours, as "
+        f"any scaling gives: we read a misprint.",
+        f"- `V1` and `G` are {v1['ratio']} and {g_row['ratio']} times the printed values "
+        f"({v1['verdict']}), and our `G` agrees with the continuous Euler–Bernoulli beam "
+        f"(`G = 2/(EI k³ (−1 + j))`) to {abs(g_data / g_cont - 1):.1g} at "
+        f"{data5['freq_hz'][0]:g} Hz. We found no normalisation, rounding or parameter "
+        f"misreading that explains the printed ones.",
+        f"- The compensator `g = {ctl['gain']:.6g}` against eq. (39)'s {p_row['paper']} "
+        f"({p_row['verdict']}). It minimises the H∞ norm of `W1 b̃0` with `W1 = diag(1, 0)`, "
+        f"`W2 = 0`: it weights `b̃1 = (b1 + b2)/2`, the mean of the reflected propagating and "
+        f"evanescent amplitudes (real-Jordan basis), not the propagating wave alone. With the "
+        f"paper's printed coefficients the same criterion gives "
+        f"{printed_gains['paper, J=4']:.4g} (with `J` = 4) or {printed_gains['paper, J=0.4']:.4g} "
+        f"(`J` as printed), so the paper's gain seems computed from accurate coefficients. The "
+        f"unweighted problem (`W1 = I`) has "
+        f"{'a' if ctl['unweighted_attained'] else 'no'} finite minimiser. Eq. (26) as printed "
+        f"lacks the factor `P` before `(I − GP)⁻¹`.",
+        "- Dropped terms, one metric (at 1 kHz, largest kept entry of the row over the dropped "
+        "entry): " + "; ".join(
+            f"{r['item'].split(':')[0].removeprefix('dropped ')} {r['ours']} ({r['verdict']})"
+            for r in dropped) + f", against the paper's \"{dropped[0]['paper']}\".",
+        f"- {n_row['ours']} natural frequencies lie below 1 kHz ({n_row['verdict']}). The "
+        f"\"{firsts[0]['paper']}\" deviation of the first one from a uniform beam is "
+        f"{firsts[0]['verdict']}: " + ", ".join(
+            f"{r['item'].removeprefix('1st natural frequency vs ')} {r['ours']}" for r in firsts)
+        + ".",
+        f"- \"Good damping improvement\" ({red['verdict']}, {zeta['verdict']}): the open-loop "
+        f"peaks below 1 kHz fall "
+        f"by {red['ours']}, and the closed-loop damping ratios are {zeta['ours']}.",
+    ]) + "\n"
+    band = model["fit"]["band_hz"]
+    beyond = "\n".join([
+        "- **Stable forced responses.** The free-end receptance of an N-span chain is computed "
+        "from the wave relations alone: a span's scattering matrix is squared repeatedly with "
+        "the Redheffer star product (bounded reflections and transmissions only), so the cost "
+        "grows like log N and nothing overflows, where the plain transfer-matrix product does "
+        "(notebook 04 measures where `Tⁿ` fails; the errors against the global FE are printed "
+        "in notebooks 04, 05 and 07).",
+        f"- **Closed-loop stability** (notebook 08), which the paper leaves open, shown with a "
+        f"causal damping model (stiffness-proportional viscous damping on the elements, matched "
+        f"to `ε` at {stab['f_ref_hz']:g} Hz; it changes the closed-loop FRF by a median "
+        f"{stab['closed_loop_frf_median_difference']:.0e}): a Nyquist count on the fractional "
+        f"loop gain with the principal branch ({stab['nyquist_count']} encirclements, closest "
+        f"approach {stab['nyquist_min_distance']:.3f}); the exact fractional closed-loop roots "
+        f"through `w = s^{{1/2}}` ({stab['exact_unstable']} of {stab['exact_roots']} unstable); "
+        f"the eigenvalues of a {stab['statespace_states']}-state model with an Oustaloup "
+        f"approximation of `s^{{1/2}}` (all in the open left half plane: "
+        f"{'yes' if stab['statespace_stable'] else 'no'}); and a passivity argument: for every "
+        f"`g < 0` the compensator is a fractional damper `−u = |g| s^{{1/2}} v_0`, positive real, "
+        f"so the loop keeps a {stab['phase_margin_deg']:.0f}° phase margin. With `g > 0` the "
+        f"exact roots include {stab['positive_gain_unstable_roots']} unstable ones.",
+        f"- **Why the open loop has less than `ε/2` of damping.** The support springs are "
+        f"undamped, so a mode's damping ratio is `η ε/2`, `η` the share of its strain energy in "
+        f"the beam: {stab['eta_below_1khz'][0]:.3f}–{stab['eta_below_1khz'][1]:.3f} below "
+        f"1 kHz (notebooks 07 and 08).",
+        "- **Time domain** (notebook 09). A force pulse at the free end: in open loop the energy "
+        "stays in the beam; with the compensator most of the pulse's work is absorbed at the "
+        "actuator (the notebook prints how much, and how fast), and the space–time plot shows "
+        "the reflections from the supports dying out.",
+        "- **State-space H∞ synthesis** (notebook 10). On a rational approximation of the "
+        "fitted plant, a γ-bisection around SLICOT's `sb10ad` reaches the analytic optimum, and "
+        "the synthesized controller is compared with `g s^{3/2}` over the model band.",
+        f"- **Generality** (notebook 11). A non-collocated sensor, general cells, convergence "
+        f"of spans built of several condensed elements to the continuous beam, and a parameter "
+        f"study. With one element per span the element's propagation phase departs from the "
+        f"continuous beam's by {100 * model['fit']['phase_error_tolerance']:g} % at "
+        f"{band[1]:.4g} Hz, the upper edge of the fit band (`data/model.json`).",
+    ]) + "\n"
+    from .datafiles import readme_map
+    from .paths import repo_root
+
+    results = repo_root() / "benchmarks" / "RESULTS.md"
+    return {"reproduction-report": table, "reproduction-summary": summary,
+            "beyond-the-paper": beyond, "data-files": readme_map(),
+            "benchmarks": results.read_text(encoding="utf-8")}
+
+
+def _block_pattern(name: str) -> Any:
+    import re
+
+    return re.compile(rf"(<!-- {re.escape(name)}:start -->\n)(.*?)(<!-- {re.escape(name)}:end -->)",
+                      flags=re.S)
+
+
+def readme_with_blocks(text: str, blocks: Mapping[str, str]) -> str:
+    """``text`` with each marked block replaced by its generated content.
+
+    Parameters
+    ----------
+    text : str
+        README text with ``<!-- name:start -->`` / ``<!-- name:end -->`` markers.
+    blocks : mapping of str to str
+        Generated content by block name (:func:`readme_blocks`).
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> readme_with_blocks("a\\n<!-- x:start -->\\nold\\n<!-- x:end -->\\n", {"x": "new\\n"})
+    'a\\n<!-- x:start -->\\nnew\\n<!-- x:end -->\\n'
+    """
+    for name, content in blocks.items():
+        pattern = _block_pattern(name)
+        if len(pattern.findall(text)) != 1:
+            raise ValueError(f"text must contain exactly one block {name!r}")
+        text = pattern.sub(lambda m, c=content: m.group(1) + c + m.group(3), text)
+    return text
+
+
+def update_readme(path: Any = None) -> bool:
+    """Regenerate the README's marked blocks from the data files (:func:`readme_blocks`).
+
+    Parameters
+    ----------
+    path : path-like, optional
+        The README; defaults to the repository's ``README.md``.
+
+    Returns
+    -------
+    bool
+        Whether the file changed.
+
+    Examples
+    --------
+    >>> import shutil, tempfile, pathlib
+    >>> from wavenb.paper import repo_root
+    >>> tmp = pathlib.Path(tempfile.mkdtemp()) / "README.md"
+    >>> _ = shutil.copy(repo_root() / "README.md", tmp)
+    >>> update_readme(tmp)
+    False
+    """
+    from pathlib import Path
+
+    from .. import io as wio
+    from .paths import repo_root
+
+    target = Path(path) if path is not None else repo_root() / "README.md"
+    old = target.read_text(encoding="utf-8")
+    new = readme_with_blocks(old, readme_blocks())
+    if new != old:
+        wio.atomic_write_text(target, new)
+    return new != old
