@@ -2,8 +2,8 @@
 # wavenb.paper.datafiles.DATA_FILES; do not edit.  A notebook runs after the
 # notebooks that write the data files it reads.
 nb-05b_fit_reproduction: nb-05a_scattering_figure5
-nb-06_hinf_compensator: nb-05b_fit_reproduction
-nb-07_closed_loop_figure6: nb-06_hinf_compensator
+nb-06_hinf_compensator: nb-05a_scattering_figure5 nb-05b_fit_reproduction
+nb-07_closed_loop_figure6: nb-05a_scattering_figure5 nb-06_hinf_compensator
 nb-08_closed_loop_stability: nb-06_hinf_compensator
 nb-09_time_domain: nb-06_hinf_compensator
 nb-10_statespace_hinf: nb-06_hinf_compensator

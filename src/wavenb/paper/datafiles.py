@@ -116,7 +116,7 @@ DATA_FILES: dict[str, DataFile] = {
         DataFile(
             "fig5_scattering.csv",
             writers=("05a_scattering_figure5",),
-            readers=("05b_fit_reproduction",),
+            readers=("05b_fit_reproduction", "06_hinf_compensator", "07_closed_loop_figure6"),
             units=_FIG5_UNITS,
             description="Free-end scattering S, actuation V, sensor J and G of eqs. (33)–(36) "
                         "in the real-Jordan basis, for a unit shear force at node 0 "
