@@ -22,9 +22,10 @@ _WHERE = {
                                    "README_BLOCKS", "readme_blocks", "readme_with_blocks",
                                    "update_readme")},
 }
-_SUBMODULES = {"example", "paths", "printed", "report", "figures", "datafiles", "explorer"}
+_SUBMODULES = {"example", "paths", "printed", "report", "figures", "datafiles", "display",
+               "explorer"}
 
-__all__ = sorted(_WHERE) + ["figures"]
+__all__ = sorted(_WHERE) + ["display", "figures"]
 
 
 __getattr__, __dir__ = attach(__name__, _WHERE, _SUBMODULES)

@@ -451,11 +451,12 @@ class FreeEndRelations:
     omega : ndarray, shape (nf,)
         Angular frequencies [rad/s].
     S : ndarray, shape (nf, 2, 2)
-        ``S0`` of eq. (34).
+        ``S0`` of eq. (34), dimensionless.
     V : ndarray, shape (nf, 2)
-        ``V0`` of eq. (34) [1/N].
+        ``V0`` of eq. (34) [m/N]: with eigenvectors scaled to ``y = 1`` the wave amplitudes
+        carry the unit of ``y`` (m).
     J : ndarray, shape (nf, 2)
-        ``J`` of eq. (36) [m].
+        ``J`` of eq. (36), dimensionless (m of ``y`` per m of amplitude).
     G : ndarray, shape (nf,)
         ``G`` of eq. (36) [m/N], the end receptance of the semi-infinite element chain.
 
