@@ -31,16 +31,19 @@ def _cpu_model() -> str:
     return platform.processor() or "unknown CPU"
 
 
-def main() -> int:
+def main(argv: list[str]) -> int:
     import numpy
     import scipy
+
+    # --skip-wall leaves out bench_wall.py (which runs make workbook and make test itself).
+    benches = [b for b in BENCHES if not ("--skip-wall" in argv and b[1] == "bench_wall.py")]
 
     parts = [
         "<!-- Written by 'make bench' (benchmarks/run_all.py); do not edit. -->",
         f"Measured on {os.cpu_count()} cores ({_cpu_model()}), Python "
         f"{platform.python_version()}, numpy {numpy.__version__}, scipy {scipy.__version__}.",
     ]
-    for title, script in BENCHES:
+    for title, script in benches:
         print(f"bench: {script}", file=sys.stderr, flush=True)
         out = subprocess.run([sys.executable, str(HERE / script)], check=True,
                              capture_output=True, text=True).stdout
@@ -51,4 +54,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))

@@ -58,7 +58,7 @@ def test_no_stray_files_in_data():
 
 
 _MENTION = re.compile(r"""data_path\(\s*["']([^"']+)["']\s*\)|save_data\(\s*["']([^"']+)["']""")
-_SAVE = re.compile(r"""save_data\(\s*["']([^"']+)["']\s*,[^)]*notebook\s*=\s*["']([^"']+)["']""",
+_SAVE = re.compile(r"""save_data\(\s*["']([^"']+)["'].*?notebook\s*=\s*["']([^"']+)["']""",
                    re.DOTALL)
 
 

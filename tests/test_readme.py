@@ -49,7 +49,7 @@ def test_readme_blocks_are_generated_from_the_data(name: str) -> None:
 
 def _copy_data(tmp_path):
     for name in ("reproduction_report.md", "reproduction_report.json", "model.json",
-                 "stability_summary.json", "fig5_scattering.csv"):
+                 "stability_summary.json", "fig5_scattering.csv", "design_space.json"):
         shutil.copy(data_path(name), tmp_path / name)
     return tmp_path
 
