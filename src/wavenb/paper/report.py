@@ -509,10 +509,11 @@ def readme_blocks(data_dir: Any = None) -> dict[str, str]:
     ``reproduction-report`` is ``data/reproduction_report.md`` verbatim;
     ``reproduction-summary`` reads ``data/reproduction_report.json``, ``data/model.json`` and
     ``data/fig5_scattering.csv``; ``beyond-the-paper`` reads ``data/stability_summary.json``
-    and ``data/model.json``; ``data-files`` is the table of
-    :func:`wavenb.paper.datafiles.readme_map`; ``benchmarks`` is ``benchmarks/RESULTS.md``
-    verbatim, as ``make bench`` last wrote it. A changed data value changes the text, so ``tests/test_readme.py``
-    fails until the README is regenerated (:func:`update_readme`).
+    and ``data/model.json``; ``design-space`` reads ``data/design_space.json``;
+    ``data-files`` is the table of :func:`wavenb.paper.datafiles.readme_map`; ``benchmarks``
+    is ``benchmarks/RESULTS.md`` verbatim, as ``make bench`` last wrote it. A changed data
+    value changes the text, so ``tests/test_readme.py`` fails until the README is regenerated
+    (:func:`update_readme`).
 
     Parameters
     ----------
