@@ -144,6 +144,8 @@ NAMES: dict[str, str] = {
     "nyquist_count": "analysis",
     "FractionalRoots": "analysis",
     "fractional_roots": "analysis",
+    "RootScan": "analysis",
+    "fractional_root_scan": "analysis",
     "phase_bound": "analysis",
     "PassivityResult": "analysis",
     "passivity_check": "analysis",

@@ -36,6 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.linalg import eigvals
 
+from .._validation import check_finite, check_finite_array
 from ..structures.fe import FEMatrices
 from .beam_model import receptance
 
@@ -45,19 +46,35 @@ __all__ = [
     "nyquist_count",
     "FractionalRoots",
     "fractional_roots",
+    "RootScan",
+    "fractional_root_scan",
     "PassivityResult",
     "passivity_check",
     "phase_bound",
 ]
 
 
-def return_difference(fe: FEMatrices, damping: NDArray[np.float64],
-                      compensator: Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
-                      ) -> Callable[[NDArray[np.complex128]], NDArray[np.complex128]]:
-    """``F(s) = 1 − P(s) H(s)`` for the FE plant with viscous damping (batched in ``s``).
+def _sensor_dof(fe: FEMatrices, sensor_node: int) -> int:
+    """Index of the displacement ``y`` of ``sensor_node`` among the free dofs, validated."""
+    nodes = (fe.n_dofs + 1) // 2
+    if (isinstance(sensor_node, bool) or not isinstance(sensor_node, (int, np.integer))
+            or not 0 <= sensor_node < nodes):
+        raise ValueError(f"sensor_node must be an integer node index in [0, {nodes - 1}], "
+                         f"got {sensor_node!r}")
+    return 2 * int(sensor_node)
 
-    The closed loop ``u = P y_0 + f`` of Figure 6 has the characteristic function ``F``; its
-    zeros in the right half plane are the unstable closed-loop poles (:func:`nyquist_count`).
+
+def return_difference(fe: FEMatrices, damping: NDArray[np.float64],
+                      compensator: Callable[[NDArray[np.complex128]], NDArray[np.complex128]],
+                      sensor_node: int = 0
+                      ) -> Callable[[NDArray[np.complex128]], NDArray[np.complex128]]:
+    """``F(s) = 1 − P(s) H_s0(s)`` for the FE plant with viscous damping (batched in ``s``).
+
+    The actuator is the force ``u`` at node 0 and the sensor the displacement ``y_s`` of node
+    ``sensor_node``.  The closed loop ``u = P y_s + f`` (collocated, ``s = 0``: eqs. 21–22 and
+    Figure 6; one element away: the sensor of eqs. 19–23) has the characteristic function
+    ``F``; its zeros in the right half plane are the unstable closed-loop poles
+    (:func:`nyquist_count`).
 
     Parameters
     ----------
@@ -67,11 +84,18 @@ def return_difference(fe: FEMatrices, damping: NDArray[np.float64],
         Causal viscous damping (:func:`~wavenb.analysis.viscous_damping`).
     compensator : callable
         ``P(s)``, vectorised (e.g. :func:`wavenb.control.fractional_compensator`).
+    sensor_node : int, optional
+        Node whose displacement ``y_s`` is fed back (default 0, collocated with the actuator).
 
     Returns
     -------
     callable
         ``F(s)`` for complex ``s`` of any shape.
+
+    Raises
+    ------
+    ValueError
+        If ``sensor_node`` is not a node of ``fe``.
 
     Examples
     --------
@@ -88,11 +112,19 @@ def return_difference(fe: FEMatrices, damping: NDArray[np.float64],
     >>> F = return_difference(fe, C, P)
     >>> print(np.round(np.abs(F(np.array([1e-2j, 1e7j])) - 1), 4))
     [0.     0.2829]
+
+    A two-dof toy with the sensor on the second dof, ``F = 1 + 2 s H_10``, by hand:
+
+    >>> toy = wn.FEMatrices(np.eye(2), np.diag([4.0, 9.0]), np.diag([4.0, 9.0]), 0.0)
+    >>> f = return_difference(toy, np.zeros((2, 2)), lambda s: -2.0 * s)
+    >>> complex(f(np.array([1.0 + 0j]))[0])  # 1 + 2 s /(s² + 4) at s = 1
+    (1.4+0j)
     """
+    dof = _sensor_dof(fe, sensor_node)
 
     def f(s: NDArray[np.complex128]) -> NDArray[np.complex128]:
         s = np.asarray(s, dtype=complex)
-        return 1.0 - np.asarray(compensator(s)) * receptance(fe, damping, s)
+        return 1.0 - np.asarray(compensator(s)) * receptance(fe, damping, s, node=dof // 2)
 
     return f
 
@@ -280,78 +312,118 @@ class FractionalRoots:
     unstable: int
 
 
-def fractional_roots(fe: FEMatrices, damping: NDArray[np.float64], gain: float,
-                     exponent: float = 1.5, max_denominator: int = 8) -> FractionalRoots:
-    """Exact closed-loop poles of ``(s² M + s C + K) q = e_0 (g s^α y_0 + f)``.
-
-    ``α = p/q`` (rational, ``q ≤ max_denominator``); with ``w = s^{1/q}`` the matrix polynomial
-    ``w^{2q} M + w^q C + K − g w^p e_0 e_0ᵀ`` is linearised to a generalised eigenproblem of
-    size ``d · 2N``, ``d = max(2q, p)``.  No rational approximation of the compensator of
-    eq. (39) is involved; stability follows from Matignon's theorem.
-
-    Parameters
-    ----------
-    fe : FEMatrices
-        Mass and stiffness of the beam.
-    damping : ndarray, shape (2N, 2N)
-        Causal viscous damping.
-    gain : float
-        ``g`` of ``P = g s^α`` [N/m · s^{−α}].
-    exponent : float
-        ``α`` (default 3/2).
-    max_denominator : int
-        Largest ``q`` accepted for ``α = p/q`` (default 8).
-
-    Returns
-    -------
-    FractionalRoots
-
-    Raises
-    ------
-    ValueError
-        If ``exponent`` is negative or not a fraction with ``q ≤ max_denominator``.
-
-    Examples
-    --------
-    With ``g < 0`` every pole is in the left half plane; with ``g > 0`` every one of them
-    crosses over (margin ``−π/4``):
-
-    >>> import wavenb as wn
-    >>> from wavenb import paper
-    >>> from wavenb.analysis import undamped_frequencies, viscous_damping
-    >>> from wavenb.control import fractional_compensator
-    >>> fe = wn.fe_matrices(paper.beam())
-    >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
-    >>> P = fractional_compensator(-2.3e3)  # eq. (39)
-    >>> from wavenb.analysis import fractional_roots
-    >>> stable = fractional_roots(fe, C, -2.3e3)
-    >>> print(stable.unstable, f"{stable.s.real.max():.2f} rad/s")  # the least damped pole
-    0 -8.64 rad/s
-    >>> unstable = fractional_roots(fe, C, 2.3e3)
-    >>> print(unstable.unstable, f"{unstable.margin / np.pi:.4f} pi")
-    40 -0.2500 pi
-    """
+def _exponent_fraction(exponent: float, max_denominator: int) -> tuple[int, int]:
     frac = Fraction(float(exponent)).limit_denominator(max_denominator)
     if abs(float(frac) - exponent) > 1e-12 or frac < 0:
         raise ValueError(f"exponent must be a non-negative fraction p/q with q ≤ "
                          f"{max_denominator}, got {exponent!r}")
-    p, q = frac.numerator, frac.denominator
+    return frac.numerator, frac.denominator
+
+
+def _pencil(fe: FEMatrices, damping: NDArray[np.float64], gains: NDArray[np.float64],
+            p: int, q: int, dof: int, numerator: NDArray[np.float64] | None = None,
+            denominator: NDArray[np.float64] | None = None
+            ) -> tuple[list[NDArray[np.float64]], float]:
+    """Balanced coefficients ``C_k`` (each ``(G, n, n)``) of ``Σ C_k ŵ^k`` and ``ω0^{1/q}``.
+
+    ``D(w^q)(w^{2q} M + w^q C + K) − g w^p N(w^q) e_0 e_sᵀ`` for ``P = g s^{p/q} N(s)/D(s)``
+    (``N = D = 1`` by default; coefficients in ascending powers of ``s``), with ``s = ω0 ŝ``
+    (``ω0² = ‖K‖/‖M‖``), a diagonal dof scaling and a common normalisation per gain (none of
+    which moves the roots ``ŵ``).
+    """
     n = fe.n_dofs
-    e0 = np.zeros((n, n))
-    e0[0, 0] = 1.0
-    degree = max(2 * q, p)
-    coeff = [np.zeros((n, n)) for _ in range(degree + 1)]
-    coeff[2 * q] += fe.mass
-    coeff[q] += damping
-    coeff[0] += fe.stiffness
-    coeff[p] -= gain * e0
-    # Balance: s = ω0 ŝ (ω0² = ‖K‖/‖M‖) and a diagonal dof scaling, then w = ω0^{1/q} ŵ.
+    num = np.ones(1) if numerator is None else numerator
+    den = np.ones(1) if denominator is None else denominator
+    degree = max(2 * q + q * (den.size - 1), p + q * (num.size - 1))
+    coeff = [np.zeros((gains.size, n, n)) for _ in range(degree + 1)]
+    for j, dj in enumerate(den):
+        coeff[q * j + 2 * q] += dj * fe.mass
+        coeff[q * j + q] += dj * damping
+        coeff[q * j] += dj * fe.stiffness
+    for i, ni in enumerate(num):
+        coeff[p + q * i][:, 0, dof] -= ni * gains
     omega0 = np.sqrt(np.linalg.norm(fe.stiffness, 2) / np.linalg.norm(fe.mass, 2))
     dscale = 1.0 / np.sqrt(np.abs(np.diag(fe.stiffness)))
     coeff = [omega0 ** (k / q) * (dscale[:, None] * c * dscale[None, :])
              for k, c in enumerate(coeff)]
-    norm = max(np.linalg.norm(c, 2) for c in coeff)
-    coeff = [c / norm for c in coeff]
+    norm = np.max([np.linalg.norm(c, 2, axis=(-2, -1)) for c in coeff], axis=0)
+    return [c / norm[:, None, None] for c in coeff], float(omega0 ** (1.0 / q))
+
+
+def fractional_roots(fe: FEMatrices, damping: NDArray[np.float64], gain: float,
+                     exponent: float = 1.5, max_denominator: int = 8,
+                     sensor_node: int = 0) -> FractionalRoots:
+    """Exact closed-loop poles of ``(s² M + s C + K) q = e_0 (g s^α y_s + f)``.
+
+    ``α = p/q`` (rational, ``q ≤ max_denominator``); with ``w = s^{1/q}`` the matrix polynomial
+    ``w^{2q} M + w^q C + K − g w^p e_0 e_sᵀ`` is linearised to a generalised eigenproblem of
+    size ``d · n``, ``d = max(2q, p)``.  By Matignon's theorem the fractional loop is stable
+    iff every root has ``|arg w| > π/(2q)``; no rational approximation is involved.  The
+    compensator is eq. (39) for ``α = 3/2``; ``e_s`` selects the sensed displacement
+    (``sensor_node = 0``: collocated, section 4; otherwise the sensor of eqs. 19–23).
+
+    Parameters
+    ----------
+    fe : FEMatrices
+        Mass and stiffness.
+    damping : ndarray, (n, n)
+        Causal viscous damping.
+    gain : float
+        ``g`` of ``P = g s^α``.
+    exponent : float, optional
+        ``α``, a non-negative fraction.
+    max_denominator : int, optional
+        Largest ``q`` accepted for ``α = p/q``.
+    sensor_node : int, optional
+        Node whose displacement is fed back (default 0, collocated).
+
+    Returns
+    -------
+    FractionalRoots
+        All roots in ``w``, the poles ``s`` on the principal sheet, the Matignon margin and
+        the number of unstable roots.
+
+    Raises
+    ------
+    ValueError
+        If ``exponent`` is negative or not a fraction with ``q ≤ max_denominator``, or
+        ``sensor_node`` is not a node of ``fe``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> fe = wn.FEMatrices(np.eye(1), np.array([[100.0]]), np.array([[100.0]]), 0.0)
+    >>> r = fractional_roots(fe, np.array([[0.05]]), -2.0)  # s² + 0.05 s + 100 + 2 s^{3/2}
+    >>> print(r.unstable, r.s.size)
+    0 2
+    >>> fractional_roots(fe, np.array([[0.05]]), 2.0).unstable  # positive g excites
+    2
+
+    On the paper's beam, with ``g < 0`` every pole is in the left half plane; with ``g > 0``
+    every one of them crosses over (margin ``−π/4``); with the sensor at node 1 the designed
+    gain is unstable:
+
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import undamped_frequencies, viscous_damping
+    >>> beam = wn.fe_matrices(paper.beam())
+    >>> C = viscous_damping(beam, undamped_frequencies(beam)[0])
+    >>> stable = fractional_roots(beam, C, -2.3e3)
+    >>> print(stable.unstable, f"{stable.s.real.max():.2f} rad/s")  # the least damped pole
+    0 -8.64 rad/s
+    >>> unstable = fractional_roots(beam, C, 2.3e3)
+    >>> print(unstable.unstable, f"{unstable.margin / np.pi:.4f} pi")
+    40 -0.2500 pi
+    >>> fractional_roots(beam, C, -2.3e3, sensor_node=1).unstable > 0
+    True
+    """
+    p, q = _exponent_fraction(exponent, max_denominator)
+    dof = _sensor_dof(fe, sensor_node)
+    g = check_finite("gain", gain)
+    coeff, wscale = _pencil(fe, damping, np.array([g]), p, q, dof)
+    coeff = [c[0] for c in coeff]
+    n = fe.n_dofs
+    degree = len(coeff) - 1
     big_a = np.zeros((degree * n, degree * n))
     big_b = np.eye(degree * n)
     for k in range(degree - 1):
@@ -360,13 +432,169 @@ def fractional_roots(fe: FEMatrices, damping: NDArray[np.float64], gain: float,
         big_a[(degree - 1) * n:, k * n:(k + 1) * n] = -coeff[k]
     big_b[(degree - 1) * n:, (degree - 1) * n:] = coeff[degree]
     w = eigvals(big_a, big_b)
-    w = w[np.isfinite(w)] * omega0 ** (1.0 / q)
+    w = w[np.isfinite(w)] * wscale
     arg = np.abs(np.angle(w))
     principal = w[arg < np.pi / q]
     s = principal**q
     s = s[np.lexsort((s.imag, np.abs(s)))]
     return FractionalRoots(w, q, s, float(np.min(arg) - np.pi / (2 * q)),
                            int(np.sum(arg <= np.pi / (2 * q))))
+
+
+@dataclass(frozen=True)
+class RootScan:
+    """Exact closed-loop roots over a range of gains (:func:`fractional_root_scan`).
+
+    Parameters
+    ----------
+    gains : ndarray, (G,)
+        The gains ``g`` scanned.
+    exponent : float
+        ``α`` of ``P = g s^α``.
+    sensor_node : int
+        Node whose displacement is fed back.
+    q : int
+        Denominator of ``α = p/q``; the roots are in ``w = s^{1/q}``.
+    w : ndarray, (G, d n)
+        All roots in ``w`` for each gain.
+    margin : ndarray, (G,)
+        Matignon margin ``min |arg w| − π/(2q)``: positive iff that gain is stable.
+    unstable : ndarray of int, (G,)
+        Number of roots with ``|arg w| ≤ π/(2q)``.
+    min_damping : ndarray, (G,)
+        Smallest damping ratio ``−Re s/|s|`` of the closed-loop poles on the principal
+        sheet (negative where the loop is unstable).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> fe = wn.FEMatrices(np.eye(1), np.array([[100.0]]), np.array([[100.0]]), 0.0)
+    >>> scan = wn.fractional_root_scan(fe, np.array([[0.05]]), [-2.0, 2.0])
+    >>> print(type(scan).__name__, scan.q, scan.w.shape)
+    RootScan 2 (2, 4)
+    """
+
+    gains: NDArray[np.float64]
+    exponent: float
+    sensor_node: int
+    q: int
+    w: NDArray[np.complex128]
+    margin: NDArray[np.float64]
+    unstable: NDArray[np.int64]
+    min_damping: NDArray[np.float64]
+
+    @property
+    def stable(self) -> NDArray[np.bool_]:
+        """Per gain: every root strictly inside Matignon's stable sector."""
+        return self.margin > 0
+
+    def poles(self, index: int) -> NDArray[np.complex128]:
+        """Closed-loop poles ``s = w^q`` on the principal sheet for the gain ``gains[index]``.
+
+        Parameters
+        ----------
+        index : int
+            Position in :attr:`gains`.
+
+        Returns
+        -------
+        ndarray
+            The poles, sorted by modulus.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import wavenb as wn
+        >>> fe = wn.FEMatrices(np.eye(1), np.array([[100.0]]), np.array([[100.0]]), 0.0)
+        >>> scan = fractional_root_scan(fe, np.array([[0.05]]), [-2.0])
+        >>> scan.poles(0).size
+        2
+        """
+        w = self.w[int(index)]
+        principal = w[np.abs(np.angle(w)) < np.pi / self.q]
+        s = principal**self.q
+        return s[np.lexsort((s.imag, np.abs(s)))]
+
+
+def fractional_root_scan(fe: FEMatrices, damping: NDArray[np.float64], gains: ArrayLike,
+                         exponent: float = 1.5, sensor_node: int = 0,
+                         max_denominator: int = 8, numerator: ArrayLike | None = None,
+                         denominator: ArrayLike | None = None) -> RootScan:
+    """Exact closed-loop roots of ``P = g s^α`` for many gains at once (batched eigenvalues).
+
+    The characteristic equation of :func:`fractional_roots` is
+    ``(w^{2q} M + w^q C + K − g w^p e_0 e_sᵀ) q = 0`` with ``w = s^{1/q}``.  For ``α ≤ 2``
+    its leading coefficient (``M``, or ``M − g e_0 e_sᵀ`` at ``α = 2``) is invertible, so the
+    companion linearisation becomes a standard eigenproblem and all gains are solved by one
+    batched :func:`numpy.linalg.eigvals` (``d n × d n`` per gain, ``d = 2q``).  This decides the
+    stability of eq. (39)'s compensator, and of other exponents, over a whole gain range.
+
+    Parameters
+    ----------
+    fe : FEMatrices
+        Mass and stiffness.
+    damping : ndarray, (n, n)
+        Causal viscous damping.
+    gains : array_like, (G,)
+        Gains ``g`` to scan (any sign, finite).
+    exponent : float, optional
+        ``α = p/q ≤ 2``.
+    sensor_node : int, optional
+        Node whose displacement is fed back (default 0, collocated).
+    max_denominator : int, optional
+        Largest ``q`` accepted.
+    numerator, denominator : array_like, optional
+        Polynomials ``N(s)``, ``D(s)`` (coefficients in ascending powers of ``s``) of a
+        rational factor, ``P = g s^α N(s)/D(s)``, with ``deg N ≤ deg D``; default 1.  The
+        characteristic equation is then multiplied by ``D``, so roots of ``D`` (the
+        compensator's own poles) are closed-loop roots too.
+
+    Returns
+    -------
+    RootScan
+        Roots, Matignon margins, unstable counts and least damping ratios per gain.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> fe = wn.FEMatrices(np.eye(1), np.array([[100.0]]), np.array([[100.0]]), 0.0)
+    >>> scan = fractional_root_scan(fe, np.array([[0.05]]), [-2.0, 2.0])
+    >>> print(scan.unstable.tolist(), scan.stable.tolist())
+    [0, 2] [True, False]
+    """
+    g = check_finite_array("gains", np.atleast_1d(np.asarray(gains, dtype=float)))
+    if g.ndim != 1 or g.size == 0:
+        raise ValueError(f"gains must be a non-empty 1-D array, got shape {g.shape}")
+    p, q = _exponent_fraction(exponent, max_denominator)
+    if p > 2 * q:
+        raise ValueError(f"exponent must be at most 2 for the batched scan, got {exponent!r}")
+    polys = []
+    for name, poly in (("numerator", numerator), ("denominator", denominator)):
+        c = np.ones(1) if poly is None else check_finite_array(
+            name, np.atleast_1d(np.asarray(poly, dtype=float)))
+        if c.ndim != 1 or c.size == 0 or c[-1] == 0:
+            raise ValueError(f"{name} must be 1-D coefficients with a non-zero last one")
+        polys.append(c)
+    if polys[0].size > polys[1].size:
+        raise ValueError("numerator must not have a higher degree than denominator")
+    dof = _sensor_dof(fe, sensor_node)
+    coeff, wscale = _pencil(fe, damping, g, p, q, dof, *polys)
+    n = fe.n_dofs
+    degree = len(coeff) - 1
+    lead = coeff[degree]
+    tail = np.linalg.solve(lead, -np.concatenate(coeff[:degree], axis=-1))  # (G, n, d n)
+    comp = np.zeros((g.size, degree * n, degree * n))
+    comp[:, :(degree - 1) * n, n:] = np.eye((degree - 1) * n)
+    comp[:, (degree - 1) * n:, :] = tail
+    w = np.linalg.eigvals(comp) * wscale
+    arg = np.abs(np.angle(w))
+    margin = np.min(arg, axis=-1) - np.pi / (2 * q)
+    unstable = np.sum(arg <= np.pi / (2 * q), axis=-1)
+    s = np.where(arg < np.pi / q, w**q, np.nan)
+    zeta = np.nanmin(-s.real / np.abs(s), axis=-1)
+    return RootScan(g, float(exponent), int(sensor_node), q, w, margin, unstable, zeta)
 
 
 def phase_bound(values: ArrayLike) -> float:
