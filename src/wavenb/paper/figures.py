@@ -1308,6 +1308,70 @@ def plot_noncollocated(f_hz: Any, ideal: dict[str, Any], reflection: dict[str, A
     return fig
 
 
+def plot_root_map(pole_sets: dict[str, Any], fmax_hz: float) -> Figure:
+    """Closed-loop roots: the s-plane (in Hz) and the damping ratio against frequency.
+
+    ``pole_sets`` maps a label to an array of poles (rad/s); poles with ``Im ≥ 0`` and
+    ``|λ| ≤ 2π fmax_hz`` are drawn.  The damping ratio ``−Re λ/|λ|`` is on a symmetric-log
+    axis, so that unstable roots (negative ratio) and the tiny structural damping both show.
+    """
+    import numpy as np
+
+    fig = Figure(figsize=(8.0, 3.8))
+    axes = fig.subplots(1, 2)
+    styles = ["k+", "C0o", "C3x", "C2s"]
+    for k, (label, lam) in enumerate(pole_sets.items()):
+        lam = np.asarray(lam)
+        lam = lam[(lam.imag >= 0) & (np.abs(lam) <= 2 * np.pi * fmax_hz)]
+        style = styles[k % len(styles)]
+        mfc = "none" if style[-1] in "os" else None
+        axes[0].plot(lam.real / (2 * np.pi), lam.imag / (2 * np.pi), style, mfc=mfc, ms=6,
+                     label=label)
+        osc = lam[lam.imag > 1e-9 * np.abs(lam)]
+        axes[1].semilogx(np.abs(osc) / (2 * np.pi), -osc.real / np.abs(osc), style, mfc=mfc,
+                         ms=6, label=label)
+    axes[0].axvline(0, color="0.3", lw=0.8)
+    axes[0].set_xlabel(r"Re $\lambda/2\pi$ (Hz)")
+    axes[0].set_ylabel(r"Im $\lambda/2\pi$ (Hz)")
+    axes[0].legend(loc="upper left", fontsize=7)
+    axes[1].axhline(0, color="0.3", lw=0.8)
+    axes[1].set_yscale("symlog", linthresh=1e-7)
+    axes[1].set_xlabel(r"$|\lambda|/2\pi$ (Hz)")
+    axes[1].set_ylabel(r"damping ratio $\zeta = -\mathrm{Re}\,\lambda/|\lambda|$")
+    fig.tight_layout()
+    return fig
+
+
+def plot_stability_scan(scans: dict[str, tuple[Any, Any]], markers: dict[str, float]
+                        ) -> Figure:
+    """Least damping ratio of the closed loop against ``|g|``, one curve per design.
+
+    ``scans`` maps a label to ``(gains, min_damping)``; negative gains are drawn solid,
+    positive dashed, both against ``|g|``.  ``markers`` maps a label to a gain drawn as a
+    vertical line.  The ratio is on a symmetric-log axis: below zero the loop is unstable.
+    """
+    import numpy as np
+
+    fig = Figure(figsize=(6.4, 4.2))
+    ax = fig.subplots()
+    for k, (label, (gains, zeta)) in enumerate(scans.items()):
+        gains, zeta = np.asarray(gains, dtype=float), np.asarray(zeta, dtype=float)
+        for sign, ls in ((-1, "-"), (1, "--")):
+            sel = np.sign(gains) == sign
+            if np.any(sel):
+                ax.semilogx(np.abs(gains[sel]), zeta[sel], ls, color=f"C{k}",
+                            label=f"{label}, g {'<' if sign < 0 else '>'} 0")
+    for k, (label, gm) in enumerate(markers.items()):
+        ax.axvline(abs(gm), color="0.4", ls=":", lw=1.0, label=label)
+    ax.axhline(0, color="0.2", lw=0.8)
+    ax.set_yscale("symlog", linthresh=1e-7)
+    ax.set_xlabel("|g|")
+    ax.set_ylabel("least damping ratio of the closed loop")
+    ax.legend(loc="lower left", fontsize=6.5, ncol=2)
+    fig.tight_layout()
+    return fig
+
+
 def plot_cell_convergence(m: Any, errors: dict[str, Any], slope: float | None = None,
                           ylabel: str = "|λ1 − e^{−jkl}|") -> Figure:
     """Error against the number of elements per cell, log-log, with a reference slope.
