@@ -1361,7 +1361,7 @@ def plot_stability_scan(scans: dict[str, tuple[Any, Any]], markers: dict[str, fl
             if np.any(sel):
                 ax.semilogx(np.abs(gains[sel]), zeta[sel], ls, color=f"C{k}",
                             label=f"{label}, g {'<' if sign < 0 else '>'} 0")
-    for k, (label, gm) in enumerate(markers.items()):
+    for label, gm in markers.items():
         ax.axvline(abs(gm), color="0.4", ls=":", lw=1.0, label=label)
     ax.axhline(0, color="0.2", lw=0.8)
     ax.set_yscale("symlog", linthresh=1e-7)
