@@ -1311,9 +1311,32 @@ def plot_noncollocated(f_hz: Any, ideal: dict[str, Any], reflection: dict[str, A
 def plot_root_map(pole_sets: dict[str, Any], fmax_hz: float) -> Figure:
     """Closed-loop roots: the s-plane (in Hz) and the damping ratio against frequency.
 
-    ``pole_sets`` maps a label to an array of poles (rad/s); poles with ``Im ≥ 0`` and
-    ``|λ| ≤ 2π fmax_hz`` are drawn.  The damping ratio ``−Re λ/|λ|`` is on a symmetric-log
-    axis, so that unstable roots (negative ratio) and the tiny structural damping both show.
+    Used for the non-collocated loop of eqs. (19)–(23) closed by eq. (39): poles with
+    ``Im ≥ 0`` and ``|λ| ≤ 2π fmax_hz`` are drawn.  The damping ratio ``−Re λ/|λ|`` is on a
+    symmetric-log axis, so that unstable roots (negative ratio) and the tiny structural
+    damping both show.
+
+    Parameters
+    ----------
+    pole_sets : dict of str to array_like
+        Label to complex poles [rad/s], any length each (at most four sets get distinct
+        markers).
+    fmax_hz : float
+        Largest ``|λ|/2π`` drawn [Hz].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes: the s-plane and the damping ratios (not managed by pyplot).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb.paper.figures as pfig
+    >>> poles = {"stable": np.array([-1 + 60j, -2 + 300j]), "unstable": np.array([3 + 200j])}
+    >>> fig = pfig.plot_root_map(poles, fmax_hz=100.0)
+    >>> len(fig.axes), fig.axes[1].get_yscale()
+    (2, 'symlog')
     """
     import numpy as np
 
@@ -1346,9 +1369,32 @@ def plot_stability_scan(scans: dict[str, tuple[Any, Any]], markers: dict[str, fl
                         ) -> Figure:
     """Least damping ratio of the closed loop against ``|g|``, one curve per design.
 
-    ``scans`` maps a label to ``(gains, min_damping)``; negative gains are drawn solid,
-    positive dashed, both against ``|g|``.  ``markers`` maps a label to a gain drawn as a
-    vertical line.  The ratio is on a symmetric-log axis: below zero the loop is unstable.
+    The curves come from :func:`wavenb.analysis.fractional_root_scan` (eq. 39 and its
+    variants, exact fractional roots).  Negative gains are drawn solid, positive dashed, both
+    against ``|g|``.  The ratio is on a symmetric-log axis: below zero the loop is unstable.
+
+    Parameters
+    ----------
+    scans : dict of str to (array_like, array_like)
+        Label to ``(gains, min_damping)``, two arrays of one shape ``(G,)``: the gains (any
+        sign) and the least damping ratio of the closed loop at each (dimensionless).
+    markers : dict of str to float
+        Label to a gain drawn as a vertical line at its magnitude.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axis (not managed by pyplot).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb.paper.figures as pfig
+    >>> g = np.array([-10.0, -1.0, 1.0, 10.0])
+    >>> fig = pfig.plot_stability_scan({"toy": (g, np.array([1e-3, 1e-4, -1e-4, -1e-3]))},
+    ...                                {"design": -3.0})
+    >>> len(fig.axes[0].lines), fig.axes[0].get_xscale()
+    (4, 'log')
     """
     import numpy as np
 
@@ -1457,5 +1503,6 @@ def plot_parameter_study(k_values: Any, n_values: Any, attenuation_db: Any) -> F
     return fig
 
 
+__all__ += ["plot_root_map", "plot_stability_scan"]
 __all__ += ["plot_rational_approximation", "plot_controller_comparison", "plot_frf_comparison",
             "plot_noncollocated", "plot_cell_convergence", "plot_parameter_study"]
