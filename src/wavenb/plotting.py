@@ -191,8 +191,21 @@ def figure_digest(fig: Figure, digits: int = 6) -> str:
     h = hashlib.sha256()
 
     def numbers(values: Any) -> None:
+        # Vectorised: each number as (kind, mantissa rounded to ``digits`` significant
+        # digits, decimal exponent); kinds 0 zero, 1 finite, 2 NaN, 3 +inf, 4 −inf.
         arr = np.ma.filled(np.ma.asarray(values, dtype=float), np.nan).ravel()
-        h.update(",".join(f"{v:.{digits - 1}e}" for v in arr.tolist()).encode())
+        kind = np.select([arr == 0, np.isfinite(arr), np.isnan(arr), arr > 0], [0, 1, 2, 3], 4)
+        ok = kind == 1
+        expo = np.zeros(arr.shape, dtype=np.int64)
+        mant = np.zeros(arr.shape)
+        e = np.floor(np.log10(np.abs(arr[ok])))
+        m = np.round(arr[ok] / 10.0**e, digits - 1)
+        carry = np.abs(m) >= 10.0
+        e[carry] += 1
+        m[carry] = np.round(m[carry] / 10.0, digits - 1)
+        mant[ok], expo[ok] = m + 0.0, e.astype(np.int64)
+        for part in (kind.astype(np.int8), mant, expo):
+            h.update(np.ascontiguousarray(part).tobytes())
         h.update(b";")
 
     def words(*texts: str) -> None:
@@ -296,7 +309,7 @@ def show_figure(
     >>> with tempfile.TemporaryDirectory() as tmp:
     ...     paths = show_figure(fig, "line", alt="A straight line.", directory=tmp)
     ...     print([p.name for p in paths])
-    figure line.png, data digest 8f15c6e66565
+    figure line.png, data digest d162fa775cf5
     ['line.png', 'line.pdf']
     """
     if not isinstance(alt, str) or not alt.strip():
