@@ -327,7 +327,7 @@ def notebook_order() -> dict[str, tuple[str, ...]]:
     Examples
     --------
     >>> notebook_order()["06_hinf_compensator"]
-    ('05b_fit_reproduction',)
+    ('05a_scattering_figure5', '05b_fit_reproduction')
     """
     after: dict[str, set[str]] = {}
     for entry in DATA_FILES.values():

@@ -973,7 +973,7 @@ def plot_gain_scan(gains: Any, curves: dict[str, Any], markers: dict[str, float]
     >>> from wavenb import paper
     >>> g = -np.geomspace(1e2, 1e5, 30)
     >>> norm = 1 + np.log10(np.abs(g) / 2e3) ** 2
-    >>> fig = pfig.plot_gain_scan(g, {"‖D‖∞": norm}, {"paper": paper.PAPER_VALUES["P"][0]})
+    >>> fig = pfig.plot_gain_scan(g, {"‖D‖∞": norm}, {"paper": paper.printed_law("P").coefficient})
     >>> len(fig.axes[0].get_lines())
     2
     >>> plt.close(fig)
@@ -1034,7 +1034,7 @@ def plot_fig6(f_hz: Any, h_open: Any, h_closed: Any, peaks_open: Any | None = No
     >>> s = 2j * np.pi * f
     >>> h = cont.multispan_free_end_receptance(2 * np.pi * f, b.EI, b.rhoA, b.length,
     ...                                        paper.N_SPANS, k.k1, k.k2, eps=b.eps)
-    >>> P = paper.PAPER_VALUES["P"][0] * s**paper.COMPENSATOR_EXPONENT
+    >>> P = paper.printed_law("P").coefficient * s**paper.COMPENSATOR_EXPONENT
     >>> fig = pfig.plot_fig6(f, h, h / (1 - P * h))
     >>> fig.axes[0].get_xlim() == (1.0, 1e4), fig.axes[0].get_ylabel()
     (True, '|y₀ / f| [m/N]')
