@@ -83,7 +83,7 @@ def test_modal_damping_of_single_dof():
 @pytest.mark.parametrize("nu", [0.5, -0.5, 0.3])
 def test_oustaloup_matches_power_inside_band(nu):
     lo, hi = 2 * np.pi * 1e-2, 2 * np.pi * 1e6
-    approx = ss.oustaloup(nu, lo, hi, 16)
+    approx = wn.normalized_oustaloup(nu, (lo, hi), 16)
     omega = 2 * np.pi * np.geomspace(1.0, 1e4, 500)  # two decades inside each edge
     ratio = approx(1j * omega) / (1j * omega) ** nu
     assert np.max(np.abs(np.abs(ratio) - 1)) < 2e-3
@@ -99,7 +99,7 @@ def test_oustaloup_matches_power_inside_band(nu):
 
 
 def test_oustaloup_fails_outside_band():
-    approx = ss.oustaloup(0.5, 2 * np.pi * 1.0, 2 * np.pi * 1e3, 6)
+    approx = wn.normalized_oustaloup(0.5, (2 * np.pi * 1.0, 2 * np.pi * 1e3), 6)
     omega = np.array([2 * np.pi * 1e5])
     assert abs(approx(1j * omega)[0] / np.sqrt(1j * omega[0]) - 1) > 0.5
 
@@ -174,7 +174,7 @@ def test_displacement_field_exact_for_cantilever():
 
 def test_input_validation(fe):
     with pytest.raises(ValueError, match=r"nu must be in"):
-        ss.oustaloup(1.5, 1.0, 10.0, 3)
+        wn.normalized_oustaloup(1.5, (1.0, 10.0), 3)
     with pytest.raises(ValueError, match=r"omega_ref must be positive"):
         wn.viscous_damping(fe, -1.0)
     with pytest.raises(ValueError, match=r"need 0 < omega_1 < omega_2"):

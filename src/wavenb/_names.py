@@ -122,6 +122,7 @@ NAMES: dict[str, str] = {
     "RationalApproximation": "control",
     "cascade": "control",
     "oustaloup": "control",
+    "normalized_oustaloup": "control",
     "RealisableController": "control",
     "realisable_controller": "control",
     "refine_peaks": "analysis",

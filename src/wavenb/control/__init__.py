@@ -51,7 +51,7 @@ from .powerlaw import (
     model_relative_error,
     round_exponent,
 )
-from .rational import RationalApproximation, cascade, oustaloup
+from .rational import RationalApproximation, cascade, normalized_oustaloup, oustaloup
 from .realisable import RealisableController, realisable_controller
 
 _LAZY = {"statespace", "synthesis"}
@@ -67,7 +67,7 @@ __all__ = [
     "ENTRY_NAMES", "FreeEndModelFit", "PowerLaw", "PowerLawFit", "fit_coefficient",
     "fit_free_end_model", "fit_power_law", "fit_power_law_array", "model_relative_error",
     "round_exponent",
-    "RationalApproximation", "cascade", "oustaloup",
+    "RationalApproximation", "cascade", "normalized_oustaloup", "oustaloup",
     "RealisableController", "realisable_controller",
 ]
 

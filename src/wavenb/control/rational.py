@@ -25,7 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._validation import as_frequencies
 
-__all__ = ["RationalApproximation", "oustaloup", "cascade"]
+__all__ = ["normalized_oustaloup", "RationalApproximation", "oustaloup", "cascade"]
 
 
 @dataclass(frozen=True)
@@ -266,6 +266,58 @@ def oustaloup(alpha: float, band: tuple[float, float], order: int) -> RationalAp
     zeros = lo * ratio ** ((2 * k - 1 - alpha) / (2 * n))
     poles = lo * ratio ** ((2 * k - 1 + alpha) / (2 * n))
     return RationalApproximation(float(alpha), (lo, hi), zeros, poles, hi**alpha)
+
+
+def normalized_oustaloup(nu: float, band: tuple[float, float], n_pairs: int
+                         ) -> RationalApproximation:
+    """Oustaloup's approximation of ``s^ν``, ``0 < |ν| < 1``, on ``[ω_b, ω_h]`` (rad/s).
+
+    :func:`oustaloup` with ``n_pairs`` zero/pole pairs, restricted to
+    ``|ν| < 1``, where the corners interlace (:meth:`RationalApproximation.is_interlaced`),
+    and its gain normalised at the band centre.  For ``k = 0 … n−1``:
+    ``z_k = ω_b r^{(k + ½ − ν/2)/n}``, ``p_k = ω_b r^{(k + ½ + ν/2)/n}`` with ``r = ω_h/ω_b``.
+    The phase ripples around ``νπ/2`` inside the band and goes to 0 outside it (``R`` is
+    biproper: it rolls off to constants ``R(0)`` and ``R(∞)``).  The approximation is accurate
+    only well inside the band; use a band a decade or more wider than the frequencies that
+    matter.  It supplies the fractional part ``s^{1/2}`` of the compensator of eq. (39).
+
+    Parameters
+    ----------
+    nu : float
+        Exponent ``ν``, ``−1 < ν < 1``, non-zero.
+    band : tuple of float
+        ``(ω_b, ω_h)`` [rad/s], ``0 < ω_b < ω_h``.
+    n_pairs : int
+        Number of zero/pole pairs ``n ≥ 1``.
+
+    Returns
+    -------
+    RationalApproximation
+        Interlaced, stable and minimum phase.
+
+    Raises
+    ------
+    ValueError
+        If ``nu`` is outside ``(−1, 1)`` or zero, or the band or ``n_pairs`` is bad.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb.control import normalized_oustaloup
+    >>> R = normalized_oustaloup(0.5, (1e-2, 1e4), 12)
+    >>> R.is_interlaced()
+    True
+    >>> err = R.relative_error(np.array([1.0, 10.0, 100.0]))
+    >>> bool(np.all(np.abs(err) < 0.01))
+    True
+    """
+    nu = float(nu)
+    if not -1.0 < nu < 1.0:
+        raise ValueError(f"nu must be in (-1, 1), got {nu!r}")
+    # Gain normalised numerically at the centre (equal to ω_h^ν up to round-off); this
+    # evaluation is the one the stored stability results were computed with.
+    lo, hi = (float(b) for b in band)
+    return oustaloup(nu, (lo, hi), n_pairs).normalized_at(np.sqrt(lo * hi))
 
 
 def cascade(sections: Sequence[tuple[float, float, float, float]]

@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_finite, check_positive, check_positive_int
-from .rational import RationalApproximation, cascade, oustaloup
+from .rational import RationalApproximation, cascade, normalized_oustaloup
 
 __all__ = ["RealisableController", "realisable_controller"]
 
@@ -203,5 +203,5 @@ def realisable_controller(gain: float, bandwidth: float, damping: float = 1.0 / 
         raise ValueError(f"rolloff_order must be 1 or 2, got {rolloff_order!r}")
     ppd = check_positive("pairs_per_decade", pairs_per_decade)
     order = check_positive_int("pairs_per_decade", max(1, int(round(ppd * np.log10(hi / lo)))))
-    R = oustaloup(0.5, (lo, hi), order).normalized_at(np.sqrt(lo * hi))
+    R = normalized_oustaloup(0.5, (lo, hi), order)
     return RealisableController(g, R, float(bandwidth), zeta, int(rolloff_order))

@@ -25,11 +25,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_nonnegative, check_positive
-from .rational import RationalApproximation, cascade
-from .rational import oustaloup as _oustaloup
+from .rational import RationalApproximation, cascade, normalized_oustaloup
 
 __all__ = [
-    "oustaloup",
     "FractionalApproximation",
     "fractional_approximation",
     "fractional_compensator_state_space",
@@ -46,59 +44,6 @@ __all__ = [
 # --------------------------------------------------------------------------------------------
 # Oustaloup approximation of s^ν and of the compensator g s^α
 # --------------------------------------------------------------------------------------------
-
-
-def oustaloup(nu: float, omega_low: float, omega_high: float, n_pairs: int
-              ) -> RationalApproximation:
-    """Oustaloup's approximation of ``s^ν``, ``0 < |ν| < 1``, on ``[ω_b, ω_h]`` (rad/s).
-
-    :func:`wavenb.control.rational.oustaloup` with ``n_pairs`` zero/pole pairs, restricted to
-    ``|ν| < 1``, where the corners interlace (:meth:`RationalApproximation.is_interlaced`),
-    and its gain normalised at the band centre.  For ``k = 0 … n−1``:
-    ``z_k = ω_b r^{(k + ½ − ν/2)/n}``, ``p_k = ω_b r^{(k + ½ + ν/2)/n}`` with ``r = ω_h/ω_b``.
-    The phase ripples around ``νπ/2`` inside the band and goes to 0 outside it (``R`` is
-    biproper: it rolls off to constants ``R(0)`` and ``R(∞)``).  The approximation is accurate
-    only well inside the band; use a band a decade or more wider than the frequencies that
-    matter.  It supplies the fractional part ``s^{1/2}`` of the compensator of eq. (39).
-
-    Parameters
-    ----------
-    nu : float
-        Exponent ``ν``, ``−1 < ν < 1``, non-zero.
-    omega_low : float
-        ``ω_b`` [rad/s], positive.
-    omega_high : float
-        ``ω_h`` [rad/s], above ``omega_low``.
-    n_pairs : int
-        Number of zero/pole pairs ``n ≥ 1``.
-
-    Returns
-    -------
-    RationalApproximation
-        Interlaced, stable and minimum phase.
-
-    Raises
-    ------
-    ValueError
-        If ``nu`` is outside ``(−1, 1)`` or zero, or the band or ``n_pairs`` is bad.
-
-    Examples
-    --------
-    >>> from wavenb.control import statespace as ss
-    >>> R = ss.oustaloup(0.5, 1e-2, 1e4, 12)
-    >>> R.is_interlaced()
-    True
-    >>> err = R.relative_error(np.array([1.0, 10.0, 100.0]))
-    >>> bool(np.all(np.abs(err) < 0.01))
-    True
-    """
-    nu = float(nu)
-    if not -1.0 < nu < 1.0:
-        raise ValueError(f"nu must be in (-1, 1), got {nu!r}")
-    # Gain normalised numerically at the centre (equal to ω_h^ν up to round-off); this
-    # evaluation is the one the stored stability results were computed with.
-    return _oustaloup(nu, (omega_low, omega_high), n_pairs).normalized_at(
-        np.sqrt(float(omega_low) * float(omega_high)))
 
 
 @dataclass(frozen=True)
@@ -231,7 +176,8 @@ def fractional_approximation(gain: float, exponent: float = 1.5,
 
     The compensator of eq. (39) made finite-dimensional: ``α = m + ν`` is split into the
     integer part ``m`` (each power of ``s`` rolled off at ``ω_f``) and the fractional part
-    ``ν`` (:func:`oustaloup`).  The defaults (band 0.01 Hz – 1 MHz, two pairs per decade,
+    ``ν`` (:func:`~wavenb.control.rational.normalized_oustaloup`).  The defaults (band
+    0.01 Hz – 1 MHz, two pairs per decade,
     roll-off at the band's upper edge) keep ``P̂`` within a fraction of a percent and a
     fraction of a degree of ``g s^{3/2}`` over 1 Hz – 10 kHz (checked in
     ``tests/test_statespace.py``).
@@ -271,7 +217,7 @@ def fractional_approximation(gain: float, exponent: float = 1.5,
     exponent = check_nonnegative("exponent", exponent)
     m = int(np.floor(exponent))
     nu = exponent - m
-    frac = oustaloup(nu, band[0], band[1], n_pairs) if nu > 0 else None
+    frac = normalized_oustaloup(nu, band, n_pairs) if nu > 0 else None
     wf = check_positive("rolloff", band[1] if rolloff is None else rolloff)
     return FractionalApproximation(float(gain), exponent, frac, wf)
 
