@@ -4,11 +4,13 @@ condensed cells (eqs. 1–4, 28–30).
 - :mod:`~wavenb.model.parameters` — :class:`BeamParameters`, :class:`SupportParameters`;
 - :mod:`~wavenb.model.element` — mass, stiffness, impedance and transfer matrices;
 - :mod:`~wavenb.model.cells` — a span of several elements condensed to one cell;
+- :mod:`~wavenb.model.fe_cell` — a cell from any FE matrices, ``n`` DOFs per face;
 - :mod:`~wavenb.model._generated` — the closed-form code printed by
   :mod:`wavenb.symbolic.codegen` (no sympy at run time).
 """
 
 from .cells import CondensedCell, chain_impedance, condensed_impedance, transfer_from_impedance
+from .fe_cell import FECell, fe_transfer_matrix
 from .element import (
     dimensionless_transfer_matrix,
     frequency_parameter,
@@ -28,4 +30,5 @@ __all__ = [
     "dimensionless_transfer_matrix", "transfer_matrix", "transfer_matrix_laplace",
     "support_transfer_matrix",
     "transfer_from_impedance", "chain_impedance", "condensed_impedance", "CondensedCell",
+    "FECell", "fe_transfer_matrix",
 ]

@@ -119,7 +119,8 @@ class WaveDecomposition(WavePairs):
         ``[λ1, …, λp, 1/λ1, …, 1/λp]`` as computed (the partners are the computed
         left-going eigenvalues, equal to ``1/λ`` to round-off).
     Y : ndarray, shape (..., 2p, 2p)
-        Eigenvectors as columns in the same order, displacement component ``y`` equal to 1.
+        Eigenvectors as columns in the same order, displacement component ``y`` equal to 1
+        (``p = 2``; for other ``p`` see the scaling rule of :func:`decompose`).
     condition : ndarray, shape (...)
         2-norm condition number of the eigenvector matrix in balanced (scaled) coordinates,
         each eigenvector normalised to unit 2-norm (``σ_max/σ_min``; by the SVD where the
@@ -364,7 +365,9 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     Returns
     -------
     WaveDecomposition
-        Eigenvalues ``[λ1, …, λp, 1/λ1, …, 1/λp]``, eigenvectors ``Y`` with ``y = 1``, the
+        Eigenvalues ``[λ1, …, λp, 1/λ1, …, 1/λp]``, eigenvectors ``Y`` scaled (``p = 2``:
+        ``y = 1``; other ``p``: displacement part of unit 2-norm, its largest-modulus
+        component real and positive — ``y`` may vanish for ``p > 2``), the
         condition number and the undecided flags, over the leading axes of ``T``.
 
     Raises
@@ -461,8 +464,7 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     order = np.concatenate([order_right, order_left], axis=-1)
 
     eigenvalues = np.take_along_axis(lam, order, axis=-1)
-    Y = np.take_along_axis(vec, order[..., None, :], axis=-1)
-    Y = Y / Y[..., :1, :]
+    Y = _normalise(np.take_along_axis(vec, order[..., None, :], axis=-1))
 
     result = WaveDecomposition(eigenvalues=eigenvalues, Y=Y, condition=condition,
                                omega=None if omega is None else np.asarray(omega, dtype=float),
@@ -483,8 +485,22 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     return result
 
 
+def _normalise(Y: NDArray) -> NDArray:
+    """Scale each eigenvector (column): ``y = 1`` for ``p = 2``; for other ``p`` the
+    displacement part ``q`` gets unit 2-norm and its largest-modulus component is made real
+    and positive (the first such component on ties), see ``docs/general-cells.md``."""
+    p = Y.shape[-1] // 2
+    if p == 2:
+        return Y / Y[..., :1, :]
+    q = Y[..., :p, :]
+    norm = np.linalg.norm(q, axis=-2, keepdims=True)
+    big = np.take_along_axis(q, np.argmax(np.abs(q), axis=-2)[..., None, :], axis=-2)
+    return Y * (np.abs(big) / (big * norm))
+
+
 def _assign(mismatch: NDArray) -> NDArray:
-    """Best one-to-one assignment (rows → columns) minimising the total mismatch, p ≤ 3."""
+    """Best one-to-one assignment (rows → columns) minimising the total mismatch (all ``p!``
+    permutations; fine for the ``p ≤ 6`` of practical cells)."""
     p = mismatch.shape[-1]
     perms = np.array(list(permutations(range(p))))
     cost = np.stack([mismatch[..., np.arange(p), perm].sum(axis=-1) for perm in perms], axis=-1)

@@ -1,0 +1,426 @@
+"""A cell from any finite-element matrices (eqs. 1–4 for ``n`` DOFs per face; beyond the paper).
+
+The paper's eqs. (1)–(4) hold for any cell whose two faces carry ``n`` DOFs each: the
+cell's impedance between its faces relates the face displacements to the face forces,
+
+.. math:: Z \\begin{bmatrix} q_i \\\\ q_{i+1} \\end{bmatrix}
+          = \\begin{bmatrix} f_i \\\\ -f_{i+1} \\end{bmatrix},
+
+and the transfer matrix ``T`` (``[q_{i+1}; f_{i+1}] = T [q_i; f_i]``, size ``2n × 2n``)
+follows from its blocks.  :class:`FECell` takes the mass, stiffness and (optionally) viscous
+damping matrices of a cell from any FE code, the index arrays of its left and right faces,
+and condenses every other (interior) DOF dynamically at each frequency:
+
+.. math:: D(ω) = K + jωC − ω^2 M, \\qquad
+          Z = D_{bb} − D_{bi} D_{ii}^{-1} D_{ib},
+
+with ``b = [left, right]``.  A complex ``K`` carries a loss factor (hysteretic damping,
+``K(1 + jε)`` for ``ω > 0``).  Everything is batched over a leading frequency axis.
+
+The state at a face is ``[q; f]`` with ``q`` the face DOFs in the order of ``left`` (or
+``right``) and ``f`` the work-conjugate internal forces, signed as in eq. (1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._validation import as_frequencies
+
+__all__ = ["FECell", "fe_transfer_matrix"]
+
+_SYMMETRY_RTOL = 1e-10
+"""Relative asymmetry ``‖A − Aᵀ‖ / ‖A‖`` above which a matrix counts as unsymmetric."""
+
+
+def _matrix(name: str, value: ArrayLike, size: int | None = None) -> NDArray[np.complex128]:
+    try:
+        a = np.asarray(value)
+    except Exception as exc:  # pragma: no cover - numpy raises for ragged input
+        raise ValueError(f"{name} must be a square numeric matrix ({exc})") from exc
+    if a.dtype == object or not (np.issubdtype(a.dtype, np.number) or a.dtype == bool):
+        raise ValueError(f"{name} must be a square numeric matrix, got dtype {a.dtype}")
+    if a.ndim != 2 or a.shape[0] != a.shape[1] or a.shape[0] == 0:
+        raise ValueError(f"{name} must be a non-empty square matrix, got shape {a.shape}")
+    if size is not None and a.shape[0] != size:
+        raise ValueError(f"{name} must have the size of K ({size} × {size}), got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite (it contains NaN or inf)")
+    a = a.astype(complex)
+    scale = np.abs(a).max()
+    if scale > 0 and np.abs(a - a.T).max() > _SYMMETRY_RTOL * scale:
+        raise ValueError(f"{name} must be symmetric (A = Aᵀ, not Hermitian): a reciprocal cell "
+                         "has symmetric matrices")
+    return a
+
+
+def _indices(name: str, value: ArrayLike, size: int) -> NDArray[np.intp]:
+    a = np.asarray(value)
+    if a.ndim != 1 or a.size == 0:
+        raise ValueError(f"{name} must be a non-empty 1-D array of DOF indices, got shape "
+                         f"{a.shape}")
+    if a.dtype == bool or not np.issubdtype(a.dtype, np.integer):
+        if not (np.issubdtype(a.dtype, np.floating) and np.all(np.isfinite(a))
+                and np.all(a == np.round(a))):
+            raise ValueError(f"{name} must hold integer DOF indices, got dtype {a.dtype}")
+    a = a.astype(np.intp)
+    if np.any(a < 0) or np.any(a >= size):
+        raise ValueError(f"{name} must index DOFs 0 … {size - 1} of K, got {a.tolist()}")
+    if np.unique(a).size != a.size:
+        raise ValueError(f"{name} repeats a DOF: {a.tolist()}")
+    return a
+
+
+def fe_transfer_matrix(Z: ArrayLike) -> NDArray[np.complex128]:
+    """Transfer matrix ``T`` of a cell from its impedance ``Z`` between two faces (eqs. 1, 3).
+
+    With ``Z = [[Z_ll, Z_lr], [Z_rl, Z_rr]]`` (``n × n`` blocks) and
+    ``Z [q_i; q_{i+1}] = [f_i; −f_{i+1}]`` (eq. 1)::
+
+        T = [[−Z_lr⁻¹ Z_ll,               Z_lr⁻¹       ],
+             [ Z_rr Z_lr⁻¹ Z_ll − Z_rl,   −Z_rr Z_lr⁻¹ ]],
+
+    so that ``[q_{i+1}; f_{i+1}] = T [q_i; f_i]`` (eq. 3).  For ``n = 2`` it equals the
+    generated closed form :func:`wavenb.transfer_from_impedance`.
+
+    Parameters
+    ----------
+    Z : array_like, shape (..., 2n, 2n)
+        Cell impedance on ``[left; right]``; ``Z_lr`` must be invertible (a cell whose faces
+        are coupled through every DOF).
+
+    Returns
+    -------
+    ndarray, shape (..., 2n, 2n)
+        Complex transfer matrices.
+
+    Raises
+    ------
+    ValueError
+        If ``Z`` is not ``(..., 2n, 2n)``.
+
+    Examples
+    --------
+    For the beam element it is the closed-form transfer matrix of eq. (4):
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> omega = 2 * np.pi * np.array([10.0, 1000.0])
+    >>> T = wn.fe_transfer_matrix(wn.impedance(omega, beam))
+    >>> bool(np.allclose(T, wn.transfer_matrix(omega, beam), rtol=1e-9, atol=0))
+    True
+    """
+    z = np.asarray(Z, dtype=complex)
+    if z.ndim < 2 or z.shape[-1] != z.shape[-2] or z.shape[-1] % 2:
+        raise ValueError(f"Z must have shape (..., 2n, 2n), got {z.shape}")
+    n = z.shape[-1] // 2
+    z_ll, z_lr = z[..., :n, :n], z[..., :n, n:]
+    z_rl, z_rr = z[..., n:, :n], z[..., n:, n:]
+    inv_lr = np.linalg.inv(z_lr)
+    a = -inv_lr @ z_ll
+    out = np.empty_like(z)
+    out[..., :n, :n] = a
+    out[..., :n, n:] = inv_lr
+    out[..., n:, :n] = -z_rl - z_rr @ a
+    out[..., n:, n:] = -z_rr @ inv_lr
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class FECell:
+    """One cell given by FE matrices, with ``n`` DOFs on each face (eqs. 1–4, general ``n``).
+
+    Parameters
+    ----------
+    K : array_like, shape (N, N)
+        Stiffness matrix, real or complex symmetric (a complex ``K`` carries the loss factor).
+    M : array_like, shape (N, N)
+        Mass matrix, symmetric.
+    left : array_like of int, shape (n,)
+        DOFs of the left face, in face order.
+    right : array_like of int, shape (n,)
+        DOFs of the right face, in the same face order (``right[k]`` is the image of
+        ``left[k]`` in the next cell).
+    C : array_like, shape (N, N), optional
+        Viscous damping matrix, symmetric (adds ``jωC``); default none.
+    support : array_like, shape (n, n), optional
+        Stiffness added at every interior junction of a chain, in face order; symmetric.
+
+    Attributes
+    ----------
+    n : int
+        DOFs per face (the number of wave pairs).
+    interior : ndarray of int
+        The condensed DOFs (all but ``left`` and ``right``).
+
+    Raises
+    ------
+    ValueError
+        If a matrix is not square, not of ``K``'s size, not finite or not symmetric, or the
+        faces are not a consistent partition (equal length, integer, in range, disjoint).
+
+    Examples
+    --------
+    Two Hermite beam elements form a cell with one interior node; its transfer matrix is
+    the product of the two elements' (eq. 3 twice):
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> half = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.2)
+    >>> K = np.zeros((6, 6)); M = np.zeros((6, 6))
+    >>> for e in (0, 2):
+    ...     K[e:e + 4, e:e + 4] += wn.stiffness_matrix(half).real
+    ...     M[e:e + 4, e:e + 4] += wn.mass_matrix(half)
+    >>> cell = wn.FECell(K, M, left=[0, 1], right=[4, 5])
+    >>> cell.n, cell.interior.tolist()
+    (2, [2, 3])
+    >>> omega = 2 * np.pi * np.array([10.0, 500.0])
+    >>> T2 = np.linalg.matrix_power(wn.transfer_matrix(omega, half), 2)
+    >>> bool(np.allclose(cell.transfer_matrix(omega), T2, rtol=1e-8, atol=1e-8 * abs(T2).max()))
+    True
+    """
+
+    K: NDArray[np.complex128]
+    M: NDArray[np.complex128]
+    left: NDArray[np.intp]
+    right: NDArray[np.intp]
+    C: NDArray[np.complex128] | None = None
+    support: NDArray[np.complex128] | None = None
+
+    def __post_init__(self) -> None:
+        K = _matrix("K", self.K)
+        size = K.shape[0]
+        M = _matrix("M", self.M, size)
+        C = None if self.C is None else _matrix("C", self.C, size)
+        left = _indices("left", self.left, size)
+        right = _indices("right", self.right, size)
+        if left.size != right.size:
+            raise ValueError(f"left and right must have equal length, got {left.size} and "
+                             f"{right.size}")
+        common = np.intersect1d(left, right)
+        if common.size:
+            raise ValueError(f"left and right must be disjoint; both contain {common.tolist()}")
+        support = None
+        if self.support is not None:
+            support = _matrix("support", self.support)
+            if support.shape != (left.size, left.size):
+                raise ValueError(f"support must be {left.size} × {left.size} (face order), got "
+                                 f"{support.shape}")
+        for name, value in (("K", K), ("M", M), ("C", C), ("left", left), ("right", right),
+                            ("support", support)):
+            object.__setattr__(self, name, value)
+
+    # -- constructors ---------------------------------------------------------------------
+
+    @classmethod
+    def from_npz(cls, path: str | Path) -> FECell:
+        """Read a cell from an ``.npz`` file with keys ``K``, ``M``, ``left``, ``right`` and
+        optional ``C``, ``support``.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file.
+
+        Returns
+        -------
+        FECell
+            The validated cell.
+
+        Raises
+        ------
+        ValueError
+            If the file is missing, unreadable, lacks a required key, has an unknown key, or
+            the cell is invalid (the message names the key).
+
+        Examples
+        --------
+        >>> import numpy as np, tempfile, os
+        >>> import wavenb as wn
+        >>> path = os.path.join(tempfile.mkdtemp(), "rod.npz")
+        >>> K = np.array([[1.0, -1.0], [-1.0, 1.0]]) * 1e6
+        >>> M = np.array([[2.0, 1.0], [1.0, 2.0]]) / 6
+        >>> np.savez(path, K=K, M=M, left=[0], right=[1])
+        >>> wn.FECell.from_npz(path).n
+        1
+        """
+        path = Path(path)
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                arrays = {key: np.array(data[key]) for key in data.files}
+        except FileNotFoundError:
+            raise ValueError(f"cell file {str(path)!r} does not exist") from None
+        except Exception as exc:
+            raise ValueError(f"cell file {str(path)!r} is not a readable .npz file "
+                             f"({type(exc).__name__})") from None
+        known = {"K", "M", "C", "left", "right", "support"}
+        missing = [k for k in ("K", "M", "left", "right") if k not in arrays]
+        if missing:
+            raise ValueError(f"cell file {str(path)!r} lacks the key(s) {', '.join(missing)}")
+        unknown = sorted(set(arrays) - known)
+        if unknown:
+            raise ValueError(f"cell file {str(path)!r} has unknown key(s) {', '.join(unknown)}")
+        return cls(**arrays)
+
+    @classmethod
+    def from_matrix_market(cls, K: str | Path, M: str | Path, left: ArrayLike,
+                           right: ArrayLike, C: str | Path | None = None,
+                           support: ArrayLike | None = None) -> FECell:
+        """Read ``K``, ``M`` (and ``C``) from Matrix Market files (``scipy.io.mmread``).
+
+        Parameters
+        ----------
+        K, M : str or Path
+            Matrix Market files of the stiffness and mass matrices (dense or sparse).
+        left, right : array_like of int
+            Face DOFs, as for :class:`FECell`.
+        C : str or Path, optional
+            Matrix Market file of the viscous damping matrix.
+        support : array_like, shape (n, n), optional
+            Junction stiffness, as for :class:`FECell`.
+
+        Returns
+        -------
+        FECell
+            The validated cell.
+
+        Raises
+        ------
+        ValueError
+            If a file cannot be read, or the cell is invalid.
+
+        Examples
+        --------
+        >>> import numpy as np, scipy.io, tempfile, os
+        >>> import wavenb as wn
+        >>> folder = tempfile.mkdtemp()
+        >>> scipy.io.mmwrite(os.path.join(folder, "K.mtx"), np.array([[1e6, -1e6], [-1e6, 1e6]]))
+        >>> scipy.io.mmwrite(os.path.join(folder, "M.mtx"), np.array([[2.0, 1.0], [1.0, 2.0]]))
+        >>> cell = wn.FECell.from_matrix_market(os.path.join(folder, "K.mtx"),
+        ...                                     os.path.join(folder, "M.mtx"), [0], [1])
+        >>> cell.K.shape
+        (2, 2)
+        """
+        import scipy.io
+
+        def read(name: str, file: str | Path) -> NDArray:
+            try:
+                a = scipy.io.mmread(str(file))
+            except Exception as exc:
+                raise ValueError(f"{name}: cannot read Matrix Market file {str(file)!r} "
+                                 f"({type(exc).__name__})") from None
+            return a.toarray() if hasattr(a, "toarray") else np.asarray(a)
+
+        return cls(read("K", K), read("M", M), left, right,
+                   None if C is None else read("C", C), support)
+
+    # -- properties -----------------------------------------------------------------------
+
+    @property
+    def n(self) -> int:
+        """DOFs per face (the number of wave pairs)."""
+        return int(self.left.size)
+
+    @property
+    def interior(self) -> NDArray[np.intp]:
+        """The condensed DOFs (all but ``left`` and ``right``), ascending."""
+        return np.setdiff1d(np.arange(self.K.shape[0]), np.r_[self.left, self.right])
+
+    def support_matrix(self) -> NDArray[np.complex128]:
+        """The junction stiffness (``n × n`` zeros without a support).
+
+        Returns
+        -------
+        ndarray, shape (n, n)
+            Complex junction stiffness in face order.
+        """
+        return np.zeros((self.n, self.n), complex) if self.support is None else self.support
+
+    def dynamic_stiffness(self, omega: ArrayLike) -> NDArray[np.complex128]:
+        """``D(ω) = K + jωC − ω²M`` on all DOFs, batched.
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies in rad/s, any shape, ``ω ≥ 0``.
+
+        Returns
+        -------
+        ndarray, shape (*omega.shape, N, N)
+            Complex symmetric dynamic stiffness.
+        """
+        om = as_frequencies(omega, allow_zero=True)[..., None, None]
+        d = self.K - om**2 * self.M
+        if self.C is not None:
+            d = d + 1j * om * self.C
+        return d
+
+    def impedance(self, omega: ArrayLike) -> NDArray[np.complex128]:
+        """Cell impedance on ``[left; right]`` by dynamic condensation (eq. 1), batched.
+
+        ``Z = D_bb − D_bi D_ii⁻¹ D_ib`` with ``b = [left, right]`` and ``i`` the interior;
+        singular at the natural frequencies of the cell with both faces clamped.
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies in rad/s, any shape, ``ω ≥ 0``.
+
+        Returns
+        -------
+        ndarray, shape (*omega.shape, 2n, 2n)
+            Complex symmetric impedance.
+        """
+        d = self.dynamic_stiffness(omega)
+        b = np.r_[self.left, self.right]
+        i = self.interior
+        z = d[..., b[:, None], b]
+        if i.size:
+            z = z - d[..., b[:, None], i] @ np.linalg.solve(d[..., i[:, None], i],
+                                                            d[..., i[:, None], b])
+        return z
+
+    def transfer_matrix(self, omega: ArrayLike) -> NDArray[np.complex128]:
+        """Cell transfer matrix ``T`` (eq. 3) from the condensed impedance.
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies in rad/s, any shape, ``ω ≥ 0``.
+
+        Returns
+        -------
+        ndarray, shape (*omega.shape, 2n, 2n)
+            ``[q; f]_{i+1} = T [q; f]_i``.
+        """
+        return fe_transfer_matrix(self.impedance(omega))
+
+    def save_npz(self, path: str | Path) -> None:
+        """Write the cell to an ``.npz`` file readable by :meth:`from_npz`.
+
+        Parameters
+        ----------
+        path : str or Path
+            Target file.
+
+        Examples
+        --------
+        >>> import numpy as np, tempfile, os
+        >>> import wavenb as wn
+        >>> cell = wn.FECell(np.array([[2.0, -2.0], [-2.0, 2.0]]), np.eye(2), [0], [1])
+        >>> path = os.path.join(tempfile.mkdtemp(), "c.npz")
+        >>> cell.save_npz(path)
+        >>> bool(np.array_equal(wn.FECell.from_npz(path).K, cell.K))
+        True
+        """
+        arrays = {"K": self.K, "M": self.M, "left": self.left, "right": self.right}
+        if self.C is not None:
+            arrays["C"] = self.C
+        if self.support is not None:
+            arrays["support"] = self.support
+        np.savez(Path(path), **arrays)

@@ -1,0 +1,218 @@
+"""Waves of a general FE cell: ``n`` pairs, balancing, and the real-Jordan form of any pair.
+
+The split itself is :func:`wavenb.waves.decompose`, which is general in the number of pairs
+``p = n`` (sorting by ``|λ|``, power flow where ``|λ| ≈ 1``, pairing ``λ`` with ``1/λ`` by
+the best assignment, eigenvector condition number).  This module adds what a cell from an FE
+code needs (eqs. 5–13 for ``n`` DOFs per face):
+
+- a unit-free state balance read off the cell's own matrices (:func:`fe_cell_balance`);
+- :func:`fe_cell_waves`, the decomposition of :meth:`wavenb.model.FECell.transfer_matrix`;
+- the real-Jordan form for a chosen set of complex pairs (:func:`real_jordan_basis`,
+  :func:`real_jordan_blocks`), the others kept as ``1 × 1`` blocks.
+
+Scaling conventions for ``n > 2`` (also in ``docs/general-cells.md``): the right-going
+eigenvalues are ordered by decreasing modulus (ties: negative imaginary part first), the
+left-going ones follow in the partner order (``1/λ_k`` in position ``n + k``); each
+eigenvector's displacement part has unit 2-norm and its largest-modulus component is real
+and positive.  ``n = 2`` keeps the beam's rule ``y = 1``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._validation import as_frequencies
+from ..conventions import Q_TILDE, Q_TILDE_INV
+from ..model.fe_cell import FECell
+from .decomposition import WaveDecomposition, decompose
+
+__all__ = ["fe_cell_balance", "fe_cell_waves", "real_jordan_basis", "real_jordan_blocks"]
+
+
+def fe_cell_balance(cell: FECell, omega: ArrayLike) -> NDArray[np.float64]:
+    """State balance ``D`` of a cell's face state ``[q; f]``, from its own matrices.
+
+    With ``d_k = |K_kk| + ω²|M_kk|`` (``k`` a left-face DOF, always positive), the balanced
+    state is ``[q_k √d_k; f_k / √d_k]``: every component has the units of ``√energy``, so
+    no unit of the FE model (m, rad, N, N·m) dominates the eigenvectors.  Passed as
+    ``scale = [1/√d, √d]`` to :func:`decompose`; it changes only rounding.
+
+    Parameters
+    ----------
+    cell : FECell
+        The cell.
+    omega : array_like
+        Angular frequencies in rad/s, any shape.
+
+    Returns
+    -------
+    ndarray, shape (*omega.shape, 2n)
+        Positive scale factors.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> cell = wn.FECell(np.array([[4.0, -4.0], [-4.0, 4.0]]), np.eye(2), [0], [1])
+    >>> print(np.round(wn.fe_cell_balance(cell, np.array([0.0, 2.0])), 6).tolist())
+    [[0.5, 2.0], [0.353553, 2.828427]]
+    """
+    om = np.asarray(omega, dtype=float)[..., None]
+    d = np.abs(np.diag(cell.K))[cell.left] + om**2 * np.abs(np.diag(cell.M))[cell.left]
+    d = np.where(d > 0, d, 1.0)
+    return np.concatenate([1 / np.sqrt(d), np.sqrt(d)], axis=-1)
+
+
+def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True) -> WaveDecomposition:
+    """The ``n`` wave pairs of a general FE cell (eqs. 5–8), batched over frequency.
+
+    ``T(ω)`` of :meth:`FECell.transfer_matrix`, balanced by :func:`fe_cell_balance`, split
+    by :func:`decompose` (``method="eig"``): right-going waves (``|λ| < 1``, or positive
+    power flow where ``|λ| ≈ 1``) first by decreasing modulus, their partners ``1/λ`` next.
+    Repeated eigenvalues are split like any other (the partner assignment is one-to-one);
+    a defective ``T`` (a coalescing pair) shows as a large ``condition`` and a
+    :class:`~wavenb.waves.WaveConditioningWarning`.
+
+    Parameters
+    ----------
+    cell : FECell
+        The cell.
+    omega : array_like
+        Angular frequencies in rad/s, any shape, ``ω > 0``.
+    warn : bool, optional
+        Warn where the split is ill-conditioned (default).
+
+    Returns
+    -------
+    WaveDecomposition
+        ``eigenvalues`` ``(..., 2n)``, ``Y`` ``(..., 2n, 2n)`` and the ``condition`` number
+        of the balanced eigenvector matrix (the conditioning measure).
+
+    Raises
+    ------
+    ValueError
+        If ``omega`` is not positive and finite.
+
+    Examples
+    --------
+    A uniform rod cell (one DOF per face) carries one wave pair ``e^{∓jkL}``:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> EA, rhoA, L = 2.0e8, 8.0, 0.5
+    >>> K = EA / L * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    >>> M = rhoA * L / 6 * np.array([[2.0, 1.0], [1.0, 2.0]])
+    >>> waves = wn.fe_cell_waves(wn.FECell(K, M, [0], [1]), 2 * np.pi * np.array([50.0]))
+    >>> kL = 2 * np.pi * 50.0 * np.sqrt(rhoA / EA) * L
+    >>> print(f"{-np.angle(waves.eigenvalues[0, 0]):.4f} {kL:.4f}")
+    0.0314 0.0314
+    """
+    omega = as_frequencies(omega)
+    scale = fe_cell_balance(cell, omega)
+    return decompose(cell.transfer_matrix(omega), omega=omega, scale=scale, warn=warn,
+                     method="eig")
+
+
+def _check_pairs(p: int, pairs: Sequence[tuple[int, int]]) -> list[tuple[int, int]]:
+    out, seen = [], set()
+    for pair in pairs:
+        try:
+            i, j = (int(v) for v in pair)
+        except (TypeError, ValueError):
+            raise ValueError(f"pairs must be index pairs (i, j), got {pair!r}") from None
+        if not (0 <= i < p and 0 <= j < p) or i == j or {i, j} & seen:
+            raise ValueError(f"pairs must be disjoint pairs of distinct wave indices in "
+                             f"0 … {p - 1}, got {list(pairs)!r}")
+        seen |= {i, j}
+        out.append((i, j))
+    return out
+
+
+def real_jordan_basis(p: int, pairs: Sequence[tuple[int, int]]) -> NDArray[np.complex128]:
+    """``Q`` of eq. (12) for ``p`` wave pairs with complex pairs ``pairs`` (eqs. 10–13).
+
+    For each pair ``(i, j)`` of right-going waves the ``2 × 2`` block ``Q̃`` acts on the
+    amplitudes ``(b_i, b_j)`` and on their partners ``(a_i, a_j)``; every other wave keeps
+    a ``1 × 1`` block ``1``.  ``[q; f] = Y Q w̃`` (eq. 13); with ``pairs = [(0, 1), (2, 3), …]``
+    it is the paper's ``diag(Q̃, Q̃, …)`` (:func:`wavenb.real_jordan_matrix`).
+
+    Parameters
+    ----------
+    p : int
+        Number of wave pairs.
+    pairs : sequence of (int, int)
+        Disjoint pairs of right-going wave indices (``0 … p − 1``).
+
+    Returns
+    -------
+    ndarray, shape (2p, 2p)
+        The basis change ``Q`` (``w = Q w̃``).
+
+    Raises
+    ------
+    ValueError
+        If ``pairs`` are not disjoint pairs of valid indices.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> Q = wn.real_jordan_basis(3, [(1, 2)])
+    >>> print(Q[:3, :3].real.astype(int).tolist(), Q[:3, :3].imag.astype(int).tolist())
+    [[1, 0, 0], [0, 1, 0], [0, 1, 0]] [[0, 0, 0], [0, 0, 1], [0, 0, -1]]
+    """
+    pairs = _check_pairs(p, pairs)
+    q = np.eye(2 * p, dtype=complex)
+    for off in (0, p):
+        for i, j in pairs:
+            idx = np.array([i, j]) + off
+            q[idx[:, None], idx] = Q_TILDE
+    return q
+
+
+def real_jordan_blocks(right_eigenvalues: ArrayLike, pairs: Sequence[tuple[int, int]]
+                       ) -> NDArray[np.complex128]:
+    """``Ẽ = Q̃⁻¹ E Q̃`` for the chosen pairs (eq. 10), ``1 × 1`` blocks ``λ`` elsewhere.
+
+    Each pair ``(i, j)`` gives ``[[α, −β], [β, α]]`` with ``α = (λ_i + λ_j)/2``,
+    ``β = (λ_i − λ_j)/(2j)`` (eq. 11) in rows and columns ``i, j``.
+
+    Parameters
+    ----------
+    right_eigenvalues : array_like, shape (..., p)
+        ``[λ1, …, λp]``.
+    pairs : sequence of (int, int)
+        Disjoint pairs of wave indices.
+
+    Returns
+    -------
+    ndarray, shape (..., p, p)
+        ``Ẽ``, the same similarity as :func:`real_jordan_basis` applied to ``diag(λ)``.
+
+    Raises
+    ------
+    ValueError
+        If ``pairs`` are not disjoint pairs of valid indices.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> lam = np.array([0.9 + 0.1j, 0.6 - 0.8j, 0.25])
+    >>> E = wn.real_jordan_blocks(lam, [(1, 2)])
+    >>> Q = wn.real_jordan_basis(3, [(1, 2)])[:3, :3]
+    >>> bool(np.allclose(Q @ E @ np.linalg.inv(Q), np.diag(lam), rtol=0, atol=1e-15))
+    True
+    """
+    lam = np.asarray(right_eigenvalues, dtype=complex)
+    p = lam.shape[-1]
+    pairs = _check_pairs(p, pairs)
+    out = lam[..., :, None] * np.eye(p)
+    for i, j in pairs:
+        idx = np.array([i, j])
+        blk = Q_TILDE_INV @ (lam[..., idx, None] * np.eye(2)) @ Q_TILDE
+        out[..., idx[:, None], idx] = blk
+    return out
