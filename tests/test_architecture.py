@@ -56,8 +56,9 @@ def _imports(path: Path) -> set[str]:
 MODULES = {_module_name(p): _imports(p) for p in sorted(SRC.rglob("*.py"))}
 
 PIPELINE = ("wavenb.model", "wavenb.waves", "wavenb.scattering", "wavenb.structures.chain",
-            "wavenb.control")
+            "wavenb.structures.cell_chain", "wavenb.control")
 FORBIDDEN_FOR_PIPELINE = ("wavenb.reference", "wavenb.paper", "wavenb.structures.fe",
+                          "wavenb.structures.fe_cells",
                           "wavenb.analysis")
 
 

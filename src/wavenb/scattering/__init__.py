@@ -25,6 +25,15 @@ from .boundaries import (
     free_right_end,
     sensor_relation,
 )
+from .general import (
+    GeneralTwoPort,
+    cell_two_port,
+    clamped_load,
+    junction_two_port,
+    star_general,
+    star_power_general,
+    terminate_general,
+)
 from .supports import (
     SupportScattering,
     propagating_band,
@@ -52,4 +61,6 @@ __all__ = [
     "chain_product", "product_growth", "wave_transfer", "transfer_to_scattering",
     "clamped_free_receptance_product", "clamped_free_receptance_waves",
     "TwoPort", "star", "star_power",
+    "GeneralTwoPort", "cell_two_port", "junction_two_port", "star_general",
+    "star_power_general", "clamped_load", "terminate_general",
 ]

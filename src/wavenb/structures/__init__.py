@@ -7,8 +7,9 @@
 """
 
 from .chain import CellChain, CellWaveModel, Compensator, MultiSpanBeam, WaveModel
+from .cell_chain import FECellChain, FECellChainWaves
 from .fe import FEMatrices, fe_dynamic_stiffness, fe_matrices, fe_receptance, natural_frequencies
 
 __all__ = ["Compensator", "MultiSpanBeam", "WaveModel", "CellChain", "CellWaveModel",
            "fe_dynamic_stiffness", "fe_receptance", "natural_frequencies", "FEMatrices",
-           "fe_matrices"]
+           "fe_matrices", "FECellChain", "FECellChainWaves"]

@@ -1,0 +1,205 @@
+"""A chain of ``N`` identical general FE cells, solved by waves alone (eqs. 5–22, any ``n``).
+
+The structure: ``N`` copies of an :class:`~wavenb.model.FECell`; the left face of the first
+cell (face 0) is free and carries the actuators and sensors, the cell's ``support`` acts at
+the interior junctions (faces ``1 … N−1``), and the right face of the last cell (face ``N``)
+is clamped.  The waves of one cell (:func:`wavenb.fe_cell_waves`) propagate by ``E``
+(eq. 14), scatter at each junction (:func:`wavenb.junction_two_port`) and reflect at the
+clamped end; the chain ``cell ⋆ (junction ⋆ cell)^{⋆(N−1)}`` is formed by repeated squaring
+of the Redheffer star product, so the cost grows like ``log N``.  At face 0 the reflection
+``ã_0 = R_0 b̃_0`` closes the wave relations: with ``[q; f] = Y [b; a]`` (blocks
+``M_b, M_a, N_b, N_a`` of eq. 16),
+
+.. math:: q_0 = (M_b + M_a R_0)(N_b + N_a R_0)^{-1} f_0 = H f_0,
+
+the ``n × n`` receptance of the free face.  The independent global FE of the same chain, every
+node kept, is :mod:`wavenb.structures.fe_cells`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._validation import as_frequencies, check_instance, check_positive_int
+from ..model.fe_cell import FECell
+from ..scattering.boundaries import SensorRelation, force_boundary, sensor_relation
+from ..scattering.general import (
+    cell_two_port,
+    clamped_load,
+    junction_two_port,
+    star_general,
+    star_power_general,
+    terminate_general,
+)
+from ..waves.decomposition import WaveDecomposition
+from ..waves.general import fe_cell_waves
+from .chain import Compensator
+
+__all__ = ["FECellChain", "FECellChainWaves"]
+
+
+@dataclass(frozen=True, eq=False)
+class FECellChain:
+    """``n_spans`` identical FE cells: face 0 free, supports at faces ``1 … N−1``, face ``N``
+    clamped.
+
+    Parameters
+    ----------
+    cell : FECell
+        The repeating cell (its ``support`` acts at every interior junction).
+    n_spans : int
+        Number of cells ``N ≥ 1``.
+
+    Raises
+    ------
+    ValueError
+        If ``cell`` is not an :class:`FECell` or ``n_spans`` not a positive integer.
+
+    Examples
+    --------
+    The beam element as a general cell gives the multispan beam's receptance:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> cell = wn.FECell(wn.stiffness_matrix(beam), wn.mass_matrix(beam), [0, 1], [2, 3],
+    ...                  support=np.diag([1.0e5, 1.0e5]))
+    >>> omega = 2 * np.pi * np.array([5.0, 50.0, 500.0])
+    >>> h = wn.FECellChain(cell, 10).receptance(omega)
+    >>> support = wn.SupportParameters(k1=1.0e5, k2=1.0e5)
+    >>> h_beam = wn.MultiSpanBeam(10, beam, support).receptance(omega)
+    >>> bool(np.allclose(h, h_beam, rtol=1e-9, atol=0))
+    True
+    """
+
+    cell: FECell
+    n_spans: int
+
+    def __post_init__(self) -> None:
+        check_instance("cell", self.cell, FECell)
+        object.__setattr__(self, "n_spans", check_positive_int("n_spans", self.n_spans))
+
+    def waves(self, omega: ArrayLike) -> FECellChainWaves:
+        """The wave relations of the chain at ``omega``.
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies in rad/s, any shape, ``ω > 0``.
+
+        Returns
+        -------
+        FECellChainWaves
+            Waves, reflection at face 0 and the face receptance.
+        """
+        return FECellChainWaves(self, omega)
+
+    def receptance(self, omega: ArrayLike, compensator: Compensator | None = None
+                   ) -> NDArray[np.complex128]:
+        """Receptance ``q/f`` of DOF ``left[0]`` of face 0, open or closed loop.
+
+        With a compensator the force on that DOF is ``u = P(s) y + f``, ``y`` its
+        displacement (the beam's Figure 6 loop).
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies in rad/s, any shape, ``ω > 0``.
+        compensator : Compensator, optional
+            ``P(s)``, called with ``s = jω``; ``None`` for the open loop.
+
+        Returns
+        -------
+        ndarray
+            Complex receptance in the units of the cell (m/N for a displacement DOF).
+        """
+        h = self.waves(omega).face_receptance()[..., 0, 0]
+        if compensator is None:
+            return h
+        om = np.asarray(omega, dtype=float)
+        return h / (1 - np.asarray(compensator(1j * om), dtype=complex) * h)
+
+
+class FECellChainWaves:
+    """Wave relations of an :class:`FECellChain` at a set of frequencies.
+
+    Parameters
+    ----------
+    chain : FECellChain
+        The structure.
+    omega : array_like
+        Angular frequencies in rad/s, any shape, ``ω > 0``.
+
+    Attributes
+    ----------
+    decomposition : WaveDecomposition
+        The ``n`` wave pairs of one cell.
+    reflection : ndarray, shape (..., n, n)
+        ``R_0`` with ``ã_0 = R_0 b̃_0`` at face 0 (the rest of the chain seen from it).
+    """
+
+    def __init__(self, chain: FECellChain, omega: ArrayLike) -> None:
+        check_instance("chain", chain, FECellChain)
+        self.chain = chain
+        self.omega = as_frequencies(omega)
+        self.decomposition: WaveDecomposition = fe_cell_waves(chain.cell, self.omega)
+        self.reflection = self._reflection()
+
+    def _reflection(self) -> NDArray[np.complex128]:
+        cell = self.chain.cell
+        n = cell.n
+        Y = self.decomposition.Y
+        prop = cell_two_port(self.decomposition.right_eigenvalues)
+        jump = np.eye(2 * n, dtype=complex)
+        jump[n:, :n] = -cell.support_matrix()
+        junction = junction_two_port(Y, jump)
+        repeat = star_general(junction, prop)
+        whole = star_power_general(repeat, self.chain.n_spans - 1, prop)
+        return terminate_general(whole, clamped_load(Y))
+
+    def face_receptance(self) -> NDArray[np.complex128]:
+        """``H`` with ``q_0 = H f_0`` at the free face: ``(M_b + M_a R_0)(N_b + N_a R_0)⁻¹``.
+
+        Returns
+        -------
+        ndarray, shape (..., n, n)
+            Complex receptance matrix in face order (symmetric for a reciprocal cell).
+        """
+        Y, n, r = self.decomposition.Y, self.chain.cell.n, self.reflection
+        q = Y[..., :n, :n] + Y[..., :n, n:] @ r
+        f = Y[..., n:, :n] + Y[..., n:, n:] @ r
+        return np.linalg.solve(f.swapaxes(-1, -2), q.swapaxes(-1, -2)).swapaxes(-1, -2)
+
+    def boundary(self, input_matrix: ArrayLike, output_matrix: ArrayLike,
+                 basis: ArrayLike | None = None) -> SensorRelation:
+        """Scattering and sensor relations at face 0 for ``p`` actuators, ``q`` sensors.
+
+        ``b̃ = S ã + V u`` and ``y = J ã + G u`` (eqs. 16–22, collocated sensors) with
+        ``f_0 = B u`` and ``y = C q_0``, from :func:`wavenb.force_boundary` and
+        :func:`wavenb.sensor_relation` in the basis ``Ỹ = Y Q``.
+
+        Parameters
+        ----------
+        input_matrix : array_like, shape (n, p)
+            ``B``.
+        output_matrix : array_like, shape (q, n)
+            ``C``.
+        basis : array_like, shape (2n, 2n), optional
+            ``Q`` (e.g. :func:`wavenb.real_jordan_basis`); default the identity (complex
+            waves).
+
+        Returns
+        -------
+        SensorRelation
+            ``J``, ``G``, ``S̃`` and ``V``.
+        """
+        Y = self.decomposition.Y
+        if basis is not None:
+            Y = Y @ np.asarray(basis, dtype=complex)
+        bnd = force_boundary(Y, input_matrix)
+        n = self.chain.cell.n
+        E = np.eye(n) * np.ones(Y.shape[:-2] + (1, 1))
+        return sensor_relation(Y, E, bnd, 0, output_matrix)
