@@ -11,6 +11,7 @@ condensed cells (eqs. 1–4, 28–30).
 
 from .cells import CondensedCell, chain_impedance, condensed_impedance, transfer_from_impedance
 from .fe_cell import FECell, fe_transfer_matrix
+from .frame import FrameParameters, frame_element_matrices, zigzag_cell
 from .element import (
     dimensionless_transfer_matrix,
     frequency_parameter,
@@ -30,5 +31,5 @@ __all__ = [
     "dimensionless_transfer_matrix", "transfer_matrix", "transfer_matrix_laplace",
     "support_transfer_matrix",
     "transfer_from_impedance", "chain_impedance", "condensed_impedance", "CondensedCell",
-    "FECell", "fe_transfer_matrix",
+    "FECell", "fe_transfer_matrix", "FrameParameters", "frame_element_matrices", "zigzag_cell",
 ]

@@ -22,6 +22,8 @@ __all__ = [
     "support_transfer_matrix",
     "transfer_from_impedance",
     "shape_functions",
+    "frame_stiffness_matrix",
+    "frame_mass_matrix",
 ]
 
 
@@ -236,4 +238,152 @@ def shape_functions(xi):
     out[1] = xi**3 - 2*xi**2 + xi
     out[2] = -2*xi**3 + 3*xi**2
     out[3] = xi**3 - xi**2
+    return out
+
+
+def frame_stiffness_matrix(l, EA, EI, epsilon, c, s):
+    """Stiffness of a planar frame element (rod + bending, ``(1 + jε)``) in global axes ``[X, Y, θ]`` per node, direction cosines ``c, s``, (..., 6, 6)."""
+    l = np.asarray(l)
+    EA = np.asarray(EA)
+    EI = np.asarray(EI)
+    epsilon = np.asarray(epsilon)
+    c = np.asarray(c)
+    s = np.asarray(s)
+    out = np.zeros(np.broadcast_shapes(np.shape(l), np.shape(EA), np.shape(EI), np.shape(epsilon), np.shape(c), np.shape(s)) + (6, 6), dtype=complex)
+    _x0 = c**2
+    _x1 = l**(-1.0)
+    _x2 = EA*_x1
+    _x3 = _x0*_x2
+    _x4 = s**2
+    _x5 = 12*EI/l**3
+    _x6 = _x4*_x5
+    _x7 = 1j*epsilon
+    _x8 = _x3*_x7 + _x3 + _x6*_x7 + _x6
+    _x9 = c*s
+    _x10 = _x2*_x9
+    _x11 = _x5*_x9
+    _x12 = _x10*_x7 + _x10 - _x11*_x7 - _x11
+    _x13 = 6*EI/l**2
+    _x14 = _x13*s
+    _x15 = _x14*_x7 + _x14
+    _x16 = -_x15
+    _x17 = -_x8
+    _x18 = -_x12
+    _x19 = _x2*_x4
+    _x20 = _x0*_x5
+    _x21 = _x19*_x7 + _x19 + _x20*_x7 + _x20
+    _x22 = _x13*c
+    _x23 = _x22*_x7 + _x22
+    _x24 = -_x21
+    _x25 = EI*_x1
+    _x26 = 4*_x25
+    _x27 = _x26*_x7 + _x26
+    _x28 = -_x23
+    _x29 = 2*_x25
+    _x30 = _x29*_x7 + _x29
+    out[..., 0, 0] = _x8
+    out[..., 0, 1] = _x12
+    out[..., 0, 2] = _x16
+    out[..., 0, 3] = _x17
+    out[..., 0, 4] = _x18
+    out[..., 0, 5] = _x16
+    out[..., 1, 0] = _x12
+    out[..., 1, 1] = _x21
+    out[..., 1, 2] = _x23
+    out[..., 1, 3] = _x18
+    out[..., 1, 4] = _x24
+    out[..., 1, 5] = _x23
+    out[..., 2, 0] = _x16
+    out[..., 2, 1] = _x23
+    out[..., 2, 2] = _x27
+    out[..., 2, 3] = _x15
+    out[..., 2, 4] = _x28
+    out[..., 2, 5] = _x30
+    out[..., 3, 0] = _x17
+    out[..., 3, 1] = _x18
+    out[..., 3, 2] = _x15
+    out[..., 3, 3] = _x8
+    out[..., 3, 4] = _x12
+    out[..., 3, 5] = _x15
+    out[..., 4, 0] = _x18
+    out[..., 4, 1] = _x24
+    out[..., 4, 2] = _x28
+    out[..., 4, 3] = _x12
+    out[..., 4, 4] = _x21
+    out[..., 4, 5] = _x28
+    out[..., 5, 0] = _x16
+    out[..., 5, 1] = _x23
+    out[..., 5, 2] = _x30
+    out[..., 5, 3] = _x15
+    out[..., 5, 4] = _x28
+    out[..., 5, 5] = _x27
+    return out
+
+
+def frame_mass_matrix(l, rhoA, c, s):
+    """Consistent mass of a planar frame element in global axes, (..., 6, 6)."""
+    l = np.asarray(l)
+    rhoA = np.asarray(rhoA)
+    c = np.asarray(c)
+    s = np.asarray(s)
+    out = np.zeros(np.broadcast_shapes(np.shape(l), np.shape(rhoA), np.shape(c), np.shape(s)) + (6, 6), dtype=float)
+    _x0 = l*rhoA
+    _x1 = _x0*c**2
+    _x2 = _x0*s**2
+    _x3 = (1/3)*_x1 + (13/35)*_x2
+    _x4 = (4/105)*_x0*c*s
+    _x5 = -_x4
+    _x6 = l**2*rhoA
+    _x7 = _x6*s
+    _x8 = (11/210)*_x7
+    _x9 = -_x8
+    _x10 = (1/6)*_x1 + (9/70)*_x2
+    _x11 = (13/420)*_x7
+    _x12 = (13/35)*_x1 + (1/3)*_x2
+    _x13 = _x6*c
+    _x14 = (11/210)*_x13
+    _x15 = (9/70)*_x1 + (1/6)*_x2
+    _x16 = (13/420)*_x13
+    _x17 = -_x16
+    _x18 = l**3*rhoA
+    _x19 = (1/105)*_x18
+    _x20 = -_x11
+    _x21 = -1/140*_x18
+    _x22 = -_x14
+    out[..., 0, 0] = _x3
+    out[..., 0, 1] = _x5
+    out[..., 0, 2] = _x9
+    out[..., 0, 3] = _x10
+    out[..., 0, 4] = _x4
+    out[..., 0, 5] = _x11
+    out[..., 1, 0] = _x5
+    out[..., 1, 1] = _x12
+    out[..., 1, 2] = _x14
+    out[..., 1, 3] = _x4
+    out[..., 1, 4] = _x15
+    out[..., 1, 5] = _x17
+    out[..., 2, 0] = _x9
+    out[..., 2, 1] = _x14
+    out[..., 2, 2] = _x19
+    out[..., 2, 3] = _x20
+    out[..., 2, 4] = _x16
+    out[..., 2, 5] = _x21
+    out[..., 3, 0] = _x10
+    out[..., 3, 1] = _x4
+    out[..., 3, 2] = _x20
+    out[..., 3, 3] = _x3
+    out[..., 3, 4] = _x5
+    out[..., 3, 5] = _x8
+    out[..., 4, 0] = _x4
+    out[..., 4, 1] = _x15
+    out[..., 4, 2] = _x16
+    out[..., 4, 3] = _x5
+    out[..., 4, 4] = _x12
+    out[..., 4, 5] = _x22
+    out[..., 5, 0] = _x11
+    out[..., 5, 1] = _x17
+    out[..., 5, 2] = _x21
+    out[..., 5, 3] = _x8
+    out[..., 5, 4] = _x22
+    out[..., 5, 5] = _x19
     return out

@@ -18,6 +18,7 @@ import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
 from . import derivation as d
+from . import frame as fr
 
 __all__ = ["TARGET", "generated_source", "main"]
 
@@ -48,6 +49,8 @@ __all__ = [
     "support_transfer_matrix",
     "transfer_from_impedance",
     "shape_functions",
+    "frame_stiffness_matrix",
+    "frame_mass_matrix",
 ]
 '''
 
@@ -129,6 +132,15 @@ def generated_source() -> str:
         _vector_function("shape_functions", list(d.hermite_shape_functions(dimensionless=True)),
                          d.xi, "Dimensionless Hermite shape functions at ``ξ = x/l``, "
                          "shape ``(4, *xi.shape)`` (rotations scaled by ``l``)."),
+        _matrix_function("frame_stiffness_matrix", fr.global_stiffness_matrix(),
+                         [d.l, fr.EA, d.EI, d.eps, fr.c, fr.s],
+                         "Stiffness of a planar frame element (rod + bending, ``(1 + jε)``) in "
+                         "global axes ``[X, Y, θ]`` per node, direction cosines ``c, s``, "
+                         "(..., 6, 6)."),
+        _matrix_function("frame_mass_matrix", fr.global_mass_matrix(),
+                         [d.l, d.rhoA, fr.c, fr.s],
+                         "Consistent mass of a planar frame element in global axes, "
+                         "(..., 6, 6).", "float"),
     ]
     return _HEADER + "\n\n" + "\n\n\n".join(parts) + "\n"
 
