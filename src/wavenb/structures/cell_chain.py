@@ -35,7 +35,7 @@ from ..scattering.general import (
     terminate_general,
 )
 from ..waves.decomposition import WaveDecomposition
-from ..waves.general import fe_cell_waves
+from ..waves.general import fe_cell_balance, fe_cell_waves
 from .chain import Compensator
 
 __all__ = ["FECellChain", "FECellChainWaves"]
@@ -153,9 +153,12 @@ class FECellChainWaves:
         n = cell.n
         Y = self.decomposition.Y
         prop = cell_two_port(self.decomposition.right_eigenvalues)
-        jump = np.eye(2 * n, dtype=complex)
-        jump[n:, :n] = -cell.support_matrix()
-        junction = junction_two_port(Y, jump)
+        # The junction in balanced coordinates (D⁻¹ Y, D⁻¹ W D): the same X = Y⁻¹ W Y with
+        # all state components of comparable size, so the solve loses nothing to units.
+        d = fe_cell_balance(cell, self.omega)
+        jump = np.broadcast_to(np.eye(2 * n, dtype=complex), Y.shape).copy()
+        jump[..., n:, :n] = -cell.support_matrix() * d[..., None, :n] / d[..., n:, None]
+        junction = junction_two_port(Y / d[..., :, None], jump)
         repeat = star_general(junction, prop)
         whole = star_power_general(repeat, self.chain.n_spans - 1, prop)
         return terminate_general(whole, clamped_load(Y))
