@@ -162,6 +162,9 @@ def build_parser() -> argparse.ArgumentParser:
     frf.add_argument("--out", default=None, metavar="PATH",
                      help="write the CSV to PATH (atomically; parent folders are created) "
                           "instead of standard output")
+    from .cli_cell import add_cell_arguments  # general cells: `waves`, `frf --cell`
+
+    add_cell_arguments(sub, frf)
     return parser
 
 
@@ -196,6 +199,10 @@ def compute_frf(args: argparse.Namespace, progress: bool = True) -> tuple[NDArra
 
     Library ``ValueError``\\ s propagate (the caller turns them into one-line messages).
     """
+    if getattr(args, "cell", None) is not None:
+        from .cli_cell import compute_cell_frf
+
+        return compute_cell_frf(args)
     from .control.compensators import fractional_compensator
     from .model.parameters import BeamParameters, SupportParameters
     from .structures.chain import MultiSpanBeam
@@ -289,6 +296,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return int(stop.code or 0)
         if args.command == "frf":
             return _frf(args)
+        if args.command == "waves":
+            from .cli_cell import run_waves
+
+            return run_waves(args)
         raise CliError(f"{PROG}: error: unknown command {args.command!r}")  # pragma: no cover
     except CliError as exc:
         return _fail(str(exc))

@@ -1,0 +1,199 @@
+"""The general-cell part of the command line: ``wavenb waves`` and ``wavenb frf --cell``.
+
+:mod:`wavenb.cli` only dispatches here.  A cell file is an ``.npz`` with the keys of
+:meth:`wavenb.model.FECell.from_npz`; a bad file ends in one line on standard error naming
+what is wrong, exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import warnings
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["add_cell_arguments", "compute_cell_frf", "compute_waves", "run_waves"]
+
+PROG = "wavenb"
+
+
+def add_cell_arguments(sub: argparse._SubParsersAction, frf: argparse.ArgumentParser) -> None:
+    """Add ``--cell`` to the ``frf`` parser and the ``waves`` subcommand.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subcommand collection of :func:`wavenb.cli.build_parser`.
+    frf : argparse.ArgumentParser
+        The ``frf`` subparser.
+
+    Examples
+    --------
+    >>> from wavenb.cli import build_parser
+    >>> args = build_parser().parse_args(["waves", "--cell", "c.npz", "--points", "3"])
+    >>> args.command, args.cell, args.points
+    ('waves', 'c.npz', 3)
+    """
+    from .cli import _count, _positive
+
+    frf.add_argument("--cell", default=None, metavar="CELL.npz",
+                     help="replace the beam element by a general FE cell (.npz with K, M, "
+                          "optional C, left, right, optional support); the force and the "
+                          "output are DOF left[0] of the free face, the last face is clamped, "
+                          "support acts at every interior junction, --gain acts on left[0]")
+    waves = sub.add_parser(
+        "waves", help="right-going wave eigenvalues of a general FE cell",
+        description="Write the n right-going eigenvalues of a cell's transfer matrix, by "
+                    "decreasing modulus, as CSV: freq_hz, lambda1_re, lambda1_im, …, "
+                    "lambdan_re, lambdan_im.")
+    waves.add_argument("--cell", required=True, metavar="CELL.npz", help="the cell file")
+    waves.add_argument("--fmin", type=_positive, default=1.0, metavar="HZ",
+                       help="lowest frequency in Hz, > 0 (default: %(default)g)")
+    waves.add_argument("--fmax", type=_positive, default=1.0e4, metavar="HZ",
+                       help="highest frequency in Hz, > fmin (default: %(default)g)")
+    waves.add_argument("--points", type=_count(2), default=2000, metavar="COUNT",
+                       help="number of log-spaced frequencies, ≥ 2 (default: %(default)d)")
+    waves.add_argument("--out", default=None, metavar="PATH",
+                       help="write the CSV to PATH instead of standard output ('-': stdout)")
+
+
+def _cell(path: str):
+    from .model.fe_cell import FECell
+
+    return FECell.from_npz(path)
+
+
+def compute_cell_frf(args: argparse.Namespace) -> tuple[NDArray, NDArray]:
+    """Frequencies (Hz) and receptance of DOF ``left[0]`` of an ``N``-cell chain.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed ``frf`` arguments with ``cell`` set.
+
+    Returns
+    -------
+    freq, h : ndarray
+        Frequencies in Hz and the complex receptance.
+
+    Raises
+    ------
+    ValueError
+        If the cell file is bad or the response is not finite.
+
+    Examples
+    --------
+    >>> import numpy as np, tempfile, os
+    >>> from wavenb.cli import build_parser
+    >>> from wavenb.cli_cell import compute_cell_frf
+    >>> path = os.path.join(tempfile.mkdtemp(), "rod.npz")
+    >>> np.savez(path, K=1e6 * np.array([[1, -1], [-1, 1.0]]), M=np.eye(2), left=[0], right=[1])
+    >>> args = build_parser().parse_args(["frf", "--cell", path, "--spans", "1", "--points", "2"])
+    >>> freq, h = compute_cell_frf(args)
+    >>> print(f"{h[0].real:.4e}")
+    1.0000e-06
+    """
+    from .cli import frequency_grid
+    from .control.compensators import fractional_compensator
+    from .structures.cell_chain import FECellChain
+
+    cell = _cell(args.cell)
+    freq = frequency_grid(args.fmin, args.fmax, args.points)
+    compensator = None if args.gain is None else fractional_compensator(args.gain, 1.5)
+    h = FECellChain(cell, args.spans).receptance(2 * np.pi * freq, compensator)
+    if not np.all(np.isfinite(h)):
+        bad = freq[~np.isfinite(h)]
+        raise ValueError(f"the receptance is not finite at f = {bad[0]:.6g} Hz "
+                         f"({bad.size} frequencies)")
+    return freq, h
+
+
+def compute_waves(path: str, fmin: float, fmax: float, points: int
+                  ) -> tuple[NDArray, NDArray]:
+    """Frequencies (Hz) and the right-going eigenvalues ``(points, n)`` of a cell file.
+
+    Parameters
+    ----------
+    path : str
+        The ``.npz`` cell file.
+    fmin, fmax : float
+        Frequency range in Hz.
+    points : int
+        Number of log-spaced frequencies.
+
+    Returns
+    -------
+    freq, lam : ndarray
+        Frequencies and eigenvalues by decreasing modulus.
+
+    Raises
+    ------
+    ValueError
+        If the cell file or the range is bad.
+
+    Examples
+    --------
+    >>> import numpy as np, tempfile, os
+    >>> from wavenb.cli_cell import compute_waves
+    >>> path = os.path.join(tempfile.mkdtemp(), "rod.npz")
+    >>> np.savez(path, K=1e6 * np.array([[1, -1], [-1, 1.0]]), M=np.eye(2), left=[0], right=[1])
+    >>> freq, lam = compute_waves(path, 1.0, 10.0, 3)
+    >>> lam.shape
+    (3, 1)
+    """
+    from .cli import frequency_grid
+    from .waves.general import fe_cell_waves
+
+    cell = _cell(path)
+    freq = frequency_grid(fmin, fmax, points)
+    return freq, fe_cell_waves(cell, 2 * np.pi * freq).right_eigenvalues
+
+
+def run_waves(args: argparse.Namespace) -> int:
+    """The ``waves`` subcommand: write the CSV; one-line errors, exit 2 on bad input.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed ``waves`` arguments.
+
+    Returns
+    -------
+    int
+        Exit status.
+    """
+    from .io import write_csv
+
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            freq, lam = compute_waves(args.cell, args.fmin, args.fmax, args.points)
+    except ValueError as exc:
+        print(f"{PROG} waves: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 2
+    seen = set()
+    for w in caught:
+        line = f"{PROG} waves: warning: {str(w.message).splitlines()[0]}"
+        if line not in seen:
+            seen.add(line)
+            print(line, file=sys.stderr)
+    columns = {"freq_hz": freq}
+    for k in range(lam.shape[1]):
+        columns[f"lambda{k + 1}_re"] = lam[:, k].real
+        columns[f"lambda{k + 1}_im"] = lam[:, k].imag
+    if args.out is None or args.out == "-":
+        fmt = "%.17g".__mod__
+        data = np.column_stack(list(columns.values()))
+        lines = [",".join(columns), *(",".join(map(fmt, row)) for row in data.tolist())]
+        sys.stdout.write("\n".join(lines) + "\n")
+        sys.stdout.flush()
+    else:
+        try:
+            write_csv(args.out, columns)
+        except OSError as exc:
+            print(f"{PROG} waves: error: cannot write {args.out!r}: "
+                  f"{' '.join(str(exc).split())}", file=sys.stderr)
+            return 1
+    return 0

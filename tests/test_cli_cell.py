@@ -1,0 +1,98 @@
+"""`wavenb waves --cell` and `wavenb frf --cell`, run as subprocesses."""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import wavenb as wn
+from wavenb.structures.fe_cells import fe_cell_chain_receptance
+
+SRC = Path(__file__).resolve().parents[1] / "src"
+FRAME = wn.FrameParameters(EA=2.4e9, EI=2.0e6, rhoA=89.0, length=0.2, eps=1e-3)
+CELL = wn.zigzag_cell(FRAME, np.deg2rad(20.0), support=np.diag([1.0e6, 1.0e5, 1.0e5]))
+
+
+def run(*args):
+    env = dict(os.environ, PYTHONPATH=str(SRC))
+    return subprocess.run([sys.executable, "-m", "wavenb", *map(str, args)], env=env,
+                          capture_output=True, text=True, timeout=120)
+
+
+@pytest.fixture(scope="module")
+def cell_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("cell") / "zigzag.npz"
+    CELL.save_npz(path)
+    return path
+
+
+def test_waves_writes_n_eigenvalues_by_decreasing_modulus(cell_file, tmp_path):
+    out = tmp_path / "w.csv"
+    res = run("waves", "--cell", cell_file, "--fmin", 10, "--fmax", 1000, "--points", 5,
+              "--out", out)
+    assert res.returncode == 0, res.stderr
+    header = out.read_text().splitlines()[0]
+    assert header == ("freq_hz,lambda1_re,lambda1_im,lambda2_re,lambda2_im,"
+                      "lambda3_re,lambda3_im")
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert data.shape == (5, 7)
+    lam = data[:, 1::2] + 1j * data[:, 2::2]
+    assert np.all(np.diff(np.abs(lam), axis=1) <= 1e-12)
+    expect = wn.fe_cell_waves(CELL, 2 * np.pi * data[:, 0]).right_eigenvalues
+    assert np.allclose(lam, expect, rtol=1e-15, atol=1e-15)
+    stdout = run("waves", "--cell", cell_file, "--points", 2, "--out", "-")
+    assert stdout.returncode == 0 and stdout.stdout.startswith("freq_hz,lambda1_re")
+
+
+def test_frf_cell_is_the_chain_receptance(cell_file, tmp_path):
+    out = tmp_path / "h.csv"
+    res = run("frf", "--cell", cell_file, "--spans", 7, "--points", 50, "--out", out)
+    assert res.returncode == 0, res.stderr
+    assert out.read_text().splitlines()[0] == "freq_hz,receptance_re,receptance_im"
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    h = data[:, 1] + 1j * data[:, 2]
+    h_fe = fe_cell_chain_receptance(wn.FECellChain(CELL, 7), 2 * np.pi * data[:, 0])
+    assert np.allclose(h, h_fe, rtol=1e-8, atol=0)
+    closed = run("frf", "--cell", cell_file, "--spans", 7, "--points", 50, "--gain", -2e3,
+                 "--out", tmp_path / "c.csv")
+    assert closed.returncode == 0, closed.stderr
+    hc = np.loadtxt(tmp_path / "c.csv", delimiter=",", skiprows=1)
+    P = lambda s: -2e3 * s**1.5  # noqa: E731
+    h_cl = fe_cell_chain_receptance(wn.FECellChain(CELL, 7), 2 * np.pi * hc[:, 0], P)
+    assert np.allclose(hc[:, 1] + 1j * hc[:, 2], h_cl, rtol=1e-8, atol=0)
+
+
+def test_without_cell_the_beam_is_unchanged():
+    a = run("frf", "--points", 3, "--spans", 2)
+    assert a.returncode == 0 and a.stdout.count("\n") == 4
+
+
+@pytest.mark.parametrize("content, match", [
+    (None, "does not exist"),
+    ("junk", "not a readable .npz"),
+    (dict(K=np.eye(2), M=np.eye(2), left=[0]), "lacks the key"),
+    (dict(K=np.eye(2), M=np.eye(3), left=[0], right=[1]), "M must have the size of K"),
+    (dict(K=np.array([[1.0, 2.0], [0.0, 1.0]]), M=np.eye(2), left=[0], right=[1]),
+     "K must be symmetric"),
+    (dict(K=np.eye(2), M=np.eye(2), left=[0], right=[5]), "right must index DOFs"),
+])
+@pytest.mark.parametrize("command", ["waves", "frf"])
+def test_bad_cell_files_give_one_line_and_exit_2(tmp_path, content, match, command):
+    path = tmp_path / "bad.npz"
+    if isinstance(content, str):
+        path.write_text(content)
+    elif isinstance(content, dict):
+        np.savez(path, **content)
+    out = tmp_path / "out.csv"
+    res = run(command, "--cell", path, "--points", 3, "--out", out)
+    assert res.returncode == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and f"wavenb {command}: error:" in lines[0]
+    assert re.search(match, lines[0])
+    assert not out.exists()
