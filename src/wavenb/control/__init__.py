@@ -50,6 +50,14 @@ from .powerlaw import (
     model_relative_error,
     round_exponent,
 )
+from .multivariable import (
+    DiagonalDesign,
+    channel_power_sign,
+    closed_loop_face_receptance,
+    design_diagonal_hinf,
+    diagonal_fractional,
+    reflection_norm,
+)
 from .rational import RationalApproximation, cascade, oustaloup
 
 _LAZY = {"statespace", "synthesis"}
@@ -66,6 +74,8 @@ __all__ = [
     "fit_free_end_model", "fit_power_law", "fit_power_law_array", "model_relative_error",
     "round_exponent",
     "RationalApproximation", "cascade", "oustaloup",
+    "diagonal_fractional", "DiagonalDesign", "design_diagonal_hinf", "reflection_norm",
+    "channel_power_sign", "closed_loop_face_receptance",
 ]
 
 

@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import as_frequencies, check_instance, check_positive_int
+from ..conventions import time_averaged_power
 from ..model.fe_cell import FECell
 from ..scattering.boundaries import SensorRelation, force_boundary, sensor_relation
 from ..scattering.general import (
@@ -206,3 +207,35 @@ class FECellChainWaves:
         n = self.chain.cell.n
         E = np.eye(n) * np.ones(Y.shape[:-2] + (1, 1))
         return sensor_relation(Y, E, bnd, 0, output_matrix)
+
+    def power_weights(self, ratio: float = 0.1) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Weights that turn the complex-wave reflection into a power-normalised one.
+
+        A wave counts as propagating where its attenuation per cell is small against its
+        phase, ``|log|λ|| < ratio · |arg λ|``; its amplitude is rescaled to carry unit
+        time-averaged power (:func:`wavenb.time_averaged_power`), and evanescent waves get
+        weight 0.  With ``W_out = diag(√|P_b|)`` and ``W_in = diag(1/√|P_a|)``
+        (propagating waves only), ``W_out D W_in`` maps unit-power incident propagating
+        waves to reflected ones: ``σ̄ ≤ 1`` for a passive boundary, ``σ̄²`` the largest
+        fraction of incident propagating power reflected as propagating power.
+
+        Parameters
+        ----------
+        ratio : float, optional
+            Attenuation-to-phase ratio below which a wave is propagating (default 0.1).
+
+        Returns
+        -------
+        W_out, W_in : ndarray, shape (..., n, n)
+            Diagonal weights for reflected (``b``) and incident (``a``) waves.
+        """
+        dec, n = self.decomposition, self.chain.cell.n
+        lam = dec.right_eigenvalues
+        prop = np.abs(np.log(np.abs(lam))) < ratio * np.abs(np.angle(lam))
+        om = self.omega[..., None]
+        power = np.abs(time_averaged_power(om, dec.Y, axis=-2))
+        p_b, p_a = power[..., :n], power[..., n:]
+        w_out = np.where(prop, np.sqrt(p_b), 0.0)
+        w_in = np.where(prop, 1 / np.sqrt(np.where(p_a > 0, p_a, 1.0)), 0.0)
+        eye = np.eye(n)
+        return w_out[..., :, None] * eye, w_in[..., :, None] * eye

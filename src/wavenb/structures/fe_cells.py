@@ -15,7 +15,8 @@ from .._validation import as_frequencies
 from .cell_chain import FECellChain
 from .chain import Compensator
 
-__all__ = ["fe_cell_chain_matrices", "fe_cell_chain_receptance"]
+__all__ = ["fe_cell_chain_matrices", "fe_cell_chain_receptance", "fe_cell_chain_poles",
+           "fe_cell_chain_return_difference", "fe_cell_chain_face_receptance"]
 
 
 def fe_cell_chain_matrices(chain: FECellChain) -> tuple[NDArray, NDArray, NDArray]:
@@ -109,3 +110,154 @@ def fe_cell_chain_receptance(chain: FECellChain, omega: ArrayLike,
     rhs = np.zeros(D.shape[:-1], complex)
     rhs[..., 0] = 1.0
     return np.linalg.solve(D, rhs[..., None])[..., 0, 0]
+
+
+def _laplace_matrices(chain: FECellChain) -> tuple[NDArray, NDArray, NDArray]:
+    K, M, C = fe_cell_chain_matrices(chain)
+    if np.any(K.imag) or np.any(M.imag) or np.any(C.imag):
+        raise ValueError("the Laplace-domain model needs real K, M, C (a complex K, a "
+                         "hysteretic loss factor, is defined only on s = jω; use a viscous C)")
+    return K.real, M.real, C.real
+
+
+def fe_cell_chain_poles(chain: FECellChain) -> NDArray[np.complex128]:
+    """Open-loop poles: roots of ``det(K + sC + s²M) = 0`` (face ``N`` clamped).
+
+    Parameters
+    ----------
+    chain : FECellChain
+        The structure, with real ``K``, ``M``, ``C``.
+
+    Returns
+    -------
+    ndarray
+        The ``2 n_dof`` eigenvalues ``s`` (first-order companion form), sorted by imaginary
+        part.
+
+    Raises
+    ------
+    ValueError
+        If a matrix is complex (hysteretic damping has no Laplace-domain model).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> from wavenb.structures.fe_cells import fe_cell_chain_poles
+    >>> cell = wn.FECell(np.array([[1.0, -1.0], [-1.0, 1.0]]), np.eye(2), [0], [1])
+    >>> print(np.round(fe_cell_chain_poles(wn.FECellChain(cell, 1)).imag, 6).tolist())
+    [-1.0, 1.0]
+    """
+    import scipy.linalg
+
+    K, M, C = _laplace_matrices(chain)
+    n = K.shape[0]
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-K, -C]])
+    B = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), M]])
+    lam = scipy.linalg.eigvals(A, B)
+    return lam[np.argsort(lam.imag)]
+
+
+def fe_cell_chain_return_difference(chain: FECellChain, compensator: Compensator):
+    """``F(s) = det(I − P(s) H(s))`` of the loop ``u = P(s) q_0`` on all face-0 DOFs.
+
+    ``H(s) = Eᵀ (K + sC + s²M)⁻¹ E`` with ``E`` the face-0 DOFs (the first ``n`` global
+    DOFs); the closed loop's poles in the right half plane are the zeros of ``F`` there
+    (the open loop is stable when ``C`` damps every mode), counted by
+    :func:`wavenb.analysis.stability.nyquist_count`.
+
+    Parameters
+    ----------
+    chain : FECellChain
+        The structure, with real ``K``, ``M``, ``C``.
+    compensator : Compensator
+        ``P(s)`` returning ``(*s.shape, n, n)``.
+
+    Returns
+    -------
+    callable
+        ``F(s)`` for an array ``s``.
+
+    Raises
+    ------
+    ValueError
+        If a matrix is complex.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> from wavenb.structures.fe_cells import fe_cell_chain_return_difference
+    >>> cell = wn.FECell(np.array([[1.0, -1.0], [-1.0, 1.0]]), np.eye(2), [0], [1])
+    >>> F = fe_cell_chain_return_difference(wn.FECellChain(cell, 1),
+    ...                                     wn.diagonal_fractional([-0.5], [1.0]))
+    >>> print(np.round(F(np.array([2j])), 6).tolist())   # 1 + 0.5·2j/(1 − 4)
+    [(1-0.333333j)]
+    """
+    import scipy.linalg
+
+    K, M, C = _laplace_matrices(chain)
+    n, size = chain.cell.n, K.shape[0]
+    # State space x = [q; q̇]: H(s) = Eᵀ [I 0] (sB − A)⁻¹ [0; M⁻¹] E, evaluated in modal form
+    # H(s) = Σ_k c_k b_kᵀ / (s − λ_k), so each s costs O(n_dof n²) instead of a dense solve.
+    A = np.block([[np.zeros((size, size)), np.eye(size)],
+                  [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+    lam, V = scipy.linalg.eig(A)
+    B = np.zeros((2 * size, n))
+    B[size:] = np.linalg.solve(M, np.eye(size)[:, :n])
+    left = V[:n, :]                               # Eᵀ [I 0] V
+    right = np.linalg.solve(V, B)                 # V⁻¹ B
+
+    def F(s: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        s = np.asarray(s, dtype=complex)
+        H = (left * (1 / (s[..., None] - lam))[..., None, :]) @ right
+        return np.linalg.det(np.eye(n) - np.asarray(compensator(s), dtype=complex) @ H)
+
+    return F
+
+
+def fe_cell_chain_face_receptance(chain: FECellChain, omega: ArrayLike,
+                                  compensator: Compensator | None = None
+                                  ) -> NDArray[np.complex128]:
+    """The ``n × n`` receptance of face 0 from the global FE, open or closed loop.
+
+    With a compensator ``u = P(s) q_0 + f`` on every face-0 DOF (``P`` returns
+    ``(*s.shape, n, n)``), ``(D − E P Eᵀ) q = E f``.
+
+    Parameters
+    ----------
+    chain : FECellChain
+        The structure.
+    omega : array_like
+        Angular frequencies in rad/s, one-dimensional or scalar, ``ω ≥ 0``.
+    compensator : Compensator, optional
+        ``P(s)``; ``None`` for the open loop.
+
+    Returns
+    -------
+    ndarray, shape (*omega.shape, n, n)
+        ``q_0 = H f``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> from wavenb.structures.fe_cells import fe_cell_chain_face_receptance
+    >>> cell = wn.FECell(np.array([[1.0, -1.0], [-1.0, 1.0]]) * 1e6, np.eye(2), [0], [1])
+    >>> chain = wn.FECellChain(cell, 3)
+    >>> omega = np.array([100.0, 300.0])
+    >>> H = chain.waves(omega).face_receptance()
+    >>> bool(np.allclose(fe_cell_chain_face_receptance(chain, omega), H, rtol=1e-9, atol=0))
+    True
+    """
+    om = as_frequencies(omega, allow_zero=True)
+    K, M, C = fe_cell_chain_matrices(chain)
+    n = chain.cell.n
+    w = om[..., None, None]
+    D = K - w**2 * M + 1j * w * C
+    if compensator is not None:
+        D = D.copy()
+        D[..., :n, :n] -= np.asarray(compensator(1j * om), dtype=complex)
+    rhs = np.zeros(D.shape[:-1] + (n,), complex)
+    rhs[..., :n, :n] = np.eye(n)
+    return np.linalg.solve(D, rhs)[..., :n, :]
