@@ -152,30 +152,40 @@ class FECellChainWaves:
     def _reflection(self) -> NDArray[np.complex128]:
         cell = self.chain.cell
         n = cell.n
-        Y = self.decomposition.Y
-        prop = cell_two_port(self.decomposition.right_eigenvalues)
-        # The junction in balanced coordinates (D⁻¹ Y, D⁻¹ W D): the same X = Y⁻¹ W Y with
-        # all state components of comparable size, so the solve loses nothing to units.
+        # Work in balanced coordinates (D⁻¹ [q; f], :func:`fe_cell_balance`) with every wave
+        # amplitude normalised to a unit balanced eigenvector: no unit of the FE model and no
+        # wave type dominates the solves of the junction, the star products and the clamp.
         d = fe_cell_balance(cell, self.omega)
-        jump = np.broadcast_to(np.eye(2 * n, dtype=complex), Y.shape).copy()
+        y_bal = self.decomposition.Y / d[..., :, None]
+        norm = np.linalg.norm(y_bal, axis=-2)
+        y_bal = y_bal / norm[..., None, :]
+        jump = np.broadcast_to(np.eye(2 * n, dtype=complex), y_bal.shape).copy()
         jump[..., n:, :n] = -cell.support_matrix() * d[..., None, :n] / d[..., n:, None]
-        junction = junction_two_port(Y / d[..., :, None], jump)
-        repeat = star_general(junction, prop)
+        prop = cell_two_port(self.decomposition.right_eigenvalues)
+        repeat = star_general(junction_two_port(y_bal, jump), prop)
         whole = star_power_general(repeat, self.chain.n_spans - 1, prop)
-        return terminate_general(whole, clamped_load(Y))
+        r_hat = terminate_general(whole, clamped_load(y_bal))
+        self._balanced = (d, y_bal, r_hat)
+        # Back to the amplitudes of ``decomposition.Y``: a = R b with R = N_a⁻¹ R̂ N_b.
+        return r_hat * norm[..., None, :n] / norm[..., n:, None]
 
     def face_receptance(self) -> NDArray[np.complex128]:
         """``H`` with ``q_0 = H f_0`` at the free face: ``(M_b + M_a R_0)(N_b + N_a R_0)⁻¹``.
+
+        Evaluated in the balanced, unit-amplitude basis of the chain computation and scaled
+        back to the units of the cell.
 
         Returns
         -------
         ndarray, shape (..., n, n)
             Complex receptance matrix in face order (symmetric for a reciprocal cell).
         """
-        Y, n, r = self.decomposition.Y, self.chain.cell.n, self.reflection
-        q = Y[..., :n, :n] + Y[..., :n, n:] @ r
-        f = Y[..., n:, :n] + Y[..., n:, n:] @ r
-        return np.linalg.solve(f.swapaxes(-1, -2), q.swapaxes(-1, -2)).swapaxes(-1, -2)
+        d, y_bal, r = self._balanced
+        n = self.chain.cell.n
+        q = y_bal[..., :n, :n] + y_bal[..., :n, n:] @ r
+        f = y_bal[..., n:, :n] + y_bal[..., n:, n:] @ r
+        h_bal = np.linalg.solve(f.swapaxes(-1, -2), q.swapaxes(-1, -2)).swapaxes(-1, -2)
+        return d[..., :n, None] * h_bal / d[..., None, n:]
 
     def boundary(self, input_matrix: ArrayLike, output_matrix: ArrayLike,
                  basis: ArrayLike | None = None) -> SensorRelation:
