@@ -255,6 +255,7 @@ def design_diagonal_hinf(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J: Arra
     p = g0.size
 
     def unpack(x):
+        x = np.clip(x, -200.0, 200.0)       # |g| within e^±200, α within 2·(e^±200 …) of 0, 2
         return -np.exp(x[:p]), 2.0 / (1.0 + np.exp(-x[p:]))
 
     def norms(x):
@@ -264,6 +265,8 @@ def design_diagonal_hinf(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J: Arra
     def objective(x):
         sig = norms(x)
         top = sig.max()
+        if not (np.isfinite(top) and top > 0):
+            return float(top) if np.isfinite(top) else np.inf
         return float(top * np.mean((sig / top) ** order) ** (1 / order))
 
     x0 = np.r_[np.log(-g0), np.log(a0 / (2 - a0))]

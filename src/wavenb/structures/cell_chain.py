@@ -139,7 +139,24 @@ class FECellChainWaves:
     decomposition : WaveDecomposition
         The ``n`` wave pairs of one cell.
     reflection : ndarray, shape (..., n, n)
-        ``R_0`` with ``ã_0 = R_0 b̃_0`` at face 0 (the rest of the chain seen from it).
+        ``R_0`` with ``ã_0 = R_0 b̃_0`` at face 0 (the rest of the chain seen from it), in
+        the amplitudes of ``decomposition.Y``.
+
+    Examples
+    --------
+    At the free face the waves leaving the chain are ``ã = R_0 b̃``, and the face
+    receptance is symmetric (reciprocity):
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> frame = wn.FrameParameters(EA=2.4e9, EI=2.0e6, rhoA=89.0, length=0.2, eps=1e-3)
+    >>> cell = wn.zigzag_cell(frame, np.deg2rad(20.0), support=np.diag([1e6, 1e5, 1e5]))
+    >>> waves = wn.FECellChain(cell, 10).waves(2 * np.pi * np.array([50.0, 500.0]))
+    >>> waves.reflection.shape
+    (2, 3, 3)
+    >>> H = waves.face_receptance()
+    >>> bool(np.allclose(H, H.swapaxes(-1, -2), rtol=0, atol=1e-9 * np.abs(H).max()))
+    True
     """
 
     def __init__(self, chain: FECellChain, omega: ArrayLike) -> None:
@@ -202,7 +219,7 @@ class FECellChainWaves:
         output_matrix : array_like, shape (q, n)
             ``C``.
         basis : array_like, shape (2n, 2n), optional
-            ``Q`` (e.g. :func:`wavenb.real_jordan_basis`); default the identity (complex
+            ``Q`` (e.g. :func:`wavenb.real_jordan_pairs`); default the identity (complex
             waves).
 
         Returns

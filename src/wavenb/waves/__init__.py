@@ -23,7 +23,7 @@ from .decomposition import (
     real_jordan_propagation,
     transition,
 )
-from .general import fe_cell_balance, fe_cell_waves, real_jordan_basis, real_jordan_blocks
+from .general import fe_cell_balance, fe_cell_waves, real_jordan_pairs, real_jordan_pair_blocks
 from .dispersion import (
     departure_frequency,
     dispersion_error,
@@ -40,5 +40,5 @@ __all__ = [
     "pair_cosines", "stop_band_edges", "stop_bands", "fe_wavenumbers", "dispersion_error",
     "departure_frequency",
     "EigenvalueContinuation", "half_circle_path", "continue_eigenvalues",
-    "fe_cell_balance", "fe_cell_waves", "real_jordan_basis", "real_jordan_blocks",
+    "fe_cell_balance", "fe_cell_waves", "real_jordan_pairs", "real_jordan_pair_blocks",
 ]

@@ -7,8 +7,8 @@ code needs (eqs. 5–13 for ``n`` DOFs per face):
 
 - a unit-free state balance read off the cell's own matrices (:func:`fe_cell_balance`);
 - :func:`fe_cell_waves`, the decomposition of :meth:`wavenb.model.FECell.transfer_matrix`;
-- the real-Jordan form for a chosen set of complex pairs (:func:`real_jordan_basis`,
-  :func:`real_jordan_blocks`), the others kept as ``1 × 1`` blocks.
+- the real-Jordan form for a chosen set of complex pairs (:func:`real_jordan_pairs`,
+  :func:`real_jordan_pair_blocks`), the others kept as ``1 × 1`` blocks.
 
 Scaling conventions for ``n > 2`` (also in ``docs/general-cells.md``): the right-going
 eigenvalues are ordered by decreasing modulus (ties: negative imaginary part first), the
@@ -29,7 +29,7 @@ from ..conventions import Q_TILDE, Q_TILDE_INV
 from ..model.fe_cell import FECell
 from .decomposition import WaveDecomposition, decompose
 
-__all__ = ["fe_cell_balance", "fe_cell_waves", "real_jordan_basis", "real_jordan_blocks"]
+__all__ = ["fe_cell_balance", "fe_cell_waves", "real_jordan_pairs", "real_jordan_pair_blocks"]
 
 
 def fe_cell_balance(cell: FECell, omega: ArrayLike) -> NDArray[np.float64]:
@@ -131,7 +131,7 @@ def _check_pairs(p: int, pairs: Sequence[tuple[int, int]]) -> list[tuple[int, in
     return out
 
 
-def real_jordan_basis(p: int, pairs: Sequence[tuple[int, int]]) -> NDArray[np.complex128]:
+def real_jordan_pairs(p: int, pairs: Sequence[tuple[int, int]]) -> NDArray[np.complex128]:
     """``Q`` of eq. (12) for ``p`` wave pairs with complex pairs ``pairs`` (eqs. 10–13).
 
     For each pair ``(i, j)`` of right-going waves the ``2 × 2`` block ``Q̃`` acts on the
@@ -160,7 +160,7 @@ def real_jordan_basis(p: int, pairs: Sequence[tuple[int, int]]) -> NDArray[np.co
     --------
     >>> import numpy as np
     >>> import wavenb as wn
-    >>> Q = wn.real_jordan_basis(3, [(1, 2)])
+    >>> Q = wn.real_jordan_pairs(3, [(1, 2)])
     >>> print(Q[:3, :3].real.astype(int).tolist(), Q[:3, :3].imag.astype(int).tolist())
     [[1, 0, 0], [0, 1, 0], [0, 1, 0]] [[0, 0, 0], [0, 0, 1], [0, 0, -1]]
     """
@@ -173,7 +173,7 @@ def real_jordan_basis(p: int, pairs: Sequence[tuple[int, int]]) -> NDArray[np.co
     return q
 
 
-def real_jordan_blocks(right_eigenvalues: ArrayLike, pairs: Sequence[tuple[int, int]]
+def real_jordan_pair_blocks(right_eigenvalues: ArrayLike, pairs: Sequence[tuple[int, int]]
                        ) -> NDArray[np.complex128]:
     """``Ẽ = Q̃⁻¹ E Q̃`` for the chosen pairs (eq. 10), ``1 × 1`` blocks ``λ`` elsewhere.
 
@@ -190,7 +190,7 @@ def real_jordan_blocks(right_eigenvalues: ArrayLike, pairs: Sequence[tuple[int, 
     Returns
     -------
     ndarray, shape (..., p, p)
-        ``Ẽ``, the same similarity as :func:`real_jordan_basis` applied to ``diag(λ)``.
+        ``Ẽ``, the same similarity as :func:`real_jordan_pairs` applied to ``diag(λ)``.
 
     Raises
     ------
@@ -202,8 +202,8 @@ def real_jordan_blocks(right_eigenvalues: ArrayLike, pairs: Sequence[tuple[int, 
     >>> import numpy as np
     >>> import wavenb as wn
     >>> lam = np.array([0.9 + 0.1j, 0.6 - 0.8j, 0.25])
-    >>> E = wn.real_jordan_blocks(lam, [(1, 2)])
-    >>> Q = wn.real_jordan_basis(3, [(1, 2)])[:3, :3]
+    >>> E = wn.real_jordan_pair_blocks(lam, [(1, 2)])
+    >>> Q = wn.real_jordan_pairs(3, [(1, 2)])[:3, :3]
     >>> bool(np.allclose(Q @ E @ np.linalg.inv(Q), np.diag(lam), rtol=0, atol=1e-15))
     True
     """
