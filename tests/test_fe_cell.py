@@ -159,15 +159,15 @@ def test_real_jordan_form_for_a_chosen_pair():
     om = 2 * np.pi * np.array([100.0, 400.0])
     w = wn.fe_cell_waves(cell, om)
     pairs = [(1, 2)]
-    Q = wn.real_jordan_basis(3, pairs)
+    Q = wn.real_jordan_pairs(3, pairs)
     Yt = w.Y @ Q
     L = np.linalg.solve(Yt, cell.transfer_matrix(om) @ Yt)
-    Et = wn.real_jordan_blocks(w.right_eigenvalues, pairs)
+    Et = wn.real_jordan_pair_blocks(w.right_eigenvalues, pairs)
     assert np.allclose(L[:, :3, :3], Et, rtol=0, atol=1e-8)
     assert np.allclose(L[:, :3, 3:], 0, atol=1e-8)
-    assert np.allclose(wn.real_jordan_basis(2, [(0, 1)]), wn.real_jordan_matrix(2), atol=0)
+    assert np.allclose(wn.real_jordan_pairs(2, [(0, 1)]), wn.real_jordan_matrix(2), atol=0)
     with pytest.raises(ValueError, match="pairs must be disjoint"):
-        wn.real_jordan_basis(3, [(0, 1), (1, 2)])
+        wn.real_jordan_pairs(3, [(0, 1), (1, 2)])
 
 
 # -- item 3: the frame, chains, the global FE ------------------------------------------------

@@ -29,7 +29,7 @@ def test_boundary_relations_reproduce_the_face_state(waves):
     rng = np.random.default_rng(1)
     B = np.array([[1.0, 0.0], [0.0, 0.0], [0.0, 1.0]])     # force X and moment
     C = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])       # displacement Y and rotation
-    for basis in (None, wn.real_jordan_basis(3, [(1, 2)])):
+    for basis in (None, wn.real_jordan_pairs(3, [(1, 2)])):
         rel = waves.boundary(B, C, basis)
         a = rng.normal(size=3) + 1j * rng.normal(size=3)
         u = rng.normal(size=2)
