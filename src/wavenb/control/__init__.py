@@ -29,6 +29,14 @@ from .compensators import (
     power_weight,
 )
 from .model import ENTRY_LAYOUT, ConstantLoopModel, DroppedTerm, FittedModel
+from .multivariable import (
+    DiagonalDesign,
+    channel_power_sign,
+    closed_loop_face_receptance,
+    design_diagonal_hinf,
+    diagonal_fractional,
+    reflection_norm,
+)
 from .plant import (
     GeneralizedPlant,
     actuator_power,
@@ -49,14 +57,6 @@ from .powerlaw import (
     fit_power_law_array,
     model_relative_error,
     round_exponent,
-)
-from .multivariable import (
-    DiagonalDesign,
-    channel_power_sign,
-    closed_loop_face_receptance,
-    design_diagonal_hinf,
-    diagonal_fractional,
-    reflection_norm,
 )
 from .rational import RationalApproximation, cascade, oustaloup
 

@@ -274,8 +274,8 @@ def design_diagonal_hinf(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J: Arra
                    options={"maxiter": maxiter, "xatol": 1e-6, "fatol": 1e-9})
     g, a = unpack(res.x)
     zero = np.zeros((s.size, V.shape[-1], J.shape[-2]))
-    return DiagonalDesign(g, a, float(norms(res.x).max()),
-                          float(reflection_norm(S_tilde, V, J, G, zero, W_out, W_in).max()), int(res.nfev))
+    open_loop = float(reflection_norm(S_tilde, V, J, G, zero, W_out, W_in).max())
+    return DiagonalDesign(g, a, float(norms(res.x).max()), open_loop, int(res.nfev))
 
 
 def closed_loop_face_receptance(H: ArrayLike, P: ArrayLike) -> NDArray[np.complex128]:

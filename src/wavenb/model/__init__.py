@@ -10,8 +10,6 @@ condensed cells (eqs. 1–4, 28–30).
 """
 
 from .cells import CondensedCell, chain_impedance, condensed_impedance, transfer_from_impedance
-from .fe_cell import FECell, fe_transfer_matrix
-from .frame import FrameParameters, frame_element_matrices, zigzag_cell
 from .element import (
     dimensionless_transfer_matrix,
     frequency_parameter,
@@ -23,6 +21,8 @@ from .element import (
     transfer_matrix,
     transfer_matrix_laplace,
 )
+from .fe_cell import FECell, fe_transfer_matrix
+from .frame import FrameParameters, frame_element_matrices, zigzag_cell
 from .parameters import BeamParameters, SupportParameters
 
 __all__ = [

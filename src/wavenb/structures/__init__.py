@@ -6,8 +6,8 @@
   validate the wave model.
 """
 
-from .chain import CellChain, CellWaveModel, Compensator, MultiSpanBeam, WaveModel
 from .cell_chain import FECellChain, FECellChainWaves
+from .chain import CellChain, CellWaveModel, Compensator, MultiSpanBeam, WaveModel
 from .fe import FEMatrices, fe_dynamic_stiffness, fe_matrices, fe_receptance, natural_frequencies
 
 __all__ = ["Compensator", "MultiSpanBeam", "WaveModel", "CellChain", "CellWaveModel",

@@ -23,7 +23,6 @@ from .decomposition import (
     real_jordan_propagation,
     transition,
 )
-from .general import fe_cell_balance, fe_cell_waves, real_jordan_pairs, real_jordan_pair_blocks
 from .dispersion import (
     departure_frequency,
     dispersion_error,
@@ -32,6 +31,7 @@ from .dispersion import (
     stop_band_edges,
     stop_bands,
 )
+from .general import fe_cell_balance, fe_cell_waves, real_jordan_pair_blocks, real_jordan_pairs
 
 __all__ = [
     "CONDITION_WARNING", "POWER_TOLERANCE", "UNIT_TOLERANCE", "WaveConditioningWarning",
