@@ -207,14 +207,38 @@ def test_zigzag_chain_by_waves_matches_the_global_fe():
     h_fe = fe_cell_chain_receptance(chain, om)
     ok = _away_from_zeros(h_fe)
     assert ok.mean() > 0.9
-    # 1e-9 was the target; the wave path reaches 1.25e-9 at 6754 Hz (extended-precision FE
-    # confirms the global FE there to 3e-14): see the report.  Away from zeros:
-    assert np.max(np.abs(h - h_fe)[ok] / np.abs(h_fe[ok])) <= 1.5e-9
+    assert np.max(np.abs(h - h_fe)[ok] / np.abs(h_fe[ok])) <= 1e-9
     assert np.median(np.abs(h - h_fe)[ok] / np.abs(h_fe[ok])) <= 1e-12
     assert np.max(np.abs(h - h_fe)) <= 1e-9 * np.max(np.abs(h_fe))
     # the whole face receptance matrix is symmetric (reciprocity)
     H = chain.waves(om[::40]).face_receptance()
     assert np.allclose(H, H.swapaxes(-1, -2), rtol=0, atol=1e-8 * np.abs(H).max())
+
+
+def _mp_receptance(chain, omega):
+    """Receptance of DOF 0 by the global FE in 30-digit arithmetic (mpmath)."""
+    import mpmath as mp
+
+    K, M, _ = fe_cell_chain_matrices(chain)
+    with mp.workdps(30):
+        w2 = mp.mpf(float(omega)) ** 2
+        D = mp.matrix([[mp.mpc(K[r, c].real, K[r, c].imag) - w2 * mp.mpf(M[r, c].real)
+                        for c in range(K.shape[0])] for r in range(K.shape[0])])
+        return complex(mp.lu_solve(D, mp.matrix([1] + [0] * (K.shape[0] - 1)))[0])
+
+
+def test_waves_stay_accurate_where_the_face_coupling_is_nearly_singular():
+    # At this frequency Z_lr of the cell has condition ~5e7: T = A⁻¹B is huge, and the
+    # eigenvectors of T alone give the receptance to ~1e-9 only; the pencil (Cayley) refinement
+    # restores it.  Reference: the global FE in 30-digit arithmetic.
+    cell = wn.zigzag_cell(FRAME, ANGLE, support=SUPPORT)
+    chain = wn.FECellChain(cell, 10)
+    om = np.array([2 * np.pi * 6789.4068])
+    Z = cell.impedance(om)[0]
+    assert np.linalg.cond(Z[:3, 3:]) > 1e7
+    exact = _mp_receptance(chain, om[0])
+    assert abs(chain.receptance(om)[0] - exact) <= 1e-11 * abs(exact)
+    assert abs(fe_cell_chain_receptance(chain, om)[0] - exact) <= 1e-12 * abs(exact)
 
 
 def test_beam_as_general_cell_reproduces_the_multispan_beam():

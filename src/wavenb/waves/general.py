@@ -19,6 +19,7 @@ and positive.  ``n = 2`` keeps the beam's rule ``y = 1``.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 
 import numpy as np
@@ -26,8 +27,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._validation import as_frequencies
 from ..conventions import Q_TILDE, Q_TILDE_INV
-from ..model.fe_cell import FECell
-from .decomposition import WaveDecomposition, decompose
+from ..model.fe_cell import FECell, fe_transfer_matrix
+from .decomposition import WaveDecomposition, _normalise, decompose
 
 __all__ = ["fe_cell_balance", "fe_cell_waves", "real_jordan_pairs", "real_jordan_pair_blocks"]
 
@@ -66,7 +67,8 @@ def fe_cell_balance(cell: FECell, omega: ArrayLike) -> NDArray[np.float64]:
     return np.concatenate([1 / np.sqrt(d), np.sqrt(d)], axis=-1)
 
 
-def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True) -> WaveDecomposition:
+def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: bool = True
+                  ) -> WaveDecomposition:
     """The ``n`` wave pairs of a general FE cell (eqs. 5–8), batched over frequency.
 
     ``T(ω)`` of :meth:`FECell.transfer_matrix`, balanced by :func:`fe_cell_balance`, split
@@ -84,6 +86,11 @@ def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True) -> WaveDeco
         Angular frequencies in rad/s, any shape, ``ω > 0``.
     warn : bool, optional
         Warn where the split is ill-conditioned (default).
+    refine : bool, optional
+        Recompute the eigenpairs from the pencil of eq. (1) by a Cayley transform, which
+        avoids ``Z_lr⁻¹`` (default; where ``Z_lr`` is nearly singular the eigenvectors of
+        ``T`` lose digits).  The classification, the order and ``condition`` come from the
+        split of ``T``.
 
     Returns
     -------
@@ -112,8 +119,51 @@ def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True) -> WaveDeco
     """
     omega = as_frequencies(omega)
     scale = fe_cell_balance(cell, omega)
-    return decompose(cell.transfer_matrix(omega), omega=omega, scale=scale, warn=warn,
-                     method="eig")
+    Z = cell.impedance(omega)
+    waves = decompose(fe_transfer_matrix(Z), omega=omega, scale=scale, warn=warn, method="eig")
+    return _refine(waves, Z, scale) if refine else waves
+
+
+_SHIFTS = np.array([-1.0, 1.0, 1j, -1j])
+"""Candidate shifts ``σ`` of the Cayley transform, on the unit circle (see :func:`_refine`)."""
+
+
+def _refine(waves: WaveDecomposition, Z: NDArray, scale: NDArray) -> WaveDecomposition:
+    """Recompute the eigenpairs from the pencil of eq. (1), without ``Z_lr⁻¹``.
+
+    ``T = A⁻¹ B`` with ``A = [[Z_lr, 0], [Z_rr, I]]``, ``B = [[−Z_ll, I], [−Z_rl, 0]]``.  Where
+    ``Z_lr`` is nearly singular (a strongly evanescent wave, ``|λ| ≪ 1``, and its partner
+    ``1/λ ≫ 1``) ``T`` is huge and the eigenvectors of its other waves lose accuracy.  The
+    Cayley transform ``C = (B − σA)⁻¹ (B + σA)`` has the same eigenvectors and the
+    eigenvalues ``c = (λ + σ)/(λ − σ)``, all of moderate size for ``|σ| = 1`` away from the
+    spectrum; ``σ`` is the candidate of :data:`_SHIFTS` farthest from every eigenvalue.  The
+    refined eigenpairs replace the first ones wherever each is matched one to one to the
+    nearest first eigenvalue (a repeated eigenvalue keeps the first split).
+    """
+    n = Z.shape[-1] // 2
+    z_ll, z_lr, z_rl, z_rr = Z[..., :n, :n], Z[..., :n, n:], Z[..., n:, :n], Z[..., n:, n:]
+    eye = np.broadcast_to(np.eye(n), z_ll.shape)
+    zero = np.zeros_like(z_ll)
+    A = np.concatenate([np.concatenate([z_lr, zero], -1), np.concatenate([z_rr, eye], -1)], -2)
+    B = np.concatenate([np.concatenate([-z_ll, eye], -1), np.concatenate([-z_rl, zero], -1)],
+                       -2)
+    A, B = A * scale[..., None, :], B * scale[..., None, :]      # acting on D⁻¹ [q; f]
+    lam0 = waves.eigenvalues
+    dist = np.min(np.abs(lam0[..., None, :] - _SHIFTS[:, None]), axis=-1)
+    sigma = _SHIFTS[np.argmax(dist, axis=-1)][..., None, None]
+    c, vec = np.linalg.eig(np.linalg.solve(B - sigma * A, B + sigma * A))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lam = sigma[..., 0] * (c + 1) / (c - 1)
+    match = np.argmin(np.abs(lam0[..., :, None] - lam[..., None, :]), axis=-1)
+    one_to_one = np.all(np.sort(match, axis=-1) == np.arange(2 * n), axis=-1)
+    close = np.all(np.abs(np.take_along_axis(lam, match, -1) - lam0)
+                   <= 1e-6 * np.maximum(np.abs(lam0), 1.0), axis=-1)
+    ok = one_to_one & close & np.all(np.isfinite(lam), axis=-1)
+    Y = np.take_along_axis(vec, match[..., None, :], axis=-1) * scale[..., :, None]
+    Y = _normalise(Y)
+    Y = np.where(ok[..., None, None], Y, waves.Y)
+    eigenvalues = np.where(ok[..., None], np.take_along_axis(lam, match, -1), lam0)
+    return dataclasses.replace(waves, Y=Y, eigenvalues=eigenvalues)
 
 
 def _check_pairs(p: int, pairs: Sequence[tuple[int, int]]) -> list[tuple[int, int]]:
