@@ -154,6 +154,23 @@ def test_repeated_eigenvalues_split_into_pairs():
     assert np.linalg.cond(w.Y).max() < 1e12      # a basis despite the double eigenvalues
 
 
+def test_split_is_checked_for_symplectic_orthogonality():
+    from wavenb.waves.general import PAIR_ORTHOGONALITY, _check_pairs_orthogonal
+
+    cell = wn.zigzag_cell(FRAME, ANGLE)
+    om = 2 * np.pi * np.geomspace(1.0, 1e4, 200)
+    w = wn.fe_cell_waves(cell, om)
+    _check_pairs_orthogonal(w.Y, w.eigenvalues, om)      # the refined split passes
+    bad = w.Y.copy()
+    bad[7, :, 1] += 1e-4 * np.abs(bad[7]).max() * bad[7, :, 2] / np.abs(bad[7, :, 2]).max()
+    with pytest.raises(ValueError, match=r"not symplectic .* at 1 frequencies, first f = "):
+        _check_pairs_orthogonal(bad, w.eigenvalues, om)
+    assert PAIR_ORTHOGONALITY == 1e-6
+    # without refinement the split of T itself is checked (decompose), and fails at low kL
+    with pytest.raises(ValueError, match="T is not symplectic"):
+        wn.fe_cell_waves(cell, 2 * np.pi * np.array([1.0]), refine=False)
+
+
 def test_real_jordan_form_for_a_chosen_pair():
     cell = wn.zigzag_cell(FRAME, ANGLE)
     om = 2 * np.pi * np.array([100.0, 400.0])

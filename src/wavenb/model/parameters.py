@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import check_nonnegative, check_positive
+from .._validation import check_nonnegative, check_positive, check_real_array
 
 __all__ = ["BeamParameters", "SupportParameters"]
 
@@ -85,14 +85,14 @@ class BeamParameters:
         Parameters
         ----------
         omega : array_like
-            Angular frequency in rad/s, any shape (the sign is ignored).
+            Angular frequency in rad/s, any shape real (the sign is ignored).
 
         Returns
         -------
         ndarray
             Wavenumber ``k`` in 1/m, the shape of ``omega``.
         """
-        omega = np.asarray(omega, dtype=float)
+        omega = check_real_array("omega", omega)
         return np.sqrt(np.abs(omega)) * (self.rhoA / self.EI) ** 0.25
 
 

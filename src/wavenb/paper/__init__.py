@@ -6,31 +6,26 @@ numbers.  Names are loaded on first use, so that the command line, which reads o
 example's parameters, imports nothing else.
 """
 
-from importlib import import_module
+from .._lazy import attach
 
 _WHERE = {
     **{name: "example" for name in ("BEAM", "SUPPORT", "N_SPANS", "COMPENSATOR_EXPONENT",
                                     "FIT_BAND_HZ", "beam", "structural_zeros")},
     **{name: "paths" for name in ("data_path", "figure_path", "repo_root")},
-    **{name: "printed" for name in ("PAPER_VALUES", "paper_model")},
-    **{name: "report" for name in ("ReportRow", "ReproductionRow", "format_report",
-                                   "format_reproduction_table", "markdown_report",
-                                   "reproduction_report", "reproduction_table")},
+    **{name: "datafiles" for name in ("DATA_FILES", "save_data")},
+    **{name: "printed" for name in ("PAPER_VALUES", "paper_model", "printed_law")},
+    **{name: "report" for name in ("VERDICTS", "COEFFICIENTS", "DROPPED", "DROPPED_REFERENCE",
+                                   "ReproductionRow", "FirstFrequencyClaims", "half_unit",
+                                   "verdict_for_number", "fixed_exponent_fit",
+                                   "dropped_term_levels", "first_frequency_claims",
+                                   "reproduction_report", "format_report", "markdown_report",
+                                   "README_BLOCKS", "readme_blocks", "readme_with_blocks",
+                                   "update_readme")},
 }
-_SUBMODULES = {"example", "paths", "printed", "report", "figures"}
+_SUBMODULES = {"example", "paths", "printed", "report", "figures", "datafiles", "display",
+               "explorer"}
 
-__all__ = sorted(_WHERE) + ["figures"]
-
-
-def __getattr__(name: str):
-    if name in _WHERE:
-        value = getattr(import_module(f"{__name__}.{_WHERE[name]}"), name)
-        globals()[name] = value
-        return value
-    if name in _SUBMODULES:
-        return import_module(f"{__name__}.{name}")
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__all__ = sorted(_WHERE) + ["display", "figures"]
 
 
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = attach(__name__, _WHERE, _SUBMODULES)

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import as_frequencies
+from .._validation import as_frequencies, check_finite_array
 from ..model.parameters import BeamParameters
 from ..waves import element_waves, transition
 
@@ -195,8 +195,8 @@ def force_boundary(Y_tilde: ArrayLike, input_matrix: ArrayLike) -> BoundaryScatt
     >>> bool(np.allclose(state[:, 2:], [u, 0.0], rtol=0, atol=1e-6))
     True
     """
-    blk = blocks(Y_tilde)
-    b_in = np.asarray(input_matrix, dtype=complex)
+    blk = blocks(check_finite_array("Y_tilde", Y_tilde))
+    b_in = check_finite_array("input_matrix", input_matrix).astype(complex)
     p = blk.N_b.shape[-1]
     if b_in.ndim != 2 or b_in.shape[0] != p:
         raise ValueError(f"input_matrix must have shape ({p}, m), got {b_in.shape}")
@@ -451,11 +451,12 @@ class FreeEndRelations:
     omega : ndarray, shape (nf,)
         Angular frequencies [rad/s].
     S : ndarray, shape (nf, 2, 2)
-        ``S0`` of eq. (34).
+        ``S0`` of eq. (34), dimensionless.
     V : ndarray, shape (nf, 2)
-        ``V0`` of eq. (34) [1/N].
+        ``V0`` of eq. (34) [m/N]: with eigenvectors scaled to ``y = 1`` the wave amplitudes
+        carry the unit of ``y`` (m).
     J : ndarray, shape (nf, 2)
-        ``J`` of eq. (36) [m].
+        ``J`` of eq. (36), dimensionless (m of ``y`` per m of amplitude).
     G : ndarray, shape (nf,)
         ``G`` of eq. (36) [m/N], the end receptance of the semi-infinite element chain.
 

@@ -23,7 +23,7 @@ from itertools import permutations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import as_frequencies
+from .._validation import as_frequencies, check_finite_array
 from ..conventions import real_jordan_matrix, state_balance, time_averaged_power
 from ..model.cells import CondensedCell
 from ..model.element import _transfer_matrix
@@ -34,6 +34,8 @@ __all__ = [
     "UNIT_TOLERANCE",
     "CONDITION_WARNING",
     "POWER_TOLERANCE",
+    "PAIR_TOLERANCE",
+    "SYMPLECTIC_TOLERANCE",
     "WaveConditioningWarning",
     "WavePairs",
     "WaveDecomposition",
@@ -62,6 +64,47 @@ edge).
 POWER_TOLERANCE = 1e-6
 """Normalised power flow ``|P| / (½ ω Σ|f_i||q_i|)`` below which the sign of an undamped
 wave's power flow is treated as undetermined (coalescing pair at a stop-band edge)."""
+
+PAIR_TOLERANCE = 1e-3
+"""Largest ``|λ_i λ_{i+p} − 1|`` accepted for a computed reciprocal pair (eq. 8).
+
+Measured: at most ``1e-8`` for the element and ``3e-5`` for condensed cells of up to 20
+elements (1e-8 Hz … 1e4 Hz, spans 1e-4 m … 1e3 m); a pair beyond it means the split failed
+or ``T`` is not a transfer matrix, and :func:`decompose` raises.
+"""
+
+SYMPLECTIC_TOLERANCE = 1e-6
+"""Largest componentwise ``|TᵀJT − J| / (|T|ᵀ|J||T|)`` accepted, ``J = [[0, I], [−I, 0]]``.
+
+A ratio scaled entry by entry, so that it does not depend on the units of ``q`` and ``f``.
+Measured: the element's transfer matrix (eqs. 3–4) stays below ``1e-15`` from 1e-8 Hz to
+1e5 Hz for spans of 1e-4 m … 1e3 m; a condensed cell's, formed through the inverse of the
+coupling block of its impedance, stays below ``1e-9`` for ``kl ≥ 0.05`` but reaches ``0.4``
+as ``kl → 0``, where its rounding errors are no longer symplectic and its split cannot be
+trusted; ``2T`` gives about 0.6, one entry of ``T`` changed by half about ``4e-4``.
+"""
+
+
+def _check_symplectic(T: NDArray[np.complex128]) -> None:
+    """Raise unless ``TᵀJT = J`` within :data:`SYMPLECTIC_TOLERANCE` (scaled entry by entry)."""
+    p = T.shape[-1] // 2
+    # J T = [T_f; −T_q] and |J| |T| = [|T_f|; |T_q|] (rows swapped): no product with J
+    jt = np.concatenate([T[..., p:, :], -T[..., :p, :]], axis=-2)
+    residual = np.swapaxes(T, -1, -2) @ jt
+    residual[..., :p, p:] -= np.eye(p)
+    residual[..., p:, :p] += np.eye(p)
+    residual = np.abs(residual)
+    a = np.abs(T)
+    bound = np.swapaxes(a, -1, -2) @ np.concatenate([a[..., p:, :], a[..., :p, :]], axis=-2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(bound > 0, residual / bound, np.where(residual > 0, np.inf, 0.0))
+    worst = np.max(ratio, axis=(-2, -1))
+    if np.any(worst > SYMPLECTIC_TOLERANCE):
+        bad = np.flatnonzero(np.ravel(worst > SYMPLECTIC_TOLERANCE))
+        raise ValueError(
+            f"T is not symplectic (TᵀJT ≠ J: scaled residual {np.ravel(worst)[bad[0]]:.3g} > "
+            f"{SYMPLECTIC_TOLERANCE:g}) at {bad.size} of {worst.size} matrices (first index "
+            f"{bad[0]}); a transfer matrix of a reciprocal cell is symplectic (eq. 8)")
 
 
 class WaveConditioningWarning(RuntimeWarning):
@@ -332,7 +375,14 @@ def real_jordan_propagation(right_eigenvalues: ArrayLike) -> NDArray[np.complex1
 def _balance(T: NDArray, scale: ArrayLike | None) -> NDArray:
     if scale is None:
         return np.ones(T.shape[:-1])
-    return np.broadcast_to(np.asarray(scale, dtype=float), T.shape[:-1])
+    scale = check_finite_array("scale", scale)
+    if scale.dtype.kind == "c" or np.any(scale <= 0):
+        raise ValueError("scale must be positive real numbers")
+    try:
+        return np.broadcast_to(scale.astype(float), T.shape[:-1])
+    except ValueError:
+        raise ValueError(f"scale must broadcast to {T.shape[:-1]}, got shape {scale.shape}"
+                         ) from None
 
 
 def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | None = None,
@@ -374,7 +424,10 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     ------
     ValueError
         If ``T`` is not ``(..., 2p, 2p)`` or not finite, ``method`` is unknown, an undamped
-        wave is met without ``omega``, or the waves cannot be split ``p`` and ``p``.
+        wave is met without ``omega``, or the waves cannot be split ``p`` and ``p``; if ``T``
+        is not symplectic (``TᵀJT = J`` within :data:`SYMPLECTIC_TOLERANCE`, entry by
+        entry) or its computed eigenvalues are not reciprocal pairs (``|λ_i λ_{i+p} − 1|``
+        above :data:`PAIR_TOLERANCE`), so that the split could not be trusted.
 
     Warns
     -----
@@ -406,9 +459,18 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     if T.ndim < 2 or T.shape[-1] != T.shape[-2] or T.shape[-1] % 2:
         raise ValueError(f"T must have shape (..., 2p, 2p), got {T.shape}")
     if not np.all(np.isfinite(T)):
-        raise ValueError("T must be finite")
+        raise ValueError("T must be finite (no NaN or inf entries)")
     if method not in ("auto", "eig"):
         raise ValueError(f"method must be 'auto' or 'eig', got {method!r}")
+    if omega is not None:
+        omega = as_frequencies(omega)
+    _check_symplectic(T)
+    return _decompose(T, omega, scale, warn, method)
+
+
+def _decompose(T: NDArray[np.complex128], omega: NDArray | None, scale: ArrayLike | None,
+               warn: bool, method: str) -> WaveDecomposition:
+    """:func:`decompose` for a ``T`` and ``omega`` already validated by the caller."""
     p = T.shape[-1] // 2
     d = _balance(T, scale)
     t_bal = T * d[..., None, :] / d[..., :, None]
@@ -439,8 +501,9 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     n_left = (~right & decided).sum(axis=-1)
     if np.any(n_right > p) or np.any(n_left > p):
         bad = np.flatnonzero(((n_right > p) | (n_left > p)).ravel())
-        raise ValueError(f"could not split the waves into {p} right- and {p} left-going ones "
-                         f"at {bad.size} frequencies (first index {bad[0]})")
+        raise ValueError(f"T: could not split the waves into {p} right- and {p} left-going "
+                         f"ones at {bad.size} frequencies (first index {bad[0]}"
+                         + _where_hz(omega, bad[0]) + ")")
     undecided = ~decided
     if np.any(undecided):
         # Coalescing undamped pair (stop-band edge): no direction can be read off; take the
@@ -460,6 +523,15 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     lam_l = np.take_along_axis(lam, left_idx, axis=-1)
     mismatch = np.abs(lam_r[..., :, None] * lam_l[..., None, :] - 1.0)
     partner = _assign(mismatch)
+    pair_error = np.take_along_axis(mismatch, partner[..., :, None], axis=-1)[..., 0]
+    pair_error = np.max(pair_error, axis=-1)
+    if np.any(~(pair_error <= PAIR_TOLERANCE)):
+        bad = np.flatnonzero(np.ravel(~(pair_error <= PAIR_TOLERANCE)))
+        raise ValueError(
+            f"T: the computed eigenvalues are not reciprocal pairs (|λ·λ' − 1| = "
+            f"{np.ravel(pair_error)[bad[0]]:.3g} > {PAIR_TOLERANCE:g}) at {bad.size} "
+            f"frequencies (first index {bad[0]}" + _where_hz(omega, bad[0])
+            + "); the wave split cannot be trusted there")
     order_left = np.take_along_axis(left_idx, partner, axis=-1)
     order = np.concatenate([order_right, order_left], axis=-1)
 
@@ -496,6 +568,14 @@ def _normalise(Y: NDArray) -> NDArray:
     norm = np.linalg.norm(q, axis=-2, keepdims=True)
     big = np.take_along_axis(q, np.argmax(np.abs(q), axis=-2)[..., None, :], axis=-2)
     return Y * (np.abs(big) / (big * norm))
+
+
+def _where_hz(omega: NDArray | None, index: int) -> str:
+    """``", f = … Hz"`` for the flat ``index`` of ``omega``, or nothing without ``omega``."""
+    if omega is None:
+        return ""
+    flat = np.ravel(omega)
+    return f", f = {flat[index] / (2 * np.pi):.6g} Hz" if index < flat.size else ""
 
 
 def _assign(mismatch: NDArray) -> NDArray:
@@ -561,8 +641,18 @@ def _element_waves(omega: NDArray[np.float64], beam: BeamParameters, warn: bool 
                    method: str = "auto") -> WaveDecomposition:
     """:func:`element_waves` for ``omega`` already validated by the caller."""
     scale = state_balance(beam.wavenumber(omega), beam.EI)
-    return decompose(_transfer_matrix(omega, beam), omega=omega, scale=scale, warn=warn,
-                     method=method)
+    # the element's T (eqs. 3–4) is symplectic by construction (below 1e-15, measured):
+    # no TᵀJT check; the reciprocal pairing is still checked by the split
+    T = _transfer_matrix(omega, beam)
+    finite = np.all(np.isfinite(T), axis=(-2, -1)) & np.all(np.isfinite(scale), axis=-1)
+    if not np.all(finite):
+        w_bad = np.ravel(np.broadcast_to(omega, finite.shape)[~finite])
+        mu = w_bad[0] ** 2 * beam.rhoA * beam.length**4 / beam.EI
+        raise ValueError(
+            f"omega, beam: the element's transfer matrix is not finite in float64 at "
+            f"f = {w_bad[0] / (2 * np.pi):.6g} Hz ({w_bad.size} frequencies; there "
+            f"μ = ω² ρA l⁴/EI = {mu:.3g})")
+    return _decompose(T, omega, scale, warn, method)
 
 
 def cell_waves(cell: CondensedCell, omega: ArrayLike, warn: bool = True) -> WaveDecomposition:

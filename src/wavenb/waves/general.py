@@ -28,7 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._validation import as_frequencies
 from ..conventions import Q_TILDE, Q_TILDE_INV
 from ..model.fe_cell import FECell, fe_transfer_matrix
-from .decomposition import WaveDecomposition, _normalise, decompose
+from .decomposition import WaveDecomposition, _decompose, _normalise, decompose
 
 __all__ = ["fe_cell_balance", "fe_cell_waves", "real_jordan_pairs", "real_jordan_pair_blocks"]
 
@@ -101,7 +101,10 @@ def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: boo
     Raises
     ------
     ValueError
-        If ``omega`` is not positive and finite.
+        If ``omega`` is not positive and finite, ``T`` is not finite, or the refined split is
+        not symplectic (eigenvectors of different pairs not ``J``-orthogonal within
+        :data:`PAIR_ORTHOGONALITY`; with ``refine=False`` the check is that of
+        :func:`decompose` on ``T`` itself, which a condensed cell fails as ``kL → 0``).
 
     Examples
     --------
@@ -120,8 +123,44 @@ def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: boo
     omega = as_frequencies(omega)
     scale = fe_cell_balance(cell, omega)
     Z = cell.impedance(omega)
-    waves = decompose(fe_transfer_matrix(Z), omega=omega, scale=scale, warn=warn, method="eig")
-    return _refine(waves, Z, scale) if refine else waves
+    T = fe_transfer_matrix(Z)
+    if not refine:
+        return decompose(T, omega=omega, scale=scale, warn=warn, method="eig")
+    if not np.all(np.isfinite(T)):
+        raise ValueError("the cell's transfer matrix is not finite (Z_lr singular: the faces "
+                         "are not coupled through every DOF)")
+    # T only classifies and orders the waves here; the eigenpairs used come from the pencil
+    # (_refine), and it is their symplectic orthogonality that is checked, not T's.
+    waves = _refine(_decompose(T, omega, scale, warn, "eig"), Z, scale)
+    _check_pairs_orthogonal(waves.Y, waves.eigenvalues, omega)
+    return waves
+
+
+PAIR_ORTHOGONALITY = 1e-6
+"""Largest ``|y_iᵀ J y_k| / (|y_i|ᵀ |J| |y_k|)`` accepted between waves ``i, k`` with
+``λ_i λ_k ≠ 1`` (for a reciprocal cell ``(λ_i λ_k − 1) y_iᵀ J y_k = 0``, since ``TᵀJT = J``;
+repeated eigenvalues may mix within their eigenspace, so every ``k`` with ``λ_i λ_k ≈ 1``
+is exempt, not only the designated partner)."""
+
+
+def _check_pairs_orthogonal(Y: NDArray, eigenvalues: NDArray, omega: NDArray) -> None:
+    """Raise unless the split's eigenvectors are ``J``-orthogonal across pairs."""
+    n = Y.shape[-1] // 2
+    jy = np.concatenate([Y[..., n:, :], -Y[..., :n, :]], axis=-2)
+    gram = np.abs(np.swapaxes(Y, -1, -2) @ jy)
+    a = np.abs(Y)
+    bound = np.swapaxes(a, -1, -2) @ np.concatenate([a[..., n:, :], a[..., :n, :]], axis=-2)
+    lam = np.asarray(eigenvalues)
+    partner = np.abs(lam[..., :, None] * lam[..., None, :] - 1.0) <= 1e-6
+    ratio = np.where(partner, 0.0, gram / np.where(bound > 0, bound, 1.0))
+    worst = np.max(ratio, axis=(-2, -1))
+    if np.any(worst > PAIR_ORTHOGONALITY):
+        bad = np.flatnonzero(np.ravel(worst > PAIR_ORTHOGONALITY))
+        f_hz = np.ravel(np.broadcast_to(omega, worst.shape))[bad[0]] / (2 * np.pi)
+        raise ValueError(f"the wave split is not symplectic (eigenvectors of different pairs "
+                         f"not J-orthogonal: {np.ravel(worst)[bad[0]]:.3g} > "
+                         f"{PAIR_ORTHOGONALITY:g}) at {bad.size} frequencies, first "
+                         f"f = {f_hz:.6g} Hz; is the cell reciprocal and the partition right?")
 
 
 _SHIFTS = np.array([-1.0, 1.0, 1j, -1j])
