@@ -188,6 +188,23 @@ DATA_FILES: dict[str, DataFile] = {
             description="The design space of notebook 13: the best gains by each criterion, "
                         "absorbed and reflected power, effort, a realisable controller.",
         ),
+        DataFile(
+            "general_cells_waves.csv",
+            writers=("12_general_cells",),
+            readers=(),
+            units={"freq_hz": "Hz",
+                   **_columns({"lambda1": "1", "lambda2": "1", "lambda3": "1"})},
+            description="The three right-going wave eigenvalues of the zigzag frame cell, by "
+                        "decreasing modulus (what 'wavenb waves --cell' writes).",
+        ),
+        DataFile(
+            "general_cells_frf.csv",
+            writers=("12_general_cells",),
+            readers=(),
+            units={"freq_hz": "Hz", **_columns({"open": "m/N", "closed": "m/N"})},
+            description="Receptance X0/F_X at the free face of the ten-cell zigzag frame, "
+                        "without and with the diagonal fractional compensator.",
+        ),
     )
 }
 
