@@ -30,6 +30,14 @@ from .compensators import (
     power_weight,
 )
 from .model import ENTRY_LAYOUT, ConstantLoopModel, DroppedTerm, FittedModel
+from .multivariable import (
+    DiagonalDesign,
+    channel_power_sign,
+    closed_loop_face_receptance,
+    design_diagonal_hinf,
+    diagonal_fractional,
+    reflection_norm,
+)
 from .plant import (
     GeneralizedPlant,
     actuator_power,
@@ -69,6 +77,8 @@ __all__ = [
     "round_exponent",
     "RationalApproximation", "cascade", "normalized_oustaloup", "oustaloup",
     "RealisableController", "realisable_controller",
+    "diagonal_fractional", "DiagonalDesign", "design_diagonal_hinf", "reflection_norm",
+    "channel_power_sign", "closed_loop_face_receptance",
 ]
 
 

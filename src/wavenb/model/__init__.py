@@ -4,6 +4,7 @@ condensed cells (eqs. 1–4, 28–30).
 - :mod:`~wavenb.model.parameters` — :class:`BeamParameters`, :class:`SupportParameters`;
 - :mod:`~wavenb.model.element` — mass, stiffness, impedance and transfer matrices;
 - :mod:`~wavenb.model.cells` — a span of several elements condensed to one cell;
+- :mod:`~wavenb.model.fe_cell` — a cell from any FE matrices, ``n`` DOFs per face;
 - :mod:`~wavenb.model._generated` — the closed-form code printed by
   :mod:`wavenb.symbolic.codegen` (no sympy at run time).
 """
@@ -20,6 +21,8 @@ from .element import (
     transfer_matrix,
     transfer_matrix_laplace,
 )
+from .fe_cell import FECell, fe_transfer_matrix
+from .frame import FrameParameters, frame_element_matrices, zigzag_cell
 from .parameters import BeamParameters, SupportParameters
 
 __all__ = [
@@ -28,4 +31,5 @@ __all__ = [
     "dimensionless_transfer_matrix", "transfer_matrix", "transfer_matrix_laplace",
     "support_transfer_matrix",
     "transfer_from_impedance", "chain_impedance", "condensed_impedance", "CondensedCell",
+    "FECell", "fe_transfer_matrix", "FrameParameters", "frame_element_matrices", "zigzag_cell",
 ]

@@ -6,6 +6,7 @@
   validate the wave model.
 """
 
+from .cell_chain import FECellChain, FECellChainWaves
 from .chain import (
     KL_SWITCH,
     CellChain,
@@ -20,4 +21,4 @@ from .fe import FEMatrices, fe_dynamic_stiffness, fe_matrices, fe_receptance, na
 __all__ = ["Compensator", "MultiSpanBeam", "WaveModel", "CellChain", "CellWaveModel",
            "KL_SWITCH", "low_frequency_mask",
            "fe_dynamic_stiffness", "fe_receptance", "natural_frequencies", "FEMatrices",
-           "fe_matrices"]
+           "fe_matrices", "FECellChain", "FECellChainWaves"]
