@@ -1,9 +1,12 @@
 """Deterministic, atomic file input/output for the workbook's data files.
 
-Every writer here goes through :func:`atomic_write_bytes`: the content is written to a
-temporary file in the target's directory, flushed and fsynced, then moved over the target
-with :func:`os.replace`. A failure at any point leaves the old file (if any) untouched and
-removes the temporary file.
+Every writer here goes through :func:`atomic_open` (directly, or through
+:func:`atomic_write_bytes`): the content is written to a temporary file in the target's
+directory, flushed and fsynced, then moved over the target with :func:`os.replace`. A failure
+at any point leaves the old file (if any) untouched and removes the temporary file. A target
+that is a symbolic link is written through the link (the file it points to is replaced, the
+link stays); a target that exists and is neither a regular file nor a directory (a device, a
+named pipe) is written in place, since atomicity has no meaning there.
 
 CSV files follow the README's data-file conventions: one header line, comma separated, one
 row per entry, floats written with ``%.17g`` (exact round trip for float64), ``\\n`` line
@@ -13,17 +16,20 @@ endings, no complex values (split them with :func:`complex_columns`).
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import os
+import stat
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 __all__ = [
+    "atomic_open",
     "atomic_write_bytes",
     "atomic_write_text",
     "complex_columns",
@@ -47,13 +53,86 @@ def _current_umask() -> int:
     return mask
 
 
+@contextlib.contextmanager
+def atomic_open(path: str | os.PathLike[str]) -> Iterator[IO[bytes]]:
+    r"""Open ``path`` for writing bytes, atomically: the file appears only when the block ends.
+
+    Parameters
+    ----------
+    path
+        Target file. Missing parent directories are created. A symbolic link is followed:
+        the file it points to is replaced and the link is kept.
+
+    Returns
+    -------
+    contextlib.AbstractContextManager
+        A context manager whose value is a binary file handle; write any number of pieces to
+        it (memory stays bounded by what the caller holds).
+
+    Raises
+    ------
+    IsADirectoryError
+        If ``path`` (after following links) is a directory.
+    OSError
+        If the directory cannot be written, the disk fills up, etc.; an existing target is
+        then left unchanged and the temporary file removed.
+
+    Notes
+    -----
+    The data go to a temporary file in the target's directory, which is flushed, fsynced and
+    renamed over the target with :func:`os.replace` when the ``with`` block ends without an
+    exception. On any exception (``KeyboardInterrupt`` included) the temporary file is removed
+    and the exception propagates. The new file keeps the permission bits of the file it
+    replaces, or gets ``0o666 & ~umask``. A target that exists and is not a regular file (a
+    character device such as ``/dev/null``, a named pipe) is opened and written in place.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> with atomic_open(folder / "rows.csv") as handle:
+    ...     _ = handle.write(b"a,b\n")
+    ...     _ = handle.write(b"1,2\n")
+    >>> (folder / "rows.csv").read_bytes()
+    b'a,b\n1,2\n'
+    """
+    target = Path(os.path.realpath(os.fspath(path)))
+    try:
+        info = target.stat()
+    except FileNotFoundError:
+        info = None
+    if info is not None and stat.S_ISDIR(info.st_mode):
+        raise IsADirectoryError(errno.EISDIR, "is a directory", os.fspath(path))
+    if info is not None and not stat.S_ISREG(info.st_mode):
+        with open(target, "wb") as handle:  # a device or a pipe: nothing to replace
+            yield handle
+        return
+    target.parent.mkdir(parents=True, exist_ok=True)
+    mode = 0o666 & ~_current_umask() if info is None else info.st_mode & 0o777
+
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            yield handle
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.chmod(tmp_name, mode)
+        os.replace(tmp_name, target)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp_name)
+        raise
+    _fsync_directory(target.parent)
+
+
 def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     """Write ``data`` to ``path`` atomically.
 
     Parameters
     ----------
     path
-        Target file. Missing parent directories are created.
+        Target file. Missing parent directories are created. A symbolic link is written
+        through (see :func:`atomic_open`).
     data
         The complete new content of the file.
 
@@ -71,27 +150,9 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     """
     if not isinstance(data, bytes | bytearray | memoryview):
         raise TypeError(f"data must be bytes, not {type(data).__name__}")
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    try:
-        mode = target.stat().st_mode & 0o777
-    except FileNotFoundError:
-        mode = 0o666 & ~_current_umask()
-
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.chmod(tmp_name, mode)
-        os.replace(tmp_name, target)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp_name)
-        raise
-    _fsync_directory(target.parent)
-    return target
+    with atomic_open(path) as handle:
+        handle.write(data)
+    return Path(path)
 
 
 def _fsync_directory(directory: Path) -> None:

@@ -6,6 +6,7 @@ No parameter has a default taken from the paper: the paper's example supplies it
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,9 +28,27 @@ class BeamParameters:
     rhoA : float
         Mass per unit length in kg/m, positive.
     length : float
-        Element length ``l`` in m, positive.
+        Element length ``l`` in m, positive, and inside :meth:`length_range`: the range where
+        every coefficient of the element's closed forms (eqs. 2–4, 28, 29) is a normal
+        float64 number.
     eps : float
         Hysteretic loss factor ``ε`` (stiffness times ``1 + jε``), finite and non-negative.
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter: a value that is not a finite real number, not positive (``EI``,
+        ``rhoA``, ``length``) or negative (``eps``); a ``length`` outside
+        :meth:`length_range`; ``EI``, ``rhoA`` and ``eps`` that leave no length at all.
+
+    Examples
+    --------
+    >>> BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4).length
+    0.4
+    >>> BeamParameters(EI=2.0e6, rhoA=89.0, length=1e-160)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: length = 1e-160 m is outside 1.78e-76 … 9.74e+76 m, ...
     """
 
     EI: float
@@ -42,6 +61,70 @@ class BeamParameters:
         object.__setattr__(self, "rhoA", check_positive("rhoA", self.rhoA))
         object.__setattr__(self, "length", check_positive("length", self.length))
         object.__setattr__(self, "eps", check_nonnegative("eps", self.eps))
+        low, high = self.length_range()
+        if not low <= self.length <= high:
+            raise ValueError(
+                f"length = {self.length!r} m is outside {low:.3g} … {high:.3g} m, the range "
+                f"where the element's closed forms (l⁴, ρA l³, EI/l³, ρA l⁴/EI, …) neither "
+                f"overflow nor underflow in float64 for EI = {self.EI!r} N m², "
+                f"rhoA = {self.rhoA!r} kg/m, eps = {self.eps!r}")
+
+    def length_range(self) -> tuple[float, float]:
+        """The element lengths (m) for which the closed forms are normal float64 numbers.
+
+        Every coefficient that the element's formulas evaluate before a frequency enters is
+        a product ``c A l^k``: the powers ``l^k`` themselves (``k = 1 … 4``, in ``μ`` and
+        ``S``), the mass entries ``ρA l^k`` (``k = 1, 2, 3``, eq. 28, ``c`` from ``1/140`` to
+        ``13/35``), the stiffness entries ``EI' l^{-k}`` (``k = 1, 2, 3``, eq. 29, ``c`` from
+        2 to 12, also the scaling ``S`` with ``c = 1``), ``1/l`` (in ``S``) and the
+        frequency-parameter coefficient ``ρA l⁴/EI'`` of ``μ = ω² ρA l⁴/EI'``; ``EI'`` stands
+        for ``EI`` and, if ``ε > 0``, ``ε EI``.  Each must lie between the smallest normal
+        float64 (``2.2e-308``) and the largest (``1.8e308``), with one binade spare for
+        rounding: ``2 tiny ≤ c A l^k ≤ max/2``.  This gives ``k log l`` bounds, intersected
+        here.
+
+        Returns
+        -------
+        (float, float)
+            The smallest and the largest admissible ``length``.
+
+        Raises
+        ------
+        ValueError
+            If ``EI``, ``rhoA`` and ``eps`` leave no admissible length (or make ``12 EI``
+            overflow), naming them.
+
+        Examples
+        --------
+        >>> low, high = BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4).length_range()
+        >>> f"{low:.3g} {high:.3g}"
+        '1.78e-76 9.74e+76'
+        """
+        info = np.finfo(np.float64)
+        log_low, log_high = math.log(2.0 * float(info.tiny)), math.log(float(info.max) / 2.0)
+        rigidities = [self.EI] + ([self.EI * self.eps] if self.eps > 0 else [])
+        # (smallest c, largest c, A, k): coefficient c A l^k
+        terms = [(1.0, 1.0, 1.0, k) for k in (1, 2, 3, 4)] + [(1.0, 1.0, 1.0, -1)]
+        terms += [(13 / 35 * 9 / 13, 13 / 35, self.rhoA, 1), (13 / 420, 11 / 210, self.rhoA, 2),
+                  (1 / 140, 1 / 105, self.rhoA, 3)]
+        for ei in rigidities:
+            terms += [(1.0, 12.0, ei, -3), (1.0, 6.0, ei, -2), (2.0, 4.0, ei, -1),
+                      (1.0, 1.0, self.rhoA / ei, 4)]
+        low, high = -math.inf, math.inf
+        for c_small, c_large, factor, k in terms:
+            # log(c) + log(A) + k log(l) within [log_low, log_high]
+            lo = (log_low - math.log(c_small) - math.log(factor)) / k
+            hi = (log_high - math.log(c_large) - math.log(factor)) / k
+            if k < 0:
+                lo, hi = (log_high - math.log(c_large) - math.log(factor)) / k, \
+                    (log_low - math.log(c_small) - math.log(factor)) / k
+            low, high = max(low, lo), min(high, hi)
+        if not max(rigidities) * 12.0 < float(info.max) / 2.0 or low > high:
+            raise ValueError(
+                f"EI = {self.EI!r} N m², rhoA = {self.rhoA!r} kg/m and eps = {self.eps!r} "
+                "leave no element length for which the closed forms neither overflow nor "
+                "underflow in float64")
+        return math.exp(low), math.exp(high)
 
     @property
     def complex_rigidity(self) -> complex:
@@ -49,14 +132,44 @@ class BeamParameters:
         return self.EI * (1.0 + 1j * self.eps)
 
     def wavenumber(self, omega: ArrayLike) -> NDArray[np.float64]:
-        """Continuous Euler–Bernoulli wavenumber ``k = (ω² ρA / EI)^{1/4}`` (undamped)."""
+        """Continuous Euler–Bernoulli wavenumber ``k = (ω² ρA / EI)^{1/4}`` (undamped).
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies in rad/s (the sign is ignored).
+
+        Returns
+        -------
+        ndarray
+            ``k`` in rad/m, the shape of ``omega``.
+
+        Examples
+        --------
+        >>> k = BeamParameters(EI=1.0, rhoA=1.0, length=1.0).wavenumber([4.0])
+        >>> print(k)
+        [2.]
+        """
         omega = np.asarray(omega, dtype=float)
         return np.sqrt(np.abs(omega)) * (self.rhoA / self.EI) ** 0.25
 
 
 @dataclass(frozen=True)
 class SupportParameters:
-    """Elastic support: deflection spring ``k1`` (N/m) and rotational spring ``k2`` (N m/rad)."""
+    """Elastic support: deflection spring ``k1`` (N/m) and rotational spring ``k2`` (N m/rad).
+
+    Parameters
+    ----------
+    k1 : float
+        Deflection spring in N/m, finite and non-negative.
+    k2 : float
+        Rotational spring in N m/rad, finite and non-negative.
+
+    Examples
+    --------
+    >>> SupportParameters(k1=1.0e6, k2=0.0).k1
+    1000000.0
+    """
 
     k1: float
     k2: float
