@@ -241,8 +241,9 @@ def test_messages_name_the_parameter(capsys):
 def test_unwritable_output_is_reported(tmp_path, capsys):
     target = tmp_path / "a_directory"
     target.mkdir()
-    assert cli.main(["frf", "--points", "3", "--out", str(target)]) == 2
+    assert cli.main(["frf", "--points", "3", "--out", str(target)]) == 1  # the environment
     err = capsys.readouterr().err
+    assert "--out" in err and "is a directory" in err
     assert err.count("\n") == 1 and "Traceback" not in err
     assert target.is_dir() and list(target.iterdir()) == []
 

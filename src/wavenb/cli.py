@@ -8,30 +8,47 @@ that includes both ends.  The response comes from the wave model
 
 Output: CSV with the header ``freq_hz,receptance_re,receptance_im`` and one row per
 frequency in ascending order, every number written with ``%.17g`` (the format of
-:func:`wavenb.io.write_csv`).  With ``--out`` the file is written atomically and only after
-the whole response has been computed.
+:func:`wavenb.io.write_csv`).  The rows are computed and written a chunk of ``CHUNK``
+frequencies at a time, so memory does not grow with ``--points``.  ``--out PATH`` writes
+atomically (:func:`wavenb.io.atomic_open`: a temporary file renamed over the target at the end;
+a symbolic link is written through); standard output (no ``--out``, or ``--out -``) gets the
+text only once the whole response is known, spooled meanwhile in a temporary file.
 
-Bad input (a malformed or non-finite number, a rule of the model broken) ends with a single
-line on standard error and exit status 2; no output file is written and an existing one is
-left untouched.
+Failures end with one line on standard error, no traceback, and no output:
+
+* exit status 2 for bad input (a malformed or non-finite number, a rule of the model broken,
+  parameters the model cannot evaluate, an unstable loop with ``--require-stable``); the
+  message names the flag;
+* exit status 1 for the environment (an unwritable or full output, a closed standard output,
+  no memory, an interrupt).
+
+With ``--gain`` the stability of the closed loop is decided before anything is computed, with
+the exact fractional-root test of :func:`wavenb.analysis.fractional_roots` (Matignon) on the
+FE model of the same beam, and an unstable loop is reported on standard error with the word
+"unstable" (an error with ``--require-stable``).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import os
 import re
+import shutil
 import sys
+import tempfile
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import __version__
 
-__all__ = ["main", "build_parser", "frequency_grid", "compute_frf", "format_csv"]
+__all__ = ["main", "build_parser", "frequency_grid", "frequency_chunk", "iter_frf",
+           "compute_frf", "format_csv", "closed_loop_stability", "StabilityVerdict"]
 
 PROG = "wavenb"
 CHUNK = 1024
@@ -39,9 +56,24 @@ CHUNK = 1024
 
 COLUMNS = ("freq_hz", "receptance_re", "receptance_im")
 
+STABILITY_MAX_SPANS = 20
+"""Largest ``--spans`` for the exact fractional-root test (its cost grows as ``N³``: about
+5 ms at 10 spans, 0.5 s at 20, 1.3 s at 30 on the workbook's machine)."""
+
+SPOOL_BYTES = 8 * 2**20
+"""Standard output is held in memory up to this size, beyond it in a temporary file."""
+
+FLAGS = {"EI": "--EI", "rhoA": "--rhoA", "length": "--span-length", "eps": "--eps",
+         "k1": "--k1", "k2": "--k2"}
+"""Library parameter name → command-line flag, for messages."""
+
 
 class CliError(Exception):
     """Bad input: reported as one line on standard error, exit status 2."""
+
+
+class EnvironmentFailure(Exception):
+    """A failure of the environment (output, memory): one line on standard error, status 1."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -93,14 +125,26 @@ def _count(minimum: int):
         try:
             value = int(text, 10)
         except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"expected an integer ≥ {minimum}, got {text!r}") from None
+            value = _integral_float(text)
+            if value is None:
+                raise argparse.ArgumentTypeError(
+                    f"expected an integer ≥ {minimum}, got {text!r}") from None
         if value < minimum:
             raise argparse.ArgumentTypeError(f"must be an integer ≥ {minimum}, got {text!r}")
         return value
 
     parse.__name__ = f"integer ≥ {minimum}"
     return parse
+
+
+def _integral_float(text: str) -> int | None:
+    """``1e7`` → ``10000000``: a number in exponent notation that is an exact integer."""
+    if not re.fullmatch(r"\+?\d+(\.\d*)?[eE]\+?\d+", text.strip()):
+        return None
+    value = float(text)
+    if not math.isfinite(value) or not value.is_integer() or value > 2.0**53:
+        return None
+    return int(value)
 
 
 # --------------------------------------------------------------------------------------
@@ -142,7 +186,13 @@ def build_parser() -> argparse.ArgumentParser:
                           "(default: %(default)s)")
     frf.add_argument("--gain", type=_finite, default=None, metavar="G",
                      help="closed loop with the compensator u = G s^(3/2) y_0 + f, G in "
-                          "N s^1.5/m, any sign (e.g. --gain -2300); omitted: open loop")
+                          "N s^1.5/m, any sign (e.g. --gain -2300); omitted: open loop. "
+                          "Its stability is decided first (exact fractional roots of the FE "
+                          "model, up to %d spans; g < 0 is stable by passivity at any size) "
+                          "and an unstable loop is reported on stderr" % STABILITY_MAX_SPANS)
+    frf.add_argument("--require-stable", dest="require_stable", action="store_true",
+                     help="make an unstable (or undecided) closed loop an error: exit status "
+                          "2, nothing written")
     frf.add_argument("--k1", type=_nonnegative, default=PAPER_SUPPORT.k1, metavar="N/M",
                      help="deflection spring of every support in N/m, ≥ 0 "
                           "(default: %(default)g)")
@@ -160,8 +210,9 @@ def build_parser() -> argparse.ArgumentParser:
                      default=PAPER_BEAM.length, metavar="M",
                      help="length of one span in m, > 0 (default: %(default)g)")
     frf.add_argument("--out", default=None, metavar="PATH",
-                     help="write the CSV to PATH (atomically; parent folders are created) "
-                          "instead of standard output")
+                     help="write the CSV to PATH (atomically; parent folders are created; a "
+                          "symbolic link is written through) instead of standard output; "
+                          "'-' means standard output")
     return parser
 
 
@@ -173,11 +224,18 @@ def build_parser() -> argparse.ArgumentParser:
 def frequency_grid(fmin: float, fmax: float, points: int) -> NDArray[np.float64]:
     """``points`` log-spaced frequencies (Hz) from ``fmin`` to ``fmax``, both ends exact.
 
+    The same numbers as :func:`numpy.geomspace`, built by :func:`frequency_chunk`.
+
     Raises
     ------
     ValueError
         Unless ``0 < fmin < fmax`` are finite and ``points ≥ 2``.
     """
+    _check_grid(fmin, fmax, points)
+    return frequency_chunk(fmin, fmax, int(points), 0, int(points))
+
+
+def _check_grid(fmin: float, fmax: float, points: int) -> None:
     if not (math.isfinite(fmin) and math.isfinite(fmax)):
         raise ValueError(f"fmin and fmax must be finite, got {fmin!r}, {fmax!r}")
     if fmin <= 0.0:
@@ -186,37 +244,186 @@ def frequency_grid(fmin: float, fmax: float, points: int) -> NDArray[np.float64]
         raise ValueError(f"fmax must be greater than fmin, got fmin={fmin!r}, fmax={fmax!r}")
     if isinstance(points, bool) or int(points) != points or points < 2:
         raise ValueError(f"points must be an integer ≥ 2 (both ends included), got {points!r}")
-    freq = np.geomspace(fmin, fmax, int(points))
-    freq[0], freq[-1] = fmin, fmax
+
+
+def frequency_chunk(fmin: float, fmax: float, points: int, start: int,
+                    stop: int) -> NDArray[np.float64]:
+    """Rows ``start … stop−1`` of the log-spaced grid of :func:`frequency_grid`.
+
+    Computed as :func:`numpy.geomspace` computes them (``10**(log10 fmin + k·step)``, the ends
+    set exactly), so chunks put together equal the whole grid bit for bit, and a chunk costs
+    memory for its own rows only.
+    """
+    log_start, log_stop = np.log10(fmin), np.log10(fmax)
+    step = (log_stop - log_start) / (points - 1)
+    k = np.arange(start, stop, dtype=float)
+    freq = np.power(10.0, k * step + log_start)
+    if stop == points and stop > start:
+        freq[-1] = fmax
+    if start == 0 and stop > 0:
+        freq[0] = fmin
     return freq
 
 
-def compute_frf(args: argparse.Namespace, progress: bool = True) -> tuple[NDArray, NDArray]:
-    """Frequencies (Hz) and receptance ``y_0/f`` (m/N) for parsed ``frf`` arguments.
+def _parameters(args: argparse.Namespace):
+    """Beam and support from the flags; a library refusal is re-worded with the flag."""
+    from .model.parameters import BeamParameters, SupportParameters
 
-    Library ``ValueError``\\ s propagate (the caller turns them into one-line messages).
+    try:
+        beam = BeamParameters(EI=args.EI, rhoA=args.rhoA, length=args.span_length,
+                              eps=args.eps)
+        support = SupportParameters(k1=args.k1, k2=args.k2)
+    except ValueError as exc:
+        text = _one_line(exc)
+        named = [flag for name, flag in FLAGS.items() if re.match(rf"{name}\b", text)]
+        flag = named[0] if named else "--EI, --rhoA, --eps"
+        raise CliError(f"{PROG} frf: error: argument {flag}: {text}") from None
+    return beam, support
+
+
+def _context(args: argparse.Namespace) -> str:
+    """The flags that define the model, for messages about computations that failed."""
+    return (f"--spans {args.spans} --EI {args.EI:.6g} --rhoA {args.rhoA:.6g} "
+            f"--span-length {args.span_length:.6g} --eps {args.eps:.6g} --k1 {args.k1:.6g} "
+            f"--k2 {args.k2:.6g}" + ("" if args.gain is None else f" --gain {args.gain:.6g}"))
+
+
+def _computation_error(args, exc: BaseException, freq: NDArray) -> CliError:
+    """A library failure inside a chunk, as one line that names the flags and frequencies."""
+    text = _one_line(exc)
+    index = re.search(r"\(first index (\d+)\)", text)
+    if index is not None and int(index.group(1)) < freq.size:
+        text = text.replace(index.group(0), f"(first at f = {freq[int(index.group(1))]:.6g} Hz)")
+    where = (f"f = {freq[0]:.6g} Hz" if freq.size == 1
+             else f"f = {freq[0]:.6g} … {freq[-1]:.6g} Hz")
+    return CliError(f"{PROG} frf: error: the model cannot be evaluated at {where} "
+                    f"(--fmin/--fmax) with {_context(args)}: {text}")
+
+
+def iter_frf(args: argparse.Namespace, progress: bool = False
+             ) -> Iterator[tuple[NDArray[np.float64], NDArray[np.complex128]]]:
+    """Frequencies (Hz) and receptance ``y_0/f`` (m/N), ``CHUNK`` rows at a time.
+
+    Parameters
+    ----------
+    args
+        Parsed ``frf`` arguments (:func:`build_parser`).
+    progress
+        Show a progress line on a terminal.
+
+    Yields
+    ------
+    (ndarray, ndarray)
+        One chunk of frequencies and the receptance there, ascending.
+
+    Raises
+    ------
+    CliError
+        Bad parameters (naming the flag), a library failure, or a receptance that is not
+        finite (naming the flags that define the model and the frequency).
     """
     from .control.compensators import fractional_compensator
-    from .model.parameters import BeamParameters, SupportParameters
     from .structures.chain import MultiSpanBeam
 
-    freq = frequency_grid(args.fmin, args.fmax, args.points)
-    beam = BeamParameters(EI=args.EI, rhoA=args.rhoA, length=args.span_length, eps=args.eps)
-    structure = MultiSpanBeam(args.spans, beam, SupportParameters(k1=args.k1, k2=args.k2))
+    try:
+        _check_grid(args.fmin, args.fmax, args.points)
+    except ValueError as exc:
+        raise CliError(f"{PROG} frf: error: {_one_line(exc)}") from None
+    beam, support = _parameters(args)
+    structure = MultiSpanBeam(args.spans, beam, support)
     compensator = None if args.gain is None else fractional_compensator(args.gain, 1.5)
-    omega = 2.0 * np.pi * freq
-    h = np.empty(freq.shape, dtype=complex)
-    bar = _Progress(freq.size, enabled=progress)
-    for start in range(0, freq.size, CHUNK):
-        stop = min(start + CHUNK, freq.size)
-        h[start:stop] = structure.receptance(omega[start:stop], compensator)
+    bar = _Progress(args.points, enabled=progress)
+    for start in range(0, args.points, CHUNK):
+        stop = min(start + CHUNK, args.points)
+        freq = frequency_chunk(args.fmin, args.fmax, args.points, start, stop)
+        try:
+            h = structure.receptance(2.0 * np.pi * freq, compensator)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            raise _computation_error(args, exc, freq) from None
+        finite = np.isfinite(h)
+        if not np.all(finite):  # the non-finite guard: never write inf or nan
+            bad = freq[~finite]
+            raise CliError(f"{PROG} frf: error: the receptance is not finite at f = "
+                           f"{bad[0]:.6g} Hz (--fmin/--fmax) with {_context(args)}: the "
+                           "model overflows there")
         bar.update(stop)
+        yield freq, h
     bar.close()
-    if not np.all(np.isfinite(h)):
-        bad = freq[~np.isfinite(h)]
-        raise ValueError(f"the receptance is not finite at f = {bad[0]:.6g} Hz "
-                         f"({bad.size} frequencies)")
-    return freq, h
+
+
+def compute_frf(args: argparse.Namespace, progress: bool = False) -> tuple[NDArray, NDArray]:
+    """Frequencies (Hz) and receptance ``y_0/f`` (m/N) for parsed ``frf`` arguments, in memory.
+
+    :func:`iter_frf` put together; the command line itself streams instead.
+    """
+    chunks = list(iter_frf(args, progress))
+    return (np.concatenate([f for f, _ in chunks]), np.concatenate([h for _, h in chunks]))
+
+
+@dataclass(frozen=True)
+class StabilityVerdict:
+    """Outcome of :func:`closed_loop_stability`.
+
+    Attributes
+    ----------
+    stable : bool or None
+        ``True`` stable, ``False`` unstable, ``None`` not decided.
+    unstable_roots : int or None
+        Closed-loop roots in the closed right half plane (exact test only).
+    method : str
+        How it was decided, for the message.
+    """
+
+    stable: bool | None
+    unstable_roots: int | None
+    method: str
+
+
+def closed_loop_stability(args: argparse.Namespace) -> StabilityVerdict:
+    """Decide the stability of ``u = g s^{3/2} y_0 + f`` on the beam of the flags.
+
+    * ``g ≤ 0``: stable whatever the size, by the passivity bound of
+      :mod:`wavenb.analysis.stability` (a passive structure, ``|arg Z_c| ≤ π/4``,
+      ``|arg L| ≤ 3π/4``).
+    * ``g > 0``, up to :data:`STABILITY_MAX_SPANS` spans: the exact fractional roots of
+      :func:`wavenb.analysis.fractional_roots` (Matignon) of the FE model of the same beam, the
+      hysteretic damping replaced by Rayleigh damping matched to ``ε/2`` at ``--fmin`` and
+      ``--fmax`` (zero for ``ε = 0``);
+    * ``g > 0`` on more spans: not decided.
+
+    Parameters
+    ----------
+    args
+        Parsed ``frf`` arguments with ``args.gain`` set.
+
+    Returns
+    -------
+    StabilityVerdict
+        The verdict and how it was reached.
+    """
+    gain = float(args.gain)
+    if gain <= 0.0:
+        return StabilityVerdict(True, None, "passivity bound for g ≤ 0")
+    if args.spans > STABILITY_MAX_SPANS:
+        return StabilityVerdict(None, None, f"the exact root test is limited to "
+                                            f"{STABILITY_MAX_SPANS} spans")
+    from .analysis.beam_model import viscous_damping
+    from .analysis.stability import fractional_roots
+    from .structures.chain import MultiSpanBeam
+    from .structures.fe import fe_matrices
+
+    beam, support = _parameters(args)
+    try:
+        fe = fe_matrices(MultiSpanBeam(args.spans, beam, support))
+        band = (2.0 * np.pi * args.fmin, 2.0 * np.pi * args.fmax)
+        damping = (viscous_damping(fe, band, kind="rayleigh") if fe.eps > 0
+                   else np.zeros_like(fe.mass))
+        roots = fractional_roots(fe, damping, gain, 1.5)
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        raise CliError(f"{PROG} frf: error: the stability of the closed loop cannot be "
+                       f"decided with {_context(args)}: {_one_line(exc)}") from None
+    return StabilityVerdict(roots.unstable == 0, roots.unstable,
+                            "exact fractional roots of the FE model, Matignon")
 
 
 class _Progress:
@@ -247,42 +454,116 @@ class _Progress:
 
 def format_csv(freq: NDArray, h: NDArray) -> str:
     """The CSV text exactly as :func:`wavenb.io.write_csv` writes it (``%.17g``, ``\\n``)."""
+    return ",".join(COLUMNS) + "\n" + _rows(freq, h)
+
+
+def _rows(freq: NDArray, h: NDArray) -> str:
     fmt = "%.17g".__mod__
     rows = zip(freq.tolist(), h.real.tolist(), h.imag.tolist(), strict=True)
-    return "\n".join([",".join(COLUMNS), *(",".join(map(fmt, row)) for row in rows)]) + "\n"
+    return "".join(",".join(map(fmt, row)) + "\n" for row in rows)
+
+
+@contextlib.contextmanager
+def _sink(out: str | None) -> Iterator:
+    """A binary handle for the CSV: an atomic file, or a spool copied to stdout at the end."""
+    from .io import atomic_open
+
+    if out is not None and out != "-":
+        try:
+            with atomic_open(out) as handle:
+                yield handle
+        except OSError as exc:
+            raise EnvironmentFailure(
+                f"{PROG} frf: error: cannot write --out {out!r}: {_os_reason(exc)}") from None
+        return
+    stdout = sys.stdout
+    try:
+        target = stdout.buffer if hasattr(stdout, "buffer") else None
+        if stdout is None or stdout.closed:
+            raise ValueError
+        if target is None:
+            target = stdout
+        else:
+            stdout.flush()
+        if hasattr(target, "fileno"):
+            with contextlib.suppress(OSError, ValueError, AttributeError):
+                os.fstat(target.fileno())  # a closed descriptor 1 fails here
+    except (AttributeError, ValueError, OSError):
+        raise EnvironmentFailure(f"{PROG} frf: error: cannot write to standard output: it "
+                                 "is closed") from None
+    try:
+        with tempfile.SpooledTemporaryFile(max_size=SPOOL_BYTES, mode="w+b") as spool:
+            yield spool
+            spool.seek(0)
+            if target is stdout:  # a text stream (no buffer): decode
+                for block in iter(lambda: spool.read(2**20), b""):
+                    target.write(block.decode("ascii"))
+            else:
+                shutil.copyfileobj(spool, target, 2**20)
+            target.flush()
+    except BrokenPipeError:
+        with contextlib.suppress(OSError, ValueError):
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        raise EnvironmentFailure(f"{PROG} frf: error: standard output was closed by the "
+                                 "reader (broken pipe)") from None
+    except OSError as exc:
+        raise EnvironmentFailure(f"{PROG} frf: error: cannot write to standard output: "
+                                 f"{_os_reason(exc)}") from None
+
+
+def _os_reason(exc: OSError) -> str:
+    return exc.strerror or _one_line(exc)
 
 
 def _frf(args: argparse.Namespace) -> int:
-    from .io import write_csv
-
+    notes: list[str] = []
+    if args.gain is not None:
+        verdict = closed_loop_stability(args)
+        if verdict.stable is False:
+            text = (f"the closed loop with --gain {args.gain:.6g} is unstable: "
+                    f"{verdict.unstable_roots} closed-loop roots in the right half plane "
+                    f"({verdict.method}); the receptance is not a steady-state response")
+            if args.require_stable:
+                raise CliError(f"{PROG} frf: error: --require-stable: {text}")
+            notes.append(f"{PROG} frf: warning: {text}")
+        elif verdict.stable is None:
+            text = (f"the stability of the closed loop with --gain {args.gain:.6g} is not "
+                    f"decided ({verdict.method})")
+            if args.require_stable:
+                raise CliError(f"{PROG} frf: error: --require-stable: {text}")
+            notes.append(f"{PROG} frf: warning: {text}")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        freq, h = compute_frf(args)
-    seen = set()
+        with _sink(args.out) as sink:
+            sink.write((",".join(COLUMNS) + "\n").encode("ascii"))
+            for freq, h in iter_frf(args, progress=True):
+                sink.write(_rows(freq, h).encode("ascii"))
     for w in caught:  # one line each (e.g. ill-conditioned wave splits, naming frequencies)
         line = f"{PROG} frf: warning: {str(w.message).splitlines()[0]}"
-        if line not in seen:
-            seen.add(line)
-            print(line, file=sys.stderr)
-    if args.out is None:
-        sys.stdout.write(format_csv(freq, h))
-        sys.stdout.flush()
-    else:
-        write_csv(args.out, {"freq_hz": freq, "receptance_re": h.real,
-                             "receptance_im": h.imag})
+        if line not in notes:
+            notes.append(line)
+    for line in notes:
+        _say(line)
     return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit status (0, or 2 for bad input).
+    """Run the command line; returns the exit status.
 
     Parameters
     ----------
     argv
         Arguments without the program name (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0 on success; 2 for bad input; 1 for a failure of the environment (output, memory,
+        interrupt). A failure prints exactly one line on standard error and writes no output.
     """
-    parser = build_parser()
     try:
+        parser = build_parser()
         try:
             args = parser.parse_args(argv)
         except SystemExit as stop:  # --help, --version
@@ -291,22 +572,28 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _frf(args)
         raise CliError(f"{PROG}: error: unknown command {args.command!r}")  # pragma: no cover
     except CliError as exc:
-        return _fail(str(exc))
-    except ValueError as exc:
-        return _fail(f"{PROG} frf: error: {_one_line(exc)}")
-    except BrokenPipeError:  # pragma: no cover - output piped into e.g. `head`
-        # Point stdout at devnull so that the interpreter's final flush does not fail again.
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-        return 0
-    except OSError as exc:
-        return _fail(f"{PROG} frf: error: cannot write {args.out!r}: {_one_line(exc)}")
+        return _fail(str(exc), 2)
+    except EnvironmentFailure as exc:
+        return _fail(str(exc), 1)
+    except MemoryError:
+        return _fail(f"{PROG}: error: out of memory", 1)
+    except KeyboardInterrupt:
+        return _fail(f"{PROG}: error: interrupted", 1)
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        return _fail(f"{PROG} frf: error: {_one_line(exc)}", 2)
 
 
 def _one_line(exc: BaseException) -> str:
     return " ".join(str(exc).split()) or type(exc).__name__
 
 
-def _fail(message: str) -> int:
-    print(" ".join(message.split()), file=sys.stderr)
-    return 2
+def _say(line: str) -> None:
+    """One line on standard error, or nothing if standard error is closed."""
+    with contextlib.suppress(AttributeError, OSError, ValueError):
+        sys.stderr.write(" ".join(line.split()) + "\n")
+        sys.stderr.flush()
+
+
+def _fail(message: str, status: int) -> int:
+    _say(message)
+    return status

@@ -63,6 +63,14 @@ class BeamParameters:
         object.__setattr__(self, "eps", check_nonnegative("eps", self.eps))
         low, high = self.length_range()
         if not low <= self.length <= high:
+            free = _length_range(self.EI, self.rhoA, 0.0)
+            if self.eps > 0 and free[0] <= self.length <= free[1]:  # the loss is to blame
+                raise ValueError(
+                    f"eps = {self.eps!r} is out of range: ε EI enters the element's closed "
+                    f"forms (ε EI/l³, ρA l⁴/(ε EI), …), which then overflow or underflow in "
+                    f"float64 for length = {self.length!r} m (admissible lengths with this "
+                    f"eps {low:.3g} … {high:.3g} m, without loss {free[0]:.3g} … "
+                    f"{free[1]:.3g} m)")
             raise ValueError(
                 f"length = {self.length!r} m is outside {low:.3g} … {high:.3g} m, the range "
                 f"where the element's closed forms (l⁴, ρA l³, EI/l³, ρA l⁴/EI, …) neither "
@@ -100,31 +108,7 @@ class BeamParameters:
         >>> f"{low:.3g} {high:.3g}"
         '1.78e-76 9.74e+76'
         """
-        info = np.finfo(np.float64)
-        log_low, log_high = math.log(2.0 * float(info.tiny)), math.log(float(info.max) / 2.0)
-        rigidities = [self.EI] + ([self.EI * self.eps] if self.eps > 0 else [])
-        # (smallest c, largest c, A, k): coefficient c A l^k
-        terms = [(1.0, 1.0, 1.0, k) for k in (1, 2, 3, 4)] + [(1.0, 1.0, 1.0, -1)]
-        terms += [(13 / 35 * 9 / 13, 13 / 35, self.rhoA, 1), (13 / 420, 11 / 210, self.rhoA, 2),
-                  (1 / 140, 1 / 105, self.rhoA, 3)]
-        for ei in rigidities:
-            terms += [(1.0, 12.0, ei, -3), (1.0, 6.0, ei, -2), (2.0, 4.0, ei, -1),
-                      (1.0, 1.0, self.rhoA / ei, 4)]
-        low, high = -math.inf, math.inf
-        for c_small, c_large, factor, k in terms:
-            # log(c) + log(A) + k log(l) within [log_low, log_high]
-            lo = (log_low - math.log(c_small) - math.log(factor)) / k
-            hi = (log_high - math.log(c_large) - math.log(factor)) / k
-            if k < 0:
-                lo, hi = (log_high - math.log(c_large) - math.log(factor)) / k, \
-                    (log_low - math.log(c_small) - math.log(factor)) / k
-            low, high = max(low, lo), min(high, hi)
-        if not max(rigidities) * 12.0 < float(info.max) / 2.0 or low > high:
-            raise ValueError(
-                f"EI = {self.EI!r} N m², rhoA = {self.rhoA!r} kg/m and eps = {self.eps!r} "
-                "leave no element length for which the closed forms neither overflow nor "
-                "underflow in float64")
-        return math.exp(low), math.exp(high)
+        return _length_range(self.EI, self.rhoA, self.eps)
 
     @property
     def complex_rigidity(self) -> complex:
@@ -152,6 +136,35 @@ class BeamParameters:
         """
         omega = np.asarray(omega, dtype=float)
         return np.sqrt(np.abs(omega)) * (self.rhoA / self.EI) ** 0.25
+
+
+def _length_range(EI: float, rhoA: float, eps: float) -> tuple[float, float]:
+    """:meth:`BeamParameters.length_range` for validated ``EI``, ``rhoA``, ``eps``."""
+    info = np.finfo(np.float64)
+    log_low, log_high = math.log(2.0 * float(info.tiny)), math.log(float(info.max) / 2.0)
+    # log EI' for EI and, with loss, ε EI (in logs: no product can overflow here)
+    log_rigidities = [math.log(EI)] + ([math.log(EI) + math.log(eps)] if eps > 0 else [])
+    log_rhoa = math.log(rhoA)
+    # (smallest c, largest c, log A, k): the coefficient c A l^k
+    terms = [(1.0, 1.0, 0.0, k) for k in (1, 2, 3, 4, -1)]
+    terms += [(9 / 70, 13 / 35, log_rhoa, 1), (13 / 420, 11 / 210, log_rhoa, 2),
+              (1 / 140, 1 / 105, log_rhoa, 3)]
+    for log_ei in log_rigidities:
+        terms += [(1.0, 12.0, log_ei, -3), (1.0, 6.0, log_ei, -2), (2.0, 4.0, log_ei, -1),
+                  (1.0, 1.0, log_rhoa - log_ei, 4)]
+    low, high = -math.inf, math.inf
+    for c_small, c_large, log_factor, k in terms:
+        # log c + log A + k log l within [log_low, log_high]
+        bound_small = (log_low - math.log(c_small) - log_factor) / k
+        bound_large = (log_high - math.log(c_large) - log_factor) / k
+        lo, hi = (bound_small, bound_large) if k > 0 else (bound_large, bound_small)
+        low, high = max(low, lo), min(high, hi)
+    if max(log_rigidities) + math.log(12.0) > log_high or low > high:
+        raise ValueError(
+            f"EI = {EI!r} N m², rhoA = {rhoA!r} kg/m and eps = {eps!r} "
+            "leave no element length for which the closed forms neither overflow nor "
+            "underflow in float64")
+    return math.exp(low), math.exp(high)
 
 
 @dataclass(frozen=True)
