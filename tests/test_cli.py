@@ -265,3 +265,292 @@ def test_frequency_grid_rules():
                          ((1.0, 10.0, 2.5), "points must be an integer")):
         with pytest.raises(ValueError, match=message):
             cli.frequency_grid(*bad)
+
+
+# --------------------------------------------------------------------------------------
+# Issue 13: edges of the command line
+# --------------------------------------------------------------------------------------
+
+
+def _one_line_error(err: str) -> None:
+    assert err.endswith("\n") and err.count("\n") == 1, err
+    assert "Traceback" not in err and err.startswith("wavenb")
+
+
+@pytest.mark.parametrize("length", ["1e-160", "1e80", "1e-76", "1e77"])
+def test_extreme_span_length_is_bad_input_naming_the_flag(length, tmp_path, capsys):
+    out = tmp_path / "frf.csv"
+    assert cli.main(["frf", "--span-length", length, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    _one_line_error(err)
+    assert "--span-length" in err and "outside" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_extreme_span_length_subprocess_has_no_traceback():
+    for length in ("1e-160", "1e80"):  # ZeroDivisionError / OverflowError before issue 13
+        proc = _run("frf", "--points", "3", "--span-length", length)
+        assert proc.returncode == 2 and proc.stdout == ""
+        _one_line_error(proc.stderr)
+        assert "--span-length" in proc.stderr
+
+
+@pytest.mark.parametrize("case, flag", [
+    (["--EI", "1e300"], "--EI"),             # was "Singular matrix"
+    (["--EI", "1e-300", "--eps", "1e-7"], "--EI"),
+    (["--rhoA", "1e300"], "--rhoA"),          # was "T must be finite"
+    (["--eps", "1e300"], "--eps"),            # was "could not split the waves … (first index)"
+    (["--fmin", "1e-300", "--fmax", "1e-299"], "--fmin"),  # was "Array must not contain …"
+    (["--fmax", "1e300"], "--fmax"),
+    (["--k1", "1e308"], "--k1"),
+], ids=_bad_id)
+def test_every_model_failure_names_a_flag(case, flag, tmp_path, capsys):
+    out = tmp_path / "frf.csv"
+    assert cli.main(["frf", "--points", "50", *case, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    _one_line_error(err)
+    assert flag in err
+    assert "first index" not in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_non_finite_guard(monkeypatch, tmp_path, capsys):
+    """A receptance with a NaN or an inf is refused, whatever the library lets through."""
+    original = MultiSpanBeam.receptance
+
+    def poisoned(self, omega, compensator=None):
+        h = original(self, omega, compensator)
+        h[omega.size // 2] = np.nan if omega.size % 2 else np.inf
+        return h
+
+    monkeypatch.setattr(MultiSpanBeam, "receptance", poisoned)
+    for points in ("31", "40"):
+        out = tmp_path / "frf.csv"
+        assert cli.main(["frf", "--points", points, "--out", str(out)]) == 2
+        err = capsys.readouterr().err
+        _one_line_error(err)
+        assert "not finite" in err and "--fmin/--fmax" in err
+        assert list(tmp_path.iterdir()) == []
+        assert cli.main(["frf", "--points", points]) == 2
+        captured = capsys.readouterr()
+        assert captured.out == ""  # nothing reaches standard output either
+        _one_line_error(captured.err)
+
+
+def test_non_finite_guard_subprocess():
+    proc = _run("frf", "--points", "5", "--k1", "1e308")
+    assert proc.returncode == 2 and proc.stdout == ""
+    _one_line_error(proc.stderr)
+    assert "--k1" in proc.stderr
+
+
+def test_out_dash_is_standard_output(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["frf", "--points", "7", "--out", "-"]) == 0
+    text = capsys.readouterr().out
+    assert list(tmp_path.iterdir()) == []  # no file named "-"
+    assert cli.main(["frf", "--points", "7"]) == 0
+    assert capsys.readouterr().out == text
+    assert text.startswith(HEADER + "\n") and text.count("\n") == 8
+
+
+def test_out_symlink_is_written_through(tmp_path, capsys):
+    real = tmp_path / "data" / "real.csv"
+    real.parent.mkdir()
+    real.write_text("old\n")
+    link = tmp_path / "link.csv"
+    link.symlink_to(real)
+    dangling = tmp_path / "dangling.csv"
+    dangling.symlink_to(tmp_path / "data" / "new.csv")
+    assert cli.main(["frf", "--points", "4", "--out", str(link)]) == 0
+    assert cli.main(["frf", "--points", "4", "--out", str(dangling)]) == 0
+    assert cli.main(["frf", "--points", "4"]) == 0
+    expected = capsys.readouterr().out
+    assert link.is_symlink() and dangling.is_symlink()
+    assert real.read_text() == expected == (tmp_path / "data" / "new.csv").read_text()
+    assert sorted(p.name for p in real.parent.iterdir()) == ["new.csv", "real.csv"]
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs Linux /dev/full")
+def test_disk_full_is_an_environment_failure(capsys):
+    assert cli.main(["frf", "--points", "3", "--out", "/dev/full"]) == 1
+    err = capsys.readouterr().err
+    _one_line_error(err)
+    assert "--out '/dev/full'" in err and "No space left on device" in err
+
+
+def test_file_size_limit_leaves_nothing(tmp_path):
+    """A write that the system refuses half way (RLIMIT_FSIZE, like a full disk): status 1."""
+    import resource
+    import signal
+
+    def limit() -> None:
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
+
+    out = tmp_path / "frf.csv"
+    proc = subprocess.run([sys.executable, "-m", "wavenb", "frf", "--points", "2000",
+                           "--out", str(out)], capture_output=True, text=True, timeout=120,
+                          preexec_fn=limit)
+    assert proc.returncode == 1, proc.stderr
+    _one_line_error(proc.stderr)
+    assert "--out" in proc.stderr and "too large" in proc.stderr
+    assert list(tmp_path.iterdir()) == []  # neither the file nor its temporary
+
+
+def test_closed_stdout_is_an_environment_failure():
+    proc = subprocess.run([sys.executable, "-m", "wavenb", "frf", "--points", "3"],
+                          stdout=None, stderr=subprocess.PIPE, text=True, timeout=120,
+                          preexec_fn=lambda: os.close(1))
+    assert proc.returncode == 1
+    _one_line_error(proc.stderr)
+    assert "standard output" in proc.stderr and "closed" in proc.stderr
+
+
+def test_memory_error_is_one_line():
+    """Out of memory (an address-space limit below one oversized chunk): status 1, one line."""
+    code = (
+        "import resource, sys\n"
+        "from wavenb import cli\n"
+        "import wavenb.structures.chain, wavenb.control.compensators, wavenb.io\n"
+        "cli.CHUNK = 10**9\n"
+        "with open('/proc/self/status') as f:\n"
+        "    vm = [int(l.split()[1]) for l in f if l.startswith('VmSize')][0] * 1024\n"
+        "resource.setrlimit(resource.RLIMIT_AS, (vm + 2**28, vm + 2**28))\n"
+        "sys.exit(cli.main(['frf', '--points', '20000000']))\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 1, proc.stderr
+    _one_line_error(proc.stderr)
+    assert "out of memory" in proc.stderr and proc.stdout == ""
+
+
+def test_points_in_exponent_notation(capsys):
+    assert cli.main(["frf", "--points", "1e1"]) == 0
+    assert capsys.readouterr().out.count("\n") == 11
+    assert cli.main(["frf", "--points", "1.55e1"]) == 2
+    assert "--points" in capsys.readouterr().err
+
+
+# --------------------------------------------------------------------------------------
+# Streaming: memory bounded by the chunk
+# --------------------------------------------------------------------------------------
+
+
+def test_frequency_chunks_are_geomspace_bit_for_bit():
+    for fmin, fmax, points in ((1.0, 1e4, 2000), (3.3, 9876.5, 123), (1e-8, 1e5, 10_001)):
+        whole = np.geomspace(fmin, fmax, points)
+        whole[0], whole[-1] = fmin, fmax
+        np.testing.assert_array_equal(cli.frequency_grid(fmin, fmax, points), whole)
+        edges = list(range(0, points, 97)) + [points]
+        parts = [cli.frequency_chunk(fmin, fmax, points, a, b) for a, b in zip(edges, edges[1:])]
+        np.testing.assert_array_equal(np.concatenate(parts), whole)
+
+
+def test_rows_are_computed_and_written_chunk_by_chunk(monkeypatch, tmp_path, capsys):
+    sizes: list[int] = []
+    original = MultiSpanBeam.receptance
+
+    def recording(self, omega, compensator=None):
+        sizes.append(omega.size)
+        return original(self, omega, compensator)
+
+    assert cli.main(["frf", "--points", "30", "--spans", "3"]) == 0
+    whole = capsys.readouterr().out
+    monkeypatch.setattr(MultiSpanBeam, "receptance", recording)
+    monkeypatch.setattr(cli, "CHUNK", 7)
+    out = tmp_path / "frf.csv"
+    assert cli.main(["frf", "--points", "30", "--spans", "3", "--out", str(out)]) == 0
+    assert sizes == [7, 7, 7, 7, 2]
+    assert out.read_text() == whole  # the same bytes as one batch
+
+
+def test_memory_does_not_grow_with_points(tmp_path):
+    """Peak Python allocation of a 100 000-row run is that of a 4-chunk run, not 25 times it."""
+    import tracemalloc
+
+    def peak(points: int) -> tuple[int, int]:
+        out = tmp_path / f"frf{points}.csv"
+        tracemalloc.start()
+        try:
+            assert cli.main(["frf", "--points", str(points), "--spans", "2",
+                             "--out", str(out)]) == 0
+            return tracemalloc.get_traced_memory()[1], out.stat().st_size
+        finally:
+            tracemalloc.stop()
+
+    peak(100)  # imports and caches outside the measurement
+    small, small_size = peak(4 * cli.CHUNK)
+    large, large_size = peak(100_000)
+    assert large_size > 20 * small_size
+    assert large < 1.5 * small + 2**20, (small, large)  # the output never sits in memory
+
+
+# --------------------------------------------------------------------------------------
+# Stability of the closed loop
+# --------------------------------------------------------------------------------------
+
+
+def test_unstable_gain_is_reported(tmp_path, capsys):
+    out = tmp_path / "frf.csv"
+    assert cli.main(["frf", "--points", "20", "--gain", "2300", "--out", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "unstable" in err and "--gain 2300" in err
+    assert out.read_text().startswith(HEADER)
+
+
+def test_require_stable_makes_it_an_error(tmp_path, capsys):
+    out = tmp_path / "frf.csv"
+    out.write_bytes(b"old content\n")
+    assert cli.main(["frf", "--gain", "2300", "--require-stable", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    _one_line_error(err)
+    assert "unstable" in err and "--require-stable" in err
+    assert out.read_bytes() == b"old content\n"
+    assert cli.main(["frf", "--gain", "2300", "--require-stable"]) == 2
+    assert capsys.readouterr().out == ""
+
+
+def test_stable_gains_are_silent(capsys):
+    for gain in ("-2300", "-23", "0"):
+        assert cli.main(["frf", "--points", "5", "--gain", gain, "--require-stable"]) == 0
+        assert capsys.readouterr().err == ""
+
+
+def test_undecided_stability_is_reported(capsys):
+    spans = str(cli.STABILITY_MAX_SPANS + 1)
+    assert cli.main(["frf", "--points", "5", "--spans", spans, "--gain", "2300"]) == 0
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "not decided" in err
+    assert cli.main(["frf", "--points", "5", "--spans", spans, "--gain", "2300",
+                     "--require-stable"]) == 2
+    assert "not decided" in capsys.readouterr().err
+
+
+def test_unstable_subprocess():
+    proc = _run("frf", "--points", "5", "--gain", "2300")
+    assert proc.returncode == 0 and "unstable" in proc.stderr
+    proc = _run("frf", "--points", "5", "--gain", "2300", "--require-stable")
+    assert proc.returncode == 2 and proc.stdout == ""
+    _one_line_error(proc.stderr)
+
+
+@pytest.mark.parametrize("spans, gain", [(3, 23.0), (3, 1e-3), (2, -2300.0), (4, 2300.0)])
+def test_stability_verdict_agrees_with_nyquist(spans, gain):
+    """The CLI's verdict (exact roots) against an independent Nyquist count of the same model."""
+    import wavenb as wn
+
+    args = cli.build_parser().parse_args(["frf", "--spans", str(spans), "--gain", str(gain)])
+    verdict = cli.closed_loop_stability(args)
+    fe = wn.fe_matrices(MultiSpanBeam(spans, paper.BEAM, paper.SUPPORT))
+    damping = wn.viscous_damping(fe, (2 * np.pi * args.fmin, 2 * np.pi * args.fmax),
+                                 kind="rayleigh")
+    lam = np.linalg.eigvals(np.block([[np.zeros_like(fe.mass), np.eye(fe.n_dofs)],
+                                      [-np.linalg.solve(fe.mass, fe.stiffness),
+                                       -np.linalg.solve(fe.mass, damping)]]))
+    nyq = wn.nyquist_count(wn.return_difference(fe, damping, fractional_compensator(gain)),
+                           1e-4, 1e14, poles=lam)
+    assert nyq.valid
+    assert verdict.stable == (nyq.count == 0)
+    if verdict.unstable_roots is not None:
+        assert verdict.unstable_roots == nyq.count
