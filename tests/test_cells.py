@@ -69,7 +69,10 @@ def test_cell_chain_wave_model_equals_assembled_mesh(m):
 def test_m1_chain_equals_structures_fe():
     chain = CellChain(10, CondensedCell(paper.BEAM, 1), paper.SUPPORT)
     P = fractional_compensator(-2000.0)
-    assert np.allclose(fe_receptance(chain, W, P), fe_receptance(paper.beam(), W, P), rtol=1e-12)
+    # receptances of 1e-9 … 1e-6 m/N: relative tolerance only (the default atol=1e-8 would
+    # accept a zero result)
+    np.testing.assert_allclose(fe_receptance(chain, W, P), fe_receptance(paper.beam(), W, P),
+                               rtol=1e-12, atol=0)
 
 
 def test_lambda1_converges_like_m_to_the_minus_four():
@@ -97,7 +100,7 @@ def test_noncollocated_fe_feedback_with_sensor_at_node_zero_is_collocated():
     P = fractional_compensator(-2300.0)
     chain = CellChain(10, CondensedCell(paper.BEAM, 1), paper.SUPPORT)
     h = fe_receptance(chain, W, P, sensor_node=0)
-    assert np.allclose(h, fe_receptance(paper.beam(), W, P))
+    np.testing.assert_allclose(h, fe_receptance(paper.beam(), W, P), rtol=1e-12, atol=0)
 
 
 def test_attenuation_study_shapes_and_sign():

@@ -54,7 +54,7 @@ def test_closed_loop_receptance_formula_against_fe_open_loop() -> None:
     P = wn.fractional_compensator(-2300.0)
     h = wn.fe_receptance(beam, w)
     closed = wn.fe_receptance(beam, w, P)
-    np.testing.assert_allclose(closed, h / (1 - h * P(1j * w)), rtol=1e-9)
+    np.testing.assert_allclose(closed, h / (1 - h * P(1j * w)), rtol=1e-9, atol=0)
 
 
 # --- closed-loop map D ------------------------------------------------------------------------
@@ -106,9 +106,17 @@ def test_generalized_plant_matrix_blocks(continuous_model) -> None:
     plant = wn.GeneralizedPlant.from_model(continuous_model, s, W1=2 * np.eye(2))
     M = plant.matrix()[0]
     assert M.shape == (2 + 1 + 1, 3)
-    np.testing.assert_allclose(M[:2, :2], 2 * plant.S_tilde[0])
-    np.testing.assert_allclose(M[3, :2], plant.J[0, 0])
-    np.testing.assert_allclose(M[3, 2], plant.G[0, 0, 0])
+    # against the fitted power laws evaluated here, not the plant's own stored blocks
+    S, V, J, G = continuous_model.evaluate(s)
+    np.testing.assert_allclose(M[:2, :2], 2 * S[0], rtol=1e-14, atol=0)
+    np.testing.assert_allclose(M[:2, 2], 2 * V[0, :, 0], rtol=1e-14, atol=0)
+    np.testing.assert_array_equal(M[2, :2], 0.0)
+    np.testing.assert_allclose(M[3, :2], J[0, 0], rtol=1e-14, atol=0)
+    np.testing.assert_allclose(M[3, 2], G[0, 0, 0], rtol=1e-14, atol=0)
+    # and by hand from the power laws c s^α of the model (eqs. 37–38)
+    law = continuous_model.G
+    np.testing.assert_allclose(M[3, 2], law.coefficient * s[0] ** law.exponent, rtol=1e-12,
+                               atol=0)
 
 
 # --- analytic design --------------------------------------------------------------------------

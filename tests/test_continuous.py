@@ -543,8 +543,8 @@ def test_multispan_receptance_against_global_solve(n_spans: int) -> None:
     Hw = cont.multispan_free_end_receptance(w, EI, RHOA, L, n_spans, K1, K2, eps=1e-3,
                                             method="wave")
     ref = np.array([global_receptance(wi, EIc, n_spans, K1, K2) for wi in w])
-    np.testing.assert_allclose(H, ref, rtol=1e-10)
-    np.testing.assert_allclose(Hw, ref, rtol=1e-9)
+    np.testing.assert_allclose(H, ref, rtol=1e-10, atol=0)
+    np.testing.assert_allclose(Hw, ref, rtol=1e-9, atol=0)
 
 
 def test_multispan_static_limit_cantilever() -> None:
@@ -576,7 +576,7 @@ def test_multispan_long_damped_beam_tends_to_semi_infinite() -> None:
     eps = 0.2
     H = cont.multispan_free_end_receptance(w, EI, RHOA, L, 60, 0.0, 0.0, eps=eps)
     G = cont.free_end_scattering(w, EI * (1 + 1j * eps), RHOA).G
-    np.testing.assert_allclose(H, G, rtol=1e-8)
+    np.testing.assert_allclose(H, G, rtol=1e-8, atol=0)
 
 
 def test_multispan_stable_for_many_spans_and_high_kl() -> None:
@@ -585,7 +585,7 @@ def test_multispan_stable_for_many_spans_and_high_kl() -> None:
     Hw = cont.multispan_free_end_receptance(w, EI, RHOA, L, 400, K1, K2, eps=EPS, method="wave")
     assert np.all(np.isfinite(H))
     hi = w > 2 * np.pi * 20
-    np.testing.assert_allclose(Hw[hi], H[hi], rtol=1e-6)
+    np.testing.assert_allclose(Hw[hi], H[hi], rtol=1e-6, atol=0)
     # passivity of a damped structure: the receptance has a negative imaginary part
     assert np.all(H.imag < 0)
 

@@ -237,10 +237,16 @@ def test_free_end_relations_tend_to_the_continuous_beam() -> None:
     # the discretisation error of G falls like (k l)⁴ ∝ ω² towards low frequency
     err = np.abs(rel.G / ref.G - 1)
     assert err[1] / err[0] == pytest.approx(4.0, rel=0.01)
-    # eq. (36) by hand from eq. (16)
+    # G independently of the wave split: LAPACK's eigenvectors of T for the two right-going
+    # eigenvalues, combined so that the free end carries V = 1 and M = 0; G is then y.
     dec = element_waves(omega, PAPER_BEAM)
-    mb = dec.Y_tilde[..., :2, :2]
-    np.testing.assert_allclose(rel.G, (mb @ rel.V[..., None])[..., 0, 0], rtol=1e-12)
+    lam, vec = np.linalg.eig(transfer_matrix(omega, PAPER_BEAM))
+    for i in range(omega.size):
+        right = [int(np.argmin(np.abs(lam[i] - x))) for x in (dec.lam1[i], dec.lam2[i])]
+        assert len(set(right)) == 2
+        y_r = vec[i][:, right]
+        amplitude = np.linalg.solve(y_r[2:], np.array([1.0, 0.0]))
+        np.testing.assert_allclose(rel.G[i], (y_r @ amplitude)[0], rtol=1e-9, atol=0)
 
 
 def test_free_end_relations_columns_and_shape() -> None:

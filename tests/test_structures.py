@@ -205,8 +205,8 @@ FIG5_COLUMNS = ["freq_hz"] + [f"{n}_{p}" for n in
                               for p in ("re", "im")]
 
 
-@pytest.mark.skipif(not data_path("fig5_scattering.csv").exists(), reason="run notebook 05")
 def test_committed_fig5_csv_follows_conventions_and_matches_the_library() -> None:
+    # a missing file fails (FileNotFoundError names it): notebook 05 writes it
     data = read_csv(data_path("fig5_scattering.csv"))
     assert list(data) == FIG5_COLUMNS
     f = data["freq_hz"]
@@ -218,7 +218,6 @@ def test_committed_fig5_csv_follows_conventions_and_matches_the_library() -> Non
         assert np.all(np.abs(stored - z) <= 1e-9 * scale)
 
 
-@pytest.mark.skipif(not data_path("model.json").exists(), reason="run notebook 05")
 def test_committed_model_json_fit_reads_as_power_laws() -> None:
     fit = read_json(data_path("model.json")).get("fit")
     assert fit is not None, "data/model.json has no 'fit' entry"

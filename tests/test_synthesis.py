@@ -119,7 +119,7 @@ def test_least_squares_compensator_collocated_is_power_law(model):
 
     p = least_squares_compensator(PlantData(s.imag, S, V[..., 0], J[..., 0, :], G[..., 0, 0]), W1)
     g, _ = analytic_gain_optimum(model, W1, 0.0)
-    assert np.allclose(p, g * s**1.5, rtol=1e-6)
+    np.testing.assert_allclose(p, g * s**1.5, rtol=1e-6, atol=0)
 
 
 def test_noncollocated_wave_model_matches_fe():
@@ -131,4 +131,4 @@ def test_noncollocated_wave_model_matches_fe():
     assert np.max(np.abs(h - h_fe) / np.abs(h_fe)) < 1e-8
     # and the collocated special case equals the wave model's closed loop
     hc = noncollocated_receptance(paper.beam(), w, P, sensor_node=0)
-    assert np.allclose(hc, paper.beam().receptance(w, P), rtol=1e-10)
+    np.testing.assert_allclose(hc, paper.beam().receptance(w, P), rtol=1e-10, atol=0)

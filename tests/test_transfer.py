@@ -25,8 +25,9 @@ FREE = SupportParameters(0.0, 0.0)
 
 def test_chain_product_is_repeated_multiplication():
     T = transfer_matrix(2 * np.pi * np.array([3.0, 300.0]), BEAM)
-    assert np.allclose(chain_product(T, 3), T @ T @ T)
-    assert np.allclose(chain_product(T, 0), np.eye(4))
+    # entries span y/V ~ l³/EI ≈ 3e-8 to V/y ~ EI/l³ ≈ 3e7: relative, entry by entry
+    np.testing.assert_allclose(chain_product(T, 3), T @ T @ T, rtol=1e-12, atol=0)
+    np.testing.assert_array_equal(chain_product(T, 0), np.broadcast_to(np.eye(4), T.shape))
     with pytest.raises(ValueError, match=r"number of cells must be a non-negative integer"):
         chain_product(T, 1.5)
 

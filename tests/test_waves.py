@@ -63,10 +63,30 @@ def test_eigen_relation_to_roundoff(waves):
     assert np.all(err <= 1e-12 * size * np.abs(T / d[..., :, None] * d[..., None, :]).max())
 
 
-def test_reciprocal_pairs(waves):
+def _lapack(omega, beam=BEAM):
+    """Eigenvalues and eigenvectors of T by LAPACK (numpy.linalg.eig), in balanced coordinates.
+
+    An independent reference for the wave split: no pairing, ordering or scaling of ours.
+    """
+    k = beam.wavenumber(omega)
+    d = np.stack([np.ones_like(k), k, beam.EI * k**3, beam.EI * k**2], -1)
+    t_bal = transfer_matrix(omega, beam) * d[..., None, :] / d[..., :, None]
+    lam, vec = np.linalg.eig(t_bal)
+    return lam, vec, d
+
+
+def _nearest(lam, ref):
+    """For each entry of ``lam`` (..., n), the relative distance to the nearest of ``ref``."""
+    return (np.abs(lam[..., :, None] - ref[..., None, :]).min(axis=-1) / np.abs(lam))
+
+
+def test_eigenvalues_are_lapacks_and_pair_reciprocally(waves):
     lam = waves.eigenvalues
-    assert np.allclose(lam[..., 0] * lam[..., 2], 1.0, atol=1e-11)
-    assert np.allclose(lam[..., 1] * lam[..., 3], 1.0, atol=1e-11)
+    ref, _, _ = _lapack(OMEGA)
+    assert np.all(_nearest(lam, ref) < 1e-9)  # each one is an eigenvalue of T …
+    assert np.all(_nearest(ref, lam) < 1e-9)  # … and none is missing or repeated
+    assert np.allclose(lam[..., 0] * lam[..., 2], 1.0, rtol=0, atol=1e-11)
+    assert np.allclose(lam[..., 1] * lam[..., 3], 1.0, rtol=0, atol=1e-11)
     assert np.all(np.abs(lam[..., :2]) < 1.0)
 
 
@@ -99,9 +119,15 @@ def test_batched_equals_single(waves):
 def test_real_jordan_blocks(waves):
     e = waves.E_tilde
     a, b = waves.alpha, waves.beta
-    assert np.allclose(e[..., 0, 0], a) and np.allclose(e[..., 1, 1], a)
-    assert np.allclose(e[..., 0, 1], -b) and np.allclose(e[..., 1, 0], b)
-    assert np.allclose(a + 1j * b, waves.lam1) and np.allclose(a - 1j * b, waves.lam2)
+    # the Jordan-like form [[a, −b], [b, a]] (real without loss) …
+    np.testing.assert_array_equal(e[..., 0, 0], e[..., 1, 1])
+    np.testing.assert_array_equal(e[..., 0, 1], -e[..., 1, 0])
+    # … whose eigenvalues a ± jb are eigenvalues of T by LAPACK (independent of the split)
+    ref, _, _ = _lapack(OMEGA)
+    block = np.linalg.eigvals(e)
+    assert np.all(_nearest(block, ref) < 1e-9)
+    assert np.all(_nearest((a + 1j * b)[:, None], ref) < 1e-9)
+    assert np.all(_nearest((a - 1j * b)[:, None], ref) < 1e-9)
 
 
 def test_real_jordan_similarity(waves):
@@ -114,7 +140,21 @@ def test_real_jordan_similarity(waves):
     expect[..., :2, :2], expect[..., 2:, 2:] = e, e_inv
     scale = np.abs(expect).max(axis=(-2, -1))[..., None, None]
     assert np.all(np.abs(L - expect) <= 1e-9 * scale)
-    assert np.allclose(waves.Y @ np.kron(np.eye(2), Q_TILDE), yt)
+    # Y_tilde's right-going columns span LAPACK's eigenvectors of lam1, lam2 (balanced), and
+    # its left-going columns those of 1/lam1, 1/lam2: an independent check of the basis.
+    ref, vec, d = _lapack(OMEGA)
+    yt_bal = yt / d[..., :, None]
+    for cols, targets in ((slice(0, 2), (waves.lam1, waves.lam2)),
+                          (slice(2, 4), (1 / waves.lam1, 1 / waves.lam2))):
+        basis = yt_bal[..., cols]
+        for target in targets:
+            j = np.abs(ref - target[..., None]).argmin(axis=-1)
+            v = np.take_along_axis(vec, j[..., None, None], axis=-1)
+            coef = np.linalg.lstsq(basis[0], v[0], rcond=None)[0]  # shape check at one ω
+            assert coef.shape == (2, 1)
+            q, _ = np.linalg.qr(basis)
+            resid = v - q @ (np.conj(np.swapaxes(q, -1, -2)) @ v)
+            assert np.all(np.linalg.norm(resid, axis=(-2, -1)) < 1e-7)
 
 
 def test_low_frequency_dispersion_fourth_order():

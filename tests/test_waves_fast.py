@@ -87,6 +87,13 @@ def test_fast_split_is_used_and_agrees_on_the_workbook_grid(eps):
     # the split is to round-off: relative eigenvalue and eigenvector differences are tiny
     assert np.abs(fast.eigenvalues - ref.eigenvalues).max() < 1e-11
     assert np.allclose(fast.Y[:, 0], 1.0, rtol=0, atol=4 * EPS)  # y = 1 scaling
+    # and, independently of the LAPACK reference: the eigen-equation T v = λ v itself holds for
+    # the fast split's own pairs, to round-off of the balanced T
+    _, d, t_bal = _balanced(OMEGA, beam)
+    v = fast.Y / d[..., :, None]
+    resid = np.linalg.norm(t_bal @ v - v * fast.eigenvalues[..., None, :], axis=-2)
+    scale = np.linalg.norm(t_bal, 2, axis=(-2, -1))[..., None] * np.linalg.norm(v, axis=-2)
+    assert np.all(resid <= 1e3 * EPS * scale * fast.condition[..., None])
 
 
 def test_fast_split_residual_is_round_off():
