@@ -309,3 +309,46 @@ def test_transfer_matrix_rejects_bad_frequencies() -> None:
         wn.transfer_matrix([math.nan], paper.BEAM)
     with pytest.raises(ValueError, match="omega"):
         wn.transfer_matrix([], paper.BEAM)
+
+
+# ---------------------------------------------------------------------------------------------
+# Issue 13: the element length range where the closed forms are representable
+# ---------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("EI, rhoA, eps", [(2.0e6, 89.0, 1e-7), (2.0e6, 89.0, 0.0),
+                                           (1e-3, 1e5, 0.3), (1e12, 1e-4, 0.0)])
+def test_length_range_edges_are_representable_and_tight(EI, rhoA, eps):
+    tiny, huge = np.finfo(float).tiny, np.finfo(float).max
+    low, high = wn.BeamParameters(EI=EI, rhoA=rhoA, length=1.0, eps=eps).length_range()
+    assert 0 < low < 1.0 < high < np.inf
+    for length in (low * (1 + 1e-9), high * (1 - 1e-9)):
+        beam = wn.BeamParameters(EI=EI, rhoA=rhoA, length=length, eps=eps)
+        with np.errstate(over="raise", invalid="raise", divide="raise"):  # no overflow
+            parts = [wn.mass_matrix(beam), wn.stiffness_matrix(beam), wn.state_scaling(beam),
+                     np.array([beam.length**4, wn.frequency_parameter(1.0, beam)])]
+        for part in parts:
+            for value in part.real.ravel():  # real parts normal: no underflow either
+                assert value == 0.0 or tiny <= abs(value) <= huge, (length, value)
+            assert np.all(np.abs(part.imag) <= huge)  # loss parts: finite (may underflow)
+    # just outside, refused by name: the bound is where a closed form leaves the normal range
+    for length in (low * 0.999, high * 1.001):
+        with pytest.raises(ValueError, match=r"^(length = .* m is outside|eps = .* is out of range)"):
+            wn.BeamParameters(EI=EI, rhoA=rhoA, length=length, eps=eps)
+
+
+def test_extreme_lengths_of_issue_13_are_refused_by_name():
+    for length in (1e-160, 1e80):  # ZeroDivisionError / OverflowError in element.py before
+        with pytest.raises(ValueError, match=r"^length = 1e[-+]\d+ m is outside"):
+            wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=length, eps=1e-7)
+
+
+def test_out_of_range_loss_factor_and_rigidity_are_named():
+    with pytest.raises(ValueError, match=r"^eps = 1e\+300 is out of range: ε enters"):
+        wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e300)
+    with pytest.raises(ValueError, match=r"^EI = 1e\+308 N m², rhoA = 89.0 kg/m and eps = 0.0 "
+                                         r"leave no element length"):
+        wn.BeamParameters(EI=1e308, rhoA=89.0, length=0.4)
+    for bad, name in ((np.nan, "EI"), (-1.0, "EI"), (True, "EI")):
+        with pytest.raises(ValueError, match=rf"^{name} must be"):
+            wn.BeamParameters(EI=bad, rhoA=89.0, length=0.4)

@@ -243,3 +243,25 @@ def test_wave_model_refuses_bad_frequencies(omega, message) -> None:
         beam.receptance(omega)
     with pytest.raises(ValueError, match=message):
         wn.WaveModel(beam, omega)
+
+
+def test_committed_fig6_is_the_closed_loop_of_the_model_json_gain() -> None:
+    """data/fig6_frf.csv (notebook 07) is the wave model with data/model.json's compensator.
+
+    Independently re-evaluated here: a gain that differs from the committed one (a relative
+    5e-3 is enough) or a changed model fails, and a missing file fails.
+    """
+    data = read_csv(data_path("fig6_frf.csv"))
+    controller = read_json(data_path("model.json"))["controller"]
+    P = wn.fractional_compensator(float(controller["gain"]), float(controller["exponent"]))
+    f = data["freq_hz"]
+    h_open = data["open_re"] + 1j * data["open_im"]
+    h_closed = data["closed_re"] + 1j * data["closed_im"]
+    beam = paper.beam()
+    np.testing.assert_allclose(h_open, beam.receptance(2 * np.pi * f), rtol=1e-9, atol=0)
+    np.testing.assert_allclose(h_closed, beam.receptance(2 * np.pi * f, P), rtol=1e-9, atol=0)
+    # the closed loop really depends on the gain at this tolerance
+    P_off = wn.fractional_compensator(1.005 * float(controller["gain"]),
+                                      float(controller["exponent"]))
+    off = beam.receptance(2 * np.pi * f, P_off)
+    assert np.max(np.abs(off / h_closed - 1)) > 1e-4

@@ -48,7 +48,7 @@ class BeamParameters:
     >>> BeamParameters(EI=2.0e6, rhoA=89.0, length=1e-160)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    ValueError: length = 1e-160 m is outside 1.78e-76 … 9.74e+76 m, ...
+    ValueError: length = 1e-160 m is outside 1.78e-76 … 3.17e+76 m, ...
     """
 
     EI: float
@@ -66,8 +66,8 @@ class BeamParameters:
             free = _length_range(self.EI, self.rhoA, 0.0)
             if self.eps > 0 and free[0] <= self.length <= free[1]:  # the loss is to blame
                 raise ValueError(
-                    f"eps = {self.eps!r} is out of range: ε EI enters the element's closed "
-                    f"forms (ε EI/l³, ρA l⁴/(ε EI), …), which then overflow or underflow in "
+                    f"eps = {self.eps!r} is out of range: ε enters the element's closed "
+                    f"forms (ε EI/l³, ε ρA l⁴/EI, …), which then overflow or underflow in "
                     f"float64 for length = {self.length!r} m (admissible lengths with this "
                     f"eps {low:.3g} … {high:.3g} m, without loss {free[0]:.3g} … "
                     f"{free[1]:.3g} m)")
@@ -84,9 +84,12 @@ class BeamParameters:
         a product ``c A l^k``: the powers ``l^k`` themselves (``k = 1 … 4``, in ``μ`` and
         ``S``), the mass entries ``ρA l^k`` (``k = 1, 2, 3``, eq. 28, ``c`` from ``1/140`` to
         ``13/35``), the stiffness entries ``EI' l^{-k}`` (``k = 1, 2, 3``, eq. 29, ``c`` from
-        2 to 12, also the scaling ``S`` with ``c = 1``), ``1/l`` (in ``S``) and the
-        frequency-parameter coefficient ``ρA l⁴/EI'`` of ``μ = ω² ρA l⁴/EI'``; ``EI'`` stands
-        for ``EI`` and, if ``ε > 0``, ``ε EI``.  Each must lie between the smallest normal
+        2 to 12, also the scaling ``S`` with ``c = 1``; ``EI'`` stands for ``EI`` and, if
+        ``ε > 0``, ``ε EI``), ``1/l`` (in ``S``) and the frequency-parameter coefficient of
+        ``μ = ω² ρA l⁴/(EI (1 + jε))``: ``ρA l⁴`` as evaluated, its real part ``ρA l⁴/EI``
+        and, if ``ε > 0``, its imaginary part ``ε ρA l⁴/EI``.  The loss parts (``ε EI l^{-k}``,
+        ``ε ρA l⁴/EI``) are bounded above only: their underflow costs at most the smallest
+        normal number against the real part they go with.  Each must lie between the smallest normal
         float64 (``2.2e-308``) and the largest (``1.8e308``), with one binade spare for
         rounding: ``2 tiny ≤ c A l^k ≤ max/2``.  This gives ``k log l`` bounds, intersected
         here.
@@ -106,7 +109,7 @@ class BeamParameters:
         --------
         >>> low, high = BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4).length_range()
         >>> f"{low:.3g} {high:.3g}"
-        '1.78e-76 9.74e+76'
+        '1.78e-76 3.17e+76'
         """
         return _length_range(self.EI, self.rhoA, self.eps)
 
@@ -142,16 +145,22 @@ def _length_range(EI: float, rhoA: float, eps: float) -> tuple[float, float]:
     """:meth:`BeamParameters.length_range` for validated ``EI``, ``rhoA``, ``eps``."""
     info = np.finfo(np.float64)
     log_low, log_high = math.log(2.0 * float(info.tiny)), math.log(float(info.max) / 2.0)
-    # log EI' for EI and, with loss, ε EI (in logs: no product can overflow here)
-    log_rigidities = [math.log(EI)] + ([math.log(EI) + math.log(eps)] if eps > 0 else [])
-    log_rhoa = math.log(rhoA)
-    # (smallest c, largest c, log A, k): the coefficient c A l^k
+    log_ei, log_rhoa = math.log(EI), math.log(rhoA)
+    # (smallest c, largest c, log A, k): the coefficient c A l^k, each bounded both ways
     terms = [(1.0, 1.0, 0.0, k) for k in (1, 2, 3, 4, -1)]
     terms += [(9 / 70, 13 / 35, log_rhoa, 1), (13 / 420, 11 / 210, log_rhoa, 2),
               (1 / 140, 1 / 105, log_rhoa, 3)]
-    for log_ei in log_rigidities:
-        terms += [(1.0, 12.0, log_ei, -3), (1.0, 6.0, log_ei, -2), (2.0, 4.0, log_ei, -1),
-                  (1.0, 1.0, log_rhoa - log_ei, 4)]
+    terms += [(1.0, 12.0, log_ei, -3), (1.0, 6.0, log_ei, -2), (2.0, 4.0, log_ei, -1)]
+    # μ/ω² = ρA l⁴/EI' (evaluated as ρA l⁴, then divided): ρA l⁴ and its real part ρA l⁴/EI
+    terms += [(1.0, 1.0, log_rhoa, 4), (1.0, 1.0, log_rhoa - log_ei, 4)]
+    # The loss parts (imaginary parts ε times a real part above) must not overflow; their
+    # underflow costs at most `tiny` against the real part, and is harmless.
+    upper_only = []
+    if eps > 0:
+        log_eps = math.log(eps)
+        upper_only += [(12.0, log_ei + log_eps, -3), (6.0, log_ei + log_eps, -2),
+                       (4.0, log_ei + log_eps, -1), (1.0, log_rhoa + log_eps - log_ei, 4)]
+    log_rigidities = [log_ei] + ([log_ei + math.log(eps)] if eps > 0 else [])
     low, high = -math.inf, math.inf
     for c_small, c_large, log_factor, k in terms:
         # log c + log A + k log l within [log_low, log_high]
@@ -159,6 +168,12 @@ def _length_range(EI: float, rhoA: float, eps: float) -> tuple[float, float]:
         bound_large = (log_high - math.log(c_large) - log_factor) / k
         lo, hi = (bound_small, bound_large) if k > 0 else (bound_large, bound_small)
         low, high = max(low, lo), min(high, hi)
+    for c_large, log_factor, k in upper_only:
+        bound_large = (log_high - math.log(c_large) - log_factor) / k
+        if k > 0:
+            high = min(high, bound_large)
+        else:
+            low = max(low, bound_large)
     if max(log_rigidities) + math.log(12.0) > log_high or low > high:
         raise ValueError(
             f"EI = {EI!r} N m², rhoA = {rhoA!r} kg/m and eps = {eps!r} "
