@@ -443,7 +443,8 @@ def test_frequency_chunks_are_geomspace_bit_for_bit():
         whole[0], whole[-1] = fmin, fmax
         np.testing.assert_array_equal(cli.frequency_grid(fmin, fmax, points), whole)
         edges = list(range(0, points, 97)) + [points]
-        parts = [cli.frequency_chunk(fmin, fmax, points, a, b) for a, b in zip(edges, edges[1:])]
+        parts = [cli.frequency_chunk(fmin, fmax, points, a, b)
+                 for a, b in zip(edges, edges[1:], strict=False)]
         np.testing.assert_array_equal(np.concatenate(parts), whole)
 
 

@@ -9,7 +9,6 @@ from scipy.linalg import eigh
 
 import wavenb as wn
 from wavenb import (
-    Q_TILDE,
     BeamParameters,
     WaveConditioningWarning,
     chain_relation,

@@ -107,6 +107,44 @@ MUTATIONS = [
         "        if not np.all(finite):  # the non-finite guard: never write inf or nan\n",
         "        if False:  # mutation: guard removed\n",
         ("tests/test_cli.py",)),
+    Mutation(
+        "f", "BeamParameters' length range check removed (issue 13's 1e-160 / 1e80 m)",
+        "src/wavenb/model/parameters.py",
+        "        if not low <= self.length <= high:\n",
+        "        if False:  # mutation: range check removed\n",
+        ("tests/test_element.py", "tests/test_cli.py")),
+    Mutation(
+        "g", "--out - written to a file named '-' again",
+        "src/wavenb/cli.py",
+        '    if out is not None and out != "-":\n',
+        "    if out is not None:\n",
+        ("tests/test_cli.py",)),
+    Mutation(
+        "h", "atomic_open replaces a symbolic link instead of writing through it",
+        "src/wavenb/io.py",
+        "    target = Path(os.path.realpath(os.fspath(path)))\n",
+        "    target = Path(os.fspath(path))\n",
+        ("tests/test_io.py", "tests/test_cli.py")),
+    Mutation(
+        "i", "rows collected in memory and written at the end (no streaming)",
+        "src/wavenb/cli.py",
+        "            for freq, h in iter_frf(args, progress=True):\n"
+        "                sink.write(_rows(freq, h).encode(\"ascii\"))\n",
+        "            parts = [_rows(freq, h) for freq, h in iter_frf(args, progress=True)]\n"
+        "            sink.write(\"\".join(parts).encode(\"ascii\"))\n",
+        ("tests/test_cli.py",)),
+    Mutation(
+        "j", "the closed loop's stability not checked",
+        "src/wavenb/cli.py",
+        "    if args.gain is not None:\n        verdict = closed_loop_stability(args)\n",
+        "    if False:\n        verdict = closed_loop_stability(args)\n",
+        ("tests/test_cli.py",)),
+    Mutation(
+        "k", "a failure of the environment reported with status 2 (bad input) instead of 1",
+        "src/wavenb/cli.py",
+        "        return _fail(str(exc), 1)\n",
+        "        return _fail(str(exc), 2)\n",
+        ("tests/test_cli.py",)),
 ]
 
 
@@ -141,11 +179,12 @@ def _apply(tree: Path, m: Mutation) -> bool:
     return True
 
 
-def _run(tree: Path, selection: tuple[str, ...], timeout: float) -> tuple[int, str]:
+def _run(tree: Path, selection: tuple[str, ...], timeout: float,
+         stop: bool = True) -> tuple[int, str]:
     env = {**os.environ, "PYTHONPATH": str(tree / "src"), "OPENBLAS_NUM_THREADS": "1",
-           "OMP_NUM_THREADS": "1", "MPLBACKEND": "Agg"}
-    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-rf", "-p", "no:cacheprovider",
-           *selection]
+           "OMP_NUM_THREADS": "1", "MPLBACKEND": "Agg", "COLUMNS": "1000"}
+    cmd = [sys.executable, "-m", "pytest", *(["-x"] if stop else []), "-q", "-rf",
+           "-p", "no:cacheprovider", *selection]
     try:
         proc = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True,
                               timeout=timeout)
@@ -154,12 +193,18 @@ def _run(tree: Path, selection: tuple[str, ...], timeout: float) -> tuple[int, s
     return proc.returncode, proc.stdout + proc.stderr
 
 
+def _failures(output: str) -> list[str]:
+    """The failing test ids of pytest's ``-rf`` summary (ids may contain spaces)."""
+    return [m.group(2) for m in re.finditer(r"^(FAILED|ERROR) (.+?)(?: - .*)?$", output,
+                                            re.MULTILINE)]
+
+
 def _first_failure(output: str) -> str:
-    hit = re.search(r"^(FAILED|ERROR) (\S+)", output, re.MULTILINE)
-    return hit.group(2) if hit else "(no test named; see the output)"
+    names = _failures(output)
+    return names[0] if names else "(no test named; see the output)"
 
 
-def check(m: Mutation, baseline: bool, timeout: float, keep: bool) -> dict:
+def check(m: Mutation, baseline: bool, timeout: float, keep: bool, stop: bool = True) -> dict:
     with tempfile.TemporaryDirectory(prefix=f"wavenb-mutation-{m.key}-") as tmp:
         tree = Path(tmp)
         _copy_tree(tree)
@@ -172,7 +217,7 @@ def check(m: Mutation, baseline: bool, timeout: float, keep: bool) -> dict:
             return {"key": m.key, "result": "stale", "test": f"text not found in {m.path}",
                     "seconds": 0.0}
         start = time.perf_counter()
-        code, out = _run(tree, m.selection, timeout)
+        code, out = _run(tree, m.selection, timeout, stop)
         seconds = time.perf_counter() - start
         if keep:
             kept = Path(tempfile.mkdtemp(prefix=f"wavenb-mutation-{m.key}-out-"))
@@ -180,8 +225,9 @@ def check(m: Mutation, baseline: bool, timeout: float, keep: bool) -> dict:
         if code == 0:
             return {"key": m.key, "result": "survived", "test": "-", "seconds": seconds}
         if code in (1,):
-            return {"key": m.key, "result": "killed", "test": _first_failure(out),
-                    "seconds": seconds}
+            names = _failures(out)
+            test = _first_failure(out) if stop else f"{len(names)} failed: " + "; ".join(names)
+            return {"key": m.key, "result": "killed", "test": test, "seconds": seconds}
         return {"key": m.key, "result": f"error (pytest exit {code})",
                 "test": _first_failure(out), "seconds": seconds}
 
@@ -194,6 +240,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="first check that each selection passes unmodified")
     parser.add_argument("--timeout", type=float, default=1800.0, help="seconds per run")
     parser.add_argument("--keep-logs", action="store_true", help="keep each pytest log")
+    parser.add_argument("--all-failures", action="store_true",
+                        help="run each selection to the end (no -x) and list every failing "
+                             "test, not only the first")
     args = parser.parse_args(argv)
     chosen = MUTATIONS
     if args.only:
@@ -208,7 +257,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     survived = 0
     for m in chosen:
-        r = check(m, args.baseline, args.timeout, args.keep_logs)
+        r = check(m, args.baseline, args.timeout, args.keep_logs, not args.all_failures)
         survived += r["result"] != "killed"
         print(f"{r['key']:3s} {r['result']:9s} {r['seconds']:7.1f} s  {r['test']}  — {m.what}",
               flush=True)

@@ -188,8 +188,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="closed loop with the compensator u = G s^(3/2) y_0 + f, G in "
                           "N s^1.5/m, any sign (e.g. --gain -2300); omitted: open loop. "
                           "Its stability is decided first (exact fractional roots of the FE "
-                          "model, up to %d spans; g < 0 is stable by passivity at any size) "
-                          "and an unstable loop is reported on stderr" % STABILITY_MAX_SPANS)
+                          f"model, up to {STABILITY_MAX_SPANS} spans; g < 0 is stable by "
+                          "passivity at any size) and an unstable loop is reported on stderr")
     frf.add_argument("--require-stable", dest="require_stable", action="store_true",
                      help="make an unstable (or undecided) closed loop an error: exit status "
                           "2, nothing written")
