@@ -103,7 +103,7 @@ def test_heavy_libraries_are_imported_only_by_their_owners(library, owners):
     assert bad == []
 
 
-def test_runtime_paths_import_no_heavy_library():
+def test_runtime_paths_import_no_heavy_library(tmp_path):
     """The CLI, the wave model and the FE, as run, load neither sympy, matplotlib nor control."""
     code = ("import sys, numpy as np; from wavenb import cli; import wavenb as wn; "
             "from wavenb import paper; w = 2*np.pi*np.array([1.0, 10.0]); "
@@ -111,7 +111,9 @@ def test_runtime_paths_import_no_heavy_library():
             "cli.main(['frf', '--points', '3', '--out', sys.argv[1]]); "
             "print(sorted(m for m in ('sympy', 'matplotlib', 'control', 'tqdm') "
             "if m in sys.modules))")
-    out = subprocess.run([sys.executable, "-c", code, "/dev/null"], capture_output=True,
+    # a file of our own, not /dev/null: an atomic write must never get to replace a device
+    out = subprocess.run([sys.executable, "-c", code, str(tmp_path / "frf.csv")],
+                         capture_output=True,
                          text=True, check=True)
     assert out.stdout.strip() == "[]"
 

@@ -312,3 +312,46 @@ def test_repo_root_falls_back_to_package(tmp_path: Path, monkeypatch: pytest.Mon
     root = paper.repo_root()
     assert (root / "pyproject.toml").is_file()
     assert (root / "src" / "wavenb" / "io.py").is_file()
+
+
+# ---------------------------------------------------------------------- streaming, links
+
+
+def test_atomic_open_streams_and_writes_through_symlinks(tmp_path: Path) -> None:
+    real = tmp_path / "real.csv"
+    real.write_bytes(b"old\n")
+    os.chmod(real, 0o640)
+    link = tmp_path / "link.csv"
+    link.symlink_to(real)
+    with wio.atomic_open(link) as handle:
+        for k in range(3):
+            handle.write(f"{k}\n".encode())
+        assert real.read_bytes() == b"old\n"  # nothing visible before the block ends
+    assert link.is_symlink() and real.read_bytes() == b"0\n1\n2\n"
+    assert real.stat().st_mode & 0o777 == 0o640
+    assert _files(tmp_path) == ["link.csv", "real.csv"]
+
+
+def test_atomic_open_failure_inside_the_block_keeps_old_file(tmp_path: Path) -> None:
+    path = tmp_path / "f.csv"
+    path.write_bytes(b"old\n")
+    with pytest.raises(RuntimeError, match="half way"):
+        with wio.atomic_open(path) as handle:
+            handle.write(b"partial")
+            raise RuntimeError("failed half way")
+    assert path.read_bytes() == b"old\n" and _files(tmp_path) == ["f.csv"]
+
+
+def test_atomic_open_refuses_a_directory_and_writes_devices_in_place(tmp_path: Path) -> None:
+    with pytest.raises(IsADirectoryError, match="is a directory"):
+        with wio.atomic_open(tmp_path):
+            pass
+    # A device is written in place, never replaced by a regular file (the old atomic write
+    # turned /dev/null into a regular file when a test wrote "--out /dev/null").
+    full = Path("/dev/full")
+    assert full.is_char_device(), "this test needs Linux /dev/full"
+    with pytest.raises(OSError, match="No space left on device"):
+        with wio.atomic_open(full) as handle:
+            handle.write(b"x" * 10)
+            handle.flush()
+    assert full.is_char_device()
