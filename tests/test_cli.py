@@ -295,7 +295,7 @@ def test_extreme_span_length_subprocess_has_no_traceback():
         assert "--span-length" in proc.stderr
 
 
-@pytest.mark.parametrize("case, flag", [
+MODEL_FAILURES = [
     (["--EI", "1e300"], "--EI"),             # was "Singular matrix"
     (["--EI", "1e-300", "--eps", "1e-7"], "--EI"),
     (["--rhoA", "1e300"], "--rhoA"),          # was "T must be finite"
@@ -303,7 +303,11 @@ def test_extreme_span_length_subprocess_has_no_traceback():
     (["--fmin", "1e-300", "--fmax", "1e-299"], "--fmin"),  # was "Array must not contain …"
     (["--fmax", "1e300"], "--fmax"),
     (["--k1", "1e308"], "--k1"),
-], ids=_bad_id)
+]
+
+
+@pytest.mark.parametrize("case, flag", MODEL_FAILURES,
+                         ids=[_bad_id(case) for case, _ in MODEL_FAILURES])
 def test_every_model_failure_names_a_flag(case, flag, tmp_path, capsys):
     out = tmp_path / "frf.csv"
     assert cli.main(["frf", "--points", "50", *case, "--out", str(out)]) == 2

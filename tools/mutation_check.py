@@ -240,6 +240,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="first check that each selection passes unmodified")
     parser.add_argument("--timeout", type=float, default=1800.0, help="seconds per run")
     parser.add_argument("--keep-logs", action="store_true", help="keep each pytest log")
+    parser.add_argument("--record", default=None, metavar="PATH",
+                        help="also write the outcome as a Markdown table to PATH (no "
+                             "timings: the same code gives the same file)")
     parser.add_argument("--all-failures", action="store_true",
                         help="run each selection to the end (no -x) and list every failing "
                              "test, not only the first")
@@ -256,12 +259,36 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{m.key:3s} {m.path}: {m.what}\n    pytest {' '.join(m.selection)}")
         return 0
     survived = 0
+    rows = []
     for m in chosen:
         r = check(m, args.baseline, args.timeout, args.keep_logs, not args.all_failures)
         survived += r["result"] != "killed"
+        rows.append((m, r))
         print(f"{r['key']:3s} {r['result']:9s} {r['seconds']:7.1f} s  {r['test']}  — {m.what}",
               flush=True)
+    if args.record:
+        _write_record(Path(args.record), rows, args.all_failures)
     return 1 if survived else 0
+
+
+def _write_record(path: Path, rows: list, all_failures: bool) -> None:
+    """The outcome as Markdown, written by this tool (``--record``), not by hand."""
+    def cell(text: str) -> str:
+        return text.replace("|", "\\|").replace("\n", " ")
+
+    lines = [
+        "<!-- written by tools/mutation_check.py --record; do not edit by hand -->",
+        "",
+        "| key | file | mutation | pytest selection | result | "
+        + ("failing tests" if all_failures else "first failing test") + " |",
+        "|---|---|---|---|---|---|",
+    ]
+    for m, r in rows:
+        lines.append(f"| {m.key} | `{m.path}` | {cell(m.what)} | "
+                     f"`pytest {cell(' '.join(m.selection))}` | {r['result']} | "
+                     f"{cell(r['test'])} |")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
 if __name__ == "__main__":
