@@ -8,7 +8,7 @@ import pytest
 
 from wavenb.paper import repo_root
 
-NOTEBOOKS = sorted((repo_root() / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+NOTEBOOKS = sorted((repo_root() / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
 
 
 def _outputs(path: Path):
@@ -52,3 +52,4 @@ def test_stored_outputs_are_stable(path: Path) -> None:
             assert not re.search(r" at 0x[0-9a-f]+", text), "memory address in an output"
             if out.get("name") == "stderr":
                 assert "Warning" not in text, f"warning stored in {cell['id']}"
+

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import check_nonnegative, check_positive
+from .._validation import check_nonnegative, check_positive, check_real_array
 
 __all__ = ["BeamParameters", "SupportParameters"]
 
@@ -31,21 +31,39 @@ class BeamParameters:
         Element length ``l`` in m, positive, and inside :meth:`length_range`: the range where
         every coefficient of the element's closed forms (eqs. 2–4, 28, 29) is a normal
         float64 number.
-    eps : float
-        Hysteretic loss factor ``ε`` (stiffness times ``1 + jε``), finite and non-negative.
+    eps : float, optional
+        Hysteretic loss factor ``ε`` (dimensionless; the stiffness of eq. 29 is multiplied by
+        ``1 + jε``), finite and non-negative.  Default 0 (undamped).
+
+    Attributes
+    ----------
+    complex_rigidity : complex
+        ``EI (1 + jε)`` in N m², the rigidity for ``ω > 0``.
 
     Raises
     ------
     ValueError
-        Naming the parameter: a value that is not a finite real number, not positive (``EI``,
-        ``rhoA``, ``length``) or negative (``eps``); a ``length`` outside
-        :meth:`length_range`; ``EI``, ``rhoA`` and ``eps`` that leave no length at all.
+        If a parameter is not a finite number, or ``EI``, ``rhoA``, ``length`` is not
+        positive, or ``eps`` is negative; if ``length`` lies outside :meth:`length_range`
+        (or ``eps`` puts the loss parts out of range there), or ``EI``, ``rhoA`` and ``eps``
+        leave no length at all.  The message names the parameter.
 
     Examples
     --------
-    >>> BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4).length
-    0.4
-    >>> BeamParameters(EI=2.0e6, rhoA=89.0, length=1e-160)  # doctest: +ELLIPSIS
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> ei = beam.complex_rigidity                   # EI (1 + jε)
+    >>> print(f"{ei.real:.6g} + {ei.imag:.6g}j N m²")
+    2e+06 + 0.2j N m²
+    >>> k = beam.wavenumber(2 * np.pi * 100.0)      # continuous wavenumber at 100 Hz
+    >>> print(f"k = {k:.6f} 1/m, k l = {k * beam.length:.6f}")
+    k = 2.047293 1/m, k l = 0.818917
+    >>> wn.BeamParameters(EI=-1.0, rhoA=89.0, length=0.4)
+    Traceback (most recent call last):
+    ...
+    ValueError: EI must be positive, got -1.0
+    >>> wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=1e-160)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
     ValueError: length = 1e-160 m is outside 1.78e-76 … 3.17e+76 m, ...
@@ -121,23 +139,20 @@ class BeamParameters:
     def wavenumber(self, omega: ArrayLike) -> NDArray[np.float64]:
         """Continuous Euler–Bernoulli wavenumber ``k = (ω² ρA / EI)^{1/4}`` (undamped).
 
+        Used to balance the state before the wave split and to compare the element with the
+        continuous beam; the loss factor is ignored.
+
         Parameters
         ----------
         omega : array_like
-            Angular frequencies in rad/s (the sign is ignored).
+            Angular frequency in rad/s, any shape real (the sign is ignored).
 
         Returns
         -------
         ndarray
-            ``k`` in rad/m, the shape of ``omega``.
-
-        Examples
-        --------
-        >>> k = BeamParameters(EI=1.0, rhoA=1.0, length=1.0).wavenumber([4.0])
-        >>> print(k)
-        [2.]
+            Wavenumber ``k`` in 1/m, the shape of ``omega``.
         """
-        omega = np.asarray(omega, dtype=float)
+        omega = check_real_array("omega", omega)
         return np.sqrt(np.abs(omega)) * (self.rhoA / self.EI) ** 0.25
 
 
@@ -184,19 +199,34 @@ def _length_range(EI: float, rhoA: float, eps: float) -> tuple[float, float]:
 
 @dataclass(frozen=True)
 class SupportParameters:
-    """Elastic support: deflection spring ``k1`` (N/m) and rotational spring ``k2`` (N m/rad).
+    """Elastic support: a deflection spring and a rotational spring at one node (eq. 30).
+
+    In the state ordering ``[y, θ, V, M]`` the support changes the shear force by ``−k1 y``
+    and the bending moment by ``−k2 θ``
+    (:func:`wavenb.model.support_transfer_matrix`).
 
     Parameters
     ----------
     k1 : float
-        Deflection spring in N/m, finite and non-negative.
+        Deflection (translational) spring constant in N/m, finite and non-negative.
     k2 : float
-        Rotational spring in N m/rad, finite and non-negative.
+        Rotational spring constant in N m/rad, finite and non-negative.
+
+    Raises
+    ------
+    ValueError
+        If ``k1`` or ``k2`` is negative or not a finite number; the message names it.
 
     Examples
     --------
-    >>> SupportParameters(k1=1.0e6, k2=0.0).k1
-    1000000.0
+    >>> import wavenb as wn
+    >>> support = wn.SupportParameters(k1=1.0e5, k2=1.0e5)
+    >>> support.k1, support.k2
+    (100000.0, 100000.0)
+    >>> wn.SupportParameters(k1=1.0e5, k2=-1.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: k2 must be non-negative, got -1.0
     """
 
     k1: float
