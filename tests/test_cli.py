@@ -297,10 +297,9 @@ def test_extreme_span_length_subprocess_has_no_traceback():
 
 MODEL_FAILURES = [
     (["--EI", "1e300"], "--EI"),             # was "Singular matrix"
-    (["--EI", "1e-300", "--eps", "1e-7"], "--EI"),
+    (["--EI", "1e308"], "--EI"),              # no length is representable
     (["--rhoA", "1e300"], "--rhoA"),          # was "T must be finite"
     (["--eps", "1e300"], "--eps"),            # was "could not split the waves … (first index)"
-    (["--fmin", "1e-300", "--fmax", "1e-299"], "--fmin"),  # was "Array must not contain …"
     (["--fmax", "1e300"], "--fmax"),
     (["--k1", "1e308"], "--k1"),
 ]

@@ -85,7 +85,7 @@ class BeamParameters:
             if self.eps > 0 and free[0] <= self.length <= free[1]:  # the loss is to blame
                 raise ValueError(
                     f"eps = {self.eps!r} is out of range: ε enters the element's closed "
-                    f"forms (ε EI/l³, ε ρA l⁴/EI, …), which then overflow or underflow in "
+                    f"forms (ε EI/l³, ε ρA l⁴/EI, …), which then overflow in "
                     f"float64 for length = {self.length!r} m (admissible lengths with this "
                     f"eps {low:.3g} … {high:.3g} m, without loss {free[0]:.3g} … "
                     f"{free[1]:.3g} m)")
