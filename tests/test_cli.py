@@ -112,8 +112,8 @@ def test_gain_is_the_closed_loop_of_the_open_loop(capsys):
     _, h_closed = _parse(capsys.readouterr().out)
     s = 2j * np.pi * freq
     expected = h_open / (1 - h_open * (-1.5e3) * s**1.5)
-    np.testing.assert_allclose(h_closed, expected, rtol=1e-12)
-    assert not np.allclose(h_closed, h_open)
+    np.testing.assert_allclose(h_closed, expected, rtol=1e-12, atol=0)  # m/N: no atol
+    assert np.max(np.abs(h_closed / h_open - 1)) > 1e-3  # the loop really changes it
 
 
 def test_out_file_format(tmp_path, capsys):
