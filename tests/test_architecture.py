@@ -20,7 +20,7 @@ from pathlib import Path
 import pytest
 
 import wavenb
-from wavenb.paper import BEAM, SUPPORT
+from wavenb.paper import BEAM, COMPENSATOR_EXPONENT, SUPPORT
 
 SRC = Path(wavenb.__file__).resolve().parent
 
@@ -139,7 +139,7 @@ def test_generated_code_check_detects_a_stale_file(tmp_path, monkeypatch):
 # --- no library default is the paper's number ----------------------------------------------
 
 _PAPER_NUMBERS = {BEAM.EI, BEAM.rhoA, BEAM.length, BEAM.eps, SUPPORT.k1, SUPPORT.k2, 10,
-                  -2300.0, -2.3e3}
+                  -2300.0, -2.3e3, COMPENSATOR_EXPONENT}
 
 
 def _library_callables():
@@ -170,6 +170,8 @@ def test_no_library_default_is_a_paper_value():
             defaults = {p.name: p.default for p in sig.parameters.values()
                         if p.default is not inspect.Parameter.empty}
         for name, value in defaults.items():
+            if f"{qual}({name}={value!r})" in _EXPONENT_DEFAULT_DEBT:
+                continue
             if isinstance(value, (BEAM.__class__, SUPPORT.__class__)):
                 bad.append(f"{qual}({name}=<{type(value).__name__}>)")
             elif (isinstance(value, (int, float)) and not isinstance(value, bool)
@@ -180,7 +182,21 @@ def test_no_library_default_is_a_paper_value():
 
 # Defaults that coincide with a paper number but mean something else (counts, exponents of a
 # grid): named here so that any new coincidence is looked at.
-_NEUTRAL: set[str] = {"gamma_start"}  # the first γ of synthesize()'s bisection
+_NEUTRAL: set[str] = {"gamma_start",    # the first γ of synthesize()'s bisection
+                      "margin_decades"}  # rational_plant(): decades of band beyond the data
+
+# Known debt: functions whose compensator exponent still defaults to the paper's 3/2.  The
+# list may only shrink; fractional_compensator, the one that builds P, takes no default.
+_EXPONENT_DEFAULT_DEBT: set[str] = {
+    "wavenb.analysis.design_space.best_damping_gain(exponent=1.5)",
+    "wavenb.analysis.design_space.end_absorption(exponent=1.5)",
+    "wavenb.analysis.design_space.fractional_root_locus(exponent=1.5)",
+    "wavenb.analysis.stability.fractional_root_scan(exponent=1.5)",
+    "wavenb.analysis.stability.fractional_roots(exponent=1.5)",
+    "wavenb.control.plant.scan_gain(exponent=1.5)",
+    "wavenb.control.statespace.fractional_approximation(exponent=1.5)",
+    "wavenb.control.statespace.fractional_compensator_state_space(exponent=1.5)",
+}
 
 
 def test_parameter_classes_have_no_paper_defaults():

@@ -68,7 +68,7 @@ def test_cell_chain_wave_model_equals_assembled_mesh(m):
 
 def test_m1_chain_equals_structures_fe():
     chain = CellChain(10, CondensedCell(paper.BEAM, 1), paper.SUPPORT)
-    P = fractional_compensator(-2000.0)
+    P = fractional_compensator(-2000.0, 1.5)
     # receptances of 1e-9 … 1e-6 m/N: relative tolerance only (the default atol=1e-8 would
     # accept a zero result)
     np.testing.assert_allclose(fe_receptance(chain, W, P), fe_receptance(paper.beam(), W, P),
@@ -97,14 +97,14 @@ def test_natural_frequencies_converge_to_continuous_beam():
 
 
 def test_noncollocated_fe_feedback_with_sensor_at_node_zero_is_collocated():
-    P = fractional_compensator(-2300.0)
+    P = fractional_compensator(-2300.0, 1.5)
     chain = CellChain(10, CondensedCell(paper.BEAM, 1), paper.SUPPORT)
     h = fe_receptance(chain, W, P, sensor_node=0)
     np.testing.assert_allclose(h, fe_receptance(paper.beam(), W, P), rtol=1e-12, atol=0)
 
 
 def test_attenuation_study_shapes_and_sign():
-    st = peak_attenuation_study([1e5], [2, 4], fractional_compensator(-2300.0), (1.0, 1e3),
+    st = peak_attenuation_study([1e5], [2, 4], fractional_compensator(-2300.0, 1.5), (1.0, 1e3),
                                 beam=PAPER_BEAM, grid_points=50)
     assert st.attenuation_db.shape == (1, 2)
     assert np.all(st.attenuation_db > 0)

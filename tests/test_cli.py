@@ -552,7 +552,7 @@ def test_stability_verdict_agrees_with_nyquist(spans, gain):
     lam = np.linalg.eigvals(np.block([[np.zeros_like(fe.mass), np.eye(fe.n_dofs)],
                                       [-np.linalg.solve(fe.mass, fe.stiffness),
                                        -np.linalg.solve(fe.mass, damping)]]))
-    nyq = wn.nyquist_count(wn.return_difference(fe, damping, fractional_compensator(gain)),
+    nyq = wn.nyquist_count(wn.return_difference(fe, damping, fractional_compensator(gain, 1.5)),
                            1e-4, 1e14, poles=lam)
     assert nyq.valid
     assert verdict.stable == (nyq.count == 0)

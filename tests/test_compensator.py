@@ -41,7 +41,7 @@ def test_closed_loop_receptance_wave_model_equals_fe_assembly() -> None:
     f = np.concatenate([np.logspace(0, 4, 37), fn, fn * (1 + 1e-7)])
     w = 2 * np.pi * f
     for g in (-2300.0, -770.0, 500.0):
-        P = wn.fractional_compensator(g)
+        P = wn.fractional_compensator(g, 1.5)
         wave = beam.receptance(w, P)
         fe = wn.fe_receptance(beam, w, P)
         assert np.max(np.abs(wave - fe) / np.abs(fe)) < 1e-8
@@ -51,7 +51,7 @@ def test_closed_loop_receptance_formula_against_fe_open_loop() -> None:
     """y/f = H/(1 − H P) with H the open-loop FE receptance (independent of the wave model)."""
     beam = paper.beam()
     w = 2 * np.pi * np.logspace(0, 3, 25)
-    P = wn.fractional_compensator(-2300.0)
+    P = wn.fractional_compensator(-2300.0, 1.5)
     h = wn.fe_receptance(beam, w)
     closed = wn.fe_receptance(beam, w, P)
     np.testing.assert_allclose(closed, h / (1 - h * P(1j * w)), rtol=1e-9, atol=0)
@@ -95,7 +95,7 @@ def test_fractional_compensator_makes_model_loop_frequency_independent(continuou
     s = 2j * np.pi * np.logspace(0, 4, 9)
     g = -2000.0
     plant = wn.GeneralizedPlant.from_model(continuous_model, s, W2=wn.power_weight(1e-4, -1.5))
-    D = plant.closed_loop(wn.fractional_compensator(g))
+    D = plant.closed_loop(wn.fractional_compensator(g, 1.5))
     cm = continuous_model.frequency_independent()
     expected = wn.constant_closed_loop(cm, g, w2=1e-4)
     np.testing.assert_allclose(D, np.broadcast_to(expected, D.shape), rtol=1e-10, atol=1e-14)
@@ -169,7 +169,7 @@ def test_analytic_optimum_minimises_numerical_hinf_norm(fe_plant, continuous_mod
 def test_actuator_power_sign() -> None:
     w = np.array([3.0, 100.0])
     for g in (-5.0, 2.0):
-        p = wn.actuator_power(wn.fractional_compensator(g), w)
+        p = wn.actuator_power(wn.fractional_compensator(g, 1.5), w)
         np.testing.assert_allclose(p, g * w**2.5 / (2 * np.sqrt(2)), rtol=1e-12)
 
 
@@ -252,7 +252,7 @@ def test_peak_reductions_synthetic() -> None:
 
 def test_validation_errors(continuous_model, fe_plant) -> None:
     with pytest.raises(ValueError, match=r"gain must be finite"):
-        wn.fractional_compensator(np.nan)
+        wn.fractional_compensator(np.nan, 1.5)
     with pytest.raises(ValueError, match=r"criterion must be one of \["):
         wn.analytic_design(continuous_model, "nonsense")
     with pytest.raises(ValueError, match=r"W1 must be 2×2"):

@@ -123,7 +123,7 @@ def test_actuator_force_never_exceeds_root_two_of_the_disturbance():
 def test_closed_loop_receptance_of_effort_agrees_with_global_fe():
     beam = paper.beam()
     omega = 2 * np.pi * np.array([7.0, 70.0, 700.0])
-    P = wn.fractional_compensator(-2305.0)
+    P = wn.fractional_compensator(-2305.0, 1.5)
     e = ds.control_effort(beam.receptance(omega), P(1j * omega))
     np.testing.assert_allclose(e.y_per_f, wn.fe_receptance(beam, omega, P), rtol=1e-8, atol=0)
 
@@ -239,7 +239,7 @@ def test_match_poles_rejects_ambiguous_matches():
 def test_node0_waves_rebuild_the_state_and_agree_with_global_fe():
     beam = paper.beam()
     omega = 2 * np.pi * np.array([4.0, 40.0, 400.0])
-    P = wn.fractional_compensator(-2305.0)
+    P = wn.fractional_compensator(-2305.0, 1.5)
     nw = ds.node0_waves(beam, omega, P)
     np.testing.assert_allclose(nw.y0, wn.fe_receptance(beam, omega, P), rtol=1e-8, atol=0)
     dec = beam.waves(omega).decomposition
@@ -254,7 +254,7 @@ def test_pulse_waves_energy_is_parseval_and_y0_matches_state_space(fe, damping):
     dt = 5e-5
     t = np.arange(2**14) * dt
     force = ss.raised_cosine_pulse(t, 1e-3, 1e3)
-    P = wn.fractional_compensator(-2305.0)
+    P = wn.fractional_compensator(-2305.0, 1.5)
     pw = ds.pulse_waves(beam, force, dt, P)
     fw = 2 * np.pi * np.fft.rfftfreq(t.size, dt)[1:]
     amp = np.abs(pw.waves.incident[:, 0] * pw.spectrum * dt) ** 2 * np.abs(pw.waves.power[:, 2])

@@ -134,7 +134,7 @@ def test_method_is_exposed_and_the_band_uses_waves():
 def test_node_displacements_and_closed_loop_at_low_frequency(n):
     structure = paper.beam(n)
     omega = 2 * np.pi * np.array([0.0, 1e-6, 0.1, 5.0])
-    comp = wn.fractional_compensator(-2300.0)
+    comp = wn.fractional_compensator(-2300.0, 1.5)
     model = structure.waves(omega)
     for c in (None, comp):
         q = model.node_displacements(list(range(n + 1)), c)[..., 0]

@@ -85,7 +85,7 @@ def test_single_and_batched_roots_agree_and_nyquist_counts_them():
         assert scan.unstable[i] == single.unstable
         _same_roots(scan.poles(i), single.s, 1e-8)
         nyq = wn.nyquist_count(
-            wn.return_difference(fe, damp, wn.fractional_compensator(g), sensor_node=1),
+            wn.return_difference(fe, damp, wn.fractional_compensator(g, 1.5), sensor_node=1),
             1e-4, 1e8, poles=lam)
         assert nyq.valid
         assert nyq.count == single.unstable
@@ -116,7 +116,7 @@ def test_bad_arguments_name_the_parameter():
     with pytest.raises(ValueError, match="sensor_node"):
         wn.fractional_roots(fe, damp, -1.0, sensor_node=2)
     with pytest.raises(ValueError, match="sensor_node"):
-        wn.return_difference(fe, damp, wn.fractional_compensator(-1.0), sensor_node=-1)
+        wn.return_difference(fe, damp, wn.fractional_compensator(-1.0, 1.5), sensor_node=-1)
     with pytest.raises(ValueError, match="gains"):
         wn.fractional_root_scan(fe, damp, [np.nan])
     with pytest.raises(ValueError, match="exponent must be at most 2"):

@@ -65,7 +65,7 @@ def _rel(h: np.ndarray, ref: np.ndarray) -> float:
 def test_banded_reference_matches_dense_fe():
     structure = MultiSpanBeam(7, paper.BEAM, SupportParameters(3e4, 2e5))
     omega = _grid(60)
-    comp = fractional_compensator(GAIN)
+    comp = fractional_compensator(GAIN, 1.5)
     for c in (None, comp):
         assert _rel(banded_fe_receptance(structure, omega, c),
                     fe_receptance(structure, omega, c)) < 1e-9
@@ -76,7 +76,7 @@ def test_banded_reference_matches_dense_fe():
 def test_wave_model_matches_fe_across_the_range(n_spans, closed):
     structure = paper.beam(n_spans)
     omega = _grid(120 if n_spans <= 65 else 60)
-    comp = fractional_compensator(GAIN) if closed else None
+    comp = fractional_compensator(GAIN, 1.5) if closed else None
     h = structure.receptance(omega, comp)
     ref = (fe_receptance(structure, omega, comp) if n_spans <= 10
            else banded_fe_receptance(structure, omega, comp))
@@ -90,7 +90,7 @@ def test_wave_model_at_1000_spans_up_to_10khz(closed):
     structure = paper.beam(1000)
     omega = _grid(50)
     assert omega[-1] == 2 * np.pi * F_MAX
-    comp = fractional_compensator(GAIN) if closed else None
+    comp = fractional_compensator(GAIN, 1.5) if closed else None
     h = structure.receptance(omega, comp)
     ref = banded_fe_receptance(structure, omega, comp)
     assert _rel(h, ref) <= 1e-8
@@ -100,7 +100,7 @@ def test_other_parameters_at_scale():
     beam = BeamParameters(EI=5.0e5, rhoA=30.0, length=0.25, eps=1e-4)
     structure = MultiSpanBeam(333, beam, SupportParameters(k1=2e6, k2=0.0))
     omega = _grid(40)
-    comp = fractional_compensator(-50.0)
+    comp = fractional_compensator(-50.0, 1.5)
     for c in (None, comp):
         assert _rel(structure.receptance(omega, c), banded_fe_receptance(structure, omega, c)
                     ) <= 1e-8

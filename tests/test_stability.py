@@ -52,7 +52,7 @@ def test_single_dof_fractional_loop_three_ways(g):
     roots = wn.fractional_roots(fe, damp, g)
     assert roots.unstable == expected
     assert np.sort_complex(roots.w) == pytest.approx(np.sort_complex(w), rel=1e-8)
-    f = wn.return_difference(fe, damp, wn.fractional_compensator(g))
+    f = wn.return_difference(fe, damp, wn.fractional_compensator(g, 1.5))
     nyq = wn.nyquist_count(f, 1e-6, 1e12, poles=np.roots([m, c, k]))
     assert nyq.valid
     assert nyq.count == expected
@@ -61,7 +61,7 @@ def test_single_dof_fractional_loop_three_ways(g):
 
 def test_designed_gain_is_stable_by_all_arguments(model):
     fe, c, plant, lam = model
-    f = wn.return_difference(fe, c, wn.fractional_compensator(PAPER_GAIN))
+    f = wn.return_difference(fe, c, wn.fractional_compensator(PAPER_GAIN, 1.5))
     nyq = wn.nyquist_count(f, 1e-4, 1e14, poles=lam)
     assert nyq.valid and nyq.count == 0
     roots = wn.fractional_roots(fe, c, PAPER_GAIN)
@@ -87,7 +87,7 @@ def test_other_negative_gains_stable(model, g):
 def test_positive_gain_is_detected_unstable(model):
     fe, c, plant, lam = model
     g = -PAPER_GAIN
-    f = wn.return_difference(fe, c, wn.fractional_compensator(g))
+    f = wn.return_difference(fe, c, wn.fractional_compensator(g, 1.5))
     nyq = wn.nyquist_count(f, 1e-4, 1e14, poles=lam)
     assert nyq.valid and nyq.count > 0
     assert wn.fractional_roots(fe, c, g).unstable == nyq.count
@@ -99,11 +99,11 @@ def test_passivity_bounds(model):
     fe, c, _, _ = model
     omega = np.geomspace(1e-3, 1e12, 5000)
     h = wn.receptance(fe, c, 1j * omega)
-    good = wn.passivity_check(h, wn.fractional_compensator(PAPER_GAIN)(1j * omega), omega)
+    good = wn.passivity_check(h, wn.fractional_compensator(PAPER_GAIN, 1.5)(1j * omega), omega)
     assert good.admittance_phase <= np.pi / 2 + 1e-9  # passive structure
     assert good.impedance_phase == pytest.approx(np.pi / 4, abs=1e-12)  # |g| s^{1/2}
     assert good.loop_phase <= 3 * np.pi / 4 + 1e-9 and good.passive
-    bad = wn.passivity_check(h, wn.fractional_compensator(-PAPER_GAIN)(1j * omega), omega)
+    bad = wn.passivity_check(h, wn.fractional_compensator(-PAPER_GAIN, 1.5)(1j * omega), omega)
     assert bad.min_real_impedance < 0 and not bad.passive
     approx = ss.fractional_approximation(PAPER_GAIN)
     rat = wn.passivity_check(h, approx(1j * omega), omega)

@@ -124,7 +124,7 @@ def test_least_squares_compensator_collocated_is_power_law(model):
 
 def test_noncollocated_wave_model_matches_fe():
     w = 2 * np.pi * np.logspace(0, 4, 300)
-    P = fractional_compensator(-2300.0)
+    P = fractional_compensator(-2300.0, 1.5)
     h = noncollocated_receptance(paper.beam(), w, P, sensor_node=1)
     chain = CellChain(10, CondensedCell(paper.BEAM, 1), paper.SUPPORT)
     h_fe = fe_receptance(chain, w, P, sensor_node=1)

@@ -107,7 +107,7 @@ def return_difference(fe: FEMatrices, damping: NDArray[np.float64],
     >>> from wavenb.control import fractional_compensator
     >>> fe = wn.fe_matrices(paper.beam())
     >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
-    >>> P = fractional_compensator(-2.3e3)  # eq. (39)
+    >>> P = fractional_compensator(-2.3e3, 1.5)  # eq. (39)
     >>> from wavenb.analysis import return_difference
     >>> F = return_difference(fe, C, P)
     >>> print(np.round(np.abs(F(np.array([1e-2j, 1e7j])) - 1), 4))
@@ -228,13 +228,13 @@ def nyquist_count(f: Callable[[NDArray[np.complex128]], NDArray[np.complex128]],
     >>> from wavenb.control import fractional_compensator
     >>> fe = wn.fe_matrices(paper.beam())
     >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
-    >>> P = fractional_compensator(-2.3e3)  # eq. (39)
+    >>> P = fractional_compensator(-2.3e3, 1.5)  # eq. (39)
     >>> from wavenb.analysis import fractional_roots, nyquist_count, return_difference
     >>> poles = fractional_roots(fe, C, 0.0).s  # the open-loop poles
     >>> res = nyquist_count(return_difference(fe, C, P), 1e-2, 1e7, poles=poles, points=200)
     >>> res.count, res.valid
     (0, True)
-    >>> wrong = return_difference(fe, C, fractional_compensator(2.3e3))
+    >>> wrong = return_difference(fe, C, fractional_compensator(2.3e3, 1.5))
     >>> nyquist_count(wrong, 1e-2, 1e7, poles=poles, points=200).count  # as fractional_roots
     40
     """
@@ -298,7 +298,7 @@ class FractionalRoots:
     >>> from wavenb.control import fractional_compensator
     >>> fe = wn.fe_matrices(paper.beam())
     >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
-    >>> P = fractional_compensator(-2.3e3)  # eq. (39)
+    >>> P = fractional_compensator(-2.3e3, 1.5)  # eq. (39)
     >>> from wavenb.analysis import fractional_roots
     >>> roots = fractional_roots(fe, C, -2.3e3)
     >>> roots.q, roots.s.size, roots.unstable, bool(roots.margin > 0)
@@ -695,7 +695,7 @@ def passivity_check(plant_receptance: ArrayLike, compensator_values: ArrayLike,
     >>> from wavenb.control import fractional_compensator
     >>> fe = wn.fe_matrices(paper.beam())
     >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
-    >>> P = fractional_compensator(-2.3e3)  # eq. (39)
+    >>> P = fractional_compensator(-2.3e3, 1.5)  # eq. (39)
     >>> from wavenb.analysis import passivity_check, receptance
     >>> omega = np.geomspace(1.0, 1e5, 200)
     >>> r = passivity_check(receptance(fe, C, 1j * omega), P(1j * omega), omega)

@@ -97,7 +97,7 @@ class AttenuationStudy:
     >>> from wavenb import paper
     >>> from wavenb.analysis import peak_attenuation_study
     >>> from wavenb.control import fractional_compensator
-    >>> study = peak_attenuation_study([paper.SUPPORT.k1], [2, 3], fractional_compensator(-2.3e3),
+    >>> study = peak_attenuation_study([paper.SUPPORT.k1], [2, 3], fractional_compensator(-2.3e3, 1.5),
     ...                                (1.0, 1.0e3), beam=paper.BEAM, grid_points=100)
     >>> study.attenuation_db.shape, study.modes.tolist()
     ((1, 2), [[2, 2]])
@@ -155,7 +155,7 @@ def peak_attenuation_study(k_values: ArrayLike, n_values: ArrayLike, compensator
     >>> from wavenb import paper
     >>> from wavenb.analysis import peak_attenuation_study
     >>> from wavenb.control import fractional_compensator
-    >>> study = peak_attenuation_study([1.0e4, 1.0e5], [10], fractional_compensator(-2.3e3),
+    >>> study = peak_attenuation_study([1.0e4, 1.0e5], [10], fractional_compensator(-2.3e3, 1.5),
     ...                                (1.0, 1.0e3), beam=paper.BEAM, grid_points=100)
     >>> study.modes.ravel().tolist(), bool(np.all(study.mode_attenuation_min_db > 100))
     ([8, 8], True)
@@ -224,7 +224,7 @@ def noncollocated_receptance(structure: Any, omega: ArrayLike, compensator: Any,
     >>> from wavenb import paper
     >>> from wavenb.analysis import noncollocated_receptance
     >>> from wavenb.control import fractional_compensator
-    >>> P = fractional_compensator(-2.3e3)
+    >>> P = fractional_compensator(-2.3e3, 1.5)
     >>> omega = 2 * np.pi * np.logspace(0, 3, 5)
     >>> h = noncollocated_receptance(paper.beam(), omega, P, 0)
     >>> np.allclose(h, paper.beam().receptance(omega, P), rtol=1e-12, atol=0)

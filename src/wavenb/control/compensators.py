@@ -27,7 +27,7 @@ Weight = ArrayLike | Callable[[NDArray[np.complex128]], ArrayLike] | None
 """A weight of eq. (24): ``None`` (the default), a constant or matrix, or a callable of ``s``."""
 
 
-def fractional_compensator(gain: float, exponent: float = 1.5) -> Compensator:
+def fractional_compensator(gain: float, exponent: float) -> Compensator:
     """The fractional compensator ``P(s) = g s^α`` with the principal branch (eq. 39, ``α = 3/2``).
 
     With the power-law model of eqs. (37)–(38) this ``P`` makes ``G P`` and ``V P`` constant, so
@@ -38,7 +38,8 @@ def fractional_compensator(gain: float, exponent: float = 1.5) -> Compensator:
     gain : float
         ``g`` [N/m · s^{−α}]; the paper's design is ``g = −2.3e3`` (eq. 39).
     exponent : float
-        ``α`` (default 3/2).
+        ``α``; the paper's is 3/2 (``paper.COMPENSATOR_EXPONENT``).  No default: the library
+        takes no number from the paper's example.
 
     Returns
     -------
@@ -53,7 +54,7 @@ def fractional_compensator(gain: float, exponent: float = 1.5) -> Compensator:
     Examples
     --------
     >>> from wavenb.control import fractional_compensator
-    >>> P = fractional_compensator(-2.0e3)
+    >>> P = fractional_compensator(-2.0e3, 1.5)
     >>> p = P(1j * 100.0)  # |P| = 2e3 · 100^1.5 = 2e6, phase −180° + 135° = −45°
     >>> print(f"{abs(p):.3e} {np.degrees(np.angle(p)):.1f}")
     2.000e+06 -45.0
@@ -94,7 +95,7 @@ def power_weight(w: float, exponent: float) -> Callable[[NDArray[np.complex128]]
     --------
     >>> from wavenb.control import fractional_compensator, power_weight
     >>> W2 = power_weight(1.0e-3, -1.5)
-    >>> P = fractional_compensator(-2.0e3)
+    >>> P = fractional_compensator(-2.0e3, 1.5)
     >>> s = 1j * np.array([10.0, 1000.0])
     >>> np.allclose(W2(s) * P(s), -2.0, rtol=1e-12, atol=0)  # W2 P = −2 at every frequency
     True
@@ -170,7 +171,7 @@ def evaluate_compensator(P: CompensatorLike, s: ArrayLike, inputs: int = 1, outp
     --------
     >>> from wavenb.control import evaluate_compensator, fractional_compensator
     >>> s = 1j * np.array([1.0, 4.0])
-    >>> evaluate_compensator(fractional_compensator(1.0), s).shape
+    >>> evaluate_compensator(fractional_compensator(1.0, 1.5), s).shape
     (2, 1, 1)
     >>> evaluate_compensator(-3.0, s)[:, 0, 0].tolist()
     [(-3+0j), (-3+0j)]

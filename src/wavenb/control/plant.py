@@ -84,7 +84,7 @@ def closed_loop_map(S_tilde: ArrayLike, V: ArrayLike, J: ArrayLike, G: ArrayLike
     >>> D0 = closed_loop_map(S, V, J, G, np.zeros((61, 1, 1)))  # P = 0: open loop
     >>> D0.shape, np.array_equal(D0[:, :2], S)
     ((61, 3, 2), True)
-    >>> P = evaluate_compensator(fractional_compensator(-2.3e3), 1j * omega)
+    >>> P = evaluate_compensator(fractional_compensator(-2.3e3, 1.5), 1j * omega)
     >>> D = closed_loop_map(S, V, J, G, P)
     >>> np.allclose(D, D[0], rtol=1e-9, atol=0)  # with P = g s^{3/2}, D is frequency independent
     True
@@ -158,7 +158,7 @@ class GeneralizedPlant:
     >>> plant.matrix().shape
     (61, 4, 3)
     >>> open_loop = sigma_max(plant.closed_loop(0.0))
-    >>> closed = sigma_max(plant.closed_loop(fractional_compensator(-2.3e3)))
+    >>> closed = sigma_max(plant.closed_loop(fractional_compensator(-2.3e3, 1.5)))
     >>> print(f"{open_loop.max():.4f} -> {closed.max():.4f}")
     2.4141 -> 1.1445
     """
@@ -361,7 +361,7 @@ def actuator_power(P: CompensatorLike, omega: ArrayLike) -> NDArray[np.float64]:
     Examples
     --------
     >>> from wavenb.control import actuator_power, fractional_compensator
-    >>> pw = actuator_power(fractional_compensator(-1.0), np.array([1.0, 4.0]))
+    >>> pw = actuator_power(fractional_compensator(-1.0, 1.5), np.array([1.0, 4.0]))
     >>> print(np.round(pw * 2 * np.sqrt(2), 10))  # −ω^{5/2}
     [ -1. -32.]
     """
