@@ -97,7 +97,8 @@ class AttenuationStudy:
     >>> from wavenb import paper
     >>> from wavenb.analysis import peak_attenuation_study
     >>> from wavenb.control import fractional_compensator
-    >>> study = peak_attenuation_study([paper.SUPPORT.k1], [2, 3], fractional_compensator(-2.3e3, 1.5),
+    >>> P = fractional_compensator(-2.3e3, 1.5)
+    >>> study = peak_attenuation_study([paper.SUPPORT.k1], [2, 3], P,
     ...                                (1.0, 1.0e3), beam=paper.BEAM, grid_points=100)
     >>> study.attenuation_db.shape, study.modes.tolist()
     ((1, 2), [[2, 2]])
