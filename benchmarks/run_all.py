@@ -17,6 +17,7 @@ HERE = Path(__file__).resolve().parent
 BENCHES = (
     ("Start-up of the command line", "bench_startup.py"),
     ("Free-end receptance, wave model against the baselines", "bench_frf.py"),
+    ("General FE cells: condensation, wave split and chains", "bench_cells.py"),
     ("Wall time of the two commands", "bench_wall.py"),
 )
 
