@@ -35,7 +35,11 @@ def main() -> None:
     print(f"cell: {cell.K.shape[0]} DOFs, n = {cell.n} per face; {omega.size} frequencies")
     print(f"condensation        {best(lambda: cell.impedance(omega)):.3f} s")
     print(f"wave split          {best(lambda: wn.fe_cell_waves(cell, omega)):.3f} s")
-    print(f"  without refining  {best(lambda: wn.fe_cell_waves(cell, omega, refine=False)):.3f} s")
+    try:
+        t_plain = best(lambda: wn.fe_cell_waves(cell, omega, refine=False))
+        print(f"  without refining  {t_plain:.3f} s")
+    except ValueError as exc:  # decompose's symplectic check refuses the unrefined T
+        print(f"  without refining  refused: {str(exc).split(' at ')[0]}")
     for n in (1, 10, 100, 1000, 10_000, 100_000):
         chain = wn.FECellChain(cell, n)
         print(f"chain N = {n:6d}     {best(chain_time(chain, omega), 3):.3f} s")

@@ -20,9 +20,13 @@ ROOT = Path(__file__).resolve().parents[1]
 def _wall(target: str) -> float:
     env = {k: v for k, v in os.environ.items() if not k.startswith(("MAKE", "MFLAGS"))}
     start = time.perf_counter()
-    subprocess.run(["make", "--no-print-directory", target], cwd=ROOT, check=True, env=env,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    return time.perf_counter() - start
+    run = subprocess.run(["make", "--no-print-directory", target], cwd=ROOT, env=env,
+                         capture_output=True, text=True)
+    seconds = time.perf_counter() - start
+    if run.returncode != 0:
+        tail = "\n".join((run.stdout + run.stderr).splitlines()[-30:])
+        raise SystemExit(f"bench_wall: make {target} failed (exit {run.returncode}):\n{tail}")
+    return seconds
 
 
 def main() -> int:
