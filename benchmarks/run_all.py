@@ -47,7 +47,7 @@ def main(argv: list[str]) -> int:
     for title, script in benches:
         print(f"bench: {script}", file=sys.stderr, flush=True)
         out = subprocess.run([sys.executable, str(HERE / script)], check=True,
-                             capture_output=True, text=True).stdout
+                             stdout=subprocess.PIPE, text=True).stdout
         parts += ["", f"**{title}** (`benchmarks/{script}`):", "", "```", out.rstrip("\n"), "```"]
     (HERE / "RESULTS.md").write_text("\n".join(parts) + "\n", encoding="utf-8")
     print("bench: wrote benchmarks/RESULTS.md", file=sys.stderr)

@@ -246,8 +246,8 @@ def provenance(name: str, notebook: str) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``file``, ``description``, ``notebooks`` (the writers up to and including this one,
-        as repository paths), ``wavenb_version``, ``lock`` (:func:`lock_hash`) and ``units``.
+        ``file``, ``description``, ``notebooks`` (every writer of the file, as repository
+        paths), ``wavenb_version``, ``lock`` (:func:`lock_hash`) and ``units``.
 
     Raises
     ------
@@ -264,11 +264,13 @@ def provenance(name: str, notebook: str) -> dict[str, Any]:
     if notebook not in entry.writers:
         raise ValueError(
             f"notebook must be a writer of {name} ({', '.join(entry.writers)}), got {notebook!r}")
-    upto = entry.writers[: entry.writers.index(notebook) + 1]
+    # Every writer is listed, whichever writes now: a file that two notebooks write (each
+    # keeping the other's part) then gets the same bytes from either, so the order in which
+    # parallel runs finish does not change it.
     return {
         "file": f"data/{name}",
         "description": entry.description,
-        "notebooks": [f"notebooks/{stem}.ipynb" for stem in upto],
+        "notebooks": [f"notebooks/{stem}.ipynb" for stem in entry.writers],
         "wavenb_version": __version__,
         "lock": lock_hash(),
         "units": dict(entry.units),
