@@ -23,8 +23,9 @@ VENV  := .venv
 PY    := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 BOOTSTRAP_PYTHON ?= $(shell command -v python3.11 2>/dev/null || command -v python3)
-# Parallel jobs for make workbook and make test (one per core by default).
-JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+# Parallel jobs for make workbook and make test (one per core by default; not nproc, which
+# reports 1 under the OMP_NUM_THREADS=1 exported below, as in a nested make).
+JOBS ?= $(shell getconf _NPROCESSORS_ONLN 2>/dev/null || echo 2)
 
 NOTEBOOKS = $(sort $(wildcard notebooks/[0-9][0-9]*_*.ipynb))
 
