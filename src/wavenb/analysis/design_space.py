@@ -34,6 +34,7 @@ from ..scattering import SHEAR, force_boundary, propagating_band, sensor_relatio
 from ..structures.chain import MultiSpanBeam
 from ..structures.fe import FEMatrices, fe_matrices
 from ..waves import element_waves
+from .stability import fractional_root_scan
 
 __all__ = [
     "EndAbsorption", "end_absorption", "matched_gain", "power_law_absorption",
@@ -300,10 +301,10 @@ def fractional_root_locus(fe: FEMatrices, damping: NDArray[np.float64], gains: A
                           max_denominator: int = 8) -> RootLocus:
     """Exact poles of ``(s² M + s C + K) q = e_0 g s^α y_0`` for many gains in one batched call.
 
-    The linearisation of :func:`~wavenb.analysis.fractional_roots` (``w = s^{1/q}``, a
-    matrix polynomial of degree ``d = max(2q, p)``), reduced to a standard eigenproblem by the
-    inverse of the leading (mass) block and solved for every gain at once.  No rational
-    approximation of eq. (39) is involved.
+    The batched companion linearisation of :func:`~wavenb.analysis.fractional_root_scan`
+    (``w = s^{1/q}``, one standard eigenproblem per gain, all gains at once), reduced to the
+    ``modes`` oscillatory poles of smallest modulus.  No rational approximation of eq. (39) is
+    involved.
 
     Parameters
     ----------
@@ -350,36 +351,16 @@ def fractional_root_locus(fe: FEMatrices, damping: NDArray[np.float64], gains: A
     if abs(float(frac) - exponent) > 1e-12 or frac < 0 or frac.numerator >= 2 * frac.denominator:
         raise ValueError(f"exponent must be a fraction p/q with 0 ≤ p < 2q, q ≤ "
                          f"{max_denominator}, got {exponent!r}")
-    p, q = frac.numerator, frac.denominator
-    n = fe.n_dofs
-    degree = 2 * q
-    omega0 = np.sqrt(np.linalg.norm(fe.stiffness, 2) / np.linalg.norm(fe.mass, 2))
-    dsc = 1.0 / np.sqrt(np.abs(np.diag(fe.stiffness)))
-
-    def scaled(mat: NDArray, k: int) -> NDArray:
-        return omega0 ** (k / q) * (dsc[..., :, None] * mat * dsc[..., None, :])
-
-    minv = np.linalg.inv(scaled(fe.mass, degree))
-    coeff = [np.broadcast_to(np.zeros((n, n)), (g.size, n, n)).copy() for _ in range(degree)]
-    coeff[0] += scaled(fe.stiffness, 0)
-    coeff[q] += scaled(damping, q)
-    e0 = np.zeros((n, n))
-    e0[0, 0] = 1.0
-    coeff[p] -= g[:, None, None] * scaled(e0, p)[None]
-    big = np.zeros((g.size, degree * n, degree * n))
-    for k in range(degree - 1):
-        big[:, k * n:(k + 1) * n, (k + 1) * n:(k + 2) * n] = np.eye(n)
-    for k in range(degree):
-        big[:, (degree - 1) * n:, k * n:(k + 1) * n] = -minv @ coeff[k]
-    w = np.linalg.eigvals(big) * omega0 ** (1.0 / q)
-    arg = np.abs(np.angle(w))
-    unstable = np.sum(arg <= np.pi / (2 * q), axis=-1)
-    s = np.where(arg < np.pi / q, w, np.nan) ** q
+    scan = fractional_root_scan(fe, damping, g, float(frac), max_denominator=max_denominator)
+    q = scan.q
+    arg = np.abs(np.angle(scan.w))
+    s = np.where(arg < np.pi / q, scan.w, np.nan) ** q
     s = np.where(s.imag > 0, s, np.nan)
     order = np.argsort(np.where(np.isnan(s), np.inf, np.abs(s)), axis=-1)
     s = np.take_along_axis(s, order, axis=-1)[:, :modes]
     if np.any(np.isnan(s)):
         raise ValueError(f"fewer than {modes} oscillatory poles at some gain")
+    unstable = scan.unstable
     return RootLocus(g, s, unstable.astype(np.int64))
 
 
