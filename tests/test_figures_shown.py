@@ -6,10 +6,12 @@ text is sanitised.  For each ``figures/*.png``:
 
 - exactly one ``image/png`` output in all of ``notebooks/NN_*.ipynb`` has exactly its bytes
   (``plotting.show_figure`` displays the saved file, so a re-rendered or stale image fails);
-- that output carries a non-empty ``alt`` in ``output.metadata["image/png"]``.
+- that output carries an ``alt`` of at least eight words in ``output.metadata["image/png"]``.
 
 For each notebook: no output is a bare ``<Figure size …>`` text (a figure left undisplayed),
-and every ``image/png`` output has alt text.
+every ``image/png`` output has such alt text, and no code cell saves a figure with
+``save_figure`` (which shows nothing) instead of ``show_figure``.  The unstable
+non-collocated loop's frequency response, removed from notebook 11, stays removed.
 """
 
 from __future__ import annotations
@@ -61,6 +63,7 @@ def test_there_are_notebooks_and_figures() -> None:
 
 @pytest.mark.parametrize("figure", FIGURES, ids=[p.stem for p in FIGURES])
 def test_each_saved_figure_is_shown_once_with_alt_text(figure: Path) -> None:
+    assert figure.with_suffix(".pdf").is_file(), f"{figure.name} has no PDF beside it"
     stored = figure.read_bytes()
     shown = [(nb, k, meta) for nb, k, png, meta in PNGS if png == stored]
     assert len(shown) == 1, (
@@ -68,7 +71,8 @@ def test_each_saved_figure_is_shown_once_with_alt_text(figure: Path) -> None:
         f"({[(nb, k) for nb, k, _ in shown]}); use plotting.show_figure(fig, stem, alt=...)")
     nb, k, meta = shown[0]
     alt = meta.get("alt", "")
-    assert isinstance(alt, str) and alt.strip(), f"{figure.name} ({nb}, cell {k}) has no alt text"
+    assert isinstance(alt, str) and len(alt.split()) >= 8, (
+        f"{figure.name} ({nb}, cell {k}) has no real alt text")
 
 
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
@@ -80,7 +84,21 @@ def test_no_figure_is_left_undisplayed_or_without_alt(notebook: Path) -> None:
             f"{notebook.name}, cell {k}: a figure is printed as text, not displayed")
         if "image/png" in data:
             alt = out.get("metadata", {}).get("image/png", {}).get("alt", "")
-            assert str(alt).strip(), f"{notebook.name}, cell {k}: image/png without alt text"
+            assert len(str(alt).split()) >= 8, (
+                f"{notebook.name}, cell {k}: image/png without real alt text")
+    nb = json.loads(notebook.read_text(encoding="utf-8"))
+    for k, cell in enumerate(nb["cells"]):
+        if cell["cell_type"] == "code":
+            assert "save_figure(" not in _text(cell["source"]), (
+                f"{notebook.name}, cell {k}: saved without display; use plotting.show_figure")
+
+
+def test_removed_noncollocated_frequency_response_stays_removed() -> None:
+    """The unstable non-collocated loop has no steady state: its FRF figure must not come back."""
+    assert not (ROOT / "figures" / "noncollocated_closed_loop.png").exists()
+    text = (ROOT / "notebooks" / "11_generality.ipynb").read_text(encoding="utf-8")
+    assert "noncollocated_closed_loop" not in text
+    assert "UNSTABLE" in text  # the verdict is printed
 
 
 def test_site_template_writes_the_alt_text() -> None:
