@@ -472,14 +472,17 @@ def format_csv(freq: NDArray, h: NDArray) -> str:
 
 
 def _rows(freq: NDArray, h: NDArray) -> str:
-    fmt = "%.17g".__mod__
-    rows = zip(freq.tolist(), h.real.tolist(), h.imag.tolist(), strict=True)
-    return "".join(",".join(map(fmt, row)) + "\n" for row in rows)
+    from .io import complex_columns, csv_text
+
+    return csv_text({"freq_hz": freq, **complex_columns("receptance", h)}, header=False)
 
 
 @contextlib.contextmanager
-def _sink(out: str | None) -> Iterator:
-    """A binary handle for the CSV: an atomic file, or a spool copied to stdout at the end."""
+def _sink(out: str | None, command: str = "frf") -> Iterator:
+    """A binary handle for the CSV: an atomic file, or a spool copied to stdout at the end.
+
+    A failure raises :class:`EnvironmentFailure`, one line naming ``wavenb <command>``.
+    """
     from .io import atomic_open
 
     if out is not None and out != "-":
@@ -488,7 +491,8 @@ def _sink(out: str | None) -> Iterator:
                 yield handle
         except OSError as exc:
             raise EnvironmentFailure(
-                f"{PROG} frf: error: cannot write --out {out!r}: {_os_reason(exc)}") from None
+                f"{PROG} {command}: error: cannot write --out {out!r}: "
+                f"{_os_reason(exc)}") from None
         return
     stdout = sys.stdout
     try:
@@ -503,7 +507,7 @@ def _sink(out: str | None) -> Iterator:
             with contextlib.suppress(OSError, ValueError, AttributeError):
                 os.fstat(target.fileno())  # a closed descriptor 1 fails here
     except (AttributeError, ValueError, OSError):
-        raise EnvironmentFailure(f"{PROG} frf: error: cannot write to standard output: it "
+        raise EnvironmentFailure(f"{PROG} {command}: error: cannot write to standard output: it "
                                  "is closed") from None
     try:
         with tempfile.SpooledTemporaryFile(max_size=SPOOL_BYTES, mode="w+b") as spool:
@@ -519,10 +523,10 @@ def _sink(out: str | None) -> Iterator:
         with contextlib.suppress(OSError, ValueError):
             devnull = os.open(os.devnull, os.O_WRONLY)
             os.dup2(devnull, sys.stdout.fileno())
-        raise EnvironmentFailure(f"{PROG} frf: error: standard output was closed by the "
+        raise EnvironmentFailure(f"{PROG} {command}: error: standard output was closed by the "
                                  "reader (broken pipe)") from None
     except OSError as exc:
-        raise EnvironmentFailure(f"{PROG} frf: error: cannot write to standard output: "
+        raise EnvironmentFailure(f"{PROG} {command}: error: cannot write to standard output: "
                                  f"{_os_reason(exc)}") from None
 
 

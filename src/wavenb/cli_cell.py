@@ -97,11 +97,13 @@ def compute_cell_frf(args: argparse.Namespace) -> tuple[NDArray, NDArray]:
     """
     from .cli import frequency_grid
     from .control.compensators import fractional_compensator
+    from .paper.example import COMPENSATOR_EXPONENT
     from .structures.cell_chain import FECellChain
 
     cell = _cell(args.cell)
     freq = frequency_grid(args.fmin, args.fmax, args.points)
-    compensator = None if args.gain is None else fractional_compensator(args.gain, 1.5)
+    compensator = (None if args.gain is None
+                   else fractional_compensator(args.gain, COMPENSATOR_EXPONENT))
     h = FECellChain(cell, args.spans).receptance(2 * np.pi * freq, compensator)
     if not np.all(np.isfinite(h)):
         bad = freq[~np.isfinite(h)]
@@ -164,12 +166,17 @@ def run_waves(args: argparse.Namespace) -> int:
     int
         Exit status.
     """
-    from .io import write_csv
+    from .cli import _sink
+    from .io import complex_columns, csv_text
 
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             freq, lam = compute_waves(args.cell, args.fmin, args.fmax, args.points)
+        columns = {"freq_hz": freq}
+        for k in range(lam.shape[1]):
+            columns.update(complex_columns(f"lambda{k + 1}", lam[:, k]))
+        text = csv_text(columns)
     except ValueError as exc:
         print(f"{PROG} waves: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 2
@@ -179,21 +186,6 @@ def run_waves(args: argparse.Namespace) -> int:
         if line not in seen:
             seen.add(line)
             print(line, file=sys.stderr)
-    columns = {"freq_hz": freq}
-    for k in range(lam.shape[1]):
-        columns[f"lambda{k + 1}_re"] = lam[:, k].real
-        columns[f"lambda{k + 1}_im"] = lam[:, k].imag
-    if args.out is None or args.out == "-":
-        fmt = "%.17g".__mod__
-        data = np.column_stack(list(columns.values()))
-        lines = [",".join(columns), *(",".join(map(fmt, row)) for row in data.tolist())]
-        sys.stdout.write("\n".join(lines) + "\n")
-        sys.stdout.flush()
-    else:
-        try:
-            write_csv(args.out, columns)
-        except OSError as exc:
-            print(f"{PROG} waves: error: cannot write {args.out!r}: "
-                  f"{' '.join(str(exc).split())}", file=sys.stderr)
-            return 1
+    with _sink(args.out, "waves") as sink:  # atomic, through symlinks, '-' is stdout
+        sink.write(text.encode("ascii"))
     return 0

@@ -33,6 +33,7 @@ __all__ = [
     "atomic_write_bytes",
     "atomic_write_text",
     "complex_columns",
+    "csv_text",
     "read_csv",
     "read_json",
     "write_csv",
@@ -345,6 +346,41 @@ def write_csv(path: str | os.PathLike[str], columns: Mapping[str, ArrayLike]) ->
         ...
     ValueError: column 'open' is complex; split it with complex_columns('open', z) ...
     """
+    return atomic_write_bytes(path, csv_text(columns).encode("ascii"))
+
+
+def csv_text(columns: Mapping[str, ArrayLike], header: bool = True) -> str:
+    r"""The text :func:`write_csv` writes for ``columns``: the one CSV format of the workbook.
+
+    Parameters
+    ----------
+    columns : mapping of str to array_like
+        Ordered mapping from column name to one-dimensional, finite, real data of equal
+        length, as for :func:`write_csv`.
+    header : bool, optional
+        Start with the header line ``name1,name2,...`` (default).  Without it the text is
+        rows only, for writing a long table chunk by chunk.
+
+    Returns
+    -------
+    str
+        ASCII lines, each value formatted with ``%.17g``, each line ending with ``\n``.
+
+    Raises
+    ------
+    ValueError
+        As :func:`write_csv`, naming the offending column.
+
+    Examples
+    --------
+    >>> from wavenb.io import csv_text
+    >>> print(csv_text({"a": [1.0, 0.5], "b": [2, 3]}), end="")
+    a,b
+    1,2
+    0.5,3
+    >>> csv_text({"a": [1.0]}, header=False)
+    '1\n'
+    """
     if not isinstance(columns, Mapping) or len(columns) == 0:
         raise ValueError("write_csv needs a non-empty mapping of columns")
     names = [_check_name(name) for name in columns]
@@ -357,12 +393,11 @@ def write_csv(path: str | os.PathLike[str], columns: Mapping[str, ArrayLike]) ->
             )
 
     fmt = _FLOAT_FORMAT.__mod__
-    lines = [",".join(names)]
+    lines = [",".join(names)] if header else []
     lines.extend(
         ",".join(map(fmt, row)) for row in zip(*(arr.tolist() for arr in arrays), strict=True)
     )
-    text = "\n".join(lines) + "\n"
-    return atomic_write_bytes(path, text.encode("ascii"))
+    return "".join(line + "\n" for line in lines)
 
 
 def read_csv(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
