@@ -23,6 +23,8 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .twoport import repeat_product
+
 __all__ = ["GeneralTwoPort", "cell_two_port", "junction_two_port", "star_general",
            "star_power_general", "clamped_load", "terminate_general"]
 
@@ -192,14 +194,7 @@ def star_power_general(cell: GeneralTwoPort, n: int, first: GeneralTwoPort) -> G
     """
     if isinstance(n, bool) or int(n) != n or n < 0:
         raise ValueError(f"n must be a non-negative integer, got {n!r}")
-    chain, k = first, int(n)
-    while k:
-        if k & 1:
-            chain = star_general(chain, cell)
-        k >>= 1
-        if k:
-            cell = star_general(cell, cell)
-    return chain
+    return repeat_product(star_general, first, cell, int(n))
 
 
 def clamped_load(Y: ArrayLike) -> NDArray[np.complex128]:

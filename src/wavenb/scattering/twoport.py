@@ -14,13 +14,16 @@ entry: for such small matrices this is much faster than ``np.matmul`` on ``(nf, 
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from collections.abc import Callable
+from typing import NamedTuple, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+T = TypeVar("T")
+
 __all__ = ["TwoPort", "stack", "unstack", "mm2", "inv2", "one_minus", "star", "star_power",
-           "terminate"]
+           "repeat_product", "terminate"]
 
 
 class TwoPort(NamedTuple):
@@ -199,14 +202,46 @@ def star_power(cell: TwoPort, n: int, first: TwoPort) -> TwoPort:
     """
     if isinstance(n, bool) or int(n) != n or n < 0:
         raise ValueError(f"n must be a non-negative integer, got {n!r}")
-    chain, k = first, int(n)
+    return repeat_product(star, first, cell, int(n))
+
+
+def repeat_product(product: Callable[[T, T], T], first: T, element: T, n: int) -> T:
+    """``first ∘ element ∘ … ∘ element`` (``n`` copies) for an associative ``product``.
+
+    Repeated squaring: ``O(log n)`` products, whatever ``product`` is (the Redheffer star
+    product of eq. (15)'s chain, its n-wave form, or the condensation of two spans' dynamic
+    stiffness).  The caller validates ``n``.
+
+    Parameters
+    ----------
+    product : callable
+        ``product(a, b)``, associative.
+    first : object
+        The left-most factor.
+    element : object
+        The factor repeated ``n`` times after ``first``.
+    n : int
+        Number of copies of ``element``, ``n ≥ 0``.
+
+    Returns
+    -------
+    object
+        ``first`` when ``n = 0``, else the product.
+
+    Examples
+    --------
+    >>> from wavenb.scattering.twoport import repeat_product
+    >>> repeat_product(lambda a, b: a + b, "x", "ab", 3)
+    'xababab'
+    """
+    result, k = first, n
     while k:
         if k & 1:
-            chain = star(chain, cell)
+            result = product(result, element)
         k >>= 1
         if k:
-            cell = star(cell, cell)
-    return chain
+            element = product(element, element)
+    return result
 
 
 def terminate(chain: TwoPort, load: NDArray[np.complex128]) -> NDArray[np.complex128]:

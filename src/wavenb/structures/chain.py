@@ -62,6 +62,7 @@ from ..scattering.twoport import (
     inv2,
     mm2,
     one_minus,
+    repeat_product,
     stack,
     star,
     star_power,
@@ -180,14 +181,7 @@ def _condensed_receptance(z: NDArray[np.complex128], support: SupportParameters,
         x, y = mm2(s_inv, bt1), mm2(s_inv, b2)
         return a1 - mm2(b1, x), -mm2(b1, y), -mm2(bt2, x), c2 - mm2(bt2, y)
 
-    chain, power, k = span, span, n_spans - 1
-    while k:
-        if k & 1:
-            chain = join(chain, power)
-        k >>= 1
-        if k:
-            power = join(power, power)
-    a = chain[0]
+    a = repeat_product(join, span, span, n_spans - 1)[0]
     return a[1, 1] / (a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0])
 
 
