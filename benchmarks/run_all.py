@@ -22,19 +22,10 @@ BENCHES = (
 )
 
 
-def _cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
-
-
 def main(argv: list[str]) -> int:
     import numpy
     import scipy
+    from bench_frf import _cpu_model  # this folder is on sys.path when run as a script
 
     # --skip-wall leaves out bench_wall.py (which runs make workbook and make test itself).
     benches = [b for b in BENCHES if not ("--skip-wall" in argv and b[1] == "bench_wall.py")]
