@@ -333,8 +333,8 @@ def test_length_range_edges_are_representable_and_tight(EI, rhoA, eps):
             assert np.all(np.abs(part.imag) <= huge)  # loss parts: finite (may underflow)
     # just outside, refused by name: the bound is where a closed form leaves the normal range
     for length in (low * 0.999, high * 1.001):
-        with pytest.raises(ValueError,
-                           match=r"^(length = .* m is outside|eps = .* is out of range)"):
+        refused = r"^(length = .* m is outside|eps = .* is out of range)"
+        with pytest.raises(ValueError, match=refused):
             wn.BeamParameters(EI=EI, rhoA=rhoA, length=length, eps=eps)
 
 
