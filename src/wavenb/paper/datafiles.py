@@ -41,7 +41,7 @@ __all__ = [
     "save_data",
 ]
 
-#: Unit of a complex scattering entry of eqs. (33)–(36), per real/imaginary column.
+#: The suffixes of the two real columns a complex quantity is split into (io.complex_columns).
 _PAIR = ("_re", "_im")
 
 
