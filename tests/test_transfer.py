@@ -74,7 +74,10 @@ def test_product_fails_where_growth_exceeds_precision_and_waves_do_not():
 
 
 def test_product_error_tracks_growth():
-    # relative error of the product ≈ u |λ2|^-n (within two decades) once it exceeds round-off
+    # relative error of the product ≈ u |λ2|^-n once it exceeds round-off: never more than
+    # two decades above the prediction, and typically within one.  A single error can fall
+    # far below it by a lucky cancellation (seen: 10^-2.8 on one CPU), so the lower side is
+    # a statement about the median, not about every frequency.
     om = 2 * np.pi * np.geomspace(100.0, 3000.0, 15)
     w = element_waves(om, BEAM)
     T = transfer_matrix(om, BEAM)
@@ -85,7 +88,8 @@ def test_product_error_tracks_growth():
         sel = (pred > 1e-12) & (pred < 1e-3)
         assert sel.sum() >= 3
         ratio = np.log10(err[sel] / pred[sel])
-        assert np.all(np.abs(ratio) < 2)
+        assert np.all(ratio < 2)
+        assert abs(np.median(ratio)) < 1
 
 
 def test_validation():
