@@ -8,7 +8,11 @@ import scipy.io
 import sympy as sp
 
 import wavenb as wn
-from wavenb.structures.fe_cells import fe_cell_chain_matrices, fe_cell_chain_receptance
+from wavenb.structures.fe_cells import (
+    fe_cell_chain_face_receptance,
+    fe_cell_chain_matrices,
+    fe_cell_chain_receptance,
+)
 from wavenb.symbolic import frame as sym_frame
 
 FRAME = wn.FrameParameters(EA=2.4e9, EI=2.0e6, rhoA=89.0, length=0.2, eps=1e-3)
@@ -216,20 +220,64 @@ def _away_from_zeros(h):
     return a >= 1e-2 * local
 
 
+def _resonances(chain, f_max=1e4):
+    """Undamped natural frequencies of the chain below ``f_max`` (rad/s): the peaks."""
+    import scipy.linalg
+
+    K, M, _ = fe_cell_chain_matrices(chain)
+    w = np.sort(np.sqrt(scipy.linalg.eigvals(K.real, M.real).real))
+    return w[w < 2 * np.pi * f_max]
+
+
 def test_zigzag_chain_by_waves_matches_the_global_fe():
     cell = wn.zigzag_cell(FRAME, ANGLE, support=SUPPORT)
     chain = wn.FECellChain(cell, 10)
     om = 2 * np.pi * np.geomspace(1, 1e4, 400)
     h = chain.receptance(om)
-    h_fe = fe_cell_chain_receptance(chain, om)
+    h_fe = fe_cell_chain_receptance(chain, om)          # refined: exact for the double data
     ok = _away_from_zeros(h_fe)
     assert ok.mean() > 0.9
     assert np.max(np.abs(h - h_fe)[ok] / np.abs(h_fe[ok])) <= 1e-9
     assert np.median(np.abs(h - h_fe)[ok] / np.abs(h_fe[ok])) <= 1e-12
     assert np.max(np.abs(h - h_fe)) <= 1e-9 * np.max(np.abs(h_fe))
+    # and on every resonance peak, where the loss factor amplifies every rounding
+    peaks = _resonances(chain)
+    assert peaks.size > 30
+    h_pk, h_pk_fe = chain.receptance(peaks), fe_cell_chain_receptance(chain, peaks)
+    assert np.max(np.abs(h_pk - h_pk_fe) / np.abs(h_pk_fe)) <= 1e-9
     # the whole face receptance matrix is symmetric (reciprocity)
     H = chain.waves(om[::40]).face_receptance()
     assert np.allclose(H, H.swapaxes(-1, -2), rtol=0, atol=1e-8 * np.abs(H).max())
+
+
+def test_refined_global_fe_is_the_30_digit_solution_at_the_resonances():
+    cell = wn.zigzag_cell(FRAME, ANGLE, support=SUPPORT)
+    chain = wn.FECellChain(cell, 10)
+    peaks = _resonances(chain)[[0, 1, 4, 20]]
+    h = fe_cell_chain_receptance(chain, peaks)
+    exact = np.array([_mp_receptance(chain, w) for w in peaks])
+    # the refined solve is the exact solution rounded: within one rounding of each part
+    assert np.all(np.abs(h - exact) <= 2.3e-16 * np.abs(exact))
+    # a single double LU is not, at the first (least damped) resonance
+    plain = fe_cell_chain_receptance(chain, peaks[:1], refine=False)
+    assert abs(plain[0] - exact[0]) > 1e3 * abs(h[0] - exact[0])
+    # the closed loop (a compensator in D) and several right-hand sides, the same way
+    P = wn.diagonal_fractional([-2.0e5, -3.0e5, -1.5e4], [1.0, 1.0, 1.0])
+    H = fe_cell_chain_face_receptance(chain, peaks[:2], P)
+    H_plain = fe_cell_chain_face_receptance(chain, peaks[:2], P, refine=False)
+    assert np.allclose(H, H_plain, rtol=0, atol=1e-9 * np.abs(H).max())
+    assert np.allclose(H, H.swapaxes(-1, -2), rtol=0, atol=1e-15 * np.abs(H).max())
+
+
+def test_refinement_that_cannot_converge_warns():
+    cell = wn.FECell(np.array([[1.0, -1.0], [-1.0, 1.0]]), np.eye(2), [0], [1])
+    chain = wn.FECellChain(cell, 2)
+    K, M, _ = fe_cell_chain_matrices(chain)
+    import scipy.linalg
+
+    w0 = np.sqrt(np.sort(scipy.linalg.eigvalsh(K.real, M.real))[0])   # D singular to round-off
+    with pytest.warns(RuntimeWarning, match="refinement of the global FE did not converge"):
+        fe_cell_chain_receptance(chain, np.array([w0]))
 
 
 def _mp_receptance(chain, omega):
@@ -289,5 +337,5 @@ def test_long_chains_by_repeated_squaring_match_the_global_fe():
         chain = wn.FECellChain(cell, n)
         h, h_fe = chain.receptance(om), fe_cell_chain_receptance(chain, om)
         ok = _away_from_zeros(h_fe)
-        assert np.max(np.abs(h - h_fe)[ok] / np.abs(h_fe[ok])) <= 5e-8   # both lose digits
+        assert np.max(np.abs(h - h_fe)[ok] / np.abs(h_fe[ok])) <= 1e-9
     assert np.all(np.isfinite(wn.FECellChain(cell, 100_000).receptance(om)))

@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .. import _doubledouble as _dd
 from .._validation import as_frequencies
 
 __all__ = ["FECell", "fe_transfer_matrix"]
@@ -376,14 +377,22 @@ class FECell:
         ndarray, shape (*omega.shape, 2n, 2n)
             Complex symmetric impedance.
         """
-        d = self.dynamic_stiffness(omega)
+        om = as_frequencies(omega, allow_zero=True)
+        d = _dd.dynamic_stiffness(self.K, self.M, self.C, om)
         b = np.r_[self.left, self.right]
         i = self.interior
-        z = d[..., b[:, None], b]
-        if i.size:
-            z = z - d[..., b[:, None], i] @ np.linalg.solve(d[..., i[:, None], i],
-                                                            d[..., i[:, None], b])
-        return z
+
+        def block(rows: NDArray, cols: NDArray) -> tuple[NDArray, NDArray]:
+            return d[0][..., rows[:, None], cols], d[1][..., rows[:, None], cols]
+
+        if not i.size:
+            return block(b, b)[0]
+        # In double-double, rounded once at the end: the small entries of Z are differences
+        # of large ones (a stiff member seen through a soft mode), and a condensation in
+        # double loses their digits (2e-11 relative at a lightly damped zigzag-frame
+        # resonance, 1.5e-9 in the chain's receptance; notebook 12).
+        x, _ = _dd.refined_solve(block(i, i), block(i, b))
+        return _dd.residual(block(b, b), block(b, i), x)[0]
 
     def transfer_matrix(self, omega: ArrayLike) -> NDArray[np.complex128]:
         """Cell transfer matrix ``T`` (eq. 3) from the condensed impedance.

@@ -25,6 +25,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .. import _doubledouble as _dd
 from .._validation import as_frequencies
 from ..conventions import Q_TILDE, Q_TILDE_INV
 from ..model.fe_cell import FECell, fe_transfer_matrix
@@ -132,7 +133,7 @@ def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: boo
     # T only classifies and orders the waves here; the eigenpairs used come from the pencil
     # (_refine), and it is their symplectic orthogonality that is checked, not T's.
     waves = _refine(_decompose(T, omega, scale, warn, "eig"), Z, scale)
-    _check_pairs_orthogonal(waves.Y, waves.eigenvalues, omega)
+    _check_pairs_orthogonal(waves.Y, waves.eigenvalues, omega, scale)
     return waves
 
 
@@ -143,13 +144,27 @@ repeated eigenvalues may mix within their eigenspace, so every ``k`` with ``λ_i
 is exempt, not only the designated partner)."""
 
 
-def _check_pairs_orthogonal(Y: NDArray, eigenvalues: NDArray, omega: NDArray) -> None:
-    """Raise unless the split's eigenvectors are ``J``-orthogonal across pairs."""
+_OVERLAP_FLOOR = 1e-10
+"""Floor of the orthogonality check's bound, as a share of ``‖ỹ_i‖ ‖ỹ_k‖`` (balanced
+vectors): a violation larger than :data:`PAIR_ORTHOGONALITY` normwise is still caught, but two
+waves whose overlap is round-off are not held to a round-off-sized bound."""
+
+
+def _check_pairs_orthogonal(Y: NDArray, eigenvalues: NDArray, omega: NDArray,
+                            scale: NDArray | None = None) -> None:
+    """Raise unless the split's eigenvectors are ``J``-orthogonal across pairs (``scale``: the
+    state balance of :func:`fe_cell_balance`, for the normwise floor of the bound)."""
     n = Y.shape[-1] // 2
     jy = np.concatenate([Y[..., n:, :], -Y[..., :n, :]], axis=-2)
     gram = np.abs(np.swapaxes(Y, -1, -2) @ jy)
     a = np.abs(Y)
     bound = np.swapaxes(a, -1, -2) @ np.concatenate([a[..., n:, :], a[..., :n, :]], axis=-2)
+    if scale is not None:
+        # Waves of decoupled types (a straight frame's rod and beam) overlap only in
+        # round-off: such a bound is itself round-off.  Floor it by the normwise product of
+        # the balanced vectors (y_iᵀ J y_k is the same in balanced coordinates).
+        size = np.linalg.norm(Y / np.asarray(scale)[..., :, None], axis=-2)
+        bound = np.maximum(bound, _OVERLAP_FLOOR * size[..., :, None] * size[..., None, :])
     lam = np.asarray(eigenvalues)
     partner = np.abs(lam[..., :, None] * lam[..., None, :] - 1.0) <= 1e-6
     ratio = np.where(partner, 0.0, gram / np.where(bound > 0, bound, 1.0))
@@ -202,7 +217,70 @@ def _refine(waves: WaveDecomposition, Z: NDArray, scale: NDArray) -> WaveDecompo
     Y = _normalise(Y)
     Y = np.where(ok[..., None, None], Y, waves.Y)
     eigenvalues = np.where(ok[..., None], np.take_along_axis(lam, match, -1), lam0)
-    return dataclasses.replace(waves, Y=Y, eigenvalues=eigenvalues)
+    eigenvalues, Y = _newton(Z, eigenvalues, Y, scale)
+    return dataclasses.replace(waves, Y=_normalise(Y), eigenvalues=eigenvalues)
+
+
+_NEWTON_STEP = 1e-8
+"""Largest relative Newton correction of an eigenpair accepted by :func:`_newton` (a
+larger one means the eigenvalue is not simple, and the pair is kept)."""
+
+
+def _newton(Z: NDArray, lam: NDArray, Y: NDArray, scale: NDArray) -> tuple[NDArray, NDArray]:
+    """One Newton step on each eigenpair of the pencil ``B y = λ A y``, residual exact.
+
+    The eigensolver's pairs carry a backward error of order ``u`` in the Cayley matrix,
+    which near a lightly damped resonance of a long chain is amplified into the receptance
+    (2e-9 at notebook 12's first zigzag resonance).  With ``G = B − λA`` and its residual
+    ``r = G y`` computed in double-double from the exact pencil (entries of ``Z``), the
+    bordered system ``G D δz − δλ A y = −r``, ``δz_p = 0`` (``p`` the largest balanced
+    component, ``D`` the balance) gives ``y + D δz``, ``λ + δλ``: the exact eigenpair of
+    the double ``Z``, rounded.  A step larger than :data:`_NEWTON_STEP` (a repeated
+    eigenvalue: the bordered system is singular) is not taken.
+    """
+    n = Z.shape[-1] // 2
+    z_ll, z_lr, z_rl, z_rr = Z[..., :n, :n], Z[..., :n, n:], Z[..., n:, :n], Z[..., n:, n:]
+    eye = np.broadcast_to(np.eye(n, dtype=complex), z_ll.shape)
+    zero = np.zeros_like(z_ll)
+    A = np.concatenate([np.concatenate([z_lr, zero], -1), np.concatenate([z_rr, eye], -1)], -2)
+    B = np.concatenate([np.concatenate([-z_ll, eye], -1), np.concatenate([-z_rl, zero], -1)],
+                       -2)
+    # G y = B y − λ (A y) for all waves at once: A Y and B Y in double-double, then the
+    # products by λ error-free
+    zero = (np.zeros_like(Y), np.zeros_like(Y))
+    ay = _dd.residual(zero, (-A, np.zeros_like(A)), (Y, np.zeros_like(Y)))     # A Y
+    by = _dd.residual(zero, (-B, np.zeros_like(B)), (Y, np.zeros_like(Y)))     # B Y
+    lr, li = lam.real[..., None, :], lam.imag[..., None, :]
+    u, u_lo = ay
+    p1, e1 = _dd.two_prod(lr, u.real)
+    p2, e2 = _dd.two_prod(li, u.imag)
+    p3, e3 = _dd.two_prod(lr, u.imag)
+    p4, e4 = _dd.two_prod(li, u.real)
+    re, re_err = _dd.two_sum(p1, -p2)
+    im, im_err = _dd.two_sum(p3, p4)
+    lam_ay = _dd._complex((re, re_err + e1 - e2 + (lr * u_lo.real - li * u_lo.imag)),
+                          (im, im_err + e3 + e4 + (lr * u_lo.imag + li * u_lo.real)))
+    gy = _dd.add_pair(by, (-lam_ay[0], -lam_ay[1]))
+    minus_r = -np.swapaxes(gy[0] + gy[1], -1, -2)               # (..., wave, 2n)
+    y = np.swapaxes(Y, -1, -2)[..., None]                      # (..., wave, 2n, 1)
+    G = B[..., None, :, :] - lam[..., :, None, None] * A[..., None, :, :]
+    d = scale[..., None, :]
+    pivot = np.argmax(np.abs(y[..., 0] / d), axis=-1)
+    size = 2 * n
+    J = np.zeros(G.shape[:-2] + (size + 1, size + 1), complex)
+    J[..., :size, :size] = G * d[..., None, :]
+    J[..., :size, size] = -np.swapaxes(ay[0], -1, -2)
+    np.put_along_axis(J[..., size, :], pivot[..., None], 1.0, axis=-1)
+    rhs = np.concatenate([minus_r, np.zeros(minus_r.shape[:-1] + (1,), complex)], -1)
+    with np.errstate(all="ignore"):
+        step = np.linalg.solve(J, rhs[..., None])[..., 0]
+    dy, dlam = step[..., :size] * d, step[..., size]
+    small = (np.abs(dlam) <= _NEWTON_STEP * np.abs(lam)) & (
+        np.linalg.norm(dy / d, axis=-1) <= _NEWTON_STEP * np.linalg.norm(y[..., 0] / d, axis=-1))
+    small &= np.isfinite(dlam) & np.all(np.isfinite(dy), axis=-1)
+    lam_new = np.where(small, lam + dlam, lam)
+    Y_new = np.where(small[..., None, :], Y + np.swapaxes(dy, -1, -2), Y)
+    return lam_new, Y_new
 
 
 def _check_pairs(p: int, pairs: Sequence[tuple[int, int]]) -> list[tuple[int, int]]:

@@ -1,0 +1,69 @@
+"""Double-double arithmetic: error-free sums and products, exact residuals, refined solves."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+
+from wavenb import _doubledouble as dd
+
+RNG = np.random.default_rng(7)
+
+
+def _frac(x: float) -> Fraction:
+    return Fraction(float(x))
+
+
+def test_two_sum_and_two_prod_are_exact():
+    a = RNG.standard_normal(200) * 10.0 ** RNG.integers(-12, 12, 200)
+    b = RNG.standard_normal(200) * 10.0 ** RNG.integers(-12, 12, 200)
+    s, e = dd.two_sum(a, b)
+    p, f = dd.two_prod(a, b)
+    for k in range(a.size):
+        assert _frac(s[k]) + _frac(e[k]) == _frac(a[k]) + _frac(b[k])
+        assert _frac(p[k]) + _frac(f[k]) == _frac(a[k]) * _frac(b[k])
+        assert s[k] == a[k] + b[k] and p[k] == a[k] * b[k]
+
+
+def test_residual_is_accurate_beyond_double_despite_cancellation():
+    m = 9
+    A = RNG.standard_normal((3, m, m)) + 1j * RNG.standard_normal((3, m, m))
+    A *= 10.0 ** RNG.integers(-6, 6, (3, m, m))
+    x = RNG.standard_normal((3, m, 2)) + 1j * RNG.standard_normal((3, m, 2))
+    b = A @ x                                   # b − A x is pure cancellation
+    zero = np.zeros_like(b)
+    r_hi, r_lo = dd.residual((b, zero), (A, np.zeros_like(A)), (x, np.zeros_like(x)))
+    def c(z):
+        return _frac(z.real), _frac(z.imag)
+
+    for f in range(3):
+        for i in range(m):
+            for col in range(2):
+                re, im = c(b[f, i, col])
+                for k in range(m):
+                    (ar, ai), (xr, xi) = c(A[f, i, k]), c(x[f, k, col])
+                    re, im = re - (ar * xr - ai * xi), im - (ar * xi + ai * xr)
+                got_re = _frac(r_hi[f, i, col].real) + _frac(r_lo[f, i, col].real)
+                got_im = _frac(r_hi[f, i, col].imag) + _frac(r_lo[f, i, col].imag)
+                size = sum(abs(c(A[f, i, k])[0]) + abs(c(A[f, i, k])[1]) for k in range(m)) \
+                    * max(max(abs(v) for v in c(x[f, k, col])) for k in range(m))
+                # double-double accuracy: 2^-100 of the terms, where double gives 2^-53
+                assert abs(got_re - re) <= size / 2**100
+                assert abs(got_im - im) <= size / 2**100
+
+
+def test_refined_solve_reaches_full_accuracy_where_lu_does_not():
+    # a Hilbert-like system of condition ~1e12: LU loses 12 digits, refinement none
+    m = 8
+    H = 1.0 / (np.arange(m)[:, None] + np.arange(m)[None, :] + 1.0) + 0j
+    x_true = np.ones((m, 1), complex)
+    b = H @ x_true          # rounded: the exact solution of H x = b is not quite ones
+    (x, x_lo), corr = dd.refined_solve((H[None], np.zeros((1, m, m))),
+                                       (b[None], np.zeros((1, m, 1))))
+    assert corr[0] <= 1e-20
+    r = dd.residual((b[None], np.zeros((1, m, 1), complex)), (H[None], np.zeros((1, m, m))),
+                    (x, x_lo))
+    assert np.max(np.abs(r[0] + r[1])) <= 1e-28
+    plain = np.linalg.solve(H, b)
+    assert np.max(np.abs(plain - x[0])) > 1e3 * np.max(np.abs(x_lo))
