@@ -4,7 +4,7 @@ Run with ``.venv/bin/python benchmarks/bench_cells.py``.  The cell is the zigzag
 (3 DOFs per face, 3 interior DOFs); 2000 log-spaced frequencies from 1 Hz to 10 kHz.  Prints
 the best of a few repeats for the condensation, the wave split (with and without the pencil
 refinement) and the free-end receptance of chains of N = 1 … 10⁵ cells (log N star products),
-and the global FE of the 10-cell chain for comparison.
+and the global FE of the 10-cell chain for comparison (one LU, and refined).
 """
 
 from __future__ import annotations
@@ -44,7 +44,10 @@ def main() -> None:
         chain = wn.FECellChain(cell, n)
         print(f"chain N = {n:6d}     {best(chain_time(chain, omega), 3):.3f} s")
     chain = wn.FECellChain(cell, 10)
-    print(f"global FE, N = 10   {best(lambda: fe_cell_chain_receptance(chain, omega), 3):.3f} s")
+    t_lu = best(lambda: fe_cell_chain_receptance(chain, omega, refine=False), 3)
+    print(f"global FE, N = 10   {t_lu:.3f} s (one double LU)")
+    print(f"  refined           {best(lambda: fe_cell_chain_receptance(chain, omega), 3):.3f} s "
+          f"(double-double residuals, the reference)")
 
 
 if __name__ == "__main__":
