@@ -191,6 +191,67 @@ def test_real_jordan_form_for_a_chosen_pair():
         wn.real_jordan_pairs(3, [(0, 1), (1, 2)])
 
 
+def test_conjugate_pairs_are_detected_two_pairs_and_a_real_wave():
+    rng = np.random.default_rng(3)
+    a, b = 0.8 * np.exp(-0.4j), 0.3 * np.exp(1.1j)
+    lam = np.array([a, 0.45, b, np.conj(a), np.conj(b)])
+    perm = rng.permutation(5)
+    partner = wn.conjugate_partners(lam[perm])
+    got = {frozenset((int(perm[k]), int(perm[partner[k]]))) for k in range(5)}
+    assert got == {frozenset((0, 3)), frozenset((2, 4)), frozenset((1,))}
+    # the detected blocks are real, and the similarity Q⁻¹ diag(λ) Q gives them exactly
+    E = wn.real_jordan_pair_blocks(lam)
+    assert np.allclose(E.imag, 0, atol=1e-15)
+    Q = wn.real_jordan_pairs(5, right_eigenvalues=lam)[:5, :5]
+    assert np.allclose(np.linalg.solve(Q, np.diag(lam) @ Q), E, rtol=0, atol=1e-15)
+    # explicit pairs give the same matrices; their order is kept ((3, 0): wave 3 first)
+    assert np.array_equal(wn.real_jordan_pairs(5, [(0, 3), (2, 4)])[:5, :5], Q)
+    Q30 = wn.real_jordan_pairs(5, [(3, 0)])
+    assert Q30[3, 3] == 1 and Q30[3, 0] == 1j and Q30[0, 3] == 1 and Q30[0, 0] == -1j
+    E30 = wn.real_jordan_pair_blocks(lam, [(3, 0)])
+    assert np.allclose(np.linalg.solve(Q30[:5, :5], np.diag(lam) @ Q30[:5, :5]), E30,
+                       rtol=0, atol=1e-15)
+    # batched: the pairing may change from one frequency to the next
+    batch = np.array([lam, [a, np.conj(a), 0.45, b, 0.2]])
+    assert wn.conjugate_partners(batch).tolist() == [[3, 1, 4, 0, 2], [1, 0, 2, 3, 4]]
+    assert wn.real_jordan_pairs(5, right_eigenvalues=batch).shape == (2, 10, 10)
+
+
+def test_conjugate_detection_near_degenerate_and_at_the_tolerance():
+    a = 0.7 * np.exp(-0.5j)
+    d = 1e-11
+    # two nearly equal conjugate pairs: each wave takes its own conjugate, not the neighbour's
+    lam = np.array([a, a * (1 + d), np.conj(a) * (1 + d), np.conj(a)])
+    assert wn.conjugate_partners(lam).tolist() == [3, 2, 1, 0]
+    # a partner off by 1e-10 relative pairs at the default tolerance, one off by 1e-6 does not
+    assert wn.conjugate_partners(np.array([a, np.conj(a) * (1 + 1e-10)])).tolist() == [1, 0]
+    assert wn.conjugate_partners(np.array([a, np.conj(a) * (1 + 1e-6)])).tolist() == [0, 1]
+    assert wn.conjugate_partners(np.array([a, np.conj(a) * (1 + 1e-6)]), rtol=1e-5).tolist() \
+        == [1, 0]
+    # equal real eigenvalues are their own conjugates but stay 1 × 1
+    assert wn.conjugate_partners(np.array([0.5, 0.5, 0.5 + 1e-12j])).tolist() == [0, 1, 2]
+    # a complex wave without its conjugate stays 1 × 1 (its block stays complex)
+    E = wn.real_jordan_pair_blocks(np.array([a, 0.3]))
+    assert np.array_equal(E, np.diag([a, 0.3]))
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: wn.real_jordan_pairs(3), "give pairs, or right_eigenvalues"),
+    (lambda: wn.real_jordan_pairs(3, right_eigenvalues=np.ones(2)),
+     r"right_eigenvalues must have p = 3 entries"),
+    (lambda: wn.real_jordan_pairs(3, [(0, 3)]), "pairs must be disjoint pairs"),
+    (lambda: wn.real_jordan_pairs(3, (0, 1)), "pairs must be index pairs"),
+    (lambda: wn.real_jordan_pairs(3, 5), "pairs must be a sequence of index pairs"),
+    (lambda: wn.real_jordan_pair_blocks(np.ones(3), [(1, 1)]), "pairs must be disjoint pairs"),
+    (lambda: wn.real_jordan_pair_blocks(np.array([np.nan, 1.0])), "right_eigenvalues must be"),
+    (lambda: wn.conjugate_partners(np.ones(3), rtol=1.5), r"rtol must be in \[0, 1\)"),
+    (lambda: wn.conjugate_partners(np.array([])), "right_eigenvalues must be a non-empty"),
+])
+def test_pair_arguments_are_validated(call, match):
+    with pytest.raises(ValueError, match=match):
+        call()
+
+
 # -- item 3: the frame, chains, the global FE ------------------------------------------------
 
 def test_frame_matrices_from_sympy_are_the_generated_ones():

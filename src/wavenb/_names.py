@@ -53,6 +53,8 @@ NAMES: dict[str, str] = {
     "continue_eigenvalues": "waves",
     "fe_cell_balance": "waves",
     "fe_cell_waves": "waves",
+    "conjugate_partners": "waves",
+    "CONJUGATE_RTOL": "waves",
     "real_jordan_pairs": "waves",
     "real_jordan_pair_blocks": "waves",
     "SHEAR": "scattering",

@@ -31,7 +31,14 @@ from .dispersion import (
     stop_band_edges,
     stop_bands,
 )
-from .general import fe_cell_balance, fe_cell_waves, real_jordan_pair_blocks, real_jordan_pairs
+from .general import (
+    CONJUGATE_RTOL,
+    conjugate_partners,
+    fe_cell_balance,
+    fe_cell_waves,
+    real_jordan_pair_blocks,
+    real_jordan_pairs,
+)
 
 __all__ = [
     "CONDITION_WARNING", "POWER_TOLERANCE", "UNIT_TOLERANCE", "WaveConditioningWarning",
@@ -40,5 +47,6 @@ __all__ = [
     "pair_cosines", "stop_band_edges", "stop_bands", "fe_wavenumbers", "dispersion_error",
     "departure_frequency",
     "EigenvalueContinuation", "half_circle_path", "continue_eigenvalues",
-    "fe_cell_balance", "fe_cell_waves", "real_jordan_pairs", "real_jordan_pair_blocks",
+    "fe_cell_balance", "fe_cell_waves", "conjugate_partners", "CONJUGATE_RTOL",
+    "real_jordan_pairs", "real_jordan_pair_blocks",
 ]

@@ -7,8 +7,9 @@ code needs (eqs. 5–13 for ``n`` DOFs per face):
 
 - a unit-free state balance read off the cell's own matrices (:func:`fe_cell_balance`);
 - :func:`fe_cell_waves`, the decomposition of :meth:`wavenb.model.FECell.transfer_matrix`;
-- the real-Jordan form for a chosen set of complex pairs (:func:`real_jordan_pairs`,
-  :func:`real_jordan_pair_blocks`), the others kept as ``1 × 1`` blocks.
+- the real-Jordan form for every complex-conjugate pair, detected
+  (:func:`conjugate_partners`) or chosen (:func:`real_jordan_pairs`,
+  :func:`real_jordan_pair_blocks`), the other waves kept as ``1 × 1`` blocks.
 
 Scaling conventions for ``n > 2`` (also in ``docs/general-cells.md``): the right-going
 eigenvalues are ordered by decreasing modulus (ties: negative imaginary part first), the
@@ -31,7 +32,8 @@ from ..conventions import Q_TILDE, Q_TILDE_INV
 from ..model.fe_cell import FECell, fe_transfer_matrix
 from .decomposition import WaveDecomposition, _decompose, _normalise, decompose
 
-__all__ = ["fe_cell_balance", "fe_cell_waves", "real_jordan_pairs", "real_jordan_pair_blocks"]
+__all__ = ["fe_cell_balance", "fe_cell_waves", "conjugate_partners", "CONJUGATE_RTOL",
+           "real_jordan_pairs", "real_jordan_pair_blocks"]
 
 
 def fe_cell_balance(cell: FECell, omega: ArrayLike) -> NDArray[np.float64]:
@@ -285,6 +287,8 @@ def _newton(Z: NDArray, lam: NDArray, Y: NDArray, scale: NDArray) -> tuple[NDArr
 
 def _check_pairs(p: int, pairs: Sequence[tuple[int, int]]) -> list[tuple[int, int]]:
     out, seen = [], set()
+    if isinstance(pairs, (str, bytes)) or not hasattr(pairs, "__iter__"):
+        raise ValueError(f"pairs must be a sequence of index pairs (i, j), got {pairs!r}")
     for pair in pairs:
         try:
             i, j = (int(v) for v in pair)
@@ -298,30 +302,139 @@ def _check_pairs(p: int, pairs: Sequence[tuple[int, int]]) -> list[tuple[int, in
     return out
 
 
-def real_jordan_pairs(p: int, pairs: Sequence[tuple[int, int]]) -> NDArray[np.complex128]:
-    """``Q`` of eq. (12) for ``p`` wave pairs with complex pairs ``pairs`` (eqs. 10–13).
+CONJUGATE_RTOL = 1e-8
+"""Default relative tolerance of :func:`conjugate_partners`: ``λ_j`` and ``λ_k`` are
+partners where ``|λ_j − conj(λ_k)| ≤ rtol · max(|λ_j|, |λ_k|)``, and ``λ`` is real where
+``|Im λ| ≤ rtol · |λ|``."""
 
-    For each pair ``(i, j)`` of right-going waves the ``2 × 2`` block ``Q̃`` acts on the
-    amplitudes ``(b_i, b_j)`` and on their partners ``(a_i, a_j)``; every other wave keeps
-    a ``1 × 1`` block ``1``.  ``[q; f] = Y Q w̃`` (eq. 13); with ``pairs = [(0, 1), (2, 3), …]``
-    it is the paper's ``diag(Q̃, Q̃, …)`` (:func:`wavenb.real_jordan_matrix`).
+
+def conjugate_partners(right_eigenvalues: ArrayLike, rtol: float = CONJUGATE_RTOL
+                       ) -> NDArray[np.intp]:
+    """Detect the complex-conjugate pairs among right-going eigenvalues (eqs. 10–11).
+
+    The real-Jordan form makes a pair's block ``[[α, −β], [β, α]]`` real exactly when
+    ``λ_j = conj(λ_k)``.  Waves ``j ≠ k`` are partners where
+    ``|λ_j − conj(λ_k)| ≤ rtol · max(|λ_j|, |λ_k|)``; real eigenvalues
+    (``|Im λ| ≤ rtol |λ|``) have no partner and stay ``1 × 1``, as does a complex one whose
+    conjugate is not among the waves.  Each wave is used once: the closest candidate pairs
+    are taken first, so near-degenerate eigenvalues pair with their own conjugates.
+    Batched; the pairing may differ from one frequency to the next.
+
+    Parameters
+    ----------
+    right_eigenvalues : array_like, shape (..., p)
+        ``[λ1, …, λp]``.
+    rtol : float, optional
+        Relative tolerance (default :data:`CONJUGATE_RTOL`), ``0 ≤ rtol < 1``.
+
+    Returns
+    -------
+    ndarray of int, shape (..., p)
+        ``partner[k]``: the index of wave ``k``'s conjugate partner, ``k`` itself if none.
+
+    Raises
+    ------
+    ValueError
+        If ``right_eigenvalues`` is empty or not finite, or ``rtol`` is outside ``[0, 1)``.
+
+    Examples
+    --------
+    Two conjugate pairs and a real wave, in any order:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> lam = np.array([0.9 + 0.1j, 0.25, 0.5 - 0.3j, 0.9 - 0.1j, 0.5 + 0.3j])
+    >>> wn.conjugate_partners(lam).tolist()
+    [3, 1, 4, 0, 2]
+    """
+    lam = np.asarray(right_eigenvalues, dtype=complex)
+    if lam.ndim < 1 or lam.shape[-1] == 0 or not np.all(np.isfinite(lam)):
+        raise ValueError("right_eigenvalues must be a non-empty finite array (..., p)")
+    rtol = float(rtol)
+    if not 0.0 <= rtol < 1.0:
+        raise ValueError(f"rtol must be in [0, 1), got {rtol!r}")
+    p = lam.shape[-1]
+    size = np.abs(lam)
+    real = np.abs(lam.imag) <= rtol * size
+    dist = np.abs(lam[..., :, None] - np.conj(lam[..., None, :]))
+    scale = np.maximum(size[..., :, None], size[..., None, :])
+    candidate = ((dist <= rtol * scale) & ~np.eye(p, dtype=bool)
+                 & ~real[..., :, None] & ~real[..., None, :])
+    dist = np.where(candidate, dist / np.where(scale > 0, scale, 1.0), np.inf)
+    partner = np.broadcast_to(np.arange(p), lam.shape).copy()
+    flat = dist.reshape(lam.shape[:-1] + (p * p,))
+    batch = np.indices(lam.shape[:-1])
+    for _ in range(p // 2):           # closest pair first, each wave once (p is small)
+        best = np.argmin(flat, axis=-1)
+        found = np.isfinite(np.take_along_axis(flat, best[..., None], -1)[..., 0])
+        j, k = np.divmod(best, p)
+        idx = tuple(b[found] for b in batch)
+        partner[idx + (j[found],)] = k[found]
+        partner[idx + (k[found],)] = j[found]
+        used = np.zeros(lam.shape, dtype=bool)
+        used[idx + (j[found],)] = True
+        used[idx + (k[found],)] = True
+        taken = used[..., :, None] | used[..., None, :]
+        flat = np.where(taken.reshape(flat.shape), np.inf, flat)
+    return partner
+
+
+def _partners(p: int, pairs: Sequence[tuple[int, int]] | None,
+              right_eigenvalues: ArrayLike | None, rtol: float
+              ) -> tuple[NDArray[np.intp], NDArray[np.bool_]]:
+    """Partner array and "first of its pair" mask: of explicit ``pairs`` (validated, each
+    pair in the order given), or detected from the eigenvalues (the smaller index first)."""
+    if pairs is not None:
+        partner, first = np.arange(p), np.zeros(p, dtype=bool)
+        for i, j in _check_pairs(p, pairs):
+            partner[i], partner[j], first[i] = j, i, True
+        return partner, first
+    if right_eigenvalues is None:
+        raise ValueError("give pairs, or right_eigenvalues to detect the conjugate pairs from")
+    lam = np.asarray(right_eigenvalues)
+    if lam.ndim < 1 or lam.shape[-1] != p:
+        raise ValueError(f"right_eigenvalues must have p = {p} entries on its last axis, "
+                         f"got shape {lam.shape}")
+    partner = conjugate_partners(lam, rtol)
+    return partner, np.arange(p) < partner
+
+
+def real_jordan_pairs(p: int, pairs: Sequence[tuple[int, int]] | None = None,
+                      right_eigenvalues: ArrayLike | None = None,
+                      rtol: float = CONJUGATE_RTOL) -> NDArray[np.complex128]:
+    """``Q`` of eq. (12) for ``p`` wave pairs, with a ``Q̃`` block on each complex pair
+    (eqs. 10–13).
+
+    For each pair ``(i, j)`` of right-going waves (in the order given; detected pairs have
+    ``i < j``) the ``2 × 2`` block ``Q̃`` acts on the amplitudes ``(b_i, b_j)`` and on their
+    partners ``(a_i, a_j)``; every other wave keeps a ``1 × 1`` block ``1``.  ``[q; f] = Y Q w̃`` (eq. 13); with
+    ``pairs = [(0, 1), (2, 3), …]`` it is the paper's ``diag(Q̃, Q̃, …)``
+    (:func:`wavenb.real_jordan_matrix`).  Without ``pairs`` the complex-conjugate pairs are
+    detected from ``right_eigenvalues`` (:func:`conjugate_partners`), per frequency.
 
     Parameters
     ----------
     p : int
         Number of wave pairs.
-    pairs : sequence of (int, int)
-        Disjoint pairs of right-going wave indices (``0 … p − 1``).
+    pairs : sequence of (int, int), optional
+        Disjoint pairs of right-going wave indices (``0 … p − 1``), taken as given (a pair
+        need not be conjugate at ``s = jω``: the paper pairs waves that are conjugate on the
+        real ``s`` axis).
+    right_eigenvalues : array_like, shape (..., p), optional
+        ``[λ1, …, λp]``, to detect the pairs from when ``pairs`` is not given.
+    rtol : float, optional
+        Tolerance of the detection (:data:`CONJUGATE_RTOL`).
 
     Returns
     -------
-    ndarray, shape (2p, 2p)
-        The basis change ``Q`` (``w = Q w̃``).
+    ndarray, shape (2p, 2p) or (..., 2p, 2p)
+        The basis change ``Q`` (``w = Q w̃``); batched when detected from a batch.
 
     Raises
     ------
     ValueError
-        If ``pairs`` are not disjoint pairs of valid indices.
+        If ``pairs`` are not disjoint pairs of valid indices, or neither ``pairs`` nor
+        ``right_eigenvalues`` (with ``p`` entries) is given.
 
     Examples
     --------
@@ -330,29 +443,43 @@ def real_jordan_pairs(p: int, pairs: Sequence[tuple[int, int]]) -> NDArray[np.co
     >>> Q = wn.real_jordan_pairs(3, [(1, 2)])
     >>> print(Q[:3, :3].real.astype(int).tolist(), Q[:3, :3].imag.astype(int).tolist())
     [[1, 0, 0], [0, 1, 0], [0, 1, 0]] [[0, 0, 0], [0, 0, 1], [0, 0, -1]]
+    >>> lam = np.array([0.25, 0.6 - 0.3j, 0.6 + 0.3j])
+    >>> bool(np.array_equal(wn.real_jordan_pairs(3, right_eigenvalues=lam), Q))
+    True
     """
-    pairs = _check_pairs(p, pairs)
-    q = np.eye(2 * p, dtype=complex)
-    for off in (0, p):
-        for i, j in pairs:
-            idx = np.array([i, j]) + off
-            q[idx[:, None], idx] = Q_TILDE
+    partner, first = _partners(p, pairs, right_eigenvalues, rtol)
+    k = np.arange(p)
+    paired = partner != k
+    eye = np.eye(p, dtype=complex)
+    # Q̃ = [[1, j], [1, −j]] on (first, second): Q[k, k] = 1 or −j, Q[k, partner] = j or 1
+    block = eye * np.where(paired & ~first, -1j, 1.0)[..., None, :]
+    off = np.where(first, 1j, 1.0) * paired
+    block = block + (partner[..., :, None] == k) * off[..., :, None] * ~eye.astype(bool)
+    q = np.zeros(partner.shape[:-1] + (2 * p, 2 * p), complex)
+    q[..., :p, :p] = block
+    q[..., p:, p:] = block
     return q
 
 
-def real_jordan_pair_blocks(right_eigenvalues: ArrayLike, pairs: Sequence[tuple[int, int]]
-                       ) -> NDArray[np.complex128]:
-    """``Ẽ = Q̃⁻¹ E Q̃`` for the chosen pairs (eq. 10), ``1 × 1`` blocks ``λ`` elsewhere.
+def real_jordan_pair_blocks(right_eigenvalues: ArrayLike,
+                            pairs: Sequence[tuple[int, int]] | None = None,
+                            rtol: float = CONJUGATE_RTOL) -> NDArray[np.complex128]:
+    """``Ẽ = Q̃⁻¹ E Q̃`` on each pair (eq. 10), ``1 × 1`` blocks ``λ`` elsewhere.
 
-    Each pair ``(i, j)`` gives ``[[α, −β], [β, α]]`` with ``α = (λ_i + λ_j)/2``,
-    ``β = (λ_i − λ_j)/(2j)`` (eq. 11) in rows and columns ``i, j``.
+    Each pair ``(i, j)`` (in the order given; detected pairs have ``i < j``) gives
+    ``[[α, −β], [β, α]]`` with
+    ``α = (λ_i + λ_j)/2``, ``β = (λ_i − λ_j)/(2j)`` (eq. 11) in rows and columns ``i, j``;
+    real for a conjugate pair.  Without ``pairs`` the conjugate pairs are detected per
+    frequency (:func:`conjugate_partners`).
 
     Parameters
     ----------
     right_eigenvalues : array_like, shape (..., p)
         ``[λ1, …, λp]``.
-    pairs : sequence of (int, int)
-        Disjoint pairs of wave indices.
+    pairs : sequence of (int, int), optional
+        Disjoint pairs of wave indices, taken as given; default: detected.
+    rtol : float, optional
+        Tolerance of the detection (:data:`CONJUGATE_RTOL`).
 
     Returns
     -------
@@ -362,7 +489,8 @@ def real_jordan_pair_blocks(right_eigenvalues: ArrayLike, pairs: Sequence[tuple[
     Raises
     ------
     ValueError
-        If ``pairs`` are not disjoint pairs of valid indices.
+        If ``pairs`` are not disjoint pairs of valid indices, or the eigenvalues are not a
+        finite array.
 
     Examples
     --------
@@ -373,13 +501,20 @@ def real_jordan_pair_blocks(right_eigenvalues: ArrayLike, pairs: Sequence[tuple[
     >>> Q = wn.real_jordan_pairs(3, [(1, 2)])[:3, :3]
     >>> bool(np.allclose(Q @ E @ np.linalg.inv(Q), np.diag(lam), rtol=0, atol=1e-15))
     True
+
+    Detected, a conjugate pair gives a real block:
+
+    >>> print(wn.real_jordan_pair_blocks(np.array([0.25, 0.6 - 0.3j, 0.6 + 0.3j])).real.tolist())
+    [[0.25, 0.0, 0.0], [0.0, 0.6, 0.3], [0.0, -0.3, 0.6]]
     """
     lam = np.asarray(right_eigenvalues, dtype=complex)
+    if lam.ndim < 1 or lam.shape[-1] == 0 or not np.all(np.isfinite(lam)):
+        raise ValueError("right_eigenvalues must be a non-empty finite array (..., p)")
     p = lam.shape[-1]
-    pairs = _check_pairs(p, pairs)
-    out = lam[..., :, None] * np.eye(p)
-    for i, j in pairs:
-        idx = np.array([i, j])
-        blk = Q_TILDE_INV @ (lam[..., idx, None] * np.eye(2)) @ Q_TILDE
-        out[..., idx[:, None], idx] = blk
-    return out
+    partner = np.broadcast_to(_partners(p, pairs, lam, rtol)[0], lam.shape)
+    other = np.take_along_axis(lam, partner, -1)
+    paired = partner != np.arange(p)
+    out = np.where(paired, (lam + other) / 2, lam)[..., :, None] * np.eye(p)
+    # Ẽ[k, partner k] = (λ_partner − λ_k)/(2j) for either member of the pair (eq. 11)
+    hit = (partner[..., :, None] == np.arange(p)) & paired[..., :, None]
+    return out + hit * ((other - lam) / 2j)[..., :, None]
