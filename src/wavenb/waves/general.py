@@ -28,7 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _doubledouble as _dd
 from .._validation import as_frequencies
-from ..conventions import Q_TILDE, Q_TILDE_INV
+from ..conventions import Q_TILDE
 from ..model.fe_cell import FECell, fe_transfer_matrix
 from .decomposition import WaveDecomposition, _decompose, _normalise, decompose
 
@@ -407,9 +407,9 @@ def real_jordan_pairs(p: int, pairs: Sequence[tuple[int, int]] | None = None,
 
     For each pair ``(i, j)`` of right-going waves (in the order given; detected pairs have
     ``i < j``) the ``2 × 2`` block ``Q̃`` acts on the amplitudes ``(b_i, b_j)`` and on their
-    partners ``(a_i, a_j)``; every other wave keeps a ``1 × 1`` block ``1``.  ``[q; f] = Y Q w̃`` (eq. 13); with
-    ``pairs = [(0, 1), (2, 3), …]`` it is the paper's ``diag(Q̃, Q̃, …)``
-    (:func:`wavenb.real_jordan_matrix`).  Without ``pairs`` the complex-conjugate pairs are
+    partners ``(a_i, a_j)``; every other wave keeps a ``1 × 1`` block ``1``.
+    ``[q; f] = Y Q w̃`` (eq. 13); with ``pairs = [(0, 1), (2, 3), …]`` it is the paper's
+    ``diag(Q̃, Q̃, …)`` (:func:`wavenb.real_jordan_matrix`).  Without ``pairs`` the complex-conjugate pairs are
     detected from ``right_eigenvalues`` (:func:`conjugate_partners`), per frequency.
 
     Parameters
@@ -450,11 +450,12 @@ def real_jordan_pairs(p: int, pairs: Sequence[tuple[int, int]] | None = None,
     partner, first = _partners(p, pairs, right_eigenvalues, rtol)
     k = np.arange(p)
     paired = partner != k
-    eye = np.eye(p, dtype=complex)
-    # Q̃ = [[1, j], [1, −j]] on (first, second): Q[k, k] = 1 or −j, Q[k, partner] = j or 1
-    block = eye * np.where(paired & ~first, -1j, 1.0)[..., None, :]
-    off = np.where(first, 1j, 1.0) * paired
-    block = block + (partner[..., :, None] == k) * off[..., :, None] * ~eye.astype(bool)
+    eye = np.eye(p, dtype=bool)
+    # Q̃ on (first, second): Q[k, k] = Q̃[0, 0] or Q̃[1, 1], Q[k, partner] = Q̃[0, 1] or Q̃[1, 0]
+    diag = np.where(paired, np.where(first, Q_TILDE[0, 0], Q_TILDE[1, 1]), 1.0)
+    off = np.where(first, Q_TILDE[0, 1], Q_TILDE[1, 0]) * paired
+    block = (eye * diag[..., None, :]
+             + ((partner[..., :, None] == k) & ~eye) * off[..., :, None])
     q = np.zeros(partner.shape[:-1] + (2 * p, 2 * p), complex)
     q[..., :p, :p] = block
     q[..., p:, p:] = block
