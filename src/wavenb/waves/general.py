@@ -409,8 +409,9 @@ def real_jordan_pairs(p: int, pairs: Sequence[tuple[int, int]] | None = None,
     ``i < j``) the ``2 × 2`` block ``Q̃`` acts on the amplitudes ``(b_i, b_j)`` and on their
     partners ``(a_i, a_j)``; every other wave keeps a ``1 × 1`` block ``1``.
     ``[q; f] = Y Q w̃`` (eq. 13); with ``pairs = [(0, 1), (2, 3), …]`` it is the paper's
-    ``diag(Q̃, Q̃, …)`` (:func:`wavenb.real_jordan_matrix`).  Without ``pairs`` the complex-conjugate pairs are
-    detected from ``right_eigenvalues`` (:func:`conjugate_partners`), per frequency.
+    ``diag(Q̃, Q̃, …)`` (:func:`wavenb.real_jordan_matrix`).  Without ``pairs`` the
+    complex-conjugate pairs are detected from ``right_eigenvalues``
+    (:func:`conjugate_partners`), per frequency.
 
     Parameters
     ----------
