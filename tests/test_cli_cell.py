@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import wavenb as wn
+from wavenb import cli, cli_cell
 from wavenb.structures.fe_cells import fe_cell_chain_receptance
 
 SRC = Path(__file__).resolve().parents[1] / "src"
@@ -96,3 +97,48 @@ def test_bad_cell_files_give_one_line_and_exit_2(tmp_path, content, match, comma
     assert len(lines) == 1 and f"wavenb {command}: error:" in lines[0]
     assert re.search(match, lines[0])
     assert not out.exists()
+
+
+@pytest.mark.parametrize("gain", [2.0e3, 30.0, 1e-3])
+def test_cell_stability_verdict_agrees_with_nyquist(cell_file, gain):
+    """The exact-root verdict for g > 0 against an independent Nyquist count of the same
+    viscous twin (Im K / ω_ref as C), through the cell-level return difference."""
+    from wavenb.analysis.stability import nyquist_count
+    from wavenb.structures.fe_cells import fe_cell_chain_poles, fe_cell_chain_return_difference
+
+    args = cli.build_parser().parse_args(["frf", "--cell", str(cell_file), "--spans", "4",
+                                          "--gain", str(gain)])
+    verdict = cli.closed_loop_stability(args)
+    assert verdict.stable is not None and "Matignon" in verdict.method
+    w_ref = 2 * np.pi * np.sqrt(args.fmin * args.fmax)
+    twin = wn.FECellChain(wn.FECell(CELL.K.real, CELL.M, CELL.left, CELL.right,
+                                    C=CELL.K.imag / w_ref, support=CELL.support), 4)
+
+    def P(s):
+        out = np.zeros(np.shape(s) + (3, 3), complex)
+        out[..., 0, 0] = gain * s**1.5
+        return out
+
+    nyq = nyquist_count(fe_cell_chain_return_difference(twin, P), 1e-2, 1e9,
+                        poles=fe_cell_chain_poles(twin))
+    assert nyq.valid
+    assert verdict.stable == (nyq.count == 0)
+    assert verdict.unstable_roots == nyq.count
+
+
+def test_cell_stability_is_reported_in_one_line(cell_file, tmp_path):
+    out = tmp_path / "h.csv"
+    res = run("frf", "--cell", cell_file, "--spans", 4, "--points", 5, "--gain", 2e3,
+              "--out", out)
+    assert res.returncode == 0 and res.stderr.count("\n") == 1
+    assert "is unstable" in res.stderr and "Matignon" in res.stderr
+    res = run("frf", "--cell", cell_file, "--spans", 4, "--points", 5, "--gain", 2e3,
+              "--require-stable", "--out", out)
+    assert res.returncode == 2 and res.stderr.count("\n") == 1
+    # beyond the size limit the reason is said, in one line
+    spans = cli_cell.STABILITY_MAX_DOFS // 6 + 1
+    res = run("frf", "--cell", cell_file, "--spans", spans, "--points", 5, "--gain", 2e3,
+              "--out", out)
+    assert res.returncode == 0 and res.stderr.count("\n") == 1
+    assert re.search(r"not decided \(the exact root test is limited to 120 DOFs, this chain "
+                     rf"has {6 * spans}\)", res.stderr)

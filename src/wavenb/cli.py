@@ -24,8 +24,8 @@ Failures end with one line on standard error, no traceback, and no output:
 
 With ``--gain`` the stability of the closed loop is decided before anything is computed, with
 the exact fractional-root test of :func:`wavenb.analysis.fractional_roots` (Matignon) on the
-FE model of the same beam, and an unstable loop is reported on standard error with the word
-"unstable" (an error with ``--require-stable``).
+FE model of the same beam (with ``--cell``, of the chain of cells), and an unstable loop is
+reported on standard error with the word "unstable" (an error with ``--require-stable``).
 """
 
 from __future__ import annotations
@@ -399,7 +399,9 @@ def closed_loop_stability(args: argparse.Namespace) -> StabilityVerdict:
       :func:`wavenb.analysis.fractional_roots` (Matignon) of the FE model of the same beam, the
       hysteretic damping replaced by Rayleigh damping matched to ``ε/2`` at ``--fmin`` and
       ``--fmax`` (zero for ``ε = 0``);
-    * ``g > 0`` on more spans, or on a chain of general cells (``--cell``): not decided.
+    * ``g > 0`` on a chain of general cells (``--cell``): the same exact test on the chain's
+      global FE, :func:`wavenb.cli_cell.cell_closed_loop_stability`;
+    * ``g > 0`` on more spans (or DOFs): not decided.
 
     Parameters
     ----------
@@ -415,8 +417,9 @@ def closed_loop_stability(args: argparse.Namespace) -> StabilityVerdict:
     if gain <= 0.0:
         return StabilityVerdict(True, None, "passivity bound for g ≤ 0")
     if getattr(args, "cell", None) is not None:
-        return StabilityVerdict(None, None, "the exact root test is implemented for the beam "
-                                            "only, not for --cell")
+        from .cli_cell import cell_closed_loop_stability
+
+        return StabilityVerdict(*cell_closed_loop_stability(args))
     if args.spans > STABILITY_MAX_SPANS:
         return StabilityVerdict(None, None, f"the exact root test is limited to "
                                             f"{STABILITY_MAX_SPANS} spans")

@@ -14,9 +14,15 @@ import warnings
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["add_cell_arguments", "compute_cell_frf", "compute_waves", "run_waves"]
+__all__ = ["add_cell_arguments", "compute_cell_frf", "compute_waves", "run_waves",
+           "cell_closed_loop_stability", "STABILITY_MAX_DOFS"]
 
 PROG = "wavenb"
+
+STABILITY_MAX_DOFS = 120
+"""Largest number of global FE DOFs for the exact fractional-root test of ``--cell`` (its
+pencil has 4 × DOFs rows for ``α = 3/2``; about 1.5 s at 120 DOFs on the workbook's
+machine)."""
 
 
 def add_cell_arguments(sub: argparse._SubParsersAction, frf: argparse.ArgumentParser) -> None:
@@ -42,7 +48,8 @@ def add_cell_arguments(sub: argparse._SubParsersAction, frf: argparse.ArgumentPa
                      help="replace the beam element by a general FE cell (.npz with K, M, "
                           "optional C, left, right, optional support); the force and the "
                           "output are DOF left[0] of the free face, the last face is clamped, "
-                          "support acts at every interior junction, --gain acts on left[0]")
+                          "support acts at every interior junction, --gain acts on left[0] (its "
+                          "stability decided on the chain's global FE)")
     waves = sub.add_parser(
         "waves", help="right-going wave eigenvalues of a general FE cell",
         description="Write the n right-going eigenvalues of a cell's transfer matrix, by "
@@ -110,6 +117,70 @@ def compute_cell_frf(args: argparse.Namespace) -> tuple[NDArray, NDArray]:
         raise ValueError(f"the receptance is not finite at f = {bad[0]:.6g} Hz "
                          f"({bad.size} frequencies)")
     return freq, h
+
+
+def cell_closed_loop_stability(args: argparse.Namespace) -> tuple[bool | None, int | None, str]:
+    """Decide the stability of ``u = g s^{3/2} y + f`` on DOF ``left[0]`` of a cell chain.
+
+    The exact fractional-root test of the beam (:func:`wavenb.analysis.fractional_roots`,
+    Matignon) on the chain's global FE, every DOF kept
+    (:func:`wavenb.structures.fe_cells.fe_cell_chain_matrices`; DOF 0 is ``left[0]`` of the
+    free face).  The hysteretic part ``j Im K`` has no Laplace-domain model; it is replaced
+    by the viscous ``C = Im K / ω_ref``, equal to it at ``ω_ref = 2π √(f_min f_max)`` (more
+    damping above, less below), added to the cell's own ``C``.  Not decided, with the reason
+    in the message, for a complex ``M`` or ``C`` or more than :data:`STABILITY_MAX_DOFS`
+    DOFs.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed ``frf`` arguments with ``cell`` and ``gain`` set.
+
+    Returns
+    -------
+    stable, unstable_roots, method
+        ``True``/``False`` (or ``None``: not decided), the number of closed-loop roots in the
+        closed right half plane, and how it was decided (or why not), for the message.
+
+    Raises
+    ------
+    ValueError
+        If the cell file is bad.
+
+    Examples
+    --------
+    >>> import numpy as np, tempfile, os
+    >>> from wavenb.cli import build_parser
+    >>> from wavenb.cli_cell import cell_closed_loop_stability
+    >>> path = os.path.join(tempfile.mkdtemp(), "rod.npz")
+    >>> np.savez(path, K=1e6 * np.array([[1, -1], [-1, 1.0]]) * (1 + 1e-3j), M=np.eye(2),
+    ...          left=[0], right=[1])
+    >>> args = build_parser().parse_args(["frf", "--cell", path, "--spans", "3",
+    ...                                   "--gain", "10"])
+    >>> stable, roots, _ = cell_closed_loop_stability(args)
+    >>> stable, roots            # g > 0 drives each of the 3 modes: a pair of roots each
+    (False, 6)
+    """
+    from .analysis.stability import fractional_roots
+    from .paper.example import COMPENSATOR_EXPONENT
+    from .structures.cell_chain import FECellChain
+    from .structures.fe import FEMatrices
+    from .structures.fe_cells import fe_cell_chain_matrices
+
+    K, M, C = fe_cell_chain_matrices(FECellChain(_cell(args.cell), args.spans))
+    if np.any(M.imag) or np.any(C.imag):
+        return None, None, ("a complex M or C has no Laplace-domain model, so the exact root "
+                            "test does not apply")
+    if K.shape[0] > STABILITY_MAX_DOFS:
+        return None, None, (f"the exact root test is limited to {STABILITY_MAX_DOFS} DOFs, "
+                            f"this chain has {K.shape[0]}")
+    f_ref = float(np.sqrt(args.fmin * args.fmax))
+    damping = C.real + K.imag / (2 * np.pi * f_ref)
+    fe = FEMatrices(M.real, K.real, np.zeros_like(K.real), 0.0)
+    roots = fractional_roots(fe, damping, float(args.gain), COMPENSATOR_EXPONENT)
+    return (roots.unstable == 0, roots.unstable,
+            f"exact fractional roots of the chain's global FE, Matignon, Im K as viscous "
+            f"damping Im K/ω at {f_ref:.4g} Hz")
 
 
 def compute_waves(path: str, fmin: float, fmax: float, points: int
