@@ -85,11 +85,13 @@ deps: $(STAMP)
 	$(PY) -m wavenb.paper.datafiles --make > notebooks/deps.mk
 
 # make test: the unit tests, the doctests of the package and strict nbval on every notebook,
-# in one pytest run spread over JOBS worker processes.  --dist loadscope keeps the cells of a
+# in one pytest run spread over JOBS worker processes.  WAVENB_FIGURES=check: the notebooks'
+# figures are not rendered again (nbval compares their text, which carries a digest of the
+# plotted data, not their images); make workbook renders and writes them.  --dist loadscope keeps the cells of a
 # notebook together and in order on one worker (nbval runs them in one kernel).
 test: $(STAMP)
 	@start=$$(date +%s); \
-	$(PY) -m pytest -p no:cacheprovider -n $(JOBS) --dist loadscope \
+	WAVENB_FIGURES=check $(PY) -m pytest -p no:cacheprovider -n $(JOBS) --dist loadscope \
 		tests --doctest-modules src/wavenb $(NBVAL_FLAGS) $(NOTEBOOKS); \
 	echo "test: passed in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
 
@@ -98,7 +100,7 @@ nb: $(STAMP)
 	$(PY) tools/execute_notebook.py "$(NB)"
 
 nbval: $(STAMP)
-	$(PY) -m pytest $(NBVAL_FLAGS) "$(NB)"
+	WAVENB_FIGURES=check $(PY) -m pytest $(NBVAL_FLAGS) "$(NB)"
 
 generate: $(STAMP)
 	$(PY) -m wavenb.symbolic.codegen

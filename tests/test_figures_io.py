@@ -127,3 +127,36 @@ def test_save_figure_default_directory(tmp_path: Path, monkeypatch: pytest.Monke
         plt.close(fig)
     assert paths[0] == root.resolve() / "figures" / "default.png"
     assert paths[1].is_file()
+
+
+def test_show_figure_in_check_mode_writes_nothing_and_shows_the_stored_png(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture) -> None:
+    monkeypatch.setenv(plotting.FIGURES_MODE_VARIABLE, "write")
+    fig = _make_figure()
+    written = plotting.show_figure(fig, "shown", alt="A demo.", directory=tmp_path)
+    stored = [p.read_bytes() for p in written]
+    line = capsys.readouterr().out
+    (tmp_path / "shown.pdf").unlink()
+    monkeypatch.setenv(plotting.FIGURES_MODE_VARIABLE, "check")
+    fig = _make_figure()
+    again = plotting.show_figure(fig, "shown", alt="A demo.", directory=tmp_path)
+    assert again == written
+    assert capsys.readouterr().out == line  # the same text, digest included
+    assert not (tmp_path / "shown.pdf").exists()  # nothing written
+    assert (tmp_path / "shown.png").read_bytes() == stored[0]
+    # a figure never written is rendered in memory for display, and still not written
+    fig = _make_figure()
+    plotting.show_figure(fig, "never", alt="A demo.", directory=tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["shown.png"]
+
+
+def test_show_figure_refuses_an_unknown_figures_mode(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv(plotting.FIGURES_MODE_VARIABLE, "skip")
+    fig = _make_figure()
+    try:
+        with pytest.raises(ValueError, match=r"WAVENB_FIGURES must be 'write', 'check' or unset"):
+            plotting.show_figure(fig, "x", alt="A demo.", directory=tmp_path)
+    finally:
+        plt.close(fig)
+    assert list(tmp_path.iterdir()) == []

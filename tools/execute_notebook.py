@@ -12,6 +12,7 @@ stderr saying which); 130 on Ctrl-C.
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -27,6 +28,9 @@ def execute(path: Path, timeout: int = 1200) -> float:
     from wavenb.io import atomic_write_text
 
     start = time.perf_counter()
+    # The workbook renders and writes every figure, whatever the calling shell exported
+    # (make test sets WAVENB_FIGURES=check for nbval, which writes none).
+    os.environ["WAVENB_FIGURES"] = "write"
     nb = nbformat.read(path, as_version=4)
     ExecutePreprocessor(timeout=timeout, kernel_name="python3", record_timing=False).preprocess(
         nb, {"metadata": {"path": str(path.parent)}})

@@ -79,6 +79,21 @@ def use_style() -> None:
     mpl.rcParams.update(STYLE)
 
 
+def _check_stem(stem: str) -> None:
+    if not stem or stem != Path(stem).name or stem in {".", ".."}:
+        raise ValueError(f"stem must be a plain file name without directories, got {stem!r}")
+    if Path(stem).suffix.lower() in {f".{fmt}" for fmt in FIGURE_FORMATS}:
+        raise ValueError(f"stem must not carry an extension, got {stem!r}")
+
+
+def _figure_folder(directory: str | os.PathLike[str] | None) -> Path:
+    if directory is None:
+        from .paper.paths import figure_path
+
+        return figure_path("")
+    return Path(directory)
+
+
 def save_figure(
     fig: Figure,
     stem: str,
@@ -131,17 +146,8 @@ def save_figure(
     ...     print([p.name for p in paths], png[1:4], b"CreationDate" in pdf)
     ['demo.png', 'demo.pdf'] b'PNG' False
     """
-    if not stem or stem != Path(stem).name or stem in {".", ".."}:
-        raise ValueError(f"stem must be a plain file name without directories, got {stem!r}")
-    if Path(stem).suffix.lower() in {f".{fmt}" for fmt in FIGURE_FORMATS}:
-        raise ValueError(f"stem must not carry an extension, got {stem!r}")
-    if directory is None:
-        from .paper.paths import figure_path
-
-        folder = figure_path("")
-    else:
-        folder = Path(directory)
-
+    _check_stem(stem)
+    folder = _figure_folder(directory)
     written: list[Path] = []
     for fmt in FIGURE_FORMATS:
         buffer = io.BytesIO()
@@ -253,6 +259,31 @@ class _ShownFigure:
         return data, {"image/png": {"alt": self.alt}}
 
 
+#: Environment variable that, set to ``check``, makes :func:`show_figure` leave the figure
+#: files alone (``make test`` sets it for nbval; see :func:`show_figure`).
+FIGURES_MODE_VARIABLE = "WAVENB_FIGURES"
+
+
+def _checking_outputs() -> bool:
+    mode = os.environ.get(FIGURES_MODE_VARIABLE, "")
+    if mode not in ("", "write", "check"):
+        raise ValueError(f"{FIGURES_MODE_VARIABLE} must be 'write', 'check' or unset, got {mode!r}")
+    return mode == "check"
+
+
+def _existing_figure_files(fig: Figure, stem: str,
+                           directory: str | os.PathLike[str] | None) -> list[Path]:
+    _check_stem(stem)
+    folder = _figure_folder(directory)
+    return [folder / f"{stem}.{fmt}" for fmt in FIGURE_FORMATS]
+
+
+def _render_png(fig: Figure, dpi: float) -> bytes:
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=dpi, metadata=dict(_METADATA["png"]))
+    return buffer.getvalue()
+
+
 def show_figure(
     fig: Figure,
     stem: str,
@@ -271,6 +302,12 @@ def show_figure(
     :func:`figure_digest` of what it plots, so that nbval, which compares text but not
     images, fails when the plotted data change.  The figure is then closed, so the inline
     backend does not show it a second time.
+
+    With the environment variable ``WAVENB_FIGURES=check`` (``make test`` sets it for nbval),
+    nothing is rendered or written: the text line is computed as always, from the figure's
+    data, and the image shown is the PNG already in the folder.  Re-rendering some forty
+    figures as PNG and PDF was about half of nbval's time, and nbval compares only the text.
+    ``make workbook`` renders and writes every figure.
 
     Parameters
     ----------
@@ -293,12 +330,13 @@ def show_figure(
     Returns
     -------
     list of pathlib.Path
-        The files written, PNG first, then PDF.
+        The files written, PNG first, then PDF (in ``check`` mode, the files it would write).
 
     Raises
     ------
     ValueError
-        If ``alt`` is empty, or ``stem`` is not a plain file name.
+        If ``alt`` is empty, ``stem`` is not a plain file name, or ``WAVENB_FIGURES`` is set
+        to something other than ``write`` or ``check``.
 
     Examples
     --------
@@ -316,10 +354,15 @@ def show_figure(
         raise ValueError("alt must be a non-empty sentence describing the figure")
     text = (f"figure {stem}.png, data digest {figure_digest(fig)}" if digest
             else f"figure {stem}.png (round-off data, no digest)")
-    written = save_figure(fig, stem, directory, dpi=dpi)
+    if _checking_outputs():
+        written = _existing_figure_files(fig, stem, directory)
+        png = written[0].read_bytes() if written[0].exists() else _render_png(fig, dpi)
+    else:
+        written = save_figure(fig, stem, directory, dpi=dpi)
+        png = written[0].read_bytes()
     from IPython.display import display
 
-    display(_ShownFigure(written[0].read_bytes(), alt.strip(), text))
+    display(_ShownFigure(png, alt.strip(), text))
     import matplotlib.pyplot as plt
 
     plt.close(fig)
