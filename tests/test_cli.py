@@ -469,9 +469,15 @@ def test_rows_are_computed_and_written_chunk_by_chunk(monkeypatch, tmp_path, cap
     assert out.read_text() == whole  # the same bytes as one batch
 
 
-def test_memory_does_not_grow_with_points(tmp_path):
-    """Peak Python allocation of a 100 000-row run is that of a 4-chunk run, not 25 times it."""
+def test_memory_does_not_grow_with_points(tmp_path, monkeypatch):
+    """Peak Python allocation of a 100-chunk run is that of a 4-chunk run, not 25 times it.
+
+    The chunk is made smaller than the default for the test (the claim is about chunks, and
+    100 default chunks of 1024 rows took a quarter of a minute under tracemalloc).
+    """
     import tracemalloc
+
+    monkeypatch.setattr(cli, "CHUNK", 256)
 
     def peak(points: int) -> tuple[int, int]:
         out = tmp_path / f"frf{points}.csv"
@@ -485,7 +491,7 @@ def test_memory_does_not_grow_with_points(tmp_path):
 
     peak(100)  # imports and caches outside the measurement
     small, small_size = peak(4 * cli.CHUNK)
-    large, large_size = peak(100_000)
+    large, large_size = peak(100 * cli.CHUNK)
     assert large_size > 20 * small_size
     assert large < 1.5 * small + 2**20, (small, large)  # the output never sits in memory
 
