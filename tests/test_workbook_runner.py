@@ -40,13 +40,16 @@ def _run(path: Path, **kwargs) -> subprocess.Popen:
 
 
 def test_success_writes_outputs(tmp_path):
-    path = _notebook(tmp_path, "print('done')")
-    proc = _run(path)
+    # The kernel renders figures (WAVENB_FIGURES=write) even when the caller exported
+    # 'check', as make test does for nbval.
+    path = _notebook(tmp_path, "import os\nprint(os.environ.get('WAVENB_FIGURES'))")
+    proc = _run(path, env=dict(os.environ, WAVENB_FIGURES="check"))
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 0, err
     assert "executed in" in out
     nb = nbformat.read(path, as_version=4)
     assert nb.cells[0].outputs[0]["text"] == "42\n"
+    assert nb.cells[1].outputs[0]["text"] == "write\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["case.ipynb"]
 
 
