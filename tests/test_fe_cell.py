@@ -42,10 +42,13 @@ def test_condensation_gives_the_element_product():
     T = cell.transfer_matrix(omega)
     assert T.shape == (50, 4, 4)
     assert np.allclose(T, T2, rtol=1e-7, atol=1e-9 * np.abs(T2).max())
-    # the general T from Z equals the generated 4x4 closed form
+    # the block formula for any n equals the generated 4x4 closed form used for n = 2
+    from wavenb.model.cells import _block_transfer
+
     Z = wn.impedance(omega, BEAM)
-    assert np.allclose(wn.fe_transfer_matrix(Z), wn.transfer_from_impedance(Z), rtol=1e-9,
-                       atol=0)
+    assert np.allclose(_block_transfer(Z), wn.transfer_from_impedance(Z), rtol=1e-9, atol=0)
+    with pytest.raises(ValueError, match=r"Z must have shape \(\.\.\., 2n, 2n\)"):
+        wn.transfer_from_impedance(np.ones((3, 3)))
 
 
 def test_viscous_damping_adds_j_omega_c():

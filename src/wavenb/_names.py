@@ -26,7 +26,6 @@ NAMES: dict[str, str] = {
     "condensed_impedance": "model",
     "CondensedCell": "model",
     "FECell": "model",
-    "fe_transfer_matrix": "model",
     "FrameParameters": "model",
     "frame_element_matrices": "model",
     "zigzag_cell": "model",

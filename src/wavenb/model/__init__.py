@@ -21,7 +21,7 @@ from .element import (
     transfer_matrix,
     transfer_matrix_laplace,
 )
-from .fe_cell import FECell, fe_transfer_matrix
+from .fe_cell import FECell
 from .frame import FrameParameters, frame_element_matrices, zigzag_cell
 from .parameters import BeamParameters, SupportParameters
 
@@ -31,5 +31,5 @@ __all__ = [
     "dimensionless_transfer_matrix", "transfer_matrix", "transfer_matrix_laplace",
     "support_transfer_matrix",
     "transfer_from_impedance", "chain_impedance", "condensed_impedance", "CondensedCell",
-    "FECell", "fe_transfer_matrix", "FrameParameters", "frame_element_matrices", "zigzag_cell",
+    "FECell", "FrameParameters", "frame_element_matrices", "zigzag_cell",
 ]

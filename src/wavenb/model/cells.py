@@ -45,28 +45,55 @@ __all__ = [
 ]
 
 
-def transfer_from_impedance(Z: ArrayLike) -> NDArray[np.complex128]:
-    """Transfer matrix ``T`` of a cell from its symmetric impedance ``Z`` (eqs. 1, 3).
+def _block_transfer(z: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """``T`` of eq. (3) from the ``n × n`` blocks of ``Z``, any ``n`` (for
+    :func:`wavenb.transfer_from_impedance`; ``Z`` already validated as ``(..., 2n, 2n)``).
 
-    ``[q_{i+1}; f_{i+1}] = T [q_i; f_i]`` where ``Z [q_i; q_{i+1}] = [f_i; −f_{i+1}]``.
-    Evaluates the closed-form solution of eq. (1) for a generic symmetric matrix, derived
-    by :func:`wavenb.symbolic.derivation.transfer_matrix_from_impedance` and printed into
-    :mod:`wavenb.model._generated`; only the upper triangle of ``Z`` is read.
+    ``T = [[−Z_lr⁻¹ Z_ll, Z_lr⁻¹], [Z_rr Z_lr⁻¹ Z_ll − Z_rl, −Z_rr Z_lr⁻¹]]``.
+    """
+    n = z.shape[-1] // 2
+    z_ll, z_lr = z[..., :n, :n], z[..., :n, n:]
+    z_rl, z_rr = z[..., n:, :n], z[..., n:, n:]
+    inv_lr = np.linalg.inv(z_lr)
+    a = -inv_lr @ z_ll
+    out = np.empty_like(z)
+    out[..., :n, :n] = a
+    out[..., :n, n:] = inv_lr
+    out[..., n:, :n] = -z_rl - z_rr @ a
+    out[..., n:, n:] = -z_rr @ inv_lr
+    return out
+
+
+def transfer_from_impedance(Z: ArrayLike) -> NDArray[np.complex128]:
+    """Transfer matrix ``T`` of a cell from its impedance ``Z`` between two faces (eqs. 1, 3).
+
+    ``[q_{i+1}; f_{i+1}] = T [q_i; f_i]`` where ``Z [q_i; q_{i+1}] = [f_i; −f_{i+1}]``.  With
+    ``n × n`` blocks ``Z = [[Z_ll, Z_lr], [Z_rl, Z_rr]]``::
+
+        T = [[−Z_lr⁻¹ Z_ll,               Z_lr⁻¹       ],
+             [ Z_rr Z_lr⁻¹ Z_ll − Z_rl,   −Z_rr Z_lr⁻¹ ]].
+
+    For ``n = 2`` (the beam) it evaluates the closed-form solution of eq. (1) for a generic
+    symmetric matrix, derived by
+    :func:`wavenb.symbolic.derivation.transfer_matrix_from_impedance` and printed into
+    :mod:`wavenb.model._generated` (only the upper triangle of ``Z`` is read); for any other
+    ``n`` (a general FE cell, :class:`wavenb.FECell`) the block formula.
 
     Parameters
     ----------
-    Z : array_like, shape (..., 4, 4)
-        Symmetric (reciprocal) cell impedance, ``z12`` invertible.
+    Z : array_like, shape (..., 2n, 2n)
+        Reciprocal cell impedance on ``[left; right]``; ``Z_lr`` invertible (the faces are
+        coupled through every DOF).
 
     Returns
     -------
-    ndarray, shape (..., 4, 4)
-        Complex transfer matrices (eq. 4), state ordering ``[y, θ, V, M]``.
+    ndarray, shape (..., 2n, 2n)
+        Complex transfer matrices (eq. 4 for the beam, state ordering ``[y, θ, V, M]``).
 
     Raises
     ------
     ValueError
-        If ``Z`` does not have shape ``(..., 4, 4)``.
+        If ``Z`` is not ``(..., 2n, 2n)``.
 
     Examples
     --------
@@ -79,10 +106,18 @@ def transfer_from_impedance(Z: ArrayLike) -> NDArray[np.complex128]:
     >>> T = wn.transfer_from_impedance(wn.impedance(omega, beam))
     >>> bool(np.allclose(T, wn.transfer_matrix(omega, beam), rtol=1e-10, atol=0))
     True
+
+    A rod cell (one DOF per face): ``Z = k [[1, −1], [−1, 1]]`` gives ``q_1 = q_0 − f_0/k``:
+
+    >>> T = wn.transfer_from_impedance(4.0 * np.array([[1.0, -1.0], [-1.0, 1.0]]))
+    >>> print((T.real + 0.0).tolist(), bool(np.all(T.imag == 0)))
+    [[1.0, -0.25], [0.0, 1.0]] True
     """
     z = np.asarray(Z, dtype=complex)
-    if z.ndim < 2 or z.shape[-2:] != (4, 4):
-        raise ValueError(f"Z must have shape (..., 4, 4), got {z.shape}")
+    if z.ndim < 2 or z.shape[-1] != z.shape[-2] or z.shape[-1] % 2 or not z.shape[-1]:
+        raise ValueError(f"Z must have shape (..., 2n, 2n), got {z.shape}")
+    if z.shape[-1] != 4:
+        return _block_transfer(z)
     args = [z[..., i, j] for i in range(4) for j in range(i, 4)]
     return gen.transfer_from_impedance(*args)
 

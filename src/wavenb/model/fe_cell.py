@@ -31,8 +31,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _doubledouble as _dd
 from .._validation import as_frequencies
+from .cells import transfer_from_impedance
 
-__all__ = ["FECell", "fe_transfer_matrix"]
+__all__ = ["FECell"]
 
 _SYMMETRY_RTOL = 1e-10
 """Relative asymmetry ``‖A − Aᵀ‖ / ‖A‖`` above which a matrix counts as unsymmetric."""
@@ -74,62 +75,6 @@ def _indices(name: str, value: ArrayLike, size: int) -> NDArray[np.intp]:
     if np.unique(a).size != a.size:
         raise ValueError(f"{name} repeats a DOF: {a.tolist()}")
     return a
-
-
-def fe_transfer_matrix(Z: ArrayLike) -> NDArray[np.complex128]:
-    """Transfer matrix ``T`` of a cell from its impedance ``Z`` between two faces (eqs. 1, 3).
-
-    With ``Z = [[Z_ll, Z_lr], [Z_rl, Z_rr]]`` (``n × n`` blocks) and
-    ``Z [q_i; q_{i+1}] = [f_i; −f_{i+1}]`` (eq. 1)::
-
-        T = [[−Z_lr⁻¹ Z_ll,               Z_lr⁻¹       ],
-             [ Z_rr Z_lr⁻¹ Z_ll − Z_rl,   −Z_rr Z_lr⁻¹ ]],
-
-    so that ``[q_{i+1}; f_{i+1}] = T [q_i; f_i]`` (eq. 3).  For ``n = 2`` it equals the
-    generated closed form :func:`wavenb.transfer_from_impedance`.
-
-    Parameters
-    ----------
-    Z : array_like, shape (..., 2n, 2n)
-        Cell impedance on ``[left; right]``; ``Z_lr`` must be invertible (a cell whose faces
-        are coupled through every DOF).
-
-    Returns
-    -------
-    ndarray, shape (..., 2n, 2n)
-        Complex transfer matrices.
-
-    Raises
-    ------
-    ValueError
-        If ``Z`` is not ``(..., 2n, 2n)``.
-
-    Examples
-    --------
-    For the beam element it is the closed-form transfer matrix of eq. (4):
-
-    >>> import numpy as np
-    >>> import wavenb as wn
-    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
-    >>> omega = 2 * np.pi * np.array([10.0, 1000.0])
-    >>> T = wn.fe_transfer_matrix(wn.impedance(omega, beam))
-    >>> bool(np.allclose(T, wn.transfer_matrix(omega, beam), rtol=1e-9, atol=0))
-    True
-    """
-    z = np.asarray(Z, dtype=complex)
-    if z.ndim < 2 or z.shape[-1] != z.shape[-2] or z.shape[-1] % 2:
-        raise ValueError(f"Z must have shape (..., 2n, 2n), got {z.shape}")
-    n = z.shape[-1] // 2
-    z_ll, z_lr = z[..., :n, :n], z[..., :n, n:]
-    z_rl, z_rr = z[..., n:, :n], z[..., n:, n:]
-    inv_lr = np.linalg.inv(z_lr)
-    a = -inv_lr @ z_ll
-    out = np.empty_like(z)
-    out[..., :n, :n] = a
-    out[..., :n, n:] = inv_lr
-    out[..., n:, :n] = -z_rl - z_rr @ a
-    out[..., n:, n:] = -z_rr @ inv_lr
-    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -407,7 +352,7 @@ class FECell:
         ndarray, shape (*omega.shape, 2n, 2n)
             ``[q; f]_{i+1} = T [q; f]_i``.
         """
-        return fe_transfer_matrix(self.impedance(omega))
+        return transfer_from_impedance(self.impedance(omega))
 
     def save_npz(self, path: str | Path) -> None:
         """Write the cell to an ``.npz`` file readable by :meth:`from_npz`.

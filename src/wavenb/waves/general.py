@@ -29,7 +29,8 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _doubledouble as _dd
 from .._validation import as_frequencies
 from ..conventions import Q_TILDE
-from ..model.fe_cell import FECell, fe_transfer_matrix
+from ..model.cells import transfer_from_impedance
+from ..model.fe_cell import FECell
 from .decomposition import WaveDecomposition, _decompose, _normalise, decompose
 
 __all__ = ["fe_cell_balance", "fe_cell_waves", "conjugate_partners", "CONJUGATE_RTOL",
@@ -126,7 +127,7 @@ def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: boo
     omega = as_frequencies(omega)
     scale = fe_cell_balance(cell, omega)
     Z = cell.impedance(omega)
-    T = fe_transfer_matrix(Z)
+    T = transfer_from_impedance(Z)
     if not refine:
         return decompose(T, omega=omega, scale=scale, warn=warn, method="eig")
     if not np.all(np.isfinite(T)):
