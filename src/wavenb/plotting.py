@@ -19,8 +19,8 @@ from matplotlib.figure import Figure
 
 from .io import atomic_write_bytes
 
-__all__ = ["DPI", "FIGURE_FORMATS", "STYLE", "figure_digest", "save_figure", "show_figure",
-           "use_style"]
+__all__ = ["DPI", "FIGURE_FORMATS", "ROUNDOFF_GID", "STYLE", "figure_digest", "save_figure",
+           "show_figure", "use_style"]
 
 #: Resolution of saved raster figures (and of the on-screen figure).
 DPI = 150
@@ -156,61 +156,89 @@ def save_figure(
     return written
 
 
-def figure_digest(fig: Figure, digits: int = 6) -> str:
-    """A short hash of what ``fig`` plots: its data, rounded, and its texts.
+#: The gid that marks an artist, or a whole axes, whose data are round-off noise (see
+#: :func:`figure_digest`).
+ROUNDOFF_GID = "roundoff"
 
-    Lines, collections (markers, shaded areas), images, axis limits and scales, titles,
-    axis labels, legend entries and annotations are read from every axes and hashed
-    together, with each number rounded to ``digits`` significant digits.  Two figures that
-    plot the same numbers with the same words give the same digest, whatever the renderer;
-    a changed curve, limit or label changes it.  Printed beside a figure in a notebook, it
-    lets nbval, which does not compare images, notice a changed plot.
+
+def figure_digest(fig: Figure, resolution: float = 1e-3) -> str:
+    """A short hash of what ``fig`` shows: its data as placed in each axes, and its texts.
+
+    Lines, collections (markers, shaded areas, meshes and their colours), images, patches,
+    axis limits and scales, titles, axis labels, legend entries and annotations are read from
+    every axes and hashed together.  Every point is first mapped to axes coordinates (the
+    artist's own transform, then the inverse of ``ax.transAxes``: 0 and 1 are the axes'
+    edges, on linear and log axes alike) and rounded to ``resolution`` of the axes, clipped
+    to the band from -1 to 2 axes widths; colour values are taken through the artist's norm
+    and rounded the same way; the limits are read in the scale's own space (decades on a log
+    axis) and rounded to ``resolution`` of their span.  So the digest follows what is
+    visible: two figures that look the same at ``resolution`` give the same digest, however
+    the last bits of their data were rounded on the machine that computed them, while a
+    changed curve, limit or label changes it.  Printed beside a figure in a notebook, it lets
+    nbval, which does not compare images, notice a changed plot on any CPU.
+
+    Data that *are* round-off (an error curve at 1e-16) differ between machines by factors,
+    visibly; an artist whose gid is :data:`ROUNDOFF_GID` contributes only its kind and label,
+    and an axes with that gid only its texts and scales (not its limits, which autoscaling
+    takes from the noise).  The notebook text says which curves are left out.
 
     Parameters
     ----------
     fig : matplotlib.figure.Figure
         The figure to read.
-    digits : int, optional
-        Significant digits kept of every number before hashing.
+    resolution : float, optional
+        Grid, as a fraction of the axes (or of a colour norm's range), to which positions and
+        colour values are rounded before hashing; between 0 and 0.1.
 
     Returns
     -------
     str
         Twelve hexadecimal digits.
 
+    Raises
+    ------
+    ValueError
+        If ``resolution`` is not a number in (0, 0.1].
+
     Examples
     --------
     >>> from matplotlib.figure import Figure
-    >>> def line(y):
+    >>> def line(y, yscale="linear", gid=None):
     ...     fig = Figure()
-    ...     fig.subplots().plot([0.0, 1.0], y)
+    ...     ax = fig.subplots()
+    ...     ax.plot([1.0, 2.0, 3.0], y, gid=gid)
+    ...     ax.set_yscale(yscale)
+    ...     ax.set_ylim(1e-17, 10.0)
     ...     return figure_digest(fig)
-    >>> line([0.0, 1.0]) == line([0.0, 1.0 + 1e-12]), line([0.0, 1.0]) == line([0.0, 1.001])
-    (True, False)
+    >>> line([1.0, 2.0, 3.0]) == line([1.0, 2.0, 3.0 * (1 + 1e-9)])
+    True
+    >>> line([1.0, 2.0, 3.0]) == line([1.0, 2.0, 3.1])
+    False
+    >>> line([1e-16, 2e-16, 1e-16], "log") == line([3e-16, 1e-16, 1e-16], "log")
+    False
+    >>> line([1e-16, 2e-16, 1e-16], "log", ROUNDOFF_GID) == line([3e-16, 1e-16, 1e-16], "log",
+    ...                                                           ROUNDOFF_GID)
+    True
     """
     import hashlib
 
     import numpy as np
 
-    if not isinstance(digits, int) or isinstance(digits, bool) or digits < 1:
-        raise ValueError(f"digits must be a positive integer, got {digits!r}")
+    if (isinstance(resolution, bool) or not isinstance(resolution, (int, float))
+            or not 0.0 < resolution <= 0.1):
+        raise ValueError(f"resolution must be a number in (0, 0.1], got {resolution!r}")
     h = hashlib.sha256()
 
-    def numbers(values: Any) -> None:
-        # Vectorised: each number as (kind, mantissa rounded to ``digits`` significant
-        # digits, decimal exponent); kinds 0 zero, 1 finite, 2 NaN, 3 +inf, 4 −inf.
-        arr = np.ma.filled(np.ma.asarray(values, dtype=float), np.nan).ravel()
-        kind = np.select([arr == 0, np.isfinite(arr), np.isnan(arr), arr > 0], [0, 1, 2, 3], 4)
-        ok = kind == 1
-        expo = np.zeros(arr.shape, dtype=np.int64)
-        mant = np.zeros(arr.shape)
-        e = np.floor(np.log10(np.abs(arr[ok])))
-        m = np.round(arr[ok] / 10.0**e, digits - 1)
-        carry = np.abs(m) >= 10.0
-        e[carry] += 1
-        m[carry] = np.round(m[carry] / 10.0, digits - 1)
-        mant[ok], expo[ok] = m + 0.0, e.astype(np.int64)
-        for part in (kind.astype(np.int8), mant, expo):
+    def numbers(values: Any, scale: float = 1.0, clip: bool = True) -> None:
+        # Each number as (kind, integer grid index); kinds 0 finite, 1 NaN, 2 +inf, 3 -inf.
+        # Finite values are clipped to [-1, 2] (what lies far outside the axes is not seen).
+        arr = np.ma.filled(np.ma.asarray(values, dtype=float), np.nan).ravel() / scale
+        kind = np.select([np.isfinite(arr), np.isnan(arr), arr > 0], [0, 1, 2], 3)
+        grid = np.zeros(arr.shape, dtype=np.int64)
+        ok = kind == 0
+        kept = np.clip(arr[ok], -1.0, 2.0) if clip else arr[ok]
+        grid[ok] = np.rint(kept / resolution).astype(np.int64)
+        for part in (kind.astype(np.int8), grid):
             h.update(np.ascontiguousarray(part).tobytes())
         h.update(b";")
 
@@ -218,23 +246,65 @@ def figure_digest(fig: Figure, digits: int = 6) -> str:
         h.update("|".join(texts).encode("utf-8"))
         h.update(b";")
 
+    def placed(xy: Any, transform: Any, ax: Any) -> None:
+        pts = np.ma.filled(np.ma.asarray(xy, dtype=float), np.nan).reshape(-1, 2)
+        with np.errstate(all="ignore"):
+            numbers((transform + ax.transAxes.inverted()).transform(pts))
+
+    def limits(lo_hi: Any, axis: Any) -> None:
+        with np.errstate(all="ignore"):
+            lo, hi = axis.get_transform().transform(np.asarray(lo_hi, dtype=float))
+        span = abs(hi - lo) if np.isfinite(hi - lo) and hi != lo else 1.0
+        numbers([lo, hi], scale=span)
+
+    def colours(artist: Any) -> None:
+        arr = artist.get_array()
+        if arr is not None:
+            with np.errstate(all="ignore"):
+                numbers(artist.norm(np.ma.masked_invalid(np.ma.asarray(arr, dtype=float))))
+
+    def roundoff(artist: Any) -> bool:
+        return artist.get_gid() == ROUNDOFF_GID
+
     words(fig._suptitle.get_text() if fig._suptitle is not None else "")
     for ax in fig.axes:
         words(ax.get_title(), ax.get_xlabel(), ax.get_ylabel(), ax.get_xscale(), ax.get_yscale())
-        numbers(ax.get_xlim())
-        numbers(ax.get_ylim())
-        for ln in ax.get_lines():
-            numbers(ln.get_xydata())
-            words(ln.get_label(), str(ln.get_linestyle()), str(ln.get_marker()))
-        for coll in ax.collections:
-            numbers(coll.get_offsets())
-            for path in coll.get_paths():
-                numbers(path.vertices)
-        for img in ax.get_images():
-            numbers(img.get_array())
-        for patch in ax.patches:
-            numbers(patch.get_path().vertices)
-            numbers(patch.get_patch_transform().get_matrix())
+        if roundoff(ax):
+            words(ROUNDOFF_GID, *(ln.get_label() for ln in ax.get_lines()))
+        else:
+            limits(ax.get_xlim(), ax.xaxis)
+            limits(ax.get_ylim(), ax.yaxis)
+            for ln in ax.get_lines():
+                words(ln.get_label(), str(ln.get_linestyle()), str(ln.get_marker()))
+                if roundoff(ln):
+                    words(ROUNDOFF_GID)
+                else:
+                    placed(ln.get_xydata(), ln.get_transform(), ax)
+            for coll in ax.collections:
+                words(type(coll).__name__, str(coll.get_label()))
+                if roundoff(coll):
+                    words(ROUNDOFF_GID)
+                    continue
+                if coll.get_transform().contains_branch(ax.transData):
+                    for path in coll.get_paths():  # areas, meshes, line sets: in data units
+                        placed(path.vertices, coll.get_transform(), ax)
+                else:  # markers: shapes in points, placed at offsets in data units
+                    placed(coll.get_offsets(), coll.get_offset_transform(), ax)
+                    for path in coll.get_paths():
+                        numbers(path.vertices, clip=False)
+                    numbers(coll.get_sizes(), clip=False)
+                colours(coll)
+            for img in ax.get_images():
+                words(type(img).__name__)
+                if roundoff(img):
+                    words(ROUNDOFF_GID)
+                    continue
+                x0, x1, y0, y1 = img.get_extent()
+                placed([[x0, y0], [x1, y1]], img.get_transform(), ax)
+                colours(img)
+            for patch in ax.patches:
+                if not roundoff(patch):
+                    placed(patch.get_path().vertices, patch.get_transform(), ax)
         for text in ax.texts:
             words(text.get_text())
         legend = ax.get_legend()
@@ -323,9 +393,10 @@ def show_figure(
     dpi : float, optional
         Resolution of the PNG.
     digest : bool, optional
-        Print the data digest (default).  Pass ``False`` only for a figure whose data are
-        round-off noise, which differs in the last bits between machines; the text then says
-        so.
+        Print the data digest (default).  Pass ``False`` only for a figure all of whose data
+        are round-off noise, which differs visibly between machines; the text then says so.
+        Where only some curves are round-off, give them the gid :data:`ROUNDOFF_GID` instead
+        (see :func:`figure_digest`).
 
     Returns
     -------
@@ -347,7 +418,7 @@ def show_figure(
     >>> with tempfile.TemporaryDirectory() as tmp:
     ...     paths = show_figure(fig, "line", alt="A straight line.", directory=tmp)
     ...     print([p.name for p in paths])
-    figure line.png, data digest d162fa775cf5
+    figure line.png, data digest 7067bb987963
     ['line.png', 'line.pdf']
     """
     if not isinstance(alt, str) or not alt.strip():

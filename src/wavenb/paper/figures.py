@@ -10,7 +10,7 @@ from typing import Any
 
 from matplotlib.figure import Figure
 
-from ..plotting import use_style
+from ..plotting import ROUNDOFF_GID, use_style
 
 __all__: list[str] = []
 
@@ -485,7 +485,10 @@ def plot_chain_error(f_hz: Any, n_cells: Any, err_product: Any, err_waves: Any,
     Returns
     -------
     matplotlib.figure.Figure
-        Two contour maps of ``log10`` of the errors and their colour bar.
+        Two contour maps of ``log10`` of the errors and their colour bar.  Both maps are
+        round-off errors, which differ visibly between CPUs: their contour sets carry the gid
+        :data:`wavenb.plotting.ROUNDOFF_GID`, so that :func:`wavenb.plotting.figure_digest`
+        covers the rest (axes, dashed boundary, colour bar, texts) but not them.
 
     Examples
     --------
@@ -510,6 +513,7 @@ def plot_chain_error(f_hz: Any, n_cells: Any, err_product: Any, err_waves: Any,
         e = np.asarray(err, dtype=float)
         e = np.where(np.isfinite(e), np.clip(e, 1e-17, 1.0), 1.0)
         cs = ax.contourf(f_hz, n_cells, np.log10(e), levels=levels, cmap="viridis")
+        cs.set_gid(ROUNDOFF_GID)  # round-off errors: their contours move between CPUs
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("frequency [Hz]")
