@@ -114,3 +114,28 @@ def test_attenuation_study_shapes_and_sign():
 def test_invalid_element_count():
     with pytest.raises(ValueError, match=r"number of elements per cell must be a positive integer"):
         CondensedCell(PAPER_BEAM, 0)
+
+
+def test_attenuation_study_open_peaks_do_not_depend_on_round_off_in_the_natural_frequencies():
+    """The open-loop peak is taken at the top of the resonance, not at the FE natural frequency.
+
+    A resonance of the eps = 1e-7 beam is about 1e-8 wide (relative), the width of the
+    round-off in a long chain's natural frequencies: |H| at a natural frequency shifted by
+    1e-8 is several per cent lower, the refined peak the same to 1e-6, and equal to the
+    largest |H| of a dense scan across the resonance.
+    """
+    from wavenb.analysis.studies import _refined_peaks
+    from wavenb.structures import MultiSpanBeam
+
+    structure = MultiSpanBeam(5, PAPER_BEAM, PAPER_SUPPORT)
+    w_n = 2 * np.pi * natural_frequencies(structure)[:3]
+    shifted = w_n * (1 + 1e-8)
+    plain = np.abs(structure.waves(w_n).receptance())
+    plain_shifted = np.abs(structure.waves(shifted).receptance())
+    assert np.max(np.abs(plain_shifted / plain - 1)) > 1e-2  # the problem is real
+    top = _refined_peaks(structure, w_n, PAPER_BEAM.eps)
+    np.testing.assert_allclose(_refined_peaks(structure, shifted, PAPER_BEAM.eps), top,
+                               rtol=1e-6, atol=0)
+    x = np.linspace(-1.0, 1.0, 2001) * PAPER_BEAM.eps / 2
+    scan = np.abs(structure.waves((w_n[:, None] * (1 + x)).ravel()).receptance())
+    np.testing.assert_allclose(top, scan.reshape(3, -1).max(axis=1), rtol=1e-6, atol=0)

@@ -123,9 +123,10 @@ def peak_attenuation_study(k_values: ArrayLike, n_values: ArrayLike, compensator
     """Closed-loop peak attenuation of the free-end receptance over a parameter grid.
 
     For every support stiffness ``k1 = k2 = k`` and span count ``N`` the multispan beam of
-    section 4 (:class:`~wavenb.structures.MultiSpanBeam`) is evaluated, open loop at its FE
-    natural frequencies in ``band_hz`` (the open-loop peaks of a lightly damped structure)
-    and closed loop (``u = P y₀ + f``) on ``grid_points`` log-spaced frequencies plus the
+    section 4 (:class:`~wavenb.structures.MultiSpanBeam`) is evaluated, open loop at the top
+    of each resonance next to its FE natural frequencies in ``band_hz`` (the open-loop peaks of
+    a lightly damped structure, located by a parabola through three points, so that their
+    height does not depend on round-off in the natural frequencies) and closed loop (``u = P y₀ + f``) on ``grid_points`` log-spaced frequencies plus the
     natural frequencies.  Each structure is one batched wave-model evaluation over all its
     frequencies; the compensator is the same for every structure (the wave design of
     eq. 39 depends only on the actuated end cell).
@@ -180,6 +181,8 @@ def peak_attenuation_study(k_values: ArrayLike, n_values: ArrayLike, compensator
             h_closed = np.abs(wm.receptance(compensator))
             nm = fn.size
             modes[i, j] = nm
+            if nm:
+                h_open[:nm] = _refined_peaks(structure, w_modes, beam.eps)
             out["op"][i, j] = np.max(h_open[:nm]) if nm else np.max(h_open)
             out["cp"][i, j] = np.max(h_closed)
             if nm:
@@ -192,6 +195,36 @@ def peak_attenuation_study(k_values: ArrayLike, n_values: ArrayLike, compensator
                             attenuation_db=20 * np.log10(out["op"] / out["cp"]),
                             mode_attenuation_min_db=out["mmin"],
                             mode_attenuation_median_db=out["mmed"], modes=modes)
+
+
+def _refined_peaks(structure: Any, w_modes: NDArray[np.float64], eps: float
+                   ) -> NDArray[np.float64]:
+    """Open-loop ``|y_0/f|`` at the top of each resonance next to the FE natural frequencies.
+
+    A peak of a lightly damped mode is as narrow as its loss factor, ``η ε/2 ≤ ε/2`` relative,
+    while the FE natural frequencies carry round-off of about ``1e-9`` relative for long, stiff
+    chains (it differs between CPUs): evaluated at them, the peak heights of the ``ε = 1e-7``
+    example differ between machines by a few per cent.  Near a peak ``1/|H|²`` is a parabola
+    in ``ω`` (a Lorentzian), so one parabola through three points ``ω_n (1 + {−1, 0, 1} ε/2)``
+    puts each mode at its top, where ``|H|`` is flat and its value no longer depends on
+    round-off in ``ω_n``.  A vertex that falls outside the three points (a mode too close
+    to another for one parabola) keeps the best of the three values.
+    """
+    d = max(float(eps), 1e-12) / 2
+    offsets = np.array([-d, 0.0, d])
+    w3 = (w_modes[:, None] * (1.0 + offsets[None, :])).ravel()
+    h3 = np.abs(structure.waves(w3).receptance()).reshape(w_modes.size, 3)
+    q = 1.0 / h3**2
+    curv = q[:, 0] - 2 * q[:, 1] + q[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x0 = 0.5 * d * (q[:, 0] - q[:, 2]) / curv
+    inside = (curv > 0) & (np.abs(x0) <= d)
+    best = h3.max(axis=1)
+    if np.any(inside):
+        w_top = w_modes[inside] * (1.0 + x0[inside])
+        top = np.abs(structure.waves(w_top).receptance())
+        best[inside] = np.maximum(top, best[inside])
+    return best
 
 
 def noncollocated_receptance(structure: Any, omega: ArrayLike, compensator: Any,
