@@ -6,6 +6,7 @@
 #   make deps        regenerate notebooks/deps.mk (which notebook waits for which)
 #   make test        unit tests, doctests and nbval on the notebooks (stored outputs compared),
 #                    in parallel over JOBS processes
+#   make test-other-cpu  nbval on every notebook as on another CPU (OTHER_CPU below)
 #   make generate    print the closed-form element from the sympy derivation (src/wavenb/model/_generated.py)
 #   make bench       run every benchmark (benchmarks/run_all.py) into benchmarks/RESULTS.md
 #   make lint        ruff on src, tests, benchmarks
@@ -48,7 +49,7 @@ export JUPYTER_PREFER_ENV_PATH := 1
 NBVAL_FLAGS := --nbval --nbval-current-env \
 	--nbval-sanitize-with notebooks/sanitize.cfg -p no:cacheprovider
 
-.PHONY: .venv workbook test bench lint clean-venv nb nbval generate site browser-test browser-deps
+.PHONY: .venv workbook test test-other-cpu bench lint clean-venv nb nbval generate site browser-test browser-deps
 
 .venv: $(STAMP)
 
@@ -77,7 +78,7 @@ workbook: $(STAMP)
 
 .PHONY: $(NB_TARGETS) deps
 $(NB_TARGETS): nb-%: notebooks/%.ipynb
-	@$(PY) tools/execute_notebook.py $<
+	@$(CPU_ENV) $(PY) tools/execute_notebook.py $<
 
 -include notebooks/deps.mk
 
@@ -95,12 +96,28 @@ test: $(STAMP)
 		tests --doctest-modules src/wavenb $(NBVAL_FLAGS) $(NOTEBOOKS); \
 	echo "test: passed in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
 
+# make test-other-cpu: nbval on every notebook with the round-off of another CPU.  The stored
+# outputs must pass nbval on any x86-64 CPU, and a CPU change alters the last bits of sums and
+# products (SIMD width, fused multiply-adds).  OTHER_CPU makes this machine round differently:
+# OpenBLAS's Sandy Bridge kernels (AVX without FMA, in NumPy's and SciPy's OpenBLAS alike) and
+# NumPy without its x86-64-v3/v4 loops; both only ever fall back to older instructions, so it
+# runs on any x86-64 machine.  docs/cross-cpu.md says how it was chosen and what it checks.
+# CPU=other runs make workbook, nb and nbval the same way (make workbook CPU=other, then make
+# test, is the reverse check).
+OTHER_CPU := OPENBLAS_CORETYPE=SandyBridge NPY_DISABLE_CPU_FEATURES="X86_V3 X86_V4 AVX512_ICL AVX512_SPR"
+CPU_ENV = $(if $(filter other,$(CPU)),$(OTHER_CPU))
+test-other-cpu: $(STAMP)
+	@start=$$(date +%s); \
+	$(OTHER_CPU) WAVENB_FIGURES=check $(PY) -m pytest -p no:cacheprovider -n $(JOBS) \
+		--dist loadscope $(NBVAL_FLAGS) $(NOTEBOOKS); \
+	echo "test-other-cpu: passed in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
+
 # One notebook at a time while developing: make nb NB=notebooks/05_x.ipynb ; make nbval NB=...
 nb: $(STAMP)
-	$(PY) tools/execute_notebook.py "$(NB)"
+	$(CPU_ENV) $(PY) tools/execute_notebook.py "$(NB)"
 
 nbval: $(STAMP)
-	WAVENB_FIGURES=check $(PY) -m pytest $(NBVAL_FLAGS) "$(NB)"
+	$(CPU_ENV) WAVENB_FIGURES=check $(PY) -m pytest $(NBVAL_FLAGS) "$(NB)"
 
 generate: $(STAMP)
 	$(PY) -m wavenb.symbolic.codegen
