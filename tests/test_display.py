@@ -41,3 +41,16 @@ def test_max_difference_is_relative_to_the_hand_result() -> None:
     assert max_difference(hand, hand + 1e-3, relative=False) == pytest.approx(1e-3, rel=1e-12)
     with pytest.raises(ValueError, match="same shape"):
         max_difference(hand, hand[:1])
+
+
+def test_resolution_keeps_only_the_digits_above_the_round_off() -> None:
+    # An entry 266.9 - 2.66e-5 j computed in a row of size 1.7e7: round-off about 1e-6 there.
+    z = 266.9 - 2.6634e-5j
+    assert latex_number(z) == r"266.9 - 2.663\times 10^{-5}\,j"
+    assert latex_number(z, resolution=1.7e-6) == r"266.9 - 2.7\times 10^{-5}\,j"
+    assert latex_number(z + 2e-8j, resolution=1.7e-6) == latex_number(z, resolution=1.7e-6)  # CPUs
+    assert latex_number(1e-9 + 1.0j, resolution=1e-6) == r"1\times 10^{-9} + j"  # at least 1
+    m = latex_matrix([[1.23456, 1.23456]], resolution=[[0.0, 1e-2]])
+    assert m == r"\begin{bmatrix} 1.235 & 1.23 \end{bmatrix}"
+    with pytest.raises(ValueError, match=r"resolution must be a non-negative number"):
+        latex_number(1.0, resolution=-1.0)
