@@ -126,8 +126,9 @@ def peak_attenuation_study(k_values: ArrayLike, n_values: ArrayLike, compensator
     section 4 (:class:`~wavenb.structures.MultiSpanBeam`) is evaluated, open loop at the top
     of each resonance next to its FE natural frequencies in ``band_hz`` (the open-loop peaks of
     a lightly damped structure, located by a parabola through three points, so that their
-    height does not depend on round-off in the natural frequencies) and closed loop (``u = P y₀ + f``) on ``grid_points`` log-spaced frequencies plus the
-    natural frequencies.  Each structure is one batched wave-model evaluation over all its
+    height does not depend on round-off in the natural frequencies) and closed loop
+    (``u = P y₀ + f``) on ``grid_points`` log-spaced frequencies plus the natural
+    frequencies.  Each structure is one batched wave-model evaluation over all its
     frequencies; the compensator is the same for every structure (the wave design of
     eq. 39 depends only on the actuated end cell).
 
