@@ -19,7 +19,7 @@ from matplotlib.figure import Figure
 
 from .io import atomic_write_bytes
 
-__all__ = ["DPI", "FIGURE_FORMATS", "ROUNDOFF_GID", "STYLE", "figure_digest", "save_figure",
+__all__ = ["COARSE_GID", "DPI", "FIGURE_FORMATS", "ROUNDOFF_GID", "STYLE", "figure_digest", "save_figure",
            "show_figure", "use_style"]
 
 #: Resolution of saved raster figures (and of the on-screen figure).
@@ -160,6 +160,16 @@ def save_figure(
 #: :func:`figure_digest`).
 ROUNDOFF_GID = "roundoff"
 
+#: The gid that marks an artist whose points move with round-off by more than the digest
+#: resolution allows, though invisibly: an adaptively refined sampling, a curve through peaks
+#: as sharp as the damping, an entry computed by cancellation (see :func:`figure_digest`).
+COARSE_GID = "coarse"
+
+
+#: Offset of the digest's rounding grid, in steps: the golden section, far from any fraction
+#: with a small denominator.
+_GRID_OFFSET = (5**0.5 - 1) / 2
+
 
 def figure_digest(fig: Figure, resolution: float = 1e-3) -> str:
     """A short hash of what ``fig`` shows: its data as placed in each axes, and its texts.
@@ -180,7 +190,11 @@ def figure_digest(fig: Figure, resolution: float = 1e-3) -> str:
     Data that *are* round-off (an error curve at 1e-16) differ between machines by factors,
     visibly; an artist whose gid is :data:`ROUNDOFF_GID` contributes only its kind and label,
     and an axes with that gid only its texts and scales (not its limits, which autoscaling
-    takes from the noise).  The notebook text says which curves are left out.
+    takes from the noise).  A curve of a few thousand points whose points move by more than
+    about ``1e-7`` of the axes between machines (still invisible) crosses a rounding boundary
+    somewhere; an artist whose gid is :data:`COARSE_GID` contributes, besides its kind and
+    label, only its bounding box within the axes, rounded to 20 times ``resolution``.  The
+    notebook text says which curves are left out or coarsened.
 
     Parameters
     ----------
@@ -219,6 +233,10 @@ def figure_digest(fig: Figure, resolution: float = 1e-3) -> str:
     >>> line([1e-16, 2e-16, 1e-16], "log", ROUNDOFF_GID) == line([3e-16, 1e-16, 1e-16], "log",
     ...                                                           ROUNDOFF_GID)
     True
+    >>> line([1.0, 2.0, 3.0], gid=COARSE_GID) == line([1.0, 2.0004, 3.0], gid=COARSE_GID)
+    True
+    >>> line([1.0, 2.0, 3.0], gid=COARSE_GID) == line([1.0, 2.0, 4.0], gid=COARSE_GID)
+    False
     """
     import hashlib
 
@@ -237,7 +255,10 @@ def figure_digest(fig: Figure, resolution: float = 1e-3) -> str:
         grid = np.zeros(arr.shape, dtype=np.int64)
         ok = kind == 0
         kept = np.clip(arr[ok], -1.0, 2.0) if clip else arr[ok]
-        grid[ok] = np.rint(kept / resolution).astype(np.int64)
+        # The grid is offset by an irrational fraction of a step, so that regular positions
+        # (k/256 of a colour bar, 0.25 of the axes) never sit on a rounding boundary, where
+        # round-off alone would decide between two grid points.
+        grid[ok] = np.rint(kept / resolution + _GRID_OFFSET).astype(np.int64)
         for part in (kind.astype(np.int8), grid):
             h.update(np.ascontiguousarray(part).tobytes())
         h.update(b";")
@@ -246,10 +267,17 @@ def figure_digest(fig: Figure, resolution: float = 1e-3) -> str:
         h.update("|".join(texts).encode("utf-8"))
         h.update(b";")
 
-    def placed(xy: Any, transform: Any, ax: Any) -> None:
+    def placed(xy: Any, transform: Any, ax: Any, coarse: bool = False) -> None:
         pts = np.ma.filled(np.ma.asarray(xy, dtype=float), np.nan).reshape(-1, 2)
         with np.errstate(all="ignore"):
-            numbers((transform + ax.transAxes.inverted()).transform(pts))
+            axes_xy = (transform + ax.transAxes.inverted()).transform(pts)
+        if coarse:  # the bounding box of what lies within the axes
+            inside = np.clip(axes_xy[np.all(np.isfinite(axes_xy), axis=1)], 0.0, 1.0)
+            box = (np.concatenate([inside.min(axis=0), inside.max(axis=0)]) if inside.size
+                   else np.full(4, np.nan))
+            numbers(box, scale=20.0)
+        else:
+            numbers(axes_xy)
 
     def limits(lo_hi: Any, axis: Any) -> None:
         with np.errstate(all="ignore"):
@@ -275,11 +303,10 @@ def figure_digest(fig: Figure, resolution: float = 1e-3) -> str:
             limits(ax.get_xlim(), ax.xaxis)
             limits(ax.get_ylim(), ax.yaxis)
             for ln in ax.get_lines():
-                words(ln.get_label(), str(ln.get_linestyle()), str(ln.get_marker()))
-                if roundoff(ln):
-                    words(ROUNDOFF_GID)
-                else:
-                    placed(ln.get_xydata(), ln.get_transform(), ax)
+                words(ln.get_label(), str(ln.get_linestyle()), str(ln.get_marker()),
+                      str(ln.get_gid()))
+                if not roundoff(ln):
+                    placed(ln.get_xydata(), ln.get_transform(), ax, ln.get_gid() == COARSE_GID)
             for coll in ax.collections:
                 words(type(coll).__name__, str(coll.get_label()))
                 if roundoff(coll):
@@ -418,7 +445,7 @@ def show_figure(
     >>> with tempfile.TemporaryDirectory() as tmp:
     ...     paths = show_figure(fig, "line", alt="A straight line.", directory=tmp)
     ...     print([p.name for p in paths])
-    figure line.png, data digest 7067bb987963
+    figure line.png, data digest 227d15f4cd56
     ['line.png', 'line.pdf']
     """
     if not isinstance(alt, str) or not alt.strip():

@@ -10,7 +10,7 @@ from typing import Any
 
 from matplotlib.figure import Figure
 
-from ..plotting import ROUNDOFF_GID, use_style
+from ..plotting import COARSE_GID, ROUNDOFF_GID, use_style
 
 __all__: list[str] = []
 
@@ -76,7 +76,8 @@ def plot_support_scattering(f_hz: Any, r: Any, t: Any, balance: Any | None = Non
     ax.set_title(title)
     if balance is not None:
         bx = axes[1, 0]
-        bx.loglog(f_hz, np.maximum(np.asarray(balance, dtype=float), 1e-17))
+        bx.loglog(f_hz, np.maximum(np.asarray(balance, dtype=float), 1e-17),
+                  gid=ROUNDOFF_GID)  # round-off: differs between CPUs, not in the digest
         bx.set_ylabel("| |r|² + |t|² − 1 |  (ε = 0)")
         bx.set_ylim(1e-17, 1e-10)
     axes[-1, 0].set_xlabel("frequency [Hz]")
@@ -156,7 +157,11 @@ def plot_fig5(f_hz: Any, entries: dict[str, Any], model: dict[str, Any] | None =
             _shade_bands(ax, stop_bands)
             if band_hz is not None:
                 ax.axvspan(band_hz[0], band_hz[1], zorder=0, label="fit band", **FIT_BAND_STYLE)
-            ax.loglog(f, np.abs(entries[name]), color="C0", lw=2.0, label="FE element", zorder=2)
+            # An entry without a continuous value vanishes analytically: computed by
+            # cancellation, its points move with round-off (COARSE_GID, see figure_digest).
+            vanishing = continuous is not None and name not in continuous
+            ax.loglog(f, np.abs(entries[name]), color="C0", lw=2.0, label="FE element", zorder=2,
+                      gid=COARSE_GID if vanishing else None)
             if model is not None:
                 ax.loglog(f, np.abs(model[name](s)), "-.", color="C3", lw=1.0,
                           label="fit c s^α", zorder=3)
@@ -649,8 +654,11 @@ def plot_nyquist(omega: Any, loop: Any, phase: Any, count: int) -> Figure:
     fig, axes = plt.subplots(1, 2, figsize=(8.0, 3.8))
     ax = axes[0]
     zc = _compress(loop)
-    _ = ax.plot(zc.real, zc.imag, "C0-", lw=0.8, label=r"$L(j\omega)$, $\omega>0$")
-    _ = ax.plot(zc.real, -zc.imag, "C0:", lw=0.6, label=r"$\omega<0$")
+    # The contour is refined adaptively and passes through peaks as sharp as the damping: its
+    # points move with round-off, so the digest takes only its extent (COARSE_GID).
+    _ = ax.plot(zc.real, zc.imag, "C0-", lw=0.8, label=r"$L(j\omega)$, $\omega>0$",
+                gid=COARSE_GID)
+    _ = ax.plot(zc.real, -zc.imag, "C0:", lw=0.6, label=r"$\omega<0$", gid=COARSE_GID)
     m1 = _compress(np.array([-1.0]))
     _ = ax.plot(m1.real, m1.imag, "rx", ms=8, mew=2, label="−1")
     ax.set_aspect("equal")
@@ -659,7 +667,7 @@ def plot_nyquist(omega: Any, loop: Any, phase: Any, count: int) -> Figure:
     ax.set_title(f"loop gain L = −P H; encirclements Z = {count}")
     ax.legend(loc="lower left", fontsize=7)
     ax = axes[1]
-    _ = ax.semilogx(omega / (2 * np.pi), np.asarray(phase) / np.pi, "C0-")
+    _ = ax.semilogx(omega / (2 * np.pi), np.asarray(phase) / np.pi, "C0-", gid=COARSE_GID)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel(r"continuous $\arg(1+L)/\pi$")
     fig.tight_layout()
