@@ -19,8 +19,8 @@ from matplotlib.figure import Figure
 
 from .io import atomic_write_bytes
 
-__all__ = ["COARSE_GID", "DPI", "FIGURE_FORMATS", "ROUNDOFF_GID", "STYLE", "figure_digest", "save_figure",
-           "show_figure", "use_style"]
+__all__ = ["COARSE_GID", "DPI", "FIGURE_FORMATS", "ROUNDOFF_GID", "STYLE", "figure_digest",
+           "save_figure", "show_figure", "use_style"]
 
 #: Resolution of saved raster figures (and of the on-screen figure).
 DPI = 150
