@@ -597,15 +597,21 @@ def plot_damping_model_frf(f_hz: Any, h_hyst: Any, h_visc: Any, hc_hyst: Any, hc
 
     fig, axes = plt.subplots(2, 1, figsize=(6.4, 5.6), sharex=True)
     ax = axes[0]
-    _ = ax.loglog(f_hz, np.abs(h_hyst), "k-", lw=1.6, label="open loop, hysteretic (wave model)")
-    _ = ax.loglog(f_hz, np.abs(h_visc), "C1--", lw=1.0, label="open loop, viscous (state space)")
+    # The open-loop peaks are as sharp as the damping and sampled next to computed natural
+    # frequencies, and the differences below come from cancellation: their points move with
+    # round-off between CPUs, so the digest takes only their extent (COARSE_GID).
+    _ = ax.loglog(f_hz, np.abs(h_hyst), "k-", lw=1.6, label="open loop, hysteretic (wave model)",
+                  gid=COARSE_GID)
+    _ = ax.loglog(f_hz, np.abs(h_visc), "C1--", lw=1.0, label="open loop, viscous (state space)",
+                  gid=COARSE_GID)
     _ = ax.loglog(f_hz, np.abs(hc_hyst), "C0-", lw=1.6, label="closed loop, hysteretic")
     _ = ax.loglog(f_hz, np.abs(hc_visc), "C3--", lw=1.0, label="closed loop, viscous")
     ax.set_ylabel(r"$|y_0/f|$ (m/N)")
     ax.legend(loc="lower left")
     ax = axes[1]
-    _ = ax.loglog(f_hz, np.abs(h_visc / h_hyst - 1), "C1-", label="open loop")
-    _ = ax.loglog(f_hz, np.abs(hc_visc / hc_hyst - 1), "C3-", label="closed loop")
+    _ = ax.loglog(f_hz, np.abs(h_visc / h_hyst - 1), "C1-", label="open loop", gid=COARSE_GID)
+    _ = ax.loglog(f_hz, np.abs(hc_visc / hc_hyst - 1), "C3-", label="closed loop",
+                  gid=COARSE_GID)
     ax.axvline(f_ref_hz, color="0.5", ls=":", label=r"$f_\mathrm{ref}$")
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("relative difference")
