@@ -183,6 +183,9 @@ def test_stiff_supports_move_the_switch(length, k1, k2, f_hz):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", WaveConditioningWarning)
         waves_only = structure.waves(omega)._open_loop[2]
-    assert _rel(waves_only, ref)[0] > 1e-8  # the waves alone are not good enough here
+    # the waves alone miss the 1e-10 that the switched receptance meets (by 1e-8 and more
+    # with the support scattering by a 4 × 4 solve; by 3e-10 … 1e-8 with the entry-wise
+    # two-port, whose R = I − X K [M_b, M_a] keeps the identity exact)
+    assert _rel(waves_only, ref)[0] > 1e-10
     assert structure.waves(omega).method.tolist() == ["condensation"]
     assert _rel(structure.receptance(omega), ref)[0] <= 1e-10

@@ -17,6 +17,7 @@ from .._validation import as_frequencies, check_finite_array
 from ..conventions import Q_TILDE, Q_TILDE_INV
 from ..model.element import transfer_matrix
 from ..model.parameters import BeamParameters
+from .twoport import TwoPort, inv2, mm2
 
 __all__ = [
     "support_in_waves",
@@ -188,6 +189,49 @@ def support_scattering(Y_tilde: ArrayLike, F: ArrayLike) -> SupportScattering:
     r_left = -t_rl @ r21
     return SupportScattering(r_left=r_left, t_left_to_right=r11 + r12 @ r_left,
                              r_right=r12 @ t_rl, t_right_to_left=t_rl)
+
+
+def _spring_two_port(y: NDArray[np.complex128], load: NDArray[np.complex128], k1: float,
+                     k2: float) -> TwoPort:
+    """The two-port of a spring support (eqs. 30, 32) from a stacked ``Ỹ``, ``p = 2``.
+
+    :func:`support_scattering` for ``F = [[I, 0], [−K, I]]``, ``K = diag(k1, k2)``, entry by
+    entry on ``(2, 2, nf)`` stacks (no ``4 × 4`` solve): with ``X = Ỹ⁻¹ [0; I]``,
+    ``R = Ỹ⁻¹ F Ỹ = I − X K [M_b, M_a]``, and ``X`` from the blocks of eq. (16),
+    ``X_a = L X_b``, ``X_b = (N_b + N_a L)⁻¹``, ``L = −M_a⁻¹ M_b`` (the clamped end's
+    reflection, which the caller passes as ``load``).  The caller validates ``y``.
+
+    Parameters
+    ----------
+    y : ndarray, shape (4, 4, nf)
+        ``Ỹ`` stacked (:func:`wavenb.scattering.twoport.stack`).
+    load : ndarray, shape (2, 2, nf)
+        ``L = −M_a⁻¹ M_b``, stacked.
+    k1, k2 : float
+        The springs (N/m, N m/rad).
+
+    Returns
+    -------
+    TwoPort
+        ``(r_left, t_left_to_right, r_right, t_right_to_left)`` as ``(2, 2, nf)`` stacks.
+    """
+    m_b, m_a, n_b, n_a = y[:2, :2], y[:2, 2:], y[2:, :2], y[2:, 2:]
+    x_b = inv2(n_b + mm2(n_a, load))
+    x_a = mm2(load, x_b)
+    # R = I − X K [M_b, M_a]: K scales the two rows of [M_b, M_a]
+    kq_b = m_b * np.array([k1, k2])[:, None, None]
+    kq_a = m_a * np.array([k1, k2])[:, None, None]
+    r21 = -mm2(x_a, kq_b)
+    r22 = -mm2(x_a, kq_a)
+    r22[0, 0] += 1.0
+    r22[1, 1] += 1.0
+    r11 = -mm2(x_b, kq_b)
+    r11[0, 0] += 1.0
+    r11[1, 1] += 1.0
+    r12 = -mm2(x_b, kq_a)
+    t_rl = inv2(r22)
+    r_left = -mm2(t_rl, r21)
+    return TwoPort(r_left, r11 + mm2(r12, r_left), mm2(r12, t_rl), t_rl)
 
 
 def to_complex_waves(M_tilde: ArrayLike) -> NDArray[np.complex128]:

@@ -92,8 +92,9 @@ def mm2(a: NDArray[np.complex128], b: NDArray[np.complex128]) -> NDArray[np.comp
     >>> np.allclose(unstack(mm2(stack(a[None]), stack(a[None])))[0], a @ a)
     True
     """
-    out = np.empty((a.shape[0], b.shape[1]) + np.broadcast_shapes(a.shape[2:], b.shape[2:]),
-                   dtype=complex)
+    batch = a.shape[2:] if a.shape[2:] == b.shape[2:] else np.broadcast_shapes(a.shape[2:],
+                                                                               b.shape[2:])
+    out = np.empty((a.shape[0], b.shape[1]) + batch, dtype=complex)
     for i in range(a.shape[0]):
         for k in range(b.shape[1]):
             np.multiply(a[i, 0], b[0, k], out=out[i, k])

@@ -53,10 +53,10 @@ from .._validation import (
     check_positive_int,
 )
 from ..model.cells import CondensedCell
-from ..model.element import impedance, support_transfer_matrix
+from ..model.element import impedance
 from ..model.parameters import BeamParameters, SupportParameters
-from ..scattering.boundaries import SHEAR, blocks, clamped_right_end, force_boundary
-from ..scattering.supports import support_scattering
+from ..scattering.boundaries import BoundaryScattering, blocks, clamped_right_end
+from ..scattering.supports import SupportScattering, _spring_two_port
 from ..scattering.twoport import (
     TwoPort,
     inv2,
@@ -65,7 +65,6 @@ from ..scattering.twoport import (
     repeat_product,
     stack,
     star,
-    star_power,
     terminate,
     unstack,
 )
@@ -100,7 +99,9 @@ Measured against a 30-digit FE reference (10 spans, spans of 1e-4 m … 1e3 m, l
 1e-7, supports from none to ``k1 = 1e12 N/m`` or ``k2 = 1e12 N m/rad``): the wave model's
 relative error first exceeds 1e-8 at ``kl ≈ 3e-3`` without supports, and at about
 ``0.045 κ1^{1/4}`` and ``0.013 κ2^{1/3}`` with stiff ones; the switch sits a factor 2–20
-above those.
+above those.  (Those stiff-support figures were measured with the support scattering by a
+``4 × 4`` solve; the entry-wise two-port used now keeps ``R = I − X K [M_b, M_a]`` exact in
+its identity part and is more accurate there, so the switch is conservative.)
 """
 
 
@@ -413,14 +414,43 @@ class WaveModel:
         return self.decomposition.Y_tilde
 
     @cached_property
-    def _support(self):
-        """Reflection and transmission of one support in wave coordinates (eq. 32)."""
-        return support_scattering(self._y_tilde, support_transfer_matrix(self.structure.support))
+    def _y_stacked(self) -> NDArray[np.complex128]:
+        """``Ỹ`` as a ``(4, 4, nf)`` stack (:func:`~wavenb.scattering.twoport.stack`)."""
+        return stack(self._y_tilde)
 
     @cached_property
-    def actuator_end(self):
+    def _clamped_load(self) -> NDArray[np.complex128]:
+        """Clamped end (``q = 0``) at node N, left side: ``ã_N = L b̃_N``, ``L = −M_a⁻¹ M_b``,
+        stacked."""
+        y = self._y_stacked
+        load = mm2(inv2(y[:2, 2:]), y[:2, :2])
+        return np.negative(load, out=load)
+
+    @cached_property
+    def _support_stacked(self) -> TwoPort:
+        """Reflection and transmission of one support in wave coordinates (eq. 32), stacked."""
+        support = self.structure.support
+        return _spring_two_port(self._y_stacked, self._clamped_load, support.k1, support.k2)
+
+    @cached_property
+    def _support(self) -> SupportScattering:
+        """Reflection and transmission of one support in wave coordinates (eq. 32)."""
+        return SupportScattering(*(unstack(m) for m in self._support_stacked))
+
+    @cached_property
+    def _actuator_end_stacked(self) -> tuple:
+        """``S0 = −N_b⁻¹ N_a`` and ``V0 = N_b⁻¹ [1, 0]ᵀ`` for a shear force (eqs. 33–34),
+        stacked ``(2, 2, nf)`` and ``(2, 1, nf)``."""
+        y = self._y_stacked
+        n_b_inv = inv2(y[2:, :2])
+        s0 = mm2(n_b_inv, y[2:, 2:])
+        return np.negative(s0, out=s0), n_b_inv[:, :1]  # SHEAR = [1, 0]ᵀ selects column 0
+
+    @cached_property
+    def actuator_end(self) -> BoundaryScattering:
         """``S0``, ``V0`` at node 0 for a shear force (eqs. 33–34)."""
-        return force_boundary(self._y_tilde, SHEAR)
+        s0, v0 = self._actuator_end_stacked
+        return BoundaryScattering(S=unstack(s0), V=unstack(v0))
 
     def reflections(self, keep: bool = False) -> NDArray[np.complex128] | list:
         """Reflection ``ã_i = R_i b̃_i`` just right of each node, from the clamped end back.
@@ -470,16 +500,19 @@ class WaveModel:
         """``R_0 = Ẽ ⋆ (support ⋆ Ẽ)^{⋆(N−1)} ⋆ r_clamped``, by repeated squaring, ``(2, 2, ...)``.
         """
         e_t = stack(self.decomposition.E_tilde)
-        zero = np.zeros_like(e_t)
-        element = TwoPort(zero, e_t, zero, e_t)  # no reflection; Ẽ both ways (eq. 14)
-        supp = self._support
-        cell = star(TwoPort(stack(supp.r_left), stack(supp.t_left_to_right),
-                            stack(supp.r_right), stack(supp.t_right_to_left)), element)
-        chain = star_power(cell, self.structure.n_spans - 1, element)
-        # Clamped end (q = 0) at node N, left side: ã_N = r b̃_N with r = −M_a⁻¹ M_b.
-        blk = blocks(self._y_tilde)
-        load = -mm2(inv2(stack(blk.M_a)), stack(blk.M_b))
-        return terminate(chain, load)
+        # An element reflects nothing and transmits Ẽ both ways (eq. 14), so a star product
+        # with it needs no multiple-reflection factor: the cell (support ⋆ element) is
+        # (r_l, Ẽ t_lr, Ẽ r_r Ẽ, t_rl Ẽ), and the first element maps a reflection R seen
+        # at its right end to Ẽ R Ẽ at its left end.
+        supp = self._support_stacked
+        cell = TwoPort(supp.r_l, mm2(e_t, supp.t_lr), mm2(e_t, mm2(supp.r_r, e_t)),
+                       mm2(supp.t_rl, e_t))
+        n_cells = self.structure.n_spans - 1
+        if n_cells == 0:
+            right = self._clamped_load
+        else:
+            right = terminate(repeat_product(star, cell, cell, n_cells - 1), self._clamped_load)
+        return mm2(e_t, mm2(right, e_t))
 
     @cached_property
     def _open_loop(self) -> tuple:
@@ -489,11 +522,11 @@ class WaveModel:
         ``b̃_0 = (I − S0 R_0)⁻¹ V0 u``.
         """
         r0 = self._r0_stacked
-        end = self.actuator_end
-        blk = blocks(self._y_tilde)
-        b_unit = mm2(one_minus(stack(end.S), r0), stack(end.V))  # (2, 1, ...)
+        s0, v0 = self._actuator_end_stacked
+        y = self._y_stacked
+        b_unit = mm2(one_minus(s0, r0), v0)  # (2, 1, ...)
         a_unit = mm2(r0, b_unit)
-        h = (mm2(stack(blk.M_b[..., :1, :]), b_unit) + mm2(stack(blk.M_a[..., :1, :]), a_unit))
+        h = mm2(y[:1, :2], b_unit) + mm2(y[:1, 2:], a_unit)
         return (np.moveaxis(b_unit[:, 0], 0, -1), np.moveaxis(a_unit[:, 0], 0, -1), h[0, 0])
 
     def _node0_waves(self, compensator: Compensator | None):

@@ -145,7 +145,14 @@ class WavePairs:
     @property
     def Y_tilde(self) -> NDArray[np.complex128]:
         """``Ỹ = Y Q`` of eq. (13): ``[q; f] = Ỹ [b̃; ã]``."""
-        return self.Y @ real_jordan_matrix(self.Y.shape[-1] // 2)
+        # Q = diag(Q̃, …), Q̃ = [[1, j], [1, −j]]: columns v + v', j (v − v') per pair, the
+        # products of Y @ Q with its zeros and units left out (the same numbers)
+        y = self.Y
+        out = np.empty(y.shape, dtype=complex)
+        first, second = y[..., 0::2], y[..., 1::2]
+        np.add(first, second, out=out[..., 0::2])
+        out[..., 1::2] = (first - second) * 1j
+        return out
 
 
 @dataclass(frozen=True)
