@@ -186,17 +186,11 @@ _NEUTRAL: set[str] = {"gamma_start",    # the first γ of synthesize()'s bisecti
                       "margin_decades"}  # rational_plant(): decades of band beyond the data
 
 # Known debt: functions whose compensator exponent still defaults to the paper's 3/2.  The
-# list may only shrink; fractional_compensator, the one that builds P, takes no default.
-_EXPONENT_DEFAULT_DEBT: set[str] = {
-    "wavenb.analysis.design_space.best_damping_gain(exponent=1.5)",
-    "wavenb.analysis.design_space.end_absorption(exponent=1.5)",
-    "wavenb.analysis.design_space.fractional_root_locus(exponent=1.5)",
-    "wavenb.analysis.stability.fractional_root_scan(exponent=1.5)",
-    "wavenb.analysis.stability.fractional_roots(exponent=1.5)",
-    "wavenb.control.plant.scan_gain(exponent=1.5)",
-    "wavenb.control.statespace.fractional_approximation(exponent=1.5)",
-    "wavenb.control.statespace.fractional_compensator_state_space(exponent=1.5)",
-}
+# list may only shrink, and it is empty: every function that takes an exponent (the
+# fractional compensator, the root scans and loci, the state-space approximation, the gain
+# scan, the end absorption) needs it from the caller, who passes
+# wavenb.paper.COMPENSATOR_EXPONENT or a value of its own.
+_EXPONENT_DEFAULT_DEBT: set[str] = set()
 
 
 def test_parameter_classes_have_no_paper_defaults():

@@ -11,6 +11,8 @@ from wavenb import reference as cont
 from wavenb.analysis import design_space as ds
 from wavenb.control.realisable import realisable_controller
 
+EXPONENT = paper.COMPENSATOR_EXPONENT  # the library takes no default
+
 EI, RHOA = paper.BEAM.EI, paper.BEAM.rhoA
 LOSSLESS = wn.BeamParameters(EI=EI, rhoA=RHOA, length=paper.BEAM.length, eps=0.0)
 GAMMA_CONT = cont.free_end_power_laws(EI, RHOA)["G"]["coefficient"]
@@ -32,14 +34,14 @@ def damping(fe):
 
 def test_lossless_end_balances_power_over_gains_and_band():
     omega = 2 * np.pi * np.geomspace(1.0, 1.0e4, 200)
-    res = ds.end_absorption(omega, LOSSLESS, -np.geomspace(1.0, 1.0e5, 40))
+    res = ds.end_absorption(omega, LOSSLESS, -np.geomspace(1.0, 1.0e5, 40), exponent=EXPONENT)
     assert res.propagating.sum() > 150
     assert np.max(np.abs(res.balance[:, res.propagating])) < 1e-9
     assert np.all(np.isnan(res.absorbed[:, ~res.propagating]))
 
 
 def test_free_end_reflects_everything():
-    res = ds.end_absorption(2 * np.pi * np.array([3.0, 300.0]), LOSSLESS, [0.0])
+    res = ds.end_absorption(2 * np.pi * np.array([3.0, 300.0]), LOSSLESS, [0.0], exponent=EXPONENT)
     np.testing.assert_allclose(res.reflected, 1.0, rtol=0, atol=1e-12)
     np.testing.assert_allclose(res.absorbed, 0.0, rtol=0, atol=1e-12)
 
@@ -51,7 +53,7 @@ def test_absorption_agrees_with_continuous_semi_infinite_beam():
     sc = cont.free_end_scattering(omega, EI, RHOA, basis="complex")
     P = gains[:, None] * (1j * omega[None, :]) ** 1.5
     r11 = sc.S[:, 0, 0] + sc.V[:, 0] * P * sc.J[:, 0] / (1 - sc.G * P)
-    res = ds.end_absorption(omega, LOSSLESS, gains)
+    res = ds.end_absorption(omega, LOSSLESS, gains, exponent=EXPONENT)
     np.testing.assert_allclose(res.reflected, np.abs(r11) ** 2, rtol=0, atol=1e-3)
 
 
@@ -61,7 +63,7 @@ def test_matched_gain_maximises_power_law_absorption():
     near = ds.power_law_absorption(GAMMA_CONT, g * np.array([0.99, 1.01]))
     assert np.all(near < 0.5)
     assert float(ds.power_law_absorption(GAMMA_CONT, G_HINF)) == pytest.approx(0.375, abs=1e-15)
-    res = ds.end_absorption(2 * np.pi * np.array([5.0]), LOSSLESS, [g])
+    res = ds.end_absorption(2 * np.pi * np.array([5.0]), LOSSLESS, [g], exponent=EXPONENT)
     assert res.absorbed[0, 0] == pytest.approx(0.5, abs=1e-3)
 
 
@@ -72,7 +74,7 @@ def test_matched_gain_rejects_nonpositive_gamma():
 
 def test_end_absorption_rejects_bad_gains():
     with pytest.raises(ValueError, match="gains"):
-        ds.end_absorption(2 * np.pi * np.array([10.0]), LOSSLESS, [[1.0, 2.0]])
+        ds.end_absorption(2 * np.pi * np.array([10.0]), LOSSLESS, [[1.0, 2.0]], exponent=EXPONENT)
 
 
 # -- root locus ---------------------------------------------------------------------------------
@@ -80,9 +82,9 @@ def test_end_absorption_rejects_bad_gains():
 
 def test_root_locus_matches_fractional_roots_gain_by_gain(fe, damping):
     gains = [-100.0, -768.0, -2305.0, 500.0]
-    loc = ds.fractional_root_locus(fe, damping, gains, modes=8)
+    loc = ds.fractional_root_locus(fe, damping, gains, modes=8, exponent=EXPONENT)
     for k, g in enumerate(gains):
-        one = wn.fractional_roots(fe, damping, g)
+        one = wn.fractional_roots(fe, damping, g, exponent=EXPONENT)
         s = one.s[one.s.imag > 0]
         s = s[np.argsort(np.abs(s))][:8]
         np.testing.assert_allclose(loc.s[k], s, rtol=1e-8, atol=0)
@@ -96,15 +98,15 @@ def test_root_locus_rejects_exponent_above_two(fe, damping):
 
 
 def test_best_damping_gain_is_a_local_maximum(fe, damping):
-    g, zeta = ds.best_damping_gain(fe, damping, (-100.0, -1.0e4), points=61)
-    near = ds.fractional_root_locus(fe, damping, [0.95 * g, 1.05 * g])
+    g, zeta = ds.best_damping_gain(fe, damping, (-100.0, -1.0e4), points=61, exponent=EXPONENT)
+    near = ds.fractional_root_locus(fe, damping, [0.95 * g, 1.05 * g], exponent=EXPONENT)
     assert np.all(near.damping_ratio[:, 1:8].min(axis=1) < zeta)
     assert -900.0 < g < -650.0  # near the matched gain −1/γ ≈ −770
 
 
 def test_best_damping_gain_rejects_mixed_signs(fe, damping):
     with pytest.raises(ValueError, match="bounds"):
-        ds.best_damping_gain(fe, damping, (-10.0, 10.0))
+        ds.best_damping_gain(fe, damping, (-10.0, 10.0), exponent=EXPONENT)
 
 
 # -- control effort ------------------------------------------------------------------------------

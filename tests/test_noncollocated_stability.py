@@ -6,6 +6,7 @@ import pytest
 import wavenb as wn
 from wavenb import paper
 
+EXPONENT = paper.COMPENSATOR_EXPONENT  # the library takes no default
 
 def _same_roots(a, b, rel):
     """Every root of ``a`` has a partner in ``b`` within ``rel`` (and the sizes agree)."""
@@ -36,7 +37,7 @@ def test_scan_matches_polynomial_roots_single_dof(g):
     m, c, k = 1.0, 0.05, 100.0
     fe, damp = _single_dof(m, c, k)
     w = np.roots([m, -g, c, 0.0, k])  # w⁴ m − g w³ + w² c + k, w = √s
-    scan = wn.fractional_root_scan(fe, damp, [g])
+    scan = wn.fractional_root_scan(fe, damp, [g], exponent=EXPONENT)
     assert np.sort_complex(scan.w[0]) == pytest.approx(np.sort_complex(w), rel=1e-9)
     assert scan.unstable[0] == int(np.sum(np.abs(np.angle(w)) <= np.pi / 4))
     assert bool(scan.stable[0]) == (g < 0)
@@ -58,7 +59,7 @@ def test_scan_with_rational_factor_matches_polynomial_roots():
 @pytest.mark.parametrize("g", [-40.0, 25.0])
 def test_noncollocated_roots_solve_the_characteristic_equation(g):
     fe, damp = _chain_4dof()
-    roots = wn.fractional_roots(fe, damp, g, sensor_node=1)
+    roots = wn.fractional_roots(fe, damp, g, sensor_node=1, exponent=EXPONENT)
     e = np.zeros((4, 4))
     e[0, 2] = 1.0  # force at y_0, sensed y_1
     for s in roots.s:
@@ -75,12 +76,12 @@ def test_noncollocated_roots_solve_the_characteristic_equation(g):
 def test_single_and_batched_roots_agree_and_nyquist_counts_them():
     fe, damp = _chain_4dof()
     gains = np.array([-300.0, -40.0, 25.0, 300.0])
-    scan = wn.fractional_root_scan(fe, damp, gains, sensor_node=1)
+    scan = wn.fractional_root_scan(fe, damp, gains, sensor_node=1, exponent=EXPONENT)
     lam = np.linalg.eigvals(np.block([[np.zeros((4, 4)), np.eye(4)],
                                       [-np.linalg.solve(fe.mass, fe.stiffness),
                                        -np.linalg.solve(fe.mass, damp)]]))
     for i, g in enumerate(gains):
-        single = wn.fractional_roots(fe, damp, g, sensor_node=1)
+        single = wn.fractional_roots(fe, damp, g, sensor_node=1, exponent=EXPONENT)
         _same_roots(scan.w[i], single.w, 1e-8)
         assert scan.unstable[i] == single.unstable
         _same_roots(scan.poles(i), single.s, 1e-8)
@@ -97,8 +98,8 @@ def test_paper_beam_collocation_against_sensor_at_node_1():
     fe = wn.fe_matrices(paper.beam())
     c = wn.viscous_damping(fe, 2 * np.pi * 100.0)
     gains = -np.logspace(1, 4, 4)
-    col = wn.fractional_root_scan(fe, c, gains, sensor_node=0)
-    non = wn.fractional_root_scan(fe, c, gains, sensor_node=1)
+    col = wn.fractional_root_scan(fe, c, gains, sensor_node=0, exponent=EXPONENT)
+    non = wn.fractional_root_scan(fe, c, gains, sensor_node=1, exponent=EXPONENT)
     assert np.all(col.stable) and np.all(col.min_damping > 0)
     assert not np.any(non.stable) and np.all(non.min_damping < 0)
     assert np.all(non.unstable > 0)
@@ -106,7 +107,7 @@ def test_paper_beam_collocation_against_sensor_at_node_1():
 
 def test_min_damping_is_the_least_damped_principal_pole():
     fe, damp = _single_dof(1.0, 0.05, 100.0)
-    scan = wn.fractional_root_scan(fe, damp, [-2.0])
+    scan = wn.fractional_root_scan(fe, damp, [-2.0], exponent=EXPONENT)
     s = scan.poles(0)
     assert scan.min_damping[0] == pytest.approx(np.min(-s.real / np.abs(s)), rel=1e-12)
 
@@ -114,14 +115,14 @@ def test_min_damping_is_the_least_damped_principal_pole():
 def test_bad_arguments_name_the_parameter():
     fe, damp = _chain_4dof()
     with pytest.raises(ValueError, match="sensor_node"):
-        wn.fractional_roots(fe, damp, -1.0, sensor_node=2)
+        wn.fractional_roots(fe, damp, -1.0, sensor_node=2, exponent=EXPONENT)
     with pytest.raises(ValueError, match="sensor_node"):
         wn.return_difference(fe, damp, wn.fractional_compensator(-1.0, 1.5), sensor_node=-1)
     with pytest.raises(ValueError, match="gains"):
-        wn.fractional_root_scan(fe, damp, [np.nan])
+        wn.fractional_root_scan(fe, damp, [np.nan], exponent=EXPONENT)
     with pytest.raises(ValueError, match="exponent must be at most 2"):
         wn.fractional_root_scan(fe, damp, [-1.0], 2.5)
     with pytest.raises(ValueError, match="numerator must not have a higher degree"):
-        wn.fractional_root_scan(fe, damp, [-1.0], numerator=[1.0, 1.0])
+        wn.fractional_root_scan(fe, damp, [-1.0], numerator=[1.0, 1.0], exponent=EXPONENT)
     with pytest.raises(ValueError, match="denominator"):
-        wn.fractional_root_scan(fe, damp, [-1.0], denominator=[1.0, 0.0])
+        wn.fractional_root_scan(fe, damp, [-1.0], denominator=[1.0, 0.0], exponent=EXPONENT)

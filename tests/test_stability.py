@@ -7,6 +7,8 @@ import wavenb as wn
 from wavenb import paper
 from wavenb.control import statespace as ss
 
+EXPONENT = paper.COMPENSATOR_EXPONENT  # the library takes no default
+
 PAPER_GAIN = -2.3e3  # eq. (39); the notebooks use the gain fitted in notebook 06
 
 
@@ -49,7 +51,7 @@ def test_single_dof_fractional_loop_three_ways(g):
     fe, damp = _single_dof(m, c, k)
     w = np.roots([m, -g, c, 0.0, k])
     expected = int(np.sum(np.abs(np.angle(w)) <= np.pi / 4))
-    roots = wn.fractional_roots(fe, damp, g)
+    roots = wn.fractional_roots(fe, damp, g, exponent=EXPONENT)
     assert roots.unstable == expected
     assert np.sort_complex(roots.w) == pytest.approx(np.sort_complex(w), rel=1e-8)
     f = wn.return_difference(fe, damp, wn.fractional_compensator(g, 1.5))
@@ -64,10 +66,10 @@ def test_designed_gain_is_stable_by_all_arguments(model):
     f = wn.return_difference(fe, c, wn.fractional_compensator(PAPER_GAIN, 1.5))
     nyq = wn.nyquist_count(f, 1e-4, 1e14, poles=lam)
     assert nyq.valid and nyq.count == 0
-    roots = wn.fractional_roots(fe, c, PAPER_GAIN)
+    roots = wn.fractional_roots(fe, c, PAPER_GAIN, exponent=EXPONENT)
     assert roots.unstable == 0 and roots.margin > 0
     assert np.all(roots.s.real < 0)
-    cl = ss.closed_loop(plant, ss.fractional_compensator_state_space(PAPER_GAIN))
+    cl = ss.closed_loop(plant, ss.fractional_compensator_state_space(PAPER_GAIN, exponent=EXPONENT))
     assert np.max(ss.eigenvalues(cl).real) < 0
     # the two closed-loop pole sets agree below 1 kHz (Oustaloup accurate there)
     exact = ss.modal_damping(roots.s, 1e3)
@@ -79,8 +81,8 @@ def test_designed_gain_is_stable_by_all_arguments(model):
 @pytest.mark.parametrize("g", [-2.3e1, -2.3e4, -2.3e5])
 def test_other_negative_gains_stable(model, g):
     fe, c, plant, lam = model
-    assert wn.fractional_roots(fe, c, g).unstable == 0
-    cl = ss.closed_loop(plant, ss.fractional_compensator_state_space(g))
+    assert wn.fractional_roots(fe, c, g, exponent=EXPONENT).unstable == 0
+    cl = ss.closed_loop(plant, ss.fractional_compensator_state_space(g, exponent=EXPONENT))
     assert np.max(ss.eigenvalues(cl).real) < 0
 
 
@@ -90,8 +92,8 @@ def test_positive_gain_is_detected_unstable(model):
     f = wn.return_difference(fe, c, wn.fractional_compensator(g, 1.5))
     nyq = wn.nyquist_count(f, 1e-4, 1e14, poles=lam)
     assert nyq.valid and nyq.count > 0
-    assert wn.fractional_roots(fe, c, g).unstable == nyq.count
-    cl = ss.closed_loop(plant, ss.fractional_compensator_state_space(g))
+    assert wn.fractional_roots(fe, c, g, exponent=EXPONENT).unstable == nyq.count
+    cl = ss.closed_loop(plant, ss.fractional_compensator_state_space(g, exponent=EXPONENT))
     assert np.max(ss.eigenvalues(cl).real) > 0
 
 
@@ -105,7 +107,7 @@ def test_passivity_bounds(model):
     assert good.loop_phase <= 3 * np.pi / 4 + 1e-9 and good.passive
     bad = wn.passivity_check(h, wn.fractional_compensator(-PAPER_GAIN, 1.5)(1j * omega), omega)
     assert bad.min_real_impedance < 0 and not bad.passive
-    approx = ss.fractional_approximation(PAPER_GAIN)
+    approx = ss.fractional_approximation(PAPER_GAIN, exponent=EXPONENT)
     rat = wn.passivity_check(h, approx(1j * omega), omega)
     assert rat.min_real_impedance >= 0 and rat.passive
     assert approx.fractional.is_interlaced()

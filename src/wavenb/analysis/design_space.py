@@ -89,7 +89,7 @@ class EndAbsorption:
     >>> import wavenb as wn
     >>> from wavenb.analysis.design_space import end_absorption
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=0.0)
-    >>> res = end_absorption(2 * np.pi * np.array([10.0, 100.0]), beam, [0.0, -770.0])
+    >>> res = end_absorption(2 * np.pi * np.array([10.0, 100.0]), beam, [0.0, -770.0], 1.5)
     >>> print(np.round(res.absorbed, 3))  # free end: nothing; matched gain: one half
     [[0.  0. ]
      [0.5 0.5]]
@@ -111,7 +111,7 @@ class EndAbsorption:
 
 
 def end_absorption(omega: ArrayLike, beam: BeamParameters, gains: ArrayLike,
-                   exponent: float = 1.5) -> EndAbsorption:
+                   exponent: float) -> EndAbsorption:
     """Absorbed and reflected shares of an incident propagating wave's power, batched over ``g``, ω.
 
     The free end of the element chain (eqs. 33–36: ``b̃ = S̃ ã + V u``, ``y_0 = J ã + G u``)
@@ -130,8 +130,8 @@ def end_absorption(omega: ArrayLike, beam: BeamParameters, gains: ArrayLike,
         The element (use ``eps = 0`` for the exact balance).
     gains : array_like, shape (ng,)
         Gains ``g`` [N/m · s^{−α}].
-    exponent : float, optional
-        ``α`` (default 3/2).
+    exponent : float
+        ``α`` of ``P = g s^α`` (the paper's is ``wavenb.paper.COMPENSATOR_EXPONENT``).
 
     Returns
     -------
@@ -150,7 +150,7 @@ def end_absorption(omega: ArrayLike, beam: BeamParameters, gains: ArrayLike,
     >>> import wavenb as wn
     >>> from wavenb.analysis.design_space import end_absorption
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=0.0)
-    >>> res = end_absorption(2 * np.pi * np.array([20.0]), beam, [-2305.0])
+    >>> res = end_absorption(2 * np.pi * np.array([20.0]), beam, [-2305.0], 1.5)
     >>> print(f"{res.reflected[0, 0]:.3f} reflected, {res.absorbed[0, 0]:.3f} absorbed")
     0.624 reflected, 0.376 absorbed
     """
@@ -297,7 +297,7 @@ class RootLocus:
 
 
 def fractional_root_locus(fe: FEMatrices, damping: NDArray[np.float64], gains: ArrayLike,
-                          exponent: float = 1.5, modes: int = 8,
+                          exponent: float, modes: int = 8,
                           max_denominator: int = 8) -> RootLocus:
     """Exact poles of ``(s² M + s C + K) q = e_0 g s^α y_0`` for many gains in one batched call.
 
@@ -314,8 +314,8 @@ def fractional_root_locus(fe: FEMatrices, damping: NDArray[np.float64], gains: A
         Causal viscous damping (:func:`~wavenb.analysis.viscous_damping`).
     gains : array_like, shape (ng,)
         Gains ``g``.
-    exponent : float, optional
-        ``α = p/q`` (default 3/2) with ``2q > p`` (the mass term leads).
+    exponent : float
+        ``α = p/q`` with ``2q > p`` (the mass term leads).
     modes : int, optional
         Number of oscillatory poles kept per gain (default 8).
     max_denominator : int, optional
@@ -340,8 +340,8 @@ def fractional_root_locus(fe: FEMatrices, damping: NDArray[np.float64], gains: A
     >>> from wavenb.analysis.design_space import fractional_root_locus
     >>> fe = wn.fe_matrices(paper.beam())
     >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
-    >>> loc = fractional_root_locus(fe, C, [-500.0, -2.3e3], modes=3)
-    >>> one = fractional_roots(fe, C, -2.3e3).s
+    >>> loc = fractional_root_locus(fe, C, [-500.0, -2.3e3], 1.5, modes=3)
+    >>> one = fractional_roots(fe, C, -2.3e3, 1.5).s
     >>> one = one[one.imag > 0][:3]
     >>> bool(np.allclose(loc.s[1], one, rtol=1e-8, atol=0)), loc.unstable.tolist()
     (True, [0, 0])
@@ -365,8 +365,8 @@ def fractional_root_locus(fe: FEMatrices, damping: NDArray[np.float64], gains: A
 
 
 def best_damping_gain(fe: FEMatrices, damping: NDArray[np.float64],
-                      bounds: tuple[float, float], modes: slice = slice(1, 8),
-                      exponent: float = 1.5, points: int = 121) -> tuple[float, float]:
+                      bounds: tuple[float, float], modes: slice = slice(1, 8), *,
+                      exponent: float, points: int = 121) -> tuple[float, float]:
     """The gain in ``bounds`` that maximises the smallest damping ratio of ``modes``.
 
     A batched scan of :func:`fractional_root_locus` over a logarithmic grid of ``|g|``,
@@ -382,8 +382,8 @@ def best_damping_gain(fe: FEMatrices, damping: NDArray[np.float64],
         ``(g_a, g_b)`` of one sign, the searched interval.
     modes : slice, optional
         Columns of :attr:`RootLocus.s` (default ``slice(1, 8)``: modes 2 to 8).
-    exponent : float, optional
-        ``α`` (default 3/2).
+    exponent : float
+        ``α`` of ``P = g s^α`` (the paper's is ``wavenb.paper.COMPENSATOR_EXPONENT``).
     points : int, optional
         Grid size (default 121).
 
@@ -405,7 +405,7 @@ def best_damping_gain(fe: FEMatrices, damping: NDArray[np.float64],
     >>> from wavenb.analysis.design_space import best_damping_gain
     >>> fe = wn.fe_matrices(paper.beam())
     >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
-    >>> g, zeta = best_damping_gain(fe, C, (-1e2, -1e4), points=41)
+    >>> g, zeta = best_damping_gain(fe, C, (-1e2, -1e4), exponent=1.5, points=41)
     >>> bool(-1e4 < g < -1e2), bool(0 < zeta < 1)
     (True, True)
     """

@@ -230,7 +230,7 @@ def nyquist_count(f: Callable[[NDArray[np.complex128]], NDArray[np.complex128]],
     >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
     >>> P = fractional_compensator(-2.3e3, 1.5)  # eq. (39)
     >>> from wavenb.analysis import fractional_roots, nyquist_count, return_difference
-    >>> poles = fractional_roots(fe, C, 0.0).s  # the open-loop poles
+    >>> poles = fractional_roots(fe, C, 0.0, 1.5).s  # the open-loop poles
     >>> res = nyquist_count(return_difference(fe, C, P), 1e-2, 1e7, poles=poles, points=200)
     >>> res.count, res.valid
     (0, True)
@@ -300,7 +300,7 @@ class FractionalRoots:
     >>> C = viscous_damping(fe, undamped_frequencies(fe)[0])
     >>> P = fractional_compensator(-2.3e3, 1.5)  # eq. (39)
     >>> from wavenb.analysis import fractional_roots
-    >>> roots = fractional_roots(fe, C, -2.3e3)
+    >>> roots = fractional_roots(fe, C, -2.3e3, 1.5)
     >>> roots.q, roots.s.size, roots.unstable, bool(roots.margin > 0)
     (2, 40, 0, True)
     """
@@ -351,7 +351,7 @@ def _pencil(fe: FEMatrices, damping: NDArray[np.float64], gains: NDArray[np.floa
 
 
 def fractional_roots(fe: FEMatrices, damping: NDArray[np.float64], gain: float,
-                     exponent: float = 1.5, max_denominator: int = 8,
+                     exponent: float, max_denominator: int = 8,
                      sensor_node: int = 0) -> FractionalRoots:
     """Exact closed-loop poles of ``(s² M + s C + K) q = e_0 (g s^α y_s + f)``.
 
@@ -370,7 +370,7 @@ def fractional_roots(fe: FEMatrices, damping: NDArray[np.float64], gain: float,
         Causal viscous damping.
     gain : float
         ``g`` of ``P = g s^α``.
-    exponent : float, optional
+    exponent : float
         ``α``, a non-negative fraction.
     max_denominator : int, optional
         Largest ``q`` accepted for ``α = p/q``.
@@ -394,10 +394,10 @@ def fractional_roots(fe: FEMatrices, damping: NDArray[np.float64], gain: float,
     >>> import numpy as np
     >>> import wavenb as wn
     >>> fe = wn.FEMatrices(np.eye(1), np.array([[100.0]]), np.array([[100.0]]), 0.0)
-    >>> r = fractional_roots(fe, np.array([[0.05]]), -2.0)  # s² + 0.05 s + 100 + 2 s^{3/2}
+    >>> r = fractional_roots(fe, np.array([[0.05]]), -2.0, 1.5)  # s² + 0.05 s + 100 + 2 s^{3/2}
     >>> print(r.unstable, r.s.size)
     0 2
-    >>> fractional_roots(fe, np.array([[0.05]]), 2.0).unstable  # positive g excites
+    >>> fractional_roots(fe, np.array([[0.05]]), 2.0, 1.5).unstable  # positive g excites
     2
 
     On the paper's beam, with ``g < 0`` every pole is in the left half plane; with ``g > 0``
@@ -408,13 +408,13 @@ def fractional_roots(fe: FEMatrices, damping: NDArray[np.float64], gain: float,
     >>> from wavenb.analysis import undamped_frequencies, viscous_damping
     >>> beam = wn.fe_matrices(paper.beam())
     >>> C = viscous_damping(beam, undamped_frequencies(beam)[0])
-    >>> stable = fractional_roots(beam, C, -2.3e3)
+    >>> stable = fractional_roots(beam, C, -2.3e3, 1.5)
     >>> print(stable.unstable, f"{stable.s.real.max():.2f} rad/s")  # the least damped pole
     0 -8.64 rad/s
-    >>> unstable = fractional_roots(beam, C, 2.3e3)
+    >>> unstable = fractional_roots(beam, C, 2.3e3, 1.5)
     >>> print(unstable.unstable, f"{unstable.margin / np.pi:.4f} pi")
     40 -0.2500 pi
-    >>> fractional_roots(beam, C, -2.3e3, sensor_node=1).unstable > 0
+    >>> fractional_roots(beam, C, -2.3e3, 1.5, sensor_node=1).unstable > 0
     True
     """
     p, q = _exponent_fraction(exponent, max_denominator)
@@ -470,7 +470,7 @@ class RootScan:
     >>> import numpy as np
     >>> import wavenb as wn
     >>> fe = wn.FEMatrices(np.eye(1), np.array([[100.0]]), np.array([[100.0]]), 0.0)
-    >>> scan = wn.fractional_root_scan(fe, np.array([[0.05]]), [-2.0, 2.0])
+    >>> scan = wn.fractional_root_scan(fe, np.array([[0.05]]), [-2.0, 2.0], 1.5)
     >>> print(type(scan).__name__, scan.q, scan.w.shape)
     RootScan 2 (2, 4)
     """
@@ -507,7 +507,7 @@ class RootScan:
         >>> import numpy as np
         >>> import wavenb as wn
         >>> fe = wn.FEMatrices(np.eye(1), np.array([[100.0]]), np.array([[100.0]]), 0.0)
-        >>> scan = fractional_root_scan(fe, np.array([[0.05]]), [-2.0])
+        >>> scan = fractional_root_scan(fe, np.array([[0.05]]), [-2.0], 1.5)
         >>> scan.poles(0).size
         2
         """
@@ -518,7 +518,7 @@ class RootScan:
 
 
 def fractional_root_scan(fe: FEMatrices, damping: NDArray[np.float64], gains: ArrayLike,
-                         exponent: float = 1.5, sensor_node: int = 0,
+                         exponent: float, sensor_node: int = 0,
                          max_denominator: int = 8, numerator: ArrayLike | None = None,
                          denominator: ArrayLike | None = None) -> RootScan:
     """Exact closed-loop roots of ``P = g s^α`` for many gains at once (batched eigenvalues).
@@ -538,7 +538,7 @@ def fractional_root_scan(fe: FEMatrices, damping: NDArray[np.float64], gains: Ar
         Causal viscous damping.
     gains : array_like, (G,)
         Gains ``g`` to scan (any sign, finite).
-    exponent : float, optional
+    exponent : float
         ``α = p/q ≤ 2``.
     sensor_node : int, optional
         Node whose displacement is fed back (default 0, collocated).
@@ -560,7 +560,7 @@ def fractional_root_scan(fe: FEMatrices, damping: NDArray[np.float64], gains: Ar
     >>> import numpy as np
     >>> import wavenb as wn
     >>> fe = wn.FEMatrices(np.eye(1), np.array([[100.0]]), np.array([[100.0]]), 0.0)
-    >>> scan = fractional_root_scan(fe, np.array([[0.05]]), [-2.0, 2.0])
+    >>> scan = fractional_root_scan(fe, np.array([[0.05]]), [-2.0, 2.0], 1.5)
     >>> print(scan.unstable.tolist(), scan.stable.tolist())
     [0, 2] [True, False]
     """

@@ -371,7 +371,7 @@ def actuator_power(P: CompensatorLike, omega: ArrayLike) -> NDArray[np.float64]:
     return 0.5 * np.real(p * np.conj(1j * omega))
 
 
-def scan_gain(plant: GeneralizedPlant, gains: ArrayLike, exponent: float = 1.5,
+def scan_gain(plant: GeneralizedPlant, gains: ArrayLike, exponent: float,
               rows: slice | Sequence[int] | None = None) -> NDArray[np.float64]:
     """``‖D‖∞`` on the plant's grid for ``P = g s^exponent``, for each ``g`` in ``gains``.
 
@@ -385,7 +385,7 @@ def scan_gain(plant: GeneralizedPlant, gains: ArrayLike, exponent: float = 1.5,
     gains : array_like, shape (n_gains,)
         Gains ``g`` to try.
     exponent : float
-        Exponent of the compensator (default 3/2).
+        Exponent of the compensator.
     rows : slice or sequence of int, optional
         Rows of ``D`` to keep (e.g. ``[0]`` for the reflected ``b̃₁`` only, the same as
         ``W1 = diag(1, 0)``); default all.
@@ -405,7 +405,7 @@ def scan_gain(plant: GeneralizedPlant, gains: ArrayLike, exponent: float = 1.5,
     >>> model = FittedModel.fit(omega, rel.S, rel.V, rel.J, rel.G, (1.0, 1.0e3))
     >>> from wavenb.control import GeneralizedPlant, scan_gain
     >>> plant = GeneralizedPlant.from_model(model, 1j * omega)
-    >>> norms = scan_gain(plant, [-3000.0, -2300.0, -1500.0], rows=[0])
+    >>> norms = scan_gain(plant, [-3000.0, -2300.0, -1500.0], 1.5, rows=[0])
     >>> print(np.round(norms, 4))  # the paper's g = −2.3e3 is near the best
     [0.7191 0.7071 0.7501]
     """

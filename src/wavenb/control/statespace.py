@@ -168,7 +168,7 @@ class FractionalApproximation:
         return control.ss(a, b, g * c, g * d, inputs=[name], outputs=["u"], name="compensator")
 
 
-def fractional_approximation(gain: float, exponent: float = 1.5,
+def fractional_approximation(gain: float, exponent: float,
                              band: tuple[float, float] = (2 * np.pi * 1e-2, 2 * np.pi * 1e6),
                              n_pairs: int = 16, rolloff: float | None = None
                              ) -> FractionalApproximation:
@@ -187,7 +187,7 @@ def fractional_approximation(gain: float, exponent: float = 1.5,
     gain : float
         ``g`` [N/m · s^{−α}].
     exponent : float
-        ``α ≥ 0`` (default 3/2).
+        ``α ≥ 0``.
     band : tuple of float
         ``(ω_b, ω_h)`` [rad/s] of the Oustaloup approximation (default 0.01 Hz – 1 MHz).
     n_pairs : int
@@ -207,7 +207,7 @@ def fractional_approximation(gain: float, exponent: float = 1.5,
     Examples
     --------
     >>> from wavenb.control import statespace as ss
-    >>> P = ss.fractional_approximation(-2.3e3)
+    >>> P = ss.fractional_approximation(-2.3e3, 1.5)
     >>> w = 2 * np.pi * np.logspace(0, 4, 41)  # 1 Hz – 10 kHz
     >>> ratio = P(1j * w) / (-2.3e3 * (1j * w) ** 1.5)
     >>> magnitude, phase = np.abs(ratio) - 1.0, np.degrees(np.angle(ratio))
@@ -222,7 +222,7 @@ def fractional_approximation(gain: float, exponent: float = 1.5,
     return FractionalApproximation(float(gain), exponent, frac, wf)
 
 
-def fractional_compensator_state_space(gain: float, exponent: float = 1.5,
+def fractional_compensator_state_space(gain: float, exponent: float,
                                        band: tuple[float, float] = (2 * np.pi * 1e-2,
                                                                     2 * np.pi * 1e6),
                                        n_pairs: int = 16, rolloff: float | None = None,
@@ -237,7 +237,7 @@ def fractional_compensator_state_space(gain: float, exponent: float = 1.5,
     gain : float
         ``g`` [N/m · s^{−α}].
     exponent : float
-        ``α ≥ 0`` (default 3/2).
+        ``α ≥ 0``.
     band : tuple of float
         ``(ω_b, ω_h)`` [rad/s] of the Oustaloup approximation.
     n_pairs : int
@@ -255,7 +255,8 @@ def fractional_compensator_state_space(gain: float, exponent: float = 1.5,
     Examples
     --------
     >>> from wavenb.control import statespace as ss
-    >>> K = ss.fractional_compensator_state_space(-1.0, band=(1e-2, 1e5), n_pairs=14)
+    >>> K = ss.fractional_compensator_state_space(-1.0, 1.5, band=(1e-2, 1e5),
+    ...                                       n_pairs=14)
     >>> K.nstates, K.input_labels, K.output_labels
     (15, ['v0'], ['u'])
     >>> w = np.array([1.0, 10.0, 100.0])
@@ -306,7 +307,8 @@ def closed_loop(plant: control.StateSpace, compensator: control.StateSpace | Non
     >>> from wavenb.control import statespace as ss
     >>> plant = control.ss([[0.0, 1.0], [-100.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]],
     ...                    inputs=["u"], outputs=["y0"])  # 1 kg on 100 N/m: ω_n = 10 rad/s
-    >>> K = ss.fractional_compensator_state_space(-1.0, band=(1e-2, 1e5), n_pairs=14)
+    >>> K = ss.fractional_compensator_state_space(-1.0, 1.5, band=(1e-2, 1e5),
+    ...                                       n_pairs=14)
     >>> lam = ss.eigenvalues(ss.closed_loop(plant))  # open loop: ±10j
     >>> lam.imag.round(9).tolist(), bool(np.all(np.abs(lam.real) < 1e-9))
     ([-10.0, 10.0], True)
@@ -447,7 +449,8 @@ def modal_damping(lam: ArrayLike, fmax_hz: float | None = None) -> ModalDamping:
     >>> from wavenb.control import statespace as ss
     >>> plant = control.ss([[0.0, 1.0], [-100.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]],
     ...                    inputs=["u"], outputs=["y0"])  # 1 kg on 100 N/m: ω_n = 10 rad/s
-    >>> K = ss.fractional_compensator_state_space(-1.0, band=(1e-2, 1e5), n_pairs=14)
+    >>> K = ss.fractional_compensator_state_space(-1.0, 1.5, band=(1e-2, 1e5),
+    ...                                       n_pairs=14)
     >>> md = ss.modal_damping(ss.eigenvalues(ss.closed_loop(plant, K)))
     >>> print(f"{md.natural_frequency_hz[0]:.3f} Hz, zeta = {md.damping_ratio[0]:.3f}")
     1.424 Hz, zeta = 0.100
@@ -535,7 +538,8 @@ def simulate(system: control.StateSpace, t: ArrayLike, force: ArrayLike
     >>> from wavenb.control import statespace as ss
     >>> plant = control.ss([[0.0, 1.0], [-100.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]],
     ...                    inputs=["u"], outputs=["y0"])  # 1 kg on 100 N/m: ω_n = 10 rad/s
-    >>> K = ss.fractional_compensator_state_space(-1.0, band=(1e-2, 1e5), n_pairs=14)
+    >>> K = ss.fractional_compensator_state_space(-1.0, 1.5, band=(1e-2, 1e5),
+    ...                                       n_pairs=14)
     >>> t = np.linspace(0.0, 5.0, 1001)
     >>> f = ss.raised_cosine_pulse(t, 0.1)
     >>> _, y_open = ss.simulate(ss.closed_loop(plant), t, f)
