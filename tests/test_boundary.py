@@ -6,6 +6,8 @@ Complex, NaN, scalar and non-integer arguments; the symplectic pairing checked b
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -166,3 +168,36 @@ def test_overflowing_element_is_refused_naming_the_parameters():
     structure = wn.MultiSpanBeam(3, wn.BeamParameters(2e6, 89.0, 1e60, 1e-7), paper.SUPPORT)
     with pytest.raises(ValueError, match="^omega, beam: the element's transfer matrix is not"):
         structure.receptance(OMEGA)
+
+
+def test_cell_counts_go_through_the_one_validator():
+    """A whole float such as 3.0 is not a count: every function that takes a number of cells
+    (or of star-product repetitions) refuses it with the validator's message naming the
+    parameter, like ``_validation.check_nonnegative_int`` (which the chain's own counts use)."""
+    from wavenb.scattering.general import star_power_general
+    from wavenb.scattering.twoport import TwoPort, stack, star_power
+
+    waves = wn.element_waves(2 * np.pi * np.array([10.0, 100.0]), paper.BEAM)
+    T = wn.transfer_matrix(2 * np.pi * np.array([10.0, 100.0]), paper.BEAM)
+    e = stack(waves.E_tilde)
+    zero = np.zeros_like(e)
+    through = TwoPort(zero, e, zero, e)
+    end = wn.force_boundary(waves.Y_tilde, wn.SHEAR)
+    calls = {
+        "n": [lambda v: wn.transition(waves.E_tilde, v),
+              lambda v: wn.chain_relation(waves.E_tilde, v),
+              lambda v: wn.chain_product(T, v),
+              lambda v: wn.product_growth(waves, v),
+              lambda v: wn.clamped_free_receptance_product(T, v),
+              lambda v: wn.clamped_free_receptance_waves(waves, v),
+              lambda v: star_power(through, v, through),
+              lambda v: star_power_general(None, v, None)],
+        "cells": [lambda v: wn.sensor_relation(waves.Y_tilde, waves.E_tilde, end, v)],
+    }
+    for name, fns in calls.items():
+        for fn in fns:
+            for bad in (3.0, True, -1, "3"):
+                message = re.escape(f"{name} must be a non-negative integer, got {bad!r}")
+                with pytest.raises(ValueError, match=f"^{message}$"):
+                    fn(bad)
+    assert wn.transition(waves.E_tilde, np.int64(3)).shape == waves.E_tilde.shape

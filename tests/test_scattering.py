@@ -215,7 +215,7 @@ def test_sensor_relation_matches_fe_solve(cells: int, eps: float) -> None:
 def test_sensor_relation_rejects_negative_cells() -> None:
     dec = element_waves(np.array([10.0]), PAPER_BEAM)
     end = force_boundary(dec.Y_tilde, SHEAR)
-    with pytest.raises(ValueError, match=r"the sensor must be at a node s ≥ n"):
+    with pytest.raises(ValueError, match=r"^cells must be a non-negative integer, got -1"):
         sensor_relation(dec.Y_tilde, dec.E_tilde, end, -1)
 
 

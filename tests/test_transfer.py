@@ -28,7 +28,7 @@ def test_chain_product_is_repeated_multiplication():
     # entries span y/V ~ l³/EI ≈ 3e-8 to V/y ~ EI/l³ ≈ 3e7: relative, entry by entry
     np.testing.assert_allclose(chain_product(T, 3), T @ T @ T, rtol=1e-12, atol=0)
     np.testing.assert_array_equal(chain_product(T, 0), np.broadcast_to(np.eye(4), T.shape))
-    with pytest.raises(ValueError, match=r"number of cells must be a non-negative integer"):
+    with pytest.raises(ValueError, match=r"^n must be a non-negative integer, got 1.5"):
         chain_product(T, 1.5)
 
 
@@ -96,5 +96,5 @@ def test_validation():
     w = element_waves(2 * np.pi * np.array([10.0]), BEAM)
     with pytest.raises(ValueError, match=r"the clamped–free chain needs at least one cell"):
         clamped_free_receptance_waves(w, 0)
-    with pytest.raises(ValueError, match=r"number of cells must be a non-negative integer"):
+    with pytest.raises(ValueError, match=r"^n must be a non-negative integer, got -2"):
         clamped_free_receptance_product(transfer_matrix(2 * np.pi * 10.0, BEAM), -2)

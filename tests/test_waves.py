@@ -253,7 +253,7 @@ def test_transition_and_chain_relation(waves):
     assert np.allclose(transition(e, 0), np.eye(2))
     c = chain_relation(e, 4)
     assert np.allclose(c[..., :2, :2], transition(e, 4)) and np.allclose(c[..., :2, 2:], 0)
-    with pytest.raises(ValueError, match=r"number of cells must be a non-negative integer"):
+    with pytest.raises(ValueError, match=r"^n must be a non-negative integer, got -1"):
         transition(e, -1)
 
 

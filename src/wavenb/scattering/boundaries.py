@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import as_frequencies, check_finite_array
+from .._validation import as_frequencies, check_finite_array, check_nonnegative_int
 from ..model.parameters import BeamParameters
 from ..waves import element_waves, transition
 
@@ -419,8 +419,7 @@ def sensor_relation(Y_tilde: ArrayLike, E_tilde: ArrayLike, boundary: BoundarySc
     >>> bool(np.allclose(rel.J @ a_s + rel.G * u, y, rtol=1e-10, atol=0))
     True
     """
-    if int(cells) != cells or cells < 0:
-        raise ValueError(f"the sensor must be at a node s ≥ n, got s − n = {cells!r}")
+    cells = check_nonnegative_int("cells", cells)  # s − n: the sensor at a node s ≥ n
     blk = blocks(Y_tilde)
     p = blk.M_b.shape[-1]
     c = np.eye(p) if output_matrix is None else np.asarray(output_matrix, dtype=complex)

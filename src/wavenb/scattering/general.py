@@ -23,6 +23,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._validation import check_nonnegative_int
 from .twoport import repeat_product
 
 __all__ = ["GeneralTwoPort", "cell_two_port", "junction_two_port", "star_general",
@@ -192,9 +193,7 @@ def star_power_general(cell: GeneralTwoPort, n: int, first: GeneralTwoPort) -> G
     >>> print(wn.star_power_general(e, 3, e).t_lr[0, 0].real)
     0.0625
     """
-    if isinstance(n, bool) or int(n) != n or n < 0:
-        raise ValueError(f"n must be a non-negative integer, got {n!r}")
-    return repeat_product(star_general, first, cell, int(n))
+    return repeat_product(star_general, first, cell, check_nonnegative_int("n", n))
 
 
 def clamped_load(Y: ArrayLike) -> NDArray[np.complex128]:

@@ -27,6 +27,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._validation import check_nonnegative_int
 from ..waves import WaveDecomposition, transition
 from .boundaries import SHEAR, blocks, clamped_right_end, force_boundary
 
@@ -38,12 +39,6 @@ __all__ = [
     "clamped_free_receptance_product",
     "clamped_free_receptance_waves",
 ]
-
-
-def _cells(n: int) -> int:
-    if int(n) != n or n < 0:
-        raise ValueError(f"number of cells must be a non-negative integer, got {n!r}")
-    return int(n)
 
 
 def chain_product(T: ArrayLike, n: int) -> NDArray[np.complex128]:
@@ -78,7 +73,7 @@ def chain_product(T: ArrayLike, n: int) -> NDArray[np.complex128]:
     >>> bool(np.allclose(wn.chain_product(T, 3), T @ T @ T, rtol=1e-12, atol=0))
     True
     """
-    return np.linalg.matrix_power(np.asarray(T, dtype=complex), _cells(n))
+    return np.linalg.matrix_power(np.asarray(T, dtype=complex), check_nonnegative_int("n", n))
 
 
 def product_growth(waves: WaveDecomposition, n: int) -> NDArray[np.float64]:
@@ -118,7 +113,7 @@ def product_growth(waves: WaveDecomposition, n: int) -> NDArray[np.float64]:
     >>> print(np.round(wn.product_growth(waves, 10), 2), np.round(wn.product_growth(waves, 200), 1))
     [ 1.12  3.56 11.05] [ 22.5  71.1 221. ]
     """
-    return -_cells(n) * np.log10(np.abs(waves.lam2))
+    return -check_nonnegative_int("n", n) * np.log10(np.abs(waves.lam2))
 
 
 def wave_transfer(M: ArrayLike, waves: WaveDecomposition) -> NDArray[np.complex128]:
@@ -257,7 +252,7 @@ def clamped_free_receptance_product(T: ArrayLike, n: int) -> NDArray[np.complex1
     >>> bool(np.allclose(long, fe, rtol=1e-6, atol=0))
     False
     """
-    n = _cells(n)
+    n = check_nonnegative_int("n", n)
     if n == 0:
         raise ValueError("the clamped–free chain needs at least one cell")
     if np.shape(T)[-2:] != (4, 4):
@@ -314,7 +309,7 @@ def clamped_free_receptance_waves(waves: WaveDecomposition, n: int) -> NDArray[n
     ...                  wn.fe_receptance(chain, omega), rtol=1e-9, atol=0))
     True
     """
-    n = _cells(n)
+    n = check_nonnegative_int("n", n)
     if n == 0:
         raise ValueError("the clamped–free chain needs at least one cell")
     y_t = waves.Y_tilde

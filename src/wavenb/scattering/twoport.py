@@ -20,6 +20,8 @@ from typing import NamedTuple, TypeVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._validation import check_nonnegative_int
+
 T = TypeVar("T")
 
 __all__ = ["TwoPort", "stack", "unstack", "mm2", "inv2", "one_minus", "star", "star_power",
@@ -201,9 +203,7 @@ def star_power(cell: TwoPort, n: int, first: TwoPort) -> TwoPort:
     >>> float(star_power(through, 3, through).t_lr[0, 0, 0].real)
     0.0625
     """
-    if isinstance(n, bool) or int(n) != n or n < 0:
-        raise ValueError(f"n must be a non-negative integer, got {n!r}")
-    return repeat_product(star, first, cell, int(n))
+    return repeat_product(star, first, cell, check_nonnegative_int("n", n))
 
 
 def repeat_product(product: Callable[[T, T], T], first: T, element: T, n: int) -> T:

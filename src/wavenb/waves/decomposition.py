@@ -23,7 +23,7 @@ from itertools import permutations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import as_frequencies, check_finite_array
+from .._validation import as_frequencies, check_finite_array, check_nonnegative_int
 from ..conventions import real_jordan_matrix, state_balance, time_averaged_power
 from ..model.cells import CondensedCell
 from ..model.element import _transfer_matrix
@@ -739,9 +739,8 @@ def transition(E_tilde: ArrayLike, n: int) -> NDArray[np.complex128]:
     >>> print(np.round(wn.transition(E, 0)[0].real, 6).tolist())
     [[1.0, 0.0], [0.0, 1.0]]
     """
-    if int(n) != n or n < 0:
-        raise ValueError(f"number of cells must be a non-negative integer, got {n!r}")
-    return np.linalg.matrix_power(np.asarray(E_tilde, dtype=complex), int(n))
+    return np.linalg.matrix_power(np.asarray(E_tilde, dtype=complex),
+                                  check_nonnegative_int("n", n))
 
 
 def chain_relation(E_tilde: ArrayLike, n: int) -> NDArray[np.complex128]:
