@@ -146,12 +146,14 @@ class WavePairs:
     def Y_tilde(self) -> NDArray[np.complex128]:
         """``Ỹ = Y Q`` of eq. (13): ``[q; f] = Ỹ [b̃; ã]``."""
         # Q = diag(Q̃, …), Q̃ = [[1, j], [1, −j]]: columns v + v', j (v − v') per pair, the
-        # products of Y @ Q with its zeros and units left out (the same numbers)
+        # products of Y @ Q with its zeros and units left out (the same numbers; adding 0
+        # makes a zero +0, as the sum of the matrix product does)
         y = self.Y
         out = np.empty(y.shape, dtype=complex)
         first, second = y[..., 0::2], y[..., 1::2]
         np.add(first, second, out=out[..., 0::2])
         out[..., 1::2] = (first - second) * 1j
+        out += 0.0
         return out
 
 
