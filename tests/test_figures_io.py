@@ -115,7 +115,35 @@ def test_save_figure_rejects_bad_stem(tmp_path: Path, stem: str) -> None:
     assert list(tmp_path.iterdir()) == []
 
 
+def test_save_figure_needs_a_directory_without_the_paper_layer(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """plotting knows no repository: with no figure directory set, save_figure asks for one;
+    wavenb.io.set_figure_directory (a path or a function) says where figures go."""
+    from wavenb import io
+
+    monkeypatch.setattr(io, "_FIGURE_DIRECTORY", None)
+    fig = plt.figure()
+    try:
+        with pytest.raises(ValueError, match=r"^directory: none given and no figure directory"):
+            plotting.save_figure(fig, "nowhere")
+        io.set_figure_directory(tmp_path / "set")
+        assert plotting.save_figure(fig, "a")[0] == tmp_path / "set" / "a.png"
+        io.set_figure_directory(lambda: tmp_path / "late")
+        assert plotting.save_figure(fig, "b")[0] == tmp_path / "late" / "b.png"
+        with pytest.raises(ValueError, match=r"^directory must be a path, a function"):
+            io.set_figure_directory(3)
+    finally:
+        plt.close(fig)
+
+
 def test_save_figure_default_directory(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Importing the paper layer makes figures/ under the repository root the default."""
+    import importlib
+
+    from wavenb import io, paper
+
+    monkeypatch.setattr(io, "_FIGURE_DIRECTORY", None)
+    importlib.reload(paper)  # its import sets the default
     root = tmp_path / "checkout"
     (root / "src" / "wavenb").mkdir(parents=True)
     (root / "pyproject.toml").write_text("")

@@ -21,7 +21,7 @@ import json
 import os
 import stat
 import tempfile
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import IO, Any
 
@@ -32,6 +32,8 @@ __all__ = [
     "atomic_open",
     "atomic_write_bytes",
     "atomic_write_text",
+    "figure_directory",
+    "set_figure_directory",
     "complex_columns",
     "csv_text",
     "read_csv",
@@ -555,3 +557,64 @@ def read_json(path: str | os.PathLike[str]) -> Any:
     """
     text = Path(path).read_text(encoding="utf-8")
     return json.loads(text, parse_constant=_refuse_constant)
+
+
+_FIGURE_DIRECTORY: Path | Callable[[], Path] | None = None
+
+
+def set_figure_directory(directory: str | os.PathLike[str] | Callable[[], Path] | None) -> None:
+    """Set where :func:`wavenb.plotting.save_figure` writes when it is given no directory.
+
+    The library knows no repository: the caller says where figures go.  ``from wavenb
+    import paper`` sets the workbook's ``figures/`` folder (:func:`wavenb.paper.figure_path`).
+
+    Parameters
+    ----------
+    directory : str, os.PathLike, callable or None
+        A folder, a function returning one (looked up at each save), or ``None`` to unset.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from wavenb import io
+    >>> before = io._FIGURE_DIRECTORY
+    >>> io.set_figure_directory("out/figures")
+    >>> io.figure_directory() == Path("out/figures")
+    True
+    >>> io.set_figure_directory(before)
+    """
+    global _FIGURE_DIRECTORY
+    if directory is None or callable(directory):
+        _FIGURE_DIRECTORY = directory
+    elif isinstance(directory, (str, os.PathLike)):
+        _FIGURE_DIRECTORY = Path(directory)
+    else:
+        raise ValueError(f"directory must be a path, a function returning one or None, got "
+                         f"{directory!r}")
+
+
+def figure_directory() -> Path:
+    """The folder set by :func:`set_figure_directory`.
+
+    Returns
+    -------
+    pathlib.Path
+        The folder (it need not exist yet).
+
+    Raises
+    ------
+    ValueError
+        If none is set: pass ``directory`` to the saving function, or set one.
+
+    Examples
+    --------
+    >>> from wavenb import io, paper
+    >>> io.figure_directory() == paper.figure_path("")
+    True
+    """
+    where = _FIGURE_DIRECTORY
+    if where is None:
+        raise ValueError("directory: none given and no figure directory set (pass directory=, "
+                         "or call wavenb.io.set_figure_directory; importing wavenb.paper sets "
+                         "the workbook's figures/)")
+    return Path(where() if callable(where) else where)

@@ -17,7 +17,7 @@ from typing import Any
 import matplotlib as mpl
 from matplotlib.figure import Figure
 
-from .io import atomic_write_bytes
+from .io import atomic_write_bytes, figure_directory
 
 __all__ = ["DPI", "FIGURE_FORMATS", "STYLE", "figure_digest", "save_figure", "show_figure",
            "use_style"]
@@ -95,8 +95,8 @@ def save_figure(
     stem : str
         File name without extension, e.g. ``"fig6_frf"``. Must not contain a path separator.
     directory : str or os.PathLike, optional
-        Target folder, created if missing; defaults to ``figures/`` under the repository
-        root (:func:`wavenb.paper.paths.figure_path`).
+        Target folder, created if missing; defaults to :func:`wavenb.io.figure_directory`
+        (which ``from wavenb import paper`` sets to the workbook's ``figures/``).
     dpi : float, optional
         Resolution of the PNG (and of images embedded in the PDF) [dots per inch], default
         :data:`DPI`.
@@ -109,7 +109,8 @@ def save_figure(
     Raises
     ------
     ValueError
-        If ``stem`` contains a directory or carries a ``.png``/``.pdf`` extension.
+        If ``stem`` contains a directory or carries a ``.png``/``.pdf`` extension, or no
+        ``directory`` is given and none is set.
 
     Notes
     -----
@@ -135,12 +136,7 @@ def save_figure(
         raise ValueError(f"stem must be a plain file name without directories, got {stem!r}")
     if Path(stem).suffix.lower() in {f".{fmt}" for fmt in FIGURE_FORMATS}:
         raise ValueError(f"stem must not carry an extension, got {stem!r}")
-    if directory is None:
-        from .paper.paths import figure_path
-
-        folder = figure_path("")
-    else:
-        folder = Path(directory)
+    folder = figure_directory() if directory is None else Path(directory)
 
     written: list[Path] = []
     for fmt in FIGURE_FORMATS:

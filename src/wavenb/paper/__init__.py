@@ -6,7 +6,13 @@ numbers.  Names are loaded on first use, so that the command line, which reads o
 example's parameters, imports nothing else.
 """
 
+from .. import io as _io
 from .._lazy import attach
+from .paths import figure_path as _figure_path
+
+# The workbook's figures go to figures/ under the repository root: the paper layer says so,
+# the plotting layer only asks wavenb.io.figure_directory().
+_io.set_figure_directory(lambda: _figure_path(""))
 
 _WHERE = {
     **{name: "example" for name in ("BEAM", "SUPPORT", "N_SPANS", "COMPENSATOR_EXPONENT",
