@@ -213,3 +213,29 @@ def test_random_beams_fast_equals_eig(EI, rhoA, length, eps, kl_max):
     kl = np.geomspace(0.02, kl_max, 97)
     omega = (kl / length) ** 2 * np.sqrt(EI / rhoA)
     _assert_agree(omega, beam)
+
+
+@pytest.mark.parametrize("eps", [1e-7, 0.0, 1e-3])
+def test_mirrored_split_of_the_element(eps):
+    """The element is mirror-symmetric, P T P = T⁻¹ with P = diag(1, −1, −1, 1) (checked here
+    entry by entry, scaled), which element_waves uses: three eigenvectors per frequency are
+    computed, the fourth is P v.  Its results agree with the general closed-form split to
+    round-off, it keeps the closed form as often, and its closed-form condition number is
+    LAPACK's of the same vectors."""
+    from wavenb.waves.decomposition import _ELEMENT_MIRROR
+
+    beam = dataclasses.replace(paper.BEAM, eps=eps)
+    t, _, t_bal = _balanced(OMEGA, beam)
+    p = np.diag(_ELEMENT_MIRROR)
+    residual = np.abs(p @ t_bal @ p @ t_bal - np.eye(4))
+    assert np.all(residual <= 64 * EPS * (np.abs(t_bal) @ np.abs(t_bal)))
+    mirrored = eigen_split(t_bal, "auto", _ELEMENT_MIRROR)
+    general = eigen_split(t_bal, "auto")
+    assert mirrored[3].mean() > 0.99 and mirrored[3].mean() >= general[3].mean() - 1e-3
+    both = mirrored[3] & general[3]
+    assert np.abs(mirrored[0] - general[0])[both].max() < 1e-11
+    np.testing.assert_allclose(mirrored[2], np.linalg.cond(mirrored[1]), rtol=1e-10, atol=0)
+    # every kept column, mirrored or not, is an eigenvector to the backward-error limit
+    lam, vec, tk = mirrored[0][both], mirrored[1][both], t_bal[both]
+    resid = np.linalg.norm(tk @ vec - vec * lam[:, None, :], axis=-2)
+    assert np.all(resid <= FAST_RESIDUAL_LIMIT * np.linalg.norm(tk, axis=(-2, -1))[:, None])

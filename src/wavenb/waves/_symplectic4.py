@@ -155,14 +155,17 @@ def _condition_unit_columns(v: list) -> NDArray:
                    for i, j, k in ((0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3)))
     e4 = np.real(_det_from_minors(*_minors(hm)))
     bound = np.sqrt(-2.0 * e2) * (1.0 + 1e-12)
-    eta_max = _laguerre_extreme(e2, e3, e4, bound)
-    eta_min = _laguerre_extreme(e2, e3, e4, -bound)
+    # both extremes in one pass (the iteration is entry by entry)
+    eta = _laguerre_extreme(*(np.concatenate([x, x]) for x in (e2, e3, e4)),
+                            np.concatenate([bound, -bound]))
+    eta_max, eta_min = eta[:bound.size], eta[bound.size:]
     with np.errstate(divide="ignore", invalid="ignore"):
         cond = np.sqrt((1.0 + eta_max) / (1.0 + eta_min))
     return np.where((1.0 + eta_min) > 0, cond, np.inf)
 
 
-def _symplectic4_split(t_bal: NDArray) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+def _symplectic4_split(t_bal: NDArray, mirror: NDArray | None = None
+                       ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
     """Eigen-split of ``(n, 4, 4)`` symplectic matrices without ``numpy.linalg.eig``.
 
     Eigenvalues from the palindromic characteristic polynomial, polished by one Newton step
@@ -172,7 +175,17 @@ def _symplectic4_split(t_bal: NDArray) -> tuple[NDArray, NDArray, NDArray, NDArr
     error.  Returns ``λ`` ``(n, 4)``,
     the eigenvector matrices ``(n, 4, 4)``, their 2-norm condition numbers ``(n,)`` and the
     per-frequency backward error ``max_i ‖T v_i − λ_i v_i‖ / ‖T‖_F`` ``(n,)``.
+
+    ``mirror``: the signs ``P = diag(±1)`` of a mirror-symmetric cell, ``P T P = T⁻¹`` (for the
+    beam element ``[1, −1, −1, 1]``: ``x → l − x`` flips ``θ`` and ``V``).  Then ``T v = λ v``
+    gives ``T (P v) = λ⁻¹ (P v)``, so only the root of larger modulus of each pair is polished
+    and given an eigenvector, and its partner is ``(1/λ, P v)``: half the work.  (From the
+    larger root, so that the mirrored residual ``|1/λ| ‖T⁻¹‖ ‖r‖`` is not amplified.)  The
+    backward error is still measured for all four, and a cell that is not mirror-symmetric
+    fails it and is redone by the caller.
     """
+    if mirror is not None:
+        return _mirror_split(t_bal, np.asarray(mirror, dtype=float))
     n = t_bal.shape[0]
     # Entries as contiguous (4 n,) arrays, the frequency block repeated once per eigenvalue, so
     # that the four eigenvalues are handled in one pass (index k n + f: eigenvalue k, freq f).
@@ -205,21 +218,102 @@ def _symplectic4_split(t_bal: NDArray) -> tuple[NDArray, NDArray, NDArray, NDArr
     return lam.reshape(4, n).T.copy(), np.moveaxis(vec, -1, 0).copy(), condition, backward
 
 
-def eigen_split(t_bal: NDArray, method: str) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+def _mirror_split(t_bal: NDArray, mirror: NDArray) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """:func:`_symplectic4_split` when ``P T P = T⁻¹`` with ``P = diag(mirror)``.
+
+    Three roots per frequency are polished and given eigenvectors directly: the larger of
+    each pair, and the smaller of the pair whose larger root is nearer the unit circle (the
+    propagating one, whose mirrored partner's residual ``|1/λ| ‖T⁻¹‖ ‖r‖`` grows with ``‖T‖``
+    at high ``kl``); the fourth is ``(1/λ, P v)`` of the other (evanescent) pair.
+    """
+    n = t_bal.shape[0]
+    tc = np.empty((4, 4, 3 * n), dtype=complex)  # index k n + f: root k, frequency f
+    tc[:, :, :n] = np.moveaxis(t_bal, 0, -1)
+    tc[:, :, n:2 * n] = tc[:, :, :n]
+    tc[:, :, 2 * n:] = tc[:, :, :n]
+    a = [[tc[i, j] for j in range(4)] for i in range(4)]
+    roots = _palindromic_roots([[x[:n] for x in row] for row in a])  # [big, 1/big] per pair
+    prop_a = np.abs(roots[0]) <= np.abs(roots[2])  # pair a propagates (or decays less)
+    lam3, diag = _newton_step(a, np.concatenate([roots[0], roots[2],
+                                                  np.where(prop_a, roots[1], roots[3])]))
+    best = np.argmax(np.stack([d.real**2 + d.imag**2 for d in diag]), axis=0)
+    vec = np.stack(_adjugate_column(_shifted(a, lam3), best))  # (4 components, 3 n)
+    size = np.sqrt(np.einsum("ik,ik->k", vec.real, vec.real)
+                   + np.einsum("ik,ik->k", vec.imag, vec.imag))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vec = vec / size
+        big_a, big_b, third = lam3[:n], lam3[n:2 * n], lam3[2 * n:]
+        # eigenvalue order [big_a, 1/big_a, big_b, 1/big_b], as _palindromic_roots gives them
+        lam = np.stack([big_a, np.where(prop_a, third, 1.0 / big_a),
+                        big_b, np.where(prop_a, 1.0 / big_b, third)])  # (4, n)
+    va, vb, vt = vec[:, :n], vec[:, n:2 * n], vec[:, 2 * n:]
+    sign = mirror[:, None]
+    full = np.empty((4, 4, n), dtype=complex)  # (component, eigenvalue, frequency)
+    full[:, 0], full[:, 2] = va, vb
+    full[:, 1] = np.where(prop_a, vt, va * sign)
+    full[:, 3] = np.where(prop_a, vb * sign, vt)
+    t = [[tc[i, j, :n] for j in range(4)] for i in range(4)]
+    residual = np.zeros(lam.shape)
+    for i in range(4):
+        r = sum(t[i][j] * full[j] for j in range(4)) - lam * full[i]
+        residual += r.real**2 + r.imag**2
+    tn = t_bal.reshape(n, 16)
+    scale = np.sqrt(np.einsum("ij,ij->i", tn.real, tn.real) + np.einsum("ij,ij->i", tn.imag,
+                                                                        tn.imag))
+    backward = np.sqrt(residual.max(axis=0)) / scale
+    backward = np.where(np.isfinite(backward), backward, np.inf)
+    # the directly computed partner is P v of its pair up to a phase and round-off, which
+    # leave the condition number unchanged (to about u·cond²)
+    condition = _condition_mirrored(va, vb, mirror)
+    return lam.T.copy(), np.moveaxis(full, -1, 0).copy(), condition, backward
+
+
+def _condition_mirrored(va: NDArray, vb: NDArray, mirror: NDArray) -> NDArray:
+    """2-norm condition number of ``[v_a, P v_a, v_b, P v_b]`` (unit columns ``(4, n)``).
+
+    Its Gram matrix ``I + H`` commutes with swapping the columns within each pair, so ``H``
+    splits into two Hermitian ``2 × 2`` blocks, on ``v ± P v``:
+    ``[[±α, z_±], [z̄_±, ±β]]`` with ``α = v_aᴴ P v_a``, ``β = v_bᴴ P v_b`` (real) and
+    ``z_± = 2 Σ_{P_k = ±1} conj(v_a,k) v_b,k``; their eigenvalues ``η`` are in closed form.
+    Relative accuracy about ``u·cond²``, as :func:`_condition_unit_columns`."""
+    plus, minus = [k for k in range(4) if mirror[k] > 0], [k for k in range(4) if mirror[k] < 0]
+
+    def sq(x, ks):
+        return sum(x[k].real ** 2 + x[k].imag ** 2 for k in ks)
+
+    def inner(ks):
+        return 2.0 * sum(np.conj(va[k]) * vb[k] for k in ks)
+
+    alpha, beta = sq(va, plus) - sq(va, minus), sq(vb, plus) - sq(vb, minus)
+    z_plus, z_minus = inner(plus), inner(minus)
+    mid, half = 0.5 * (alpha + beta), 0.5 * (alpha - beta)
+    r_plus = np.sqrt(half * half + z_plus.real ** 2 + z_plus.imag ** 2)
+    r_minus = np.sqrt(half * half + z_minus.real ** 2 + z_minus.imag ** 2)
+    eta_max = np.maximum(mid + r_plus, -mid + r_minus)
+    eta_min = np.minimum(mid - r_plus, -mid - r_minus)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cond = np.sqrt((1.0 + eta_max) / (1.0 + eta_min))
+    return np.where((1.0 + eta_min) > 0, cond, np.inf)
+
+
+def eigen_split(t_bal: NDArray, method: str, mirror: NDArray | None = None
+                ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
     """Eigenvalues, unit-norm eigenvectors and eigenvector condition numbers of ``t_bal``.
 
     ``method="auto"`` uses :func:`_symplectic4_split` for ``4 × 4`` matrices and redoes with
     ``numpy.linalg.eig`` (condition by the SVD) every frequency whose backward error exceeds
     :data:`FAST_RESIDUAL_LIMIT` or whose condition number exceeds
     :data:`FAST_CONDITION_LIMIT`; ``method="eig"`` (and any ``p ≠ 2``) uses LAPACK throughout.
-    The fourth output is ``True`` where the closed-form split was kept.
+    The fourth output is ``True`` where the closed-form split was kept.  ``mirror``: the
+    signs of a mirror symmetry ``P T P = T⁻¹`` of the cell, if it has one (see
+    :func:`_symplectic4_split`).
     """
     batch = t_bal.shape[:-2]
     if method == "eig" or t_bal.shape[-1] != 4:
         lam, vec = np.linalg.eig(t_bal)
         return lam, vec, np.linalg.cond(vec), np.zeros(batch, dtype=bool)
     flat = t_bal.reshape((-1, 4, 4))
-    lam, vec, condition, backward = _symplectic4_split(flat)
+    lam, vec, condition, backward = _symplectic4_split(flat, mirror)
     kept = (backward <= FAST_RESIDUAL_LIMIT) & (condition <= FAST_CONDITION_LIMIT)
     if not np.all(kept):
         redo = ~kept

@@ -478,12 +478,16 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
 
 
 def _decompose(T: NDArray[np.complex128], omega: NDArray | None, scale: ArrayLike | None,
-               warn: bool, method: str) -> WaveDecomposition:
-    """:func:`decompose` for a ``T`` and ``omega`` already validated by the caller."""
+               warn: bool, method: str, mirror: NDArray | None = None) -> WaveDecomposition:
+    """:func:`decompose` for a ``T`` and ``omega`` already validated by the caller.
+
+    ``mirror``: the signs ``P`` of a mirror symmetry ``P T P = T⁻¹`` of the cell, which the
+    closed-form split then uses (:func:`wavenb.waves._symplectic4.eigen_split`).
+    """
     p = T.shape[-1] // 2
     d = _balance(T, scale)
     t_bal = T * d[..., None, :] / d[..., :, None]
-    lam, vec_bal, condition, _ = eigen_split(t_bal, method)
+    lam, vec_bal, condition, _ = eigen_split(t_bal, method, mirror)
     vec = vec_bal * d[..., :, None]
 
     # Direction of each wave: modulus where it is decisive, power flow where |λ| ≈ 1.
@@ -661,7 +665,13 @@ def _element_waves(omega: NDArray[np.float64], beam: BeamParameters, warn: bool 
             f"omega, beam: the element's transfer matrix is not finite in float64 at "
             f"f = {w_bad[0] / (2 * np.pi):.6g} Hz ({w_bad.size} frequencies; there "
             f"μ = ω² ρA l⁴/EI = {mu:.3g})")
-    return _decompose(T, omega, scale, warn, method)
+    return _decompose(T, omega, scale, warn, method, _ELEMENT_MIRROR)
+
+
+_ELEMENT_MIRROR = np.array([1.0, -1.0, -1.0, 1.0])
+"""Signs ``P`` with ``P T P = T⁻¹`` for the beam element: reversing the element (``x → l − x``)
+flips the slope ``θ`` and the shear force ``V`` of ``[y, θ, V, M]`` and keeps ``y`` and ``M``
+(and commutes with the diagonal balance)."""
 
 
 def cell_waves(cell: CondensedCell, omega: ArrayLike, warn: bool = True) -> WaveDecomposition:
