@@ -63,7 +63,7 @@ def _cofactor(m: list, top: dict, bot: dict, row: int, col: int,
 
 
 def _shifted(a: list, lam: NDArray) -> list:
-    """``a − λ I`` as nested lists (``a[i][j]`` and ``λ`` of the same shape)."""
+    """``a − λ I`` as nested lists (``a[i][j]`` and ``λ`` of broadcastable shapes)."""
     return [[a[i][j] - lam if i == j else a[i][j] for j in range(4)] for i in range(4)]
 
 
@@ -227,35 +227,33 @@ def _mirror_split(t_bal: NDArray, mirror: NDArray) -> tuple[NDArray, NDArray, ND
     at high ``kl``); the fourth is ``(1/λ, P v)`` of the other (evanescent) pair.
     """
     n = t_bal.shape[0]
-    tc = np.empty((4, 4, 3 * n), dtype=complex)  # index k n + f: root k, frequency f
-    tc[:, :, :n] = np.moveaxis(t_bal, 0, -1)
-    tc[:, :, n:2 * n] = tc[:, :, :n]
-    tc[:, :, 2 * n:] = tc[:, :, :n]
+    # entries (n,) against the three roots (3, n): broadcasting, so that products of two
+    # off-diagonal entries of T − λI are formed once per frequency, not once per root
+    tc = np.ascontiguousarray(np.moveaxis(t_bal, 0, -1))
     a = [[tc[i, j] for j in range(4)] for i in range(4)]
-    roots = _palindromic_roots([[x[:n] for x in row] for row in a])  # [big, 1/big] per pair
+    roots = _palindromic_roots(a)  # [big, 1/big] per pair
     prop_a = np.abs(roots[0]) <= np.abs(roots[2])  # pair a propagates (or decays less)
-    lam3, diag = _newton_step(a, np.concatenate([roots[0], roots[2],
-                                                  np.where(prop_a, roots[1], roots[3])]))
+    lam3, diag = _newton_step(a, np.stack([roots[0], roots[2],
+                                           np.where(prop_a, roots[1], roots[3])]))
     best = np.argmax(np.stack([d.real**2 + d.imag**2 for d in diag]), axis=0)
-    vec = np.stack(_adjugate_column(_shifted(a, lam3), best))  # (4 components, 3 n)
-    size = np.sqrt(np.einsum("ik,ik->k", vec.real, vec.real)
-                   + np.einsum("ik,ik->k", vec.imag, vec.imag))
+    vec = np.stack(_adjugate_column(_shifted(a, lam3), best))  # (4 components, 3, n)
+    size = np.sqrt(np.einsum("ikn,ikn->kn", vec.real, vec.real)
+                   + np.einsum("ikn,ikn->kn", vec.imag, vec.imag))
     with np.errstate(divide="ignore", invalid="ignore"):
         vec = vec / size
-        big_a, big_b, third = lam3[:n], lam3[n:2 * n], lam3[2 * n:]
+        big_a, big_b, third = lam3
         # eigenvalue order [big_a, 1/big_a, big_b, 1/big_b], as _palindromic_roots gives them
         lam = np.stack([big_a, np.where(prop_a, third, 1.0 / big_a),
                         big_b, np.where(prop_a, 1.0 / big_b, third)])  # (4, n)
-    va, vb, vt = vec[:, :n], vec[:, n:2 * n], vec[:, 2 * n:]
+    va, vb, vt = vec[:, 0], vec[:, 1], vec[:, 2]
     sign = mirror[:, None]
     full = np.empty((4, 4, n), dtype=complex)  # (component, eigenvalue, frequency)
     full[:, 0], full[:, 2] = va, vb
     full[:, 1] = np.where(prop_a, vt, va * sign)
     full[:, 3] = np.where(prop_a, vb * sign, vt)
-    t = [[tc[i, j, :n] for j in range(4)] for i in range(4)]
     residual = np.zeros(lam.shape)
     for i in range(4):
-        r = sum(t[i][j] * full[j] for j in range(4)) - lam * full[i]
+        r = sum(a[i][j] * full[j] for j in range(4)) - lam * full[i]
         residual += r.real**2 + r.imag**2
     tn = t_bal.reshape(n, 16)
     scale = np.sqrt(np.einsum("ij,ij->i", tn.real, tn.real) + np.einsum("ij,ij->i", tn.imag,

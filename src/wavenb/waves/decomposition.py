@@ -532,7 +532,11 @@ def _decompose(T: NDArray[np.complex128], omega: NDArray | None, scale: ArrayLik
     order_right = np.lexsort((lam.imag, np.round(key_mod, 12)), axis=-1)[..., :p]
     lam_r = np.take_along_axis(lam, order_right, axis=-1)
     # Left-going: pair each right-going λ with the left-going eigenvalue closest to 1/λ.
-    left_idx = np.argsort(right, axis=-1, kind="stable")[..., :p]
+    if np.all(right.sum(axis=-1) == p):  # p of each (always, after the checks above)
+        # the left-going indices row by row, in increasing order (argsort's stable order)
+        left_idx = np.nonzero(~right.reshape(-1, 2 * p))[1].reshape(right.shape[:-1] + (p,))
+    else:
+        left_idx = np.argsort(right, axis=-1, kind="stable")[..., :p]
     lam_l = np.take_along_axis(lam, left_idx, axis=-1)
     mismatch = np.abs(lam_r[..., :, None] * lam_l[..., None, :] - 1.0)
     partner = _assign(mismatch)
