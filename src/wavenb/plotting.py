@@ -17,7 +17,7 @@ from typing import Any
 import matplotlib as mpl
 from matplotlib.figure import Figure
 
-from .io import atomic_write_bytes
+from .io import atomic_write_bytes, figure_directory
 
 __all__ = ["COARSE_GID", "DPI", "FIGURE_FORMATS", "ROUNDOFF_GID", "STYLE", "figure_digest",
            "save_figure", "show_figure", "use_style"]
@@ -87,11 +87,7 @@ def _check_stem(stem: str) -> None:
 
 
 def _figure_folder(directory: str | os.PathLike[str] | None) -> Path:
-    if directory is None:
-        from .paper.paths import figure_path
-
-        return figure_path("")
-    return Path(directory)
+    return figure_directory() if directory is None else Path(directory)
 
 
 def save_figure(
@@ -110,8 +106,8 @@ def save_figure(
     stem : str
         File name without extension, e.g. ``"fig6_frf"``. Must not contain a path separator.
     directory : str or os.PathLike, optional
-        Target folder, created if missing; defaults to ``figures/`` under the repository
-        root (:func:`wavenb.paper.paths.figure_path`).
+        Target folder, created if missing; defaults to :func:`wavenb.io.figure_directory`
+        (which ``from wavenb import paper`` sets to the workbook's ``figures/``).
     dpi : float, optional
         Resolution of the PNG (and of images embedded in the PDF) [dots per inch], default
         :data:`DPI`.
@@ -124,7 +120,8 @@ def save_figure(
     Raises
     ------
     ValueError
-        If ``stem`` contains a directory or carries a ``.png``/``.pdf`` extension.
+        If ``stem`` contains a directory or carries a ``.png``/``.pdf`` extension, or no
+        ``directory`` is given and none is set.
 
     Notes
     -----

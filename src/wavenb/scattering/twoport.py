@@ -20,6 +20,8 @@ from typing import NamedTuple, TypeVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._validation import check_nonnegative_int
+
 T = TypeVar("T")
 
 __all__ = ["TwoPort", "stack", "unstack", "mm2", "inv2", "one_minus", "star", "star_power",
@@ -92,8 +94,9 @@ def mm2(a: NDArray[np.complex128], b: NDArray[np.complex128]) -> NDArray[np.comp
     >>> np.allclose(unstack(mm2(stack(a[None]), stack(a[None])))[0], a @ a)
     True
     """
-    out = np.empty((a.shape[0], b.shape[1]) + np.broadcast_shapes(a.shape[2:], b.shape[2:]),
-                   dtype=complex)
+    batch = a.shape[2:] if a.shape[2:] == b.shape[2:] else np.broadcast_shapes(a.shape[2:],
+                                                                               b.shape[2:])
+    out = np.empty((a.shape[0], b.shape[1]) + batch, dtype=complex)
     for i in range(a.shape[0]):
         for k in range(b.shape[1]):
             np.multiply(a[i, 0], b[0, k], out=out[i, k])
@@ -200,9 +203,7 @@ def star_power(cell: TwoPort, n: int, first: TwoPort) -> TwoPort:
     >>> float(star_power(through, 3, through).t_lr[0, 0, 0].real)
     0.0625
     """
-    if isinstance(n, bool) or int(n) != n or n < 0:
-        raise ValueError(f"n must be a non-negative integer, got {n!r}")
-    return repeat_product(star, first, cell, int(n))
+    return repeat_product(star, first, cell, check_nonnegative_int("n", n))
 
 
 def repeat_product(product: Callable[[T, T], T], first: T, element: T, n: int) -> T:

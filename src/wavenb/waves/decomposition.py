@@ -23,7 +23,7 @@ from itertools import permutations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import as_frequencies, check_finite_array
+from .._validation import as_frequencies, check_finite_array, check_nonnegative_int
 from ..conventions import real_jordan_matrix, state_balance, time_averaged_power
 from ..model.cells import CondensedCell
 from ..model.element import _transfer_matrix
@@ -145,7 +145,16 @@ class WavePairs:
     @property
     def Y_tilde(self) -> NDArray[np.complex128]:
         """``Ỹ = Y Q`` of eq. (13): ``[q; f] = Ỹ [b̃; ã]``."""
-        return self.Y @ real_jordan_matrix(self.Y.shape[-1] // 2)
+        # Q = diag(Q̃, …), Q̃ = [[1, j], [1, −j]]: columns v + v', j (v − v') per pair, the
+        # products of Y @ Q with its zeros and units left out (the same numbers; adding 0
+        # makes a zero +0, as the sum of the matrix product does)
+        y = self.Y
+        out = np.empty(y.shape, dtype=complex)
+        first, second = y[..., 0::2], y[..., 1::2]
+        np.add(first, second, out=out[..., 0::2])
+        out[..., 1::2] = (first - second) * 1j
+        out += 0.0
+        return out
 
 
 @dataclass(frozen=True)
@@ -469,12 +478,16 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
 
 
 def _decompose(T: NDArray[np.complex128], omega: NDArray | None, scale: ArrayLike | None,
-               warn: bool, method: str) -> WaveDecomposition:
-    """:func:`decompose` for a ``T`` and ``omega`` already validated by the caller."""
+               warn: bool, method: str, mirror: NDArray | None = None) -> WaveDecomposition:
+    """:func:`decompose` for a ``T`` and ``omega`` already validated by the caller.
+
+    ``mirror``: the signs ``P`` of a mirror symmetry ``P T P = T⁻¹`` of the cell, which the
+    closed-form split then uses (:func:`wavenb.waves._symplectic4.eigen_split`).
+    """
     p = T.shape[-1] // 2
     d = _balance(T, scale)
     t_bal = T * d[..., None, :] / d[..., :, None]
-    lam, vec_bal, condition, _ = eigen_split(t_bal, method)
+    lam, vec_bal, condition, _ = eigen_split(t_bal, method, mirror)
     vec = vec_bal * d[..., :, None]
 
     # Direction of each wave: modulus where it is decisive, power flow where |λ| ≈ 1.
@@ -519,7 +532,11 @@ def _decompose(T: NDArray[np.complex128], omega: NDArray | None, scale: ArrayLik
     order_right = np.lexsort((lam.imag, np.round(key_mod, 12)), axis=-1)[..., :p]
     lam_r = np.take_along_axis(lam, order_right, axis=-1)
     # Left-going: pair each right-going λ with the left-going eigenvalue closest to 1/λ.
-    left_idx = np.argsort(right, axis=-1, kind="stable")[..., :p]
+    if np.all(right.sum(axis=-1) == p):  # p of each (always, after the checks above)
+        # the left-going indices row by row, in increasing order (argsort's stable order)
+        left_idx = np.nonzero(~right.reshape(-1, 2 * p))[1].reshape(right.shape[:-1] + (p,))
+    else:
+        left_idx = np.argsort(right, axis=-1, kind="stable")[..., :p]
     lam_l = np.take_along_axis(lam, left_idx, axis=-1)
     mismatch = np.abs(lam_r[..., :, None] * lam_l[..., None, :] - 1.0)
     partner = _assign(mismatch)
@@ -652,7 +669,13 @@ def _element_waves(omega: NDArray[np.float64], beam: BeamParameters, warn: bool 
             f"omega, beam: the element's transfer matrix is not finite in float64 at "
             f"f = {w_bad[0] / (2 * np.pi):.6g} Hz ({w_bad.size} frequencies; there "
             f"μ = ω² ρA l⁴/EI = {mu:.3g})")
-    return _decompose(T, omega, scale, warn, method)
+    return _decompose(T, omega, scale, warn, method, _ELEMENT_MIRROR)
+
+
+_ELEMENT_MIRROR = np.array([1.0, -1.0, -1.0, 1.0])
+"""Signs ``P`` with ``P T P = T⁻¹`` for the beam element: reversing the element (``x → l − x``)
+flips the slope ``θ`` and the shear force ``V`` of ``[y, θ, V, M]`` and keeps ``y`` and ``M``
+(and commutes with the diagonal balance)."""
 
 
 def cell_waves(cell: CondensedCell, omega: ArrayLike, warn: bool = True) -> WaveDecomposition:
@@ -732,9 +755,8 @@ def transition(E_tilde: ArrayLike, n: int) -> NDArray[np.complex128]:
     >>> print(np.round(wn.transition(E, 0)[0].real, 6).tolist())
     [[1.0, 0.0], [0.0, 1.0]]
     """
-    if int(n) != n or n < 0:
-        raise ValueError(f"number of cells must be a non-negative integer, got {n!r}")
-    return np.linalg.matrix_power(np.asarray(E_tilde, dtype=complex), int(n))
+    return np.linalg.matrix_power(np.asarray(E_tilde, dtype=complex),
+                                  check_nonnegative_int("n", n))
 
 
 def chain_relation(E_tilde: ArrayLike, n: int) -> NDArray[np.complex128]:
