@@ -86,13 +86,15 @@ deps: $(STAMP)
 	$(PY) -m wavenb.paper.datafiles --make > notebooks/deps.mk
 
 # make test: the unit tests, the doctests of the package and strict nbval on every notebook,
-# in one pytest run spread over JOBS worker processes.  WAVENB_FIGURES=check: the notebooks'
-# figures are not rendered again (nbval compares their text, which carries a digest of the
-# plotted data, not their images); make workbook renders and writes them.  --dist loadscope keeps the cells of a
+# in one pytest run spread over JOBS worker processes.  --dist loadscope keeps the cells of a
 # notebook together and in order on one worker (nbval runs them in one kernel).
+# WAVENB_OUTPUTS=check: the notebooks compute and print everything but write no figure or
+# data file (wavenb.io.writes_outputs): nbval compares text, whose figure lines carry a digest
+# of the plotted data, so re-rendering the figures was wasted time, and a test run on a CPU
+# with other round-off leaves data/ as it was.  make workbook writes them.
 test: $(STAMP)
 	@start=$$(date +%s); \
-	WAVENB_FIGURES=check $(PY) -m pytest -p no:cacheprovider -n $(JOBS) --dist loadscope \
+	WAVENB_OUTPUTS=check $(PY) -m pytest -p no:cacheprovider -n $(JOBS) --dist loadscope \
 		tests --doctest-modules src/wavenb $(NBVAL_FLAGS) $(NOTEBOOKS); \
 	echo "test: passed in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
 
@@ -108,7 +110,7 @@ OTHER_CPU := OPENBLAS_CORETYPE=SandyBridge NPY_DISABLE_CPU_FEATURES="X86_V3 X86_
 CPU_ENV = $(if $(filter other,$(CPU)),$(OTHER_CPU))
 test-other-cpu: $(STAMP)
 	@start=$$(date +%s); \
-	$(OTHER_CPU) WAVENB_FIGURES=check $(PY) -m pytest -p no:cacheprovider -n $(JOBS) \
+	$(OTHER_CPU) WAVENB_OUTPUTS=check $(PY) -m pytest -p no:cacheprovider -n $(JOBS) \
 		--dist loadscope $(NBVAL_FLAGS) $(NOTEBOOKS); \
 	echo "test-other-cpu: passed in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
 
@@ -117,7 +119,7 @@ nb: $(STAMP)
 	$(CPU_ENV) $(PY) tools/execute_notebook.py "$(NB)"
 
 nbval: $(STAMP)
-	$(CPU_ENV) WAVENB_FIGURES=check $(PY) -m pytest $(NBVAL_FLAGS) "$(NB)"
+	$(CPU_ENV) WAVENB_OUTPUTS=check $(PY) -m pytest $(NBVAL_FLAGS) "$(NB)"
 
 generate: $(STAMP)
 	$(PY) -m wavenb.symbolic.codegen

@@ -95,3 +95,26 @@ def test_save_data_refuses_unregistered_names_and_writers(tmp_path):
         save_data("fig4_eigenvalues.csv", {"freq_hz": [1.0]}, notebook="03_real_jordan")
     with pytest.raises(ValueError, match="must have the columns"):
         save_data("fig4_eigenvalues.csv", {"freq_hz": [1.0]}, notebook="02_waves_figure4")
+
+
+def test_save_data_in_check_mode_writes_nothing_but_still_checks(monkeypatch):
+    """Under WAVENB_OUTPUTS=check (make test) no data file changes, and bad content is refused."""
+    monkeypatch.setenv(wio.OUTPUTS_VARIABLE, "check")
+    entry = DATA_FILES["fig4_eigenvalues.csv"]
+    before = entry.path.read_bytes(), entry.meta_path.read_bytes()
+    columns = {name: [1.0] for name in entry.units}
+    assert save_data("fig4_eigenvalues.csv", columns, notebook="02_waves_figure4") == entry.path
+    assert (entry.path.read_bytes(), entry.meta_path.read_bytes()) == before
+    with pytest.raises(ValueError, match="must have the columns"):
+        save_data("fig4_eigenvalues.csv", {"freq_hz": [1.0]}, notebook="02_waves_figure4")
+    with pytest.raises(ValueError, match=r"Out of range float values are not JSON compliant"):
+        save_data("stability_summary.json", {"x": float("nan")},
+                  notebook=_writer("stability_summary.json"))
+    report = DATA_FILES["reproduction_report.md"]
+    before = report.path.read_bytes()
+    save_data("reproduction_report.md", "# nothing", notebook=_writer("reproduction_report.md"))
+    assert report.path.read_bytes() == before
+
+
+def _writer(name):
+    return DATA_FILES[name].writers[0]

@@ -13,6 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
+from wavenb import io as wio
 from wavenb import plotting
 
 matplotlib.use("Agg")
@@ -159,13 +160,13 @@ def test_save_figure_default_directory(tmp_path: Path, monkeypatch: pytest.Monke
 
 def test_show_figure_in_check_mode_writes_nothing_and_shows_the_stored_png(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture) -> None:
-    monkeypatch.setenv(plotting.FIGURES_MODE_VARIABLE, "write")
+    monkeypatch.setenv(wio.OUTPUTS_VARIABLE, "write")
     fig = _make_figure()
     written = plotting.show_figure(fig, "shown", alt="A demo.", directory=tmp_path)
     stored = [p.read_bytes() for p in written]
     line = capsys.readouterr().out
     (tmp_path / "shown.pdf").unlink()
-    monkeypatch.setenv(plotting.FIGURES_MODE_VARIABLE, "check")
+    monkeypatch.setenv(wio.OUTPUTS_VARIABLE, "check")
     fig = _make_figure()
     again = plotting.show_figure(fig, "shown", alt="A demo.", directory=tmp_path)
     assert again == written
@@ -180,10 +181,10 @@ def test_show_figure_in_check_mode_writes_nothing_and_shows_the_stored_png(
 
 def test_show_figure_refuses_an_unknown_figures_mode(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setenv(plotting.FIGURES_MODE_VARIABLE, "skip")
+    monkeypatch.setenv(wio.OUTPUTS_VARIABLE, "skip")
     fig = _make_figure()
     try:
-        with pytest.raises(ValueError, match=r"WAVENB_FIGURES must be 'write', 'check' or unset"):
+        with pytest.raises(ValueError, match=r"WAVENB_OUTPUTS must be 'write', 'check' or unset"):
             plotting.show_figure(fig, "x", alt="A demo.", directory=tmp_path)
     finally:
         plt.close(fig)

@@ -40,10 +40,10 @@ def _run(path: Path, **kwargs) -> subprocess.Popen:
 
 
 def test_success_writes_outputs(tmp_path):
-    # The kernel renders figures (WAVENB_FIGURES=write) even when the caller exported
+    # The kernel renders figures (WAVENB_OUTPUTS=write) even when the caller exported
     # 'check', as make test does for nbval.
-    path = _notebook(tmp_path, "import os\nprint(os.environ.get('WAVENB_FIGURES'))")
-    proc = _run(path, env=dict(os.environ, WAVENB_FIGURES="check"))
+    path = _notebook(tmp_path, "import os\nprint(os.environ.get('WAVENB_OUTPUTS'))")
+    proc = _run(path, env=dict(os.environ, WAVENB_OUTPUTS="check"))
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 0, err
     assert "executed in" in out

@@ -28,9 +28,9 @@ def execute(path: Path, timeout: int = 1200) -> float:
     from wavenb.io import atomic_write_text
 
     start = time.perf_counter()
-    # The workbook renders and writes every figure, whatever the calling shell exported
-    # (make test sets WAVENB_FIGURES=check for nbval, which writes none).
-    os.environ["WAVENB_FIGURES"] = "write"
+    # The workbook writes every figure and data file, whatever the calling shell exported
+    # (make test sets WAVENB_OUTPUTS=check for nbval, which writes none).
+    os.environ["WAVENB_OUTPUTS"] = "write"
     nb = nbformat.read(path, as_version=4)
     ExecutePreprocessor(timeout=timeout, kernel_name="python3", record_timing=False).preprocess(
         nb, {"metadata": {"path": str(path.parent)}})

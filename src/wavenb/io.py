@@ -34,12 +34,15 @@ __all__ = [
     "atomic_write_text",
     "figure_directory",
     "set_figure_directory",
+    "OUTPUTS_VARIABLE",
+    "writes_outputs",
     "complex_columns",
     "csv_text",
     "read_csv",
     "read_json",
     "write_csv",
     "write_json",
+    "json_text",
 ]
 
 _FLOAT_FORMAT = "%.17g"
@@ -523,8 +526,39 @@ def write_json(path: str | os.PathLike[str], obj: Any) -> Path:
       }
     }
     """
-    text = json.dumps(obj, indent=2, allow_nan=False, default=_json_default) + "\n"
-    return atomic_write_bytes(path, text.encode("utf-8"))
+    return atomic_write_bytes(path, json_text(obj).encode("utf-8"))
+
+
+def json_text(obj: Any) -> str:
+    """The text :func:`write_json` writes for ``obj``.
+
+    Parameters
+    ----------
+    obj : object
+        JSON-serialisable data, as for :func:`write_json`.
+
+    Returns
+    -------
+    str
+        Indented JSON with a final newline.
+
+    Raises
+    ------
+    TypeError
+        If ``obj`` contains something that cannot be serialised (complex numbers included).
+    ValueError
+        If ``obj`` contains NaN or infinity.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb.io import json_text
+    >>> print(json_text({"gain": np.float64(-2.5)}), end="")
+    {
+      "gain": -2.5
+    }
+    """
+    return json.dumps(obj, indent=2, allow_nan=False, default=_json_default) + "\n"
 
 
 def read_json(path: str | os.PathLike[str]) -> Any:
@@ -618,3 +652,46 @@ def figure_directory() -> Path:
                          "or call wavenb.io.set_figure_directory; importing wavenb.paper sets "
                          "the workbook's figures/)")
     return Path(where() if callable(where) else where)
+
+
+#: Environment variable that, set to ``check``, makes the workbook's saving functions
+#: (:func:`wavenb.plotting.show_figure`, :func:`wavenb.paper.save_data`) write nothing.
+#: ``make test`` sets it for nbval; ``make workbook`` sets ``write``.
+OUTPUTS_VARIABLE = "WAVENB_OUTPUTS"
+
+
+def writes_outputs() -> bool:
+    """Whether the workbook's figures and data files are to be written in this process.
+
+    ``make workbook`` runs the notebooks with ``WAVENB_OUTPUTS=write`` (the default when the
+    variable is unset) and they rewrite ``figures/`` and ``data/``.  ``make test`` runs nbval
+    with ``WAVENB_OUTPUTS=check``: the notebooks compute and print everything as always, but
+    leave the stored figures and data files as they are, so that a test run has no side
+    effects (on a CPU whose round-off differs, the data files would otherwise change in
+    their last digits), later notebooks read the files the workbook wrote, and no figure is
+    rendered again (nbval compares text, not images).
+
+    Returns
+    -------
+    bool
+        ``False`` when ``WAVENB_OUTPUTS`` is ``check``, ``True`` when it is unset or
+        ``write``.
+
+    Raises
+    ------
+    ValueError
+        If ``WAVENB_OUTPUTS`` has any other value.
+
+    Examples
+    --------
+    >>> import os
+    >>> from wavenb import io
+    >>> os.environ.get(io.OUTPUTS_VARIABLE, "write") in ("write", "check")
+    True
+    >>> isinstance(io.writes_outputs(), bool)
+    True
+    """
+    mode = os.environ.get(OUTPUTS_VARIABLE, "")
+    if mode not in ("", "write", "check"):
+        raise ValueError(f"{OUTPUTS_VARIABLE} must be 'write', 'check' or unset, got {mode!r}")
+    return mode != "check"

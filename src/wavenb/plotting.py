@@ -17,7 +17,7 @@ from typing import Any
 import matplotlib as mpl
 from matplotlib.figure import Figure
 
-from .io import atomic_write_bytes, figure_directory
+from .io import atomic_write_bytes, figure_directory, writes_outputs
 
 __all__ = ["COARSE_GID", "DPI", "FIGURE_FORMATS", "ROUNDOFF_GID", "STYLE", "figure_digest",
            "save_figure", "show_figure", "use_style"]
@@ -353,18 +353,6 @@ class _ShownFigure:
         return data, {"image/png": {"alt": self.alt}}
 
 
-#: Environment variable that, set to ``check``, makes :func:`show_figure` leave the figure
-#: files alone (``make test`` sets it for nbval; see :func:`show_figure`).
-FIGURES_MODE_VARIABLE = "WAVENB_FIGURES"
-
-
-def _checking_outputs() -> bool:
-    mode = os.environ.get(FIGURES_MODE_VARIABLE, "")
-    if mode not in ("", "write", "check"):
-        raise ValueError(f"{FIGURES_MODE_VARIABLE} must be 'write', 'check' or unset, got {mode!r}")
-    return mode == "check"
-
-
 def _existing_figure_files(fig: Figure, stem: str,
                            directory: str | os.PathLike[str] | None) -> list[Path]:
     _check_stem(stem)
@@ -397,9 +385,10 @@ def show_figure(
     images, fails when the plotted data change.  The figure is then closed, so the inline
     backend does not show it a second time.
 
-    With the environment variable ``WAVENB_FIGURES=check`` (``make test`` sets it for nbval),
-    nothing is rendered or written: the text line is computed as always, from the figure's
-    data, and the image shown is the PNG already in the folder.  Re-rendering some forty
+    With the environment variable ``WAVENB_OUTPUTS=check`` (``make test`` sets it for nbval;
+    see :func:`wavenb.io.writes_outputs`), nothing is rendered or written: the text line is
+    computed as always, from the figure's data, and the image shown is the PNG already in
+    the folder.  Re-rendering some forty
     figures as PNG and PDF was about half of nbval's time, and nbval compares only the text.
     ``make workbook`` renders and writes every figure.
 
@@ -430,7 +419,7 @@ def show_figure(
     Raises
     ------
     ValueError
-        If ``alt`` is empty, ``stem`` is not a plain file name, or ``WAVENB_FIGURES`` is set
+        If ``alt`` is empty, ``stem`` is not a plain file name, or ``WAVENB_OUTPUTS`` is set
         to something other than ``write`` or ``check``.
 
     Examples
@@ -449,7 +438,7 @@ def show_figure(
         raise ValueError("alt must be a non-empty sentence describing the figure")
     text = (f"figure {stem}.png, data digest {figure_digest(fig)}" if digest
             else f"figure {stem}.png (round-off data, no digest)")
-    if _checking_outputs():
+    if not writes_outputs():
         written = _existing_figure_files(fig, stem, directory)
         png = written[0].read_bytes() if written[0].exists() else _render_png(fig, dpi)
     else:

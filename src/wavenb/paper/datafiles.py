@@ -296,12 +296,15 @@ def save_data(name: str, content: Any, *, notebook: str) -> Path:
     -------
     pathlib.Path
         The data file written (for a CSV, its sidecar ``<name>.meta.json`` is written too).
+        Under ``WAVENB_OUTPUTS=check`` (``make test``; :func:`wavenb.io.writes_outputs`) the
+        content is checked the same way but nothing is written, and the path is returned.
 
     Raises
     ------
     ValueError
         If ``name`` or ``notebook`` is not registered, or a CSV's columns differ from the
-        registered ones.  Nothing is written then.
+        registered ones, or ``WAVENB_OUTPUTS`` has a value other than ``write`` or
+        ``check``.  Nothing is written then.
 
     Examples
     --------
@@ -318,6 +321,9 @@ def save_data(name: str, content: Any, *, notebook: str) -> Path:
             got = list(content) if isinstance(content, Mapping) else type(content).__name__
             raise ValueError(f"content of {name} must have the columns {list(entry.units)}, "
                              f"got {got}")
+        if not wio.writes_outputs():
+            wio.csv_text(content)  # the columns are still checked, as write_csv would
+            return entry.path
         path = wio.write_csv(entry.path, content)
         wio.write_json(entry.meta_path, record)
         return path
@@ -325,9 +331,14 @@ def save_data(name: str, content: Any, *, notebook: str) -> Path:
         if not isinstance(content, Mapping):
             raise ValueError(f"content of {name} must be a mapping, got {type(content).__name__}")
         body = {k: v for k, v in content.items() if k != "provenance"}
+        if not wio.writes_outputs():
+            wio.json_text({**body, "provenance": record})  # checked as write_json would
+            return entry.path
         return wio.write_json(entry.path, {**body, "provenance": record})
     if not isinstance(content, str):
         raise ValueError(f"content of {name} must be text, got {type(content).__name__}")
+    if not wio.writes_outputs():
+        return entry.path
     comment = "<!-- provenance: " + json.dumps(record, sort_keys=True) + " -->\n"
     return wio.atomic_write_text(entry.path, content.rstrip("\n") + "\n\n" + comment)
 
