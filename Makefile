@@ -37,6 +37,10 @@ NOTEBOOKS = $(sort $(wildcard notebooks/[0-9][0-9]*_*.ipynb))
 # for which threads cost far more than they give (a batched 120x120 solve took 0.5 s with two
 # competing OpenBLAS threads against 0.6 ms with one).  Parallelism comes from running
 # notebooks and test workers side by side (JOBS) instead.
+# Bytecode caches are allowed even where the environment forbids them (some CI images export
+# PYTHONDONTWRITEBYTECODE=1): without them every kernel, worker and command-line subprocess
+# compiles the package from source again (0.2 s a process here); __pycache__ is git-ignored.
+unexport PYTHONDONTWRITEBYTECODE
 export PYTHONHASHSEED := 0
 export SOURCE_DATE_EPOCH := 0
 export OMP_NUM_THREADS := 1
