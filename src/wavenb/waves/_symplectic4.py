@@ -204,15 +204,7 @@ def _symplectic4_split(t_bal: NDArray, mirror: NDArray | None = None
                    + np.einsum("ik,ik->k", vec.imag, vec.imag))
     with np.errstate(divide="ignore", invalid="ignore"):
         vec = vec / size
-    residual = np.zeros(lam.shape)
-    for i in range(4):
-        r = sum(a[i][j] * vec[j] for j in range(4)) - lam * vec[i]
-        residual += r.real**2 + r.imag**2
-    tn = t_bal.reshape(n, 16)
-    scale = np.sqrt(np.einsum("ij,ij->i", tn.real, tn.real) + np.einsum("ij,ij->i", tn.imag,
-                                                                        tn.imag))
-    backward = np.sqrt(residual.reshape(4, n).max(axis=0)) / scale
-    backward = np.where(np.isfinite(backward), backward, np.inf)
+    backward = _backward_error(a, vec, lam, t_bal)
     vec = vec.reshape(4, 4, n)  # (component, eigenvalue, frequency)
     condition = _condition_unit_columns([[vec[i, k] for k in range(4)] for i in range(4)])
     return lam.reshape(4, n).T.copy(), np.moveaxis(vec, -1, 0).copy(), condition, backward
@@ -251,15 +243,7 @@ def _mirror_split(t_bal: NDArray, mirror: NDArray) -> tuple[NDArray, NDArray, ND
     full[:, 0], full[:, 2] = va, vb
     full[:, 1] = np.where(prop_a, vt, va * sign)
     full[:, 3] = np.where(prop_a, vb * sign, vt)
-    residual = np.zeros(lam.shape)
-    for i in range(4):
-        r = sum(a[i][j] * full[j] for j in range(4)) - lam * full[i]
-        residual += r.real**2 + r.imag**2
-    tn = t_bal.reshape(n, 16)
-    scale = np.sqrt(np.einsum("ij,ij->i", tn.real, tn.real) + np.einsum("ij,ij->i", tn.imag,
-                                                                        tn.imag))
-    backward = np.sqrt(residual.max(axis=0)) / scale
-    backward = np.where(np.isfinite(backward), backward, np.inf)
+    backward = _backward_error(a, full, lam, t_bal)
     # the directly computed partner is P v of its pair up to a phase and round-off, which
     # leave the condition number unchanged (to about u·cond²)
     condition = _condition_mirrored(va, vb, mirror)
@@ -321,3 +305,21 @@ def eigen_split(t_bal: NDArray, method: str, mirror: NDArray | None = None
             kept.reshape(batch))
 
 
+def _backward_error(a, vec, lam, t_bal):
+    """Largest ``‖(T − λ) v‖ / ‖T‖_F`` of each frequency's eigenpairs (inf where not finite).
+
+    ``a`` holds the entries of the balanced ``T`` (``a[i][j]`` of shape ``(n,)`` broadcasting
+    against ``lam``), ``vec`` the unit eigenvectors by component, ``lam`` the eigenvalues
+    with the frequency last (any number of them per frequency), ``t_bal`` the ``(n, 4, 4)``
+    matrices.
+    """
+    residual = np.zeros(lam.shape)
+    for i in range(4):
+        r = sum(a[i][j] * vec[j] for j in range(4)) - lam * vec[i]
+        residual += r.real**2 + r.imag**2
+    n = t_bal.shape[0]
+    tn = t_bal.reshape(n, 16)
+    scale = np.sqrt(np.einsum("ij,ij->i", tn.real, tn.real) + np.einsum("ij,ij->i", tn.imag,
+                                                                        tn.imag))
+    backward = np.sqrt(residual.reshape(-1, n).max(axis=0)) / scale
+    return np.where(np.isfinite(backward), backward, np.inf)
