@@ -64,13 +64,20 @@ def test_failing_cell_leaves_the_notebook_unchanged(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["case.ipynb"]
 
 
-def test_ctrl_c_stops_with_non_zero_exit_and_changes_nothing(tmp_path):
-    path = _notebook(tmp_path, "import time\ntime.sleep(60)")
+def test_ctrl_c_stops_with_non_zero_exit_and_changes_nothing(tmp_path, tmp_path_factory):
+    # The sleeping cell first leaves a marker outside the notebook's folder; once it is there
+    # the whole process group is interrupted, as a terminal's Ctrl-C would.  (A fixed wait
+    # of 6 s could end before the kernel had started on a loaded machine.)
+    marker = tmp_path_factory.mktemp("marker") / "sleeping"
+    path = _notebook(tmp_path, f"import pathlib, time\npathlib.Path({str(marker)!r}).touch()\n"
+                               "time.sleep(60)")
     before = path.read_bytes()
     proc = _run(path)
-    # Give the kernel time to start and reach the sleeping cell, then interrupt the whole
-    # process group, as a terminal's Ctrl-C would.
-    time.sleep(6.0)
+    deadline = time.monotonic() + 120
+    while not marker.exists():
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline, "the kernel never reached the sleeping cell"
+        time.sleep(0.1)
     os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode != 0
