@@ -21,7 +21,7 @@ import numpy.typing as npt
 if TYPE_CHECKING:
     from .model import FittedModel
 
-from .._validation import check_finite, check_nonnegative
+from .._validation import check_finite, check_nonnegative, check_positive_int
 
 __all__ = [
     "PowerLaw",
@@ -451,8 +451,7 @@ def round_exponent(alpha: float, denominator: int = 2) -> tuple[float, float]:
     >>> round_exponent(0.34, denominator=3)[0] == 1 / 3
     True
     """
-    if int(denominator) != denominator or denominator < 1:
-        raise ValueError(f"denominator must be a positive integer, got {denominator!r}")
+    denominator = check_positive_int("denominator", denominator)
     check_finite("alpha", alpha)
     nearest = round(float(alpha) * denominator) / denominator
     return float(nearest), float(abs(float(alpha) - nearest))

@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import as_frequencies
+from .._validation import as_frequencies, check_positive_int
 
 __all__ = ["normalized_oustaloup", "RationalApproximation", "oustaloup", "cascade"]
 
@@ -256,8 +256,7 @@ def oustaloup(alpha: float, band: tuple[float, float], order: int) -> RationalAp
     lo, hi = (float(b) for b in band)
     if not (0 < lo < hi and np.isfinite(hi)):
         raise ValueError(f"band must satisfy 0 < ω_b < ω_h, got {band!r}")
-    if isinstance(order, bool) or int(order) != order or order < 1:
-        raise ValueError(f"order must be a positive integer, got {order!r}")
+    order = check_positive_int("order", order)
     if not np.isfinite(alpha) or alpha == 0:
         raise ValueError(f"alpha must be finite and non-zero, got {alpha!r}")
     n = int(order)

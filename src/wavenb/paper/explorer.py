@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from .._validation import check_positive_int
 from ..control.compensators import fractional_compensator
 from ..model.parameters import BeamParameters, SupportParameters
 from ..structures import MultiSpanBeam
@@ -62,9 +63,7 @@ class ExplorerSettings:
             value = getattr(self, name)
             if not np.isfinite(value) or value <= 0:
                 raise ValueError(f"{name} must be finite and > 0, got {value!r}")
-        if isinstance(self.n_spans, bool) or int(self.n_spans) != self.n_spans \
-                or self.n_spans < 1:
-            raise ValueError(f"n_spans must be a positive integer, got {self.n_spans!r}")
+        check_positive_int("n_spans", self.n_spans)
 
 
 def explorer_response(settings: ExplorerSettings, f_hz: np.ndarray,

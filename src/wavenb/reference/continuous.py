@@ -33,6 +33,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.optimize import brentq
 
+from .._validation import check_positive_int
 from ..conventions import Q_TILDE, Q_TILDE_INV, state_balance
 
 __all__ = [
@@ -940,8 +941,7 @@ def free_end_power_laws(EI: float, rhoA: float) -> dict[str, Any]:
 
 
 def _check_multispan(n_spans: int, span_length: float) -> None:
-    if int(n_spans) != n_spans or n_spans < 1:
-        raise ValueError(f"n_spans must be a positive integer, got {n_spans!r}")
+    check_positive_int("n_spans", n_spans)
     if not span_length > 0:
         raise ValueError(f"span_length must be positive, got {span_length!r}")
 
@@ -1336,8 +1336,7 @@ def multispan_natural_frequencies(
     True
     """
     _check_multispan(n_spans, span_length)
-    if int(n) != n or n < 1:
-        raise ValueError(f"n must be a positive integer, got {n!r}")
+    n = check_positive_int("n", n)
 
     def count(w: np.ndarray) -> np.ndarray:
         return multispan_wittrick_williams_count(w, EI, rhoA, span_length, n_spans, k1, k2)
@@ -1420,8 +1419,7 @@ def _polish_natural_frequencies(
 
 def _clamped_free_roots(n: int) -> np.ndarray:
     """First ``n`` roots ``βL`` of ``1 + cos βL cosh βL = 0``, via ``cos x + 1/cosh x = 0``."""
-    if int(n) != n or n < 1:
-        raise ValueError(f"n must be a positive integer, got {n!r}")
+    n = check_positive_int("n", n)
 
     def f(x: float) -> float:
         return float(np.cos(x) + 1.0 / np.cosh(x))
