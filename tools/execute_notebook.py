@@ -12,7 +12,9 @@ stderr saying which); 130 on Ctrl-C.
 
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
 import sys
 import time
 from pathlib import Path
@@ -36,8 +38,54 @@ def execute(path: Path, timeout: int = 1200) -> float:
         nb, {"metadata": {"path": str(path.parent)}})
     CoalesceStreamsPreprocessor().preprocess(nb, {})
     # The same bytes as 'jupyter nbconvert --to notebook': nbformat's JSON and a final newline.
-    atomic_write_text(path, nbformat.writes(nb) + "\n")
+    # An interrupt during the write waits for it to finish (see _Interrupt).
+    with _INTERRUPT.deferred():
+        atomic_write_text(path, nbformat.writes(nb) + "\n")
     return time.perf_counter() - start
+
+
+class _Interrupt:
+    """Ctrl-C ends the runner at once, with exit status 130 and the notebook unchanged.
+
+    Letting KeyboardInterrupt unwind through nbclient could hang: its kernel clean-up runs
+    on the asyncio loop the interrupt had just broken (seen under load: no exit within 60 s).
+    The notebook is written only at the very end, so stopping at once loses nothing.  The
+    kernel, in the same process group, gets the same SIGINT, and exits by itself when it
+    sees its parent gone.  During the final write the interrupt is held until the write
+    has finished, so the notebook is never left half-written.
+    """
+
+    def __init__(self) -> None:
+        self.path: Path | None = None
+        self.pending = False
+        self.writing = False
+
+    def install(self, path: Path) -> None:
+        self.path = path
+        signal.signal(signal.SIGINT, self.handle)
+
+    def handle(self, signum: int, frame: object) -> None:
+        if self.writing:
+            self.pending = True
+            return
+        self.stop("the notebook is unchanged")
+
+    def stop(self, what: str) -> None:
+        print(f"execute_notebook: {self.path}: interrupted; {what}", file=sys.stderr, flush=True)
+        os._exit(130)
+
+    @contextlib.contextmanager
+    def deferred(self):
+        self.writing = True
+        try:
+            yield
+        finally:
+            self.writing = False
+        if self.pending:
+            self.stop("the notebook was written completely first")
+
+
+_INTERRUPT = _Interrupt()
 
 
 def main(argv: list[str]) -> int:
@@ -48,9 +96,10 @@ def main(argv: list[str]) -> int:
     if not path.is_file():
         print(f"execute_notebook: {path}: no such notebook", file=sys.stderr)
         return 2
+    _INTERRUPT.install(path)
     try:
         seconds = execute(path)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt:  # only if SIGINT's handler was replaced by someone else
         print(f"execute_notebook: {path}: interrupted; the notebook is unchanged", file=sys.stderr)
         return 130
     except Exception as exc:  # a failing cell or a failed write: say which, keep the file
