@@ -86,8 +86,17 @@ def _check_stem(stem: str) -> None:
         raise ValueError(f"stem must not carry an extension, got {stem!r}")
 
 
-def _figure_folder(directory: str | os.PathLike[str] | None) -> Path:
-    return figure_directory() if directory is None else Path(directory)
+def _figure_paths(stem: str, directory: str | os.PathLike[str] | None) -> list[Path]:
+    """The files :func:`save_figure` writes for ``stem``, one per format, after checking it."""
+    _check_stem(stem)
+    folder = figure_directory() if directory is None else Path(directory)
+    return [folder / f"{stem}.{fmt}" for fmt in FIGURE_FORMATS]
+
+
+def _render(fig: Figure, fmt: str, dpi: float) -> bytes:
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format=fmt, dpi=dpi, metadata=dict(_METADATA[fmt]))
+    return buffer.getvalue()
 
 
 def save_figure(
@@ -143,14 +152,9 @@ def save_figure(
     ...     print([p.name for p in paths], png[1:4], b"CreationDate" in pdf)
     ['demo.png', 'demo.pdf'] b'PNG' False
     """
-    _check_stem(stem)
-    folder = _figure_folder(directory)
-    written: list[Path] = []
-    for fmt in FIGURE_FORMATS:
-        buffer = io.BytesIO()
-        fig.savefig(buffer, format=fmt, dpi=dpi, metadata=dict(_METADATA[fmt]))
-        written.append(atomic_write_bytes(folder / f"{stem}.{fmt}", buffer.getvalue()))
-    return written
+    paths = _figure_paths(stem, directory)
+    return [atomic_write_bytes(path, _render(fig, fmt, dpi))
+            for path, fmt in zip(paths, FIGURE_FORMATS, strict=True)]
 
 
 #: The gid that marks an artist, or a whole axes, whose data are round-off noise (see
@@ -353,19 +357,6 @@ class _ShownFigure:
         return data, {"image/png": {"alt": self.alt}}
 
 
-def _existing_figure_files(fig: Figure, stem: str,
-                           directory: str | os.PathLike[str] | None) -> list[Path]:
-    _check_stem(stem)
-    folder = _figure_folder(directory)
-    return [folder / f"{stem}.{fmt}" for fmt in FIGURE_FORMATS]
-
-
-def _render_png(fig: Figure, dpi: float) -> bytes:
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=dpi, metadata=dict(_METADATA["png"]))
-    return buffer.getvalue()
-
-
 def show_figure(
     fig: Figure,
     stem: str,
@@ -439,8 +430,8 @@ def show_figure(
     text = (f"figure {stem}.png, data digest {figure_digest(fig)}" if digest
             else f"figure {stem}.png (round-off data, no digest)")
     if not writes_outputs():
-        written = _existing_figure_files(fig, stem, directory)
-        png = written[0].read_bytes() if written[0].exists() else _render_png(fig, dpi)
+        written = _figure_paths(stem, directory)
+        png = written[0].read_bytes() if written[0].exists() else _render(fig, "png", dpi)
     else:
         written = save_figure(fig, stem, directory, dpi=dpi)
         png = written[0].read_bytes()

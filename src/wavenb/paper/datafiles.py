@@ -321,26 +321,23 @@ def save_data(name: str, content: Any, *, notebook: str) -> Path:
             got = list(content) if isinstance(content, Mapping) else type(content).__name__
             raise ValueError(f"content of {name} must have the columns {list(entry.units)}, "
                              f"got {got}")
-        if not wio.writes_outputs():
-            wio.csv_text(content)  # the columns are still checked, as write_csv would
-            return entry.path
-        path = wio.write_csv(entry.path, content)
-        wio.write_json(entry.meta_path, record)
-        return path
-    if name.endswith(".json"):
+        # the bytes write_csv and write_json would write, the data file first
+        files = {entry.path: wio.csv_text(content).encode("ascii"),
+                 entry.meta_path: wio.json_text(record).encode("utf-8")}
+    elif name.endswith(".json"):
         if not isinstance(content, Mapping):
             raise ValueError(f"content of {name} must be a mapping, got {type(content).__name__}")
         body = {k: v for k, v in content.items() if k != "provenance"}
-        if not wio.writes_outputs():
-            wio.json_text({**body, "provenance": record})  # checked as write_json would
-            return entry.path
-        return wio.write_json(entry.path, {**body, "provenance": record})
-    if not isinstance(content, str):
-        raise ValueError(f"content of {name} must be text, got {type(content).__name__}")
-    if not wio.writes_outputs():
-        return entry.path
-    comment = "<!-- provenance: " + json.dumps(record, sort_keys=True) + " -->\n"
-    return wio.atomic_write_text(entry.path, content.rstrip("\n") + "\n\n" + comment)
+        files = {entry.path: wio.json_text({**body, "provenance": record}).encode("utf-8")}
+    else:
+        if not isinstance(content, str):
+            raise ValueError(f"content of {name} must be text, got {type(content).__name__}")
+        comment = "<!-- provenance: " + json.dumps(record, sort_keys=True) + " -->\n"
+        files = {entry.path: (content.rstrip("\n") + "\n\n" + comment).encode("utf-8")}
+    if wio.writes_outputs():  # under make test the content is checked, nothing written
+        for path, data in files.items():
+            wio.atomic_write_bytes(path, data)
+    return entry.path
 
 
 def notebook_order() -> dict[str, tuple[str, ...]]:
