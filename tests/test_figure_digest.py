@@ -86,3 +86,42 @@ def test_nan_inf_and_log_of_zero_are_hashed_without_warnings() -> None:
 def test_resolution_must_be_a_small_positive_number(bad) -> None:
     with pytest.raises(ValueError, match=r"resolution must be a number in \(0, 0.1\]"):
         figure_digest(Figure(), resolution=bad)
+
+
+def _mesh_figure(shading: str = "auto", log: bool = False) -> Figure:
+    fig = Figure()
+    ax = fig.subplots()
+    x = np.linspace(0.0, 4.0, 9)
+    t = np.geomspace(1.0, 20.0, 6) if log else np.linspace(0.0, 20.0, 6)
+    xc, tc = (x, t) if shading == "auto" else (x[:-1], t[:-1])  # flat: one value per cell
+    z = np.sin(xc)[None, :] * np.cos(tc)[:, None]
+    z = np.ma.masked_where(z > 0.9, z)
+    ax.pcolormesh(x, t, z, shading=shading)
+    ax.fill_between(x, 0.0, x + 1.0)  # a PolyCollection: the generic path-by-path route
+    if log:
+        ax.set_yscale("log")
+    return fig
+
+
+@pytest.mark.parametrize("shading, log", [("auto", False), ("flat", True)])
+def test_meshes_are_hashed_as_their_paths_would_be(monkeypatch, shading, log) -> None:
+    # The mesh's quadrilaterals are formed from its coordinates and hashed in one update; the
+    # digest must be that of hashing QuadMesh.get_paths() one path at a time.
+    from matplotlib.collections import QuadMesh
+
+    from wavenb import plotting
+
+    fig = _mesh_figure(shading, log)
+    mesh = next(c for c in fig.axes[0].collections if isinstance(c, QuadMesh))
+    quads = plotting._path_vertices(mesh)
+    paths = mesh.get_paths()
+    assert quads.shape == (len(paths), 5, 2)
+    np.testing.assert_array_equal(quads, np.stack([p.vertices for p in paths]))
+    fast = figure_digest(fig)
+    monkeypatch.setattr(plotting, "_path_vertices",
+                        lambda coll: [p.vertices for p in coll.get_paths()])
+    assert figure_digest(fig) == fast
+    # and the mesh is seen: another colour value or another coordinate changes the digest
+    monkeypatch.undo()
+    mesh.set_array(mesh.get_array() * 1.5)
+    assert figure_digest(fig) != fast

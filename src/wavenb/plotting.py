@@ -172,6 +172,24 @@ COARSE_GID = "coarse"
 _GRID_OFFSET = (5**0.5 - 1) / 2
 
 
+def _path_vertices(collection: Any) -> Any:
+    """The vertices of each path of ``collection``: a list of ``(V_i, 2)`` arrays, or, for a
+    mesh (``QuadMesh``, one closed quadrilateral a cell), one ``(P, 5, 2)`` array.
+
+    A mesh of P cells would otherwise be read as P ``Path`` objects (81 418 of them, 8 s of
+    hashing, for notebook 09's space-time map); the quadrilaterals are formed here from the
+    mesh coordinates in the order ``QuadMesh.get_paths`` gives them (a test checks this).
+    """
+    import numpy as np
+    from matplotlib.collections import QuadMesh
+
+    if isinstance(collection, QuadMesh):
+        c = np.ma.getdata(collection.get_coordinates())
+        corners = [c[:-1, :-1], c[:-1, 1:], c[1:, 1:], c[1:, :-1], c[:-1, :-1]]
+        return np.concatenate(corners, axis=2).reshape(-1, 5, 2).astype(float)
+    return [path.vertices for path in collection.get_paths()]
+
+
 def figure_digest(fig: Figure, resolution: float = 1e-3) -> str:
     """A short hash of what ``fig`` shows: its data as placed in each axes, and its texts.
 
@@ -248,10 +266,9 @@ def figure_digest(fig: Figure, resolution: float = 1e-3) -> str:
         raise ValueError(f"resolution must be a number in (0, 0.1], got {resolution!r}")
     h = hashlib.sha256()
 
-    def numbers(values: Any, scale: float = 1.0, clip: bool = True) -> None:
+    def quantised(arr: Any, clip: bool = True) -> tuple[Any, Any]:
         # Each number as (kind, integer grid index); kinds 0 finite, 1 NaN, 2 +inf, 3 -inf.
         # Finite values are clipped to [-1, 2] (what lies far outside the axes is not seen).
-        arr = np.ma.filled(np.ma.asarray(values, dtype=float), np.nan).ravel() / scale
         kind = np.select([np.isfinite(arr), np.isnan(arr), arr > 0], [0, 1, 2], 3)
         grid = np.zeros(arr.shape, dtype=np.int64)
         ok = kind == 0
@@ -260,9 +277,25 @@ def figure_digest(fig: Figure, resolution: float = 1e-3) -> str:
         # (k/256 of a colour bar, 0.25 of the axes) never sit on a rounding boundary, where
         # round-off alone would decide between two grid points.
         grid[ok] = np.rint(kept / resolution + _GRID_OFFSET).astype(np.int64)
-        for part in (kind.astype(np.int8), grid):
+        return kind.astype(np.int8), grid
+
+    def numbers(values: Any, scale: float = 1.0, clip: bool = True) -> None:
+        arr = np.ma.filled(np.ma.asarray(values, dtype=float), np.nan).ravel() / scale
+        for part in quantised(arr, clip):
             h.update(np.ascontiguousarray(part).tobytes())
         h.update(b";")
+
+    def placed_rows(vertices: Any, transform: Any, ax: Any) -> None:
+        # placed() of each of the P equal-length vertex lists in vertices (P, V, 2), in one
+        # transform and one hash update: the hash is fed the same bytes, in the same order,
+        # as P calls of placed() would feed it (a streaming hash cannot tell the difference).
+        rows = vertices.shape[0]
+        with np.errstate(all="ignore"):
+            axes_xy = (transform + ax.transAxes.inverted()).transform(vertices.reshape(-1, 2))
+        kind, grid = (part.reshape(rows, -1) for part in quantised(axes_xy.ravel()))
+        record = np.concatenate([kind.view(np.uint8), grid.view(np.uint8),
+                                 np.full((rows, 1), ord(";"), dtype=np.uint8)], axis=1)
+        h.update(record.tobytes())
 
     def words(*texts: str) -> None:
         h.update("|".join(texts).encode("utf-8"))
@@ -314,8 +347,13 @@ def figure_digest(fig: Figure, resolution: float = 1e-3) -> str:
                     words(ROUNDOFF_GID)
                     continue
                 if coll.get_transform().contains_branch(ax.transData):
-                    for path in coll.get_paths():  # areas, meshes, line sets: in data units
-                        placed(path.vertices, coll.get_transform(), ax)
+                    # areas, meshes, line sets: in data units, path by path
+                    vertices = _path_vertices(coll)
+                    if isinstance(vertices, np.ndarray):
+                        placed_rows(vertices, coll.get_transform(), ax)
+                    else:
+                        for xy in vertices:
+                            placed(xy, coll.get_transform(), ax)
                 else:  # markers: shapes in points, placed at offsets in data units
                     placed(coll.get_offsets(), coll.get_offset_transform(), ax)
                     for path in coll.get_paths():
