@@ -50,7 +50,9 @@ export JUPYTER_PLATFORM_DIRS := 1
 export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
 export JUPYTER_PREFER_ENV_PATH := 1
 
-NBVAL_FLAGS := --nbval --nbval-current-env \
+# -p tools.fast_imports: loaded before nbval, it keeps nbformat's jsonschema from compiling an
+# IRI grammar that no notebook check uses (1.7 s in each pytest process; tools/fast_imports.py).
+NBVAL_FLAGS := -p tools.fast_imports --nbval --nbval-current-env \
 	--nbval-sanitize-with notebooks/sanitize.cfg -p no:cacheprovider
 
 .PHONY: .venv workbook test test-other-cpu bench lint clean-venv nb nbval generate site browser-test browser-deps

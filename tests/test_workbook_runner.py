@@ -110,3 +110,21 @@ def test_deps_lines_have_the_make_shape(line):
     target, _, prereqs = line.partition(": ")
     assert target.startswith("nb-") and prereqs
     assert all(p.startswith("nb-") for p in prereqs.split())
+
+
+def test_fast_imports_skips_the_iri_grammar_and_notebooks_still_validate() -> None:
+    # tools/fast_imports.py, imported by the runner and by make test's pytest processes before
+    # nbformat, keeps jsonschema from importing rfc3987_syntax (1.7 s); nbformat must still
+    # read, validate and write every notebook of the workbook unchanged without it.
+    script = (
+        "import sys; sys.path.insert(0, sys.argv[1]); import fast_imports, nbformat\n"
+        "from pathlib import Path\n"
+        "for path in sorted(Path(sys.argv[2]).glob('[0-9][0-9]*_*.ipynb')):\n"
+        "    nb = nbformat.read(path, as_version=4)\n"
+        "    nbformat.validate(nb)\n"
+        "    assert nbformat.writes(nb) + '\\n' == path.read_text(encoding='utf-8'), path\n"
+        "print(sorted(m for m in sys.modules if m.startswith('rfc3987')),"
+        " sys.modules['rfc3987_syntax'])\n")
+    out = subprocess.run([sys.executable, "-c", script, str(ROOT / "tools"),
+                          str(ROOT / "notebooks")], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "['rfc3987_syntax'] None"
