@@ -189,3 +189,24 @@ def test_show_figure_refuses_an_unknown_figures_mode(
     finally:
         plt.close(fig)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_tight_layout_figure_is_saved_as_savefig_would_save_it(tmp_path: Path) -> None:
+    # save_figure skips savefig's extra draw for the placeholder engine tight_layout leaves;
+    # the files must be those of a plain savefig, and the engine must be back afterwards.
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+
+    fig = _make_figure()
+    try:
+        fig.tight_layout()
+        engine = fig.get_layout_engine()
+        assert isinstance(engine, PlaceHolderLayoutEngine)
+        paths = plotting.save_figure(fig, "tight", tmp_path)
+        assert fig.get_layout_engine() is engine
+        for path, fmt in zip(paths, plotting.FIGURE_FORMATS, strict=True):
+            plain = tmp_path / f"plain.{fmt}"
+            fig.savefig(plain, format=fmt, dpi=plotting.DPI,
+                        metadata=dict(plotting._METADATA[fmt]))
+            assert path.read_bytes() == plain.read_bytes(), fmt
+    finally:
+        plt.close(fig)

@@ -94,8 +94,26 @@ def _figure_paths(stem: str, directory: str | os.PathLike[str] | None) -> list[P
 
 
 def _render(fig: Figure, fmt: str, dpi: float) -> bytes:
+    """``fig`` as the bytes of a ``fmt`` file, drawn once.
+
+    ``fig.tight_layout()`` leaves a placeholder layout engine on the figure, which does
+    nothing, but whose mere presence makes ``savefig`` draw the whole figure once more,
+    without output, before the real draw: half the time of every save (1.3 s of 1.9 s for the
+    nine log-log panels of Figure 5 as a PDF).  Only for that placeholder the engine is taken
+    off during the save and put back after; the bytes are the same (a test compares them).
+    """
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+
+    engine = fig.get_layout_engine()
+    idle = isinstance(engine, PlaceHolderLayoutEngine)
     buffer = io.BytesIO()
-    fig.savefig(buffer, format=fmt, dpi=dpi, metadata=dict(_METADATA[fmt]))
+    try:
+        if idle:
+            fig._layout_engine = None  # no public way to clear an engine once set
+        fig.savefig(buffer, format=fmt, dpi=dpi, metadata=dict(_METADATA[fmt]))
+    finally:
+        if idle:
+            fig._layout_engine = engine
     return buffer.getvalue()
 
 
