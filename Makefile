@@ -74,7 +74,9 @@ $(STAMP): environment.txt pyproject.toml
 # notebook is executed in memory and written back atomically (tools/execute_notebook.py), so
 # a failure or Ctrl-C leaves it unchanged; make stops at the first failure, and exits non-zero
 # on Ctrl-C.
-NB_TARGETS = $(addprefix nb-,$(basename $(notdir $(NOTEBOOKS))))
+# NB_FIRST (from deps.mk) are started first: the notebooks that the others wait for.
+NB_ALL     = $(addprefix nb-,$(basename $(notdir $(NOTEBOOKS))))
+NB_TARGETS = $(filter $(NB_ALL),$(NB_FIRST)) $(filter-out $(NB_FIRST),$(NB_ALL))
 
 workbook: $(STAMP)
 	@if [ -z "$(NOTEBOOKS)" ]; then echo "workbook: no notebooks/NN_*.ipynb yet, nothing to execute"; exit 0; fi

@@ -10,3 +10,5 @@ nb-10_statespace_hinf: nb-06_hinf_compensator
 nb-11_generality: nb-06_hinf_compensator
 nb-13_design_space: nb-06_hinf_compensator
 nb-14_frf_explorer: nb-06_hinf_compensator
+# Started first: the notebooks others wait for, most waited-for first.
+NB_FIRST = nb-05a_scattering_figure5 nb-05b_fit_reproduction nb-06_hinf_compensator

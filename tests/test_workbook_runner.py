@@ -17,7 +17,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from wavenb.paper.datafiles import deps_makefile, notebook_order
+from wavenb.paper.datafiles import deps_makefile, notebook_order, start_order
 from wavenb.paper.paths import repo_root
 
 ROOT = repo_root()
@@ -105,11 +105,29 @@ def test_every_dependency_is_a_notebook():
         assert set(deps) <= stems, f"{nb} depends on {set(deps) - stems}, not notebooks"
 
 
-@pytest.mark.parametrize("line", deps_makefile().splitlines()[3:])
+@pytest.mark.parametrize("line", [ln for ln in deps_makefile().splitlines()[3:]
+                                  if not ln.startswith(("#", "NB_FIRST = "))])
 def test_deps_lines_have_the_make_shape(line):
     target, _, prereqs = line.partition(": ")
     assert target.startswith("nb-") and prereqs
     assert all(p.startswith("nb-") for p in prereqs.split())
+
+
+def test_the_waited_for_notebooks_start_first_and_in_a_valid_order():
+    # Every notebook another waits for is in start_order, each after all it depends on, and
+    # the dry run of make workbook starts them before any other notebook.
+    order = notebook_order()
+    first = start_order()
+    assert set(first) == {dep for deps in order.values() for dep in deps}
+    for k, nb in enumerate(first):
+        assert set(order.get(nb, ())) <= set(first[:k]), nb
+    dry = subprocess.run(["make", "-n", "-o", ".venv/.installed", "workbook", "JOBS=1"],
+                         cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    started = [line.split("tools/execute_notebook.py ")[1].split()[0]
+               for line in dry.splitlines() if "tools/execute_notebook.py " in line]
+    stems = [Path(nb).stem for nb in started]
+    assert stems[:len(first)] == list(first), stems
+    assert sorted(stems) == sorted(p.stem for p in (ROOT / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
 
 
 def test_fast_imports_skips_the_iri_grammar_and_notebooks_still_validate() -> None:
