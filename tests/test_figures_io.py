@@ -210,3 +210,26 @@ def test_a_tight_layout_figure_is_saved_as_savefig_would_save_it(tmp_path: Path)
             assert path.read_bytes() == plain.read_bytes(), fmt
     finally:
         plt.close(fig)
+
+
+@pytest.mark.parametrize("rect", [None, (0.0, 0.04, 1.0, 1.0)])
+def test_deferred_tight_layout_is_the_tight_layout(tmp_path: Path, rect) -> None:
+    # plotting.tight_layout lays the figure out at its first save, exactly as an immediate
+    # fig.tight_layout() would have (same files), and costs nothing until then.
+    now, later = _make_figure(), _make_figure()
+    try:
+        now.tight_layout(**({} if rect is None else {"rect": rect}))
+        before = [ax.get_position().bounds for ax in later.axes]
+        assert plotting.tight_layout(later, rect=rect) is later
+        assert [ax.get_position().bounds for ax in later.axes] == before
+        a = plotting.save_figure(now, "now", tmp_path)
+        b = plotting.save_figure(later, "later", tmp_path)
+        assert [ax.get_position().bounds for ax in later.axes] != before
+        for pa, pb in zip(a, b, strict=True):
+            assert pa.read_bytes() == pb.read_bytes(), pa.suffix
+        # a second save keeps the layout (done once)
+        c = plotting.save_figure(later, "again", tmp_path)
+        assert [p.read_bytes() for p in c] == [p.read_bytes() for p in b]
+    finally:
+        plt.close(now)
+        plt.close(later)

@@ -16,11 +16,12 @@ from typing import Any
 
 import matplotlib as mpl
 from matplotlib.figure import Figure
+from matplotlib.layout_engine import TightLayoutEngine
 
 from .io import atomic_write_bytes, figure_directory, writes_outputs
 
 __all__ = ["COARSE_GID", "DPI", "FIGURE_FORMATS", "ROUNDOFF_GID", "STYLE", "figure_digest",
-           "save_figure", "show_figure", "use_style"]
+           "save_figure", "show_figure", "tight_layout", "use_style"]
 
 #: Resolution of saved raster figures (and of the on-screen figure).
 DPI = 150
@@ -93,19 +94,78 @@ def _figure_paths(stem: str, directory: str | os.PathLike[str] | None) -> list[P
     return [folder / f"{stem}.{fmt}" for fmt in FIGURE_FORMATS]
 
 
+class _TightOnce(TightLayoutEngine):
+    """A tight layout done once, at the figure's first draw or save (:func:`tight_layout`)."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
+        self.done = False
+
+    def execute(self, fig: Figure) -> None:
+        """Lay ``fig`` out as ``fig.tight_layout()`` would, the first time only."""
+        if not self.done:
+            super().execute(fig)
+            self.done = True
+
+
+def tight_layout(fig: Figure, *, rect: tuple[float, float, float, float] | None = None
+                 ) -> Figure:
+    """Give ``fig`` a tight layout, computed when it is first drawn or saved.
+
+    The same layout as ``fig.tight_layout(rect=rect)``, which is computed at once and costs as
+    much as drawing the figure (2 s for the nine log-log panels of Figure 5): a figure that is
+    only read, never drawn, as by :func:`figure_digest` under ``make test``'s check mode (the
+    digest does not depend on the layout), then costs nothing for it.  The layout is computed
+    once: later draws keep it, as after ``fig.tight_layout()``.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        A figure without a layout engine of its own.
+    rect : tuple of 4 floats, optional
+        ``(left, bottom, right, top)`` in figure coordinates that the axes fill (default the
+        whole figure), as for ``Figure.tight_layout``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``fig``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from matplotlib.figure import Figure
+    >>> from wavenb import plotting
+    >>> fig = Figure()
+    >>> ax = fig.subplots()
+    >>> before = ax.get_position().bounds
+    >>> _ = plotting.tight_layout(fig)
+    >>> ax.get_position().bounds == before            # nothing is computed yet
+    True
+    >>> _ = plotting.save_figure(fig, "demo", tempfile.mkdtemp())
+    >>> ax.get_position().bounds == before            # laid out when saved
+    False
+    """
+    fig.set_layout_engine(_TightOnce(rect=(0, 0, 1, 1) if rect is None else rect))
+    return fig
+
+
 def _render(fig: Figure, fmt: str, dpi: float) -> bytes:
     """``fig`` as the bytes of a ``fmt`` file, drawn once.
 
-    ``fig.tight_layout()`` leaves a placeholder layout engine on the figure, which does
-    nothing, but whose mere presence makes ``savefig`` draw the whole figure once more,
-    without output, before the real draw: half the time of every save (1.3 s of 1.9 s for the
-    nine log-log panels of Figure 5 as a PDF).  Only for that placeholder the engine is taken
-    off during the save and put back after; the bytes are the same (a test compares them).
+    A layout engine's mere presence makes ``savefig`` draw the whole figure once more, without
+    output, before the real draw: half the time of every save (1.3 s of 1.9 s for the nine
+    log-log panels of Figure 5 as a PDF).  The placeholder that ``fig.tight_layout()`` leaves
+    does nothing, and :func:`tight_layout`'s engine does nothing once it has laid the figure
+    out (done here, first); for those two the engine is taken off during the save and put
+    back after.  The bytes are those of a plain ``savefig`` (a test compares them).
     """
     from matplotlib.layout_engine import PlaceHolderLayoutEngine
 
     engine = fig.get_layout_engine()
-    idle = isinstance(engine, PlaceHolderLayoutEngine)
+    if isinstance(engine, _TightOnce):
+        engine.execute(fig)
+    idle = isinstance(engine, (PlaceHolderLayoutEngine, _TightOnce))
     buffer = io.BytesIO()
     try:
         if idle:

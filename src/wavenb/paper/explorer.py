@@ -127,6 +127,8 @@ def explorer_figure(settings: ExplorerSettings, f_hz: np.ndarray) -> Any:
     """
     from matplotlib.figure import Figure
 
+    from ..plotting import tight_layout
+
     h_open, h_closed = explorer_response(settings, f_hz)
     fig = Figure(figsize=(6.4, 3.6))
     ax = fig.subplots()
@@ -137,7 +139,7 @@ def explorer_figure(settings: ExplorerSettings, f_hz: np.ndarray) -> Any:
     ax.set_title(f"g = {settings.gain:.0f} N s$^{{1.5}}$/m, k1 = {settings.k1:.3g} N/m, "
                  f"k2 = {settings.k2:.3g} N m/rad, N = {settings.n_spans}")
     ax.legend(loc="lower left")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 

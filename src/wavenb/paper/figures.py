@@ -10,7 +10,7 @@ from typing import Any
 
 from matplotlib.figure import Figure
 
-from ..plotting import COARSE_GID, ROUNDOFF_GID, use_style
+from ..plotting import COARSE_GID, ROUNDOFF_GID, tight_layout, use_style
 
 __all__: list[str] = []
 
@@ -81,7 +81,7 @@ def plot_support_scattering(f_hz: Any, r: Any, t: Any, balance: Any | None = Non
         bx.set_ylabel("| |r|² + |t|² − 1 |  (ε = 0)")
         bx.set_ylim(1e-17, 1e-10)
     axes[-1, 0].set_xlabel("frequency [Hz]")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -178,7 +178,7 @@ def plot_fig5(f_hz: Any, entries: dict[str, Any], model: dict[str, Any] | None =
     fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=len(handles),
                frameon=False)
     fig.suptitle(title or "Figure 5: free-end scattering and sensor relations (real-Jordan basis)")
-    fig.tight_layout(rect=(0.0, 0.04, 1.0, 1.0))
+    tight_layout(fig, rect=(0.0, 0.04, 1.0, 1.0))
     return fig
 
 
@@ -236,7 +236,7 @@ def plot_fig5_phase(f_hz: Any, entries: dict[str, Any], model: dict[str, Any] | 
                 ax.set_xlabel("frequency [Hz]")
     axes[0, 0].legend(loc="lower left")
     fig.suptitle("Phase of the free-end relations")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -337,7 +337,7 @@ def plot_fig4(f_hz: Any, lam1: Any, lam2: Any, lam1_c: Any, lam2_c: Any,
     bx.set_xlabel("frequency [Hz]")
     bx.set_ylim(-1.05, 1.05)
     bx.legend(loc="upper left", fontsize=7)
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -388,7 +388,7 @@ def plot_dispersion_error(kl: Any, err_p: Any, err_e: Any, slope_ref: Any | None
     ax.set_xlabel("kl (continuous)")
     ax.set_ylabel("relative wavenumber error")
     ax.legend(loc="upper left")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -462,7 +462,7 @@ def plot_continuation(s_paths: Any, lam1: Any, lam2: Any, lam1_c: Any | None = N
     bx.set_ylabel("Im λ")
     bx.set_title("λ1 (solid) ends (■) where conj λ2(jω) is")
     bx.legend(loc="lower left", fontsize=6)
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -616,7 +616,7 @@ def plot_damping_model_frf(f_hz: Any, h_hyst: Any, h_visc: Any, hc_hyst: Any, hc
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("relative difference")
     ax.legend(loc="upper left")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -676,7 +676,7 @@ def plot_nyquist(omega: Any, loop: Any, phase: Any, count: int) -> Figure:
     _ = ax.semilogx(omega / (2 * np.pi), np.asarray(phase) / np.pi, "C0-", gid=COARSE_GID)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel(r"continuous $\arg(1+L)/\pi$")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -738,7 +738,7 @@ def plot_closed_loop_poles(open_poles: Any, exact_poles: Any, ss_poles: Any,
     axes[0].legend(loc="upper left", fontsize=7)
     axes[1].set_xlabel(r"$|\lambda|/2\pi$ (Hz)")
     axes[1].set_ylabel(r"damping ratio $\zeta$")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -798,7 +798,7 @@ def plot_passivity(omega: Any, arg_y: Any, arg_z: Any, arg_z_rational: Any, arg_
     ax.set_ylabel(r"phase / $\pi$")
     ax.set_ylim(-1.05, 1.05)
     ax.legend(loc="lower left", fontsize=7)
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -847,7 +847,7 @@ def plot_free_end_time(t: Any, force: Any, y_open: Any, y_closed: Any) -> Figure
     axes[1].set_xlabel("time (ms)")
     axes[1].set_ylabel(r"$y_0$ (µm)")
     axes[1].legend(loc="upper right")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -951,7 +951,7 @@ def plot_energy_time(t: Any, e_open: Any, e_closed: Any, work: Any | None = None
     ax.set_xlabel("time (ms)")
     ax.set_ylabel("energy in the beam (J)")
     ax.legend(loc="lower right")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -1009,7 +1009,7 @@ def plot_gain_scan(gains: Any, curves: dict[str, Any], markers: dict[str, float]
     ax.set_xlabel(r"$-g$  ($P = g\,s^{3/2}$, $g < 0$)")
     ax.set_ylabel("‖D‖∞ on the frequency grid")
     ax.legend(loc="best")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -1075,7 +1075,7 @@ def plot_fig6(f_hz: Any, h_open: Any, h_closed: Any, peaks_open: Any | None = No
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("|y₀ / f| [m/N]")
     ax.legend(loc="lower left")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -1126,7 +1126,7 @@ def plot_peak_reduction(f_open: Any, reduction_db: Any, f_closed: Any, zeta: Any
     ax2.set_xlabel("frequency [Hz]")
     ax2.set_ylabel("damping ratio ζ")
     ax2.legend(loc="best")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -1178,7 +1178,7 @@ def plot_rational_approximation(f_hz: Any, errors: dict[str, Any], band_hz: Any)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("relative error")
     ax.legend(loc="best")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -1225,7 +1225,7 @@ def plot_controller_comparison(f_hz: Any, responses: dict[str, Any], band_hz: An
     ax2.set_ylabel("phase [deg]")
     ax2.set_xlabel("frequency [Hz]")
     ax1.legend(loc="best")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -1274,7 +1274,7 @@ def plot_frf_comparison(f_hz: Any, curves: dict[str, Any], band_hz: Any | None =
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel(ylabel)
     ax.legend(loc="lower left")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -1322,7 +1322,7 @@ def plot_noncollocated(f_hz: Any, ideal: dict[str, Any], reflection: dict[str, A
     ax2.set_ylabel("‖W1 b̃ / ã‖")
     ax2.set_xlabel("frequency [Hz]")
     ax2.legend(loc="best")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -1379,7 +1379,7 @@ def plot_root_map(pole_sets: dict[str, Any], fmax_hz: float) -> Figure:
     axes[1].set_yscale("symlog", linthresh=1e-7)
     axes[1].set_xlabel(r"$|\lambda|/2\pi$ (Hz)")
     axes[1].set_ylabel(r"damping ratio $\zeta = -\mathrm{Re}\,\lambda/|\lambda|$")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -1432,7 +1432,7 @@ def plot_stability_scan(scans: dict[str, tuple[Any, Any]], markers: dict[str, fl
     ax.set_xlabel("|g|")
     ax.set_ylabel("least damping ratio of the closed loop")
     ax.legend(loc="lower left", fontsize=6.5, ncol=2)
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -1480,7 +1480,7 @@ def plot_cell_convergence(m: Any, errors: dict[str, Any], slope: float | None = 
     ax.set_xlabel("elements per span m")
     ax.set_ylabel(ylabel)
     ax.legend(loc="best")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -1517,7 +1517,7 @@ def plot_parameter_study(k_values: Any, n_values: Any, attenuation_db: Any) -> F
     ax.set_xlabel("support stiffness k1 = k2 [N/m, N m/rad]")
     ax.set_ylabel("peak attenuation [dB]")
     ax.legend(loc="best")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
