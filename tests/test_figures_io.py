@@ -12,11 +12,24 @@ import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from matplotlib.figure import Figure
 
 from wavenb import io as wio
 from wavenb import plotting
 
 matplotlib.use("Agg")
+
+
+def _small_figure() -> Figure:
+    """Two small panels with titles and labels: enough for a layout to move them."""
+    fig = Figure(figsize=(2.4, 2.0))
+    top, bottom = fig.subplots(2, 1)
+    top.plot([1.0, 2.0, 3.0], [3.0, 1.0, 2.0])
+    top.set_title("a title")
+    bottom.semilogy([1.0, 2.0, 3.0], [1.0, 10.0, 100.0])
+    bottom.set_xlabel("x label")
+    bottom.set_ylabel("y")
+    return fig
 
 
 def _make_figure() -> plt.Figure:
@@ -196,40 +209,32 @@ def test_a_tight_layout_figure_is_saved_as_savefig_would_save_it(tmp_path: Path)
     # the files must be those of a plain savefig, and the engine must be back afterwards.
     from matplotlib.layout_engine import PlaceHolderLayoutEngine
 
-    fig = _make_figure()
-    try:
-        fig.tight_layout()
-        engine = fig.get_layout_engine()
-        assert isinstance(engine, PlaceHolderLayoutEngine)
-        paths = plotting.save_figure(fig, "tight", tmp_path)
-        assert fig.get_layout_engine() is engine
-        for path, fmt in zip(paths, plotting.FIGURE_FORMATS, strict=True):
-            plain = tmp_path / f"plain.{fmt}"
-            fig.savefig(plain, format=fmt, dpi=plotting.DPI,
-                        metadata=dict(plotting._METADATA[fmt]))
-            assert path.read_bytes() == plain.read_bytes(), fmt
-    finally:
-        plt.close(fig)
+    fig = _small_figure()
+    fig.tight_layout()
+    engine = fig.get_layout_engine()
+    assert isinstance(engine, PlaceHolderLayoutEngine)
+    paths = plotting.save_figure(fig, "tight", tmp_path)
+    assert fig.get_layout_engine() is engine
+    for path, fmt in zip(paths, plotting.FIGURE_FORMATS, strict=True):
+        plain = tmp_path / f"plain.{fmt}"
+        fig.savefig(plain, format=fmt, dpi=plotting.DPI, metadata=dict(plotting._METADATA[fmt]))
+        assert path.read_bytes() == plain.read_bytes(), fmt
 
 
 @pytest.mark.parametrize("rect", [None, (0.0, 0.04, 1.0, 1.0)])
 def test_deferred_tight_layout_is_the_tight_layout(tmp_path: Path, rect) -> None:
     # plotting.tight_layout lays the figure out at its first save, exactly as an immediate
     # fig.tight_layout() would have (same files), and costs nothing until then.
-    now, later = _make_figure(), _make_figure()
-    try:
-        now.tight_layout(**({} if rect is None else {"rect": rect}))
-        before = [ax.get_position().bounds for ax in later.axes]
-        assert plotting.tight_layout(later, rect=rect) is later
-        assert [ax.get_position().bounds for ax in later.axes] == before
-        a = plotting.save_figure(now, "now", tmp_path)
-        b = plotting.save_figure(later, "later", tmp_path)
-        assert [ax.get_position().bounds for ax in later.axes] != before
-        for pa, pb in zip(a, b, strict=True):
-            assert pa.read_bytes() == pb.read_bytes(), pa.suffix
-        # a second save keeps the layout (done once)
-        c = plotting.save_figure(later, "again", tmp_path)
-        assert [p.read_bytes() for p in c] == [p.read_bytes() for p in b]
-    finally:
-        plt.close(now)
-        plt.close(later)
+    now, later = _small_figure(), _small_figure()
+    now.tight_layout(**({} if rect is None else {"rect": rect}))
+    before = [ax.get_position().bounds for ax in later.axes]
+    assert plotting.tight_layout(later, rect=rect) is later
+    assert [ax.get_position().bounds for ax in later.axes] == before
+    a = plotting.save_figure(now, "now", tmp_path)
+    b = plotting.save_figure(later, "later", tmp_path)
+    assert [ax.get_position().bounds for ax in later.axes] != before
+    for pa, pb in zip(a, b, strict=True):
+        assert pa.read_bytes() == pb.read_bytes(), pa.suffix
+    # a second save keeps the layout (done once)
+    c = plotting.save_figure(later, "again", tmp_path)
+    assert [p.read_bytes() for p in c] == [p.read_bytes() for p in b]
