@@ -103,7 +103,7 @@ deps: $(STAMP)
 test: $(STAMP)
 	@start=$$(date +%s); \
 	WAVENB_OUTPUTS=check $(PY) -m pytest -p no:cacheprovider -n $(JOBS) --dist loadscope \
-		tests --doctest-modules src/wavenb $(NBVAL_FLAGS) $(NOTEBOOKS); \
+		$(NBVAL_FLAGS) $(NOTEBOOKS) tests --doctest-modules src/wavenb; \
 	echo "test: passed in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
 
 # make test-other-cpu: nbval on every notebook with the round-off of another CPU.  The stored

@@ -1,4 +1,5 @@
-"""`wavenb waves --cell` and `wavenb frf --cell`, run as subprocesses."""
+"""`wavenb waves --cell` and `wavenb frf --cell`, run as subprocesses (and, where only the
+exit status and the message are checked, through ``cli.main`` in this process)."""
 
 from __future__ import annotations
 
@@ -24,6 +25,14 @@ def run(*args):
     env = dict(os.environ, PYTHONPATH=str(SRC))
     return subprocess.run([sys.executable, "-m", "wavenb", *map(str, args)], env=env,
                           capture_output=True, text=True, timeout=120)
+
+
+def run_here(capsys, *args):
+    """``run`` through :func:`wavenb.cli.main` in this process (0.3 s less a call)."""
+    capsys.readouterr()
+    code = cli.main([str(a) for a in args])
+    out = capsys.readouterr()
+    return subprocess.CompletedProcess(args, code, out.out, out.err)
 
 
 @pytest.fixture(scope="module")
@@ -84,19 +93,28 @@ def test_without_cell_the_beam_is_unchanged():
     (dict(K=np.eye(2), M=np.eye(2), left=[0], right=[5]), "right must index DOFs"),
 ])
 @pytest.mark.parametrize("command", ["waves", "frf"])
-def test_bad_cell_files_give_one_line_and_exit_2(tmp_path, content, match, command):
+def test_bad_cell_files_give_one_line_and_exit_2(tmp_path, capsys, content, match, command):
     path = tmp_path / "bad.npz"
     if isinstance(content, str):
         path.write_text(content)
     elif isinstance(content, dict):
         np.savez(path, **content)
     out = tmp_path / "out.csv"
-    res = run(command, "--cell", path, "--points", 3, "--out", out)
+    res = run_here(capsys, command, "--cell", path, "--points", 3, "--out", out)
     assert res.returncode == 2
     lines = res.stderr.strip().splitlines()
     assert len(lines) == 1 and f"wavenb {command}: error:" in lines[0]
     assert re.search(match, lines[0])
     assert not out.exists()
+
+
+def test_a_bad_cell_file_gives_one_line_and_exit_2_from_the_command(tmp_path):
+    # the cases above in a real process once: no traceback reaches the terminal
+    path = tmp_path / "bad.npz"
+    path.write_text("junk")
+    res = run("frf", "--cell", path, "--points", 3, "--out", tmp_path / "out.csv")
+    assert res.returncode == 2 and res.stdout == ""
+    assert res.stderr.count("\n") == 1 and "not a readable .npz" in res.stderr
 
 
 @pytest.mark.parametrize("gain", [2.0e3, 30.0, 1e-3])
@@ -126,19 +144,19 @@ def test_cell_stability_verdict_agrees_with_nyquist(cell_file, gain):
     assert verdict.unstable_roots == nyq.count
 
 
-def test_cell_stability_is_reported_in_one_line(cell_file, tmp_path):
+def test_cell_stability_is_reported_in_one_line(cell_file, tmp_path, capsys):
     out = tmp_path / "h.csv"
     res = run("frf", "--cell", cell_file, "--spans", 4, "--points", 5, "--gain", 2e3,
               "--out", out)
     assert res.returncode == 0 and res.stderr.count("\n") == 1
     assert "is unstable" in res.stderr and "Matignon" in res.stderr
-    res = run("frf", "--cell", cell_file, "--spans", 4, "--points", 5, "--gain", 2e3,
-              "--require-stable", "--out", out)
+    res = run_here(capsys, "frf", "--cell", cell_file, "--spans", 4, "--points", 5, "--gain",
+                   2e3, "--require-stable", "--out", out)
     assert res.returncode == 2 and res.stderr.count("\n") == 1
     # beyond the size limit the reason is said, in one line
     spans = cli_cell.STABILITY_MAX_DOFS // 6 + 1
-    res = run("frf", "--cell", cell_file, "--spans", spans, "--points", 5, "--gain", 2e3,
-              "--out", out)
+    res = run_here(capsys, "frf", "--cell", cell_file, "--spans", spans, "--points", 5, "--gain",
+                   2e3, "--out", out)
     assert res.returncode == 0 and res.stderr.count("\n") == 1
     assert re.search(r"not decided \(the exact root test is limited to 120 DOFs, this chain "
                      rf"has {6 * spans}\)", res.stderr)
