@@ -28,7 +28,8 @@ from ..conventions import real_jordan_matrix, state_balance, time_averaged_power
 from ..model.cells import CondensedCell
 from ..model.element import _transfer_matrix
 from ..model.parameters import BeamParameters
-from ._symplectic4 import eigen_split
+from ._element_split import element_split
+from ._symplectic4 import FAST_CONDITION_LIMIT, FAST_RESIDUAL_LIMIT, eigen_split
 
 __all__ = [
     "UNIT_TOLERANCE",
@@ -558,8 +559,17 @@ def _decompose(T: NDArray[np.complex128], omega: NDArray | None, scale: ArrayLik
     result = WaveDecomposition(eigenvalues=eigenvalues, Y=Y, condition=condition,
                                omega=None if omega is None else np.asarray(omega, dtype=float),
                                undecided=undecided_any)
-    flagged = result.ill_conditioned | undecided_any
-    if warn and np.any(flagged):
+    if warn:
+        _warn_ill_conditioned(result, stacklevel=3)
+    return result
+
+
+def _warn_ill_conditioned(result: WaveDecomposition, stacklevel: int) -> None:
+    """Issue :class:`WaveConditioningWarning` where ``result`` is ill-conditioned or
+    undecided (``stacklevel`` counted from this function)."""
+    flagged = result.ill_conditioned
+    omega = result.omega
+    if np.any(flagged):
         where = np.flatnonzero(flagged.ravel())
         msg = (f"wave decomposition ill-conditioned (eigenvector condition > "
                f"{CONDITION_WARNING:.0e}, or an undamped pair without measurable power flow: "
@@ -570,8 +580,7 @@ def _decompose(T: NDArray[np.complex128], omega: NDArray | None, scale: ArrayLik
             msg += "f = " + ", ".join(f"{f:.6g}" for f in f_hz[:5]) + " Hz"
         else:
             msg += f"indices {where[:5].tolist()}"
-        warnings.warn(msg, WaveConditioningWarning, stacklevel=2)
-    return result
+        warnings.warn(msg, WaveConditioningWarning, stacklevel=stacklevel)
 
 
 def _normalise(Y: NDArray) -> NDArray:
@@ -669,7 +678,98 @@ def _element_waves(omega: NDArray[np.float64], beam: BeamParameters, warn: bool 
             f"omega, beam: the element's transfer matrix is not finite in float64 at "
             f"f = {w_bad[0] / (2 * np.pi):.6g} Hz ({w_bad.size} frequencies; there "
             f"μ = ω² ρA l⁴/EI = {mu:.3g})")
-    return _decompose(T, omega, scale, warn, method, _ELEMENT_MIRROR)
+    if method != "auto":
+        return _decompose(T, omega, scale, warn, method, _ELEMENT_MIRROR)
+    return _element_fast(T, omega, scale, beam, warn)
+
+
+_LOG_MARGIN = 1e-9
+"""Distance of ``|log|λ||`` from :data:`UNIT_TOLERANCE` below which the fast element path
+leaves a frequency to :func:`_decompose` (the two splits' ``|λ|`` differ by ~1e-12)."""
+
+_FLOW_MARGIN = 1e-3
+"""Relative distance of the normalised power flow from :data:`POWER_TOLERANCE` below which
+the fast element path leaves a frequency to :func:`_decompose`."""
+
+_MODULUS_MARGIN = 1e-10
+"""Smallest ``||λ1| − |λ2||`` the fast element path orders by itself (the general order rounds
+the moduli to 12 decimals and breaks ties by the imaginary part)."""
+
+_CROSS_MARGIN = 1e-8
+"""Smallest cross-pair mismatch ``|λ_a/λ_b − 1| + |λ_b/λ_a − 1|`` (about) the fast element
+path pairs by itself; below it the assignment of :func:`_assign` decides."""
+
+
+def _element_fast(T: NDArray, omega: NDArray, scale: NDArray, beam: BeamParameters,
+                  warn: bool) -> WaveDecomposition:
+    """:func:`_element_waves` with the closed-form element split (eqs. 5–8).
+
+    Classification, order and pairing follow :func:`_decompose`, done pair by pair with
+    ``np.where`` (each reciprocal pair ``λ, 1/λ`` has one wave of each direction).  Every
+    frequency where that is not clear-cut (``|log|λ||`` or the power flow near its tolerance,
+    an undecided pair, near-equal moduli or near-coalescing pairs) or where the split's own
+    checks fail (backward error above ``FAST_RESIDUAL_LIMIT``, condition above
+    ``FAST_CONDITION_LIMIT``, not finite) is redone by :func:`_decompose`, whose result it
+    then is.
+    """
+    shape = np.shape(omega)
+    om = np.reshape(np.asarray(omega, dtype=float), -1)
+    t_flat = T.reshape(-1, 4, 4)
+    d = scale.reshape(-1, 4)
+    t_bal = t_flat * d[:, None, :] / d[:, :, None]
+    big, y, condition, backward = element_split(om, beam, t_bal)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        small = 1.0 / big
+        log_mod = np.log(np.abs(big))  # (2, n), ≥ 0 up to round-off
+        undamped = np.abs(log_mod) <= UNIT_TOLERANCE
+        # power flow of the big root's wave, y = 1: P ∝ Im(V + M conj θ); the partner's is −P
+        power = (y[2] + y[3] * np.conj(y[1])).imag
+        bound = np.abs(y[2]) + np.abs(y[3]) * np.abs(y[1])
+        flow = np.abs(power) / bound
+        big_right = np.where(undamped, power > 0, log_mod < 0)
+        right = np.where(big_right, big, small)  # (2, n)
+        left = np.where(big_right, small, big)
+        mod = np.abs(right)
+        a_first = mod[0] > mod[1]
+        cross = np.abs(right[0] * left[1] - 1.0) + np.abs(right[1] * left[0] - 1.0)
+    clear = ((backward <= FAST_RESIDUAL_LIMIT) & (condition <= FAST_CONDITION_LIMIT)
+             & np.all(np.abs(np.abs(log_mod) - UNIT_TOLERANCE) > _LOG_MARGIN, axis=0)
+             & np.all(~undamped | (flow > POWER_TOLERANCE * (1.0 + _FLOW_MARGIN)), axis=0)
+             & (np.abs(mod[0] - mod[1]) > _MODULUS_MARGIN) & (cross > _CROSS_MARGIN)
+             & np.all(np.isfinite(y), axis=(0, 1)))
+    first = np.where(a_first, 0, 1)
+    take = np.arange(om.size)
+    sign = _ELEMENT_MIRROR[:, None]
+    y_first, y_second = y[:, first, take], y[:, 1 - first, take]  # (4, n)
+    right_first = big_right[first, take]
+    right_second = big_right[1 - first, take]
+    cols = [np.where(right_first, y_first, y_first * sign),
+            np.where(right_second, y_second, y_second * sign),
+            np.where(right_first, y_first * sign, y_first),
+            np.where(right_second, y_second * sign, y_second)]
+    Y = np.stack(cols, axis=-1)  # (4, n, 4): component, frequency, wave
+    Y = np.moveaxis(Y, 0, 1)
+    eigenvalues = np.stack([right[first, take], right[1 - first, take],
+                            left[first, take], left[1 - first, take]], axis=-1)
+    undecided = np.zeros(om.size, dtype=bool)
+    if not np.all(clear):
+        redo = ~clear
+        try:
+            general = _decompose(t_flat[redo], om[redo], d[redo], False, "auto",
+                                 _ELEMENT_MIRROR)
+        except ValueError:  # the same error, with the indices of the whole call
+            return _decompose(T, omega, scale, warn, "auto", _ELEMENT_MIRROR)
+        eigenvalues[redo] = general.eigenvalues
+        Y[redo] = general.Y
+        condition[redo] = general.condition
+        undecided[redo] = general.undecided
+    result = WaveDecomposition(eigenvalues=eigenvalues.reshape(shape + (4,)),
+                               Y=Y.reshape(shape + (4, 4)), condition=condition.reshape(shape),
+                               omega=np.asarray(omega, dtype=float),
+                               undecided=undecided.reshape(shape))
+    if warn:
+        _warn_ill_conditioned(result, stacklevel=3)
+    return result
 
 
 _ELEMENT_MIRROR = np.array([1.0, -1.0, -1.0, 1.0])
