@@ -70,24 +70,37 @@ def element_split(omega: NDArray, beam: BeamParameters, t_bal: NDArray
     mu = frequency_parameter(omega, beam)
     m = mu / 420.0
     mm = m * m
-    a2 = 12.0 + 12.0 * m + 7.0 * mm
-    b1 = 2.0 * mu + 476.0 * mm
-    c0 = 12.0 * mu - 840.0 * mm
+    a2 = 12.0 + m * (12.0 + 7.0 * m)
     with np.errstate(divide="ignore", invalid="ignore"):
-        root = np.sqrt(b1 * b1 + 4.0 * a2 * c0)
-        root = np.where((np.conj(b1) * root).real >= 0, root, -root)
-        tau_a = (b1 + root) / (2.0 * a2)
+        # τ = σ − 2: a2 τ² − b1 τ − c0 = 0; ρ = σ + 2: a2 ρ² − e1 ρ + e0 = 0.  Constants that
+        # vanish at a stop-band edge (m = 6: λ = 1; m = 4/17, 2/7: λ = −1) in factored form
+        b1 = 28.0 * m * (30.0 + 17.0 * m)
+        c0 = 840.0 * m * (6.0 - m)
+        e1 = 4.0 * (24.0 + m * (234.0 + 133.0 * m))
+        e0 = 24.0 * (17.0 * m - 4.0) * (7.0 * m - 2.0)
+        tau_a = _big_root(b1, a2 * c0, a2)
+        rho_a = _big_root(e1, -a2 * e0, a2)
         tau = np.stack([tau_a, -c0 / (a2 * tau_a)])  # (2, n): a pair per root
-        w = np.sqrt(tau * (1.0 + 0.25 * tau))
+        rho_b = e0 / (a2 * rho_a)
+        # a pair nearer σ = −2 takes ρ from its own quadratic (the root nearest τ + 4)
+        near = tau + 4.0
+        rho = np.where(np.abs(near - rho_a) <= np.abs(near - rho_b), rho_a, rho_b)
+        minus = (tau + 2.0).real < 0
+        rho = np.where(minus, rho, near)
+        tau = np.where(minus, rho - 4.0, tau)
+        w = 0.5 * np.sqrt(tau * rho)  # λ = 1 + τ/2 ± w, λ − 1/λ = ±2w
         half = 1.0 + 0.5 * tau
         w = np.where((np.conj(half) * w).real >= 0, w, -w)  # |1 + τ/2 + w| ≥ 1
         big = half + w
         delta = 2.0 * w
-        den = 12.0 - 2.0 * m + (2.0 + 3.0 * m) * tau
         # direction [D, θ̂ D, V̂ D, M̂ D] (dimensionless), no division yet
+        den = np.where(minus, 2.0 * (2.0 - 7.0 * m) + (2.0 + 3.0 * m) * rho,
+                       2.0 * (6.0 - m) + (2.0 + 3.0 * m) * tau)
         theta = (6.0 + 13.0 * m) * delta
-        shear = 0.5 * delta * (a2 * tau - mu - 126.0 * mm)
-        moment = -0.5 * (2.0 * mu - 140.0 * mm + (24.0 + 108.0 * m + 28.0 * mm) * tau)
+        shear = 0.5 * delta * (a2 * tau - 42.0 * m * (10.0 + 3.0 * m))
+        q = 24.0 + m * (108.0 + 28.0 * m)
+        moment = -0.5 * np.where(minus, q * rho - 12.0 * (7.0 * m - 2.0) * (3.0 * m - 4.0),
+                                 q * tau + 140.0 * m * (6.0 - m))
         # balanced coordinates: [y, θ/k, V/(EI k³), M/(EI k²)] = [ŷ, θ̂/κ, c V̂/κ³, c M̂/κ²]
         kl = beam.wavenumber(omega) * beam.length
         ratio = 1.0 + 1j * beam.eps
@@ -110,6 +123,14 @@ def element_split(omega: NDArray, beam: BeamParameters, t_bal: NDArray
     return big, y, condition, backward
 
 
+def _big_root(b: NDArray, c: NDArray, a: NDArray) -> NDArray:
+    """Root of larger modulus of ``a x² − b x − c / a = 0``, i.e. ``(b ± √(b² + 4c)) / 2a``
+    with the sign that avoids cancellation."""
+    root = np.sqrt(b * b + 4.0 * c)
+    root = np.where((np.conj(b) * root).real >= 0, root, -root)
+    return (b + root) / (2.0 * a)
+
+
 def _backward_error(t_bal: NDArray, big: NDArray, u: NDArray) -> NDArray:
     """``max ‖T v − λ v‖ / ‖T‖_F`` over ``(big, u)`` and the mirrored ``(1/big, P u)``.
 
@@ -117,7 +138,7 @@ def _backward_error(t_bal: NDArray, big: NDArray, u: NDArray) -> NDArray:
     (``r``): ``T u = s + r`` and ``T P u = s − r``, so the mirrored pairs cost no products.
     """
     n = t_bal.shape[0]
-    t = np.moveaxis(t_bal, 0, -1)  # (4, 4, n), views
+    t = np.ascontiguousarray(np.moveaxis(t_bal, 0, -1))  # (4, 4, n)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         small = 1.0 / big
         worst_direct = np.zeros(big.shape)
