@@ -46,6 +46,7 @@ __all__ = [
     "mass_matrix",
     "stiffness_matrix",
     "dimensionless_transfer_matrix",
+    "dimensionless_transfer_entries",
     "support_transfer_matrix",
     "transfer_from_impedance",
     "shape_functions",
@@ -67,8 +68,9 @@ class _Printer(NumPyPrinter):
 
 
 def _matrix_function(name: str, matrix: sp.Matrix, args: list[sp.Symbol], doc: str,
-                     dtype: str = "complex") -> str:
-    """Source of ``def name(*args)`` returning ``matrix`` batched over its arguments."""
+                     dtype: str = "complex", entries_first: bool = False) -> str:
+    """Source of ``def name(*args)`` returning ``matrix`` batched over its arguments: shape
+    ``(*batch, rows, cols)``, or ``(rows, cols, *batch)`` with ``entries_first``."""
     printer = _Printer()
     rows, cols = matrix.shape
     entries = list(matrix)
@@ -79,13 +81,17 @@ def _matrix_function(name: str, matrix: sp.Matrix, args: list[sp.Symbol], doc: s
         lines.append(f"    {a} = np.asarray({a})")
     shape = (f"np.broadcast_shapes({', '.join(f'np.shape({a})' for a in arg_names)})"
              if arg_names else "()")
-    lines.append(f"    out = np.zeros({shape} + ({rows}, {cols}), dtype={dtype})")
+    if entries_first:
+        lines.append(f"    out = np.zeros(({rows}, {cols}) + {shape}, dtype={dtype})")
+    else:
+        lines.append(f"    out = np.zeros({shape} + ({rows}, {cols}), dtype={dtype})")
+    index = "{}, {}" if entries_first else "..., {}, {}"
     for sym, expr in subs:
         lines.append(f"    {sym} = {printer.doprint(expr)}")
     for k, expr in enumerate(reduced):
         if expr != 0:
             i, j = divmod(k, cols)
-            lines.append(f"    out[..., {i}, {j}] = {printer.doprint(expr)}")
+            lines.append(f"    out[{index.format(i, j)}] = {printer.doprint(expr)}")
     lines.append("    return out")
     return "\n".join(lines)
 
@@ -123,6 +129,9 @@ def generated_source() -> str:
                          "(..., 4, 4)."),
         _matrix_function("dimensionless_transfer_matrix", d.dimensionless_transfer_matrix(),
                          [d.mu], "``T̂(μ)`` with ``T = S T̂ S⁻¹`` (eqs. 3–4), (..., 4, 4)."),
+        _matrix_function("dimensionless_transfer_entries", d.dimensionless_transfer_matrix(),
+                         [d.mu], "``T̂(μ)`` entries first, (4, 4, ...): ``out[i, j]`` is "
+                         "contiguous over the batch.", entries_first=True),
         _matrix_function("support_transfer_matrix", d.support_transfer_matrix(), [d.k1, d.k2],
                          "Transfer matrix across an elastic support, eq. (30) in the "
                          "ordering ``[y, θ, V, M]``, (..., 4, 4).", "float"),

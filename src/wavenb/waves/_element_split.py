@@ -2,27 +2,28 @@
 
 For the Hermite cubic element the eigenproblem ``T v = λ v`` of eqs. (5)–(8) is equivalent
 to the ``2 × 2`` quadratic eigenproblem ``(Ẑ₂₁ + λ (Ẑ₁₁ + Ẑ₂₂) + λ² Ẑ₁₂) q̂ = 0`` of the
-dimensionless impedance ``Ẑ = K̂ − μ M̂`` (eqs. 2, 28–29), and ``f̂ = (Ẑ₁₁ + λ Ẑ₁₂) q̂``.
-The element is mirror-symmetric, so ``Ẑ₁₁ + Ẑ₂₂`` is diagonal and ``det`` of the quadratic
-pencil divided by ``λ²`` is a quadratic in ``σ = λ + 1/λ``.  Written in ``τ = σ − 2`` it reads
+dimensionless impedance ``Ẑ = K̂ − μ M̂`` (eqs. 2, 28–29), with ``f̂ = (Ẑ₁₁ + λ Ẑ₁₂) q̂``.
+The element is mirror-symmetric, so ``Ẑ₁₁ + Ẑ₂₂`` is diagonal, and the determinant of the
+pencil divided by ``λ²`` is a quadratic in ``σ = λ + 1/λ`` (eq. 8: reciprocal pairs).  With
+``m = μ/420`` it reads, in ``τ = σ − 2`` and in ``ρ = σ + 2``,
 
-    ``(12 + 12m + 7m²) τ² − (2μ + 476m²) τ − (12μ − 840m²) = 0``,  ``m = μ/420``,
+    ``a τ² − 28m (30 + 17m) τ − 840m (6 − m) = 0``,
+    ``a ρ² − 4 (24 + 234m + 133m²) ρ + 24 (17m − 4)(7m − 2) = 0``,  ``a = 12 + 12m + 7m²``.
 
-which has no cancellation as ``μ → 0`` (``τ ≈ ±√μ``); ``λ = 1 + τ/2 ± w`` with
-``w = √(τ (1 + τ/4))`` and ``λ − 1/λ = ±2w``.  With ``y = 1`` and
-``D = 12 − 2m + (2 + 3m) τ`` (second row of the pencil, divided by ``λ``), the eigenvector is
+Each pair takes ``τ`` from the first, or ``ρ`` from the second where ``σ`` is nearer ``−2``,
+so the small one is accurate; the constants that vanish at a stop-band edge (``m = 6``:
+``λ = 1``; ``m = 4/17, 2/7``: ``λ = −1``) are evaluated in factored form.  Then
+``λ = 1 + τ/2 ± w`` with ``w = √(τρ)/2`` and ``δ = λ − 1/λ = ±2w``, and with ``y = 1`` the
+eigenvector is ``[D, (6 + 13m) δ, δ (a τ − 42m (10 + 3m))/2, −(qτ + 140m (6 − m))/2] / D``
+(``q = 24 + 108m + 28m²``, ``D = 2 (6 − m) + (2 + 3m) τ``; near ``σ = −2`` the same
+expressions in ``ρ``): no component is formed by cancellation, as ``V ∝ κ³`` from ``O(κ)``
+terms would be at low frequency.  The partner ``1/λ`` flips the sign of ``δ``, so its
+eigenvector is ``P v``, ``P = diag(1, −1, −1, 1)``.  The state is
+``[y, θ l, V l³/EI', M l²/EI']`` (``T = S T̂ S⁻¹``, :func:`wavenb.model.element.state_scaling`).
 
-    ``q̂ = [1, (6 + 13m) δ / D]``,
-    ``f̂ = [δ ((12 + 12m + 7m²) τ − μ − 126m²) / (2D),
-           −(2μ − 140m² + (24 + 108m + 28m²) τ) / (2D)]``,  ``δ = λ − 1/λ``,
-
-each component free of the cancellation that forming ``V ∝ κ³`` from ``O(κ)`` terms would
-cost at low frequency.  The partner ``1/λ`` flips ``δ``: its eigenvector is ``P v`` with
-``P = diag(1, −1, −1, 1)``, exactly.  The state is ``[y, θ l, V l³/EI', M l²/EI']``
-(``T = S T̂ S⁻¹``, :func:`wavenb.model.element.state_scaling`).
-
-The backward error against the caller's balanced ``T`` and the eigenvector condition number
-are returned, for the caller to send doubtful frequencies to the general split.
+The backward error is measured against the element's own ``T̂`` in the balanced coordinates
+of :func:`wavenb.conventions.state_balance`, and returned with the eigenvector condition
+number, for the caller to send doubtful frequencies to the general split.
 """
 
 from __future__ import annotations
@@ -30,18 +31,18 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ..model._generated import dimensionless_transfer_entries
 from ..model.element import frequency_parameter
 from ..model.parameters import BeamParameters
-from ._symplectic4 import _condition_mirrored
 
 __all__ = ["element_split"]
 
-_MIRROR = np.array([1.0, -1.0, -1.0, 1.0])
+_PLUS, _MINUS = (0, 3), (1, 2)  # components that P = diag(1, −1, −1, 1) keeps and flips
 
 
-def element_split(omega: NDArray, beam: BeamParameters, t_bal: NDArray
-                  ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """Closed-form eigen-split of the element's balanced transfer matrix (eqs. 5–8).
+def element_split(omega: NDArray, beam: BeamParameters
+                  ) -> tuple[NDArray, NDArray, NDArray, NDArray] | None:
+    """Closed-form eigen-split of the element's transfer matrix (eqs. 5–8).
 
     Parameters
     ----------
@@ -49,111 +50,159 @@ def element_split(omega: NDArray, beam: BeamParameters, t_bal: NDArray
         Angular frequencies in rad/s, ``ω > 0``.
     beam : BeamParameters
         The element.
-    t_bal : ndarray, shape (n, 4, 4)
-        ``T`` balanced with :func:`wavenb.conventions.state_balance`: only used to measure
-        the backward error.
 
     Returns
     -------
     big : ndarray, shape (2, n)
         The root of larger modulus of each reciprocal pair (``|λ| ≥ 1`` up to round-off);
         the partners are ``1/big``.
-    y : ndarray, shape (4, 2, n)
-        Eigenvectors of ``big`` in physical units ``[y, θ, V, M]`` with ``y = 1``; the
-        partners' are ``P y``, ``P = diag(1, −1, −1, 1)``.
+    y : ndarray, shape (3, 2, n)
+        ``θ``, ``V`` and ``M`` of the eigenvectors of ``big`` in physical units with
+        ``y = 1``; the partners' are ``−θ``, ``−V``, ``M``.
     condition : ndarray, shape (n,)
-        2-norm condition number of the unit-column balanced eigenvector matrix.
+        2-norm condition number of the eigenvector matrix in balanced coordinates, unit
+        columns (as :func:`wavenb.waves._symplectic4._condition_mirrored`).
     backward : ndarray, shape (n,)
-        Largest ``‖T v − λ v‖ / ‖T‖_F`` over the four balanced unit eigenpairs (``inf`` where
+        Largest ``‖T v − λ v‖ / ‖T‖_F`` of the four balanced unit eigenpairs (``inf`` where
         not finite).
+
+    ``None`` where ``T̂`` is not finite somewhere (the caller's general path reports it).
     """
     mu = frequency_parameter(omega, beam)
+    t_hat = dimensionless_transfer_entries(mu)  # (4, 4, n)
+    if not np.all(np.isfinite(t_hat)):
+        return None
     m = mu / 420.0
-    mm = m * m
     a2 = 12.0 + m * (12.0 + 7.0 * m)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        # τ = σ − 2: a2 τ² − b1 τ − c0 = 0; ρ = σ + 2: a2 ρ² − e1 ρ + e0 = 0.  Constants that
-        # vanish at a stop-band edge (m = 6: λ = 1; m = 4/17, 2/7: λ = −1) in factored form
-        b1 = 28.0 * m * (30.0 + 17.0 * m)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # τ = σ − 2 and ρ = σ + 2, constants vanishing at an edge in factored form
         c0 = 840.0 * m * (6.0 - m)
-        e1 = 4.0 * (24.0 + m * (234.0 + 133.0 * m))
         e0 = 24.0 * (17.0 * m - 4.0) * (7.0 * m - 2.0)
-        tau_a = _big_root(b1, a2 * c0, a2)
-        rho_a = _big_root(e1, -a2 * e0, a2)
-        tau = np.stack([tau_a, -c0 / (a2 * tau_a)])  # (2, n): a pair per root
+        tau_a = _big_root(28.0 * m * (30.0 + 17.0 * m), a2 * c0, a2)
+        rho_a = _big_root(4.0 * (24.0 + m * (234.0 + 133.0 * m)), -a2 * e0, a2)
         rho_b = e0 / (a2 * rho_a)
+        tau = np.stack([tau_a, -c0 / (a2 * tau_a)])  # (2, n): a pair per root
         # a pair nearer σ = −2 takes ρ from its own quadratic (the root nearest τ + 4)
         near = tau + 4.0
-        rho = np.where(np.abs(near - rho_a) <= np.abs(near - rho_b), rho_a, rho_b)
         minus = (tau + 2.0).real < 0
-        rho = np.where(minus, rho, near)
+        rho = np.where(minus, np.where(np.abs(near - rho_a) <= np.abs(near - rho_b),
+                                       rho_a, rho_b), near)
         tau = np.where(minus, rho - 4.0, tau)
-        w = 0.5 * np.sqrt(tau * rho)  # λ = 1 + τ/2 ± w, λ − 1/λ = ±2w
+        w = 0.5 * _sqrt(tau * rho)  # λ = 1 + τ/2 ± w
         half = 1.0 + 0.5 * tau
-        w = np.where((np.conj(half) * w).real >= 0, w, -w)  # |1 + τ/2 + w| ≥ 1
+        w = np.where((half.real * w.real + half.imag * w.imag) >= 0, w, -w)  # |λ| ≥ 1
         big = half + w
-        delta = 2.0 * w
-        # direction [D, θ̂ D, V̂ D, M̂ D] (dimensionless), no division yet
+        delta = w + w
+        # direction [D, θ̂ D, V̂ D, M̂ D] of the big root's wave (dimensionless)
         den = np.where(minus, 2.0 * (2.0 - 7.0 * m) + (2.0 + 3.0 * m) * rho,
                        2.0 * (6.0 - m) + (2.0 + 3.0 * m) * tau)
-        theta = (6.0 + 13.0 * m) * delta
-        shear = 0.5 * delta * (a2 * tau - 42.0 * m * (10.0 + 3.0 * m))
         q = 24.0 + m * (108.0 + 28.0 * m)
-        moment = -0.5 * np.where(minus, q * rho - 12.0 * (7.0 * m - 2.0) * (3.0 * m - 4.0),
-                                 q * tau + 140.0 * m * (6.0 - m))
-        # balanced coordinates: [y, θ/k, V/(EI k³), M/(EI k²)] = [ŷ, θ̂/κ, c V̂/κ³, c M̂/κ²]
-        kl = beam.wavenumber(omega) * beam.length
-        ratio = 1.0 + 1j * beam.eps
-        g1 = 1.0 / kl
-        g2 = g1 * g1
-        g3 = (ratio * g1) * g2
-        g2 = ratio * g2
-        u = np.stack([den, theta * g1, shear * g3, moment * g2])  # (4, 2, n)
-        norm = np.sqrt(np.einsum("ikn,ikn->kn", u.real, u.real)
-                       + np.einsum("ikn,ikn->kn", u.imag, u.imag))
-        u = u / norm
-        # physical, y = 1
+        direction = [den, (6.0 + 13.0 * m) * delta,
+                     0.5 * delta * (a2 * tau - 42.0 * m * (10.0 + 3.0 * m)),
+                     -0.5 * np.where(minus, q * rho - 12.0 * (7.0 * m - 2.0) * (3.0 * m - 4.0),
+                                     q * tau + 140.0 * m * (6.0 - m))]
+        # balanced = G · dimensionless, G = [1, 1/κ, c/κ³, c/κ²] (c = 1 + jε, κ = k l);
+        # only |G|² is needed: the condition number and the residual norms are phase-free
+        g1 = 1.0 / (beam.wavenumber(omega) * beam.length)
+        g1 = g1 * g1
+        cc = 1.0 + beam.eps**2
+        weight = [None, g1, cc * g1 * g1 * g1, cc * g1 * g1]
+        power = [x.real * x.real + x.imag * x.imag for x in direction]
+        power[1:] = [power[k] * weight[k] for k in (1, 2, 3)]
+        norm2 = power[0] + power[1] + power[2] + power[3]
+        condition = _condition(direction, weight, power, norm2)
+        backward = _backward_error(t_hat, big, direction, weight, norm2)
         inv = 1.0 / den
-        length = beam.length
         rig = beam.complex_rigidity
-        y = np.stack([np.ones_like(den), theta * (inv / length),
-                      shear * (inv * (rig / length**3)), moment * (inv * (rig / length**2))])
-    condition = _condition_mirrored(u[:, 0], u[:, 1], _MIRROR)
-    backward = _backward_error(t_bal, big, u)
+        length = beam.length
+        y = np.stack([direction[1] * (inv / length), direction[2] * (inv * (rig / length**3)),
+                      direction[3] * (inv * (rig / length**2))])
     return big, y, condition, backward
 
 
+def _sqrt(z: NDArray) -> NDArray:
+    """Principal square root of a complex array in real arithmetic (``numpy.sqrt`` of a
+    complex array is several times slower)."""
+    x, y = z.real, z.imag
+    t = np.sqrt(0.5 * (np.abs(z) + np.abs(x)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        h = np.where(t > 0, 0.5 * y / t, 0.0)
+    out = np.empty(z.shape, dtype=complex)
+    right = x >= 0
+    out.real = np.where(right, t, np.abs(h))
+    out.imag = np.where(right, h, np.copysign(t, y))
+    return out
+
+
 def _big_root(b: NDArray, c: NDArray, a: NDArray) -> NDArray:
-    """Root of larger modulus of ``a x² − b x − c / a = 0``, i.e. ``(b ± √(b² + 4c)) / 2a``
-    with the sign that avoids cancellation."""
-    root = np.sqrt(b * b + 4.0 * c)
-    root = np.where((np.conj(b) * root).real >= 0, root, -root)
+    """Root of larger modulus of ``a x² − b x − c/a = 0``, ``(b ± √(b² + 4c)) / 2a`` with the
+    sign that avoids cancellation."""
+    root = _sqrt(b * b + 4.0 * c)
+    root = np.where((b.real * root.real + b.imag * root.imag) >= 0, root, -root)
     return (b + root) / (2.0 * a)
 
 
-def _backward_error(t_bal: NDArray, big: NDArray, u: NDArray) -> NDArray:
-    """``max ‖T v − λ v‖ / ‖T‖_F`` over ``(big, u)`` and the mirrored ``(1/big, P u)``.
+def _condition(direction: list, weight: list, power: list, norm2: NDArray) -> NDArray:
+    """2-norm condition number of ``[v_a, P v_a, v_b, P v_b]`` (balanced, unit columns).
 
-    Row ``i`` of ``T u`` is split into the columns that ``P`` keeps (``s``) and flips
-    (``r``): ``T u = s + r`` and ``T P u = s − r``, so the mirrored pairs cost no products.
+    The closed form of :func:`wavenb.waves._symplectic4._condition_mirrored`, from the
+    unnormalised directions: ``|v_k|²`` and ``conj(v_a,k) v_b,k`` carry the balancing only
+    through ``|G_k|²``.
     """
-    n = t_bal.shape[0]
-    t = np.ascontiguousarray(np.moveaxis(t_bal, 0, -1))  # (4, 4, n)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        small = 1.0 / big
-        worst_direct = np.zeros(big.shape)
-        worst_mirror = np.zeros(big.shape)
-        for i in range(4):
-            row = t[i]
-            s = row[0] * u[0] + row[3] * u[3]
-            r = row[1] * u[1] + row[2] * u[2]
-            res = s + r - big * u[i]
-            worst_direct += res.real ** 2 + res.imag ** 2
-            res = s - r - _MIRROR[i] * (small * u[i])
-            worst_mirror += res.real ** 2 + res.imag ** 2
-        worst = np.maximum(worst_direct.max(axis=0), worst_mirror.max(axis=0))
-        tn = t_bal.reshape(n, 16)
-        scale = np.sqrt(np.einsum("ij,ij->i", tn.real, tn.real)
-                        + np.einsum("ij,ij->i", tn.imag, tn.imag))
-        backward = np.sqrt(worst) / scale
+    inv = 1.0 / norm2  # (2, n)
+    signed = (power[0] + power[3] - power[1] - power[2]) * inv
+    alpha, beta = signed[0], signed[1]
+    scale = 2.0 * np.sqrt(inv[0] * inv[1])
+
+    def inner(ks):
+        total = 0.0
+        for k in ks:
+            term = np.conj(direction[k][0]) * direction[k][1]
+            total = total + (term if weight[k] is None else term * weight[k])
+        return total * scale
+
+    z_plus, z_minus = inner(_PLUS), inner(_MINUS)
+    mid, half = 0.5 * (alpha + beta), 0.5 * (alpha - beta)
+    hh = half * half
+    r_plus = np.sqrt(hh + z_plus.real ** 2 + z_plus.imag ** 2)
+    r_minus = np.sqrt(hh + z_minus.real ** 2 + z_minus.imag ** 2)
+    eta_max = np.maximum(mid + r_plus, -mid + r_minus)
+    eta_min = np.minimum(mid - r_plus, -mid - r_minus)
+    cond = np.sqrt((1.0 + eta_max) / (1.0 + eta_min))
+    return np.where((1.0 + eta_min) > 0, cond, np.inf)
+
+
+def _backward_error(t_hat: NDArray, big: NDArray, direction: list, weight: list,
+                    norm2: NDArray) -> NDArray:
+    """``max ‖T v − λ v‖ / ‖T‖_F`` over ``(big, v)`` and the mirrored ``(1/big, P v)``, in
+    balanced coordinates: ``T_bal = G T̂ G⁻¹``, so the balanced residual of ``v = G v̂`` is
+    ``G (T̂ v̂ − λ v̂)`` and ``|T_bal,ij| = |G_i / G_j| |T̂_ij|``.
+
+    Row ``i`` of ``T̂ v̂`` is split into the columns that ``P`` keeps (``s``) and flips
+    (``r``): ``T̂ v̂ = s + r`` and ``T̂ P v̂ = s − r``, so the mirrored pairs cost no products.
+    """
+    t = t_hat  # (4, 4, n)
+    small = 1.0 / big
+    worst_direct = 0.0
+    worst_mirror = 0.0
+    for i in range(4):
+        row = t[i]
+        s = row[0] * direction[0] + row[3] * direction[3]
+        r = row[1] * direction[1] + row[2] * direction[2]
+        res_d = s + r - big * direction[i]
+        res_m = s - r
+        res_m = res_m - small * direction[i] if i in _PLUS else res_m + small * direction[i]
+        d2 = res_d.real ** 2 + res_d.imag ** 2
+        m2 = res_m.real ** 2 + res_m.imag ** 2
+        if weight[i] is not None:
+            d2, m2 = d2 * weight[i], m2 * weight[i]
+        worst_direct = worst_direct + d2
+        worst_mirror = worst_mirror + m2
+    worst = np.maximum(worst_direct / norm2, worst_mirror / norm2).max(axis=0)
+    # ‖T_bal‖_F² = Σ |T̂_ij|² |G_i|² / |G_j|²
+    gw = np.stack([np.ones_like(weight[1]), weight[1], weight[2], weight[3]])  # (4, n)
+    tt = np.abs(t)
+    tt *= tt
+    frob = np.einsum("in,in->n", np.einsum("ijn,jn->in", tt, 1.0 / gw), gw)
+    backward = np.sqrt(worst / frob)
     return np.where(np.isfinite(backward), backward, np.inf)

@@ -666,6 +666,16 @@ def element_waves(omega: ArrayLike, beam: BeamParameters, warn: bool = True,
 def _element_waves(omega: NDArray[np.float64], beam: BeamParameters, warn: bool = True,
                    method: str = "auto") -> WaveDecomposition:
     """:func:`element_waves` for ``omega`` already validated by the caller."""
+    if method == "auto":
+        fast = _element_fast(omega, beam, warn)
+        if fast is not None:
+            return fast
+    return _element_general(omega, beam, warn, method)
+
+
+def _element_general(omega: NDArray[np.float64], beam: BeamParameters, warn: bool,
+                     method: str) -> WaveDecomposition:
+    """:func:`_element_waves` through :func:`_decompose` (any ``method``)."""
     scale = state_balance(beam.wavenumber(omega), beam.EI)
     # the element's T (eqs. 3–4) is symplectic by construction (below 1e-15, measured):
     # no TᵀJT check; the reciprocal pairing is still checked by the split
@@ -678,17 +688,15 @@ def _element_waves(omega: NDArray[np.float64], beam: BeamParameters, warn: bool 
             f"omega, beam: the element's transfer matrix is not finite in float64 at "
             f"f = {w_bad[0] / (2 * np.pi):.6g} Hz ({w_bad.size} frequencies; there "
             f"μ = ω² ρA l⁴/EI = {mu:.3g})")
-    if method != "auto":
-        return _decompose(T, omega, scale, warn, method, _ELEMENT_MIRROR)
-    return _element_fast(T, omega, scale, beam, warn)
+    return _decompose(T, omega, scale, warn, method, _ELEMENT_MIRROR)
 
 
 _LOG_MARGIN = 1e-9
-"""Distance of ``|log|λ||`` from :data:`UNIT_TOLERANCE` below which the fast element path
+"""Distance of ``|log|λ||`` from :data:`UNIT_TOLERANCE` within which the fast element path
 leaves a frequency to :func:`_decompose` (the two splits' ``|λ|`` differ by ~1e-12)."""
 
 _FLOW_MARGIN = 1e-3
-"""Relative distance of the normalised power flow from :data:`POWER_TOLERANCE` below which
+"""Relative distance of the normalised power flow from :data:`POWER_TOLERANCE` within which
 the fast element path leaves a frequency to :func:`_decompose`."""
 
 _MODULUS_MARGIN = 1e-10
@@ -696,69 +704,76 @@ _MODULUS_MARGIN = 1e-10
 the moduli to 12 decimals and breaks ties by the imaginary part)."""
 
 _CROSS_MARGIN = 1e-8
-"""Smallest cross-pair mismatch ``|λ_a/λ_b − 1| + |λ_b/λ_a − 1|`` (about) the fast element
-path pairs by itself; below it the assignment of :func:`_assign` decides."""
+"""Smallest cross-pair mismatch ``|λ1/λ2' − 1| + |λ2/λ1' − 1|`` the fast element path pairs
+by itself; below it the assignment of :func:`_assign` decides."""
 
 
-def _element_fast(T: NDArray, omega: NDArray, scale: NDArray, beam: BeamParameters,
-                  warn: bool) -> WaveDecomposition:
-    """:func:`_element_waves` with the closed-form element split (eqs. 5–8).
+def _element_fast(omega: NDArray, beam: BeamParameters, warn: bool
+                  ) -> WaveDecomposition | None:
+    """:func:`_element_waves` by the closed-form element split (eqs. 5–8).
 
-    Classification, order and pairing follow :func:`_decompose`, done pair by pair with
-    ``np.where`` (each reciprocal pair ``λ, 1/λ`` has one wave of each direction).  Every
-    frequency where that is not clear-cut (``|log|λ||`` or the power flow near its tolerance,
-    an undecided pair, near-equal moduli or near-coalescing pairs) or where the split's own
-    checks fail (backward error above ``FAST_RESIDUAL_LIMIT``, condition above
+    Direction, order and pairing follow :func:`_decompose`, decided pair by pair: each
+    reciprocal pair ``λ, 1/λ`` has one wave of each direction, the big root's by its modulus
+    or, undamped, by its power flow (the partner ``P v`` carries the opposite power).  Every
+    frequency where that is not clear-cut (``|log|λ||`` or the power flow near its
+    tolerance, an undecided pair, near-equal moduli, near-coalescing pairs) or where the
+    split's own checks fail (backward error above ``FAST_RESIDUAL_LIMIT``, condition above
     ``FAST_CONDITION_LIMIT``, not finite) is redone by :func:`_decompose`, whose result it
-    then is.
+    then is.  ``None`` if the general path must handle the whole call (``T`` not finite).
     """
     shape = np.shape(omega)
     om = np.reshape(np.asarray(omega, dtype=float), -1)
-    t_flat = T.reshape(-1, 4, 4)
-    d = scale.reshape(-1, 4)
-    t_bal = t_flat * d[:, None, :] / d[:, :, None]
-    big, y, condition, backward = element_split(om, beam, t_bal)
+    split = element_split(om, beam)
+    if split is None:
+        return None
+    big, y, condition, backward = split
+    theta, shear, moment = y
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         small = 1.0 / big
         log_mod = np.log(np.abs(big))  # (2, n), ≥ 0 up to round-off
         undamped = np.abs(log_mod) <= UNIT_TOLERANCE
-        # power flow of the big root's wave, y = 1: P ∝ Im(V + M conj θ); the partner's is −P
-        power = (y[2] + y[3] * np.conj(y[1])).imag
-        bound = np.abs(y[2]) + np.abs(y[3]) * np.abs(y[1])
-        flow = np.abs(power) / bound
+        # power flow of the big root's wave (y = 1): ½ ω Im(V + M conj θ); its bound
+        # ½ ω (|V| + |M| |θ|); the partner P v carries −P
+        power = shear.imag + (moment * np.conj(theta)).imag
+        flow = np.abs(power) / (np.abs(shear) + np.abs(moment) * np.abs(theta))
         big_right = np.where(undamped, power > 0, log_mod < 0)
         right = np.where(big_right, big, small)  # (2, n)
         left = np.where(big_right, small, big)
         mod = np.abs(right)
-        a_first = mod[0] > mod[1]
         cross = np.abs(right[0] * left[1] - 1.0) + np.abs(right[1] * left[0] - 1.0)
     clear = ((backward <= FAST_RESIDUAL_LIMIT) & (condition <= FAST_CONDITION_LIMIT)
              & np.all(np.abs(np.abs(log_mod) - UNIT_TOLERANCE) > _LOG_MARGIN, axis=0)
              & np.all(~undamped | (flow > POWER_TOLERANCE * (1.0 + _FLOW_MARGIN)), axis=0)
              & (np.abs(mod[0] - mod[1]) > _MODULUS_MARGIN) & (cross > _CROSS_MARGIN)
              & np.all(np.isfinite(y), axis=(0, 1)))
-    first = np.where(a_first, 0, 1)
-    take = np.arange(om.size)
-    sign = _ELEMENT_MIRROR[:, None]
-    y_first, y_second = y[:, first, take], y[:, 1 - first, take]  # (4, n)
-    right_first = big_right[first, take]
-    right_second = big_right[1 - first, take]
-    cols = [np.where(right_first, y_first, y_first * sign),
-            np.where(right_second, y_second, y_second * sign),
-            np.where(right_first, y_first * sign, y_first),
-            np.where(right_second, y_second * sign, y_second)]
-    Y = np.stack(cols, axis=-1)  # (4, n, 4): component, frequency, wave
-    Y = np.moveaxis(Y, 0, 1)
-    eigenvalues = np.stack([right[first, take], right[1 - first, take],
-                            left[first, take], left[1 - first, take]], axis=-1)
-    undecided = np.zeros(om.size, dtype=bool)
+    # λ1 is the right-going root of larger modulus; the right-going wave of a pair is the big
+    # root's (sign +1) or its partner's P v (sign −1), the left-going one the other
+    swap = mod[1] > mod[0]
+    sign = np.where(big_right, 1.0, -1.0)
+    n = om.size
+    eigenvalues = np.empty((n, 4), dtype=complex)
+    Y = np.empty((n, 4, 4), dtype=complex)
+    Y[:, 0, :] = 1.0
+    first = [np.where(swap, x[1], x[0]) for x in (right, left, sign, theta, shear, moment)]
+    second = [np.where(swap, x[0], x[1]) for x in (right, left, sign, theta, shear, moment)]
+    for j, (r, lft, sg, th, v, mo) in enumerate((first, second)):
+        eigenvalues[:, j] = r
+        eigenvalues[:, j + 2] = lft
+        sth, sv = sg * th, sg * v
+        Y[:, 1, j], Y[:, 2, j], Y[:, 3, j] = sth, sv, mo
+        Y[:, 1, j + 2], Y[:, 2, j + 2], Y[:, 3, j + 2] = -sth, -sv, mo
+    undecided = np.zeros(n, dtype=bool)
     if not np.all(clear):
         redo = ~clear
+        om_r = om[redo]
+        scale = state_balance(beam.wavenumber(om_r), beam.EI)
+        T = _transfer_matrix(om_r, beam)
+        if not (np.all(np.isfinite(T)) and np.all(np.isfinite(scale))):
+            return None
         try:
-            general = _decompose(t_flat[redo], om[redo], d[redo], False, "auto",
-                                 _ELEMENT_MIRROR)
+            general = _decompose(T, om_r, scale, False, "auto", _ELEMENT_MIRROR)
         except ValueError:  # the same error, with the indices of the whole call
-            return _decompose(T, omega, scale, warn, "auto", _ELEMENT_MIRROR)
+            return None
         eigenvalues[redo] = general.eigenvalues
         Y[redo] = general.Y
         condition[redo] = general.condition
