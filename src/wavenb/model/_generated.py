@@ -174,9 +174,8 @@ def dimensionless_transfer_matrix(mu):
 
 
 def dimensionless_transfer_entries(mu):
-    """``T̂(μ)`` entries first, (4, 4, ...): ``out[i, j]`` is contiguous over the batch."""
+    """``T̂(μ)`` as rows of entries: ``out[i][j]`` of the shape of ``μ`` (eqs. 3–4)."""
     mu = np.asarray(mu)
-    out = np.zeros((4, 4) + np.broadcast_shapes(np.shape(mu)), dtype=complex)
     _x0 = mu**2
     _x1 = (_x0 + 720*mu + 302400)**(-1.0)
     _x2 = 2*_x1
@@ -187,23 +186,12 @@ def dimensionless_transfer_entries(mu):
     _x7 = 120*_x6*(mu + 420)
     _x8 = 10*_x1*(_x0 + 1332*mu + 30240)
     _x9 = (1/4)*_x6*(_x0 + 2280*mu + 604800)
-    out[0, 0] = _x3
-    out[0, 1] = _x4
-    out[0, 2] = 180*_x1*(mu + 280)
-    out[0, 3] = -_x5
-    out[1, 0] = _x7
-    out[1, 1] = _x8
-    out[1, 2] = _x5
-    out[1, 3] = -1080*_x1*(3*mu + 280)
-    out[2, 0] = (1/2)*_x6*(7*_x0 + 5640*mu + 604800)
-    out[2, 1] = _x9
-    out[2, 2] = _x3
-    out[2, 3] = -_x7
-    out[3, 0] = -_x9
-    out[3, 1] = -1/60*_x6*(_x0 + 4680*mu + 3024000)
-    out[3, 2] = -_x4
-    out[3, 3] = _x8
-    return out
+    return [
+        [_x3, _x4, 180*_x1*(mu + 280), -_x5],
+        [_x7, _x8, _x5, -1080*_x1*(3*mu + 280)],
+        [(1/2)*_x6*(7*_x0 + 5640*mu + 604800), _x9, _x3, -_x7],
+        [-_x9, -1/60*_x6*(_x0 + 4680*mu + 3024000), -_x4, _x8],
+    ]
 
 
 def support_transfer_matrix(k1, k2):

@@ -68,9 +68,10 @@ class _Printer(NumPyPrinter):
 
 
 def _matrix_function(name: str, matrix: sp.Matrix, args: list[sp.Symbol], doc: str,
-                     dtype: str = "complex", entries_first: bool = False) -> str:
+                     dtype: str = "complex", as_entries: bool = False) -> str:
     """Source of ``def name(*args)`` returning ``matrix`` batched over its arguments: shape
-    ``(*batch, rows, cols)``, or ``(rows, cols, *batch)`` with ``entries_first``."""
+    ``(*batch, rows, cols)``, or with ``as_entries`` its entries as nested lists (rows of
+    arrays of the batch shape; equal entries may be one object)."""
     printer = _Printer()
     rows, cols = matrix.shape
     entries = list(matrix)
@@ -81,17 +82,22 @@ def _matrix_function(name: str, matrix: sp.Matrix, args: list[sp.Symbol], doc: s
         lines.append(f"    {a} = np.asarray({a})")
     shape = (f"np.broadcast_shapes({', '.join(f'np.shape({a})' for a in arg_names)})"
              if arg_names else "()")
-    if entries_first:
-        lines.append(f"    out = np.zeros(({rows}, {cols}) + {shape}, dtype={dtype})")
-    else:
+    if not as_entries:
         lines.append(f"    out = np.zeros({shape} + ({rows}, {cols}), dtype={dtype})")
-    index = "{}, {}" if entries_first else "..., {}, {}"
     for sym, expr in subs:
         lines.append(f"    {sym} = {printer.doprint(expr)}")
+    if as_entries:
+        zero = f"np.zeros({shape}, dtype={dtype})"
+        text = [printer.doprint(e) if e != 0 else zero for e in reduced]
+        lines.append("    return [")
+        for i in range(rows):
+            lines.append(f"        [{', '.join(text[i * cols:(i + 1) * cols])}],")
+        lines.append("    ]")
+        return "\n".join(lines)
     for k, expr in enumerate(reduced):
         if expr != 0:
             i, j = divmod(k, cols)
-            lines.append(f"    out[{index.format(i, j)}] = {printer.doprint(expr)}")
+            lines.append(f"    out[..., {i}, {j}] = {printer.doprint(expr)}")
     lines.append("    return out")
     return "\n".join(lines)
 
@@ -130,8 +136,8 @@ def generated_source() -> str:
         _matrix_function("dimensionless_transfer_matrix", d.dimensionless_transfer_matrix(),
                          [d.mu], "``T̂(μ)`` with ``T = S T̂ S⁻¹`` (eqs. 3–4), (..., 4, 4)."),
         _matrix_function("dimensionless_transfer_entries", d.dimensionless_transfer_matrix(),
-                         [d.mu], "``T̂(μ)`` entries first, (4, 4, ...): ``out[i, j]`` is "
-                         "contiguous over the batch.", entries_first=True),
+                         [d.mu], "``T̂(μ)`` as rows of entries: ``out[i][j]`` of the shape "
+                         "of ``μ`` (eqs. 3–4).", as_entries=True),
         _matrix_function("support_transfer_matrix", d.support_transfer_matrix(), [d.k1, d.k2],
                          "Transfer matrix across an elastic support, eq. (30) in the "
                          "ordering ``[y, θ, V, M]``, (..., 4, 4).", "float"),

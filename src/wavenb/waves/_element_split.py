@@ -56,7 +56,7 @@ def element_split(omega: NDArray, beam: BeamParameters
     big : ndarray, shape (2, n)
         The root of larger modulus of each reciprocal pair (``|λ| ≥ 1`` up to round-off);
         the partners are ``1/big``.
-    y : ndarray, shape (3, 2, n)
+    y : tuple of three ndarrays, shape (2, n)
         ``θ``, ``V`` and ``M`` of the eigenvectors of ``big`` in physical units with
         ``y = 1``; the partners' are ``−θ``, ``−V``, ``M``.
     condition : ndarray, shape (n,)
@@ -68,10 +68,10 @@ def element_split(omega: NDArray, beam: BeamParameters
 
     ``None`` where ``T̂`` is not finite somewhere (the caller's general path reports it).
     """
+    # Temporaries are dropped as soon as they are used: a call's peak memory is what the
+    # allocator hands back to the system at its end and page-faults in again at the next
+    # call, which cost as much as the arithmetic before.
     mu = frequency_parameter(omega, beam)
-    t_hat = dimensionless_transfer_entries(mu)  # (4, 4, n)
-    if not np.all(np.isfinite(t_hat)):
-        return None
     m = mu / 420.0
     a2 = 12.0 + m * (12.0 + 7.0 * m)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -82,41 +82,59 @@ def element_split(omega: NDArray, beam: BeamParameters
         rho_a = _big_root(4.0 * (24.0 + m * (234.0 + 133.0 * m)), -a2 * e0, a2)
         rho_b = e0 / (a2 * rho_a)
         tau = np.stack([tau_a, -c0 / (a2 * tau_a)])  # (2, n): a pair per root
+        del c0, e0, tau_a
         # a pair nearer σ = −2 takes ρ from its own quadratic (the root nearest τ + 4)
-        near = tau + 4.0
+        rho = tau + 4.0
         minus = (tau + 2.0).real < 0
-        rho = np.where(minus, np.where(np.abs(near - rho_a) <= np.abs(near - rho_b),
-                                       rho_a, rho_b), near)
+        rho = np.where(minus, np.where(np.abs(rho - rho_a) <= np.abs(rho - rho_b),
+                                       rho_a, rho_b), rho)
+        del rho_a, rho_b
         tau = np.where(minus, rho - 4.0, tau)
-        w = 0.5 * _sqrt(tau * rho)  # λ = 1 + τ/2 ± w
-        half = 1.0 + 0.5 * tau
-        w = np.where((half.real * w.real + half.imag * w.imag) >= 0, w, -w)  # |λ| ≥ 1
-        big = half + w
-        delta = w + w
+        w = _sqrt(tau * rho)
+        w *= 0.5  # λ = 1 + τ/2 ± w
+        big = 0.5 * tau
+        big += 1.0
+        w = np.where((big.real * w.real + big.imag * w.imag) >= 0, w, -w)  # |λ| ≥ 1
+        big += w
+        w += w  # δ = λ − 1/λ
         # direction [D, θ̂ D, V̂ D, M̂ D] of the big root's wave (dimensionless)
         den = np.where(minus, 2.0 * (2.0 - 7.0 * m) + (2.0 + 3.0 * m) * rho,
                        2.0 * (6.0 - m) + (2.0 + 3.0 * m) * tau)
+        shear = a2 * tau - 42.0 * m * (10.0 + 3.0 * m)
+        shear *= w
+        shear *= 0.5
         q = 24.0 + m * (108.0 + 28.0 * m)
-        direction = [den, (6.0 + 13.0 * m) * delta,
-                     0.5 * delta * (a2 * tau - 42.0 * m * (10.0 + 3.0 * m)),
-                     -0.5 * np.where(minus, q * rho - 12.0 * (7.0 * m - 2.0) * (3.0 * m - 4.0),
-                                     q * tau + 140.0 * m * (6.0 - m))]
+        moment = np.where(minus, q * rho - 12.0 * (7.0 * m - 2.0) * (3.0 * m - 4.0),
+                          q * tau + 140.0 * m * (6.0 - m))
+        moment *= -0.5
+        del tau, rho, minus, q
+        w *= 6.0 + 13.0 * m
+        direction = [den, w, shear, moment]
+        del w, shear, moment
         # balanced = G · dimensionless, G = [1, 1/κ, c/κ³, c/κ²] (c = 1 + jε, κ = k l);
         # only |G|² is needed: the condition number and the residual norms are phase-free
         g1 = 1.0 / (beam.wavenumber(omega) * beam.length)
-        g1 = g1 * g1
-        cc = 1.0 + beam.eps**2
-        weight = [None, g1, cc * g1 * g1 * g1, cc * g1 * g1]
+        g1 *= g1
+        g2 = (1.0 + beam.eps**2) * g1 * g1
+        weight = [None, g1, g2 * g1, g2]
+        del g1, g2
         power = [x.real * x.real + x.imag * x.imag for x in direction]
-        power[1:] = [power[k] * weight[k] for k in (1, 2, 3)]
+        for k in (1, 2, 3):
+            power[k] *= weight[k]
         norm2 = power[0] + power[1] + power[2] + power[3]
         condition = _condition(direction, weight, power, norm2)
-        backward = _backward_error(t_hat, big, direction, weight, norm2)
+        del power
+        t_hat = dimensionless_transfer_entries(mu)  # rows of (n,) entries
+        frob = _frobenius2(t_hat, weight)
+        if not np.all(np.isfinite(frob)):  # a sum of squares: every entry is finite
+            return None
+        backward = _backward_error(t_hat, big, direction, weight, norm2, frob)
+        del t_hat, frob, norm2, weight
         inv = 1.0 / den
-        rig = beam.complex_rigidity
         length = beam.length
-        y = np.stack([direction[1] * (inv / length), direction[2] * (inv * (rig / length**3)),
-                      direction[3] * (inv * (rig / length**2))])
+        rig = beam.complex_rigidity
+        y = (direction[1] * (inv / length), direction[2] * (inv * (rig / length**3)),
+             direction[3] * (inv * (rig / length**2)))
     return big, y, condition, backward
 
 
@@ -172,21 +190,34 @@ def _condition(direction: list, weight: list, power: list, norm2: NDArray) -> ND
     return np.where((1.0 + eta_min) > 0, cond, np.inf)
 
 
-def _backward_error(t_hat: NDArray, big: NDArray, direction: list, weight: list,
-                    norm2: NDArray) -> NDArray:
+def _frobenius2(t_hat: list, weight: list) -> NDArray:
+    """``‖T_bal‖_F² = Σ |T̂_ij|² |G_i|² / |G_j|²`` from the rows of entries of ``T̂``."""
+    inverse = [None] + [1.0 / w for w in weight[1:]]
+    total = 0.0
+    for i in range(4):
+        row = 0.0
+        for j in range(4):
+            a = np.abs(t_hat[i][j])
+            a *= a
+            row = row + (a if inverse[j] is None else a * inverse[j])
+        total = total + (row if weight[i] is None else row * weight[i])
+    return total
+
+
+def _backward_error(t_hat: list, big: NDArray, direction: list, weight: list,
+                    norm2: NDArray, frob: NDArray) -> NDArray:
     """``max ‖T v − λ v‖ / ‖T‖_F`` over ``(big, v)`` and the mirrored ``(1/big, P v)``, in
     balanced coordinates: ``T_bal = G T̂ G⁻¹``, so the balanced residual of ``v = G v̂`` is
-    ``G (T̂ v̂ − λ v̂)`` and ``|T_bal,ij| = |G_i / G_j| |T̂_ij|``.
+    ``G (T̂ v̂ − λ v̂)``; ``frob`` is ``‖T_bal‖_F²``.
 
     Row ``i`` of ``T̂ v̂`` is split into the columns that ``P`` keeps (``s``) and flips
     (``r``): ``T̂ v̂ = s + r`` and ``T̂ P v̂ = s − r``, so the mirrored pairs cost no products.
     """
-    t = t_hat  # (4, 4, n)
     small = 1.0 / big
     worst_direct = 0.0
     worst_mirror = 0.0
     for i in range(4):
-        row = t[i]
+        row = t_hat[i]
         s = row[0] * direction[0] + row[3] * direction[3]
         r = row[1] * direction[1] + row[2] * direction[2]
         res_d = s + r - big * direction[i]
@@ -199,10 +230,5 @@ def _backward_error(t_hat: NDArray, big: NDArray, direction: list, weight: list,
         worst_direct = worst_direct + d2
         worst_mirror = worst_mirror + m2
     worst = np.maximum(worst_direct / norm2, worst_mirror / norm2).max(axis=0)
-    # ‖T_bal‖_F² = Σ |T̂_ij|² |G_i|² / |G_j|²
-    gw = np.stack([np.ones_like(weight[1]), weight[1], weight[2], weight[3]])  # (4, n)
-    tt = np.abs(t)
-    tt *= tt
-    frob = np.einsum("in,in->n", np.einsum("ijn,jn->in", tt, 1.0 / gw), gw)
     backward = np.sqrt(worst / frob)
     return np.where(np.isfinite(backward), backward, np.inf)

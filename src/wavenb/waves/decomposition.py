@@ -726,30 +726,42 @@ def _element_fast(omega: NDArray, beam: BeamParameters, warn: bool
     split = element_split(om, beam)
     if split is None:
         return None
-    big, y, condition, backward = split
-    theta, shear, moment = y
+    big, (theta, shear, moment), condition, backward = split
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        small = 1.0 / big
-        log_mod = np.log(np.abs(big))  # (2, n), ≥ 0 up to round-off
+        mod_big = np.abs(big)
+        log_mod = np.log(mod_big)  # (2, n), ≥ 0 up to round-off
         undamped = np.abs(log_mod) <= UNIT_TOLERANCE
-        # power flow of the big root's wave (y = 1): ½ ω Im(V + M conj θ); its bound
-        # ½ ω (|V| + |M| |θ|); the partner P v carries −P
-        power = shear.imag + (moment * np.conj(theta)).imag
-        flow = np.abs(power) / (np.abs(shear) + np.abs(moment) * np.abs(theta))
-        big_right = np.where(undamped, power > 0, log_mod < 0)
+        clear = ((backward <= FAST_RESIDUAL_LIMIT) & (condition <= FAST_CONDITION_LIMIT)
+                 & np.all(np.abs(np.abs(log_mod) - UNIT_TOLERANCE) > _LOG_MARGIN, axis=0)
+                 & np.all(np.isfinite(theta + shear + moment), axis=0))
+        big_right = log_mod < 0
+        del log_mod
+        if np.any(undamped):
+            # power flow of the big root's wave (y = 1): ½ ω Im(V + M conj θ), against its
+            # bound ½ ω (|V| + |M| |θ|); the partner P v carries the opposite power
+            power = (moment * np.conj(theta)).imag
+            power += shear.imag
+            bound = np.abs(moment)
+            bound *= np.abs(theta)
+            bound += np.abs(shear)
+            bound *= POWER_TOLERANCE * (1.0 + _FLOW_MARGIN)
+            clear &= np.all(~undamped | (np.abs(power) > bound), axis=0)
+            big_right = np.where(undamped, power > 0, big_right)
+            del power, bound
+        del undamped
+        small = 1.0 / big
         right = np.where(big_right, big, small)  # (2, n)
         left = np.where(big_right, small, big)
-        mod = np.abs(right)
-        cross = np.abs(right[0] * left[1] - 1.0) + np.abs(right[1] * left[0] - 1.0)
-    clear = ((backward <= FAST_RESIDUAL_LIMIT) & (condition <= FAST_CONDITION_LIMIT)
-             & np.all(np.abs(np.abs(log_mod) - UNIT_TOLERANCE) > _LOG_MARGIN, axis=0)
-             & np.all(~undamped | (flow > POWER_TOLERANCE * (1.0 + _FLOW_MARGIN)), axis=0)
-             & (np.abs(mod[0] - mod[1]) > _MODULUS_MARGIN) & (cross > _CROSS_MARGIN)
-             & np.all(np.isfinite(y), axis=(0, 1)))
+        del small
+        mod = np.where(big_right, mod_big, 1.0 / mod_big)  # |right|, ≤ 1 up to round-off
+        clear &= np.abs(mod[0] - mod[1]) > _MODULUS_MARGIN
+        clear &= (np.abs(right[0] * left[1] - 1.0) + np.abs(right[1] * left[0] - 1.0)
+                  > _CROSS_MARGIN)
     # λ1 is the right-going root of larger modulus; the right-going wave of a pair is the big
     # root's (sign +1) or its partner's P v (sign −1), the left-going one the other
     swap = mod[1] > mod[0]
     sign = np.where(big_right, 1.0, -1.0)
+    del mod, big_right
     n = om.size
     eigenvalues = np.empty((n, 4), dtype=complex)
     Y = np.empty((n, 4, 4), dtype=complex)
