@@ -239,3 +239,135 @@ def test_mirrored_split_of_the_element(eps):
     lam, vec, tk = mirrored[0][both], mirrored[1][both], t_bal[both]
     resid = np.linalg.norm(tk @ vec - vec * lam[:, None, :], axis=-2)
     assert np.all(resid <= FAST_RESIDUAL_LIMIT * np.linalg.norm(tk, axis=(-2, -1))[:, None])
+
+
+# --- the closed-form element path of element_waves against the general path --------------
+
+def _general(omega, beam):
+    """element_waves as before the closed-form element path: _decompose on T (eig_split)."""
+    from wavenb.waves.decomposition import _element_general
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", WaveConditioningWarning)
+        return _element_general(omega, beam, True, "auto")
+
+
+def _fast(omega, beam):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", WaveConditioningWarning)
+        return element_waves(omega, beam)
+
+
+def _edge_grid(beam, offsets=(-1e-3, -1e-4, -1e-6, -1e-8, 0.0, 1e-8, 1e-6, 1e-4, 1e-3)):
+    edges = stop_band_edges(beam)
+    return 2 * np.pi * (edges[:, None] * (1 + np.array(offsets))).ravel()
+
+
+def _assert_fast_equals_general(omega, beam, factor=128.0):
+    """Same order, flags and (to first-order perturbation bounds) numbers as the general path;
+    bit for bit wherever the fast path handed the frequency to the general one."""
+    fast, ref = _fast(omega, beam), _general(omega, beam)
+    assert fast.eigenvalues.shape == ref.eigenvalues.shape and fast.Y.shape == ref.Y.shape
+    assert np.array_equal(fast.undecided, ref.undecided)
+    assert np.array_equal(fast.ill_conditioned, ref.ill_conditioned)
+    _, d, t_bal = _balanced(omega, beam)
+    norm = np.linalg.norm(t_bal, 2, axis=(-2, -1))
+    cond = np.maximum(ref.condition, fast.condition)
+    # the same wave in each column (λ1, λ2, 1/λ1, 1/λ2): Bauer–Fike with both splits backward
+    # stable; a swapped pair or direction would be off by O(1)
+    dlam = np.abs(fast.eigenvalues - ref.eigenvalues)
+    assert np.all(dlam <= factor * EPS * (cond * norm)[..., None])
+    yf, yr = fast.Y / d[..., :, None], ref.Y / d[..., :, None]
+    dy = np.linalg.norm(yf - yr, axis=-2) / np.linalg.norm(yr, axis=-2)
+    lam = ref.eigenvalues
+    gap = np.abs(lam[..., :, None] - lam[..., None, :]) + np.diag(np.full(4, np.inf))
+    sep = gap.min(axis=-1) / norm[..., None]
+    assert np.all(dy * sep <= factor * EPS * cond[..., None])
+    assert np.allclose(fast.condition, ref.condition, rtol=1e-6, atol=0)
+    assert np.allclose(fast.Y[..., 0, :], 1.0, rtol=0, atol=4 * EPS)  # y = 1
+    # what the closed form did not keep is the general path's own result
+    general_only = ref.condition > FAST_CONDITION_LIMIT
+    assert np.array_equal(fast.eigenvalues[general_only], ref.eigenvalues[general_only])
+    assert np.array_equal(fast.Y[general_only], ref.Y[general_only])
+    return fast, ref
+
+
+@pytest.mark.parametrize("eps", [1e-7, 0.0, 1e-3])
+def test_element_fast_path_equals_general_path(eps):
+    beam = dataclasses.replace(paper.BEAM, eps=eps)
+    for omega in (OMEGA, 2 * np.pi * np.geomspace(0.01, 3e4, 1500), _edge_grid(beam)):
+        fast, ref = _assert_fast_equals_general(omega, beam)
+    # on the workbook grid both splits are to round-off, and in the same order
+    fast, ref = _fast(OMEGA, beam), _general(OMEGA, beam)
+    assert np.max(np.abs(fast.eigenvalues / ref.eigenvalues - 1)) < 1e-11
+    assert np.max(np.abs(fast.Y - ref.Y) / np.abs(ref.Y).max(axis=-2, keepdims=True)) < 1e-10
+
+
+def test_element_fast_path_keeps_the_closed_form_and_falls_back_where_it_must(monkeypatch):
+    import wavenb.waves.decomposition as dec
+
+    calls = []
+    original = dec._decompose
+
+    def spy(T, *args, **kwargs):
+        calls.append(T.shape[0])
+        return original(T, *args, **kwargs)
+
+    monkeypatch.setattr(dec, "_decompose", spy)
+    _fast(OMEGA, paper.BEAM)
+    assert calls == []  # the whole workbook grid in closed form
+    _fast(2 * np.pi * stop_band_edges(paper.BEAM), dataclasses.replace(paper.BEAM, eps=0.0))
+    assert calls == [3]  # exactly at the undamped edges (condition ~1e8): LAPACK's numbers
+    # everything handed over: the general path's numbers bit for bit
+    monkeypatch.setattr(dec, "FAST_CONDITION_LIMIT", 0.0)
+    beam = dataclasses.replace(paper.BEAM, eps=0.0)
+    fast, ref = _fast(OMEGA[::50], beam), _general(OMEGA[::50], beam)
+    for name in ("eigenvalues", "Y", "condition", "undecided"):
+        assert np.array_equal(getattr(fast, name), getattr(ref, name))
+
+
+def test_element_fast_path_shapes_warnings_and_errors():
+    beam = paper.BEAM
+    grid = OMEGA[:600].reshape(20, 30)
+    fast, ref = _fast(grid, beam), _general(grid, beam)
+    assert fast.Y.shape == (20, 30, 4, 4) and fast.condition.shape == (20, 30)
+    assert np.allclose(fast.eigenvalues, ref.eigenvalues, rtol=1e-11, atol=0)
+    single = _fast(OMEGA[1234], beam)
+    assert single.eigenvalues.shape == (4,) and single.undecided.shape == ()
+    assert np.array_equal(single.eigenvalues, _fast(OMEGA, beam).eigenvalues[1234])
+    undamped = dataclasses.replace(beam, eps=0.0)
+    with pytest.warns(WaveConditioningWarning, match="f = 1482.35"):
+        element_waves(2 * np.pi * EDGES, undamped)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", WaveConditioningWarning)
+        element_waves(OMEGA, beam)  # nothing to warn about on the workbook grid
+    with pytest.raises(ValueError, match="transfer matrix is not finite in float64"):
+        element_waves(np.array([10.0, 1e160]), beam)
+
+
+def test_element_fast_path_is_accurate_against_40_digits():
+    """Against the eigen-split of T̂(μ) in 40-digit arithmetic (sympy's T̂, mpmath's eig) the
+    closed form is as accurate as the problem allows: eigenvalues to a few u·cond, Y to
+    u·cond/sep, including within 1e-4 of the stop-band edges (the general path is 10–100×
+    less accurate there, ~1e-12 and ~1e-9)."""
+    mp = pytest.importorskip("mpmath")
+    sp = pytest.importorskip("sympy")
+    from wavenb.model.element import frequency_parameter, state_scaling
+    from wavenb.symbolic.derivation import dimensionless_transfer_matrix
+
+    beam = paper.BEAM
+    omega = np.concatenate([OMEGA[[0, 500, 1000, 1500, 1999]],
+                            _edge_grid(beam, offsets=(-1e-4, 1e-4))])
+    fast = _fast(omega, beam)
+    t_hat = dimensionless_transfer_matrix()
+    entries = sp.lambdify(sorted(t_hat.free_symbols, key=str), t_hat, "mpmath")
+    scale = state_scaling(beam)
+    mp.mp.dps = 40
+    for i, mu in enumerate(frequency_parameter(omega, beam)):
+        values, vectors = mp.eig(mp.matrix(entries(mp.mpc(mu.real, mu.imag))))
+        for k in range(4):
+            j = min(range(4), key=lambda j: abs(values[j] - complex(fast.eigenvalues[i, k])))
+            v = np.array([complex(vectors[r, j] / vectors[0, j]) for r in range(4)]) * scale
+            assert abs(complex(values[j]) - fast.eigenvalues[i, k]) <= (
+                16 * EPS * fast.condition[i] * abs(fast.eigenvalues[i, k]))
+            assert np.linalg.norm(fast.Y[i, :, k] - v) <= 1e-10 * np.linalg.norm(v)
