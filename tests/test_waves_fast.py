@@ -218,7 +218,7 @@ def test_random_beams_fast_equals_eig(EI, rhoA, length, eps, kl_max):
 @pytest.mark.parametrize("eps", [1e-7, 0.0, 1e-3])
 def test_mirrored_split_of_the_element(eps):
     """The element is mirror-symmetric, P T P = T⁻¹ with P = diag(1, −1, −1, 1) (checked here
-    entry by entry, scaled), which element_waves uses: three eigenvectors per frequency are
+    entry by entry, scaled), which element_waves' general path uses: three eigenvectors are
     computed, the fourth is P v.  Its results agree with the general closed-form split to
     round-off, it keeps the closed form as often, and its closed-form condition number is
     LAPACK's of the same vectors."""

@@ -21,9 +21,12 @@ terms would be at low frequency.  The partner ``1/λ`` flips the sign of ``δ``,
 eigenvector is ``P v``, ``P = diag(1, −1, −1, 1)``.  The state is
 ``[y, θ l, V l³/EI', M l²/EI']`` (``T = S T̂ S⁻¹``, :func:`wavenb.model.element.state_scaling`).
 
-The backward error is measured against the element's own ``T̂`` in the balanced coordinates
-of :func:`wavenb.conventions.state_balance`, and returned with the eigenvector condition
-number, for the caller to send doubtful frequencies to the general split.
+These coefficients are worked out by hand from ``K̂`` and ``M̂``; they are not a copy of the
+generated model: every call measures the backward error of its eigenpairs against the
+generated ``T̂`` (in the balanced coordinates of :func:`wavenb.conventions.state_balance`)
+and returns it with the eigenvector condition number, for the caller to send doubtful
+frequencies to the general split (``tests/test_waves_fast.py`` also checks them against a
+40-digit split).
 """
 
 from __future__ import annotations
@@ -41,7 +44,7 @@ _PLUS, _MINUS = (0, 3), (1, 2)  # components that P = diag(1, −1, −1, 1) kee
 
 
 def element_split(omega: NDArray, beam: BeamParameters
-                  ) -> tuple[NDArray, NDArray, NDArray, NDArray] | None:
+                  ) -> tuple[NDArray, tuple[NDArray, NDArray, NDArray], NDArray, NDArray] | None:
     """Closed-form eigen-split of the element's transfer matrix (eqs. 5–8).
 
     Parameters

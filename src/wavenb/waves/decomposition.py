@@ -622,6 +622,13 @@ def element_waves(omega: ArrayLike, beam: BeamParameters, warn: bool = True,
     wavenumber, :func:`wavenb.conventions.state_balance`) before the eigen-solve, so that
     all four components of an eigenvector are of comparable size.
 
+    With ``method="auto"`` the split is made in closed form from the element's ``2 × 2``
+    quadratic eigenproblem in ``σ = λ + 1/λ`` (eqs. 5–8, :mod:`wavenb.waves._element_split`)
+    and the two reciprocal pairs are classified and ordered pair by pair; a frequency where
+    that is not clear-cut, or where the closed form's backward error or condition number is
+    above the limits of :func:`decompose`'s fast split, is split as :func:`decompose` does
+    it.  The result is the same convention either way (order, ``y = 1``, flags).
+
     Parameters
     ----------
     omega : array_like
