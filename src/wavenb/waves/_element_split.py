@@ -43,8 +43,10 @@ __all__ = ["element_split"]
 _PLUS, _MINUS = (0, 3), (1, 2)  # components that P = diag(1, −1, −1, 1) keeps and flips
 
 
-def element_split(omega: NDArray, beam: BeamParameters
-                  ) -> tuple[NDArray, tuple[NDArray, NDArray, NDArray], NDArray, NDArray] | None:
+_Split = tuple[NDArray, NDArray, tuple[NDArray, NDArray, NDArray], NDArray, NDArray]
+
+
+def element_split(omega: NDArray, beam: BeamParameters) -> _Split | None:
     """Closed-form eigen-split of the element's transfer matrix (eqs. 5–8).
 
     Parameters
@@ -57,8 +59,9 @@ def element_split(omega: NDArray, beam: BeamParameters
     Returns
     -------
     big : ndarray, shape (2, n)
-        The root of larger modulus of each reciprocal pair (``|λ| ≥ 1`` up to round-off);
-        the partners are ``1/big``.
+        The root of larger modulus of each reciprocal pair (``|λ| ≥ 1`` up to round-off).
+    small : ndarray, shape (2, n)
+        Its partner ``1/big``.
     y : tuple of three ndarrays, shape (2, n)
         ``θ``, ``V`` and ``M`` of the eigenvectors of ``big`` in physical units with
         ``y = 1``; the partners' are ``−θ``, ``−V``, ``M``.
@@ -127,18 +130,18 @@ def element_split(omega: NDArray, beam: BeamParameters
         norm2 = power[0] + power[1] + power[2] + power[3]
         condition = _condition(direction, weight, power, norm2)
         del power
-        t_hat = dimensionless_transfer_entries(mu)  # rows of (n,) entries
-        frob = _frobenius2(t_hat, weight)
-        if not np.all(np.isfinite(frob)):  # a sum of squares: every entry is finite
+        small = 1.0 / big
+        backward = _backward_error(dimensionless_transfer_entries(mu), big, small, direction,
+                                   weight, norm2)
+        if backward is None:
             return None
-        backward = _backward_error(t_hat, big, direction, weight, norm2, frob)
-        del t_hat, frob, norm2, weight
+        del norm2, weight
         inv = 1.0 / den
         length = beam.length
         rig = beam.complex_rigidity
         y = (direction[1] * (inv / length), direction[2] * (inv * (rig / length**3)),
              direction[3] * (inv * (rig / length**2)))
-    return big, y, condition, backward
+    return big, small, y, condition, backward
 
 
 def _sqrt(z: NDArray) -> NDArray:
@@ -193,45 +196,50 @@ def _condition(direction: list, weight: list, power: list, norm2: NDArray) -> ND
     return np.where((1.0 + eta_min) > 0, cond, np.inf)
 
 
-def _frobenius2(t_hat: list, weight: list) -> NDArray:
-    """``‖T_bal‖_F² = Σ |T̂_ij|² |G_i|² / |G_j|²`` from the rows of entries of ``T̂``."""
-    inverse = [None] + [1.0 / w for w in weight[1:]]
-    total = 0.0
-    for i in range(4):
-        row = 0.0
-        for j in range(4):
-            a = np.abs(t_hat[i][j])
-            a *= a
-            row = row + (a if inverse[j] is None else a * inverse[j])
-        total = total + (row if weight[i] is None else row * weight[i])
-    return total
-
-
-def _backward_error(t_hat: list, big: NDArray, direction: list, weight: list,
-                    norm2: NDArray, frob: NDArray) -> NDArray:
+def _backward_error(t_hat: list, big: NDArray, small: NDArray, direction: list,
+                    weight: list, norm2: NDArray) -> NDArray | None:
     """``max ‖T v − λ v‖ / ‖T‖_F`` over ``(big, v)`` and the mirrored ``(1/big, P v)``, in
-    balanced coordinates: ``T_bal = G T̂ G⁻¹``, so the balanced residual of ``v = G v̂`` is
-    ``G (T̂ v̂ − λ v̂)``; ``frob`` is ``‖T_bal‖_F²``.
+    balanced coordinates; ``None`` if ``T̂`` is not finite somewhere.
 
-    Row ``i`` of ``T̂ v̂`` is split into the columns that ``P`` keeps (``s``) and flips
-    (``r``): ``T̂ v̂ = s + r`` and ``T̂ P v̂ = s − r``, so the mirrored pairs cost no products.
+    ``T_bal = G T̂ G⁻¹``, so the balanced residual of ``v = G v̂`` is ``G (T̂ v̂ − λ v̂)`` and
+    ``‖T_bal‖_F² = Σ |T̂_ij|² |G_i|² / |G_j|²``.  Row ``i`` of ``T̂ v̂`` is split into the
+    columns that ``P`` keeps (``s``) and flips (``r``): ``T̂ v̂ = s + r`` and
+    ``T̂ P v̂ = s − r``, so the mirrored pairs cost no products.  The rows of ``t_hat`` are
+    released as they are used (the list is emptied).
     """
-    small = 1.0 / big
+    inverse = [None] + [1.0 / w for w in weight[1:]]
     worst_direct = 0.0
     worst_mirror = 0.0
+    frob = 0.0
     for i in range(4):
         row = t_hat[i]
+        t_hat[i] = None
         s = row[0] * direction[0] + row[3] * direction[3]
         r = row[1] * direction[1] + row[2] * direction[2]
         res_d = s + r - big * direction[i]
-        res_m = s - r
-        res_m = res_m - small * direction[i] if i in _PLUS else res_m + small * direction[i]
+        s -= r
+        res_m = s - small * direction[i] if i in _PLUS else s + small * direction[i]
+        del s, r
         d2 = res_d.real ** 2 + res_d.imag ** 2
         m2 = res_m.real ** 2 + res_m.imag ** 2
+        del res_d, res_m
+        norm_row = 0.0
+        for j in range(4):
+            a = np.abs(row[j])
+            a *= a
+            norm_row = norm_row + (a if inverse[j] is None else a * inverse[j])
+        del row
         if weight[i] is not None:
-            d2, m2 = d2 * weight[i], m2 * weight[i]
+            d2 *= weight[i]
+            m2 *= weight[i]
+            norm_row = norm_row * weight[i]
         worst_direct = worst_direct + d2
         worst_mirror = worst_mirror + m2
-    worst = np.maximum(worst_direct / norm2, worst_mirror / norm2).max(axis=0)
-    backward = np.sqrt(worst / frob)
+        frob = frob + norm_row
+        del d2, m2, norm_row
+    if not np.all(np.isfinite(frob)):  # a sum of squares: some entry of T̂ is not finite
+        return None
+    worst = np.maximum(worst_direct, worst_mirror)
+    worst /= norm2
+    backward = np.sqrt(worst.max(axis=0) / frob)
     return np.where(np.isfinite(backward), backward, np.inf)

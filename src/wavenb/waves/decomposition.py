@@ -733,7 +733,7 @@ def _element_fast(omega: NDArray, beam: BeamParameters, warn: bool
     split = element_split(om, beam)
     if split is None:
         return None
-    big, (theta, shear, moment), condition, backward = split
+    big, small, (theta, shear, moment), condition, backward = split
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         mod_big = np.abs(big)
         log_mod = np.log(mod_big)  # (2, n), ≥ 0 up to round-off
@@ -756,7 +756,6 @@ def _element_fast(omega: NDArray, beam: BeamParameters, warn: bool
             big_right = np.where(undamped, power > 0, big_right)
             del power, bound
         del undamped
-        small = 1.0 / big
         right = np.where(big_right, big, small)  # (2, n)
         left = np.where(big_right, small, big)
         del small
