@@ -19,6 +19,7 @@ __all__ = [
     "mass_matrix",
     "stiffness_matrix",
     "dimensionless_transfer_matrix",
+    "dimensionless_transfer_entries",
     "support_transfer_matrix",
     "transfer_from_impedance",
     "shape_functions",
@@ -170,6 +171,27 @@ def dimensionless_transfer_matrix(mu):
     out[..., 3, 2] = -_x4
     out[..., 3, 3] = _x8
     return out
+
+
+def dimensionless_transfer_entries(mu):
+    """``T̂(μ)`` as rows of entries: ``out[i][j]`` of the shape of ``μ`` (eqs. 3–4)."""
+    mu = np.asarray(mu)
+    _x0 = mu**2
+    _x1 = (_x0 + 720*mu + 302400)**(-1.0)
+    _x2 = 2*_x1
+    _x3 = _x2*(13*_x0 + 6660*mu + 151200)
+    _x4 = _x2*(_x0 + 1620*mu + 151200)
+    _x5 = 60*_x1*(13*mu + 2520)
+    _x6 = _x1*mu
+    _x7 = 120*_x6*(mu + 420)
+    _x8 = 10*_x1*(_x0 + 1332*mu + 30240)
+    _x9 = (1/4)*_x6*(_x0 + 2280*mu + 604800)
+    return [
+        [_x3, _x4, 180*_x1*(mu + 280), -_x5],
+        [_x7, _x8, _x5, -1080*_x1*(3*mu + 280)],
+        [(1/2)*_x6*(7*_x0 + 5640*mu + 604800), _x9, _x3, -_x7],
+        [-_x9, -1/60*_x6*(_x0 + 4680*mu + 3024000), -_x4, _x8],
+    ]
 
 
 def support_transfer_matrix(k1, k2):

@@ -28,7 +28,8 @@ from ..conventions import real_jordan_matrix, state_balance, time_averaged_power
 from ..model.cells import CondensedCell
 from ..model.element import _transfer_matrix
 from ..model.parameters import BeamParameters
-from ._symplectic4 import eigen_split
+from ._element_split import element_split
+from ._symplectic4 import FAST_CONDITION_LIMIT, FAST_RESIDUAL_LIMIT, eigen_split
 
 __all__ = [
     "UNIT_TOLERANCE",
@@ -558,8 +559,17 @@ def _decompose(T: NDArray[np.complex128], omega: NDArray | None, scale: ArrayLik
     result = WaveDecomposition(eigenvalues=eigenvalues, Y=Y, condition=condition,
                                omega=None if omega is None else np.asarray(omega, dtype=float),
                                undecided=undecided_any)
-    flagged = result.ill_conditioned | undecided_any
-    if warn and np.any(flagged):
+    if warn:
+        _warn_ill_conditioned(result, stacklevel=3)
+    return result
+
+
+def _warn_ill_conditioned(result: WaveDecomposition, stacklevel: int) -> None:
+    """Issue :class:`WaveConditioningWarning` where ``result`` is ill-conditioned or
+    undecided (``stacklevel`` counted from this function)."""
+    flagged = result.ill_conditioned
+    omega = result.omega
+    if np.any(flagged):
         where = np.flatnonzero(flagged.ravel())
         msg = (f"wave decomposition ill-conditioned (eigenvector condition > "
                f"{CONDITION_WARNING:.0e}, or an undamped pair without measurable power flow: "
@@ -570,8 +580,7 @@ def _decompose(T: NDArray[np.complex128], omega: NDArray | None, scale: ArrayLik
             msg += "f = " + ", ".join(f"{f:.6g}" for f in f_hz[:5]) + " Hz"
         else:
             msg += f"indices {where[:5].tolist()}"
-        warnings.warn(msg, WaveConditioningWarning, stacklevel=2)
-    return result
+        warnings.warn(msg, WaveConditioningWarning, stacklevel=stacklevel)
 
 
 def _normalise(Y: NDArray) -> NDArray:
@@ -612,6 +621,13 @@ def element_waves(omega: ArrayLike, beam: BeamParameters, warn: bool = True,
     The state is balanced with ``D = diag(1, k, EI k³, EI k²)`` (``k`` the continuous
     wavenumber, :func:`wavenb.conventions.state_balance`) before the eigen-solve, so that
     all four components of an eigenvector are of comparable size.
+
+    With ``method="auto"`` the split is made in closed form from the element's ``2 × 2``
+    quadratic eigenproblem in ``σ = λ + 1/λ`` (eqs. 5–8, :mod:`wavenb.waves._element_split`)
+    and the two reciprocal pairs are classified and ordered pair by pair; a frequency where
+    that is not clear-cut, or where the closed form's backward error or condition number is
+    above the limits of :func:`decompose`'s fast split, is split as :func:`decompose` does
+    it.  The result is the same convention either way (order, ``y = 1``, flags).
 
     Parameters
     ----------
@@ -657,6 +673,16 @@ def element_waves(omega: ArrayLike, beam: BeamParameters, warn: bool = True,
 def _element_waves(omega: NDArray[np.float64], beam: BeamParameters, warn: bool = True,
                    method: str = "auto") -> WaveDecomposition:
     """:func:`element_waves` for ``omega`` already validated by the caller."""
+    if method == "auto":
+        fast = _element_fast(omega, beam, warn)
+        if fast is not None:
+            return fast
+    return _element_general(omega, beam, warn, method)
+
+
+def _element_general(omega: NDArray[np.float64], beam: BeamParameters, warn: bool,
+                     method: str) -> WaveDecomposition:
+    """:func:`_element_waves` through :func:`_decompose` (any ``method``)."""
     scale = state_balance(beam.wavenumber(omega), beam.EI)
     # the element's T (eqs. 3–4) is symplectic by construction (below 1e-15, measured):
     # no TᵀJT check; the reciprocal pairing is still checked by the split
@@ -670,6 +696,113 @@ def _element_waves(omega: NDArray[np.float64], beam: BeamParameters, warn: bool 
             f"f = {w_bad[0] / (2 * np.pi):.6g} Hz ({w_bad.size} frequencies; there "
             f"μ = ω² ρA l⁴/EI = {mu:.3g})")
     return _decompose(T, omega, scale, warn, method, _ELEMENT_MIRROR)
+
+
+_LOG_MARGIN = 1e-9
+"""Distance of ``|log|λ||`` from :data:`UNIT_TOLERANCE` within which the fast element path
+leaves a frequency to :func:`_decompose` (the two splits' ``|λ|`` differ by ~1e-12)."""
+
+_FLOW_MARGIN = 1e-3
+"""Relative distance of the normalised power flow from :data:`POWER_TOLERANCE` within which
+the fast element path leaves a frequency to :func:`_decompose`."""
+
+_MODULUS_MARGIN = 1e-10
+"""Smallest ``||λ1| − |λ2||`` the fast element path orders by itself (the general order rounds
+the moduli to 12 decimals and breaks ties by the imaginary part)."""
+
+_CROSS_MARGIN = 1e-8
+"""Smallest cross-pair mismatch ``|λ1/λ2' − 1| + |λ2/λ1' − 1|`` the fast element path pairs
+by itself; below it the assignment of :func:`_assign` decides."""
+
+
+def _element_fast(omega: NDArray, beam: BeamParameters, warn: bool
+                  ) -> WaveDecomposition | None:
+    """:func:`_element_waves` by the closed-form element split (eqs. 5–8).
+
+    Direction, order and pairing follow :func:`_decompose`, decided pair by pair: each
+    reciprocal pair ``λ, 1/λ`` has one wave of each direction, the big root's by its modulus
+    or, undamped, by its power flow (the partner ``P v`` carries the opposite power).  Every
+    frequency where that is not clear-cut (``|log|λ||`` or the power flow near its
+    tolerance, an undecided pair, near-equal moduli, near-coalescing pairs) or where the
+    split's own checks fail (backward error above ``FAST_RESIDUAL_LIMIT``, condition above
+    ``FAST_CONDITION_LIMIT``, not finite) is redone by :func:`_decompose`, whose result it
+    then is.  ``None`` if the general path must handle the whole call (``T`` not finite).
+    """
+    shape = np.shape(omega)
+    om = np.reshape(np.asarray(omega, dtype=float), -1)
+    split = element_split(om, beam)
+    if split is None:
+        return None
+    big, small, (theta, shear, moment), condition, backward = split
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        mod_big = np.abs(big)
+        log_mod = np.log(mod_big)  # (2, n), ≥ 0 up to round-off
+        undamped = np.abs(log_mod) <= UNIT_TOLERANCE
+        clear = ((backward <= FAST_RESIDUAL_LIMIT) & (condition <= FAST_CONDITION_LIMIT)
+                 & np.all(np.abs(np.abs(log_mod) - UNIT_TOLERANCE) > _LOG_MARGIN, axis=0)
+                 & np.all(np.isfinite(theta + shear + moment), axis=0))
+        big_right = log_mod < 0
+        del log_mod
+        if np.any(undamped):
+            # power flow of the big root's wave (y = 1): ½ ω Im(V + M conj θ), against its
+            # bound ½ ω (|V| + |M| |θ|); the partner P v carries the opposite power
+            power = (moment * np.conj(theta)).imag
+            power += shear.imag
+            bound = np.abs(moment)
+            bound *= np.abs(theta)
+            bound += np.abs(shear)
+            bound *= POWER_TOLERANCE * (1.0 + _FLOW_MARGIN)
+            clear &= np.all(~undamped | (np.abs(power) > bound), axis=0)
+            big_right = np.where(undamped, power > 0, big_right)
+            del power, bound
+        del undamped
+        right = np.where(big_right, big, small)  # (2, n)
+        left = np.where(big_right, small, big)
+        del small
+        mod = np.where(big_right, mod_big, 1.0 / mod_big)  # |right|, ≤ 1 up to round-off
+        clear &= np.abs(mod[0] - mod[1]) > _MODULUS_MARGIN
+        clear &= (np.abs(right[0] * left[1] - 1.0) + np.abs(right[1] * left[0] - 1.0)
+                  > _CROSS_MARGIN)
+    # λ1 is the right-going root of larger modulus; the right-going wave of a pair is the big
+    # root's (sign +1) or its partner's P v (sign −1), the left-going one the other
+    swap = mod[1] > mod[0]
+    sign = np.where(big_right, 1.0, -1.0)
+    del mod, big_right
+    n = om.size
+    eigenvalues = np.empty((n, 4), dtype=complex)
+    Y = np.empty((n, 4, 4), dtype=complex)
+    Y[:, 0, :] = 1.0
+    first = [np.where(swap, x[1], x[0]) for x in (right, left, sign, theta, shear, moment)]
+    second = [np.where(swap, x[0], x[1]) for x in (right, left, sign, theta, shear, moment)]
+    for j, (r, lft, sg, th, v, mo) in enumerate((first, second)):
+        eigenvalues[:, j] = r
+        eigenvalues[:, j + 2] = lft
+        sth, sv = sg * th, sg * v
+        Y[:, 1, j], Y[:, 2, j], Y[:, 3, j] = sth, sv, mo
+        Y[:, 1, j + 2], Y[:, 2, j + 2], Y[:, 3, j + 2] = -sth, -sv, mo
+    undecided = np.zeros(n, dtype=bool)
+    if not np.all(clear):
+        redo = ~clear
+        om_r = om[redo]
+        scale = state_balance(beam.wavenumber(om_r), beam.EI)
+        T = _transfer_matrix(om_r, beam)
+        if not (np.all(np.isfinite(T)) and np.all(np.isfinite(scale))):
+            return None
+        try:
+            general = _decompose(T, om_r, scale, False, "auto", _ELEMENT_MIRROR)
+        except ValueError:  # the same error, with the indices of the whole call
+            return None
+        eigenvalues[redo] = general.eigenvalues
+        Y[redo] = general.Y
+        condition[redo] = general.condition
+        undecided[redo] = general.undecided
+    result = WaveDecomposition(eigenvalues=eigenvalues.reshape(shape + (4,)),
+                               Y=Y.reshape(shape + (4, 4)), condition=condition.reshape(shape),
+                               omega=np.asarray(omega, dtype=float),
+                               undecided=undecided.reshape(shape))
+    if warn:
+        _warn_ill_conditioned(result, stacklevel=3)
+    return result
 
 
 _ELEMENT_MIRROR = np.array([1.0, -1.0, -1.0, 1.0])
