@@ -260,13 +260,7 @@ def test_committed_fig6_is_the_closed_loop_of_the_model_json_gain() -> None:
     h_open = data["open_re"] + 1j * data["open_im"]
     h_closed = data["closed_re"] + 1j * data["closed_im"]
     beam = paper.beam()
-    # The open loop's resonance peaks (ε = 1e-7) amplify the round-off of the wave split about
-    # 1e7-fold: a different backward-stable split of the same T (LAPACK's, method="eig",
-    # measured) differs from the file by up to 4.9e-7 there, the closed-form element split by
-    # 4.9e-7, at median 4e-14 and 2e-14.  So: 2e-6 at the peaks, 1e-12 at median, and the
-    # damped closed loop (7e-12 measured) to 1e-9.
-    open_error = np.abs(beam.receptance(2 * np.pi * f) / h_open - 1)
-    assert open_error.max() < 2e-6 and np.median(open_error) < 1e-12
+    np.testing.assert_allclose(h_open, beam.receptance(2 * np.pi * f), rtol=1e-9, atol=0)
     np.testing.assert_allclose(h_closed, beam.receptance(2 * np.pi * f, P), rtol=1e-9, atol=0)
     # the closed loop really depends on the gain at this tolerance
     P_off = wn.fractional_compensator(1.005 * float(controller["gain"]),
