@@ -210,3 +210,61 @@ def test_support_matrix_symplectic_and_unimodular() -> None:
     j_paper = p.T * sym.symplectic_form() * p
     f_paper = sym.paper_support_matrix()
     assert is_zero_matrix(f_paper.T * j_paper * f_paper - j_paper)
+
+
+# ---------------------------------------------------------------------------------------------
+# The closed-form wave split of the element (wavenb.waves._element_split)
+# ---------------------------------------------------------------------------------------------
+
+
+def _split_polynomials():
+    """The split's polynomials in m, as the package evaluates them, with exact constants."""
+    from wavenb.waves._element_split import coefficients
+
+    m = sp.Symbol("m")
+    exact = lambda e: sp.nsimplify(e, rational=True)  # noqa: E731  (12.0 → 12: integers)
+    coef = {k: tuple(map(exact, v)) if isinstance(v, tuple) else exact(v)
+            for k, v in coefficients(m).items()}
+    t_hat = sym.dimensionless_transfer_matrix().subs(MU, 420 * m)
+    return m, coef, t_hat
+
+
+def test_element_split_quadratics_are_the_characteristic_polynomial() -> None:
+    # det(λI − T̂)/λ² = σ² − tr T̂ σ + c₂ − 2 (palindromic, eq. 8); in τ = σ − 2 and ρ = σ + 2
+    # it must be the split's two quadratics divided by a, identically in m.
+    m, c, t_hat = _split_polynomials()
+    sigma, tau, rho = sp.symbols("sigma tau rho")
+    c1 = t_hat.trace()
+    c2 = sum(t_hat[i, i] * t_hat[j, j] - t_hat[i, j] * t_hat[j, i]
+             for i in range(4) for j in range(i + 1, 4))
+    char = sigma**2 - c1 * sigma + c2 - 2
+    quad_tau = c["a"] * tau**2 - c["tau_b"] * tau - c["tau_c"]
+    quad_rho = c["a"] * rho**2 - c["rho_b"] * rho + c["rho_c"]
+    assert sp.expand(sp.cancel(c["a"] * char.subs(sigma, tau + 2) - quad_tau)) == 0
+    assert sp.expand(sp.cancel(c["a"] * char.subs(sigma, rho - 2) - quad_rho)) == 0
+    # and the stop-band edges the factored constants vanish at: λ = 1 (τ = 0), λ = −1 (ρ = 0)
+    assert set(sp.solve(c["tau_c"], m)) == {0, 6}
+    assert set(sp.solve(c["rho_c"], m)) == {sp.Rational(4, 17), sp.Rational(2, 7)}
+
+
+def test_element_split_eigenvectors_are_exact() -> None:
+    # With λ = 1 + τ/2 ± w, w² = τ(τ + 4)/4 (so λ + 1/λ = τ + 2), δ = λ − 1/λ = ±2w and τ a
+    # root of its quadratic, v̂ = [D, θ̂ D, V̂ D, M̂ D] solves T̂ v̂ = λ v̂ for both signs (the
+    # partner P v̂ of 1/λ is the other sign), in the τ form and in the ρ = τ + 4 form.
+    m, c, t_hat = _split_polynomials()
+    tau, w = sp.symbols("tau w")
+    field = sp.QQ.frac_field(m)
+    relations = [w**2 - tau * (tau + 4) / 4, c["a"] * tau**2 - c["tau_b"] * tau - c["tau_c"]]
+    rho = tau + 4
+    for sign in (1, -1):
+        lam, delta = 1 + tau / 2 + sign * w, 2 * sign * w
+        for den, moment in (
+                (c["den_tau"][0] + c["den_tau"][1] * tau, -(c["q"] * tau + c["moment_tau"]) / 2),
+                (c["den_rho"][0] + c["den_rho"][1] * rho, -(c["q"] * rho - c["moment_rho"]) / 2)):
+            v = sp.Matrix([den, c["theta"] * delta, delta * (c["a"] * tau - c["shear"]) / 2,
+                           moment])
+            residual = (t_hat * v - lam * v).applyfunc(sp.cancel)
+            for entry in residual:
+                numerator = sp.numer(sp.together(entry))
+                _, remainder = sp.reduced(sp.expand(numerator), relations, w, tau, domain=field)
+                assert remainder == 0

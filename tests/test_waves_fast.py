@@ -350,8 +350,9 @@ def test_element_fast_path_is_accurate_against_40_digits():
     closed form is as accurate as the problem allows: eigenvalues to a few u·cond, Y to
     u·cond/sep, including within 1e-4 of the stop-band edges (the general path is 10–100×
     less accurate there, ~1e-12 and ~1e-9)."""
-    mp = pytest.importorskip("mpmath")
-    sp = pytest.importorskip("sympy")
+    import mpmath as mp
+    import sympy as sp
+
     from wavenb.model.element import frequency_parameter, state_scaling
     from wavenb.symbolic.derivation import dimensionless_transfer_matrix
 

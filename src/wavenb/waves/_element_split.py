@@ -21,15 +21,20 @@ terms would be at low frequency.  The partner ``1/λ`` flips the sign of ``δ``,
 eigenvector is ``P v``, ``P = diag(1, −1, −1, 1)``.  The state is
 ``[y, θ l, V l³/EI', M l²/EI']`` (``T = S T̂ S⁻¹``, :func:`wavenb.model.element.state_scaling`).
 
-These coefficients are worked out by hand from ``K̂`` and ``M̂``; they are not a copy of the
-generated model: every call measures the backward error of its eigenpairs against the
-generated ``T̂`` (in the balanced coordinates of :func:`wavenb.conventions.state_balance`)
-and returns it with the eigenvector condition number, for the caller to send doubtful
-frequencies to the general split (``tests/test_waves_fast.py`` also checks them against a
-40-digit split).
+These polynomials in ``m`` were worked out by hand from ``K̂`` and ``M̂``; they live in one
+place, :func:`coefficients`, which takes a sympy symbol as well as an array, and
+``tests/test_symbolic.py`` proves them exact against the sympy derivation's ``T̂(μ)`` (the
+characteristic polynomial in ``τ`` and ``ρ``, and ``T̂ v̂ = λ v̂`` for both roots of a pair,
+modulo the quadratic).  Every call also measures the backward error of its eigenpairs against
+the generated ``T̂`` (in the balanced coordinates of
+:func:`wavenb.conventions.state_balance`) and returns it with the eigenvector condition
+number, for the caller to send doubtful frequencies to the general split
+(``tests/test_waves_fast.py`` also checks the split against a 40-digit one).
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -38,12 +43,46 @@ from ..model._generated import dimensionless_transfer_entries
 from ..model.element import frequency_parameter
 from ..model.parameters import BeamParameters
 
-__all__ = ["element_split"]
+__all__ = ["coefficients", "element_split"]
 
 _PLUS, _MINUS = (0, 3), (1, 2)  # components that P = diag(1, −1, −1, 1) keeps and flips
 
 
 _Split = tuple[NDArray, NDArray, tuple[NDArray, NDArray, NDArray], NDArray, NDArray]
+
+
+def coefficients(m: Any) -> dict[str, Any]:
+    """The polynomials in ``m = μ/420`` of the closed-form split (module docstring).
+
+    Only ``+``, ``−`` and ``×`` of ``m`` and integer constants, so ``m`` may be an array or a
+    sympy symbol (the proof in ``tests/test_symbolic.py``); each is written in the form it is
+    evaluated in (the constants that vanish at a stop-band edge factored).
+
+    Returns
+    -------
+    dict
+        ``a`` (leading coefficient of both quadratics), ``tau_b``, ``tau_c`` (``a τ² − tau_b τ
+        − tau_c = 0``), ``rho_b``, ``rho_c`` (``a ρ² − rho_b ρ + rho_c = 0``), ``den_tau``,
+        ``den_rho`` (``D = c₀ + c₁ τ`` or ``c₀ + c₁ ρ``, pairs ``(c₀, c₁)``), ``theta``
+        (``θ̂ D = theta δ``), ``shear`` (``V̂ D = δ (a τ − shear)/2``), ``q``, ``moment_tau``,
+        ``moment_rho`` (``M̂ D = −(q τ + moment_tau)/2 = −(q ρ − moment_rho)/2``).
+    """
+    a = 12.0 + m * (12.0 + 7.0 * m)
+    slope = 2.0 + 3.0 * m
+    return {
+        "a": a,
+        "tau_b": 28.0 * m * (30.0 + 17.0 * m),
+        "tau_c": 840.0 * m * (6.0 - m),
+        "rho_b": 4.0 * (24.0 + m * (234.0 + 133.0 * m)),
+        "rho_c": 24.0 * (17.0 * m - 4.0) * (7.0 * m - 2.0),
+        "den_tau": (2.0 * (6.0 - m), slope),
+        "den_rho": (2.0 * (2.0 - 7.0 * m), slope),
+        "theta": 6.0 + 13.0 * m,
+        "shear": 42.0 * m * (10.0 + 3.0 * m),
+        "q": 24.0 + m * (108.0 + 28.0 * m),
+        "moment_tau": 140.0 * m * (6.0 - m),
+        "moment_rho": 12.0 * (7.0 * m - 2.0) * (3.0 * m - 4.0),
+    }
 
 
 def element_split(omega: NDArray, beam: BeamParameters) -> _Split | None:
@@ -77,15 +116,17 @@ def element_split(omega: NDArray, beam: BeamParameters) -> _Split | None:
     # Temporaries are dropped as soon as they are used: a call's peak memory is what the
     # allocator hands back to the system at its end and page-faults in again at the next
     # call, which cost as much as the arithmetic before.
-    mu = frequency_parameter(omega, beam)
-    m = mu / 420.0
-    a2 = 12.0 + m * (12.0 + 7.0 * m)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # (overflow: None below, and the general path raises the error)
+        mu = frequency_parameter(omega, beam)
+        m = mu / 420.0
+        coef = coefficients(m)
+        a2 = coef["a"]
         # τ = σ − 2 and ρ = σ + 2, constants vanishing at an edge in factored form
-        c0 = 840.0 * m * (6.0 - m)
-        e0 = 24.0 * (17.0 * m - 4.0) * (7.0 * m - 2.0)
-        tau_a = _big_root(28.0 * m * (30.0 + 17.0 * m), a2 * c0, a2)
-        rho_a = _big_root(4.0 * (24.0 + m * (234.0 + 133.0 * m)), -a2 * e0, a2)
+        c0 = coef["tau_c"]
+        e0 = coef["rho_c"]
+        tau_a = _big_root(coef["tau_b"], a2 * c0, a2)
+        rho_a = _big_root(coef["rho_b"], -a2 * e0, a2)
         rho_b = e0 / (a2 * rho_a)
         tau = np.stack([tau_a, -c0 / (a2 * tau_a)])  # (2, n): a pair per root
         del c0, e0, tau_a
@@ -104,17 +145,17 @@ def element_split(omega: NDArray, beam: BeamParameters) -> _Split | None:
         big += w
         w += w  # δ = λ − 1/λ
         # direction [D, θ̂ D, V̂ D, M̂ D] of the big root's wave (dimensionless)
-        den = np.where(minus, 2.0 * (2.0 - 7.0 * m) + (2.0 + 3.0 * m) * rho,
-                       2.0 * (6.0 - m) + (2.0 + 3.0 * m) * tau)
-        shear = a2 * tau - 42.0 * m * (10.0 + 3.0 * m)
+        (d0_rho, d1_rho), (d0_tau, d1_tau) = coef["den_rho"], coef["den_tau"]
+        den = np.where(minus, d0_rho + d1_rho * rho, d0_tau + d1_tau * tau)
+        shear = a2 * tau - coef["shear"]
         shear *= w
         shear *= 0.5
-        q = 24.0 + m * (108.0 + 28.0 * m)
-        moment = np.where(minus, q * rho - 12.0 * (7.0 * m - 2.0) * (3.0 * m - 4.0),
-                          q * tau + 140.0 * m * (6.0 - m))
+        q = coef["q"]
+        moment = np.where(minus, q * rho - coef["moment_rho"], q * tau + coef["moment_tau"])
         moment *= -0.5
         del tau, rho, minus, q
-        w *= 6.0 + 13.0 * m
+        w *= coef["theta"]
+        del coef
         direction = [den, w, shear, moment]
         del w, shear, moment
         # balanced = G · dimensionless, G = [1, 1/κ, c/κ³, c/κ²] (c = 1 + jε, κ = k l);

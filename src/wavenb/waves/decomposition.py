@@ -683,14 +683,18 @@ def _element_waves(omega: NDArray[np.float64], beam: BeamParameters, warn: bool 
 def _element_general(omega: NDArray[np.float64], beam: BeamParameters, warn: bool,
                      method: str) -> WaveDecomposition:
     """:func:`_element_waves` through :func:`_decompose` (any ``method``)."""
-    scale = state_balance(beam.wavenumber(omega), beam.EI)
-    # the element's T (eqs. 3–4) is symplectic by construction (below 1e-15, measured):
-    # no TᵀJT check; the reciprocal pairing is still checked by the split
-    T = _transfer_matrix(omega, beam)
+    # Where ω overflows the element in float64 the ValueError below says so; numpy's
+    # RuntimeWarnings from the intermediate infinities would only be noise before it.
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        scale = state_balance(beam.wavenumber(omega), beam.EI)
+        # the element's T (eqs. 3–4) is symplectic by construction (below 1e-15, measured):
+        # no TᵀJT check; the reciprocal pairing is still checked by the split
+        T = _transfer_matrix(omega, beam)
     finite = np.all(np.isfinite(T), axis=(-2, -1)) & np.all(np.isfinite(scale), axis=-1)
     if not np.all(finite):
         w_bad = np.ravel(np.broadcast_to(omega, finite.shape)[~finite])
-        mu = w_bad[0] ** 2 * beam.rhoA * beam.length**4 / beam.EI
+        with np.errstate(over="ignore"):
+            mu = w_bad[0] ** 2 * beam.rhoA * beam.length**4 / beam.EI
         raise ValueError(
             f"omega, beam: the element's transfer matrix is not finite in float64 at "
             f"f = {w_bad[0] / (2 * np.pi):.6g} Hz ({w_bad.size} frequencies; there "
