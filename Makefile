@@ -5,7 +5,7 @@
 #                    they write data/ and figures/
 #   make deps        regenerate notebooks/deps.mk (which notebook waits for which)
 #   make test        unit tests, doctests and nbval on the notebooks (stored outputs compared),
-#                    in parallel over JOBS processes
+#                    in parallel over TEST_JOBS processes
 #   make test-other-cpu  nbval on every notebook as on another CPU (OTHER_CPU below)
 #   make generate    print the closed-form element from the sympy derivation (src/wavenb/model/_generated.py)
 #   make bench       run every benchmark (benchmarks/run_all.py) into benchmarks/RESULTS.md
@@ -27,6 +27,11 @@ BOOTSTRAP_PYTHON ?= $(shell command -v python3.11 2>/dev/null || command -v pyth
 # Parallel jobs for make workbook and make test (one per core by default; not nproc, which
 # reports 1 under the OMP_NUM_THREADS=1 exported below, as in a nested make).
 JOBS ?= $(shell getconf _NPROCESSORS_ONLN 2>/dev/null || echo 2)
+# make test's pytest workers: one more than the cores, because a worker running a notebook
+# waits while its kernel computes, so JOBS workers left a core idle part of the time (on the
+# 2-core machine: 73 s with 3 workers against 79 s with 2 and 82 s with 4).  make workbook
+# keeps JOBS: there every process computes (63 s with 2 notebooks at a time, 78 s with 3).
+TEST_JOBS ?= $(shell echo $$(( $(JOBS) + 1 )))
 
 NOTEBOOKS = $(sort $(wildcard notebooks/[0-9][0-9]*_*.ipynb))
 
@@ -94,7 +99,7 @@ deps: $(STAMP)
 	$(PY) -m wavenb.paper.datafiles --make > notebooks/deps.mk
 
 # make test: the unit tests, the doctests of the package and strict nbval on every notebook,
-# in one pytest run spread over JOBS worker processes.  --dist loadscope keeps the cells of a
+# in one pytest run spread over TEST_JOBS worker processes.  --dist loadscope keeps the cells of a
 # notebook together and in order on one worker (nbval runs them in one kernel).
 # WAVENB_OUTPUTS=check: the notebooks compute and print everything but write no figure or
 # data file (wavenb.io.writes_outputs): nbval compares text, whose figure lines carry a digest
@@ -102,9 +107,9 @@ deps: $(STAMP)
 # with other round-off leaves data/ as it was.  make workbook writes them.
 test: $(STAMP)
 	@start=$$(date +%s); \
-	WAVENB_OUTPUTS=check $(PY) -m pytest -p no:cacheprovider -n $(JOBS) --dist loadscope \
+	WAVENB_OUTPUTS=check $(PY) -m pytest -p no:cacheprovider -n $(TEST_JOBS) --dist loadscope \
 		$(NBVAL_FLAGS) $(NOTEBOOKS) tests --doctest-modules src/wavenb; \
-	echo "test: passed in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
+	echo "test: passed in $$(( $$(date +%s) - start )) s with $(TEST_JOBS) jobs"
 
 # make test-other-cpu: nbval on every notebook with the round-off of another CPU.  The stored
 # outputs must pass nbval on any x86-64 CPU, and a CPU change alters the last bits of sums and
@@ -118,9 +123,9 @@ OTHER_CPU := OPENBLAS_CORETYPE=SandyBridge NPY_DISABLE_CPU_FEATURES="X86_V3 X86_
 CPU_ENV = $(if $(filter other,$(CPU)),$(OTHER_CPU))
 test-other-cpu: $(STAMP)
 	@start=$$(date +%s); \
-	$(OTHER_CPU) WAVENB_OUTPUTS=check $(PY) -m pytest -p no:cacheprovider -n $(JOBS) \
+	$(OTHER_CPU) WAVENB_OUTPUTS=check $(PY) -m pytest -p no:cacheprovider -n $(TEST_JOBS) \
 		--dist loadscope $(NBVAL_FLAGS) $(NOTEBOOKS); \
-	echo "test-other-cpu: passed in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
+	echo "test-other-cpu: passed in $$(( $$(date +%s) - start )) s with $(TEST_JOBS) jobs"
 
 # One notebook at a time while developing: make nb NB=notebooks/05_x.ipynb ; make nbval NB=...
 nb: $(STAMP)

@@ -1,7 +1,9 @@
 """Wall time of ``make workbook`` and ``make test`` with ``.venv`` in place.
 
-Each target runs once, in a subprocess of this repository's Makefile, with the default number
-of parallel jobs (one per core); the table gives the wall time and the number of cores.  Run
+Each target runs ``--repeats`` times (default 2), alternating, in a subprocess of this
+repository's Makefile with its default parallelism (``make workbook`` one notebook per core,
+``make test`` one pytest worker more); the table gives the fastest and the slowest run and the
+number of cores (a shared machine's neighbours move single runs by 10–20 %).  Run
 with ``make bench`` (which runs every benchmark) or ``.venv/bin/python benchmarks/bench_wall.py``.
 It rewrites the notebooks, data and figures exactly as ``make workbook`` does.
 """
@@ -29,12 +31,22 @@ def _wall(target: str) -> float:
     return seconds
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=2, help="runs of each target")
+    args = parser.parse_args(argv)
     cores = os.cpu_count()
-    rows = [(target, _wall(target)) for target in ("workbook", "test")]
-    print(f"{'command':<20}{'wall [s]':>10}{'cores':>8}")
-    for target, seconds in rows:
-        print(f"{'make ' + target:<20}{seconds:>10.1f}{cores:>8}")
+    targets = ("workbook", "test")
+    times: dict[str, list[float]] = {t: [] for t in targets}
+    for _ in range(max(1, args.repeats)):
+        for target in targets:
+            times[target].append(_wall(target))
+    print(f"{'command':<20}{'fastest [s]':>12}{'slowest [s]':>12}{'runs':>6}{'cores':>7}")
+    for target in targets:
+        print(f"{'make ' + target:<20}{min(times[target]):>12.1f}{max(times[target]):>12.1f}"
+              f"{len(times[target]):>6}{cores:>7}")
     return 0
 
 
