@@ -18,7 +18,6 @@ __all__ = [
     "dimensionless_stiffness_matrix",
     "mass_matrix",
     "stiffness_matrix",
-    "dimensionless_transfer_matrix",
     "dimensionless_transfer_entries",
     "support_transfer_matrix",
     "transfer_from_impedance",
@@ -137,39 +136,6 @@ def stiffness_matrix(l, EI, epsilon):
     out[..., 3, 1] = _x7
     out[..., 3, 2] = _x6
     out[..., 3, 3] = _x5
-    return out
-
-
-def dimensionless_transfer_matrix(mu):
-    """``T̂(μ)`` with ``T = S T̂ S⁻¹`` (eqs. 3–4), (..., 4, 4)."""
-    mu = np.asarray(mu)
-    out = np.zeros(np.broadcast_shapes(np.shape(mu)) + (4, 4), dtype=complex)
-    _x0 = mu**2
-    _x1 = (_x0 + 720*mu + 302400)**(-1.0)
-    _x2 = 2*_x1
-    _x3 = _x2*(13*_x0 + 6660*mu + 151200)
-    _x4 = _x2*(_x0 + 1620*mu + 151200)
-    _x5 = 60*_x1*(13*mu + 2520)
-    _x6 = _x1*mu
-    _x7 = 120*_x6*(mu + 420)
-    _x8 = 10*_x1*(_x0 + 1332*mu + 30240)
-    _x9 = (1/4)*_x6*(_x0 + 2280*mu + 604800)
-    out[..., 0, 0] = _x3
-    out[..., 0, 1] = _x4
-    out[..., 0, 2] = 180*_x1*(mu + 280)
-    out[..., 0, 3] = -_x5
-    out[..., 1, 0] = _x7
-    out[..., 1, 1] = _x8
-    out[..., 1, 2] = _x5
-    out[..., 1, 3] = -1080*_x1*(3*mu + 280)
-    out[..., 2, 0] = (1/2)*_x6*(7*_x0 + 5640*mu + 604800)
-    out[..., 2, 1] = _x9
-    out[..., 2, 2] = _x3
-    out[..., 2, 3] = -_x7
-    out[..., 3, 0] = -_x9
-    out[..., 3, 1] = -1/60*_x6*(_x0 + 4680*mu + 3024000)
-    out[..., 3, 2] = -_x4
-    out[..., 3, 3] = _x8
     return out
 
 

@@ -239,7 +239,12 @@ def dimensionless_transfer_matrix(mu: ArrayLike) -> NDArray[np.complex128]:
     >>> bool(np.allclose(np.linalg.det(T_hat), 1.0, rtol=0, atol=1e-12))
     True
     """
-    return gen.dimensionless_transfer_matrix(np.asarray(mu, dtype=complex))
+    mu = np.asarray(mu, dtype=complex)
+    out = np.empty(mu.shape + (4, 4), dtype=complex)
+    for i, row in enumerate(gen.dimensionless_transfer_entries(mu)):
+        for j, entry in enumerate(row):
+            out[..., i, j] = entry
+    return out
 
 
 def transfer_matrix(omega: ArrayLike, beam: BeamParameters) -> NDArray[np.complex128]:

@@ -45,7 +45,6 @@ __all__ = [
     "dimensionless_stiffness_matrix",
     "mass_matrix",
     "stiffness_matrix",
-    "dimensionless_transfer_matrix",
     "dimensionless_transfer_entries",
     "support_transfer_matrix",
     "transfer_from_impedance",
@@ -133,8 +132,8 @@ def generated_source() -> str:
         _matrix_function("stiffness_matrix", d.stiffness_matrix(), [d.l, d.EI, d.eps],
                          "Hysteretic stiffness ``K (1 + jε)`` of one element, eq. (29), "
                          "(..., 4, 4)."),
-        _matrix_function("dimensionless_transfer_matrix", d.dimensionless_transfer_matrix(),
-                         [d.mu], "``T̂(μ)`` with ``T = S T̂ S⁻¹`` (eqs. 3–4), (..., 4, 4)."),
+        # T̂ once, as rows of entries (the closed-form split reads them so; the (..., 4, 4)
+        # array of wavenb.model.element.dimensionless_transfer_matrix is stacked from them)
         _matrix_function("dimensionless_transfer_entries", d.dimensionless_transfer_matrix(),
                          [d.mu], "``T̂(μ)`` as rows of entries: ``out[i][j]`` of the shape "
                          "of ``μ`` (eqs. 3–4).", as_entries=True),
