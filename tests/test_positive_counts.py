@@ -36,3 +36,33 @@ def test_positive_count_refused_naming_the_parameter(name, bad):
 @pytest.mark.parametrize("name", list(CALLS))
 def test_positive_count_accepts_numpy_integers(name):
     CALLS[name](np.int64(3))
+
+
+# Counts with another lower bound, or that must be even, go through the same rule
+# (_validation.check_int): they refused 2.5 before, but accepted 3.0 (and p accepted True).
+def _sdof(f):
+    s = 2j * np.pi * f
+    w = 2 * np.pi * 10.0
+    return 1.0 / (s**2 + 0.02 * w * s + w**2)
+
+
+_F = np.linspace(5.0, 15.0, 41)
+BOUNDED = {
+    "points": (lambda v: __import__("wavenb.cli", fromlist=["x"]).frequency_grid(1.0, 10.0, v),
+               "an integer ≥ 2", [3.0, True, 1, "3"]),
+    "n_log": (lambda v: __import__("wavenb.analysis", fromlist=["x"]).resonance_grid(
+        1.0, 100.0, v, [10.0], 1e-3), "an integer ≥ 2", [3.0, True, 1, "3"]),
+    "order": (lambda v: __import__("wavenb.analysis.frf", fromlist=["x"]).fit_mode(
+        _F, _sdof(_F), (8.0, 12.0), 10.0, order=v), "an even integer ≥ 2", [2.0, 3, 0, True]),
+    "p": (lambda v: __import__("wavenb.conventions", fromlist=["x"]).real_jordan_matrix(v),
+          "a positive even integer", [2.0, 3, 0, True]),
+}
+
+
+@pytest.mark.parametrize("name", list(BOUNDED))
+def test_bounded_and_even_counts_are_refused_naming_the_parameter(name):
+    call, want, bads = BOUNDED[name]
+    for bad in bads:
+        with pytest.raises(ValueError, match=rf"^{name} must be {want}, got {bad!r}"):
+            call(bad)
+    call(np.int64(4))  # a NumPy integer is a count

@@ -16,6 +16,7 @@ __all__ = [
     "check_finite",
     "check_positive",
     "check_nonnegative",
+    "check_int",
     "check_positive_int",
     "check_instance",
     "check_finite_array",
@@ -54,11 +55,30 @@ def check_nonnegative(name: str, value: float) -> float:
     return value
 
 
-def check_positive_int(name: str, value: Any) -> int:
-    """``value`` as an ``int ≥ 1``; it must be a Python or NumPy integer (not a bool)."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
+def check_int(name: str, value: Any, minimum: int = 0, even: bool = False) -> int:
+    """``value`` as an ``int ≥ minimum`` (and even, if asked): the one check of a count.
+
+    It must be a Python or NumPy integer: not a bool, and not a float, even an integral one
+    (``3.0`` is refused, as a wrong type is a mistake worth saying).  The message names
+    ``name``: "a non-negative integer" (``minimum`` 0), "a positive integer" (1), otherwise
+    "an integer ≥ minimum"; "even" is said where asked.
+    """
+    kind = "even integer" if even else "integer"
+    if minimum == 0:
+        want = f"a non-negative {kind}"
+    elif minimum == 1:
+        want = f"a positive {kind}"
+    else:
+        want = f"an {kind} ≥ {minimum}"
+    if (isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum
+            or (even and value % 2)):
+        raise ValueError(f"{name} must be {want}, got {value!r}")
     return int(value)
+
+
+def check_positive_int(name: str, value: Any) -> int:
+    """``value`` as an ``int ≥ 1`` (:func:`check_int`)."""
+    return check_int(name, value, minimum=1)
 
 
 def check_instance(name: str, value: Any, cls: type) -> Any:
@@ -111,10 +131,8 @@ def as_frequencies(omega: ArrayLike, name: str = "omega", allow_zero: bool = Fal
 
 
 def check_nonnegative_int(name: str, value: Any) -> int:
-    """``value`` as an ``int ≥ 0``; a Python or NumPy integer (not a bool, not a float)."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-        raise ValueError(f"{name} must be a non-negative integer, got {value!r}")
-    return int(value)
+    """``value`` as an ``int ≥ 0`` (:func:`check_int`)."""
+    return check_int(name, value, minimum=0)
 
 
 def check_real_array(name: str, value: ArrayLike) -> NDArray[np.float64]:

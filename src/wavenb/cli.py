@@ -46,6 +46,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import __version__
+from ._validation import check_int
 
 __all__ = ["main", "build_parser", "frequency_grid", "frequency_chunk", "iter_frf",
            "compute_frf", "format_csv", "closed_loop_stability", "StabilityVerdict"]
@@ -245,8 +246,7 @@ def _check_grid(fmin: float, fmax: float, points: int) -> None:
         raise ValueError(f"fmin must be positive, got {fmin!r}")
     if not fmax > fmin:
         raise ValueError(f"fmax must be greater than fmin, got fmin={fmin!r}, fmax={fmax!r}")
-    if isinstance(points, bool) or int(points) != points or points < 2:
-        raise ValueError(f"points must be an integer ≥ 2 (both ends included), got {points!r}")
+    check_int("points", points, minimum=2)  # both ends included
 
 
 def frequency_chunk(fmin: float, fmax: float, points: int, start: int,

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._validation import check_real_array
+from ._validation import check_int, check_real_array
 
 __all__ = ["Q_TILDE", "Q_TILDE_INV", "real_jordan_matrix", "state_balance",
            "time_averaged_power"]
@@ -48,9 +48,7 @@ def real_jordan_matrix(p: int) -> NDArray[np.complex128]:
     >>> real_jordan_matrix(2)[:2, :2].tolist()
     [[(1+0j), 1j], [(1+0j), -1j]]
     """
-    if isinstance(p, bool) or int(p) != p or p < 1 or p % 2:
-        raise ValueError(f"p must be a positive even integer, got {p!r}")
-    return np.kron(np.eye(int(p)), Q_TILDE)
+    return np.kron(np.eye(check_int("p", p, minimum=1, even=True)), Q_TILDE)
 
 
 def state_balance(k: ArrayLike, EI: complex) -> NDArray:

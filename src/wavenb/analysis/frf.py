@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import check_finite, check_finite_array
+from .._validation import check_finite, check_finite_array, check_int
 
 __all__ = ["refine_peaks", "grid_local_maxima", "resonance_grid", "ModeFit", "fit_mode",
            "identify_modes", "half_power_damping", "PeakReduction", "peak_reductions"]
@@ -164,8 +164,9 @@ def resonance_grid(f_min: float, f_max: float, n_log: int, peaks: ArrayLike,
     """
     f_min = check_finite("f_min", f_min)
     f_max = check_finite("f_max", f_max)
-    if not 0 < f_min < f_max or int(n_log) != n_log or n_log < 2:
-        raise ValueError("need 0 < f_min < f_max and an integer n_log >= 2")
+    if not 0 < f_min < f_max:
+        raise ValueError(f"f_min, f_max: need 0 < f_min < f_max, got {f_min!r}, {f_max!r}")
+    n_log = check_int("n_log", n_log, minimum=2)
     peaks = np.atleast_1d(np.asarray(check_finite_array("peaks", peaks), dtype=float))
     w = np.broadcast_to(np.asarray(check_finite_array("rel_width", rel_width), dtype=float),
                         peaks.shape)
@@ -270,9 +271,7 @@ def fit_mode(f: ArrayLike, H: ArrayLike, band: tuple[float, float], f_target: fl
     H = np.asarray(check_finite_array("H", H), dtype=complex)
     if f.shape != H.shape or f.ndim != 1:
         raise ValueError("f and H must be 1-D arrays of the same length")
-    if int(order) != order or order < 2 or order % 2:
-        raise ValueError(f"order must be an even integer >= 2, got {order!r}")
-    order = int(order)
+    order = check_int("order", order, minimum=2, even=True)
     lo, hi = (check_finite("band", x) for x in band)
     f_target = check_finite("f_target", f_target)
     sel = (f >= lo) & (f <= hi)

@@ -15,6 +15,8 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .._validation import check_positive_int
+
 __all__ = ["latex_number", "latex_matrix", "show_matrix", "max_difference"]
 
 
@@ -78,8 +80,7 @@ def latex_number(z: complex, digits: int = 4, chop: float = 1e-12,
     '266.9 - 2.7\\\\times 10^{-5}\\\\,j'
     """
     z = complex(z)
-    if isinstance(digits, bool) or int(digits) != digits or digits < 1:
-        raise ValueError(f"digits must be a positive integer, got {digits!r}")
+    digits = check_positive_int("digits", digits)
     size = abs(z)
     re = z.real if abs(z.real) > chop * size else 0.0
     im = z.imag if abs(z.imag) > chop * size else 0.0
