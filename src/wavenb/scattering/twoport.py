@@ -165,11 +165,22 @@ def star(left: TwoPort, right: TwoPort) -> TwoPort:
     """
     ra_l, ta_lr, ra_r, ta_rl = left
     rb_l, tb_lr, rb_r, tb_rl = right
+    # the same sums as r_l = ra_l + ta_rl rb_l x, …, each temporary freed once used (fewer
+    # fresh pages per call: the allocator hands big freed blocks back to the system)
     m1 = one_minus(ra_r, rb_l)
     x = mm2(m1, ta_lr)
     y = mm2(m1, mm2(ra_r, tb_rl))
-    return TwoPort(ra_l + mm2(ta_rl, mm2(rb_l, x)), mm2(tb_lr, x), rb_r + mm2(tb_lr, y),
-                   mm2(ta_rl, tb_rl + mm2(rb_l, y)))
+    del m1
+    r_l = mm2(ta_rl, mm2(rb_l, x))
+    r_l += ra_l
+    t_lr = mm2(tb_lr, x)
+    del x
+    r_r = mm2(tb_lr, y)
+    r_r += rb_r
+    back = mm2(rb_l, y)
+    del y
+    back += tb_rl
+    return TwoPort(r_l, t_lr, r_r, mm2(ta_rl, back))
 
 
 def star_power(cell: TwoPort, n: int, first: TwoPort) -> TwoPort:

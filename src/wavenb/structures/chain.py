@@ -69,7 +69,7 @@ from ..scattering.twoport import (
     unstack,
 )
 from ..waves import WaveDecomposition, cell_waves
-from ..waves.decomposition import _element_waves
+from ..waves.decomposition import _element_waves, real_jordan_columns
 
 __all__ = ["Compensator", "MultiSpanBeam", "WaveModel", "CellChain", "CellWaveModel",
            "KL_SWITCH", "low_frequency_mask"]
@@ -415,8 +415,9 @@ class WaveModel:
 
     @cached_property
     def _y_stacked(self) -> NDArray[np.complex128]:
-        """``Ỹ`` as a ``(4, 4, nf)`` stack (:func:`~wavenb.scattering.twoport.stack`)."""
-        return stack(self._y_tilde)
+        """``Ỹ`` as a ``(4, 4, nf)`` stack (:func:`~wavenb.scattering.twoport.stack`), formed
+        straight from ``Y`` (the ``(nf, 4, 4)`` :attr:`_y_tilde` is only formed if needed)."""
+        return real_jordan_columns(self.decomposition.Y, stacked=True)
 
     @cached_property
     def _clamped_load(self) -> NDArray[np.complex128]:

@@ -146,16 +146,54 @@ class WavePairs:
     @property
     def Y_tilde(self) -> NDArray[np.complex128]:
         """``Ỹ = Y Q`` of eq. (13): ``[q; f] = Ỹ [b̃; ã]``."""
-        # Q = diag(Q̃, …), Q̃ = [[1, j], [1, −j]]: columns v + v', j (v − v') per pair, the
-        # products of Y @ Q with its zeros and units left out (the same numbers; adding 0
-        # makes a zero +0, as the sum of the matrix product does)
-        y = self.Y
-        out = np.empty(y.shape, dtype=complex)
-        first, second = y[..., 0::2], y[..., 1::2]
-        np.add(first, second, out=out[..., 0::2])
-        out[..., 1::2] = (first - second) * 1j
-        out += 0.0
-        return out
+        return real_jordan_columns(self.Y)
+
+
+def real_jordan_columns(Y: NDArray[np.complex128], stacked: bool = False
+                        ) -> NDArray[np.complex128]:
+    """``Ỹ = Y Q`` of eq. (13) from the eigenvectors ``Y``, without the matrix product.
+
+    ``Q = diag(Q̃, …)``, ``Q̃ = [[1, j], [1, −j]]``: the columns of a pair ``v, v'`` become
+    ``v + v'`` and ``j (v − v')`` (the products of ``Y @ Q`` with its zeros and units left
+    out, the same numbers; adding 0 makes a zero +0, as the sum of the matrix product does).
+
+    Parameters
+    ----------
+    Y : ndarray, shape (..., 2p, 2p)
+        Eigenvectors as columns, complex.
+    stacked : bool, optional
+        ``False`` (default): ``Ỹ`` of shape ``(..., 2p, 2p)``; ``True``: ``Ỹ`` written
+        straight into a contiguous ``(2p, 2p, ...)`` stack
+        (:func:`wavenb.scattering.twoport.stack`), the same numbers, with no second copy.
+
+    Returns
+    -------
+    ndarray
+        ``Ỹ``, complex.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb.conventions import real_jordan_matrix
+    >>> from wavenb.waves.decomposition import real_jordan_columns
+    >>> Y = np.arange(32.0).reshape(2, 4, 4) * (1 + 0.5j)
+    >>> bool(np.allclose(real_jordan_columns(Y), Y @ real_jordan_matrix(2)))
+    True
+    >>> bool(np.array_equal(real_jordan_columns(Y, stacked=True),
+    ...                     np.moveaxis(real_jordan_columns(Y), 0, -1)))
+    True
+    """
+    if stacked:  # columns on axis 1 of the (2p, 2p, ...) view
+        Y = np.moveaxis(Y, (-2, -1), (0, 1))
+        even, odd = (slice(None), slice(0, None, 2)), (slice(None), slice(1, None, 2))
+    else:
+        even, odd = (Ellipsis, slice(0, None, 2)), (Ellipsis, slice(1, None, 2))
+    out = np.empty(Y.shape, dtype=complex)
+    np.add(Y[even], Y[odd], out=out[even])
+    np.subtract(Y[even], Y[odd], out=out[odd])
+    out[odd] *= 1j
+    out += 0.0
+    return out
 
 
 @dataclass(frozen=True)
