@@ -217,39 +217,50 @@ def star_power(cell: TwoPort, n: int, first: TwoPort) -> TwoPort:
     return repeat_product(star, first, cell, check_nonnegative_int("n", n))
 
 
-def repeat_product(product: Callable[[T, T], T], first: T, element: T, n: int) -> T:
+def repeat_product(product: Callable[[T, T], T], first, element: T, n: int,
+                   apply: Callable | None = None):
     """``first ∘ element ∘ … ∘ element`` (``n`` copies) for an associative ``product``.
 
     Repeated squaring: ``O(log n)`` products, whatever ``product`` is (the Redheffer star
     product of eq. (15)'s chain, its n-wave form, or the condensation of two spans' dynamic
     stiffness).  The caller validates ``n``.
 
+    With ``apply``, ``first`` is acted on instead: ``apply(element^k, first)`` for each
+    power of two ``k`` in ``n`` (smallest first), so ``element^n`` itself is never formed;
+    the powers of one element commute, so the order does not matter.  For the star product
+    and :func:`terminate` this is the reflection of ``element^{⋆n}`` closed by ``first``,
+    at one :func:`terminate` in place of each star product of a power into the result.
+
     Parameters
     ----------
     product : callable
         ``product(a, b)``, associative.
     first : object
-        The left-most factor.
+        The left-most factor (with ``apply``: what the powers act on).
     element : object
         The factor repeated ``n`` times after ``first``.
     n : int
         Number of copies of ``element``, ``n ≥ 0``.
+    apply : callable, optional
+        ``apply(power, acted)``, the action of a power of ``element`` on ``first``.
 
     Returns
     -------
     object
-        ``first`` when ``n = 0``, else the product.
+        ``first`` when ``n = 0``, else the product (or the acted-on ``first``).
 
     Examples
     --------
     >>> from wavenb.scattering.twoport import repeat_product
     >>> repeat_product(lambda a, b: a + b, "x", "ab", 3)
     'xababab'
+    >>> repeat_product(lambda a, b: a * b, 1.5, 2, 5, apply=lambda p, x: p * x)
+    48.0
     """
     result, k = first, n
     while k:
         if k & 1:
-            result = product(result, element)
+            result = product(result, element) if apply is None else apply(element, result)
         k >>= 1
         if k:
             element = product(element, element)

@@ -508,11 +508,10 @@ class WaveModel:
         supp = self._support_stacked
         cell = TwoPort(supp.r_l, mm2(e_t, supp.t_lr), mm2(e_t, mm2(supp.r_r, e_t)),
                        mm2(supp.t_rl, e_t))
-        n_cells = self.structure.n_spans - 1
-        if n_cells == 0:
-            right = self._clamped_load
-        else:
-            right = terminate(repeat_product(star, cell, cell, n_cells - 1), self._clamped_load)
+        # cell^{⋆(N−1)} is never formed: each power of two in it closes the reflection so far
+        # (terminate), one terminate in place of each star product into the result
+        right = repeat_product(star, self._clamped_load, cell, self.structure.n_spans - 1,
+                               apply=terminate)
         return mm2(e_t, mm2(right, e_t))
 
     @cached_property
