@@ -53,27 +53,31 @@ def _both(omega, beam):
     return fast, ref
 
 
-def _assert_agree(omega, beam, factor=128.0):
-    """Fast and LAPACK splits agree within perturbation bounds, decisions identical."""
-    fast, ref = _both(omega, beam)
-    _, d, t_bal = _balanced(omega, beam)
-    norm = np.linalg.norm(t_bal, 2, axis=(-2, -1))
-    cond = ref.condition
-    # same classification, order and flags
+def _assert_within_perturbation_bounds(fast, ref, omega, beam, cond, factor):
+    """The same wave in each column of two backward-stable splits, decisions identical:
+    eigenvalues by Bauer–Fike, ``|Δλ| ≲ cond u ‖T‖``, eigenvectors in balanced coordinates,
+    ``‖Δv‖/‖v‖ ≲ cond u / sep`` with ``sep`` the smallest gap over ``‖T‖`` (a swapped pair or
+    direction would be off by O(1))."""
     assert np.array_equal(fast.undecided, ref.undecided)
     assert np.array_equal(fast.ill_conditioned, ref.ill_conditioned)
-    # eigenvalues (Bauer–Fike with both backward errors of order u): |Δλ| ≲ cond u ‖T‖
+    _, d, t_bal = _balanced(omega, beam)
+    norm = np.linalg.norm(t_bal, 2, axis=(-2, -1))
     dlam = np.abs(fast.eigenvalues - ref.eigenvalues)
     assert np.all(dlam <= factor * EPS * (cond * norm)[..., None])
-    # eigenvectors in balanced coordinates: ‖Δv‖/‖v‖ ≲ cond u / sep, sep = min gap / ‖T‖
     yf, yr = fast.Y / d[..., :, None], ref.Y / d[..., :, None]
     dy = np.linalg.norm(yf - yr, axis=-2) / np.linalg.norm(yr, axis=-2)
     lam = ref.eigenvalues
     gap = np.abs(lam[..., :, None] - lam[..., None, :]) + np.diag(np.full(4, np.inf))
     sep = gap.min(axis=-1) / norm[..., None]
     assert np.all(dy * sep <= factor * EPS * cond[..., None])
+
+
+def _assert_agree(omega, beam, factor=128.0):
+    """Fast and LAPACK splits agree within perturbation bounds, decisions identical."""
+    fast, ref = _both(omega, beam)
+    _assert_within_perturbation_bounds(fast, ref, omega, beam, ref.condition, factor)
     # the condition number itself (exact to about u cond² on the fast path)
-    assert np.allclose(fast.condition, cond, rtol=1e-8, atol=0)
+    assert np.allclose(fast.condition, ref.condition, rtol=1e-8, atol=0)
     return fast, ref
 
 
@@ -268,21 +272,8 @@ def _assert_fast_equals_general(omega, beam, factor=128.0):
     bit for bit wherever the fast path handed the frequency to the general one."""
     fast, ref = _fast(omega, beam), _general(omega, beam)
     assert fast.eigenvalues.shape == ref.eigenvalues.shape and fast.Y.shape == ref.Y.shape
-    assert np.array_equal(fast.undecided, ref.undecided)
-    assert np.array_equal(fast.ill_conditioned, ref.ill_conditioned)
-    _, d, t_bal = _balanced(omega, beam)
-    norm = np.linalg.norm(t_bal, 2, axis=(-2, -1))
-    cond = np.maximum(ref.condition, fast.condition)
-    # the same wave in each column (λ1, λ2, 1/λ1, 1/λ2): Bauer–Fike with both splits backward
-    # stable; a swapped pair or direction would be off by O(1)
-    dlam = np.abs(fast.eigenvalues - ref.eigenvalues)
-    assert np.all(dlam <= factor * EPS * (cond * norm)[..., None])
-    yf, yr = fast.Y / d[..., :, None], ref.Y / d[..., :, None]
-    dy = np.linalg.norm(yf - yr, axis=-2) / np.linalg.norm(yr, axis=-2)
-    lam = ref.eigenvalues
-    gap = np.abs(lam[..., :, None] - lam[..., None, :]) + np.diag(np.full(4, np.inf))
-    sep = gap.min(axis=-1) / norm[..., None]
-    assert np.all(dy * sep <= factor * EPS * cond[..., None])
+    _assert_within_perturbation_bounds(fast, ref, omega, beam,
+                                       np.maximum(ref.condition, fast.condition), factor)
     assert np.allclose(fast.condition, ref.condition, rtol=1e-6, atol=0)
     assert np.allclose(fast.Y[..., 0, :], 1.0, rtol=0, atol=4 * EPS)  # y = 1
     # what the closed form did not keep is the general path's own result
