@@ -22,6 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _doubledouble as _dd
 from .._validation import as_frequencies
+from ..model.assembly import assemble_cells
 from .cell_chain import FECellChain
 from .chain import Compensator
 
@@ -61,28 +62,13 @@ def fe_cell_chain_matrices(chain: FECellChain) -> tuple[NDArray, NDArray, NDArra
     [[1, -1, 0], [-1, 2, -1], [0, -1, 2]]
     """
     cell, N = chain.cell, chain.n_spans
-    n, interior = cell.n, cell.interior
-    n_int = interior.size
-    size = (N + 1) * n + N * n_int
-    K, M, C = (np.zeros((size, size), complex) for _ in range(3))
-    base = (N + 1) * n
-    for c in range(N):
-        glob = np.empty(cell.K.shape[0], dtype=np.intp)
-        glob[cell.left] = c * n + np.arange(n)
-        glob[cell.right] = (c + 1) * n + np.arange(n)
-        glob[interior] = base + c * n_int + np.arange(n_int)
-        ix = np.ix_(glob, glob)
-        K[ix] += cell.K
-        M[ix] += cell.M
-        if cell.C is not None:
-            C[ix] += cell.C
-    ks = cell.support_matrix()
-    for face in range(1, N):
-        sl = slice(face * n, (face + 1) * n)
-        K[sl, sl] += ks
-    keep = np.r_[np.arange(N * n), np.arange(base, size)]
-    ix = np.ix_(keep, keep)
-    return K[ix], M[ix], C[ix]
+
+    def assemble(matrix: NDArray, junction: NDArray | None = None) -> NDArray:
+        return assemble_cells(np.asarray(matrix, dtype=complex), N, cell.left, cell.right,
+                              junction)
+
+    C = np.zeros_like(cell.K, dtype=complex) if cell.C is None else cell.C
+    return assemble(cell.K, cell.support_matrix()), assemble(cell.M), assemble(C)
 
 
 def fe_cell_chain_receptance(chain: FECellChain, omega: ArrayLike,
