@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_nonnegative_int
-from .twoport import repeat_product
+from .twoport import redheffer, repeat_product
 
 __all__ = ["GeneralTwoPort", "cell_two_port", "junction_two_port", "star_general",
            "star_power_general", "clamped_load", "terminate_general"]
@@ -153,14 +153,11 @@ def star_general(left: GeneralTwoPort, right: GeneralTwoPort) -> GeneralTwoPort:
     >>> print(np.diag(wn.star_general(e, e).t_lr).real.round(4).tolist())
     [0.25, 0.0625, 0.01]
     """
-    ra_l, ta_lr, ra_r, ta_rl = left
-    rb_l, tb_lr, rb_r, tb_rl = right
-    eye = np.eye(ra_r.shape[-1])
-    m = eye - ra_r @ rb_l
-    x = np.linalg.solve(m, ta_lr)
-    y = np.linalg.solve(m, ra_r @ tb_rl)
-    return GeneralTwoPort(ra_l + ta_rl @ (rb_l @ x), tb_lr @ x, rb_r + tb_lr @ y,
-                          ta_rl @ (tb_rl + rb_l @ y))
+    def bounce(ra_r: NDArray, rb_l: NDArray):
+        m = np.eye(ra_r.shape[-1]) - ra_r @ rb_l
+        return lambda rhs: np.linalg.solve(m, rhs)
+
+    return GeneralTwoPort(*redheffer(left, right, np.matmul, bounce))
 
 
 def star_power_general(cell: GeneralTwoPort, n: int, first: GeneralTwoPort) -> GeneralTwoPort:

@@ -24,8 +24,8 @@ from .._validation import check_nonnegative_int
 
 T = TypeVar("T")
 
-__all__ = ["TwoPort", "stack", "unstack", "mm2", "inv2", "one_minus", "star", "star_power",
-           "repeat_product", "terminate"]
+__all__ = ["TwoPort", "stack", "unstack", "mm2", "inv2", "one_minus", "redheffer", "star",
+           "star_power", "repeat_product", "terminate"]
 
 
 class TwoPort(NamedTuple):
@@ -163,24 +163,68 @@ def star(left: TwoPort, right: TwoPort) -> TwoPort:
     >>> np.diag(chain.t_lr[:, :, 0]).real.tolist()
     [0.25, 0.0625]
     """
+    def bounce(ra_r: NDArray, rb_l: NDArray) -> Callable[[NDArray], NDArray]:
+        factor = one_minus(ra_r, rb_l)
+        return lambda rhs: mm2(factor, rhs)
+
+    return TwoPort(*redheffer(left, right, mm2, bounce))
+
+
+def redheffer(left: tuple, right: tuple, mul: Callable[[NDArray, NDArray], NDArray],
+              bounce: Callable[[NDArray, NDArray], Callable[[NDArray], NDArray]]) -> tuple:
+    """The Redheffer star product (eq. 15) for any layout of the four blocks.
+
+    ``mul(a, b)`` is the matrix product of the layout and ``bounce(r_r^L, r_l^R)`` returns
+    the map ``b ↦ (I − r_r^L r_l^R)⁻¹ b`` (the waves bouncing between the two, summed):
+    :func:`star` on ``(2, 2, …)`` stacks and :func:`wavenb.scattering.general.star_general`
+    on ``(…, n, n)`` arrays are this with their own ``mul`` and ``bounce``.
+
+    Parameters
+    ----------
+    left, right : tuple of four arrays
+        ``(r_l, t_lr, r_r, t_rl)`` of the two-ports, ``left`` to the left of ``right``.
+    mul : callable
+        Matrix product of two blocks.
+    bounce : callable
+        ``bounce(r_r^L, r_l^R)``: the multiple-reflection factor, as a map on blocks.
+
+    Returns
+    -------
+    tuple of four arrays
+        ``(r_l, t_lr, r_r, t_rl)`` of the combined two-port.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb.scattering.twoport import redheffer
+    >>> half = (np.zeros((1, 1)), np.full((1, 1), 0.5), np.zeros((1, 1)), np.full((1, 1), 0.5))
+    >>> inv = lambda ra_r, rb_l: (lambda b: np.linalg.solve(np.eye(1) - ra_r @ rb_l, b))
+    >>> [float(x[0, 0]) for x in redheffer(half, half, np.matmul, inv)]
+    [0.0, 0.25, 0.0, 0.25]
+    """
     ra_l, ta_lr, ra_r, ta_rl = left
     rb_l, tb_lr, rb_r, tb_rl = right
-    # the same sums as r_l = ra_l + ta_rl rb_l x, …, each temporary freed once used (fewer
-    # fresh pages per call: the allocator hands big freed blocks back to the system)
-    m1 = one_minus(ra_r, rb_l)
-    x = mm2(m1, ta_lr)
-    y = mm2(m1, mm2(ra_r, tb_rl))
-    del m1
-    r_l = mm2(ta_rl, mm2(rb_l, x))
-    r_l += ra_l
-    t_lr = mm2(tb_lr, x)
+    # r_l = ra_l + ta_rl rb_l x, …, each temporary freed once used (fewer fresh pages per
+    # call: the allocator hands big freed blocks back to the system)
+    apply = bounce(ra_r, rb_l)
+    x = apply(ta_lr)
+    y = apply(mul(ra_r, tb_rl))
+    del apply
+    r_l = _plus(mul(ta_rl, mul(rb_l, x)), ra_l)
+    t_lr = mul(tb_lr, x)
     del x
-    r_r = mm2(tb_lr, y)
-    r_r += rb_r
-    back = mm2(rb_l, y)
+    r_r = _plus(mul(tb_lr, y), rb_r)
+    back = _plus(mul(rb_l, y), tb_rl)
     del y
-    back += tb_rl
-    return TwoPort(r_l, t_lr, r_r, mm2(ta_rl, back))
+    return r_l, t_lr, r_r, mul(ta_rl, back)
+
+
+def _plus(a: NDArray, b: NDArray) -> NDArray:
+    """``a + b``, in place in the fresh product ``a`` where the shapes allow it."""
+    if a.shape == np.broadcast_shapes(a.shape, np.shape(b)) and a.dtype == np.result_type(a, b):
+        a += b
+        return a
+    return a + b
 
 
 def star_power(cell: TwoPort, n: int, first: TwoPort) -> TwoPort:
