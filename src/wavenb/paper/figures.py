@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import Any
 
 from matplotlib.figure import Figure
+from matplotlib.ticker import NullLocator
 
 from ..plotting import COARSE_GID, ROUNDOFF_GID, tight_layout, use_style
 
@@ -169,6 +170,9 @@ def plot_fig5(f_hz: Any, entries: dict[str, Any], model: dict[str, Any] | None =
                 ax.loglog(f, np.abs(continuous[name]), "--", color="k", lw=1.0,
                           label="Euler–Bernoulli", zorder=4)
             ax.set_title(f"|{name}|{_FIG5_UNITS[name]}")
+            # no minor ticks on the magnitudes: eight a decade over the 3 to 14 decades of
+            # these small panels are a grey smear (and half the cost of drawing the figure)
+            ax.yaxis.set_minor_locator(NullLocator())
             if i == 2:
                 ax.set_xlabel("frequency [Hz]")
     handles: dict[str, Any] = {}
