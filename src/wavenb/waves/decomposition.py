@@ -825,14 +825,9 @@ def _element_fast(omega: NDArray, beam: BeamParameters, warn: bool
     undecided = np.zeros(n, dtype=bool)
     if not np.all(clear):
         redo = ~clear
-        om_r = om[redo]
-        scale = state_balance(beam.wavenumber(om_r), beam.EI)
-        T = _transfer_matrix(om_r, beam)
-        if not (np.all(np.isfinite(T)) and np.all(np.isfinite(scale))):
-            return None
         try:
-            general = _decompose(T, om_r, scale, False, "auto", _ELEMENT_MIRROR)
-        except ValueError:  # the same error, with the indices of the whole call
+            general = _element_general(om[redo], beam, False, "auto")
+        except ValueError:  # raised again by the caller, with the indices of the whole call
             return None
         eigenvalues[redo] = general.eigenvalues
         Y[redo] = general.Y
