@@ -52,12 +52,16 @@ export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 export JUPYTER_PLATFORM_DIRS := 1
-export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
+# The venv's kernel spec, after the forked kernels' spec while tools/forked_kernels.py runs a
+# recipe (it names that folder in WAVENB_KERNEL_SPECS).
+export JUPYTER_PATH := $(if $(WAVENB_KERNEL_SPECS),$(WAVENB_KERNEL_SPECS):)$(CURDIR)/$(VENV)/share/jupyter
 export JUPYTER_PREFER_ENV_PATH := 1
 
 # -p tools.fast_imports: loaded before nbval, it keeps nbformat's jsonschema from compiling an
 # IRI grammar that no notebook check uses (1.7 s in each pytest process; tools/fast_imports.py).
-NBVAL_FLAGS := -p tools.fast_imports --nbval --nbval-current-env \
+# --nbval-kernel-name python3: the kernel spec of that name on JUPYTER_PATH, which is the
+# forked kernel under tools/forked_kernels.py run (make test) and the venv's kernel otherwise.
+NBVAL_FLAGS := -p tools.fast_imports --nbval --nbval-kernel-name python3 \
 	--nbval-sanitize-with notebooks/sanitize.cfg -p no:cacheprovider
 
 .PHONY: .venv workbook test test-other-cpu bench lint clean-venv nb nbval generate site browser-test browser-deps
@@ -79,21 +83,42 @@ $(STAMP): environment.txt pyproject.toml
 # notebook is executed in memory and written back atomically (tools/execute_notebook.py), so
 # a failure or Ctrl-C leaves it unchanged; make stops at the first failure, and exits non-zero
 # on Ctrl-C.
-# NB_FIRST (from deps.mk) are started first: the notebooks that the others wait for.
+# The notebooks that the others wait for (NB_FIRST, from deps.mk, in an order that respects
+# their own dependencies) run one after another as a single job, nb-first, started first;
+# the other notebooks fill the other job slots meanwhile.  Given separately, make started
+# whichever notebook was next in its list when a slot freed, so the chain every later
+# notebook waits for could sit behind independent ones.  WB_CHAIN=1 selects this form; make
+# nb-<stem> alone runs one notebook.
+# The kernels are forked from one process that has imported the notebooks' libraries
+# (tools/forked_kernels.py: the same outputs, a quarter less CPU; WAVENB_KERNEL_SERVER=off
+# gives ordinary kernels).  benchmarks/RESULTS.md has the measured times.
+-include notebooks/deps.mk
+
 NB_ALL     = $(addprefix nb-,$(basename $(notdir $(NOTEBOOKS))))
-NB_TARGETS = $(filter $(NB_ALL),$(NB_FIRST)) $(filter-out $(NB_FIRST),$(NB_ALL))
+NB_CHAIN   = $(filter $(NB_ALL),$(NB_FIRST))
+NB_REST    = $(filter-out $(NB_CHAIN),$(NB_ALL))
+RUN_NOTEBOOK = $(CPU_ENV) $(PY) tools/execute_notebook.py
 
 workbook: $(STAMP)
 	@if [ -z "$(NOTEBOOKS)" ]; then echo "workbook: no notebooks/NN_*.ipynb yet, nothing to execute"; exit 0; fi
 	@start=$$(date +%s); \
-	$(MAKE) --no-print-directory --output-sync=target -j$(JOBS) $(NB_TARGETS); \
+	$(PY) tools/forked_kernels.py run -- \
+		$(MAKE) --no-print-directory --output-sync=target -j$(JOBS) WB_CHAIN=1 \
+		$(if $(NB_CHAIN),nb-first) $(NB_REST); \
 	echo "workbook: $(words $(NOTEBOOKS)) notebooks in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
 
-.PHONY: $(NB_TARGETS) deps
-$(NB_TARGETS): nb-%: notebooks/%.ipynb
-	@$(CPU_ENV) $(PY) tools/execute_notebook.py $<
-
--include notebooks/deps.mk
+.PHONY: $(NB_ALL) nb-first deps
+unexport WB_CHAIN
+ifdef WB_CHAIN
+nb-first:
+	@for nb in $(patsubst nb-%,notebooks/%.ipynb,$(NB_CHAIN)); do $(RUN_NOTEBOOK) "$$nb"; done
+$(NB_CHAIN): nb-first ;
+$(NB_REST): nb-%: notebooks/%.ipynb
+	@$(RUN_NOTEBOOK) $<
+else
+$(NB_ALL): nb-%: notebooks/%.ipynb
+	@$(RUN_NOTEBOOK) $<
+endif
 
 deps: $(STAMP)
 	$(PY) -m wavenb.paper.datafiles --make > notebooks/deps.mk
@@ -105,9 +130,13 @@ deps: $(STAMP)
 # data file (wavenb.io.writes_outputs): nbval compares text, whose figure lines carry a digest
 # of the plotted data, so re-rendering the figures was wasted time, and a test run on a CPU
 # with other round-off leaves data/ as it was.  make workbook writes them.
+# The notebook kernels, and those the runner's tests start, are forked kernels, as in make
+# workbook; make test-other-cpu below uses ordinary ones, so the stored outputs are checked
+# both ways.
 test: $(STAMP)
 	@start=$$(date +%s); \
-	WAVENB_OUTPUTS=check $(PY) -m pytest -p no:cacheprovider -n $(TEST_JOBS) --dist loadscope \
+	WAVENB_OUTPUTS=check $(PY) tools/forked_kernels.py run -- \
+		$(PY) -m pytest -p no:cacheprovider -n $(TEST_JOBS) --dist loadscope \
 		$(NBVAL_FLAGS) $(NOTEBOOKS) tests --doctest-modules src/wavenb; \
 	echo "test: passed in $$(( $$(date +%s) - start )) s with $(TEST_JOBS) jobs"
 

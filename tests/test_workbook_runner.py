@@ -115,19 +115,29 @@ def test_deps_lines_have_the_make_shape(line):
 
 def test_the_waited_for_notebooks_start_first_and_in_a_valid_order():
     # Every notebook another waits for is in start_order, each after all it depends on, and
-    # the dry run of make workbook starts them before any other notebook.
+    # the dry run of make workbook runs them first, one after another as a single job
+    # (nb-first), before every other notebook.
     order = notebook_order()
     first = start_order()
     assert set(first) == {dep for deps in order.values() for dep in deps}
     for k, nb in enumerate(first):
         assert set(order.get(nb, ())) <= set(first[:k]), nb
     dry = subprocess.run(["make", "-n", "-o", ".venv/.installed", "workbook", "JOBS=1"],
-                         cwd=ROOT, capture_output=True, text=True, check=True).stdout
-    started = [line.split("tools/execute_notebook.py ")[1].split()[0]
-               for line in dry.splitlines() if "tools/execute_notebook.py " in line]
-    stems = [Path(nb).stem for nb in started]
-    assert stems[:len(first)] == list(first), stems
-    assert sorted(stems) == sorted(p.stem for p in (ROOT / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
+                         cwd=ROOT, capture_output=True, text=True, check=True,
+                         env={**os.environ, "WAVENB_KERNEL_SERVER": "off"}).stdout
+    jobs = []  # the notebooks of each job, in the order make starts the jobs
+    for line in dry.splitlines():
+        if "tools/execute_notebook.py " not in line:
+            continue
+        if line.startswith("for nb in "):
+            jobs.append(line.removeprefix("for nb in ").split(";")[0].split())
+        else:
+            jobs.append([line.split("tools/execute_notebook.py ")[1].split()[0]])
+    stems = [[Path(nb).stem for nb in job] for job in jobs]
+    assert stems[0] == list(first), stems
+    assert all(len(job) == 1 for job in stems[1:]), stems
+    assert sorted(sum(stems, [])) == sorted(
+        p.stem for p in (ROOT / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
 
 
 def test_fast_imports_skips_the_iri_grammar_and_notebooks_still_validate() -> None:
