@@ -75,14 +75,27 @@ def check_lifecycle(km, kc, pid):
     # An interrupt reaches the kernel (the manager signals the launcher's process group);
     # the kernel works on, and a clean shutdown ends it and its launcher.
     out = {}
-    kc.execute("import time; time.sleep(30)")
-    time.sleep(0.5)
+    msg_id = kc.execute("import time; print('sleeping', flush=True); time.sleep(30)")
+    while True:  # interrupt only once the cell is asleep (under load it starts late)
+        msg = kc.get_iopub_msg(timeout=30)
+        if (msg["parent_header"].get("msg_id") == msg_id and msg["msg_type"] == "stream"
+                and "sleeping" in msg["content"]["text"]):
+            break
     km.interrupt_kernel()
     start = time.monotonic()
     reply = kc.get_shell_msg(timeout=10)
     out["interrupt"] = {"ename": reply["content"].get("ename"),
                         "seconds": time.monotonic() - start}
-    out["after_interrupt"] = run(kc, "print(6 * 7)")[1]
+    # (a user expression, not printed output: a stream can be lost after an interrupt)
+    # (right after an error ipykernel aborts the requests already queued: ask again then)
+    for _ in range(50):
+        reply = kc.execute_interactive("", user_expressions={"x": "6 * 7"}, timeout=30)
+        if reply["content"]["status"] != "aborted":
+            break
+        time.sleep(0.1)
+    content = reply["content"]
+    out["after_interrupt"] = (content["user_expressions"]["x"]["data"]["text/plain"]
+                              if content["status"] == "ok" else content)
     launcher = km.provisioner.process
     km.shutdown_kernel(now=False)
     out["shutdown_status"] = launcher.wait(10)
@@ -115,17 +128,21 @@ print("REPORT " + json.dumps(report))
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory) -> dict:
+    # Under make test a kernel server already runs (WAVENB_KERNEL_SERVER names it): the driver
+    # uses that one, as the notebooks do.  Otherwise the driver runs under a server of its own.
     tmp = tmp_path_factory.mktemp("forked")
     driver = tmp / "driver.py"
     driver.write_text(DRIVER, encoding="utf-8")
     kernel_cwd = tmp / "kernel-cwd"
     kernel_cwd.mkdir()
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("WAVENB_KERNEL_SERVER", "WAVENB_KERNEL_SPECS")}
-    env["JUPYTER_PATH"] = str(ROOT / ".venv" / "share" / "jupyter")
-    out = subprocess.run([sys.executable, str(TOOL), "run", "--", sys.executable, str(driver),
-                          str(kernel_cwd)], capture_output=True, text=True, env=env,
-                         timeout=180, cwd=tmp)
+    command = [sys.executable, str(driver), str(kernel_cwd)]
+    env = dict(os.environ)
+    if env.get("WAVENB_KERNEL_SERVER", "off") == "off":
+        env.pop("WAVENB_KERNEL_SERVER", None)
+        env.pop("WAVENB_KERNEL_SPECS", None)
+        env["JUPYTER_PATH"] = str(ROOT / ".venv" / "share" / "jupyter")
+        command = [sys.executable, str(TOOL), "run", "--", *command]
+    out = subprocess.run(command, capture_output=True, text=True, env=env, timeout=180, cwd=tmp)
     assert out.returncode == 0, out.stderr
     lines = [line for line in out.stdout.splitlines() if line.startswith("REPORT ")]
     assert lines, out.stdout + out.stderr
@@ -167,7 +184,7 @@ def test_interrupt_and_shutdown(report, kind):
     seen = report[kind]
     assert seen["interrupt"]["ename"] == "KeyboardInterrupt"
     assert seen["interrupt"]["seconds"] < 5.0
-    assert seen["after_interrupt"] == "42\n"
+    assert seen["after_interrupt"] == "42"
     assert seen["shutdown_status"] == 0
     assert seen["kernel_gone"]
 
