@@ -16,6 +16,7 @@ import contextlib
 import os
 import signal
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -27,6 +28,7 @@ def execute(path: Path, timeout: int = 1200) -> float:
     import fast_imports  # noqa: F401  (before nbformat: 1.7 s less at start-up)
     import nbformat
     from nbconvert.preprocessors import CoalesceStreamsPreprocessor, ExecutePreprocessor
+    from traitlets.config import Config
 
     from wavenb.io import atomic_write_text
 
@@ -35,8 +37,14 @@ def execute(path: Path, timeout: int = 1200) -> float:
     # (make test sets WAVENB_OUTPUTS=check for nbval, which writes none).
     os.environ["WAVENB_OUTPUTS"] = "write"
     nb = nbformat.read(path, as_version=4)
-    ExecutePreprocessor(timeout=timeout, kernel_name="python3", record_timing=False).preprocess(
-        nb, {"metadata": {"path": str(path.parent)}})
+    # IPC transport (Unix sockets) rather than TCP on localhost: the kernel is local either
+    # way, and over TCP ipykernel warns on every start that the traffic is unencrypted.
+    # The sockets' path is absolute: the kernel runs in the notebook's folder, not ours.
+    with tempfile.TemporaryDirectory(prefix="wavenb-kernel-") as sockets:
+        config = Config({"KernelManager": {"transport": "ipc",
+                                           "ip": os.path.join(sockets, "kernel")}})
+        ExecutePreprocessor(timeout=timeout, kernel_name="python3", record_timing=False,
+                            config=config).preprocess(nb, {"metadata": {"path": str(path.parent)}})
     CoalesceStreamsPreprocessor().preprocess(nb, {})
     # The same bytes as 'jupyter nbconvert --to notebook': nbformat's JSON and a final newline.
     # An interrupt during the write waits for it to finish (see _Interrupt).

@@ -368,8 +368,10 @@ def notebook_order() -> dict[str, tuple[str, ...]]:
 def start_order() -> tuple[str, ...]:
     """The notebooks that others wait for, those with the most waiting (directly or not) first.
 
-    ``make workbook`` starts these before the rest, so that the chain every later notebook
-    waits for (05a, 05b, 06) begins at once rather than after whatever sorts first.
+    ``make workbook`` runs these first, one after another in this order as a single job, so
+    that the chain every later notebook waits for (05a, 05b, 06) begins at once and goes on
+    without waiting for a free slot, while the other notebooks fill the other slots.  Each one
+    comes after every notebook it waits for (a test checks it).
 
     Returns
     -------
