@@ -67,3 +67,35 @@ def test_refined_solve_reaches_full_accuracy_where_lu_does_not():
     assert np.max(np.abs(r[0] + r[1])) <= 1e-28
     plain = np.linalg.solve(H, b)
     assert np.max(np.abs(plain - x[0])) > 1e3 * np.max(np.abs(x_lo))
+
+
+def test_dynamic_stiffness_is_double_double_accurate_on_every_pattern():
+    # K, M and C with different sparsity patterns (an entry only in M, one only in C, ...):
+    # every entry of D = K − ω²M + jωC is within double-double rounding of the exact value of
+    # the double inputs, and the entries where all three vanish are exact zeros.
+    m = 5
+    K = np.zeros((m, m), complex)
+    M = np.zeros((m, m), complex)
+    C = np.zeros((m, m), complex)
+    K[np.diag_indices(m)] = RNG.standard_normal(m) * 1e6 * (1 + 0.01j)
+    M[0, 1] = M[1, 0] = 0.3
+    M[2, 2] = 1.7 + 1e-3j
+    C[3, 4] = 25.0
+    C[2, 2] = 3.0 - 0.5j
+    omega = np.array([0.0, 1.0, 3.7e2, 2.2e4])
+    hi, lo = dd.dynamic_stiffness(K, M, C, omega)
+    assert hi.shape == lo.shape == (omega.size, m, m)
+    for f, w in enumerate(omega):
+        wf = _frac(w)
+        for r in range(m):
+            for c in range(m):
+                k, mm, cc = K[r, c], M[r, c], C[r, c]
+                re = _frac(k.real) - wf * wf * _frac(mm.real) - wf * _frac(cc.imag)
+                im = _frac(k.imag) - wf * wf * _frac(mm.imag) + wf * _frac(cc.real)
+                got_re = _frac(hi[f, r, c].real) + _frac(lo[f, r, c].real)
+                got_im = _frac(hi[f, r, c].imag) + _frac(lo[f, r, c].imag)
+                scale = abs(re) + abs(im) + Fraction(1, 10**300)
+                assert abs(got_re - re) <= Fraction(1, 10**28) * scale, (f, r, c)
+                assert abs(got_im - im) <= Fraction(1, 10**28) * scale, (f, r, c)
+                if k == mm == cc == 0:
+                    assert hi[f, r, c] == 0 and lo[f, r, c] == 0

@@ -69,12 +69,25 @@ def add_pair(x: Pair, y: Pair) -> Pair:
 def dynamic_stiffness(K: NDArray, M: NDArray, C: NDArray | None, omega: NDArray) -> Pair:
     """``D = K − ω²M + jωC`` of double inputs, as a complex double-double ``(hi, lo)``.
 
-    ``omega`` has any shape; the result is ``(*omega.shape, m, m)``.
+    ``omega`` has any shape; the result is ``(*omega.shape, m, m)``.  Only the entries where
+    ``K``, ``M`` or ``C`` is nonzero are computed (an assembled FE matrix is banded); the
+    others are exact zeros.
     """
     K = np.asarray(K, dtype=complex)
     M = np.asarray(M, dtype=complex)
     C = None if C is None or not np.any(C) else np.asarray(C, dtype=complex)
-    w = np.asarray(omega, dtype=float)[..., None, None]
+    w = np.asarray(omega, dtype=float)
+    nonzero = (K != 0) | (M != 0) if C is None else (K != 0) | (M != 0) | (C != 0)
+    hi, lo = _dynamic_entries(K[nonzero], M[nonzero], None if C is None else C[nonzero],
+                              w[..., None])
+    shape = w.shape + K.shape
+    out_hi, out_lo = np.zeros(shape, complex), np.zeros(shape, complex)
+    out_hi[..., nonzero], out_lo[..., nonzero] = hi, lo
+    return out_hi, out_lo
+
+
+def _dynamic_entries(K: NDArray, M: NDArray, C: NDArray | None, w: NDArray) -> Pair:
+    """:func:`dynamic_stiffness` entry by entry: ``K, M, C`` of one shape ``(n,)``."""
     w2, w2_lo = two_prod(w, w)
     parts = []
     # Re D = Re K − ω² Re M − ω Im C,  Im D = Im K − ω² Im M + ω Re C (zero parts skipped)
