@@ -57,11 +57,10 @@ SERVER_VARIABLE = "WAVENB_KERNEL_SERVER"
 #: Makefile keeps it first when it sets ``JUPYTER_PATH`` itself, as in a sub-make).
 SPECS_VARIABLE = "WAVENB_KERNEL_SPECS"
 #: The only environment variables in which a kernel's request may differ from the server's:
-#: what a kernel manager adds (``JPY_PARENT_PID``, which the child hands to the kernel as a fresh
-#: one would read it), what pytest sets per test and worker (xdist also sets the terminal size),
-#: what make and the shell pass to a
-#: recipe, and the workbook's output mode, which wavenb reads only when it writes.  Any other
-#: difference gets an ordinary kernel.
+#: what a kernel manager adds (``JPY_PARENT_PID``, which the child hands to the kernel as a
+#: fresh one would read it), what pytest sets per test and worker (xdist also sets the
+#: terminal size), what make and the shell pass to a recipe, and the workbook's output mode,
+#: which wavenb reads only when it writes.  Any other difference gets an ordinary kernel.
 MAY_DIFFER_PREFIXES = ("JPY_", "PYTEST_", "MAKE", "MFLAGS")
 MAY_DIFFER = frozenset({"WAVENB_OUTPUTS", "SHLVL", "_", "PWD", "OLDPWD", "COLUMNS", "LINES"})
 #: What the server imports before it forks: what the notebooks import, and the kernel itself.
