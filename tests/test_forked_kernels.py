@@ -111,6 +111,22 @@ def check_kill(km, kc, pid):
     return out
 
 
+# Launchers that die during the exchange must cost the server nothing: one that closes at
+# once, one that sends no JSON, and one that asks for a kernel and is gone before the answer.
+import socket
+for payload in (None, b"not json\n", "request"):
+    conn = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    conn.connect(os.environ["WAVENB_KERNEL_SERVER"])
+    if payload == "request":
+        r, w = os.pipe()
+        request = {"args": ["-f", "/nonexistent/kernel.json"], "cwd": os.getcwd(),
+                   "env": dict(os.environ)}
+        socket.send_fds(conn, [json.dumps(request).encode() + b"\n"], [0, 1, 2, r])
+        os.close(r)
+        os.close(w)
+    elif payload:
+        conn.sendall(payload)
+    conn.close()
 os.environ["WAVENB_OUTPUTS"] = "driver-set"  # a variable the caller sets, as the runner does
 cwd = sys.argv[1]
 ordinary_env = dict(os.environ, WAVENB_KERNEL_SERVER="off")
@@ -156,7 +172,8 @@ FORKED = ("forked", "forked_again")
 
 
 def test_the_kernels_were_forked_and_the_ordinary_one_was_not(report):
-    # A forked kernel is a child of the server, not the process the manager launched.
+    # A forked kernel is a child of the server, not the process the manager launched; the
+    # server still forks them after the three launchers that died during the exchange.
     assert all(report[k]["pid"] != report[k]["launcher_pid"] for k in FORKED)
     assert report["ordinary"]["pid"] == report["ordinary"]["launcher_pid"]
 

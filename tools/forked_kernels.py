@@ -43,6 +43,7 @@ outputs.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import select
@@ -283,11 +284,17 @@ def serve(address: str, bound_fd: int) -> int:
                     pass
                 conn.close()
         if listener in readable:
+            # A launcher may die at any point of the exchange (its kernel manager gave up):
+            # that loses its kernel, never the server and the other kernels.
             conn, _ = listener.accept()
-            request, fds = _receive(conn, maxfds=4)
+            try:
+                request, fds = _receive(conn, maxfds=4)
+            except (OSError, ValueError):
+                request, fds = None, []
             reason = unsafe or (None if request is None or len(fds) != 4 else _declines(request))
             if request is None or len(fds) != 4 or reason:
-                _send(conn, {"declined": reason or "bad request"})
+                with contextlib.suppress(OSError):
+                    _send(conn, {"declined": reason or "bad request"})
                 conn.close()
                 for fd in fds:
                     os.close(fd)
@@ -304,7 +311,11 @@ def serve(address: str, bound_fd: int) -> int:
             for fd in fds:
                 os.close(fd)
             waiting[pid] = conn
-            _send(conn, {"pid": pid})
+            try:
+                _send(conn, {"pid": pid})
+            except OSError:  # its launcher is gone already: so must the kernel be
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(pid, signal.SIGTERM)
     for pid in waiting:
         try:
             os.kill(pid, signal.SIGTERM)
