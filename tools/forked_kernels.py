@@ -131,10 +131,8 @@ def launch(args: list[str]) -> int:
     pid = reply["pid"]
 
     def forward(signum: int, frame: object) -> None:
-        try:
+        with contextlib.suppress(ProcessLookupError):
             os.kill(pid, signum)
-        except ProcessLookupError:
-            pass
 
     for name in ("SIGINT", "SIGTERM", "SIGHUP", "SIGQUIT", "SIGUSR1", "SIGUSR2"):
         signal.signal(getattr(signal, name), forward)
@@ -145,7 +143,10 @@ def launch(args: list[str]) -> int:
         except InterruptedError:
             continue
         if ready:
-            status, _ = _receive(conn)
+            try:
+                status, _ = _receive(conn)
+            except OSError:  # the server ended without a word
+                status = None
             return int(status["exit"]) if status else 1
         if os.getppid() != parent:  # the kernel manager is gone: so is its kernel
             forward(signal.SIGTERM, None)
@@ -237,8 +238,9 @@ def serve(address: str, bound_fd: int) -> int:
     # sys.path as ipykernel_launcher leaves it, for the children to inherit: python -m puts the
     # working directory first and the launcher removes it; here this script's folder is first.
     del sys.path[0]
-    os.environ.setdefault("MPLBACKEND", _INLINE)  # as ipykernel sets it before any import
-    preload_env = os.environ.get("MPLBACKEND")
+    lend_backend = "MPLBACKEND" not in os.environ
+    if lend_backend:  # as ipykernel sets it before any import in the kernel
+        os.environ["MPLBACKEND"] = _INLINE
     import importlib
     import threading
 
@@ -251,7 +253,7 @@ def serve(address: str, bound_fd: int) -> int:
     if threading.active_count() != 1:  # forking would copy a thread's state, not the thread
         unsafe = f"the server's preloaded modules started threads: {threading.enumerate()}"
         print(f"forked_kernels: {unsafe}; ordinary kernels", file=sys.stderr)
-    if preload_env == _INLINE and "MPLBACKEND" not in _PARENT_ENV:
+    if lend_backend:
         del os.environ["MPLBACKEND"]  # requests are compared with what a kernel is given
 
     wake_r, wake_w = os.pipe()
@@ -317,14 +319,9 @@ def serve(address: str, bound_fd: int) -> int:
                 with contextlib.suppress(ProcessLookupError):
                     os.kill(pid, signal.SIGTERM)
     for pid in waiting:
-        try:
+        with contextlib.suppress(ProcessLookupError):
             os.kill(pid, signal.SIGTERM)
-        except ProcessLookupError:
-            pass
     return 0
-
-
-_PARENT_ENV: dict[str, str] = {}
 
 
 # --- run: a command with the server beside it -----------------------------------------------
@@ -347,22 +344,22 @@ def run(command: list[str]) -> int:
 
     with tempfile.TemporaryDirectory(prefix="wavenb-kernels-") as tmp:
         address = os.path.join(tmp, "server.sock")
-        spec_dir = os.path.join(tmp, "jupyter", "kernels", "python3")
+        specs = os.path.join(tmp, "jupyter")
+        spec_dir = os.path.join(specs, "kernels", "python3")
         os.makedirs(spec_dir)
         spec = dict(_SPEC, argv=[sys.executable, "-S", _HERE, "launch", "-f",
                                  "{connection_file}"])
         with open(os.path.join(spec_dir, "kernel.json"), "w") as f:
             json.dump(spec, f, indent=1)
-        specs = os.path.join(tmp, "jupyter")
         env = dict(os.environ, **{SERVER_VARIABLE: address, SPECS_VARIABLE: specs})
         env["JUPYTER_PATH"] = os.pathsep.join([specs, *filter(None, [env.get("JUPYTER_PATH")])])
-        ready_r, ready_w = os.pipe()
+        bound_r, bound_w = os.pipe()
         server = subprocess.Popen(
-            [sys.executable, *_KERNEL_ARGV_PREFIX, _HERE, "serve", address, str(ready_w)],
-            pass_fds=[ready_w], start_new_session=True, env=env)
-        os.close(ready_w)
-        with os.fdopen(ready_r) as ready:
-            started = ready.readline() == "bound\n"
+            [sys.executable, *_KERNEL_ARGV_PREFIX, _HERE, "serve", address, str(bound_w)],
+            pass_fds=[bound_w], start_new_session=True, env=env)
+        os.close(bound_w)
+        with os.fdopen(bound_r) as bound:
+            started = bound.readline() == "bound\n"
         if not started:
             print("forked_kernels: the kernel server did not start; ordinary kernels",
                   file=sys.stderr)
@@ -381,7 +378,6 @@ def main(argv: list[str]) -> int:
     if argv[:1] == ["launch"]:
         return launch(argv[1:])
     if argv[:1] == ["serve"] and len(argv) == 3:
-        _PARENT_ENV.update(os.environ)
         return serve(argv[1], int(argv[2]))
     if argv[:1] == ["run"] and argv[1:2] == ["--"] and len(argv) > 2:
         return run(argv[2:])
