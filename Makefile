@@ -158,7 +158,7 @@ test-other-cpu: $(STAMP)
 
 # One notebook at a time while developing: make nb NB=notebooks/05_x.ipynb ; make nbval NB=...
 nb: $(STAMP)
-	$(CPU_ENV) $(PY) tools/execute_notebook.py "$(NB)"
+	$(RUN_NOTEBOOK) "$(NB)"
 
 nbval: $(STAMP)
 	$(CPU_ENV) WAVENB_OUTPUTS=check $(PY) -m pytest $(NBVAL_FLAGS) "$(NB)"

@@ -77,7 +77,9 @@ def dynamic_stiffness(K: NDArray, M: NDArray, C: NDArray | None, omega: NDArray)
     M = np.asarray(M, dtype=complex)
     C = None if C is None or not np.any(C) else np.asarray(C, dtype=complex)
     w = np.asarray(omega, dtype=float)
-    nonzero = (K != 0) | (M != 0) if C is None else (K != 0) | (M != 0) | (C != 0)
+    nonzero = (K != 0) | (M != 0)
+    if C is not None:
+        nonzero |= C != 0
     hi, lo = _dynamic_entries(K[nonzero], M[nonzero], None if C is None else C[nonzero],
                               w[..., None])
     shape = w.shape + K.shape
