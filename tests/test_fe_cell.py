@@ -348,12 +348,12 @@ def _mp_receptance(chain, omega):
     """Receptance of DOF 0 by the global FE in 30-digit arithmetic (mpmath)."""
     import mpmath as mp
 
+    from wavenb.reference.extended import mp_dynamic_stiffness, mp_solve
+
     K, M, _ = fe_cell_chain_matrices(chain)
     with mp.workdps(30):
-        w2 = mp.mpf(float(omega)) ** 2
-        D = mp.matrix([[mp.mpc(K[r, c].real, K[r, c].imag) - w2 * mp.mpf(M[r, c].real)
-                        for c in range(K.shape[0])] for r in range(K.shape[0])])
-        return complex(mp.lu_solve(D, mp.matrix([1] + [0] * (K.shape[0] - 1)))[0])
+        D = mp_dynamic_stiffness(K, M, omega)
+        return complex(mp_solve(D, [1] + [0] * (K.shape[0] - 1))[0])
 
 
 def test_waves_stay_accurate_where_the_face_coupling_is_nearly_singular():

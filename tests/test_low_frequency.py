@@ -1,8 +1,9 @@
 """Accuracy from the static limit to far above the band (issue 13), against extended precision.
 
 The reference is the global FE model of the N-span beam built here from the exact rational
-Hermite element matrices (eqs. 28–29) and the support springs, and solved with mpmath's LU
-(partial pivoting) at 30 significant digits: it shares nothing with the wave model or with
+Hermite element matrices (eqs. 28–29) and the support springs, and solved by Gaussian
+elimination with partial pivoting at 30 significant digits (mpmath, on the nonzero entries:
+:func:`wavenb.reference.extended.mp_solve`): it shares nothing with the wave model or with
 the condensation that :meth:`wavenb.structures.WaveModel.receptance` switches to where the
 wave basis degenerates (:func:`wavenb.structures.low_frequency_mask`).
 """
@@ -17,6 +18,7 @@ import pytest
 
 import wavenb as wn
 from wavenb import paper
+from wavenb.reference.extended import mp_solve
 from wavenb.structures import low_frequency_mask
 from wavenb.waves import WaveConditioningWarning
 
@@ -50,7 +52,7 @@ def mp_fe_receptance(structure: wn.MultiSpanBeam, omega: np.ndarray) -> np.ndarr
                 k[2 * node + 1, 2 * node + 1] += mpmath.mpf(support.k2)
             rhs = mpmath.zeros(size, 1)
             rhs[0] = 1
-            out.append(complex(mpmath.lu_solve(k, rhs)[0]))
+            out.append(complex(mp_solve(k, rhs)[0]))
         return np.array(out)
 
 
