@@ -131,12 +131,16 @@ deps: $(STAMP)
 # of the plotted data, so re-rendering the figures was wasted time, and a test run on a CPU
 # with other round-off leaves data/ as it was.  make workbook writes them.
 # The notebook kernels, and those the runner's tests start, are forked kernels, as in make
-# workbook; make test-other-cpu below uses ordinary ones, so the stored outputs are checked
-# both ways.
+# workbook; make test-other-cpu below uses ordinary ones (and ordinary workers), so the stored
+# outputs are checked both ways.
+# The pytest workers are forked as well, from a second server that has imported what the
+# tests import (run --workers): xdist starts each worker through the command in --tx, which
+# is the launcher, instead of a fresh python (TEST_TX; -n N is the same without it).
+TEST_TX = $(TEST_JOBS)*popen//python=$(PY) -S tools/forked_kernels.py worker
 test: $(STAMP)
 	@start=$$(date +%s); \
-	WAVENB_OUTPUTS=check $(PY) tools/forked_kernels.py run -- \
-		$(PY) -m pytest -p no:cacheprovider -n $(TEST_JOBS) --dist loadscope \
+	WAVENB_OUTPUTS=check $(PY) tools/forked_kernels.py run --workers -- \
+		$(PY) -m pytest -p no:cacheprovider --tx '$(TEST_TX)' --dist loadscope \
 		$(NBVAL_FLAGS) $(NOTEBOOKS) tests --doctest-modules src/wavenb; \
 	echo "test: passed in $$(( $$(date +%s) - start )) s with $(TEST_JOBS) jobs"
 

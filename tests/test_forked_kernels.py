@@ -1,4 +1,4 @@
-"""Kernels forked from the workbook's kernel server behave as ordinary ones.
+"""Kernels and pytest workers forked from the workbook's servers behave as ordinary ones.
 
 ``make workbook`` and ``make test`` run under ``tools/forked_kernels.py run``, so every
 notebook kernel is a fork of one process that has imported the notebooks' libraries.  A
@@ -6,13 +6,15 @@ driver script (below), run under such a server, starts kernels through jupyter_c
 nbclient and nbval do and reports what each kernel sees: two forked kernels, one ordinary
 kernel (the server switched off for it) and one whose environment the server declines.  The
 forked ones must agree with the ordinary one in everything a notebook could see, must be
-interruptible, and must end with a clean shutdown and with a killed launcher.
+interruptible, and must end with a clean shutdown and with a killed launcher.  The pytest
+workers of ``make test`` are checked the same way further down.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
 import sys
 
@@ -28,10 +30,11 @@ import json, os, signal, sys, time
 from jupyter_client.manager import start_new_kernel
 
 PROBE = """
-import json, os, signal, sys
+import json, os, signal, sys, warnings
 import matplotlib, numpy as np
 from ipykernel.kernelapp import IPKernelApp
 print(json.dumps({
+    "warnings": sorted(repr(f) for f in warnings.filters),
     "pid": os.getpid(), "cwd": os.getcwd(), "path": sys.path,
     "argv0": os.path.basename(sys.argv[0]), "argv_rest": sys.argv[1:2],
     "env": dict(os.environ), "backend": matplotlib.get_backend(),
@@ -184,6 +187,9 @@ def test_a_forked_kernel_sees_what_an_ordinary_kernel_sees(report, forked):
     for key in ("cwd", "path", "argv0", "argv_rest", "backend", "sigint", "sigterm",
                 "sigchld", "parent_handle", "outputs"):
         assert f[key] == o[key], key
+    # the warning filters that imports install (numpy's, for one) are kept; the preloaded
+    # libraries the probe did not import add theirs
+    assert set(o["warnings"]) <= set(f["warnings"])
     assert f["cwd"] == report["cwd"]
     assert f["parent_handle"] == report["driver_pid"]  # the manager's pid reaches IPKernelApp
     assert f["outputs"] == "driver-set"
@@ -224,4 +230,187 @@ def test_run_returns_the_status_of_its_command(tmp_path):
     assert out.returncode == 3, out.stderr
     out = subprocess.run([sys.executable, str(TOOL), "run"], capture_output=True, text=True)
     assert out.returncode == 2
-    assert "usage: python tools/forked_kernels.py run -- COMMAND" in out.stderr
+    assert "usage: python tools/forked_kernels.py run [--workers] -- COMMAND" in out.stderr
+
+
+def test_ctrl_c_reaches_the_command_and_stops_it():
+    # Ctrl-C signals the terminal's process group: run ignores it, its command must not (an
+    # ignored signal stays ignored across exec, so run ignores it only once CMD has started).
+    sleeper = "import time; print('ready', flush=True); time.sleep(60)"
+    proc = subprocess.Popen([sys.executable, str(TOOL), "run", "--", sys.executable, "-c",
+                             sleeper], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, start_new_session=True)
+    try:
+        assert proc.stdout.readline() == "ready\n"
+        os.killpg(proc.pid, signal.SIGINT)
+        _, err = proc.communicate(timeout=20)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode != 0
+    assert "KeyboardInterrupt" in err
+
+
+# --- pytest workers -------------------------------------------------------------------------
+# make test's pytest workers are forked too, from a second server (run --workers): xdist starts
+# each worker as "python -u -c CODE" through the command given in --tx, which is this script's
+# launcher.  The driver below starts such workers directly (with the server of make test, or
+# one of its own), with code that reports what a worker sees, and compares them with an
+# ordinary worker (one whose environment the server declines).  (Where PYTHONUNBUFFERED is
+# set, as on the 2-core machine, every worker's streams are unbuffered whatever the server's
+# flags: there the streams' check below cannot tell a server without -u.)
+
+WORKER_DRIVER = r'''
+import json, os, signal, subprocess, sys, time
+
+PROBE = """
+import sys
+preloaded = sorted(sys.modules)   # before this code imports anything
+import json, os, signal, threading, warnings
+import matplotlib, numpy as np
+from importlib.metadata import distributions
+plugin_modules = set()
+for dist in distributions():
+    if any(ep.group == "pytest11" for ep in dist.entry_points):
+        top = (dist.read_text("top_level.txt") or "").split()
+        plugin_modules |= set(top) | {ep.module.split(".")[0] for ep in dist.entry_points
+                                      if ep.group == "pytest11"}
+plugin_modules -= {"pytest", "_pytest"}
+main = sys.modules["__main__"]
+streams = {name: {"buffer": type(getattr(sys, name).buffer).__name__,
+                  "write_through": getattr(sys, name).write_through,
+                  "encoding": getattr(sys, name).encoding, "errors": getattr(sys, name).errors,
+                  "is_dunder": getattr(sys, name) is getattr(sys, "__" + name + "__")}
+           for name in ("stdin", "stdout", "stderr")}
+with open("/proc/%d/cmdline" % os.getppid()) as f:
+    parent = f.read().split(chr(0))
+print(json.dumps({
+    "pid": os.getpid(), "parent_is_server": "serve" in parent,
+    "cwd": os.getcwd(), "path": sys.path, "argv": sys.argv, "env": dict(os.environ),
+    "streams": streams,
+    "main": {k: repr(v) for k, v in vars(main).items()
+             if k.startswith("__") and k != "__builtins__"},
+    "main_builtins": vars(main)["__builtins__"] is __builtins__,
+    "signals": {s: str(signal.getsignal(getattr(signal, s)))
+                for s in ("SIGINT", "SIGTERM", "SIGCHLD", "SIGHUP", "SIGPIPE", "SIGUSR1")},
+    "backend": repr(matplotlib.rcParams._get_backend_or_none()),
+    "warnings": sorted(repr(f) for f in warnings.filters),
+    "flags": {k: getattr(sys.flags, k) for k in dir(sys.flags) if not k.startswith("_")
+              and not callable(getattr(sys.flags, k))},
+    "random": np.random.rand(),
+    "plugins_preloaded": sorted(plugin_modules & set(preloaded)),
+    "threads": sorted(t.name for t in threading.enumerate()),
+}), flush=True)
+line = sys.stdin.readline()          # the driver's line, through the launcher's stdin
+print(line.strip()[::-1], flush=True)
+sys.exit(3)
+"""
+WAIT = "import os, sys; print(os.getpid(), flush=True); sys.stdin.read()"
+
+
+def launch(code, env):
+    return subprocess.Popen([sys.executable, "-S", sys.argv[1], "worker", "-u", "-c", code],
+                            env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def gone(pid, seconds):
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        try:
+            with open(f"/proc/{pid}/stat") as f:
+                if f.read().rsplit(")", 1)[1].split()[0] == "Z":
+                    return True
+        except FileNotFoundError:
+            return True
+        time.sleep(0.05)
+    return False
+
+
+report = {}
+declined_env = dict(os.environ, WAVENB_PROBE_OTHER="1")
+for name, env in (("forked", os.environ), ("forked_again", os.environ),
+                  ("declined", declined_env)):
+    proc = launch(PROBE, env)
+    seen = json.loads(proc.stdout.readline())
+    proc.stdin.write("hello\n")
+    proc.stdin.flush()
+    seen["echo"] = proc.stdout.readline().strip()
+    start = time.monotonic()
+    rest, err = proc.communicate(timeout=30)   # ends once the worker's stdout closes
+    seen.update(rest=rest, stderr=err, status=proc.returncode, launcher_pid=proc.pid,
+                seconds_to_eof=time.monotonic() - start)
+    report[name] = seen
+proc = launch(WAIT, dict(os.environ))
+pid = int(proc.stdout.readline())
+proc.kill()
+proc.wait()
+report["killed"] = {"pid": pid, "launcher_pid": proc.pid, "gone": gone(pid, 10)}
+print("REPORT " + json.dumps(report))
+'''
+
+
+@pytest.fixture(scope="module")
+def worker_report(tmp_path_factory) -> dict:
+    # Under make test a workers' server runs (WAVENB_WORKER_SERVER names it); otherwise the
+    # driver runs under a server of its own.  Workers run in the server's directory, ROOT.
+    tmp = tmp_path_factory.mktemp("workers")
+    driver = tmp / "driver.py"
+    driver.write_text(WORKER_DRIVER, encoding="utf-8")
+    command = [sys.executable, str(driver), str(TOOL)]
+    env = dict(os.environ)
+    if env.get("WAVENB_WORKER_SERVER", "off") == "off":
+        env.pop("WAVENB_WORKER_SERVER", None)
+        env.pop("WAVENB_KERNEL_SERVER", None)
+        command = [sys.executable, str(TOOL), "run", "--workers", "--", *command]
+    out = subprocess.run(command, capture_output=True, text=True, env=env, timeout=180, cwd=ROOT)
+    assert out.returncode == 0, out.stderr
+    lines = [line for line in out.stdout.splitlines() if line.startswith("REPORT ")]
+    assert lines, out.stdout + out.stderr
+    return json.loads(lines[-1].removeprefix("REPORT "))
+
+
+WORKERS = ("forked", "forked_again")
+
+
+def test_the_workers_were_forked_and_the_declined_one_was_not(worker_report):
+    assert all(worker_report[k]["parent_is_server"] for k in WORKERS)
+    assert all(worker_report[k]["pid"] != worker_report[k]["launcher_pid"] for k in WORKERS)
+    declined = worker_report["declined"]
+    assert declined["pid"] == declined["launcher_pid"] and not declined["parent_is_server"]
+    assert ("forked_kernels: an ordinary pytest worker (WAVENB_PROBE_OTHER differs)"
+            in declined["stderr"])
+
+
+@pytest.mark.parametrize("forked", WORKERS)
+def test_a_forked_worker_sees_what_an_ordinary_worker_sees(worker_report, forked):
+    f, o = worker_report[forked], worker_report["declined"]
+    for key in ("cwd", "path", "argv", "streams", "main", "main_builtins", "signals", "backend"):
+        assert f[key] == o[key], key
+    assert set(o["warnings"]) <= set(f["warnings"])  # as for kernels
+    assert f["path"][0] == "" and f["cwd"] == str(ROOT)
+    for name in ("stdout", "stderr"):  # unbuffered (-u), as in the ordinary worker
+        assert f["streams"][name]["buffer"] == "FileIO" and f["streams"][name]["write_through"]
+        assert f["streams"][name]["is_dunder"]
+    assert f["flags"] == o["flags"]
+    differ = {k for k in set(f["env"]) | set(o["env"]) if f["env"].get(k) != o["env"].get(k)}
+    assert differ == {"WAVENB_PROBE_OTHER"}, differ
+    # pytest must import its plugins itself, or it cannot rewrite their asserts
+    assert f["plugins_preloaded"] == [] and f["threads"] == ["MainThread", "launcher-watch"]
+
+
+def test_forked_workers_draw_different_random_numbers(worker_report):
+    assert worker_report["forked"]["random"] != worker_report["forked_again"]["random"]
+
+
+@pytest.mark.parametrize("kind", [*WORKERS, "declined"])
+def test_a_worker_has_its_launchers_streams_and_status(worker_report, kind):
+    seen = worker_report[kind]
+    assert seen["echo"] == "olleh" and seen["rest"] == ""
+    assert seen["status"] == 3
+    assert seen["seconds_to_eof"] < 5.0
+
+
+def test_a_killed_launcher_takes_its_worker_with_it(worker_report):
+    killed = worker_report["killed"]
+    assert killed["pid"] != killed["launcher_pid"] and killed["gone"]

@@ -1,19 +1,21 @@
-"""Notebook kernels forked from one warm process: ``python tools/forked_kernels.py run -- CMD``.
+"""Kernels and pytest workers forked from warm processes: ``forked_kernels.py run -- CMD``.
 
 Every notebook of ``make workbook`` and ``make test`` starts a fresh ``python3`` kernel, and
 each kernel first starts Python, imports ipykernel (0.6–0.8 s on the 2-core machine) and then
 numpy, scipy, matplotlib, python-control and wavenb (1–2 s more).  Fifteen notebooks paid that
 about 30 CPU-seconds a run, a quarter of the CPU of ``make workbook``.  Here one *kernel server*
 imports all of it once, and each kernel is a ``fork`` of it: the same interpreter, the same
-modules, already in memory.
+modules, already in memory.  ``make test``'s pytest workers paid the same again (4 s each for
+the tests' imports), and are forked the same way from a second server.
 
 Only the workbook's own tooling uses it, and only for the length of one command:
 
-``run -- CMD ...``
-    starts the server, then runs CMD with ``WAVENB_KERNEL_SERVER`` (the server's socket) set
-    and with a ``python3`` kernel spec placed first on ``JUPYTER_PATH`` whose command is this
-    script's ``launch``; stops the server when CMD ends and exits with CMD's status.  The
+``run [--workers] -- CMD ...``
+    starts the kernel server, then runs CMD with ``WAVENB_KERNEL_SERVER`` (the server's socket)
+    set and with a ``python3`` kernel spec placed first on ``JUPYTER_PATH`` whose command is
+    this script's ``launch``; stops the server when CMD ends and exits with CMD's status.  The
     notebook runner and nbval (``--nbval-kernel-name python3``) ask for that kernel by name.
+    With ``--workers`` it also starts the workers' server (``WAVENB_WORKER_SERVER``).
 ``launch -f CONNECTION_FILE``
     the kernel command.  It hands the request (arguments, working directory, environment and
     its standard streams) to the server, which forks the kernel, and then stands in for that
@@ -21,8 +23,12 @@ Only the workbook's own tooling uses it, and only for the length of one command:
     terminate) to it and exits with its exit status.  Without a server, or whenever the server
     declines, it *becomes* the ordinary kernel (``exec python -m ipykernel_launcher``), so the
     command is never worse than the kernel spec it replaces.
-``serve SOCKET``
-    the server itself (started by ``run``).
+``worker -u -c CODE``
+    the same for a pytest worker: pytest-xdist starts a worker as ``PYTHON -u -c CODE`` and
+    talks to it over its standard streams, and ``--tx N*popen//python=...`` (the Makefile's
+    ``TEST_TX``) names this command as PYTHON.  The ordinary worker is ``exec python -u -c CODE``.
+``serve SOCKET FD [worker]``
+    a server itself (started by ``run``).
 
 A forked kernel must behave as a fresh one, or the stored outputs would depend on how the
 kernel was started.  So the server declines (and the launcher starts an ordinary kernel,
@@ -36,9 +42,15 @@ them (and the server's ``sys.path`` is already the launcher's), hands IPKernelAp
 settings it reads from the environment at import, reseeds NumPy's global generator (Python's
 ``random`` reseeds itself after a fork), restores the default signal handlers and starts the
 kernel.  A kernel exits when its launcher dies (a pipe from the launcher closes) and when the
-server ends.  ``tests/test_forked_kernels.py`` checks this against an ordinary kernel; ``make
-test`` (forked kernels) and ``make test-other-cpu`` (ordinary ones) check the same stored
-outputs.
+server ends.  A worker is held to the same rules, and to two more: it must be asked for from
+the server's working directory (``python -c`` puts that first on ``sys.path``, where the
+server found its imports), and the server preloads nothing of pytest's plugins, whose modules
+pytest must import itself to rewrite their asserts.
+The servers also decline if their imports started a thread or raised a warning (which a fresh
+process would have shown), and they keep the warning filters those imports installed.
+``tests/test_forked_kernels.py`` checks all of this against ordinary kernels and workers;
+``make test`` (forked kernels and workers) and ``make test-other-cpu`` (ordinary ones) check
+the same stored outputs.
 """
 
 from __future__ import annotations
@@ -63,6 +75,8 @@ SPECS_VARIABLE = "WAVENB_KERNEL_SPECS"
 #: terminal size), what make and the shell pass to a recipe, and the workbook's output mode,
 #: which wavenb reads only when it writes.  Any other difference gets an ordinary kernel.
 MAY_DIFFER_PREFIXES = ("JPY_", "PYTEST_", "MAKE", "MFLAGS")
+#: Environment variable naming the pytest workers' server's socket (set by ``run --workers``).
+WORKER_SERVER_VARIABLE = "WAVENB_WORKER_SERVER"
 MAY_DIFFER = frozenset({"WAVENB_OUTPUTS", "SHLVL", "_", "PWD", "OLDPWD", "COLUMNS", "LINES"})
 #: What the server imports before it forks: what the notebooks import, and the kernel itself.
 PRELOAD = (
@@ -73,6 +87,16 @@ PRELOAD = (
     "wavenb.reference", "wavenb.control.statespace", "wavenb.analysis.design_space",
     "IPython", "ipykernel.kernelapp", "ipykernel.ipkernel",
 )
+#: What the pytest workers' server imports: what the tests import, without pytest and its
+#: plugins (whose modules pytest must import itself, to rewrite their asserts).
+WORKER_PRELOAD = (
+    "numpy", "scipy.linalg", "scipy.optimize", "scipy.signal", "scipy.integrate",
+    "scipy.stats", "matplotlib", "matplotlib.pyplot", "matplotlib.backends.backend_agg",
+    "matplotlib.backends.backend_pdf", "sympy", "mpmath", "control",
+    "wavenb", "wavenb.io", "wavenb.paper", "wavenb.paper.figures", "wavenb.plotting",
+    "wavenb.reference", "wavenb.control.statespace", "wavenb.analysis.design_space",
+    "wavenb.analysis.studies", "nbformat", "pytest", "execnet",
+)
 _INLINE = "module://matplotlib_inline.backend_inline"
 _HERE = os.path.abspath(__file__)
 _KERNEL_ARGV_PREFIX = ("-Xfrozen_modules=off",)
@@ -82,6 +106,11 @@ def _ordinary_kernel(args: list[str]) -> None:
     """Replace this process by the ordinary kernel (the spec's own command)."""
     os.execv(sys.executable, [sys.executable, *_KERNEL_ARGV_PREFIX, "-m", "ipykernel_launcher",
                               *args])
+
+
+def _ordinary_worker(args: list[str]) -> None:
+    """Replace this process by the ordinary pytest worker (``python -u -c CODE``)."""
+    os.execv(sys.executable, [sys.executable, *args])
 
 
 def _send(conn: socket.socket, message: dict, fds: list[int] = ()) -> None:
@@ -105,16 +134,20 @@ def _receive(conn: socket.socket, maxfds: int = 0) -> tuple[dict | None, list[in
 
 # --- launch: the kernel command -------------------------------------------------------------
 
-def launch(args: list[str]) -> int:
-    """Ask the server for a forked kernel and stand in for it; else become the ordinary one."""
-    address = os.environ.get(SERVER_VARIABLE)
+def launch(args: list[str], worker: bool = False) -> int:
+    """Ask the server for a forked kernel and stand in for it; else become the ordinary one.
+
+    With ``worker``, the same for a pytest worker, from the workers' server.
+    """
+    ordinary = _ordinary_worker if worker else _ordinary_kernel
+    address = os.environ.get(WORKER_SERVER_VARIABLE if worker else SERVER_VARIABLE)
     if not address or address == "off":
-        _ordinary_kernel(args)
+        ordinary(args)
     try:
         conn = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
         conn.connect(address)
     except OSError:
-        _ordinary_kernel(args)
+        ordinary(args)
     alive_r, alive_w = os.pipe()  # the kernel exits when this process's end closes
     request = {"args": args, "cwd": os.getcwd(), "env": dict(os.environ)}
     try:
@@ -126,8 +159,9 @@ def launch(args: list[str]) -> int:
     if not reply or "pid" not in reply:
         conn.close()
         why = (reply or {}).get("declined", "no answer")
-        print(f"forked_kernels: an ordinary kernel ({why})", file=sys.stderr, flush=True)
-        _ordinary_kernel(args)
+        what = "pytest worker" if worker else "kernel"
+        print(f"forked_kernels: an ordinary {what} ({why})", file=sys.stderr, flush=True)
+        ordinary(args)
     pid = reply["pid"]
 
     def forward(signum: int, frame: object) -> None:
@@ -155,49 +189,66 @@ def launch(args: list[str]) -> int:
 
 # --- serve: the warm process that forks the kernels ------------------------------------------
 
-def _declines(request: dict) -> str | None:
-    """Why a forked kernel would not be a fresh one for ``request``, or None."""
+def _declines(request: dict, worker: bool) -> str | None:
+    """Why a forked kernel (or worker) would not be a fresh one for ``request``, or None."""
     env, here = request["env"], os.environ
     for key in sorted(set(env) | set(here)):
         if (env.get(key) != here.get(key) and key not in MAY_DIFFER
                 and not key.startswith(MAY_DIFFER_PREFIXES)):
             return f"{key} differs"
-    if os.path.exists(os.path.join(request["cwd"], "matplotlibrc")):
+    if worker:
+        # python -c puts the working directory first on sys.path: the server's, when it
+        # imported the preloaded modules
+        if request["cwd"] != os.getcwd():
+            return "another working directory"
+        args = request["args"]
+        if len(args) != 3 or args[:2] != ["-u", "-c"]:
+            return "arguments other than -u -c CODE"
+    elif os.path.exists(os.path.join(request["cwd"], "matplotlibrc")):
         return "a matplotlibrc in the working directory"
     return None
+
+
+def _take_over(request: dict, fds: list[int]) -> None:
+    """In the forked child: take the request's streams, signals, directory and environment."""
+    for target, fd in zip((0, 1, 2), fds[:3], strict=True):
+        os.dup2(fd, target)
+    alive = fds[3]
+    for fd in fds[:3]:
+        if fd > 2:
+            os.close(fd)
+    os.setsid()
+    for name in ("SIGTERM", "SIGHUP", "SIGQUIT", "SIGUSR1", "SIGUSR2", "SIGCHLD"):
+        signal.signal(getattr(signal, name), signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.set_wakeup_fd(-1)
+    os.chdir(request["cwd"])
+    os.environ.clear()
+    os.environ.update(request["env"])
+    if "numpy" in sys.modules:
+        sys.modules["numpy"].random.seed()
+
+    import threading
+
+    def watch() -> None:
+        os.read(alive, 1)  # returns at EOF: the launcher is gone
+        os._exit(1)
+
+    threading.Thread(target=watch, name="launcher-watch", daemon=True).start()
+
+
+def _exit_code(exc: SystemExit) -> int:
+    return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
 
 
 def _become_kernel(request: dict, fds: list[int]) -> None:
     """In the forked child: take the request's process state and run the kernel; never return."""
     code = 1
     try:
-        for target, fd in zip((0, 1, 2), fds[:3], strict=True):
-            os.dup2(fd, target)
-        alive = fds[3]
-        for fd in fds[:3]:
-            if fd > 2:
-                os.close(fd)
-        os.setsid()
-        for name in ("SIGTERM", "SIGHUP", "SIGQUIT", "SIGUSR1", "SIGUSR2", "SIGCHLD"):
-            signal.signal(getattr(signal, name), signal.SIG_DFL)
-        signal.signal(signal.SIGINT, signal.default_int_handler)
-        signal.set_wakeup_fd(-1)
-        os.chdir(request["cwd"])
-        os.environ.clear()
-        os.environ.update(request["env"])
+        _take_over(request, fds)
         import ipykernel_launcher
 
         sys.argv = [ipykernel_launcher.__file__, *request["args"]]
-        if "numpy" in sys.modules:
-            sys.modules["numpy"].random.seed()
-
-        import threading
-
-        def watch() -> None:
-            os.read(alive, 1)  # returns at EOF: the launcher is gone
-            os._exit(1)
-
-        threading.Thread(target=watch, name="launcher-watch", daemon=True).start()
         from ipykernel import kernelapp
 
         # Two settings whose defaults IPKernelApp read from the environment when the server
@@ -208,7 +259,7 @@ def _become_kernel(request: dict, fds: list[int]) -> None:
             kernelapp.IPKernelApp.launch_instance(**inherited)
             code = 0
         except SystemExit as exc:
-            code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+            code = _exit_code(exc)
         import atexit
 
         atexit._run_exitfuncs()
@@ -224,37 +275,91 @@ def _become_kernel(request: dict, fds: list[int]) -> None:
             os._exit(code)
 
 
-def serve(address: str, bound_fd: int) -> int:
-    """Fork a kernel for every request on ``address`` until SIGTERM.
+def _become_worker(request: dict, fds: list[int]) -> None:
+    """In the forked child: run ``python -u -c CODE`` (a pytest worker); never return."""
+    code = 1
+    try:
+        _take_over(request, fds)
+        import types
 
-    The socket is bound first (``bound_fd`` is told), so the command can start at once; the
-    requests that arrive while PRELOAD is imported wait in the socket's queue.
+        source = request["args"][2]
+        sys.argv = ["-c"]
+        import importlib.machinery
+
+        main = types.ModuleType("__main__")  # __main__ as python -c makes it
+        main.__dict__.update(__builtins__=__builtins__, __annotations__={},
+                             __loader__=importlib.machinery.BuiltinImporter)
+        sys.modules["__main__"] = main
+        try:
+            exec(compile(source, "<string>", "exec"), main.__dict__)
+            code = 0
+        except SystemExit as exc:
+            code = _exit_code(exc)
+        import atexit
+
+        atexit._run_exitfuncs()
+    except BaseException:  # noqa: BLE001  (report, and never fall back into the server loop)
+        import traceback
+
+        traceback.print_exc()
+    finally:
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+        finally:
+            os._exit(code)
+
+
+def serve(address: str, bound_fd: int, worker: bool = False) -> int:
+    """Fork a kernel (with ``worker``, a pytest worker) for every request on ``address``.
+
+    Runs until SIGTERM.  The socket is bound first (``bound_fd`` is told), so the command can
+    start at once; the requests that arrive while PRELOAD is imported wait in the socket's
+    queue.
     """
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     listener.bind(address)
     listener.listen(64)
     os.write(bound_fd, b"bound\n")
     os.close(bound_fd)
-    # sys.path as ipykernel_launcher leaves it, for the children to inherit: python -m puts the
-    # working directory first and the launcher removes it; here this script's folder is first.
-    del sys.path[0]
-    lend_backend = "MPLBACKEND" not in os.environ
+    # sys.path as the fresh process has it, for the children to inherit; here this script's
+    # folder is first.  ipykernel_launcher (python -m) leaves the working directory off it;
+    # python -c puts it first, as ''.
+    if worker:
+        sys.path[0] = ""
+    else:
+        del sys.path[0]
+    lend_backend = not worker and "MPLBACKEND" not in os.environ
     if lend_backend:  # as ipykernel sets it before any import in the kernel
         os.environ["MPLBACKEND"] = _INLINE
     import importlib
     import threading
+    import warnings
 
-    for name in PRELOAD:
-        try:
-            importlib.import_module(name)
-        except ImportError:
-            pass
+    with warnings.catch_warnings(record=True) as warned:
+        warnings.simplefilter("always")  # a fresh process would show them (pytest does)
+        always = warnings.filters[0]
+        for name in WORKER_PRELOAD if worker else PRELOAD:
+            try:
+                importlib.import_module(name)
+            except ImportError:
+                pass
+        # the filters the imports installed (numpy's, for one), which the children must keep
+        installed = [f for f in warnings.filters if f is not always]
+    warnings.filters[:] = installed
+    warnings._filters_mutated()
     unsafe = None
     if threading.active_count() != 1:  # forking would copy a thread's state, not the thread
         unsafe = f"the server's preloaded modules started threads: {threading.enumerate()}"
-        print(f"forked_kernels: {unsafe}; ordinary kernels", file=sys.stderr)
+    elif warned:  # the children would not show them
+        unsafe = f"the server's preloaded modules warned: {warned[0].message}"
+    if unsafe:
+        print(f"forked_kernels: {unsafe}; ordinary {'workers' if worker else 'kernels'}",
+              file=sys.stderr)
     if lend_backend:
         del os.environ["MPLBACKEND"]  # requests are compared with what a kernel is given
+    sys.stdout.flush()  # (a child must not write again what the server left in a buffer)
+    sys.stderr.flush()
 
     wake_r, wake_w = os.pipe()
     os.set_blocking(wake_w, False)
@@ -293,7 +398,8 @@ def serve(address: str, bound_fd: int) -> int:
                 request, fds = _receive(conn, maxfds=4)
             except (OSError, ValueError):
                 request, fds = None, []
-            reason = unsafe or (None if request is None or len(fds) != 4 else _declines(request))
+            reason = unsafe or (None if request is None or len(fds) != 4
+                                else _declines(request, worker))
             if request is None or len(fds) != 4 or reason:
                 with contextlib.suppress(OSError):
                     _send(conn, {"declined": reason or "bad request"})
@@ -309,7 +415,7 @@ def serve(address: str, bound_fd: int) -> int:
                 os.close(wake_w)
                 for other in waiting.values():
                     other.close()
-                _become_kernel(request, fds)
+                (_become_worker if worker else _become_kernel)(request, fds)
             for fd in fds:
                 os.close(fd)
             waiting[pid] = conn
@@ -334,16 +440,38 @@ _SPEC = {
 }
 
 
-def run(command: list[str]) -> int:
-    """Run ``command`` with a kernel server beside it; return its exit status."""
+def _start_server(address: str, env: dict, worker: bool):
+    """Start a server on ``address``; return it once its socket is bound, or None."""
+    import subprocess
+
+    bound_r, bound_w = os.pipe()
+    # a kernel's interpreter flags, or a worker's (python -u -c CODE: the children inherit the
+    # unbuffered standard streams, and the launcher accepts no other flags)
+    flags = ["-u"] if worker else list(_KERNEL_ARGV_PREFIX)
+    server = subprocess.Popen(
+        [sys.executable, *flags, _HERE, "serve", address, str(bound_w),
+         *(["worker"] if worker else [])],
+        pass_fds=[bound_w], start_new_session=True, env=env)
+    os.close(bound_w)
+    with os.fdopen(bound_r) as bound:
+        if bound.readline() == "bound\n":
+            return server
+    server.wait()
+    return None
+
+
+def run(command: list[str], workers: bool = False) -> int:
+    """Run ``command`` with a kernel server (and a workers' one) beside it; return its status."""
     import subprocess
     import tempfile
 
-    if os.environ.get(SERVER_VARIABLE) == "off":  # asked for ordinary kernels
+    if os.environ.get(SERVER_VARIABLE) == "off":  # asked for ordinary kernels and workers
         return subprocess.call(command)
 
     with tempfile.TemporaryDirectory(prefix="wavenb-kernels-") as tmp:
-        address = os.path.join(tmp, "server.sock")
+        addresses = {SERVER_VARIABLE: os.path.join(tmp, "server.sock")}
+        if workers:
+            addresses[WORKER_SERVER_VARIABLE] = os.path.join(tmp, "workers.sock")
         specs = os.path.join(tmp, "jupyter")
         spec_dir = os.path.join(specs, "kernels", "python3")
         os.makedirs(spec_dir)
@@ -351,37 +479,50 @@ def run(command: list[str]) -> int:
                                  "{connection_file}"])
         with open(os.path.join(spec_dir, "kernel.json"), "w") as f:
             json.dump(spec, f, indent=1)
-        env = dict(os.environ, **{SERVER_VARIABLE: address, SPECS_VARIABLE: specs})
+        env = dict(os.environ, **addresses, **{SPECS_VARIABLE: specs})
         env["JUPYTER_PATH"] = os.pathsep.join([specs, *filter(None, [env.get("JUPYTER_PATH")])])
-        bound_r, bound_w = os.pipe()
-        server = subprocess.Popen(
-            [sys.executable, *_KERNEL_ARGV_PREFIX, _HERE, "serve", address, str(bound_w)],
-            pass_fds=[bound_w], start_new_session=True, env=env)
-        os.close(bound_w)
-        with os.fdopen(bound_r) as bound:
-            started = bound.readline() == "bound\n"
-        if not started:
-            print("forked_kernels: the kernel server did not start; ordinary kernels",
-                  file=sys.stderr)
-            del env[SERVER_VARIABLE]  # the launcher then execs the ordinary kernel
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # CMD gets Ctrl-C and exits
+        servers = []
+        for variable, address in addresses.items():
+            server = _start_server(address, env, worker=variable == WORKER_SERVER_VARIABLE)
+            if server is None:
+                print(f"forked_kernels: the server for {variable} did not start; ordinary "
+                      "processes", file=sys.stderr)
+                env[variable] = "off"  # the launcher then execs the ordinary process
+            else:
+                servers.append(server)
         try:
-            status = subprocess.call(command, env=env)
+            proc = subprocess.Popen(command, env=env)
+            # CMD gets Ctrl-C and exits; this process waits for it.  (Ignored only once CMD
+            # runs: an ignored signal stays ignored across exec, and CMD would not stop.)
+            previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+            try:
+                status = proc.wait()
+            finally:
+                signal.signal(signal.SIGINT, previous)
         finally:
-            signal.signal(signal.SIGINT, previous)
-            server.terminate()
-            server.wait()
+            for server in servers:
+                server.terminate()
+            for server in servers:
+                server.wait()
         return status
+
+
+_USAGE = """usage: python tools/forked_kernels.py run [--workers] -- COMMAND [ARG ...]"""
 
 
 def main(argv: list[str]) -> int:
     if argv[:1] == ["launch"]:
         return launch(argv[1:])
-    if argv[:1] == ["serve"] and len(argv) == 3:
-        return serve(argv[1], int(argv[2]))
-    if argv[:1] == ["run"] and argv[1:2] == ["--"] and len(argv) > 2:
-        return run(argv[2:])
-    print("usage: python tools/forked_kernels.py run -- COMMAND [ARG ...]", file=sys.stderr)
+    if argv[:1] == ["worker"]:
+        return launch(argv[1:], worker=True)
+    if argv[:1] == ["serve"] and len(argv) in (3, 4) and argv[3:] in ([], ["worker"]):
+        return serve(argv[1], int(argv[2]), worker=argv[3:] == ["worker"])
+    if argv[:1] == ["run"]:
+        workers = argv[1:2] == ["--workers"]
+        rest = argv[2:] if workers else argv[1:]
+        if rest[:1] == ["--"] and len(rest) > 1:
+            return run(rest[1:], workers=workers)
+    print(_USAGE, file=sys.stderr)
     return 2
 
 
