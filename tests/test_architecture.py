@@ -117,13 +117,18 @@ def test_heavy_libraries_are_imported_only_by_their_owners(library, owners):
 
 
 def test_runtime_paths_import_no_heavy_library(tmp_path):
-    """The CLI, the wave model and the FE, as run, load neither sympy, matplotlib nor control."""
+    """The CLI, the wave model and the FE, as run, load neither sympy, matplotlib nor control.
+
+    Nor the optimiser and the reference beam: the command line's stability check (--gain)
+    needs two names of :mod:`wavenb.analysis`, which loads its submodules on first use.
+    """
     code = ("import sys, numpy as np; from wavenb import cli; import wavenb as wn; "
             "from wavenb import paper; w = 2*np.pi*np.array([1.0, 10.0]); "
             "paper.beam().receptance(w); wn.fe_receptance(paper.beam(), w); "
             "cli.main(['frf', '--points', '3', '--out', sys.argv[1]]); "
-            "print(sorted(m for m in ('sympy', 'matplotlib', 'control', 'tqdm') "
-            "if m in sys.modules))")
+            "cli.main(['frf', '--points', '3', '--gain', '2300', '--out', sys.argv[1]]); "
+            "print(sorted(m for m in ('sympy', 'matplotlib', 'control', 'tqdm', "
+            "'scipy.optimize', 'wavenb.reference') if m in sys.modules))")
     # a file of our own, not /dev/null: an atomic write must never get to replace a device
     out = subprocess.run([sys.executable, "-c", code, str(tmp_path / "frf.csv")],
                          capture_output=True,

@@ -9,64 +9,62 @@ parameter studies.
   realisable controllers against the gain of eq. (39).
 """
 
-from .beam_model import (
-    beam_state_space,
-    displacement_field,
-    mechanical_energy,
-    receptance,
-    undamped_frequencies,
-    viscous_damping,
-)
-from .design_space import (
-    ControlEffort,
-    EndAbsorption,
-    LoopMargins,
-    Node0Waves,
-    PulseWaves,
-    RootLocus,
-    best_damping_gain,
-    control_effort,
-    critical_modal_damping,
-    end_absorption,
-    fractional_root_locus,
-    loop_margins,
-    match_poles,
-    matched_gain,
-    modal_damping_matrix,
-    node0_waves,
-    power_law_absorption,
-    pulse_waves,
-    rational_closed_loop,
-)
-from .frf import (
-    ModeFit,
-    PeakReduction,
-    fit_mode,
-    grid_local_maxima,
-    half_power_damping,
-    identify_modes,
-    peak_reductions,
-    refine_peaks,
-    resonance_grid,
-)
-from .stability import (
-    FractionalRoots,
-    NyquistResult,
-    PassivityResult,
-    RootScan,
-    fractional_root_scan,
-    fractional_roots,
-    nyquist_count,
-    passivity_check,
-    phase_bound,
-    return_difference,
-)
-from .studies import (
-    AttenuationStudy,
-    lambda1_error,
-    noncollocated_receptance,
-    peak_attenuation_study,
-)
+from .._lazy import attach
+
+# Every public name is imported from its submodule on first use: the command line's stability
+# check needs two of them, and design_space and studies alone import scipy.optimize and the
+# reference beam (0.4 s).
+_NAMES = {
+    "beam_state_space": "beam_model",
+    "displacement_field": "beam_model",
+    "mechanical_energy": "beam_model",
+    "receptance": "beam_model",
+    "undamped_frequencies": "beam_model",
+    "viscous_damping": "beam_model",
+    "ControlEffort": "design_space",
+    "EndAbsorption": "design_space",
+    "LoopMargins": "design_space",
+    "Node0Waves": "design_space",
+    "PulseWaves": "design_space",
+    "RootLocus": "design_space",
+    "best_damping_gain": "design_space",
+    "control_effort": "design_space",
+    "critical_modal_damping": "design_space",
+    "end_absorption": "design_space",
+    "fractional_root_locus": "design_space",
+    "loop_margins": "design_space",
+    "match_poles": "design_space",
+    "matched_gain": "design_space",
+    "modal_damping_matrix": "design_space",
+    "node0_waves": "design_space",
+    "power_law_absorption": "design_space",
+    "pulse_waves": "design_space",
+    "rational_closed_loop": "design_space",
+    "ModeFit": "frf",
+    "PeakReduction": "frf",
+    "fit_mode": "frf",
+    "grid_local_maxima": "frf",
+    "half_power_damping": "frf",
+    "identify_modes": "frf",
+    "peak_reductions": "frf",
+    "refine_peaks": "frf",
+    "resonance_grid": "frf",
+    "FractionalRoots": "stability",
+    "NyquistResult": "stability",
+    "PassivityResult": "stability",
+    "RootScan": "stability",
+    "fractional_root_scan": "stability",
+    "fractional_roots": "stability",
+    "nyquist_count": "stability",
+    "passivity_check": "stability",
+    "phase_bound": "stability",
+    "return_difference": "stability",
+    "AttenuationStudy": "studies",
+    "lambda1_error": "studies",
+    "noncollocated_receptance": "studies",
+    "peak_attenuation_study": "studies",
+}
+
 
 __all__ = [
     "refine_peaks", "grid_local_maxima", "resonance_grid", "ModeFit", "fit_mode",
@@ -97,3 +95,7 @@ __all__ = [
     "PulseWaves",
     "pulse_waves",
 ]
+
+
+__getattr__, __dir__ = attach(__name__, _NAMES,
+                              ("beam_model", "design_space", "frf", "stability", "studies"))
