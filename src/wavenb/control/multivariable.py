@@ -230,16 +230,20 @@ def design_diagonal_hinf(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J: Arra
 
     Examples
     --------
-    A scalar boundary that reflects 90 % of an incident wave: the search lowers the grid
-    norm below the open-loop one:
+    A scalar boundary that reflects 90 % of an incident wave, ``S̃ = 0.9``, with ``V = 1/s``,
+    ``J = 1`` and ``G = 0``: ``D = 0.9 + g s^{α−1}`` vanishes for ``g = −0.9`` and ``α = 1``,
+    and the search finds that compensator:
 
     >>> import numpy as np
     >>> import wavenb as wn
     >>> s = 1j * np.geomspace(1.0, 10.0, 5)
     >>> one = np.ones((5, 1, 1))
-    >>> d = wn.design_diagonal_hinf(s, -0.9 * one, -one, one, 0.5 * one, [-0.1], [1.0])
-    >>> bool(d.hinf < d.open_loop)
-    True
+    >>> d = wn.design_diagonal_hinf(s, 0.9 * one, one / s[:, None, None], one, 0 * one,
+    ...                             [-0.1], [0.5])
+    >>> print(np.round(d.gains, 4).tolist(), np.round(d.exponents, 4).tolist())
+    [-0.9] [1.0]
+    >>> print(f"{d.open_loop:.2f}", bool(d.hinf < 1e-6))
+    0.90 True
     """
     from scipy.optimize import minimize
 
