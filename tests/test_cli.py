@@ -215,8 +215,10 @@ def test_bad_input_in_process(case, existing, tmp_path, capsys):
         assert list(tmp_path.iterdir()) == []  # no output, no temporary file either
 
 
-@pytest.mark.parametrize("case", [["--spans", "ten"], ["--fmin", "100", "--fmax", "10"],
-                                  ["--k1", "nan"]], ids=_bad_id)
+# Every case of BAD runs in-process above; as a command, one refused by the argument parser
+# and one refused by the checks after it (the two ways out of main with status 2).
+@pytest.mark.parametrize("case", [["--spans", "ten"], ["--fmin", "100", "--fmax", "10"]],
+                         ids=_bad_id)
 def test_bad_input_subprocess_leaves_existing_file_untouched(case, tmp_path):
     out = tmp_path / "frf.csv"
     out.write_bytes(b"old content\n")
@@ -288,7 +290,9 @@ def test_extreme_span_length_is_bad_input_naming_the_flag(length, tmp_path, caps
 
 
 def test_extreme_span_length_subprocess_has_no_traceback():
-    for length in ("1e-160", "1e80"):  # ZeroDivisionError / OverflowError before issue 13
+    # (1e-160 and 1e80 raised ZeroDivisionError and OverflowError before issue 13; both run
+    # in-process above, and one as the command)
+    for length in ("1e80",):
         proc = _run("frf", "--points", "3", "--span-length", length)
         assert proc.returncode == 2 and proc.stdout == ""
         _one_line_error(proc.stderr)

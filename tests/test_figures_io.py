@@ -102,20 +102,26 @@ _SCRIPT = textwrap.dedent(
     ax.set_ylabel(r"$|y_0/f|$ / m N$^{-1}$")
     ax.legend()
     plotting.save_figure(fig, "proc", sys.argv[1])
+    plt.close(fig)
     """
 )
 
 
-@pytest.mark.parametrize("seeds", [("1", "2")])
-def test_save_figure_byte_identical_across_processes(tmp_path: Path, seeds: tuple) -> None:
-    outputs = []
-    for k, seed in enumerate(seeds):
-        out = tmp_path / f"run{k}"
-        env = dict(os.environ, PYTHONHASHSEED=seed, MPLBACKEND="Agg")
-        env.pop("SOURCE_DATE_EPOCH", None)
-        subprocess.run([sys.executable, "-c", _SCRIPT, str(out)], check=True, env=env)
-        outputs.append([(out / f"proc.{ext}").read_bytes() for ext in ("png", "pdf")])
-    assert outputs[0] == outputs[1]
+def test_save_figure_byte_identical_across_processes(tmp_path: Path, monkeypatch) -> None:
+    # The same script in another process, with another hash seed and no SOURCE_DATE_EPOCH,
+    # and in this one (matplotlib's defaults restored, as a fresh process has them).
+    env = dict(os.environ, PYTHONHASHSEED="1" if os.environ.get("PYTHONHASHSEED") != "1"
+               else "2", MPLBACKEND="Agg")
+    env.pop("SOURCE_DATE_EPOCH", None)
+    subprocess.run([sys.executable, "-c", _SCRIPT, str(tmp_path / "there")], check=True,
+                   env=env)
+    monkeypatch.setattr(sys, "argv", ["-c", str(tmp_path / "here")])
+    with matplotlib.rc_context():
+        matplotlib.rcdefaults()
+        exec(compile(_SCRIPT, "<script>", "exec"), {"__name__": "__script__"})
+    for ext in ("png", "pdf"):
+        there, here = ((tmp_path / d / f"proc.{ext}").read_bytes() for d in ("there", "here"))
+        assert there == here, ext
 
 
 @pytest.mark.parametrize("stem", ["", "a/b", "../x", "fig.png", "fig.PDF", "."])
