@@ -159,20 +159,36 @@ def test_state_scaling_preserves_symplectic_form_up_to_factor() -> None:
     assert is_zero_matrix(s.T * j * s - ei / L**3 * j)
 
 
+def _in_its_field(matrix: sp.Matrix):
+    """``matrix`` over sympy's field of rational functions of its symbols (exact, and 40 times
+    faster for a determinant than cancelling sympy expressions)."""
+    from sympy.polys.matrices import DomainMatrix
+
+    return DomainMatrix.from_Matrix(matrix)
+
+
 def test_transfer_matrix_symplectic_and_unimodular() -> None:
     t_hat = sym.dimensionless_transfer_matrix()
     assert sym.is_symplectic(t_hat)
-    assert sp.cancel(t_hat.det(method="berkowitz")) == 1
+    assert _in_its_field(t_hat).det() == 1
 
 
 def test_characteristic_polynomial_is_palindromic() -> None:
-    lam = sp.Symbol("lambda")
-    t_hat = sym.dimensionless_transfer_matrix()
-    num, _ = sp.fraction(sp.cancel((t_hat - lam * sp.eye(4)).det(method="berkowitz")))
-    coeffs = sp.Poly(num, lam).all_coeffs()
+    coeffs = _in_its_field(sym.dimensionless_transfer_matrix()).charpoly()   # monic, in λ
     assert len(coeffs) == 5
-    assert all(sp.expand(a - b) == 0 for a, b in zip(coeffs, coeffs[::-1], strict=True))
-    assert sp.expand(coeffs[1] - coeffs[0]) != 0  # not trivially (λ − 1)⁴-like
+    assert all(a == b for a, b in zip(coeffs, coeffs[::-1], strict=True))
+    assert coeffs[1] != coeffs[0]  # not trivially (λ − 1)⁴-like
+
+
+def test_is_zero_matrix_knows_the_imaginary_unit() -> None:
+    # sympy's polynomial domains take I as one more symbol: (1 + I a)² − 1 − 2 I a + a² is
+    # not zero there, and is zero; a small nonzero entry is not.
+    a = sp.Symbol("a")
+    zero = (1 + sp.I * a) ** 2 - 1 - 2 * sp.I * a + a**2
+    assert sym.is_zero_matrix(sp.Matrix([[zero, 0], [a - a, 0]]))
+    assert not sym.is_zero_matrix(sp.Matrix([[zero + a / 10**30]]))
+    # and so does is_symplectic: diag(I, −I) is symplectic because I·(−I) = 1
+    assert sym.is_symplectic(sp.diag(sp.I, -sp.I))
 
 
 def test_is_symplectic_rejects_non_symplectic() -> None:

@@ -49,6 +49,7 @@ __all__ = [
     "paper_to_package_permutation",
     "paper_support_matrix",
     "symplectic_form",
+    "is_zero_matrix",
     "is_symplectic",
 ]
 
@@ -242,8 +243,32 @@ def symplectic_form(p: int = 2) -> sp.Matrix:
     return sp.Matrix(sp.BlockMatrix([[sp.zeros(p), sp.eye(p)], [-sp.eye(p), sp.zeros(p)]]))
 
 
+def is_zero_matrix(m: sp.Matrix) -> bool:
+    """Whether every entry of ``m`` is exactly zero.
+
+    First in sympy's polynomial domains (``DomainMatrix``), tens of times faster than
+    cancelling each sympy expression.  Those domains take every atom that is not a rational
+    function of the symbols (``I``, a root) as one more independent symbol, so they can miss
+    a zero (``I·I + 1``) but never find one that is not there; where they see no zero, every
+    entry is cancelled and expanded.
+    """
+    from sympy.polys.matrices import DomainMatrix
+
+    if DomainMatrix.from_Matrix(m).is_zero_matrix:
+        return True
+    return m.applyfunc(lambda e: sp.expand(sp.cancel(e))) == sp.zeros(*m.shape)
+
+
 def is_symplectic(t: sp.Matrix) -> bool:
-    """Check ``Tᵀ 𝒥 T = 𝒥`` symbolically (entries cancelled to zero)."""
+    """Check ``Tᵀ 𝒥 T = 𝒥`` symbolically (exactly, as :func:`is_zero_matrix` decides).
+
+    The product is formed in sympy's polynomial domains first; where it is not zero there,
+    it is formed again in sympy expressions, which know ``I² = −1``.
+    """
+    from sympy.polys.matrices import DomainMatrix
+
     j = symplectic_form(t.shape[0] // 2)
-    residual = (t.T * j * t - j).applyfunc(sp.cancel)
-    return residual == sp.zeros(*t.shape)
+    dt, dj = DomainMatrix.from_Matrix(t).unify(DomainMatrix.from_Matrix(j))
+    if (dt.transpose() * dj * dt - dj).is_zero_matrix:
+        return True
+    return is_zero_matrix(t.T * j * t - j)
