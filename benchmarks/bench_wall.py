@@ -1,8 +1,9 @@
 """Wall time and CPU time of ``make workbook`` and ``make test`` with ``.venv`` in place.
 
 Each target runs ``--repeats`` times (default 2) as the Makefile runs it, with forked kernels
-(``tools/forked_kernels.py``), and ``--ordinary-repeats`` times (default 1) with ordinary
-kernels (``WAVENB_KERNEL_SERVER=off``), all runs alternating, each in a subprocess with the
+(and, for ``make test``, forked pytest workers: ``tools/forked_kernels.py``), and
+``--ordinary-repeats`` times (default 1) with ordinary ones (``WAVENB_KERNEL_SERVER=off``),
+all runs alternating, each in a subprocess with the
 Makefile's default parallelism (``make workbook`` one notebook per core, ``make test`` one
 pytest worker more).  The table gives the fastest and the slowest wall time, the CPU time of
 the fastest run (user + system, of every process the run waited for, forked kernels
@@ -22,7 +23,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-KINDS = {"forked kernels": {}, "ordinary kernels": {"WAVENB_KERNEL_SERVER": "off"}}
+KINDS = {"forked processes": {}, "ordinary processes": {"WAVENB_KERNEL_SERVER": "off"}}
 
 
 def _run(target: str, extra: dict[str, str]) -> tuple[float, float]:
@@ -48,14 +49,14 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=2,
-                        help="runs of each target with forked kernels")
+                        help="runs of each target with forked kernels and workers")
     parser.add_argument("--ordinary-repeats", type=int, default=1,
-                        help="runs of each target with ordinary kernels")
+                        help="runs of each target with ordinary kernels and workers")
     args = parser.parse_args(argv)
     cores = os.cpu_count()
     targets = ("workbook", "test")
-    repeats = {"forked kernels": max(1, args.repeats),
-               "ordinary kernels": max(0, args.ordinary_repeats)}
+    repeats = {"forked processes": max(1, args.repeats),
+               "ordinary processes": max(0, args.ordinary_repeats)}
     runs: dict[tuple[str, str], list[tuple[float, float]]] = {
         (t, k): [] for t in targets for k in KINDS if repeats[k]}
     for r in range(max(repeats.values())):
@@ -63,12 +64,12 @@ def main(argv: list[str] | None = None) -> int:
             for target in targets:
                 if r < repeats[kind]:
                     runs[target, kind].append(_run(target, extra))
-    print(f"{'command':<16}{'kernels':<18}{'fastest [s]':>12}{'slowest [s]':>12}"
+    print(f"{'command':<16}{'processes':<20}{'fastest [s]':>12}{'slowest [s]':>12}"
           f"{'CPU [s]':>9}{'runs':>6}{'cores':>7}")
     for (target, kind), found in runs.items():
         walls = [w for w, _ in found]
         cpu = min(found)[1]
-        print(f"{'make ' + target:<16}{kind:<18}{min(walls):>12.1f}{max(walls):>12.1f}"
+        print(f"{'make ' + target:<16}{kind:<20}{min(walls):>12.1f}{max(walls):>12.1f}"
               f"{cpu:>9.0f}{len(found):>6}{cores:>7}")
     return 0
 
