@@ -121,3 +121,25 @@ def test_design_rejects_non_absorbing_starts(waves):
         wn.design_diagonal_hinf(*args, [1.0, -1.0, -1.0], [1.0, 1.0, 1.0])
     with pytest.raises(ValueError, match=r"exponents0 must lie in \(0, 2\)"):
         wn.design_diagonal_hinf(*args, [-1.0, -1.0, -1.0], [1.0, 2.0, 1.0])
+
+
+@pytest.mark.parametrize("shape", [(1, 2), (2, 1), (1, 1), (2, 2), (3, 3), (2, 3)])
+@pytest.mark.parametrize("scale", [1.0, 1e-200, 1e200])
+def test_sigma_max_is_the_svd_to_a_few_ulps(shape, scale):
+    # sigma_max has closed forms for a row, a column and 2 × 2 matrices, LAPACK's SVD beyond
+    rng = np.random.default_rng(sum(shape))
+    D = scale * (rng.standard_normal((500, *shape)) + 1j * rng.standard_normal((500, *shape)))
+    D[0] = 0.0
+    got = wn.sigma_max(D)
+    want = np.linalg.svd(D, compute_uv=False)[..., 0]
+    assert got[0] == 0.0
+    np.testing.assert_allclose(got[1:], want[1:], rtol=8 * np.finfo(float).eps, atol=0)
+
+
+def test_sigma_max_where_the_singular_values_meet():
+    # equal singular values (a unitary matrix, the lossless free end) lose nothing
+    U = np.array([[1.0, 1.0j], [1.0j, 1.0]]) / np.sqrt(2.0)
+    rot = np.array([[np.cos(0.3), -np.sin(0.3)], [np.sin(0.3), np.cos(0.3)]])
+    batch = np.stack([U, rot, 3.0 * rot, np.eye(2)])
+    np.testing.assert_allclose(wn.sigma_max(batch), [1.0, 1.0, 3.0, 1.0],
+                               rtol=4 * np.finfo(float).eps, atol=0)

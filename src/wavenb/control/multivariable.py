@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_finite_array
 from ..structures.chain import Compensator
-from .plant import closed_loop_map
+from .plant import _largest_singular_value, closed_loop_map
 
 __all__ = ["diagonal_fractional", "DiagonalDesign", "design_diagonal_hinf",
            "reflection_norm", "channel_power_sign", "closed_loop_face_receptance"]
@@ -117,7 +117,7 @@ def reflection_norm(S_tilde: ArrayLike, V: ArrayLike, J: ArrayLike, G: ArrayLike
         D = np.asarray(W_out, dtype=complex) @ D
     if W_in is not None:
         D = D @ np.asarray(W_in, dtype=complex)
-    return np.linalg.svd(D, compute_uv=False)[..., 0]
+    return _largest_singular_value(D)
 
 
 def channel_power_sign(gains: ArrayLike, exponents: ArrayLike) -> NDArray[np.float64]:
