@@ -3,10 +3,11 @@
 ``make workbook`` and ``make test`` run under ``tools/forked_kernels.py run``, so every
 notebook kernel is a fork of one process that has imported the notebooks' libraries.  A
 driver script (below), run under such a server, starts kernels through jupyter_client as
-nbclient and nbval do and reports what each kernel sees: two forked kernels, one ordinary
-kernel (the server switched off for it) and one whose environment the server declines.  The
-forked ones must agree with the ordinary one in everything a notebook could see, must be
-interruptible, and must end with a clean shutdown and with a killed launcher.  The pytest
+nbclient and nbval do and reports what each kernel sees: two forked kernels and one whose
+environment the server declines, which is therefore an ordinary kernel (the launcher execs
+the kernel spec's own command).  The forked ones must agree with the ordinary one in
+everything a notebook could see, must be interruptible, and must end with a clean shutdown
+and with a killed launcher.  The pytest
 workers of ``make test`` are checked the same way further down.
 """
 
@@ -132,12 +133,12 @@ for payload in (None, b"not json\n", "request"):
     conn.close()
 os.environ["WAVENB_OUTPUTS"] = "driver-set"  # a variable the caller sets, as the runner does
 cwd = sys.argv[1]
-ordinary_env = dict(os.environ, WAVENB_KERNEL_SERVER="off")
+# (the declined kernel is the ordinary reference: one ordinary kernel start is enough)
 report = {"driver_pid": os.getpid()}
 for name, env, check in (("forked", os.environ, check_lifecycle),
                          ("forked_again", os.environ, check_kill),
-                         ("ordinary", ordinary_env, check_lifecycle),
-                         ("declined", dict(os.environ, WAVENB_PROBE_OTHER="1"), check_kill)):
+                         ("ordinary", dict(os.environ, WAVENB_PROBE_OTHER="1"),
+                          check_lifecycle)):
     km, kc = start_new_kernel(kernel_name="python3", cwd=cwd, env=dict(env))
     report[name] = probe(km, kc)
     report[name].update(check(km, kc, report[name]["pid"]))
@@ -194,7 +195,7 @@ def test_a_forked_kernel_sees_what_an_ordinary_kernel_sees(report, forked):
     assert f["parent_handle"] == report["driver_pid"]  # the manager's pid reaches IPKernelApp
     assert f["outputs"] == "driver-set"
     differ = {k for k in set(f["env"]) | set(o["env"]) if f["env"].get(k) != o["env"].get(k)}
-    assert differ == {"WAVENB_KERNEL_SERVER"}, differ  # "off" for the ordinary ones
+    assert differ == {"WAVENB_PROBE_OTHER"}, differ  # what made the server decline
 
 
 def test_forked_kernels_draw_different_random_numbers(report):
@@ -212,14 +213,14 @@ def test_interrupt_and_shutdown(report, kind):
     assert seen["kernel_gone"]
 
 
-@pytest.mark.parametrize("kind", ["forked_again", "declined"])
-def test_a_killed_launcher_takes_its_kernel_with_it(report, kind):
-    assert report[kind]["killed_kernel_gone"]
+def test_a_killed_launcher_takes_its_kernel_with_it(report):
+    # (an ordinary kernel is its launcher, exec'd: test_the_kernels_were_forked_and_...)
+    assert report["forked_again"]["killed_kernel_gone"]
 
 
 def test_a_different_environment_gets_an_ordinary_kernel_and_says_why(report):
     # The driver set a variable after the server started: that kernel is not forked.
-    seen = report["declined"]
+    seen = report["ordinary"]
     assert seen["pid"] == seen["launcher_pid"]
     assert "forked_kernels: an ordinary kernel (WAVENB_PROBE_OTHER differs)" in report["stderr"]
 
@@ -249,6 +250,35 @@ def test_ctrl_c_reaches_the_command_and_stops_it():
             os.killpg(proc.pid, signal.SIGKILL)
     assert proc.returncode != 0
     assert "KeyboardInterrupt" in err
+
+
+@pytest.mark.parametrize("address", [None, "off", "/nonexistent/server.sock"])
+@pytest.mark.parametrize("worker", [False, True])
+def test_without_a_server_the_launcher_becomes_the_ordinary_process(monkeypatch, address,
+                                                                    worker):
+    # No server, one switched off, or one that is gone: launch execs the spec's own command
+    # (here the exec is replaced by a stand-in that records its arguments).
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("forked_kernels_under_test", TOOL)
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    calls = []
+
+    def ordinary(args):
+        calls.append(args)
+        raise SystemExit(0)
+
+    monkeypatch.setattr(tool, "_ordinary_worker" if worker else "_ordinary_kernel", ordinary)
+    for variable in (tool.SERVER_VARIABLE, tool.WORKER_SERVER_VARIABLE):
+        monkeypatch.delenv(variable, raising=False)
+    if address is not None:
+        monkeypatch.setenv(tool.WORKER_SERVER_VARIABLE if worker else tool.SERVER_VARIABLE,
+                           address)
+    args = ["-u", "-c", "pass"] if worker else ["-f", "kernel.json"]
+    with pytest.raises(SystemExit, match="^0$"):
+        tool.launch(args, worker=worker)
+    assert calls == [args]
 
 
 # --- pytest workers -------------------------------------------------------------------------
