@@ -77,9 +77,13 @@ def probe(km, kc):
 
 def check_lifecycle(km, kc, pid):
     # An interrupt reaches the kernel (the manager signals the launcher's process group);
-    # the kernel works on, and a clean shutdown ends it and its launcher.
+    # the kernel works on, and a clean shutdown ends it and its launcher.  The cell sleeps in
+    # short steps: Linux may hand a process's SIGINT to any of the kernel's threads, and then
+    # Python raises KeyboardInterrupt in the main thread only when its current sleep ends (seen
+    # about once in fifty kernels, forked and ordinary alike, on a loaded machine).
     out = {}
-    msg_id = kc.execute("import time; print('sleeping', flush=True); time.sleep(30)")
+    msg_id = kc.execute("import time\nprint('sleeping', flush=True)\n"
+                        "for _ in range(300):\n    time.sleep(0.1)")
     while True:  # interrupt only once the cell is asleep (under load it starts late)
         msg = kc.get_iopub_msg(timeout=30)
         if (msg["parent_header"].get("msg_id") == msg_id and msg["msg_type"] == "stream"
