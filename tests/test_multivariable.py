@@ -123,10 +123,12 @@ def test_design_rejects_non_absorbing_starts(waves):
         wn.design_diagonal_hinf(*args, [-1.0, -1.0, -1.0], [1.0, 2.0, 1.0])
 
 
-@pytest.mark.parametrize("shape", [(1, 2), (2, 1), (1, 1), (2, 2), (3, 3), (2, 3)])
+@pytest.mark.parametrize("shape", [(1, 2), (2, 1), (1, 1), (2, 2), (3, 3), (2, 3), (5, 2),
+                                   (3, 4)])
 @pytest.mark.parametrize("scale", [1.0, 1e-200, 1e200])
 def test_sigma_max_is_the_svd_to_a_few_ulps(shape, scale):
-    # sigma_max has closed forms for a row, a column and 2 × 2 matrices, LAPACK's SVD beyond
+    # sigma_max has closed forms for a row, a column and two rows or columns, LAPACK's SVD
+    # beyond
     rng = np.random.default_rng(sum(shape))
     D = scale * (rng.standard_normal((500, *shape)) + 1j * rng.standard_normal((500, *shape)))
     D[0] = 0.0

@@ -283,27 +283,31 @@ def sigma_max(D: ArrayLike) -> NDArray[np.float64]:
 def _largest_singular_value(D: NDArray) -> NDArray[np.float64]:
     """``σ̄`` of each matrix of a batch ``(..., k, p)``, without checking the input.
 
-    A row or a column is its 2-norm; a 2 × 2 matrix takes the largest eigenvalue of ``DᴴD``,
-    ``(α + γ)/2 + hypot((α − γ)/2, |β|)``, a sum of squares that loses nothing where the two
+    A row or a column is its 2-norm.  A matrix with two columns takes the largest eigenvalue
+    of the 2 × 2 Gram matrix ``DᴴD = [[α, β], [β̄, γ]]``, ``(α + γ)/2 + hypot((α − γ)/2, |β|)``
+    (two rows: the same with ``DDᴴ``), a sum of squares that loses nothing where the two
     singular values meet (as the free end's, both 1); larger matrices take LAPACK's SVD.  The
     closed forms run on ``D`` divided by its largest entry (no overflow) and agree with the
-    SVD to a few units in the last place, seven times faster on the batches of ``scan_gain``.
+    SVD to a few units in the last place, several times faster on the batches of
+    ``scan_gain``.
     """
     D = np.asarray(D)
     k, p = D.shape[-2:]
     if min(k, p) == 0:
         return np.zeros(D.shape[:-2])
-    if min(k, p) > 1 and max(k, p) > 2:
+    if min(k, p) > 2:
         return np.linalg.svd(D, compute_uv=False)[..., 0]
     scale = np.max(np.abs(D), axis=(-2, -1), keepdims=True)
     X = D / np.where(scale > 0, scale, 1.0)
     scale = scale[..., 0, 0]
     if min(k, p) == 1:
         return scale * np.sqrt(np.sum(X.real**2 + X.imag**2, axis=(-2, -1)))
-    a, b, c, d = X[..., 0, 0], X[..., 0, 1], X[..., 1, 0], X[..., 1, 1]
-    alpha = a.real**2 + a.imag**2 + c.real**2 + c.imag**2
-    gamma = b.real**2 + b.imag**2 + d.real**2 + d.imag**2
-    beta = np.abs(np.conj(a) * b + np.conj(c) * d)
+    if p != 2:
+        X = np.swapaxes(X, -1, -2)          # two rows: the Gram matrix of the rows, DDᴴ
+    u, v = X[..., 0], X[..., 1]             # the two columns
+    alpha = np.sum(u.real**2 + u.imag**2, axis=-1)
+    gamma = np.sum(v.real**2 + v.imag**2, axis=-1)
+    beta = np.abs(np.sum(np.conj(u) * v, axis=-1))
     return scale * np.sqrt((alpha + gamma) / 2 + np.hypot((alpha - gamma) / 2, beta))
 
 
