@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import ast
 import dataclasses
+import functools
 import inspect
 import subprocess
 import sys
@@ -54,7 +55,11 @@ def _imports(path: Path) -> set[str]:
     return out
 
 
-MODULES = {_module_name(p): _imports(p) for p in sorted(SRC.rglob("*.py"))}
+@functools.cache
+def modules() -> dict[str, set[str]]:
+    """Every module of the package and what it imports, read at the first test that asks (not
+    at collection, which every pytest worker does)."""
+    return {_module_name(p): _imports(p) for p in sorted(SRC.rglob("*.py"))}
 
 PIPELINE = ("wavenb.model", "wavenb.waves", "wavenb.scattering", "wavenb.structures.chain",
             "wavenb.structures.cell_chain", "wavenb.control")
@@ -69,15 +74,15 @@ def _in(module: str, prefixes: tuple[str, ...]) -> bool:
 
 def _violations(rule_modules: tuple[str, ...], forbidden: tuple[str, ...]) -> list[str]:
     bad = []
-    for mod, imports in MODULES.items():
+    for mod, imports in modules().items():
         if _in(mod, rule_modules):
             bad += [f"{mod} imports {imp}" for imp in sorted(imports) if _in(imp, forbidden)]
     return bad
 
 
 def test_the_modules_were_found():
-    assert "wavenb.waves.decomposition" in MODULES and "wavenb.reference.continuous" in MODULES
-    assert "wavenb.model.cells" in MODULES["wavenb.waves.decomposition"]
+    assert "wavenb.waves.decomposition" in modules() and "wavenb.reference.continuous" in modules()
+    assert "wavenb.model.cells" in modules()["wavenb.waves.decomposition"]
 
 
 def test_pipeline_never_imports_reference_paper_or_global_fe():
@@ -89,14 +94,14 @@ def test_only_the_paper_layer_and_the_cli_import_the_paper_layer():
     layer supplies its example and the workbook's folders (figures/ through
     wavenb.io.set_figure_directory), and the CLI reads the example's defaults."""
     owners = ("wavenb.paper", "wavenb.cli", "wavenb.cli_cell")
-    bad = [f"{mod} imports {imp}" for mod, imports in MODULES.items() if not _in(mod, owners)
+    bad = [f"{mod} imports {imp}" for mod, imports in modules().items() if not _in(mod, owners)
            for imp in sorted(imports) if _in(imp, ("wavenb.paper",))]
     assert bad == []
 
 
 def test_reference_imports_nothing_of_the_model():
     allowed = ("wavenb.conventions", "wavenb._validation", "wavenb.reference")
-    bad = [f"{mod} imports {imp}" for mod, imports in MODULES.items()
+    bad = [f"{mod} imports {imp}" for mod, imports in modules().items()
            if _in(mod, ("wavenb.reference",))
            for imp in sorted(imports) if imp.startswith("wavenb") and not _in(imp, allowed)]
     assert bad == []
@@ -111,7 +116,7 @@ def test_reference_imports_nothing_of_the_model():
     ("slycot", ("wavenb.control.synthesis",)),
 ])
 def test_heavy_libraries_are_imported_only_by_their_owners(library, owners):
-    bad = [f"{mod} imports {imp}" for mod, imports in MODULES.items() if not _in(mod, owners)
+    bad = [f"{mod} imports {imp}" for mod, imports in modules().items() if not _in(mod, owners)
            for imp in sorted(imports) if imp == library or imp.startswith(library + ".")]
     assert bad == []
 
@@ -159,7 +164,7 @@ _PAPER_NUMBERS = {BEAM.EI, BEAM.rhoA, BEAM.length, BEAM.eps, SUPPORT.k1, SUPPORT
 
 
 def _library_callables():
-    for mod, _ in MODULES.items():
+    for mod, _ in modules().items():
         if _in(mod, ("wavenb.paper", "wavenb.cli", "wavenb.symbolic")) or mod.endswith("_names"):
             continue
         if _in(mod, ("wavenb.control.statespace", "wavenb.control.synthesis")):
