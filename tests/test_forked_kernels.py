@@ -18,6 +18,7 @@ import os
 import signal
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -26,8 +27,28 @@ from wavenb.paper.paths import repo_root
 ROOT = repo_root()
 TOOL = ROOT / "tools" / "forked_kernels.py"
 
-DRIVER = r'''
-import json, os, signal, sys, time
+# The start of both driver scripts (below): gone(pid, seconds) is True once the process has
+# ended within that time (a zombie, not yet reaped by its parent, has ended).
+PRELUDE = r'''
+import json, os, signal, subprocess, sys, time
+
+
+def gone(pid, seconds):
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        try:
+            with open(f"/proc/{pid}/stat") as f:
+                if f.read().rsplit(")", 1)[1].split()[0] == "Z":
+                    return True
+        except FileNotFoundError:
+            return True
+        time.sleep(0.05)
+    return False
+
+
+'''
+
+DRIVER = PRELUDE + r'''
 from jupyter_client.manager import start_new_kernel
 
 PROBE = """
@@ -53,20 +74,6 @@ def run(kc, code, timeout=30):
     reply = kc.execute_interactive(code, timeout=timeout, output_hook=lambda m: out.append(
         m["content"].get("text", "")) if m["msg_type"] == "stream" else None)
     return reply["content"], "".join(out)
-
-
-def gone(pid, seconds):
-    # True once the process has ended (a zombie, not yet reaped by its parent, has ended)
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        try:
-            with open(f"/proc/{pid}/stat") as f:
-                if f.read().rsplit(")", 1)[1].split()[0] == "Z":
-                    return True
-        except FileNotFoundError:
-            return True
-        time.sleep(0.05)
-    return False
 
 
 def probe(km, kc):
@@ -150,28 +157,41 @@ print("REPORT " + json.dumps(report))
 '''
 
 
-@pytest.fixture(scope="module")
-def report(tmp_path_factory) -> dict:
-    # Under make test a kernel server already runs (WAVENB_KERNEL_SERVER names it): the driver
-    # uses that one, as the notebooks do.  Otherwise the driver runs under a server of its own.
-    tmp = tmp_path_factory.mktemp("forked")
+def _run_driver(tmp: Path, source: str, args: list[str], cwd: Path, server: str,
+                own_server: dict[str, str | None], run_flags: list[str]) -> dict:
+    """Run a driver script and return its report (with its standard error).
+
+    Under make test the ``server`` variable names the server already running, and the driver
+    uses it; otherwise the driver runs under a server of its own (``run RUN_FLAGS --``), with
+    the environment changed as ``own_server`` says (None: removed).
+    """
     driver = tmp / "driver.py"
-    driver.write_text(DRIVER, encoding="utf-8")
-    kernel_cwd = tmp / "kernel-cwd"
-    kernel_cwd.mkdir()
-    command = [sys.executable, str(driver), str(kernel_cwd)]
+    driver.write_text(source, encoding="utf-8")
+    command = [sys.executable, str(driver), *args]
     env = dict(os.environ)
-    if env.get("WAVENB_KERNEL_SERVER", "off") == "off":
-        env.pop("WAVENB_KERNEL_SERVER", None)
-        env.pop("WAVENB_KERNEL_SPECS", None)
-        env["JUPYTER_PATH"] = str(ROOT / ".venv" / "share" / "jupyter")
-        command = [sys.executable, str(TOOL), "run", "--", *command]
-    out = subprocess.run(command, capture_output=True, text=True, env=env, timeout=180, cwd=tmp)
+    if env.get(server, "off") == "off":
+        for variable, value in own_server.items():
+            if value is None:
+                env.pop(variable, None)
+            else:
+                env[variable] = value
+        command = [sys.executable, str(TOOL), "run", *run_flags, "--", *command]
+    out = subprocess.run(command, capture_output=True, text=True, env=env, timeout=180, cwd=cwd)
     assert out.returncode == 0, out.stderr
     lines = [line for line in out.stdout.splitlines() if line.startswith("REPORT ")]
     assert lines, out.stdout + out.stderr
-    result = json.loads(lines[-1].removeprefix("REPORT "))
-    result["stderr"] = out.stderr
+    return dict(json.loads(lines[-1].removeprefix("REPORT ")), stderr=out.stderr)
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory) -> dict:
+    # The kernels start in a directory of their own, as the notebooks' do.
+    tmp = tmp_path_factory.mktemp("forked")
+    kernel_cwd = tmp / "kernel-cwd"
+    kernel_cwd.mkdir()
+    result = _run_driver(tmp, DRIVER, [str(kernel_cwd)], tmp, "WAVENB_KERNEL_SERVER",
+                         {"WAVENB_KERNEL_SERVER": None, "WAVENB_KERNEL_SPECS": None,
+                          "JUPYTER_PATH": str(ROOT / ".venv" / "share" / "jupyter")}, [])
     result["cwd"] = str(kernel_cwd)
     return result
 
@@ -294,9 +314,7 @@ def test_without_a_server_the_launcher_becomes_the_ordinary_process(monkeypatch,
 # set, as on the 2-core machine, every worker's streams are unbuffered whatever the server's
 # flags: there the streams' check below cannot tell a server without -u.)
 
-WORKER_DRIVER = r'''
-import json, os, signal, subprocess, sys, time
-
+WORKER_DRIVER = PRELUDE + r'''
 PROBE = """
 import sys
 preloaded = sorted(sys.modules)   # before this code imports anything
@@ -348,19 +366,6 @@ def launch(code, env):
                             stderr=subprocess.PIPE, text=True)
 
 
-def gone(pid, seconds):
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        try:
-            with open(f"/proc/{pid}/stat") as f:
-                if f.read().rsplit(")", 1)[1].split()[0] == "Z":
-                    return True
-        except FileNotFoundError:
-            return True
-        time.sleep(0.05)
-    return False
-
-
 report = {}
 declined_env = dict(os.environ, WAVENB_PROBE_OTHER="1")
 for name, env in (("forked", os.environ), ("forked_again", os.environ),
@@ -386,22 +391,11 @@ print("REPORT " + json.dumps(report))
 
 @pytest.fixture(scope="module")
 def worker_report(tmp_path_factory) -> dict:
-    # Under make test a workers' server runs (WAVENB_WORKER_SERVER names it); otherwise the
-    # driver runs under a server of its own.  Workers run in the server's directory, ROOT.
-    tmp = tmp_path_factory.mktemp("workers")
-    driver = tmp / "driver.py"
-    driver.write_text(WORKER_DRIVER, encoding="utf-8")
-    command = [sys.executable, str(driver), str(TOOL)]
-    env = dict(os.environ)
-    if env.get("WAVENB_WORKER_SERVER", "off") == "off":
-        env.pop("WAVENB_WORKER_SERVER", None)
-        env.pop("WAVENB_KERNEL_SERVER", None)
-        command = [sys.executable, str(TOOL), "run", "--workers", "--", *command]
-    out = subprocess.run(command, capture_output=True, text=True, env=env, timeout=180, cwd=ROOT)
-    assert out.returncode == 0, out.stderr
-    lines = [line for line in out.stdout.splitlines() if line.startswith("REPORT ")]
-    assert lines, out.stdout + out.stderr
-    return json.loads(lines[-1].removeprefix("REPORT "))
+    # Workers run in the server's directory, ROOT.
+    return _run_driver(tmp_path_factory.mktemp("workers"), WORKER_DRIVER, [str(TOOL)], ROOT,
+                       "WAVENB_WORKER_SERVER",
+                       {"WAVENB_WORKER_SERVER": None, "WAVENB_KERNEL_SERVER": None},
+                       ["--workers"])
 
 
 WORKERS = ("forked", "forked_again")

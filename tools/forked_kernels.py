@@ -241,11 +241,36 @@ def _exit_code(exc: SystemExit) -> int:
     return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
 
 
-def _become_kernel(request: dict, fds: list[int]) -> None:
-    """In the forked child: take the request's process state and run the kernel; never return."""
+def _run_child(request: dict, fds: list[int], main) -> None:
+    """In the forked child: take the request's process state, run ``main()`` and exit with the
+    status a fresh process would have (0, or its ``SystemExit``'s); never return."""
     code = 1
     try:
         _take_over(request, fds)
+        try:
+            main()
+            code = 0
+        except SystemExit as exc:
+            code = _exit_code(exc)
+        import atexit
+
+        atexit._run_exitfuncs()
+    except BaseException:  # noqa: BLE001  (report, and never fall back into the server loop)
+        import traceback
+
+        traceback.print_exc()
+    finally:
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+        finally:
+            os._exit(code)
+
+
+def _become_kernel(request: dict, fds: list[int]) -> None:
+    """In the forked child: run the kernel (``python -m ipykernel_launcher ARGS``)."""
+
+    def main() -> None:
         import ipykernel_launcher
 
         sys.argv = [ipykernel_launcher.__file__, *request["args"]]
@@ -255,59 +280,27 @@ def _become_kernel(request: dict, fds: list[int]) -> None:
         # imported it, given as the fresh kernel would have read them.
         inherited = {trait: int(os.environ.get(variable) or 0) for trait, variable in
                      (("parent_handle", "JPY_PARENT_PID"), ("interrupt", "JPY_INTERRUPT_EVENT"))}
-        try:
-            kernelapp.IPKernelApp.launch_instance(**inherited)
-            code = 0
-        except SystemExit as exc:
-            code = _exit_code(exc)
-        import atexit
+        kernelapp.IPKernelApp.launch_instance(**inherited)
 
-        atexit._run_exitfuncs()
-    except BaseException:  # noqa: BLE001  (report, and never fall back into the server loop)
-        import traceback
-
-        traceback.print_exc()
-    finally:
-        try:
-            sys.stdout.flush()
-            sys.stderr.flush()
-        finally:
-            os._exit(code)
+    _run_child(request, fds, main)
 
 
 def _become_worker(request: dict, fds: list[int]) -> None:
-    """In the forked child: run ``python -u -c CODE`` (a pytest worker); never return."""
-    code = 1
-    try:
-        _take_over(request, fds)
+    """In the forked child: run ``python -u -c CODE`` (a pytest worker)."""
+
+    def main() -> None:
+        import importlib.machinery
         import types
 
         source = request["args"][2]
         sys.argv = ["-c"]
-        import importlib.machinery
+        main_module = types.ModuleType("__main__")  # __main__ as python -c makes it
+        main_module.__dict__.update(__builtins__=__builtins__, __annotations__={},
+                                    __loader__=importlib.machinery.BuiltinImporter)
+        sys.modules["__main__"] = main_module
+        exec(compile(source, "<string>", "exec"), main_module.__dict__)
 
-        main = types.ModuleType("__main__")  # __main__ as python -c makes it
-        main.__dict__.update(__builtins__=__builtins__, __annotations__={},
-                             __loader__=importlib.machinery.BuiltinImporter)
-        sys.modules["__main__"] = main
-        try:
-            exec(compile(source, "<string>", "exec"), main.__dict__)
-            code = 0
-        except SystemExit as exc:
-            code = _exit_code(exc)
-        import atexit
-
-        atexit._run_exitfuncs()
-    except BaseException:  # noqa: BLE001  (report, and never fall back into the server loop)
-        import traceback
-
-        traceback.print_exc()
-    finally:
-        try:
-            sys.stdout.flush()
-            sys.stderr.flush()
-        finally:
-            os._exit(code)
+    _run_child(request, fds, main)
 
 
 def serve(address: str, bound_fd: int, worker: bool = False) -> int:
