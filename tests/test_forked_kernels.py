@@ -65,6 +65,7 @@ print(json.dumps({
     "sigchld": str(signal.getsignal(signal.SIGCHLD)),
     "parent_handle": IPKernelApp.instance().parent_handle, "random": np.random.rand(),
     "outputs": os.environ.get("WAVENB_OUTPUTS"),
+    "frozen": __import__("gc").get_freeze_count(),
 }))
 """
 
@@ -204,6 +205,9 @@ def test_the_kernels_were_forked_and_the_ordinary_one_was_not(report):
     # server still forks them after the three launchers that died during the exchange.
     assert all(report[k]["pid"] != report[k]["launcher_pid"] for k in FORKED)
     assert report["ordinary"]["pid"] == report["ordinary"]["launcher_pid"]
+    # the server's heap is frozen out of the collector (gc.freeze), a fresh process's is not
+    assert all(report[k]["frozen"] > 100_000 for k in FORKED)
+    assert report["ordinary"]["frozen"] == 0
 
 
 @pytest.mark.parametrize("forked", FORKED)
@@ -352,6 +356,7 @@ print(json.dumps({
     "random": np.random.rand(),
     "plugins_preloaded": sorted(plugin_modules & set(preloaded)),
     "threads": sorted(t.name for t in threading.enumerate()),
+    "frozen": __import__("gc").get_freeze_count(),
 }), flush=True)
 line = sys.stdin.readline()          # the driver's line, through the launcher's stdin
 print(line.strip()[::-1], flush=True)
@@ -406,6 +411,8 @@ def test_the_workers_were_forked_and_the_declined_one_was_not(worker_report):
     assert all(worker_report[k]["pid"] != worker_report[k]["launcher_pid"] for k in WORKERS)
     declined = worker_report["declined"]
     assert declined["pid"] == declined["launcher_pid"] and not declined["parent_is_server"]
+    assert all(worker_report[k]["frozen"] > 100_000 for k in WORKERS)
+    assert declined["frozen"] == 0
     assert ("forked_kernels: an ordinary pytest worker (WAVENB_PROBE_OTHER differs)"
             in declined["stderr"])
 

@@ -351,6 +351,14 @@ def serve(address: str, bound_fd: int, worker: bool = False) -> int:
               file=sys.stderr)
     if lend_backend:
         del os.environ["MPLBACKEND"]  # requests are compared with what a kernel is given
+    # What the imports left (some 300 000 objects) lives as long as a child does: frozen out of
+    # the collector's reach, it is skipped by every full collection in a child (0.13 s each
+    # here, and pytest alone makes several per worker), and the pages it shares with the
+    # server stay unwritten: the gc module's advice for fork without exec.
+    import gc
+
+    gc.collect()
+    gc.freeze()
     sys.stdout.flush()  # (a child must not write again what the server left in a buffer)
     sys.stderr.flush()
 
