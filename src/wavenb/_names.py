@@ -198,4 +198,7 @@ NAMES: dict[str, str] = {
     "node0_waves": "analysis",
     "PulseWaves": "analysis",
     "pulse_waves": "analysis",
+    "FreeEndIdentity": "analysis",
+    "free_end_identity": "analysis",
+    "s21_from_identity": "analysis",
 }

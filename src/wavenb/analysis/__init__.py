@@ -5,6 +5,8 @@ parameter studies.
 - :mod:`~wavenb.analysis.beam_model` — the FE beam as a causal state-space model;
 - :mod:`~wavenb.analysis.stability` — Nyquist count, exact fractional roots, passivity;
 - :mod:`~wavenb.analysis.studies` — cell convergence, parameter sweeps, non-collocation;
+- :mod:`~wavenb.analysis.free_end` — the exact identities of the actuated free end
+  (``S0 + I = 2 V0 nᵀ``, ``S0² = I``);
 - :mod:`~wavenb.analysis.design_space` — absorption, fractional root locus, effort and
   realisable controllers against the gain of eq. (39).
 """
@@ -40,6 +42,9 @@ _NAMES = {
     "power_law_absorption": "design_space",
     "pulse_waves": "design_space",
     "rational_closed_loop": "design_space",
+    "FreeEndIdentity": "free_end",
+    "free_end_identity": "free_end",
+    "s21_from_identity": "free_end",
     "ModeFit": "frf",
     "PeakReduction": "frf",
     "fit_mode": "frf",
@@ -94,8 +99,11 @@ __all__ = [
     "node0_waves",
     "PulseWaves",
     "pulse_waves",
+    "FreeEndIdentity",
+    "free_end_identity",
+    "s21_from_identity",
 ]
 
 
 __getattr__, __dir__ = attach(__name__, _NAMES,
-                              ("beam_model", "design_space", "frf", "stability", "studies"))
+                              ("beam_model", "design_space", "free_end", "frf", "stability", "studies"))
