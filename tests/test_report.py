@@ -72,7 +72,8 @@ def test_dropped_term_metric_by_hand() -> None:
     s = 2j * np.pi * 1e3
     laws = {n: law for n, (law, _) in PRINTED.items()}
     levels = paper.dropped_term_levels(laws)
-    assert levels["S21"] == pytest.approx(20 * np.log10(1.0 / abs(1e-13 * s**3)), rel=1e-12)
+    # S21 against the largest kept entry of S0, |S12| = 2
+    assert levels["S21"] == pytest.approx(20 * np.log10(2.0 / abs(1e-13 * s**3)), rel=1e-12)
     assert levels["V2"] == pytest.approx(
         20 * np.log10(abs(5.0e-4 * s**-1.5) / abs(4.0e-17 * s**1.5)), rel=1e-12)
     with pytest.raises(ValueError, match="f_ref_hz"):
@@ -87,9 +88,9 @@ def test_dropped_rows_use_the_metric_and_the_40_db_claim() -> None:
         assert row.value == levels[name]
         assert row.verdict == ("agrees" if abs(levels[name] - 40) <= 5 else "differs")
     quiet = dict(PRINTED)
-    quiet["S21"] = (PowerLaw(1e-15, 3.0), 3.0)  # 40 dB further down: 72 dB, outside "about 40"
+    quiet["S21"] = (PowerLaw(1e-15, 3.0), 3.0)  # 40 dB further down: 78 dB, outside "about 40"
     row = next(r for item, r in report(quiet).items() if item.startswith("dropped S21"))
-    assert row.verdict == "differs" and row.value == pytest.approx(72.1, abs=0.1)
+    assert row.verdict == "differs" and row.value == pytest.approx(78.1, abs=0.1)
 
 
 def test_first_frequency_not_reproduced_unless_a_candidate_rounds_to_16() -> None:
@@ -105,7 +106,11 @@ def test_first_frequency_not_reproduced_unless_a_candidate_rounds_to_16() -> Non
 
 def test_damping_tests() -> None:
     rows = report(red=(15.0, 60.0), zc=(1e-7,), zo=1e-8)
-    assert rows["peak reduction below 1 kHz (test: all > 20 dB)"].verdict == "differs"
+    key = "reduction at the open-loop peak frequencies below 1 kHz (test: all > 20 dB)"
+    assert rows[key].verdict == "differs"
+    both = {r.item: r for r in paper.reproduction_report(PRINTED, -2300.0, CLAIMS, (30.0, 60.0),
+                                                         (0.1,), 1e-8, peak_to_peak_db=(25.0, 50.0))}
+    assert both[key].ours == "30–60 dB (peak to peak 25–50 dB)" and both[key].verdict == "agrees"
     assert rows["closed-loop ζ below 1 kHz (test: all > 100 × open-loop ζ)"].verdict == "differs"
 
 

@@ -9,7 +9,7 @@ quantity has the same number and the same verdict word in every notebook and in 
   it;
 - the terms the paper sets to zero are measured by **one metric**
   (:func:`dropped_term_levels`): on a fitted model at 1 kHz,
-  ``20 log10(|largest kept entry of the row| / |dropped entry|)``, one number per entry;
+  ``20 log10(|largest kept entry of its matrix| / |dropped entry|)``, one number per entry;
 - every row carries **one verdict** of :data:`VERDICTS`, decided by the rule stated there.
 
 :func:`reproduction_report` builds the rows, :func:`format_report` and
@@ -56,10 +56,13 @@ COEFFICIENTS: tuple[str, ...] = ("S11", "S12", "S21", "S22", "V1", "V2", "G", "J
 #: The entries the paper sets to zero ("smaller than the other terms by about 40 dB").
 DROPPED: tuple[str, ...] = ("S21", "V2")
 
-#: The kept entries each dropped entry is measured against: the other entries of its row of
-#: ``S`` for ``S21``; ``V`` of eq. (37) is a single column, so ``V2`` is measured against the
-#: kept ``V1`` (the same units).
-DROPPED_REFERENCE: dict[str, tuple[str, ...]] = {"S21": ("S22",), "V2": ("V1",)}
+#: The kept entries each dropped entry is measured against, by one rule: the kept entries of
+#: its own matrix of eq. (37), ``S0`` for ``S21`` and ``V0`` for ``V2``; the level is taken
+#: against the largest of them (``S12 = 2`` and ``V1``). The free end is a reflection,
+#: ``S0 + I = 2 V0 nᵀ`` (:mod:`wavenb.analysis.free_end`), so ``S21/(S11 + 1) = V2/V1``
+#: exactly and, where the element propagates, ``|S21/S12| = |V2/V1|``: by this rule the two
+#: dropped terms lie the same number of dB below their matrices.
+DROPPED_REFERENCE: dict[str, tuple[str, ...]] = {"S21": ("S11", "S12", "S22"), "V2": ("V1",)}
 
 _EQUATION = {**{n: "37" for n in ("S11", "S12", "S21", "S22", "V1", "V2")},
              **{n: "38" for n in ("G", "J1", "J2")}, "P": "39"}
@@ -247,7 +250,7 @@ def fixed_exponent_fit(freq_hz: npt.ArrayLike, entries: Mapping[str, npt.ArrayLi
 def dropped_term_levels(laws: Mapping[str, PowerLaw], f_ref_hz: float = 1e3) -> dict[str, float]:
     """How far each dropped term lies below the kept ones: the report's one metric [dB].
 
-    ``20 log10(|largest kept entry of the row| / |dropped entry|)`` of the model ``laws``
+    ``20 log10(|largest kept entry of its matrix| / |dropped entry|)`` of the model ``laws``
     evaluated at ``s = j 2π f_ref_hz``, with the kept entries of :data:`DROPPED_REFERENCE`.
     Positive means the dropped term is smaller (the paper's "about 40 dB").
 
@@ -266,7 +269,8 @@ def dropped_term_levels(laws: Mapping[str, PowerLaw], f_ref_hz: float = 1e3) -> 
 
     Examples
     --------
-    >>> laws = {"S21": PowerLaw(1e-2, 0.0), "S22": PowerLaw(-1.0, 0.0),
+    >>> laws = {"S11": PowerLaw(1.0, 0.0), "S12": PowerLaw(2.0, 0.0),
+    ...         "S21": PowerLaw(2e-2, 0.0), "S22": PowerLaw(-1.0, 0.0),
     ...         "V2": PowerLaw(1e-3, 0.0), "V1": PowerLaw(1.0, 0.0)}
     >>> {k: round(v, 6) for k, v in dropped_term_levels(laws).items()}
     {'S21': 40.0, 'V2': 60.0}
@@ -338,7 +342,8 @@ def _coefficient_row(name: str, law: PowerLaw, free: float,
 def reproduction_report(coefficients: Mapping[str, tuple[PowerLaw, float]], gain: float,
                         claims: FirstFrequencyClaims, reductions_db: Sequence[float],
                         zetas_closed: Sequence[float], zeta_open: float,
-                        paper: Mapping[str, Any] = PAPER_VALUES) -> list[ReproductionRow]:
+                        paper: Mapping[str, Any] = PAPER_VALUES,
+                        peak_to_peak_db: Sequence[float] | None = None) -> list[ReproductionRow]:
     """Every number the paper prints in eqs. (37)–(39) and section 4, beside ours.
 
     Rows, each with one verdict of :data:`VERDICTS`:
@@ -351,8 +356,9 @@ def reproduction_report(coefficients: Mapping[str, tuple[PowerLaw, float]], gain
     - the count of natural frequencies below 1 kHz, and the "16 %" of the first one against
       each candidate uniform beam (:func:`first_frequency_claims`): "not reproduced" unless
       a candidate rounds to 16;
-    - "good damping improvement", with two tests: every resonance below 1 kHz loses more than
-      20 dB, and every closed-loop damping ratio there exceeds 100 times the open-loop one.
+    - "good damping improvement", with two tests: at every open-loop resonance frequency below
+      1 kHz the receptance falls by more than 20 dB, and every closed-loop damping ratio there
+      exceeds 100 times the open-loop one.
 
     Parameters
     ----------
@@ -363,13 +369,16 @@ def reproduction_report(coefficients: Mapping[str, tuple[PowerLaw, float]], gain
     claims : FirstFrequencyClaims
         :func:`first_frequency_claims` of the beam.
     reductions_db : sequence of float
-        Peak reductions at the open-loop resonances below 1 kHz [dB].
+        Reductions of ``|y0/f|`` at the open-loop resonance frequencies below 1 kHz [dB].
     zetas_closed : sequence of float
         Closed-loop damping ratios of the modes below 1 kHz.
     zeta_open : float
         The largest open-loop damping ratio of those modes.
     paper : mapping
         The printed values (:data:`wavenb.paper.PAPER_VALUES`).
+    peak_to_peak_db : sequence of float, optional
+        Open-loop peak over the largest closed-loop value near it [dB], shown beside the
+        reductions (the test uses ``reductions_db``).
 
     Returns
     -------
@@ -392,10 +401,10 @@ def reproduction_report(coefficients: Mapping[str, tuple[PowerLaw, float]], gain
     ours_db = dropped_term_levels({n: law for n, (law, _) in coefficients.items()})
     paper_db = dropped_term_levels({n: printed_law(n, paper) for n in COEFFICIENTS})
     claim_db = str(paper["small_terms_db"])
+    matrix = {"S21": "S0", "V2": "V0"}
     for name in DROPPED:
-        ref = ", ".join(DROPPED_REFERENCE[name])
         rows.append(ReproductionRow(
-            f"dropped {name}: dB below {ref} at 1 kHz",
+            f"dropped {name}: dB below the largest kept entry of {matrix[name]} at 1 kHz",
             f"about {claim_db} dB (its coefficients: {paper_db[name]:.1f} dB)",
             f"{ours_db[name]:.1f} dB", "—", "—", verdict_for_number(ours_db[name], claim_db),
             ours_db[name]))
@@ -413,9 +422,13 @@ def reproduction_report(coefficients: Mapping[str, tuple[PowerLaw, float]], gain
     red = np.asarray(reductions_db, dtype=float)
     z = np.asarray(zetas_closed, dtype=float)
     text = str(paper["damping"])
+    ours = f"{red.min():.0f}–{red.max():.0f} dB"
+    if peak_to_peak_db is not None:
+        p2p = np.asarray(peak_to_peak_db, dtype=float)
+        ours += f" (peak to peak {p2p.min():.0f}–{p2p.max():.0f} dB)"
     rows.append(ReproductionRow(
-        "peak reduction below 1 kHz (test: all > 20 dB)", text,
-        f"{red.min():.0f}–{red.max():.0f} dB", "—", "—",
+        "reduction at the open-loop peak frequencies below 1 kHz (test: all > 20 dB)", text,
+        ours, "—", "—",
         "agrees" if red.min() > 20 else "differs", float(red.min())))
     rows.append(ReproductionRow(
         "closed-loop ζ below 1 kHz (test: all > 100 × open-loop ζ)", text,
@@ -560,14 +573,19 @@ def readme_blocks(data_dir: Any = None) -> dict[str, str]:
     g_data = data5["G_re"][0] + 1j * data5["G_im"][0]
     printed_gains = ctl["gain_with_printed_coefficients"]
     dropped = [_row(rows, f"dropped {n}") for n in DROPPED]
+    s21_implied = ((printed_law("S11").coefficient + 1) * printed_law("V2").coefficient
+                   / printed_law("V1").coefficient)
     n_row = rows["natural frequencies below 1 kHz"]
     firsts = [r for item, r in rows.items() if item.startswith("1st natural frequency vs ")]
-    red = _row(rows, "peak reduction below 1 kHz")
+    red = _row(rows, "reduction at the open-loop peak frequencies below 1 kHz")
     zeta = _row(rows, "closed-loop ζ below 1 kHz")
     summary = "\n".join([
         f"- `S0`: {', '.join(s_agree)} agree. The small `S21` term is {s21['ours']} against the "
-        f"printed {s21['paper']} ({s21['verdict']}); no change of convention we tried flips "
-        f"it alone.",
+        f"printed {s21['paper']} ({s21['verdict']}). The actuated free end is a reflection, "
+        f"`S0 + I = 2 V0 nᵀ` (`n` the shear row of `Ñ_b`; so `S0² = I`, `tr S0 = 0`), which "
+        f"forces `S21 = (S11 + 1) V2/V1`: the paper's own `S11`, `V1`, `V2` give "
+        f"{s21_implied:.2g} s^3, so its printed sign contradicts its other coefficients in "
+        f"any convention that keeps its `S0` (notebook 05b).",
         f"- `J`: ours {j1['ours']} against the printed {j1['paper']} ({j1['verdict']}). For "
         f"displacement-scaled waves `J = 2·S0[0,:] + [2, 0]` exactly, and `J1·V1/G` is "
         f"{printed_ratio:.2g} with the printed coefficients but {ours_ratio:.4g} with ours, as "
@@ -587,17 +605,19 @@ def readme_blocks(data_dir: Any = None) -> dict[str, str]:
         f"unweighted problem (`W1 = I`) has "
         f"{'a' if ctl['unweighted_attained'] else 'no'} finite minimiser. Eq. (26) as printed "
         f"lacks the factor `P` before `(I − GP)⁻¹`.",
-        "- Dropped terms, one metric (at 1 kHz, largest kept entry of the row over the dropped "
-        "entry): " + "; ".join(
+        "- Dropped terms, one metric (at 1 kHz, the largest kept entry of its matrix, `S12` "
+        "or `V1`, over the dropped entry; the free end's identity `S0 + I = 2 V0 nᵀ` makes "
+        "`|S21/S12| = |V2/V1|` wherever the element propagates): " + "; ".join(
             f"{r['item'].split(':')[0].removeprefix('dropped ')} {r['ours']} ({r['verdict']})"
-            for r in dropped) + f", against the paper's \"{dropped[0]['paper']}\".",
+            for r in dropped) + f", against the paper's \"about {PAPER_VALUES['small_terms_db']} "
+        f"dB\".",
         f"- {n_row['ours']} natural frequencies lie below 1 kHz ({n_row['verdict']}). The "
         f"\"{firsts[0]['paper']}\" deviation of the first one from a uniform beam is "
         f"{firsts[0]['verdict']}: " + ", ".join(
             f"{r['item'].removeprefix('1st natural frequency vs ')} {r['ours']}" for r in firsts)
         + ".",
-        f"- \"Good damping improvement\" ({red['verdict']}, {zeta['verdict']}): the open-loop "
-        f"peaks below 1 kHz fall "
+        f"- \"Good damping improvement\" ({red['verdict']}, {zeta['verdict']}): at the open-loop "
+        f"peak frequencies below 1 kHz the receptance falls "
         f"by {red['ours']}, and the closed-loop damping ratios are {zeta['ours']}.",
     ]) + "\n"
     band = model["fit"]["band_hz"]
