@@ -108,8 +108,8 @@ def test_damping_tests() -> None:
     rows = report(red=(15.0, 60.0), zc=(1e-7,), zo=1e-8)
     key = "reduction at the open-loop peak frequencies below 1 kHz (test: all > 20 dB)"
     assert rows[key].verdict == "differs"
-    both = {r.item: r for r in paper.reproduction_report(PRINTED, -2300.0, CLAIMS, (30.0, 60.0),
-                                                         (0.1,), 1e-8, peak_to_peak_db=(25.0, 50.0))}
+    both = {r.item: r for r in paper.reproduction_report(
+        PRINTED, -2300.0, CLAIMS, (30.0, 60.0), (0.1,), 1e-8, peak_to_peak_db=(25.0, 50.0))}
     assert both[key].ours == "30–60 dB (peak to peak 25–50 dB)" and both[key].verdict == "agrees"
     assert rows["closed-loop ζ below 1 kHz (test: all > 100 × open-loop ζ)"].verdict == "differs"
 

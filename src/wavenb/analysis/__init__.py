@@ -106,4 +106,5 @@ __all__ = [
 
 
 __getattr__, __dir__ = attach(__name__, _NAMES,
-                              ("beam_model", "design_space", "free_end", "frf", "stability", "studies"))
+                              ("beam_model", "design_space", "free_end", "frf", "stability",
+                               "studies"))
