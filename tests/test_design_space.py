@@ -273,3 +273,36 @@ def test_pulse_waves_energy_is_parseval_and_y0_matches_state_space(fe, damping):
 def test_pulse_waves_rejects_short_force():
     with pytest.raises(ValueError, match="force"):
         ds.pulse_waves(paper.beam(), [1.0, 0.0], 1e-4)
+
+
+# --- the half-power bound has a scope: real loop gains only ---------------------------------
+
+def test_conjugate_matched_law_absorbs_everything_where_g_s32_absorbs_half() -> None:
+    from wavenb import reference as cont
+    from wavenb.analysis.design_space import (
+        conjugate_matched_law,
+        law_absorption,
+        loop_gain_absorption,
+        power_law_absorption,
+    )
+
+    EI, rhoA = 2.0e6, 89.0
+    w = 2 * np.pi * np.array([100.0])
+    ref = cont.free_end_scattering(w, EI, rhoA)
+    P = conjugate_matched_law(w, EI, rhoA)
+    S_cl = ref.S[0] + np.outer(ref.V[0], ref.J[0]) * P[0] / (1 - ref.G[0] * P[0])
+    r11 = (wn.Q_TILDE @ S_cl @ wn.Q_TILDE_INV)[0, 0]
+    assert abs(r11) < 1e-12
+    assert loop_gain_absorption(1j) == pytest.approx(1.0, abs=1e-15)
+    x = np.linspace(-10.0, 0.0, 201)
+    assert np.max(loop_gain_absorption(x)) == pytest.approx(0.5, abs=1e-15)
+    np.testing.assert_allclose(loop_gain_absorption(x), power_law_absorption(1.0, x),
+                               rtol=0, atol=1e-15)
+    beam0 = wn.BeamParameters(EI=EI, rhoA=rhoA, length=0.4, eps=0.0)
+    f = np.geomspace(1.0, 300.0, 40)
+    res = law_absorption(2 * np.pi * f, beam0, conjugate_matched_law(2 * np.pi * f, EI, rhoA))
+    assert np.min(res.absorbed) > 0.99 and np.max(np.abs(res.balance)) < 1e-9
+    with pytest.raises(ValueError, match="law must have shape"):
+        law_absorption(2 * np.pi * f, beam0, np.ones(3))
+    with pytest.raises(ValueError, match="x must be finite and not equal to 1"):
+        loop_gain_absorption(1.0)

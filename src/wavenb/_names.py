@@ -199,6 +199,9 @@ NAMES: dict[str, str] = {
     "PulseWaves": "analysis",
     "pulse_waves": "analysis",
     "FreeEndIdentity": "analysis",
+    "law_absorption": "analysis",
+    "conjugate_matched_law": "analysis",
+    "loop_gain_absorption": "analysis",
     "free_end_identity": "analysis",
     "s21_from_identity": "analysis",
 }

@@ -37,7 +37,8 @@ from ..waves import element_waves
 from .stability import fractional_root_scan
 
 __all__ = [
-    "EndAbsorption", "end_absorption", "matched_gain", "power_law_absorption",
+    "EndAbsorption", "end_absorption", "law_absorption", "conjugate_matched_law",
+    "loop_gain_absorption", "matched_gain", "power_law_absorption",
     "RootLocus", "fractional_root_locus", "best_damping_gain",
     "ControlEffort", "control_effort",
     "rational_closed_loop", "match_poles", "modal_damping_matrix", "critical_modal_damping",
@@ -67,7 +68,8 @@ class EndAbsorption:
     omega : ndarray, shape (nf,)
         Angular frequencies [rad/s].
     gains : ndarray, shape (ng,)
-        Gains ``g`` of ``P = g s^α``.
+        Gains ``g`` of ``P = g s^α`` (NaN for laws given by their values,
+        :func:`law_absorption`).
     reflection : ndarray, shape (ng, nf)
         Complex ``r11``: reflected propagating amplitude per unit incident one (complex
         wave basis, eigenvectors scaled to ``y = 1``).
@@ -159,11 +161,134 @@ def end_absorption(omega: ArrayLike, beam: BeamParameters, gains: ArrayLike,
         raise ValueError(f"omega must be one-dimensional, got shape {omega.shape}")
     g = _gains(gains)
     alpha = check_finite("exponent", exponent)
+    return _absorption(omega, beam, g[:, None] * (1j * omega[None, :]) ** alpha, g)
+
+
+def law_absorption(omega: ArrayLike, beam: BeamParameters, law: ArrayLike) -> EndAbsorption:
+    """:func:`end_absorption` for any law ``u = P(jω) y_0`` given by its values.
+
+    The law need not be a real power law, nor causal: it is evaluated frequency by
+    frequency, as a steady state. :func:`conjugate_matched_law` is the example: it absorbs
+    all of an incident propagating wave, where every real ``g s^{3/2}`` absorbs at most half.
+
+    Parameters
+    ----------
+    omega : array_like, shape (nf,)
+        Angular frequencies [rad/s], positive.
+    beam : BeamParameters
+        The element (use ``eps = 0`` for the exact balance).
+    law : array_like, shape (nf,) or (nl, nf)
+        ``P(jω)`` [N/m] at ``omega``, one row per law.
+
+    Returns
+    -------
+    EndAbsorption
+        With ``gains`` NaN (the laws are not a gain family).
+
+    Raises
+    ------
+    ValueError
+        Bad frequencies, or a law of the wrong shape or not finite, naming the parameter.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb.analysis.design_space import conjugate_matched_law, law_absorption
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=0.0)
+    >>> w = 2 * np.pi * np.array([10.0, 100.0])
+    >>> res = law_absorption(w, beam, conjugate_matched_law(w, beam.EI, beam.rhoA))
+    >>> print(np.round(res.absorbed, 4))
+    [[1. 1.]]
+    """
+    omega = as_frequencies(omega)
+    if omega.ndim != 1:
+        raise ValueError(f"omega must be one-dimensional, got shape {omega.shape}")
+    P = np.atleast_2d(np.asarray(law, dtype=complex))
+    if P.ndim != 2 or P.shape[1] != omega.size:
+        raise ValueError(f"law must have shape ({omega.size},) or (nl, {omega.size}), "
+                         f"got {np.shape(law)}")
+    if not np.all(np.isfinite(P)):
+        raise ValueError("law must be finite")
+    return _absorption(omega, beam, P, np.full(P.shape[0], np.nan))
+
+
+def conjugate_matched_law(omega: ArrayLike, EI: float, rhoA: float) -> NDArray[np.complex128]:
+    """The law that absorbs a propagating wave completely at the continuous beam's free end.
+
+    ``P(jω) = −EI k³ (1 + j)/2``, ``k = (ω² ρA/EI)^{1/4}``: with the continuous beam's
+    ``G = 2/(EI k³ (−1 + j))`` the loop gain is ``G P = j`` and the reflected propagating
+    amplitude ``r11 = (x − j)/(1 − x)`` of the power-law end vanishes (see
+    :func:`loop_gain_absorption`). On ``ω > 0`` it is ``j (EI/√2)(ρA/EI)^{3/4} s^{3/2}``; the
+    factor ``j`` for every positive frequency (``−j`` for negative ones, as a real system
+    needs) is a Hilbert transformer, so the law is not causal: a real causal law equals it
+    at isolated frequencies only.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies [rad/s], positive.
+    EI : float
+        Bending stiffness [N m²], positive.
+    rhoA : float
+        Mass per length [kg/m], positive.
+
+    Returns
+    -------
+    ndarray of complex
+        ``P(jω)`` [N/m], the shape of ``omega``.
+
+    Examples
+    --------
+    >>> from wavenb.analysis.design_space import conjugate_matched_law
+    >>> from wavenb import reference as cont
+    >>> w = 2 * np.pi * np.array([100.0])
+    >>> G = cont.free_end_scattering(w, 2.0e6, 89.0).G
+    >>> x = (G * conjugate_matched_law(w, 2.0e6, 89.0))[0]
+    >>> bool(abs(x - 1j) < 1e-12)  # G P = j
+    True
+    """
+    omega = as_frequencies(omega)
+    EI, rhoA = check_positive("EI", EI), check_positive("rhoA", rhoA)
+    k3 = (omega**2 * rhoA / EI) ** 0.75
+    return -EI * k3 * (1.0 + 1.0j) / 2.0
+
+
+def loop_gain_absorption(x: ArrayLike) -> NDArray[np.float64]:
+    """Absorbed share ``1 − |x − j|²/|1 − x|²`` of the power-law free end, loop gain ``x = G P``.
+
+    With ``S̃ = [[1, 2], [0, −1]]`` and ``J̃ = [4, 4]`` (eqs. 37–38 and the continuous beam)
+    the reflected propagating amplitude is ``r11 = (x − j)/(1 − x)``. For a real ``x`` — every
+    law ``g s^{3/2}`` — the share is ``−2x/(1 − x)² ≤ 1/2`` (:func:`power_law_absorption`);
+    the bound is one of that family: ``x = j`` absorbs everything
+    (:func:`conjugate_matched_law`).
+
+    Parameters
+    ----------
+    x : array_like of complex
+        Loop gain ``G(jω) P(jω)``, not equal to 1.
+
+    Returns
+    -------
+    ndarray
+        Absorbed share, the shape of ``x``.
+
+    Examples
+    --------
+    >>> from wavenb.analysis.design_space import loop_gain_absorption
+    >>> print(loop_gain_absorption([-1.0, 1j, -3.0]))
+    [0.5   1.    0.375]
+    """
+    x = np.asarray(x, dtype=complex)
+    if not np.all(np.isfinite(x)) or np.any(x == 1):
+        raise ValueError("x must be finite and not equal to 1")
+    return 1.0 - np.abs(x - 1j) ** 2 / np.abs(1.0 - x) ** 2 + 0.0
+
+
+def _absorption(omega: NDArray[np.float64], beam: BeamParameters, P: NDArray[np.complex128],
+                g: NDArray[np.float64]) -> EndAbsorption:
     dec = element_waves(omega, beam, warn=False)
     end = force_boundary(dec.Y_tilde, SHEAR)
     rel = sensor_relation(dec.Y_tilde, dec.E_tilde, end, 0, np.array([[1.0, 0.0]]))
-    s = 1j * omega
-    P = g[:, None] * s[None, :] ** alpha  # (ng, nf)
     a_t = Q_TILDE_INV @ np.array([1.0, 0.0])  # real-Jordan amplitudes of a = [1, 0]
     J = rel.J[..., 0, :] @ a_t  # y_0 per unit incident wave, open loop (nf,)
     G = rel.G[..., 0, 0]
@@ -191,7 +316,9 @@ def matched_gain(gamma: float) -> float:
     ``−2x/(1 − x)²`` is largest, ``1/2``, at ``x = −1``.  It is impedance matching in
     magnitude: the controller's velocity impedance ``−g s^{1/2}`` then equals the end
     impedance ``s^{1/2}/γ`` of the semi-infinite beam in modulus; the phases (both ``+π/4``)
-    cannot be conjugate, so half the power is the most one collocated force absorbs.
+    cannot be conjugate, so half the power is the most a law ``g s^{3/2}`` absorbs. The bound
+    holds for a real loop gain only: a complex one (:func:`loop_gain_absorption`,
+    :func:`conjugate_matched_law`, not causal) can absorb everything.
 
     Parameters
     ----------

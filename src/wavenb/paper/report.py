@@ -666,6 +666,7 @@ def readme_blocks(data_dir: Any = None) -> dict[str, str]:
     pulse = ds["pulse"]
     p06 = next(v for k, v in pulse.items() if k.startswith("notebook 06"))
     pmatch = next(v for k, v in pulse.items() if k.startswith("matched"))
+    cm_law = ds["conjugate_matched_law"]
     second = [r for r in ds["realisable"] if r["rolloff_order"] == 2]
     first = [r for r in ds["realisable"] if r["rolloff_order"] == 1]
     design = "\n".join([
@@ -674,20 +675,34 @@ def readme_blocks(data_dir: Any = None) -> dict[str, str]:
         f"{nb06['absorbed_share']:.3f} of an incident propagating wave's power and reflects "
         f"{nb06['reflected_share']:.3f}. The matched gain −1/γ = {ds['matched_gain_fitted']:.1f} "
         f"({ds['matched_gain_continuous']:.1f} for the continuous beam) absorbs one half, the "
-        f"most a single collocated force can; over 1 Hz–1 kHz the wave model's best mean share is "
-        f"{ds['max_mean_absorption_wave_model']['share']:.4f}, at "
+        f"most any law `g s^{{3/2}}` can (its loop gain is real); over 1 Hz–1 kHz the wave "
+        f"model's best mean share is {ds['max_mean_absorption_wave_model']['share']:.4f}, at "
         f"g = {ds['max_mean_absorption_wave_model']['gain']:.1f}.",
+        f"- The half-power bound holds for that family only. The conjugate-matched law "
+        f"`u/y = −EI k³ (1 + j)/2` (loop gain `j`) absorbs "
+        f"{cm_law['absorbed_at_design_frequency_wave_model']:.4f} of the wave at "
+        f"{cm_law['design_frequency_hz']:g} Hz and {cm_law['ideal_absorbed_mean']:.4f} on average "
+        f"over 1 Hz–1 kHz, but it is not causal; the causal, passive law `−c s^{{1/2}}` matched at "
+        f"{cm_law['design_frequency_hz']:g} Hz absorbs "
+        f"{cm_law['causal_absorbed_at_design_frequency']:.4f} there and "
+        f"{cm_law['causal_absorbed_mean']:.4f} on average over the band.",
         f"- The smallest damping ratio of modes 2–8 is largest, "
-        f"{ds['best_damping_min_zeta_modes_2_8']:.4f}, at g = {ds['best_damping_gain']:.1f}, "
-        f"against {nb06['min_zeta_modes_2_8']:.4f} at notebook 06's gain (exact fractional "
-        f"roots). For the 1 ms pulse of notebook 09 the actuator's peak force and stroke are "
+        f"{ds['best_damping_min_zeta_modes_2_8']:.4f}, and flat: every g from "
+        f"{ds['best_damping_flat_range'][0]:.0f} to {ds['best_damping_flat_range'][1]:.0f} reaches "
+        f"it to four decimals, against {nb06['min_zeta_modes_2_8']:.4f} at notebook 06's gain "
+        f"(exact fractional roots). For the 1 ms pulse of notebook 09 the actuator's peak force "
+        f"and stroke are "
         f"{p06['peak_force_N']:.0f} N and {1e6 * p06['peak_stroke_m']:.1f} µm at notebook 06's "
         f"gain, {pmatch['peak_force_N']:.0f} N and {1e6 * pmatch['peak_stroke_m']:.1f} µm at the "
         f"matched gain.",
         f"- A realisable controller (Oustaloup approximation of s^(1/2) and an actuator roll-off): "
         f"with a second-order roll-off every case tried is unstable (largest growth rate "
         f"{min(r['max_real_eigenvalue'] for r in second):.0f}–"
-        f"{max(r['max_real_eigenvalue'] for r in second):.0f} 1/s); with a first-order roll-off "
+        f"{max(r['max_real_eigenvalue'] for r in second):.0f} 1/s, poles at "
+        f"{ds['realisable_unstable_poles_hz'][0]:.0f}–"
+        f"{ds['realisable_unstable_poles_hz'][1]:.0f} Hz, "
+        f"above the {ds['model_valid_below_hz']:.1f} Hz up to which the ten-element model is "
+        f"valid: properties of the FE model); with a first-order roll-off "
         f"every case is stable (largest real part "
         f"{max(r['max_real_eigenvalue'] for r in first):.3g} 1/s).",
     ]) + "\n"
