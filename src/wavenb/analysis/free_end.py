@@ -31,7 +31,7 @@ __all__ = ["FreeEndIdentity", "free_end_identity", "s21_from_identity"]
 class FreeEndIdentity:
     """Residuals of the free-end identities over a frequency grid, each scaled and maximised.
 
-    Attributes
+    Parameters
     ----------
     rank_one : float
         ``max_ω ‖S0 + I − 2 V0 nᵀ‖ / (1 + ‖S0‖)``.
@@ -41,6 +41,13 @@ class FreeEndIdentity:
         ``max_ω |tr S0| / (1 + ‖S0‖)``.
     n_dot_v : float
         ``max_ω |nᵀ V0 − 1|``.
+
+    Examples
+    --------
+    >>> FreeEndIdentity(1e-16, 2e-16, 0.0, 1e-15).holds(1e-13)
+    True
+    >>> FreeEndIdentity(1e-9, 2e-16, 0.0, 1e-15).holds(1e-13)
+    False
     """
 
     rank_one: float
@@ -49,7 +56,17 @@ class FreeEndIdentity:
     n_dot_v: float
 
     def holds(self, tol: float) -> bool:
-        """Whether every residual is below ``tol``."""
+        """Whether every residual is below ``tol``.
+
+        Parameters
+        ----------
+        tol : float
+            The bound each scaled residual must stay below.
+
+        Returns
+        -------
+        bool
+        """
         return max(self.rank_one, self.involution, self.trace, self.n_dot_v) < tol
 
 
