@@ -349,7 +349,8 @@ def matched_gain(gamma: float) -> float:
 def power_law_absorption(gamma: float, gains: ArrayLike) -> NDArray[np.float64]:
     """Absorbed share ``−2x/(1 − x)²``, ``x = γ g``, of the power-law free end (eqs. 37–38).
 
-    See :func:`matched_gain`; the reflected share is one minus it.
+    The real case of :func:`loop_gain_absorption`; see :func:`matched_gain`. The reflected share
+    is one minus it.
 
     Parameters
     ----------
@@ -371,7 +372,7 @@ def power_law_absorption(gamma: float, gains: ArrayLike) -> NDArray[np.float64]:
     """
     gamma = check_positive("gamma", gamma)
     x = gamma * np.asarray(check_finite_array("gains", gains), dtype=float)
-    return -2.0 * x / (1.0 - x) ** 2 + 0.0  # + 0.0: no negative zero
+    return loop_gain_absorption(x)  # the real case: −2x/(1 − x)²
 
 
 # ------------------------------------------------------------------------------------------
