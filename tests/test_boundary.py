@@ -151,7 +151,7 @@ def test_pair_check_alone_catches_non_reciprocal_eigenvalues(monkeypatch):
 
     monkeypatch.setattr(decomposition, "_check_symplectic", lambda T: None)
     t_bad = np.diag([0.5, 0.25, 3.0, 4.0]).astype(complex)  # 0.5·3, 0.25·4 ≠ 1
-    with pytest.raises(ValueError, match=r"^T: the computed eigenvalues are not reciprocal"):
+    with pytest.raises(ValueError, match=r"^the computed eigenvalues are not reciprocal"):
         wn.decompose(t_bad[None])
 
 

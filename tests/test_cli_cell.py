@@ -89,7 +89,7 @@ def test_without_cell_the_beam_is_unchanged():
     (dict(K=np.eye(2), M=np.eye(2), left=[0]), "lacks the key"),
     (dict(K=np.eye(2), M=np.eye(3), left=[0], right=[1]), "M must have the size of K"),
     (dict(K=np.array([[1.0, 2.0], [0.0, 1.0]]), M=np.eye(2), left=[0], right=[1]),
-     "K must be symmetric"),
+     "not reciprocal pairs"),
     (dict(K=np.eye(2), M=np.eye(2), left=[0], right=[5]), "right must index DOFs"),
 ])
 @pytest.mark.parametrize("command", ["waves", "frf"])

@@ -64,8 +64,6 @@ def test_viscous_damping_adds_j_omega_c():
     (dict(K=np.ones((2, 3))), "K must be a non-empty square"),
     (dict(M=np.eye(3)), r"M must have the size of K"),
     (dict(K=np.array([[1.0, np.nan], [np.nan, 1.0]])), "K must be finite"),
-    (dict(M=np.array([[1.0, 2.0], [0.0, 1.0]])), "M must be symmetric"),
-    (dict(C=np.array([[1.0, 1j], [-1j, 1.0]])), "C must be symmetric"),
     (dict(left=[0], right=[0]), "disjoint"),
     (dict(left=[0, 1], right=[1]), "left must index DOFs|equal length|disjoint"),
     (dict(left=[2], right=[1]), "left must index DOFs 0"),

@@ -36,7 +36,19 @@ from .cells import transfer_from_impedance
 __all__ = ["FECell"]
 
 _SYMMETRY_RTOL = 1e-10
-"""Relative asymmetry ``‖A − Aᵀ‖ / ‖A‖`` above which a matrix counts as unsymmetric."""
+"""Relative asymmetry ``max|A − Aᵀ| / max|A|`` above which a matrix counts as unsymmetric."""
+
+DD_INTERIOR_LIMIT = 64
+"""Interior DOFs up to which :meth:`FECell.impedance` condenses in double-double; a larger
+interior is condensed in double (the refined solve's cost and memory grow with the interior
+times the face, and a large cell's own rounding dominates by then)."""
+
+
+def _is_symmetric(a: NDArray | None) -> bool:
+    if a is None:
+        return True
+    scale = np.abs(a).max()
+    return not (scale > 0 and np.abs(a - a.T).max() > _SYMMETRY_RTOL * scale)
 
 
 def _matrix(name: str, value: ArrayLike, size: int | None = None) -> NDArray[np.complex128]:
@@ -52,12 +64,7 @@ def _matrix(name: str, value: ArrayLike, size: int | None = None) -> NDArray[np.
         raise ValueError(f"{name} must have the size of K ({size} × {size}), got {a.shape}")
     if not np.all(np.isfinite(a)):
         raise ValueError(f"{name} must be finite (it contains NaN or inf)")
-    a = a.astype(complex)
-    scale = np.abs(a).max()
-    if scale > 0 and np.abs(a - a.T).max() > _SYMMETRY_RTOL * scale:
-        raise ValueError(f"{name} must be symmetric (A = Aᵀ, not Hermitian): a reciprocal cell "
-                         "has symmetric matrices")
-    return a
+    return a.astype(complex)
 
 
 def _indices(name: str, value: ArrayLike, size: int) -> NDArray[np.intp]:
@@ -84,18 +91,20 @@ class FECell:
     Parameters
     ----------
     K : array_like, shape (N, N)
-        Stiffness matrix, real or complex symmetric (a complex ``K`` carries the loss factor).
+        Stiffness matrix, real or complex (a complex ``K`` carries the loss factor).
     M : array_like, shape (N, N)
-        Mass matrix, symmetric.
+        Mass matrix.  ``K`` and ``M`` need not be symmetric: a fluid–structure cell in
+        u–p form has its coupling block in ``K`` and the transpose (times the fluid density)
+        in ``M``.
     left : array_like of int, shape (n,)
         DOFs of the left face, in face order.
     right : array_like of int, shape (n,)
         DOFs of the right face, in the same face order (``right[k]`` is the image of
         ``left[k]`` in the next cell).
     C : array_like, shape (N, N), optional
-        Viscous damping matrix, symmetric (adds ``jωC``); default none.
+        Viscous damping matrix (adds ``jωC``); default none.
     support : array_like, shape (n, n), optional
-        Stiffness added at every interior junction of a chain, in face order; symmetric.
+        Stiffness added at every interior junction of a chain, in face order.
 
     Attributes
     ----------
@@ -103,12 +112,17 @@ class FECell:
         DOFs per face (the number of wave pairs).
     interior : ndarray of int
         The condensed DOFs (all but ``left`` and ``right``).
+    symmetric : bool
+        Whether ``K``, ``M``, ``C`` and ``support`` are all symmetric (``A = Aᵀ`` within
+        ``1e-10`` of the largest entry).  The wave split does not need it; the power flow of
+        :func:`wavenb.time_averaged_power` is defined only for a symmetric cell, whose face
+        forces are work-conjugate to its face DOFs.
 
     Raises
     ------
     ValueError
-        If a matrix is not square, not of ``K``'s size, not finite or not symmetric, or the
-        faces are not a consistent partition (equal length, integer, in range, disjoint).
+        If a matrix is not square, not of ``K``'s size or not finite, or the faces are not
+        a consistent partition (equal length, integer, in range, disjoint).
 
     Examples
     --------
@@ -160,6 +174,7 @@ class FECell:
         for name, value in (("K", K), ("M", M), ("C", C), ("left", left), ("right", right),
                             ("support", support)):
             object.__setattr__(self, name, value)
+        object.__setattr__(self, "_symmetric", all(_is_symmetric(a) for a in (K, M, C, support)))
 
     # -- constructors ---------------------------------------------------------------------
 
@@ -273,6 +288,11 @@ class FECell:
         return int(self.left.size)
 
     @property
+    def symmetric(self) -> bool:
+        """Whether every matrix of the cell is symmetric (see the class docstring)."""
+        return self._symmetric
+
+    @property
     def interior(self) -> NDArray[np.intp]:
         """The condensed DOFs (all but ``left`` and ``right``), ascending."""
         return np.setdiff1d(np.arange(self.K.shape[0]), np.r_[self.left, self.right])
@@ -298,7 +318,7 @@ class FECell:
         Returns
         -------
         ndarray, shape (*omega.shape, N, N)
-            Complex symmetric dynamic stiffness.
+            Complex dynamic stiffness (symmetric for a symmetric cell).
         """
         om = as_frequencies(omega, allow_zero=True)[..., None, None]
         d = self.K - om**2 * self.M
@@ -320,12 +340,16 @@ class FECell:
         Returns
         -------
         ndarray, shape (*omega.shape, 2n, 2n)
-            Complex symmetric impedance.
+            Complex impedance (symmetric for a symmetric cell).
         """
         om = as_frequencies(omega, allow_zero=True)
-        d = _dd.dynamic_stiffness(self.K, self.M, self.C, om)
         b = np.r_[self.left, self.right]
         i = self.interior
+        if i.size > DD_INTERIOR_LIMIT:
+            d = self.dynamic_stiffness(om)
+            x = np.linalg.solve(d[..., i[:, None], i], d[..., i[:, None], b])
+            return d[..., b[:, None], b] - d[..., b[:, None], i] @ x
+        d = _dd.dynamic_stiffness(self.K, self.M, self.C, om)
 
         def block(rows: NDArray, cols: NDArray) -> tuple[NDArray, NDArray]:
             return d[0][..., rows[:, None], cols], d[1][..., rows[:, None], cols]
@@ -338,6 +362,55 @@ class FECell:
         # resonance, 1.5e-9 in the chain's receptance; notebook 12).
         x, _ = _dd.refined_solve(block(i, i), block(i, b))
         return _dd.residual(block(b, b), block(b, i), x)[0]
+
+    def impedance_derivative(self, omega: ArrayLike) -> NDArray[np.complex128]:
+        """``dZ/dω`` of the condensed impedance, batched (in double).
+
+        With ``D' = jC − 2ωM``, ``X = D_ii⁻¹ D_ib`` and ``X̄ = D_bi D_ii⁻¹``:
+        ``Z' = D'_bb − D'_bi X − X̄ D'_ib + X̄ D'_ii X``.  It decides the direction of an
+        undamped wave by causality (:func:`wavenb.fe_cell_waves`).
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies in rad/s, any shape, ``ω ≥ 0``.
+
+        Returns
+        -------
+        ndarray, shape (*omega.shape, 2n, 2n)
+            The derivative in the units of ``Z`` per rad/s.
+        """
+        om = as_frequencies(omega, allow_zero=True)[..., None, None]
+        dd = -2 * om * self.M
+        if self.C is not None:
+            dd = dd + 1j * self.C
+        b = np.r_[self.left, self.right]
+        i = self.interior
+        dd = np.broadcast_to(dd, om.shape[:-2] + self.K.shape)
+        if not i.size:
+            return dd[..., b[:, None], b].copy()
+        d = self.dynamic_stiffness(om[..., 0, 0])
+        x = np.linalg.solve(d[..., i[:, None], i], d[..., i[:, None], b])
+        xbar = np.linalg.solve(np.swapaxes(d[..., i[:, None], i], -1, -2),
+                               np.swapaxes(d[..., b[:, None], i], -1, -2)).swapaxes(-1, -2)
+        return (dd[..., b[:, None], b] - dd[..., b[:, None], i] @ x
+                - xbar @ dd[..., i[:, None], b] + xbar @ (dd[..., i[:, None], i] @ x))
+
+    def bytes_per_frequency(self) -> int:
+        """Working memory of one frequency of the wave split, in bytes (an estimate).
+
+        About twenty complex ``2n × 2n`` matrices for the pencil and its eigenvectors, and
+        six complex ``N × N`` ones for the dynamic stiffness and its condensation when the
+        cell has interior DOFs (``N`` all DOFs).
+
+        Returns
+        -------
+        int
+            Bytes.
+        """
+        m = 2 * self.n
+        size = self.K.shape[0]
+        return 16 * (20 * m * m + (6 * size * size if self.interior.size else 0))
 
     def transfer_matrix(self, omega: ArrayLike) -> NDArray[np.complex128]:
         """Cell transfer matrix ``T`` (eq. 3) from the condensed impedance.

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from itertools import permutations
 
 import numpy as np
+import scipy.optimize
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import as_frequencies, check_finite_array, check_nonnegative_int
@@ -41,6 +42,8 @@ __all__ = [
     "WavePairs",
     "WaveDecomposition",
     "decompose",
+    "power_directions",
+    "order_waves",
     "element_waves",
     "cell_waves",
     "real_jordan_propagation",
@@ -523,17 +526,40 @@ def _decompose(T: NDArray[np.complex128], omega: NDArray | None, scale: ArrayLik
     ``mirror``: the signs ``P`` of a mirror symmetry ``P T P = T⁻¹`` of the cell, which the
     closed-form split then uses (:func:`wavenb.waves._symplectic4.eigen_split`).
     """
-    p = T.shape[-1] // 2
     d = _balance(T, scale)
     t_bal = T * d[..., None, :] / d[..., :, None]
     lam, vec_bal, condition, _ = eigen_split(t_bal, method, mirror)
     vec = vec_bal * d[..., :, None]
 
-    # Direction of each wave: modulus where it is decisive, power flow where |λ| ≈ 1.
+    right, decided = power_directions(lam, vec, omega)
+    order, undecided_any = order_waves(lam, right, decided, omega)
+
+    eigenvalues = np.take_along_axis(lam, order, axis=-1)
+    Y = _normalise(np.take_along_axis(vec, order[..., None, :], axis=-1))
+
+    result = WaveDecomposition(eigenvalues=eigenvalues, Y=Y, condition=condition,
+                               omega=None if omega is None else np.asarray(omega, dtype=float),
+                               undecided=undecided_any)
+    if warn:
+        _warn_ill_conditioned(result, stacklevel=3)
+    return result
+
+
+def power_directions(lam: NDArray[np.complex128], vec: NDArray[np.complex128],
+                     omega: NDArray | None) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """Direction of each wave: ``|λ| < 1`` where the modulus decides, else power flow.
+
+    A wave within :data:`UNIT_TOLERANCE` of ``|λ| = 1`` is right-going where its
+    time-averaged power flow (:func:`wavenb.time_averaged_power` of its eigenvector, ``vec``
+    in ``[q; f]`` units) is positive, and undecided where that power is below
+    :data:`POWER_TOLERANCE` of its Cauchy–Schwarz bound (a pair coalescing at a stop-band
+    edge).  Returns ``right`` and ``decided``, shaped like ``lam``.
+    """
+    p = lam.shape[-1] // 2
     log_mod = np.log(np.abs(lam))
     undamped = np.abs(log_mod) <= UNIT_TOLERANCE
-    decided = ~undamped
     right = log_mod < 0
+    decided = ~undamped
     if np.any(undamped):
         if omega is None:
             raise ValueError("undamped waves (|λ| = 1) need omega to be classified by power flow")
@@ -549,6 +575,32 @@ def _decompose(T: NDArray[np.complex128], omega: NDArray | None, scale: ArrayLik
         by_power = undamped & (flow > POWER_TOLERANCE)
         right = np.where(by_power, power > 0, right)
         decided = decided | by_power
+    return right, decided
+
+
+PAIR_CHECK_FLOOR = 0.0
+"""Default ``|λ|`` below which :func:`order_waves` does not hold a pair to
+:data:`PAIR_TOLERANCE` (``0``: every pair is checked)."""
+
+
+def order_waves(lam: NDArray[np.complex128], right: NDArray[np.bool_],
+                decided: NDArray[np.bool_], omega: NDArray | None = None,
+                check_floor: float = PAIR_CHECK_FLOOR) -> tuple[NDArray[np.intp], NDArray]:
+    """Order ``2p`` eigenvalues as ``[λ1 … λp, 1/λ1 … 1/λp]`` from their directions.
+
+    ``right`` marks the right-going waves where ``decided``; undecided waves (a coalescing
+    undamped pair) take the smaller modulus (then the smaller phase) as right-going, so that
+    the count balances.  Right-going waves come first by decreasing modulus (ties: negative
+    imaginary part first); each is paired with the left-going eigenvalue ``λ'`` that makes
+    ``Σ |log(λ λ')|`` least (a linear assignment, :func:`_assign`), and every pair with
+    ``|λ| ≥ check_floor`` must satisfy ``|λ λ' − 1| ≤`` :data:`PAIR_TOLERANCE`; a pair below
+    it, ``|log|λλ'|| ≤ ½ |log|λ||`` (its digits are lost, its order of magnitude is not).
+
+    Returns the order (indices into the last axis of ``lam``) and a flag per frequency
+    where some direction was undecided.
+    """
+    p = lam.shape[-1] // 2
+    log_mod = np.log(np.abs(lam))
     n_right = (right & decided).sum(axis=-1)
     n_left = (~right & decided).sum(axis=-1)
     if np.any(n_right > p) or np.any(n_left > p):
@@ -577,29 +629,31 @@ def _decompose(T: NDArray[np.complex128], omega: NDArray | None, scale: ArrayLik
     else:
         left_idx = np.argsort(right, axis=-1, kind="stable")[..., :p]
     lam_l = np.take_along_axis(lam, left_idx, axis=-1)
-    mismatch = np.abs(lam_r[..., :, None] * lam_l[..., None, :] - 1.0)
-    partner = _assign(mismatch)
+    product = lam_r[..., :, None] * lam_l[..., None, :]
+    mismatch = np.abs(product - 1.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        partner = _assign(np.abs(np.log(product)))
     pair_error = np.take_along_axis(mismatch, partner[..., :, None], axis=-1)[..., 0]
-    pair_error = np.max(pair_error, axis=-1)
-    if np.any(~(pair_error <= PAIR_TOLERANCE)):
-        bad = np.flatnonzero(np.ravel(~(pair_error <= PAIR_TOLERANCE)))
+    # Below check_floor only the orders of magnitude are held to reciprocity: the pair must
+    # decay and grow by the same factor within a square root.
+    checked = np.abs(lam_r) >= check_floor
+    with np.errstate(divide="ignore", invalid="ignore"):
+        paired = np.take_along_axis(product, partner[..., :, None], axis=-1)[..., 0]
+        deep = np.abs(np.log(np.abs(paired))) / np.abs(np.log(np.abs(lam_r)))
+    failed = np.where(checked, pair_error > PAIR_TOLERANCE, ~(deep <= 0.5))
+    failed |= ~np.isfinite(pair_error) & checked
+    if np.any(failed):
+        bad = np.flatnonzero(np.any(failed, axis=-1).ravel())
+        worst = np.max(np.where(failed, pair_error, 0.0), axis=-1).ravel()[bad[0]]
         raise ValueError(
-            f"T: the computed eigenvalues are not reciprocal pairs (|λ·λ' − 1| = "
-            f"{np.ravel(pair_error)[bad[0]]:.3g} > {PAIR_TOLERANCE:g}) at {bad.size} "
-            f"frequencies (first index {bad[0]}" + _where_hz(omega, bad[0])
-            + "); the wave split cannot be trusted there")
+            f"the computed eigenvalues are not reciprocal pairs λ, λ' = 1/λ (|λ·λ' − 1| = "
+            f"{worst:.3g}, tolerance {PAIR_TOLERANCE:g}) at {bad.size} frequencies (first "
+            f"index {bad[0]}" + _where_hz(omega, bad[0])
+            + "): the wave split cannot be trusted there; is the cell reciprocal?")
     order_left = np.take_along_axis(left_idx, partner, axis=-1)
     order = np.concatenate([order_right, order_left], axis=-1)
 
-    eigenvalues = np.take_along_axis(lam, order, axis=-1)
-    Y = _normalise(np.take_along_axis(vec, order[..., None, :], axis=-1))
-
-    result = WaveDecomposition(eigenvalues=eigenvalues, Y=Y, condition=condition,
-                               omega=None if omega is None else np.asarray(omega, dtype=float),
-                               undecided=undecided_any)
-    if warn:
-        _warn_ill_conditioned(result, stacklevel=3)
-    return result
+    return order, undecided_any
 
 
 def _warn_ill_conditioned(result: WaveDecomposition, stacklevel: int) -> None:
@@ -642,14 +696,34 @@ def _where_hz(omega: NDArray | None, index: int) -> str:
     return f", f = {flat[index] / (2 * np.pi):.6g} Hz" if index < flat.size else ""
 
 
-def _assign(mismatch: NDArray) -> NDArray:
-    """Best one-to-one assignment (rows → columns) minimising the total mismatch (all ``p!``
-    permutations; fine for the ``p ≤ 6`` of practical cells)."""
-    p = mismatch.shape[-1]
-    perms = np.array(list(permutations(range(p))))
-    cost = np.stack([mismatch[..., np.arange(p), perm].sum(axis=-1) for perm in perms], axis=-1)
-    best = np.argmin(cost, axis=-1)
-    return perms[best]
+_BRUTE_FORCE_PAIRS = 3
+"""Up to this many pairs :func:`_assign` compares all ``p!`` permutations (vectorised over
+frequency); above it each frequency is a linear assignment (``O(p³)``)."""
+
+
+def _assign(cost: NDArray) -> NDArray:
+    """Best one-to-one assignment rows → columns minimising the summed ``cost (..., p, p)``.
+
+    Up to :data:`_BRUTE_FORCE_PAIRS` pairs by enumeration; above, the nearest column of each
+    row where those already form a permutation (the usual case: reciprocal pairs lie far
+    apart), and :func:`scipy.optimize.linear_sum_assignment` (Jonker–Volgenant, ``O(p³)``)
+    at the other frequencies.
+    """
+    p = cost.shape[-1]
+    cost = np.where(np.isfinite(cost), cost, np.finfo(float).max / (4 * p))
+    if p <= _BRUTE_FORCE_PAIRS:
+        perms = np.array(list(permutations(range(p))))
+        total = np.stack([cost[..., np.arange(p), perm].sum(axis=-1) for perm in perms],
+                         axis=-1)
+        return perms[np.argmin(total, axis=-1)]
+    flat = cost.reshape((-1, p, p))
+    best = np.argmin(flat, axis=-1)
+    # Where each row's nearest columns form a permutation, that is the optimum: its total is
+    # the sum of the row minima, a lower bound on every assignment.
+    clear = np.all(np.sort(best, axis=-1) == np.arange(p), axis=-1)
+    for k in np.flatnonzero(~clear):
+        best[k] = scipy.optimize.linear_sum_assignment(flat[k])[1]
+    return best.reshape(cost.shape[:-1])
 
 
 def element_waves(omega: ArrayLike, beam: BeamParameters, warn: bool = True,

@@ -27,13 +27,22 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _doubledouble as _dd
+from .._memory import frequency_chunks
 from .._validation import as_frequencies
 from ..conventions import Q_TILDE
 from ..model.cells import transfer_from_impedance
 from ..model.fe_cell import FECell
-from .decomposition import WaveDecomposition, _decompose, _normalise, decompose
+from .decomposition import (
+    WaveDecomposition,
+    _decompose,
+    _normalise,
+    _warn_ill_conditioned,
+    decompose,
+)
+from .pencil import pencil_waves
 
-__all__ = ["fe_cell_balance", "fe_cell_waves", "conjugate_partners", "CONJUGATE_RTOL",
+__all__ = ["fe_cell_balance", "fe_cell_waves", "cell_wave_chunks", "SMALL_CELL",
+           "conjugate_partners", "CONJUGATE_RTOL",
            "real_jordan_pairs", "real_jordan_pair_blocks"]
 
 
@@ -71,16 +80,33 @@ def fe_cell_balance(cell: FECell, omega: ArrayLike) -> NDArray[np.float64]:
     return np.concatenate([1 / np.sqrt(d), np.sqrt(d)], axis=-1)
 
 
+SMALL_CELL = 8
+"""DOFs per face up to which a symmetric cell is split through ``T`` and refined on the
+pencil with a Newton step per eigenpair (``O(n⁴)`` per frequency, the most accurate at the
+sharp resonances of long chains of small cells); larger or non-symmetric cells are split
+once on the pencil (:func:`wavenb.waves.pencil.pencil_waves`, ``O(n³)``)."""
+
+
 def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: bool = True
                   ) -> WaveDecomposition:
     """The ``n`` wave pairs of a general FE cell (eqs. 5–8), batched over frequency.
 
-    ``T(ω)`` of :meth:`FECell.transfer_matrix`, balanced by :func:`fe_cell_balance`, split
-    by :func:`decompose` (``method="eig"``): right-going waves (``|λ| < 1``, or positive
-    power flow where ``|λ| ≈ 1``) first by decreasing modulus, their partners ``1/λ`` next.
-    Repeated eigenvalues are split like any other (the partner assignment is one-to-one);
-    a defective ``T`` (a coalescing pair) shows as a large ``condition`` and a
-    :class:`~wavenb.waves.WaveConditioningWarning`.
+    Right-going waves (``|λ| < 1``; where ``|λ| ≈ 1``, positive power flow for a symmetric
+    cell, causality for any cell) come first by decreasing modulus, their partners ``1/λ``
+    next, paired by a linear assignment.  Two routes, both balanced by
+    :func:`fe_cell_balance`:
+
+    - a symmetric cell with at most :data:`SMALL_CELL` DOFs per face: ``T(ω)`` of
+      :meth:`FECell.transfer_matrix` split by :func:`decompose` (``method="eig"``), then its
+      eigenpairs recomputed from the pencil of eq. (1) and refined by a Newton step
+      (``refine=True``);
+    - every other cell: one eigen-solve of the pencil, never forming ``T`` or ``Z_lr⁻¹``
+      (:func:`wavenb.waves.pencil.pencil_waves`; ``refine`` has no effect).
+
+    Frequencies are taken in chunks whose working memory stays near the budget of
+    :mod:`wavenb._memory` (512 MiB, or ``WAVENB_MEMORY``).  Repeated eigenvalues are split
+    like any other; a defective pencil (a coalescing pair) shows as a large ``condition``
+    and a :class:`~wavenb.waves.WaveConditioningWarning`.
 
     Parameters
     ----------
@@ -91,10 +117,7 @@ def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: boo
     warn : bool, optional
         Warn where the split is ill-conditioned (default).
     refine : bool, optional
-        Recompute the eigenpairs from the pencil of eq. (1) by a Cayley transform, which
-        avoids ``Z_lr⁻¹`` (default; where ``Z_lr`` is nearly singular the eigenvectors of
-        ``T`` lose digits).  The classification, the order and ``condition`` come from the
-        split of ``T``.
+        For a small symmetric cell, recompute the eigenpairs from the pencil (default).
 
     Returns
     -------
@@ -105,10 +128,12 @@ def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: boo
     Raises
     ------
     ValueError
-        If ``omega`` is not positive and finite, ``T`` is not finite, or the refined split is
-        not symplectic (eigenvectors of different pairs not ``J``-orthogonal within
-        :data:`PAIR_ORTHOGONALITY`; with ``refine=False`` the check is that of
-        :func:`decompose` on ``T`` itself, which a condensed cell fails as ``kL → 0``).
+        If ``omega`` is not positive and finite, the faces are not coupled through every
+        DOF, or (small symmetric cells) the refined split is not symplectic (eigenvectors of
+        different pairs not ``J``-orthogonal within :data:`PAIR_ORTHOGONALITY`).
+    MemoryError
+        If one frequency of the split needs more memory than the process can have; the
+        message says how large the cell is and what would fit.
 
     Examples
     --------
@@ -125,17 +150,65 @@ def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: boo
     0.0314 0.0314
     """
     omega = as_frequencies(omega)
+    flat = omega.reshape(-1)
+    parts = [waves for _, waves in cell_wave_chunks(cell, flat, refine)]
+    result = WaveDecomposition(
+        eigenvalues=np.concatenate([w.eigenvalues for w in parts]).reshape(
+            omega.shape + (2 * cell.n,)),
+        Y=np.concatenate([w.Y for w in parts]).reshape(omega.shape + (2 * cell.n,) * 2),
+        condition=np.concatenate([w.condition for w in parts]).reshape(omega.shape),
+        omega=omega,
+        undecided=np.concatenate([w.undecided for w in parts]).reshape(omega.shape))
+    if warn:
+        _warn_ill_conditioned(result, stacklevel=3)
+    return result
+
+
+def cell_wave_chunks(cell: FECell, omega: NDArray[np.float64], refine: bool = True):
+    """``(slice, WaveDecomposition)`` for consecutive chunks of the 1-D ``omega``, each
+    within the memory budget (:mod:`wavenb._memory`); no warnings are issued.
+
+    Parameters
+    ----------
+    cell : FECell
+        The cell.
+    omega : ndarray, shape (F,)
+        Validated angular frequencies.
+    refine : bool, optional
+        As for :func:`fe_cell_waves`.
+
+    Yields
+    ------
+    slice, WaveDecomposition
+        The chunk and its waves.
+    """
+    n, size = cell.n, cell.K.shape[0]
+
+    def fits(free: int) -> str:
+        per_face = int(np.sqrt(free / (16 * 20 * 4)))
+        return (f"a cell without interior DOFs fits up to about {per_face} DOFs per face "
+                f"(set WAVENB_MEMORY, or free memory, for more)")
+
+    what = f"the wave split of a cell with {size} DOFs ({n} per face)"
+    for part in frequency_chunks(omega.size, cell.bytes_per_frequency(), what, fits):
+        yield part, _chunk_waves(cell, omega[part], refine)
+
+
+def _chunk_waves(cell: FECell, omega: NDArray[np.float64], refine: bool) -> WaveDecomposition:
     scale = fe_cell_balance(cell, omega)
     Z = cell.impedance(omega)
+    if not cell.symmetric or cell.n > SMALL_CELL:
+        return pencil_waves(Z, omega, scale, cell.symmetric, warn=False,
+                            derivative=lambda hit: cell.impedance_derivative(omega[hit]))
     T = transfer_from_impedance(Z)
     if not refine:
-        return decompose(T, omega=omega, scale=scale, warn=warn, method="eig")
+        return decompose(T, omega=omega, scale=scale, warn=False, method="eig")
     if not np.all(np.isfinite(T)):
         raise ValueError("the cell's transfer matrix is not finite (Z_lr singular: the faces "
                          "are not coupled through every DOF)")
     # T only classifies and orders the waves here; the eigenpairs used come from the pencil
     # (_refine), and it is their symplectic orthogonality that is checked, not T's.
-    waves = _refine(_decompose(T, omega, scale, warn, "eig"), Z, scale)
+    waves = _refine(_decompose(T, omega, scale, False, "eig"), Z, scale)
     _check_pairs_orthogonal(waves.Y, waves.eigenvalues, omega, scale)
     return waves
 
