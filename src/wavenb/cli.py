@@ -600,8 +600,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _fail(str(exc), 2)
     except EnvironmentFailure as exc:
         return _fail(str(exc), 1)
-    except MemoryError:
-        return _fail(f"{PROG}: error: out of memory", 1)
+    except MemoryError as exc:
+        detail = _one_line(exc) if str(exc) else ""
+        return _fail(f"{PROG}: error: out of memory" + (f": {detail}" if detail else ""), 1)
     except KeyboardInterrupt:
         return _fail(f"{PROG}: error: interrupted", 1)
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:

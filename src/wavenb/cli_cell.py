@@ -217,11 +217,19 @@ def compute_waves(path: str, fmin: float, fmax: float, points: int
     (3, 1)
     """
     from .cli import frequency_grid
-    from .waves.general import fe_cell_waves
+    from .waves.decomposition import warn_ill_conditioned
+    from .waves.general import cell_wave_chunks
 
     cell = _cell(path)
     freq = frequency_grid(fmin, fmax, points)
-    return freq, fe_cell_waves(cell, 2 * np.pi * freq).right_eigenvalues
+    omega = 2 * np.pi * freq
+    lam = np.empty((freq.size, cell.n), complex)
+    flagged = np.zeros(freq.size, bool)
+    for part, waves in cell_wave_chunks(cell, omega):   # memory bounded by the chunk
+        lam[part] = waves.right_eigenvalues
+        flagged[part] = waves.ill_conditioned
+    warn_ill_conditioned(flagged, omega)
+    return freq, lam
 
 
 def run_waves(args: argparse.Namespace) -> int:

@@ -35,9 +35,9 @@ from ..scattering.general import (
     star_power_general,
     terminate_general,
 )
-from ..waves.decomposition import WaveDecomposition
-from ..waves.general import fe_cell_balance, fe_cell_waves
-from .chain import Compensator
+from ..waves.decomposition import WaveDecomposition, warn_ill_conditioned
+from ..waves.general import cell_wave_chunks, fe_cell_balance, fe_cell_waves
+from .chain import Compensator, _compensator_values
 
 __all__ = ["FECellChain", "FECellChainWaves"]
 
@@ -103,25 +103,41 @@ class FECellChain:
         """Receptance ``q/f`` of DOF ``left[0]`` of face 0, open or closed loop.
 
         With a compensator the force on that DOF is ``u = P(s) y + f``, ``y`` its
-        displacement (the beam's Figure 6 loop).
+        displacement (the beam's Figure 6 loop).  Frequencies are taken in chunks within
+        the memory budget (:mod:`wavenb._memory`), so the peak memory does not grow with
+        the number of frequencies.
 
         Parameters
         ----------
         omega : array_like
             Angular frequencies in rad/s, any shape, ``ω > 0``.
         compensator : Compensator, optional
-            ``P(s)``, called with ``s = jω``; ``None`` for the open loop.
+            ``P(s)``, called with ``s = jω``, returning values of the shape of ``omega``;
+            ``None`` for the open loop.
 
         Returns
         -------
         ndarray
             Complex receptance in the units of the cell (m/N for a displacement DOF).
+
+        Raises
+        ------
+        ValueError
+            If ``omega`` is not positive and finite, or the compensator's values are not
+            finite or not of the shape of ``omega``.
         """
-        h = self.waves(omega).face_receptance()[..., 0, 0]
-        if compensator is None:
-            return h
-        om = np.asarray(omega, dtype=float)
-        return h / (1 - np.asarray(compensator(1j * om), dtype=complex) * h)
+        omega = as_frequencies(omega)
+        p = None if compensator is None else _compensator_values(compensator, omega)
+        flat = omega.reshape(-1)
+        h = np.empty(flat.shape, complex)
+        flagged = np.zeros(flat.shape, bool)
+        for part, waves in cell_wave_chunks(self.cell, flat):
+            balanced = _balanced_reflection(self, flat[part], waves)
+            h[part] = _face_receptance(self.cell.n, *balanced)[..., 0, 0]
+            flagged[part] = waves.ill_conditioned
+        warn_ill_conditioned(flagged, flat)
+        h = h.reshape(omega.shape)
+        return h if p is None else h / (1 - p * h)
 
 
 class FECellChainWaves:
@@ -164,27 +180,12 @@ class FECellChainWaves:
         self.chain = chain
         self.omega = as_frequencies(omega)
         self.decomposition: WaveDecomposition = fe_cell_waves(chain.cell, self.omega)
-        self.reflection = self._reflection()
-
-    def _reflection(self) -> NDArray[np.complex128]:
-        cell = self.chain.cell
-        n = cell.n
-        # Work in balanced coordinates (D⁻¹ [q; f], :func:`fe_cell_balance`) with every wave
-        # amplitude normalised to a unit balanced eigenvector: no unit of the FE model and no
-        # wave type dominates the solves of the junction, the star products and the clamp.
-        d = fe_cell_balance(cell, self.omega)
-        y_bal = self.decomposition.Y / d[..., :, None]
-        norm = np.linalg.norm(y_bal, axis=-2)
-        y_bal = y_bal / norm[..., None, :]
-        jump = np.broadcast_to(np.eye(2 * n, dtype=complex), y_bal.shape).copy()
-        jump[..., n:, :n] = -cell.support_matrix() * d[..., None, :n] / d[..., n:, None]
-        prop = cell_two_port(self.decomposition.right_eigenvalues)
-        repeat = star_general(junction_two_port(y_bal, jump), prop)
-        whole = star_power_general(repeat, self.chain.n_spans - 1, prop)
-        r_hat = terminate_general(whole, clamped_load(y_bal))
-        self._balanced = (d, y_bal, r_hat)
+        self._balanced = _balanced_reflection(chain, self.omega, self.decomposition)
+        d, y_bal, r_hat = self._balanced
+        n = chain.cell.n
+        norm = np.linalg.norm(self.decomposition.Y / d[..., :, None], axis=-2)
         # Back to the amplitudes of ``decomposition.Y``: a = R b with R = N_a⁻¹ R̂ N_b.
-        return r_hat * norm[..., None, :n] / norm[..., n:, None]
+        self.reflection = r_hat * norm[..., None, :n] / norm[..., n:, None]
 
     def face_receptance(self) -> NDArray[np.complex128]:
         """``H`` with ``q_0 = H f_0`` at the free face: ``(M_b + M_a R_0)(N_b + N_a R_0)⁻¹``.
@@ -195,14 +196,9 @@ class FECellChainWaves:
         Returns
         -------
         ndarray, shape (..., n, n)
-            Complex receptance matrix in face order (symmetric for a reciprocal cell).
+            Complex receptance matrix in face order (symmetric for a symmetric cell).
         """
-        d, y_bal, r = self._balanced
-        n = self.chain.cell.n
-        q = y_bal[..., :n, :n] + y_bal[..., :n, n:] @ r
-        f = y_bal[..., n:, :n] + y_bal[..., n:, n:] @ r
-        h_bal = np.linalg.solve(f.swapaxes(-1, -2), q.swapaxes(-1, -2)).swapaxes(-1, -2)
-        return d[..., :n, None] * h_bal / d[..., None, n:]
+        return _face_receptance(self.chain.cell.n, *self._balanced)
 
     def boundary(self, input_matrix: ArrayLike, output_matrix: ArrayLike,
                  basis: ArrayLike | None = None) -> SensorRelation:
@@ -255,7 +251,17 @@ class FECellChainWaves:
         -------
         W_out, W_in : ndarray, shape (..., n, n)
             Diagonal weights for reflected (``b``) and incident (``a``) waves.
+
+        Raises
+        ------
+        ValueError
+            If the cell is not symmetric (its power flow is not defined on its DOFs).
         """
+        if not self.chain.cell.symmetric:
+            raise ValueError("power weights need a symmetric cell: the time-averaged power "
+                             "½ Re(f · conj(jω q)) is the power only where each face force is "
+                             "work-conjugate to its DOF, which a cell with unsymmetric K, M or "
+                             "C (a u–p fluid–structure cell) does not guarantee")
         dec, n = self.decomposition, self.chain.cell.n
         lam = dec.right_eigenvalues
         prop = np.abs(np.log(np.abs(lam))) < ratio * np.abs(np.angle(lam))
@@ -266,3 +272,33 @@ class FECellChainWaves:
         w_in = np.where(prop, 1 / np.sqrt(np.where(p_a > 0, p_a, 1.0)), 0.0)
         eye = np.eye(n)
         return w_out[..., :, None] * eye, w_in[..., :, None] * eye
+
+
+def _balanced_reflection(chain: FECellChain, omega: NDArray[np.float64],
+                         waves: WaveDecomposition) -> tuple[NDArray, NDArray, NDArray]:
+    """``(d, Ŷ, R̂)``: the balance, the unit balanced eigenvectors and the reflection
+    ``ã_0 = R̂ b̃_0`` at face 0 in their amplitudes.
+
+    In balanced coordinates (``D⁻¹ [q; f]``, :func:`fe_cell_balance`) with every wave
+    amplitude normalised to a unit balanced eigenvector, no unit of the FE model and no
+    wave type dominates the solves of the junction, the star products and the clamp.
+    """
+    cell = chain.cell
+    n = cell.n
+    d = fe_cell_balance(cell, omega)
+    y_bal = waves.Y / d[..., :, None]
+    y_bal = y_bal / np.linalg.norm(y_bal, axis=-2)[..., None, :]
+    jump = np.broadcast_to(np.eye(2 * n, dtype=complex), y_bal.shape).copy()
+    jump[..., n:, :n] = -cell.support_matrix() * d[..., None, :n] / d[..., n:, None]
+    prop = cell_two_port(waves.right_eigenvalues)
+    repeat = star_general(junction_two_port(y_bal, jump), prop)
+    whole = star_power_general(repeat, chain.n_spans - 1, prop)
+    return d, y_bal, terminate_general(whole, clamped_load(y_bal))
+
+
+def _face_receptance(n: int, d: NDArray, y_bal: NDArray, r: NDArray) -> NDArray:
+    """``H = (M_b + M_a R̂)(N_b + N_a R̂)⁻¹`` in balanced coordinates, scaled back."""
+    q = y_bal[..., :n, :n] + y_bal[..., :n, n:] @ r
+    f = y_bal[..., n:, :n] + y_bal[..., n:, n:] @ r
+    h_bal = np.linalg.solve(f.swapaxes(-1, -2), q.swapaxes(-1, -2)).swapaxes(-1, -2)
+    return d[..., :n, None] * h_bal / d[..., None, n:]

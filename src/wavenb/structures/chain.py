@@ -88,7 +88,11 @@ def _compensator_values(compensator: Compensator, omega: NDArray[np.float64]
     if not callable(compensator):
         raise ValueError(f"compensator must be a function of s, got {compensator!r}")
     p = check_finite_array("compensator(s)", compensator(1j * omega)).astype(complex)
-    return np.broadcast_to(p, omega.shape)
+    try:
+        return np.broadcast_to(p, omega.shape)
+    except ValueError:
+        raise ValueError(f"compensator(s) must return one value per frequency, of the shape "
+                         f"of omega {omega.shape}, got shape {p.shape}") from None
 
 
 KL_SWITCH = 0.05

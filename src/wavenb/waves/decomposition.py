@@ -659,20 +659,30 @@ def order_waves(lam: NDArray[np.complex128], right: NDArray[np.bool_],
 def _warn_ill_conditioned(result: WaveDecomposition, stacklevel: int) -> None:
     """Issue :class:`WaveConditioningWarning` where ``result`` is ill-conditioned or
     undecided (``stacklevel`` counted from this function)."""
-    flagged = result.ill_conditioned
-    omega = result.omega
+    omega = None if result.omega is None else np.broadcast_to(result.omega,
+                                                              result.condition.shape)
+    warn_ill_conditioned(result.ill_conditioned, omega, stacklevel + 1)
+
+
+def warn_ill_conditioned(flagged: NDArray[np.bool_], omega: NDArray | None,
+                         stacklevel: int = 2) -> None:
+    """Issue one :class:`WaveConditioningWarning` naming the first flagged frequencies.
+
+    ``flagged`` marks ill-conditioned or undecided splits (``WaveDecomposition
+    .ill_conditioned``), ``omega`` their frequencies (same shape, or ``None``: indices are
+    named); ``stacklevel`` is counted from this function.
+    """
     if np.any(flagged):
-        where = np.flatnonzero(flagged.ravel())
+        where = np.flatnonzero(np.ravel(flagged))
         msg = (f"wave decomposition ill-conditioned (eigenvector condition > "
                f"{CONDITION_WARNING:.0e}, or an undamped pair without measurable power flow: "
                f"a reciprocal pair λ, 1/λ coalesces, as at a stop-band edge) at ")
         if omega is not None:
-            om = np.broadcast_to(result.omega, result.condition.shape).ravel()
-            f_hz = om[where] / (2 * np.pi)
+            f_hz = np.ravel(omega)[where] / (2 * np.pi)
             msg += "f = " + ", ".join(f"{f:.6g}" for f in f_hz[:5]) + " Hz"
         else:
             msg += f"indices {where[:5].tolist()}"
-        warnings.warn(msg, WaveConditioningWarning, stacklevel=stacklevel)
+        warnings.warn(msg, WaveConditioningWarning, stacklevel=stacklevel + 1)
 
 
 def _normalise(Y: NDArray) -> NDArray:

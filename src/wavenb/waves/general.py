@@ -75,9 +75,41 @@ def fe_cell_balance(cell: FECell, omega: ArrayLike) -> NDArray[np.float64]:
     [[0.5, 2.0], [0.353553, 2.828427]]
     """
     om = np.asarray(omega, dtype=float)[..., None]
+    if not cell.symmetric:
+        return _equilibrated_balance(cell, om[..., 0])
     d = np.abs(np.diag(cell.K))[cell.left] + om**2 * np.abs(np.diag(cell.M))[cell.left]
     d = np.where(d > 0, d, 1.0)
     return np.concatenate([1 / np.sqrt(d), np.sqrt(d)], axis=-1)
+
+
+_EQUILIBRATION_SWEEPS = 12
+"""Sweeps of the symmetric Ruiz scaling in :func:`_equilibrated_balance` (each halves the
+spread of the row and column maxima on a log scale)."""
+
+
+def _equilibrated_balance(cell: FECell, omega: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The balance of an unsymmetric cell: a diagonal ``S`` with ``max |S D_bb S|`` of every
+    face DOF's rows and columns near 1 (Ruiz's iteration on ``|K| + ω|C| + ω²|M|`` over both
+    faces, one factor per face DOF so that it scales both faces alike).
+
+    In a u–p cell the pressure DOFs' diagonal is 20 decades below the structure's while
+    their coupling entries are not; a diagonal-based balance would leave those entries
+    dominant.  Returns ``[s, 1/s]``, the form of :func:`fe_cell_balance`.
+    """
+    n = cell.n
+    b = np.r_[cell.left, cell.right]
+    om = omega[..., None, None]
+    size = np.abs(cell.K[np.ix_(b, b)]) + om**2 * np.abs(cell.M[np.ix_(b, b)])
+    if cell.C is not None:
+        size = size + om * np.abs(cell.C[np.ix_(b, b)])
+    s = np.ones(omega.shape + (n,))
+    for _ in range(_EQUILIBRATION_SWEEPS):
+        both = np.concatenate([s, s], axis=-1)
+        scaled = both[..., :, None] * size * both[..., None, :]
+        peak = np.maximum(scaled.max(axis=-1), scaled.max(axis=-2))
+        peak = np.maximum(peak[..., :n], peak[..., n:])
+        s = s / np.sqrt(np.where(peak > 0, peak, 1.0))
+    return np.concatenate([s, 1 / s], axis=-1)
 
 
 SMALL_CELL = 8
