@@ -21,7 +21,6 @@ from dataclasses import dataclass
 from itertools import permutations
 
 import numpy as np
-import scipy.optimize
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import as_frequencies, check_finite_array, check_nonnegative_int
@@ -227,6 +226,9 @@ class WaveDecomposition(WavePairs):
         at ``λ = ±1``, a stop-band edge): the split of that pair is then a convention (smaller
         modulus, then smaller phase, taken as right-going) and a
         :class:`WaveConditioningWarning` is issued.
+    scale : ndarray, shape (..., 2p), or None
+        The state balance ``D`` the split was made in (``[q; f] = D [q̂; f̂]``), where it
+        was chosen from the data (an unsymmetric cell's equilibration); ``None`` otherwise.
 
     Attributes
     ----------
@@ -280,6 +282,7 @@ class WaveDecomposition(WavePairs):
     condition: NDArray[np.float64]
     omega: NDArray[np.float64] | None = None
     undecided: NDArray[np.bool_] | None = None
+    scale: NDArray[np.float64] | None = None
 
     @property
     def p(self) -> int:
@@ -731,8 +734,11 @@ def _assign(cost: NDArray) -> NDArray:
     # Where each row's nearest columns form a permutation, that is the optimum: its total is
     # the sum of the row minima, a lower bound on every assignment.
     clear = np.all(np.sort(best, axis=-1) == np.arange(p), axis=-1)
-    for k in np.flatnonzero(~clear):
-        best[k] = scipy.optimize.linear_sum_assignment(flat[k])[1]
+    if not np.all(clear):
+        from scipy.optimize import linear_sum_assignment  # 0.3 s to import: only when needed
+
+        for k in np.flatnonzero(~clear):
+            best[k] = linear_sum_assignment(flat[k])[1]
     return best.reshape(cost.shape[:-1])
 
 
