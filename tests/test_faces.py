@@ -33,6 +33,8 @@ def test_pairs_every_left_dof_with_the_right_dof_of_its_field_and_position():
     np.testing.assert_array_equal(cell.fields, names[cell.left])
     assert np.all(np.diff(cell.left) > 0)  # left keeps the export's DOF order
     assert cell.length == pytest.approx(0.1, rel=1e-15)
+    np.testing.assert_array_equal(cell.coords, coords)
+    np.testing.assert_array_equal(cell.dof_fields, names)
 
 
 def test_transposed_coords_and_other_axis_give_the_same_faces():

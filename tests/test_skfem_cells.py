@@ -93,24 +93,8 @@ def test_bar_cell_has_108_dofs_per_face_and_the_library_matrices(bar):
     np.testing.assert_allclose(bar.M.sum(), 3 * STEEL["rho"] * volume, rtol=1e-12)
     rigid = np.zeros((3, 216))
     for c, name in enumerate("uvw"):
-        rigid[c, np.char.equal(_all_fields(bar), name)] = 1.0
+        rigid[c, bar.dof_fields == name] = 1.0
     assert np.abs(K @ rigid.T).max() <= 1e-9 * np.abs(K).max()
-
-
-def _all_fields(cell):
-    """The field of every DOF of the bar (the cell names only its faces'), from the library's
-    component split of the same mesh."""
-    import skfem
-
-    mesh = skfem.MeshHex.init_tensor(np.array([0.0, BAR["length"]]),
-                                     np.linspace(0, BAR["width"], BAR["nx"] + 1),
-                                     np.linspace(0, BAR["height"], BAR["ny"] + 1))
-    basis = skfem.Basis(mesh, skfem.ElementVector(skfem.ElementHex1()))
-    out = np.empty(basis.N, dtype="<U1")
-    for name, dofs in zip("uvw", basis.split_indices(), strict=True):
-        out[dofs] = name
-    np.testing.assert_array_equal(out[cell.left], cell.fields)
-    return out
 
 
 def test_bar_longitudinal_speed_is_sqrt_e_over_rho(bar):
@@ -178,7 +162,8 @@ def pipe():
 
 
 def _blocks(cell):
-    wall = 16  # the wall's DOFs come first: 8 serendipity nodes × (u_z, u_r) for n_wall = 1
+    wall = int(np.sum(cell.dof_fields != "p"))
+    assert np.all(cell.dof_fields[:wall] != "p")  # the wall's DOFs come first
     U, P = slice(0, wall), slice(wall, cell.K.shape[0])
     return U, P
 

@@ -79,6 +79,10 @@ class ExportCell:
         The cell's length along the axis (right face coordinate minus left).
     fields : ndarray, shape (n,)
         The field name of each face DOF, in face order (the empty string without ``fields``).
+    coords : ndarray, shape (ndim, N)
+        Every DOF's coordinates, as ``(ndim, N)``.
+    dof_fields : ndarray, shape (N,)
+        Every DOF's field name.
 
     Examples
     --------
@@ -96,6 +100,8 @@ class ExportCell:
     support: ArrayLike | None
     length: float
     fields: NDArray
+    coords: NDArray[np.float64]
+    dof_fields: NDArray
 
     _KEYS = ("K", "M", "left", "right", "C", "support")
 
@@ -351,7 +357,8 @@ def cell_from_export(K: ArrayLike, M: ArrayLike, coords: ArrayLike,
     -------
     ExportCell
         ``K``, ``M``, ``left``, ``right``, ``C``, ``support`` (a mapping for
-        ``wavenb.FECell(**cell)``), with the cell's ``length`` and the face ``fields``.
+        ``wavenb.FECell(**cell)``), with the cell's ``length``, the face ``fields``, and
+        every DOF's ``coords`` and ``dof_fields``.
 
     Raises
     ------
@@ -384,6 +391,8 @@ def cell_from_export(K: ArrayLike, M: ArrayLike, coords: ArrayLike,
     size = K.shape[0]
     M = _matrix("M", M, size)
     C = None if C is None else _matrix("C", C, size)
-    faces = _pair(_coordinates(coords, size), fields, axis, atol)
+    x = _coordinates(coords, size)
+    faces = _pair(x, fields, axis, atol)
+    dof_fields = np.full(size, "") if fields is None else np.asarray(fields)
     return ExportCell(K=K, M=M, left=faces.left, right=faces.right, C=C, support=support,
-                      length=faces.length, fields=faces.fields)
+                      length=faces.length, fields=faces.fields, coords=x, dof_fields=dof_fields)
