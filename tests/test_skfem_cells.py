@@ -213,14 +213,49 @@ def test_pipe_fluid_wave_has_the_korteweg_speed():
     assert abs(thick / c - 1) < 0.0015
 
 
-@pytest.mark.skipif(not PYWFE_PIPE.is_dir(), reason="pywfe's pipe data is not at /tmp/pywfe")
+needs_pywfe = pytest.mark.skipif(not PYWFE_PIPE.is_dir(),
+                                 reason="pywfe's pipe data is not at /tmp/pywfe")
+
+
+def _pywfe_pipe():
+    dof = np.load(PYWFE_PIPE / "dof.npz")
+    cell = cell_from_export(np.load(PYWFE_PIPE / "K.npy"), np.load(PYWFE_PIPE / "M.npy"),
+                            dof["coord"], dof["fieldvar"])
+    return cell, dof
+
+
+@needs_pywfe
+def test_face_helper_finds_the_faces_pywfe_labels():
+    cell, dof = _pywfe_pipe()
+    np.testing.assert_array_equal(np.sort(cell.left), np.flatnonzero(dof["face"] == "L"))
+    np.testing.assert_array_equal(np.sort(cell.right), np.flatnonzero(dof["face"] == "R"))
+
+
+@needs_pywfe
+def test_pipe_matrices_are_pywfes_published_ones(pipe):
+    """The same mesh and elements as pywfe's COMSOL export, whose fields 'u' and 'w' are u_r
+    and u_z and whose pressure rows are divided by ρ_f: every block agrees to round-off."""
+    ref, dof = _pywfe_pipe()
+    ours = {(round(z, 9), round(r, 9), f): i for i, (z, r, f)
+            in enumerate(zip(*pipe.coords, pipe.dof_fields, strict=True))}
+    name = {"u": "u_r", "w": "u_z", "p": "p"}
+    order = np.array([ours[(round(z, 9), round(r, 9), name[f])] for z, r, f
+                      in zip(*dof["coord"], dof["fieldvar"], strict=True)])
+    pressure = dof["fieldvar"] == "p"
+    for ours_, theirs in ((pipe.K, ref.K), (pipe.M, ref.M)):
+        a = ours_[np.ix_(order, order)]
+        a[pressure] /= PIPE["fluid_density"]
+        for rows in (pressure, ~pressure):
+            for cols in (pressure, ~pressure):
+                block, expected = a[np.ix_(rows, cols)], theirs[np.ix_(rows, cols)]
+                assert np.abs(block - expected).max() <= 1e-13 * np.abs(expected).max()
+
+
+@needs_pywfe
 @pytest.mark.parametrize("frequency", [20.0, 200.0, 2000.0, 5000.0])
 def test_pipe_waves_agree_with_pywfes_published_pipe(pipe, frequency):
-    """pywfe's cell (exported from COMSOL) has the same mesh; its pressure rows are divided by
-    ρ_f.  The six least attenuated right-going waves agree to 2.3e-11 or better."""
-    dof = np.load(PYWFE_PIPE / "dof.npz")
-    ref = cell_from_export(np.load(PYWFE_PIPE / "K.npy"), np.load(PYWFE_PIPE / "M.npy"),
-                           dof["coord"], dof["fieldvar"])
+    """The six least attenuated right-going waves agree to 2.3e-11 or better."""
+    ref, dof = _pywfe_pipe()
     ours = cell_eigenvalues(pipe, frequency, pressure_rows=_blocks(pipe)[1],
                             fluid_density=PIPE["fluid_density"])
     theirs = cell_eigenvalues(ref, frequency, pressure_rows=np.flatnonzero(dof["fieldvar"] == "p"))
