@@ -284,3 +284,29 @@ def test_missing_scikit_fem_says_how_to_install_it(monkeypatch):
     monkeypatch.setitem(sys.modules, "skfem", None)
     with pytest.raises(ImportError, match=r"this needs scikit-fem: pip install wavenb\[fe\]"):
         solid_bar_cell(**BAR, **STEEL)
+
+
+def test_make_cells_writes_a_cell_file_and_pywfes_dof_layout(tmp_path):
+    import importlib.util
+
+    import wavenb as wn
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "make_cells.py"
+    spec = importlib.util.spec_from_file_location("make_cells", path)
+    make_cells = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(make_cells)
+    cell = solid_bar_cell(0.02, 0.01, 0.01, 2, 1, **STEEL, eta=0.001)
+    cell_file, dof_file = make_cells.write("bar", cell, tmp_path)
+    read = wn.FECell.from_npz(cell_file)
+    np.testing.assert_array_equal(read.K, cell.K)
+    np.testing.assert_array_equal(read.left, cell.left)
+    np.testing.assert_array_equal(read.right, cell.right)
+    with np.load(dof_file) as dof:
+        np.testing.assert_array_equal(dof["coord"], cell.coords)
+        np.testing.assert_array_equal(dof["fieldvar"], cell.dof_fields)
+        node = dof["node"]
+    assert node.max() + 1 == 2 * 3 * 2  # the nodes of the 1 × 2 × 1 mesh, each with u, v, w
+    for k in range(node.max() + 1):
+        at = node == k
+        assert sorted(cell.dof_fields[at]) == ["u", "v", "w"]
+        assert np.ptp(cell.coords[:, at], axis=1).max() == 0.0
