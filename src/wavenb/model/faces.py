@@ -34,7 +34,7 @@ _SHOWN = 5
 class FacePairs:
     """The two faces of a cell, found and paired (:func:`pair_faces`).
 
-    Attributes
+    Parameters
     ----------
     left, right : ndarray of int, shape (n,)
         The face DOFs; ``left`` in the export's DOF order, ``right[k]`` the partner of
@@ -63,8 +63,9 @@ class ExportCell:
 
     It is a mapping of the six keyword arguments of :class:`wavenb.FECell` (``K``, ``M``,
     ``left``, ``right``, ``C``, ``support``), so ``wavenb.FECell(**cell)`` builds the cell.
+    Returned by :func:`cell_from_export`.
 
-    Attributes
+    Parameters
     ----------
     K, M : ndarray, shape (N, N)
         The matrices as given (dense).
@@ -335,23 +336,16 @@ def cell_from_export(K: ArrayLike, M: ArrayLike, coords: ArrayLike,
     K, M : array_like, shape (N, N)
         Stiffness and mass matrices (dense, or anything with ``toarray()``); not checked for
         symmetry, so a u–p fluid–structure cell passes.
-    coords : array_like, shape (ndim, N) or (N, ndim)
-        The coordinates of each DOF's node (``ndim`` of 1 to 3); pywfe's ``dof['coord']``
-        (a square array is read as ``(ndim, N)``).
-    fields : array_like, shape (N,), optional
-        The field of each DOF (``'u'``, ``'v'``, ``'w'``, ``'p'``, or integers); pywfe's
-        ``dof['fieldvar']``.  Needed when a node carries more than one DOF.
-    axis : int, optional
-        The waveguide axis: the row of ``coords`` (after the transpose to ``(ndim, N)``)
-        along which the cell repeats.  Default 0.
+    coords, fields, axis
+        As for :func:`pair_faces`: every DOF's coordinates, its field names (optional) and
+        the waveguide axis (default 0).
     C : array_like, shape (N, N), optional
         Viscous damping matrix, passed on.
     support : array_like, shape (n, n), optional
         Junction stiffness in face order, passed on.
     atol : float, optional
-        Coordinates closer than this are the same; DOFs within ``atol`` of the smallest
-        (largest) axial coordinate are the left (right) face.  Default ``1e-8`` times the
-        largest extent of ``coords``.
+        The coordinate tolerance of :func:`pair_faces` (default ``1e-8`` times the largest
+        extent of ``coords``).
 
     Returns
     -------
@@ -363,10 +357,8 @@ def cell_from_export(K: ArrayLike, M: ArrayLike, coords: ArrayLike,
     Raises
     ------
     ValueError
-        If a matrix or ``coords``/``fields`` has the wrong shape, ``axis`` is out of range,
-        the coordinates have no extent along ``axis``, a face has two DOFs of one field at one
-        point (duplicates), or a face DOF has no partner on the other face (the message names
-        the DOF, its field and its transverse coordinates).
+        If a matrix has the wrong shape or is not numeric, or for any reason
+        :func:`pair_faces` gives (the message names the parameter and the DOFs).
 
     Examples
     --------
