@@ -254,7 +254,8 @@ def test_pipe_matrices_are_pywfes_published_ones(pipe):
 @needs_pywfe
 @pytest.mark.parametrize("frequency", [20.0, 200.0, 2000.0, 5000.0])
 def test_pipe_waves_agree_with_pywfes_published_pipe(pipe, frequency):
-    """The six least attenuated right-going waves agree to 2.3e-11 or better."""
+    """The six least attenuated right-going waves agree far inside 1e-10 (a few 1e-11 at 20 Hz,
+    where λ is near 1, 1e-13 at kHz)."""
     ref, dof = _pywfe_pipe()
     ours = cell_eigenvalues(pipe, frequency, pressure_rows=_blocks(pipe)[1],
                             fluid_density=PIPE["fluid_density"])
