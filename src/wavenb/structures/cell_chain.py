@@ -299,7 +299,7 @@ def _balanced_reflection(chain: FECellChain, omega: NDArray[np.float64],
     """
     cell = chain.cell
     n = cell.n
-    d = fe_cell_balance(cell, omega) if waves.scale is None else waves.scale
+    d = fe_cell_balance(cell, omega)
     y_bal = waves.Y / d[..., :, None]
     y_bal = y_bal / np.linalg.norm(y_bal, axis=-2)[..., None, :]
     jump = np.broadcast_to(np.eye(2 * n, dtype=complex), y_bal.shape).copy()

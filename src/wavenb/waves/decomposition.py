@@ -226,9 +226,6 @@ class WaveDecomposition(WavePairs):
         at ``λ = ±1``, a stop-band edge): the split of that pair is then a convention (smaller
         modulus, then smaller phase, taken as right-going) and a
         :class:`WaveConditioningWarning` is issued.
-    scale : ndarray, shape (..., 2p), or None
-        The state balance ``D`` the split was made in (``[q; f] = D [q̂; f̂]``), where it
-        was chosen from the data (an unsymmetric cell's equilibration); ``None`` otherwise.
 
     Attributes
     ----------
@@ -282,7 +279,6 @@ class WaveDecomposition(WavePairs):
     condition: NDArray[np.float64]
     omega: NDArray[np.float64] | None = None
     undecided: NDArray[np.bool_] | None = None
-    scale: NDArray[np.float64] | None = None
 
     @property
     def p(self) -> int:

@@ -75,47 +75,9 @@ def fe_cell_balance(cell: FECell, omega: ArrayLike) -> NDArray[np.float64]:
     [[0.5, 2.0], [0.353553, 2.828427]]
     """
     om = np.asarray(omega, dtype=float)[..., None]
-    if not cell.symmetric:
-        return _equilibrated_balance(cell, om[..., 0])
     d = np.abs(np.diag(cell.K))[cell.left] + om**2 * np.abs(np.diag(cell.M))[cell.left]
     d = np.where(d > 0, d, 1.0)
     return np.concatenate([1 / np.sqrt(d), np.sqrt(d)], axis=-1)
-
-
-_EQUILIBRATION_SWEEPS = 12
-"""Sweeps of the symmetric Ruiz scaling in :func:`_equilibrated_balance` (each halves the
-spread of the row and column maxima on a log scale)."""
-
-
-def _equilibrated_balance(cell: FECell, omega: NDArray[np.float64],
-                          Z: NDArray[np.complex128] | None = None) -> NDArray[np.float64]:
-    """The balance of an unsymmetric cell: a diagonal ``S`` with the row and column maxima
-    of ``|S Z S|`` near 1 for every face DOF (Ruiz's iteration, one factor per face DOF so
-    that it scales both faces alike).
-
-    In a u–p cell the pressure DOFs' diagonal is up to 20 decades below the structure's
-    while their coupling entries are not, so a diagonal-based balance would leave the
-    coupling dominant.  ``Z`` is the condensed impedance; without it the face block of
-    ``|K| + ω|C| + ω²|M|`` stands in.  Returns ``[s, 1/s]``, the form of
-    :func:`fe_cell_balance`.
-    """
-    n = cell.n
-    if Z is not None:
-        size = np.abs(Z)
-    else:
-        b = np.r_[cell.left, cell.right]
-        om = omega[..., None, None]
-        size = np.abs(cell.K[np.ix_(b, b)]) + om**2 * np.abs(cell.M[np.ix_(b, b)])
-        if cell.C is not None:
-            size = size + om * np.abs(cell.C[np.ix_(b, b)])
-    s = np.ones(size.shape[:-2] + (n,))
-    for _ in range(_EQUILIBRATION_SWEEPS):
-        both = np.concatenate([s, s], axis=-1)
-        scaled = both[..., :, None] * size * both[..., None, :]
-        peak = np.maximum(scaled.max(axis=-1), scaled.max(axis=-2))
-        peak = np.maximum(peak[..., :n], peak[..., n:])
-        s = s / np.sqrt(np.where(peak > 0, peak, 1.0))
-    return np.concatenate([s, 1 / s], axis=-1)
 
 
 SMALL_CELL = 8
@@ -196,9 +158,7 @@ def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: boo
         Y=np.concatenate([w.Y for w in parts]).reshape(omega.shape + (2 * cell.n,) * 2),
         condition=np.concatenate([w.condition for w in parts]).reshape(omega.shape),
         omega=omega,
-        undecided=np.concatenate([w.undecided for w in parts]).reshape(omega.shape),
-        scale=None if parts[0].scale is None else np.concatenate(
-            [w.scale for w in parts]).reshape(omega.shape + (2 * cell.n,)))
+        undecided=np.concatenate([w.undecided for w in parts]).reshape(omega.shape))
     if warn:
         _warn_ill_conditioned(result, stacklevel=3)
     return result
@@ -236,10 +196,7 @@ def cell_wave_chunks(cell: FECell, omega: NDArray[np.float64], refine: bool = Tr
 
 def _chunk_waves(cell: FECell, omega: NDArray[np.float64], refine: bool) -> WaveDecomposition:
     Z = cell.impedance(omega)
-    if not cell.symmetric:
-        scale = _equilibrated_balance(cell, omega, Z)
-    else:
-        scale = fe_cell_balance(cell, omega)
+    scale = fe_cell_balance(cell, omega)
     if not cell.symmetric or cell.n > SMALL_CELL:
         return pencil_waves(Z, omega, scale, cell.symmetric, warn=False,
                             derivative=lambda hit: cell.impedance_derivative(omega[hit]))

@@ -140,7 +140,7 @@ def pencil_waves(Z: NDArray[np.complex128], omega: NDArray[np.float64],
     result = WaveDecomposition(
         eigenvalues=np.take_along_axis(lam, order, axis=-1),
         Y=_normalise(np.take_along_axis(Y, order[..., None, :], axis=-1)),
-        condition=condition, omega=omega, undecided=undecided, scale=scale)
+        condition=condition, omega=omega, undecided=undecided)
     if warn:
         _warn_ill_conditioned(result, stacklevel=4)
     assert result.p == n

@@ -1,0 +1,97 @@
+"""The wave engine on cells that nobody here wrote: scikit-fem's hexahedra (a solid bar with
+108 DOFs per face) and the axisymmetric water-filled pipe in u–p form (47 DOFs per face,
+unsymmetric K and M; the same matrices as pywfe's published pipe, see test_skfem_cells.py).
+
+References, independent of :mod:`wavenb.waves`: QZ on the condensed and scaled pencil
+(:func:`test_skfem_cells.cell_eigenvalues`, the pressure rows made symmetric by ``−1/(ω²ρ_f)``),
+and the global FE of the chain with every DOF kept, refined in double-double.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import warnings
+
+import numpy as np
+import pytest
+
+pytest.importorskip("skfem", reason="the FE cells need scikit-fem (pip install wavenb[fe])")
+
+from test_skfem_cells import BAR, PIPE, STEEL, cell_eigenvalues  # noqa: E402
+
+import wavenb as wn  # noqa: E402
+from wavenb.model.skfem_cells import solid_bar_cell, water_pipe_cell  # noqa: E402
+from wavenb.structures.fe_cells import fe_cell_chain_receptance  # noqa: E402
+
+FREQUENCIES = (100.0, 1000.0, 5000.0)
+
+
+@pytest.fixture(scope="module")
+def bar():
+    export = solid_bar_cell(**BAR, **STEEL, eta=1e-3)
+    return export, wn.FECell(**export)
+
+
+@pytest.fixture(scope="module")
+def pipe():
+    export = water_pipe_cell(**PIPE)
+    return export, wn.FECell(**export)
+
+
+def gap(ours, reference, floor=1e-2):
+    """Largest relative distance of our ``|λ| ≥ floor`` eigenvalues to the reference's."""
+    ours = ours[np.abs(ours) >= floor]
+    reference = reference[np.isfinite(reference)]
+    return max(np.min(np.abs(reference - lam)) / abs(lam) for lam in ours)
+
+
+def test_bar_waves_agree_with_qz_within_1e_8(bar):
+    export, cell = bar
+    assert cell.n == 108 and cell.symmetric
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", wn.WaveConditioningWarning)
+        lam = wn.fe_cell_waves(cell, 2 * np.pi * np.array(FREQUENCIES)).eigenvalues
+    for k, f in enumerate(FREQUENCIES):
+        assert gap(lam[k], cell_eigenvalues(export, f)) <= 1e-8, f
+
+
+def test_pipe_waves_agree_with_qz_within_1e_8(pipe):
+    export, cell = pipe
+    assert cell.n == 47 and not cell.symmetric
+    rows = np.flatnonzero(export.dof_fields == "p")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", wn.WaveConditioningWarning)
+        lam = wn.fe_cell_waves(cell, 2 * np.pi * np.array(FREQUENCIES)).eigenvalues
+    np.testing.assert_allclose(lam[:, :47] * lam[:, 47:], 1, rtol=0, atol=1e-6)
+    for k, f in enumerate(FREQUENCIES):
+        reference = cell_eigenvalues(export, f, pressure_rows=rows,
+                                     fluid_density=PIPE["fluid_density"])
+        assert gap(lam[k], reference) <= 1e-8, f
+
+
+@pytest.mark.parametrize("which", ["bar", "pipe"])
+def test_ten_cell_chain_agrees_with_the_global_fe_within_1e_8(which, request):
+    _, cell = request.getfixturevalue(which)
+    chain = wn.FECellChain(cell, 10)
+    omega = 2 * np.pi * np.geomspace(10.0, 1e4, 7)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", wn.WaveConditioningWarning)
+        h = chain.receptance(omega)
+    h_fe = fe_cell_chain_receptance(chain, omega)
+    np.testing.assert_allclose(h, h_fe, rtol=1e-8, atol=0)
+
+
+@pytest.mark.parametrize("which, command", [("pipe", "waves"), ("bar", "frf")])
+def test_the_command_line_runs_the_fe_library_cells(which, command, request, tmp_path):
+    _, cell = request.getfixturevalue(which)
+    path, out = tmp_path / f"{which}.npz", tmp_path / "out.csv"
+    cell.save_npz(path)
+    extra = ["--spans", "10"] if command == "frf" else []
+    done = subprocess.run([sys.executable, "-m", "wavenb", command, "--cell", str(path),
+                           "--points", "4", "--out", str(out), *extra],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    header, *rows = out.read_text().splitlines()
+    assert len(rows) == 4
+    assert len(header.split(",")) == (1 + 2 * cell.n if command == "waves" else 3)
