@@ -130,13 +130,13 @@ def against_pywfe(cells: dict[str, Path]) -> None:
         if database:
             folder = Path(database) / "AXISYM_thin_0pt1pc_damping"
             d = dict(np.load(folder / "dof.npz", allow_pickle=True))
-            left = np.flatnonzero(d["face"] == "L")
-            right = np.flatnonzero(d["face"] == "R")
-            key = lambda idx: np.lexsort((d["fieldvar"][idx], d["coord"][1][idx]))  # noqa: E731
-            left, right = left[key(left)], right[key(right)]
+            from wavenb.model.faces import cell_from_export
+
+            cell = cell_from_export(np.load(folder / "K.npy"), np.load(folder / "M.npy"),
+                                    d["coord"], d["fieldvar"], axis=0)
+            left = cell["left"]
             ours = Path(tmp) / "pywfe_pipe.npz"
-            np.savez(ours, K=np.load(folder / "K.npy"), M=np.load(folder / "M.npy"),
-                     left=left, right=right)
+            np.savez(ours, K=cell["K"], M=cell["M"], left=cell["left"], right=cell["right"])
             rows.append(("pywfe's pipe", left.size, folder / "K.npy", folder / "M.npy",
                          folder / "dof.npz", ours))
         print(f"   {'cell':<14} {'n':>4} {'wavenb process [s]':>19} {'pywfe [s]':>10} "

@@ -244,3 +244,41 @@ def test_the_chain_refuses_a_compensator_of_another_shape():
 
     with pytest.raises(ValueError, match=r"one value per frequency.*got shape \(2, 1, 1\)"):
         chain.receptance(omega, wrong)
+
+
+# --- inputs ---------------------------------------------------------------------------------
+
+def test_a_small_npz_that_declares_huge_arrays_is_refused_before_reading(tmp_path, monkeypatch):
+    path = tmp_path / "bomb.npz"
+    np.savez_compressed(path, K=np.zeros((3000, 3000)), M=np.eye(2), left=[0], right=[1])
+    assert path.stat().st_size < 1e6                        # 144 MB of zeros, compressed
+    monkeypatch.setattr(_memory, "available_memory", lambda: 2**27)
+    with pytest.raises(MemoryError, match=r"declares arrays of: 0.134 GiB .* can have 0.125"):
+        wn.FECell.from_npz(path)
+
+
+def test_a_matrix_market_file_declaring_a_huge_matrix_is_refused(tmp_path):
+    big = tmp_path / "K.mtx"
+    big.write_text("%%MatrixMarket matrix coordinate real general\n100000 100000 0\n")
+    small = tmp_path / "M.mtx"
+    small.write_text("%%MatrixMarket matrix coordinate real general\n2 2 0\n")
+    with pytest.raises(MemoryError, match=r"K \(.*K.mtx'\) declares 100000 × 100000: 149 GiB"):
+        wn.FECell.from_matrix_market(big, small, [0], [1])
+
+
+def test_an_fe_export_without_faces_has_them_found_from_coordinates(tmp_path):
+    """``coords`` (and ``fields``) in place of ``left``/``right``, as FE exports come."""
+    x = np.array([0.0, 0.0, 1.0, 1.0, 2.0, 2.0])               # a 2-element rod, 2 fields
+    fields = np.array(["u", "v"] * 3)
+    K = np.zeros((6, 6))
+    for e in range(2):
+        for f in range(2):
+            i, j = 2 * e + f, 2 * e + 2 + f
+            K[np.ix_([i, j], [i, j])] += 1e6 * (1 + f) * np.array([[1, -1], [-1, 1]])
+    path = tmp_path / "export.npz"
+    order = np.array([4, 1, 0, 5, 3, 2])                        # DOFs in any order
+    np.savez(path, K=K[np.ix_(order, order)], M=np.eye(6), coords=x[order][None, :],
+             fields=fields[order])
+    cell = wn.FECell.from_npz(path)
+    assert cell.left.tolist() == [1, 2] and cell.right.tolist() == [3, 0]   # v, u at x = 0, 2
+    np.testing.assert_array_equal(cell.interior, [4, 5])

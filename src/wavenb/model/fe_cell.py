@@ -84,6 +84,35 @@ def _indices(name: str, value: ArrayLike, size: int) -> NDArray[np.intp]:
     return a
 
 
+def _fits(what: str, size: int) -> None:
+    """Raise ``MemoryError`` naming ``what`` when ``size`` bytes would not fit."""
+    from .._memory import available_memory
+
+    free = available_memory()
+    if size > free // 2:
+        raise MemoryError(f"{what}: {size / 2**30:.3g} GiB as complex numbers, and this "
+                          f"process can have {free / 2**30:.3g} GiB")
+
+
+def _check_declared_sizes(path: Path) -> None:
+    """Read the shapes an ``.npz`` declares (its ``.npy`` headers) and refuse, before
+    decompressing anything, a file whose arrays would not fit in memory (a few MB of
+    zeros can declare GB)."""
+    import zipfile
+
+    total = 0
+    with zipfile.ZipFile(path) as archive:
+        for info in archive.infolist():
+            with archive.open(info) as member:
+                version = np.lib.format.read_magic(member)
+                read = (np.lib.format.read_array_header_1_0 if version == (1, 0)
+                        else np.lib.format.read_array_header_2_0)
+                shape, _, dtype = read(member, max_header_size=2**20)
+            count = int(np.prod(shape, dtype=object))
+            total += count * max(np.dtype(dtype).itemsize, 16)
+    _fits(f"cell file {str(path)!r} declares arrays of", total)
+
+
 @dataclass(frozen=True, eq=False)
 class FECell:
     """One cell given by FE matrices, with ``n`` DOFs on each face (eqs. 1–4, general ``n``).
@@ -183,6 +212,12 @@ class FECell:
         """Read a cell from an ``.npz`` file with keys ``K``, ``M``, ``left``, ``right`` and
         optional ``C``, ``support``.
 
+        An FE export without ``left``/``right`` may give ``coords`` (each DOF's node
+        coordinates, ``(ndim, N)``), optional ``fields`` (each DOF's field name) and ``axis``
+        (default 0): the faces are then found and paired by
+        :func:`wavenb.model.faces.cell_from_export`.  The arrays' declared sizes are
+        checked against the memory this process can have before anything is read.
+
         Parameters
         ----------
         path : str or Path
@@ -198,6 +233,8 @@ class FECell:
         ValueError
             If the file is missing, unreadable, lacks a required key, has an unknown key, or
             the cell is invalid (the message names the key).
+        MemoryError
+            If the arrays it declares would not fit in memory (the message says how large).
 
         Examples
         --------
@@ -212,20 +249,34 @@ class FECell:
         """
         path = Path(path)
         try:
+            _check_declared_sizes(path)
             with np.load(path, allow_pickle=False) as data:
                 arrays = {key: np.array(data[key]) for key in data.files}
         except FileNotFoundError:
             raise ValueError(f"cell file {str(path)!r} does not exist") from None
+        except MemoryError:
+            raise
         except Exception as exc:
             raise ValueError(f"cell file {str(path)!r} is not a readable .npz file "
                              f"({type(exc).__name__})") from None
-        known = {"K", "M", "C", "left", "right", "support"}
-        missing = [k for k in ("K", "M", "left", "right") if k not in arrays]
-        if missing:
-            raise ValueError(f"cell file {str(path)!r} lacks the key(s) {', '.join(missing)}")
+        known = {"K", "M", "C", "left", "right", "support", "coords", "fields", "axis"}
         unknown = sorted(set(arrays) - known)
         if unknown:
             raise ValueError(f"cell file {str(path)!r} has unknown key(s) {', '.join(unknown)}")
+        if "left" not in arrays and "right" not in arrays and "coords" in arrays:
+            from .faces import cell_from_export
+
+            axis = int(arrays.pop("axis", 0))
+            export = cell_from_export(arrays.pop("K", None), arrays.pop("M", None),
+                                      arrays.pop("coords"), arrays.pop("fields", None), axis,
+                                      arrays.pop("C", None), arrays.pop("support", None))
+            return cls(**export)
+        missing = [k for k in ("K", "M", "left", "right") if k not in arrays]
+        if missing:
+            raise ValueError(f"cell file {str(path)!r} lacks the key(s) {', '.join(missing)} "
+                             f"(or give 'coords', and 'fields', for the faces to be found)")
+        for key in ("coords", "fields", "axis"):
+            arrays.pop(key, None)
         return cls(**arrays)
 
     @classmethod
@@ -254,6 +305,8 @@ class FECell:
         ------
         ValueError
             If a file cannot be read, or the cell is invalid.
+        MemoryError
+            If a declared matrix would not fit in memory as a dense complex array.
 
         Examples
         --------
@@ -270,6 +323,12 @@ class FECell:
         import scipy.io
 
         def read(name: str, file: str | Path) -> NDArray:
+            try:
+                rows, cols, *_ = scipy.io.mminfo(str(file))
+            except Exception as exc:
+                raise ValueError(f"{name}: cannot read Matrix Market file {str(file)!r} "
+                                 f"({type(exc).__name__})") from None
+            _fits(f"{name} ({str(file)!r}) declares {rows} × {cols}", 16 * rows * cols)
             try:
                 a = scipy.io.mmread(str(file))
             except Exception as exc:
