@@ -95,3 +95,26 @@ def test_the_command_line_runs_the_fe_library_cells(which, command, request, tmp
     header, *rows = out.read_text().splitlines()
     assert len(rows) == 4
     assert len(header.split(",")) == (1 + 2 * cell.n if command == "waves" else 3)
+
+
+def test_a_reduced_wave_basis_keeps_the_chain_within_1e_8_of_the_global_fe(bar):
+    """``keep = 0.1`` carries 60 of the bar's 108 wave pairs between junctions (300 Hz …
+    10 kHz); the dropped ones decay by more than 10 over one 1 cm cell."""
+    _, cell = bar
+    omega = 2 * np.pi * np.geomspace(300.0, 1e4, 5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", wn.WaveConditioningWarning)
+        lam = wn.fe_cell_waves(cell, omega).right_eigenvalues
+        full = wn.FECellChain(cell, 10).receptance(omega)
+        reduced = wn.FECellChain(cell, 10, keep=0.1).receptance(omega)
+    kept = np.max(np.sum(np.abs(lam) >= 0.1, axis=-1))
+    assert 40 <= kept <= 80
+    h_fe = fe_cell_chain_receptance(wn.FECellChain(cell, 10), omega)
+    np.testing.assert_allclose(reduced, h_fe, rtol=1e-8, atol=0)
+    assert np.max(np.abs(reduced - full) / np.abs(full)) > 0      # the basis was reduced
+
+
+@pytest.mark.parametrize("keep", [-0.1, 1.0, float("nan")])
+def test_keep_must_be_a_modulus_below_one(keep, bar):
+    with pytest.raises(ValueError, match=r"keep must be a modulus \|λ\| in \[0, 1\)"):
+        wn.FECellChain(bar[1], 3, keep=keep)

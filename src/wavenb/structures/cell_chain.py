@@ -28,6 +28,7 @@ from ..conventions import time_averaged_power
 from ..model.fe_cell import FECell
 from ..scattering.boundaries import SensorRelation, force_boundary, sensor_relation
 from ..scattering.general import (
+    GeneralTwoPort,
     cell_two_port,
     clamped_load,
     junction_two_port,
@@ -54,11 +55,20 @@ class FECellChain:
         The repeating cell (its ``support`` acts at every interior junction).
     n_spans : int
         Number of cells ``N ≥ 1``.
+    keep : float, optional
+        Reduced wave basis: only the right-going waves with ``|λ| ≥ keep`` (and their
+        partners) carry amplitude from one junction to the next; the others, which decay by
+        more than ``1/keep`` over one cell, are taken to vanish before they reach it
+        (``λ = 0``).  Each junction still scatters into every wave, but the ``log N`` star
+        products act on ``m × m`` blocks, ``m`` the number kept (the most kept at any
+        frequency of a chunk, the least attenuated first).  The error this makes is of the
+        order of the largest ``|λ|`` dropped; ``0`` (default) keeps every wave.
 
     Raises
     ------
     ValueError
-        If ``cell`` is not an :class:`FECell` or ``n_spans`` not a positive integer.
+        If ``cell`` is not an :class:`FECell`, ``n_spans`` not a positive integer or
+        ``keep`` not in ``[0, 1)``.
 
     Examples
     --------
@@ -79,10 +89,15 @@ class FECellChain:
 
     cell: FECell
     n_spans: int
+    keep: float = 0.0
 
     def __post_init__(self) -> None:
         check_instance("cell", self.cell, FECell)
         object.__setattr__(self, "n_spans", check_positive_int("n_spans", self.n_spans))
+        keep = float(self.keep)
+        if not 0.0 <= keep < 1.0:
+            raise ValueError(f"keep must be a modulus |λ| in [0, 1), got {self.keep!r}")
+        object.__setattr__(self, "keep", keep)
 
     def waves(self, omega: ArrayLike) -> FECellChainWaves:
         """The wave relations of the chain at ``omega``.
@@ -304,10 +319,24 @@ def _balanced_reflection(chain: FECellChain, omega: NDArray[np.float64],
     y_bal = y_bal / np.linalg.norm(y_bal, axis=-2)[..., None, :]
     jump = np.broadcast_to(np.eye(2 * n, dtype=complex), y_bal.shape).copy()
     jump[..., n:, :n] = -cell.support_matrix() * d[..., None, :n] / d[..., n:, None]
-    prop = cell_two_port(waves.right_eigenvalues)
-    repeat = star_general(junction_two_port(y_bal, jump), prop)
+    lam = waves.right_eigenvalues
+    m = n if chain.keep == 0 else max(1, int(np.max(np.sum(np.abs(lam) >= chain.keep, -1))))
+    if m == n:
+        prop = cell_two_port(lam)
+        repeat = star_general(junction_two_port(y_bal, jump), prop)
+        whole = star_power_general(repeat, chain.n_spans - 1, prop)
+        return d, y_bal, terminate_general(whole, clamped_load(y_bal))
+    # The kept waves are the first m (decreasing |λ|).  Between two junctions only they
+    # travel, so every star product but the junction's own acts on m × m blocks, and the
+    # reflection at face 0 is zero outside them.
+    kept = slice(0, m)
+    prop = cell_two_port(lam[..., kept])
+    junction = junction_two_port(y_bal, jump)
+    repeat = star_general(GeneralTwoPort(*(block[..., kept, kept] for block in junction)), prop)
     whole = star_power_general(repeat, chain.n_spans - 1, prop)
-    return d, y_bal, terminate_general(whole, clamped_load(y_bal))
+    r_hat = np.zeros(lam.shape + (n,), complex)
+    r_hat[..., kept, kept] = terminate_general(whole, clamped_load(y_bal)[..., kept, kept])
+    return d, y_bal, r_hat
 
 
 def _face_receptance(n: int, d: NDArray, y_bal: NDArray, r: NDArray) -> NDArray:
