@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import itertools
 import tracemalloc
+import warnings
 
 import numpy as np
 import pytest
@@ -19,7 +20,7 @@ import wavenb as wn
 from wavenb import _memory
 from wavenb.structures.fe_cells import fe_cell_chain_receptance
 from wavenb.waves.decomposition import _assign
-from wavenb.waves.general import cell_wave_chunks
+from wavenb.waves.general import cell_wave_chunks, frequency_plan
 
 
 def lattice_cell(n: int, loss: float = 1e-3) -> wn.FECell:
@@ -282,3 +283,30 @@ def test_an_fe_export_without_faces_has_them_found_from_coordinates(tmp_path):
     cell = wn.FECell.from_npz(path)
     assert cell.left.tolist() == [1, 2] and cell.right.tolist() == [3, 0]   # v, u at x = 0, 2
     np.testing.assert_array_equal(cell.interior, [4, 5])
+
+
+# --- executors ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("pool", ["thread", "process"])
+def test_a_sweep_on_an_executor_gives_the_same_numbers(pool, monkeypatch):
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+    monkeypatch.setenv("WAVENB_MEMORY", "1M")                 # several chunks
+    chain = wn.FECellChain(up_cell(1e-3), 6)
+    omega = 2 * np.pi * np.geomspace(5.0, 5e3, 300)
+    assert len(frequency_plan(chain.cell, omega.size)) > 1
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", wn.WaveConditioningWarning)
+        here = chain.receptance(omega)
+        waves_here = wn.fe_cell_waves(chain.cell, omega).eigenvalues
+        kind = ThreadPoolExecutor if pool == "thread" else ProcessPoolExecutor
+        with kind(2) as executor:
+            there = chain.receptance(omega, executor=executor)
+            waves_there = wn.fe_cell_waves(chain.cell, omega, executor=executor).eigenvalues
+    np.testing.assert_array_equal(there, here)
+    np.testing.assert_array_equal(waves_there, waves_here)
+
+
+def test_an_executor_needs_a_submit_method():
+    with pytest.raises(ValueError, match="executor must have a submit method"):
+        wn.FECellChain(lattice_cell(3), 2).receptance(np.array([10.0]), executor=object())

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import os
 import resource
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 
 DEFAULT_BUDGET = 512 * 2**20
 """Working memory a sweep aims at when ``WAVENB_MEMORY`` is not set: 512 MiB."""
@@ -105,3 +105,27 @@ def frequency_chunks(count: int, per_frequency: int, what: str,
     step = max(1, min(memory_budget(), free) // max(per_frequency, 1))
     for start in range(0, count, step):
         yield slice(start, min(start + step, count))
+
+
+def map_chunks(fn: Callable, arguments: Sequence[tuple], executor=None) -> list:
+    """``[fn(*a) for a in arguments]``, in this process or on ``executor``.
+
+    ``executor`` is anything with ``submit(fn, *args)`` returning a future with
+    ``result()``: a :class:`concurrent.futures.Executor`, or a ``dask.distributed.Client``.
+    The results come back in the order of ``arguments``.
+
+    Examples
+    --------
+    >>> from concurrent.futures import ThreadPoolExecutor
+    >>> from wavenb._memory import map_chunks
+    >>> with ThreadPoolExecutor(2) as pool:
+    ...     map_chunks(pow, [(2, 3), (3, 2)], pool)
+    [8, 9]
+    """
+    if executor is None:
+        return [fn(*a) for a in arguments]
+    if not callable(getattr(executor, "submit", None)):
+        raise ValueError(f"executor must have a submit method (a concurrent.futures.Executor "
+                         f"or a dask.distributed.Client), got {executor!r}")
+    futures = [executor.submit(fn, *a) for a in arguments]
+    return [future.result() for future in futures]

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._memory import map_chunks
 from .._validation import as_frequencies, check_instance, check_positive_int
 from ..conventions import time_averaged_power
 from ..model.fe_cell import FECell
@@ -38,7 +39,7 @@ from ..scattering.general import (
 )
 from ..scattering.twoport import repeat_product
 from ..waves.decomposition import WaveDecomposition, warn_ill_conditioned
-from ..waves.general import SMALL_CELL, cell_wave_chunks, fe_cell_balance, fe_cell_waves
+from ..waves.general import SMALL_CELL, fe_cell_balance, fe_cell_waves, frequency_plan, split_waves
 from .chain import KL_SWITCH, Compensator, _compensator_values
 
 __all__ = ["FECellChain", "FECellChainWaves"]
@@ -114,8 +115,8 @@ class FECellChain:
         """
         return FECellChainWaves(self, omega)
 
-    def receptance(self, omega: ArrayLike, compensator: Compensator | None = None
-                   ) -> NDArray[np.complex128]:
+    def receptance(self, omega: ArrayLike, compensator: Compensator | None = None,
+                   executor=None) -> NDArray[np.complex128]:
         """Receptance ``q/f`` of DOF ``left[0]`` of face 0, open or closed loop.
 
         With a compensator the force on that DOF is ``u = P(s) y + f``, ``y`` its
@@ -130,6 +131,10 @@ class FECellChain:
         compensator : Compensator, optional
             ``P(s)``, called with ``s = jω``, returning values of the shape of ``omega``;
             ``None`` for the open loop.
+        executor : concurrent.futures.Executor, optional
+            Where the frequency chunks are computed (anything with ``submit`` returning
+            futures, a ``dask.distributed.Client`` among them); default in this process.
+            The numbers do not depend on it: the chunks are the same.
 
         Returns
         -------
@@ -145,26 +150,10 @@ class FECellChain:
         omega = as_frequencies(omega)
         p = None if compensator is None else _compensator_values(compensator, omega)
         flat = omega.reshape(-1)
-        h = np.empty(flat.shape, complex)
-        flagged = np.zeros(flat.shape, bool)
-        for part, waves in cell_wave_chunks(self.cell, flat):
-            om = flat[part]
-            balanced = _balanced_reflection(self, om, waves)
-            h[part] = _face_receptance(self.cell.n, *balanced)[..., 0, 0]
-            # Where some wave barely changes over a cell (|log λ| < KL_SWITCH: cells short
-            # against its wavelength and decay length) a pair λ, 1/λ nearly coalesces and
-            # the one-solve pencil split loses digits (1.8e-7 at 10 Hz on the u–p pipe);
-            # there the chain is condensed instead.  Small symmetric cells, split with a
-            # Newton step per eigenpair, keep their waves (the condensation in double is
-            # less accurate there: 1.4e-9 against 1e-9 on 64 zigzag cells).
-            low = np.zeros(om.shape, bool)
-            if not (self.cell.symmetric and self.cell.n <= SMALL_CELL):
-                lam = waves.right_eigenvalues
-                low = np.min(np.abs(np.log(lam)), axis=-1) < KL_SWITCH
-            if np.any(low):
-                h[part][low] = condensed_face_receptance(self, om[low])[..., 0, 0]
-            flagged[part] = waves.ill_conditioned & ~low
-        warn_ill_conditioned(flagged, flat)
+        parts = frequency_plan(self.cell, flat.size)
+        done = map_chunks(_chunk_receptance, [(self, flat[part]) for part in parts], executor)
+        h = np.concatenate([chunk[0] for chunk in done])
+        warn_ill_conditioned(np.concatenate([chunk[1] for chunk in done]), flat)
         h = h.reshape(omega.shape)
         return h if p is None else h / (1 - p * h)
 
@@ -396,3 +385,23 @@ def condensed_face_receptance(chain: FECellChain, omega: ArrayLike) -> NDArray[n
 
     a = repeat_product(join, segment, segment, chain.n_spans - 1)[0]
     return np.linalg.inv(a)
+
+
+def _chunk_receptance(chain: FECellChain, omega: NDArray[np.float64]
+                      ) -> tuple[NDArray[np.complex128], NDArray[np.bool_]]:
+    """Receptance of DOF ``left[0]`` at one chunk of frequencies, and the flags of
+    ill-conditioned splits (module level, so that an executor can pickle it)."""
+    waves = split_waves(chain.cell, omega)
+    h = _face_receptance(chain.cell.n, *_balanced_reflection(chain, omega, waves))[..., 0, 0]
+    # Where some wave barely changes over a cell (|log λ| < KL_SWITCH: cells short against
+    # its wavelength and decay length) a pair λ, 1/λ nearly coalesces and the one-solve
+    # pencil split loses digits (1.8e-7 at 10 Hz on the u–p pipe); there the chain is
+    # condensed instead.  Small symmetric cells, split with a Newton step per eigenpair,
+    # keep their waves (the condensation in double is less accurate there: 1.4e-9 against
+    # 1e-9 on 64 zigzag cells).
+    low = np.zeros(omega.shape, bool)
+    if not (chain.cell.symmetric and chain.cell.n <= SMALL_CELL):
+        low = np.min(np.abs(np.log(waves.right_eigenvalues)), axis=-1) < KL_SWITCH
+    if np.any(low):
+        h[low] = condensed_face_receptance(chain, omega[low])[..., 0, 0]
+    return h, waves.ill_conditioned & ~low

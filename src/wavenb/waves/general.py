@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _doubledouble as _dd
-from .._memory import frequency_chunks
+from .._memory import frequency_chunks, map_chunks
 from .._validation import as_frequencies
 from ..conventions import Q_TILDE
 from ..model.cells import transfer_from_impedance
@@ -41,7 +41,7 @@ from .decomposition import (
 )
 from .pencil import pencil_waves
 
-__all__ = ["fe_cell_balance", "fe_cell_waves", "cell_wave_chunks", "SMALL_CELL",
+__all__ = ["fe_cell_balance", "fe_cell_waves", "SMALL_CELL",
            "conjugate_partners", "CONJUGATE_RTOL",
            "real_jordan_pairs", "real_jordan_pair_blocks"]
 
@@ -87,8 +87,8 @@ sharp resonances of long chains of small cells); larger or non-symmetric cells a
 once on the pencil (:func:`wavenb.waves.pencil.pencil_waves`, ``O(n³)``)."""
 
 
-def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: bool = True
-                  ) -> WaveDecomposition:
+def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: bool = True,
+                  executor=None) -> WaveDecomposition:
     """The ``n`` wave pairs of a general FE cell (eqs. 5–8), batched over frequency.
 
     Right-going waves (``|λ| < 1``; where ``|λ| ≈ 1``, positive power flow for a symmetric
@@ -118,6 +118,10 @@ def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: boo
         Warn where the split is ill-conditioned (default).
     refine : bool, optional
         For a small symmetric cell, recompute the eigenpairs from the pencil (default).
+    executor : concurrent.futures.Executor, optional
+        Where the frequency chunks are split (anything with ``submit``, a
+        ``dask.distributed.Client`` among them); default in this process.  The numbers do
+        not depend on it.
 
     Returns
     -------
@@ -151,7 +155,8 @@ def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: boo
     """
     omega = as_frequencies(omega)
     flat = omega.reshape(-1)
-    parts = [waves for _, waves in cell_wave_chunks(cell, flat, refine)]
+    plan = frequency_plan(cell, flat.size)
+    parts = map_chunks(split_waves, [(cell, flat[part], refine) for part in plan], executor)
     result = WaveDecomposition(
         eigenvalues=np.concatenate([w.eigenvalues for w in parts]).reshape(
             omega.shape + (2 * cell.n,)),
@@ -164,9 +169,40 @@ def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: boo
     return result
 
 
+def frequency_plan(cell: FECell, count: int) -> list[slice]:
+    """The chunks of ``count`` frequencies whose wave split stays within the memory budget.
+
+    Parameters
+    ----------
+    cell : FECell
+        The cell.
+    count : int
+        Number of frequencies.
+
+    Returns
+    -------
+    list of slice
+        Consecutive chunks covering ``0 … count − 1`` (:func:`wavenb._memory.frequency_chunks`).
+
+    Raises
+    ------
+    MemoryError
+        If one frequency does not fit; the message says how large the cell is and what fits.
+    """
+    n, size = cell.n, cell.K.shape[0]
+
+    def fits(free: int) -> str:
+        per_face = int(np.sqrt(free / (16 * 20 * 4)))
+        return (f"a cell without interior DOFs fits up to about {per_face} DOFs per face "
+                f"(set WAVENB_MEMORY, or free memory, for more)")
+
+    what = f"the wave split of a cell with {size} DOFs ({n} per face)"
+    return list(frequency_chunks(count, cell.bytes_per_frequency(), what, fits))
+
+
 def cell_wave_chunks(cell: FECell, omega: NDArray[np.float64], refine: bool = True):
-    """``(slice, WaveDecomposition)`` for consecutive chunks of the 1-D ``omega``, each
-    within the memory budget (:mod:`wavenb._memory`); no warnings are issued.
+    """``(slice, WaveDecomposition)`` for the chunks of the 1-D ``omega`` of
+    :func:`frequency_plan`, in order; no warnings are issued.
 
     Parameters
     ----------
@@ -182,19 +218,14 @@ def cell_wave_chunks(cell: FECell, omega: NDArray[np.float64], refine: bool = Tr
     slice, WaveDecomposition
         The chunk and its waves.
     """
-    n, size = cell.n, cell.K.shape[0]
-
-    def fits(free: int) -> str:
-        per_face = int(np.sqrt(free / (16 * 20 * 4)))
-        return (f"a cell without interior DOFs fits up to about {per_face} DOFs per face "
-                f"(set WAVENB_MEMORY, or free memory, for more)")
-
-    what = f"the wave split of a cell with {size} DOFs ({n} per face)"
-    for part in frequency_chunks(omega.size, cell.bytes_per_frequency(), what, fits):
-        yield part, _chunk_waves(cell, omega[part], refine)
+    for part in frequency_plan(cell, omega.size):
+        yield part, split_waves(cell, omega[part], refine)
 
 
-def _chunk_waves(cell: FECell, omega: NDArray[np.float64], refine: bool) -> WaveDecomposition:
+def split_waves(cell: FECell, omega: NDArray[np.float64], refine: bool = True
+                ) -> WaveDecomposition:
+    """The waves of one chunk of validated 1-D ``omega``, without chunking or warnings (the
+    body of :func:`fe_cell_waves`)."""
     Z = cell.impedance(omega)
     scale = fe_cell_balance(cell, omega)
     if not cell.symmetric or cell.n > SMALL_CELL:
