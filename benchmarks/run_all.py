@@ -18,6 +18,7 @@ BENCHES = (
     ("Start-up of the command line", "bench_startup.py"),
     ("Free-end receptance, wave model against the baselines", "bench_frf.py"),
     ("General FE cells: condensation, wave split and chains", "bench_cells.py"),
+    ("The wave engine at real sizes: pywfe, the eigenvalue floor, growth", "bench_engine.py"),
     ("Wall time of the two commands", "bench_wall.py"),
 )
 
