@@ -458,9 +458,11 @@ class FECell:
     def bytes_per_frequency(self) -> int:
         """Working memory of one frequency of the wave split, in bytes (an estimate).
 
-        About twenty complex ``2n × 2n`` matrices for the pencil and its eigenvectors, and
-        six complex ``N × N`` ones for the dynamic stiffness and its condensation when the
-        cell has interior DOFs (``N`` all DOFs).
+        Ten complex ``2n × 2n`` matrices for the pencil and its eigenvectors, and three
+        complex ``N × N`` ones for the dynamic stiffness and its condensation when the cell
+        has interior DOFs (``N`` all DOFs).  Measured peaks, the interpreter included: 286 MB
+        at 500 DOFs per face with 500 interior (1.07 of this), 3.4 GB at 2000 with 2000
+        (0.79).
 
         Returns
         -------
@@ -469,7 +471,7 @@ class FECell:
         """
         m = 2 * self.n
         size = self.K.shape[0]
-        return 16 * (20 * m * m + (6 * size * size if self.interior.size else 0))
+        return 16 * (10 * m * m + (3 * size * size if self.interior.size else 0))
 
     def transfer_matrix(self, omega: ArrayLike) -> NDArray[np.complex128]:
         """Cell transfer matrix ``T`` (eq. 3) from the condensed impedance.

@@ -192,7 +192,7 @@ def frequency_plan(cell: FECell, count: int) -> list[slice]:
     n, size = cell.n, cell.K.shape[0]
 
     def fits(free: int) -> str:
-        per_face = int(np.sqrt(free / (16 * 20 * 4)))
+        per_face = int(np.sqrt(free / (16 * 10 * 4)))
         return (f"a cell without interior DOFs fits up to about {per_face} DOFs per face "
                 f"(set WAVENB_MEMORY, or free memory, for more)")
 
