@@ -385,7 +385,7 @@ class FECell:
             d = d + 1j * om * self.C
         return d
 
-    def impedance(self, omega: ArrayLike) -> NDArray[np.complex128]:
+    def impedance(self, omega: ArrayLike, exact: bool = True) -> NDArray[np.complex128]:
         """Cell impedance on ``[left; right]`` by dynamic condensation (eq. 1), batched.
 
         ``Z = D_bb − D_bi D_ii⁻¹ D_ib`` with ``b = [left, right]`` and ``i`` the interior;
@@ -395,6 +395,10 @@ class FECell:
         ----------
         omega : array_like
             Angular frequencies in rad/s, any shape, ``ω ≥ 0``.
+        exact : bool, optional
+            Condense in double-double and round once (default; up to
+            :data:`DD_INTERIOR_LIMIT` interior DOFs), or in double (``False``: for a wave
+            split that is not refined to that accuracy anyway, at a fraction of the cost).
 
         Returns
         -------
@@ -404,7 +408,7 @@ class FECell:
         om = as_frequencies(omega, allow_zero=True)
         b = np.r_[self.left, self.right]
         i = self.interior
-        if i.size > DD_INTERIOR_LIMIT:
+        if i.size > DD_INTERIOR_LIMIT or (i.size and not exact):
             d = self.dynamic_stiffness(om)
             x = np.linalg.solve(d[..., i[:, None], i], d[..., i[:, None], b])
             return d[..., b[:, None], b] - d[..., b[:, None], i] @ x
