@@ -11,7 +11,7 @@ side in one run, so that their ratios hold whatever the machine's speed at the t
 2. **against the floor**, for a cell with 100+ DOFs per face: the in-process wave split
    against ``numpy.linalg.eigvals`` of as many random complex ``2n × 2n`` matrices, the bare
    LAPACK call any method must make;
-3. **growth**: time and peak memory (``ru_maxrss`` of a child process) against the DOFs per
+3. **growth**: time and peak memory (``VmHWM`` of a child process) against the DOFs per
    face of a spring-lattice strip cell, with the fitted slope of ``log time`` against
    ``log n``.
 
@@ -175,7 +175,7 @@ def against_floor(cells: dict[str, Path]) -> None:
 
 
 _GROWTH_CHILD = r"""
-import sys, time, resource, numpy as np
+import sys, time, numpy as np
 sys.path.insert(0, sys.argv[3])
 from bench_engine import lattice
 from wavenb.waves.general import cell_wave_chunks
@@ -185,7 +185,8 @@ omega = 2 * np.pi * np.geomspace(1.0, 1e3, count)
 start = time.perf_counter()
 for _, waves in cell_wave_chunks(cell, omega):
     waves.right_eigenvalues.copy()
-print(time.perf_counter() - start, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+peak = next(line.split()[1] for line in open("/proc/self/status") if line.startswith("VmHWM"))
+print(time.perf_counter() - start, peak)
 """
 
 
@@ -193,8 +194,8 @@ def growth() -> None:
     print("3. growth: spring-lattice cells, frequencies 1 Hz .. 1 kHz; time per 2000 "
           "frequencies (measured at F, scaled by 2000/F where F < 2000)")
     print(f"   {'n':>4} {'F':>5} {'time [s]':>9} {'per 2000 [s]':>13} {'peak RSS [MB]':>14}")
-    sizes = [(2, 2000), (4, 2000), (8, 2000), (16, 2000), (32, 2000), (64, 2000),
-             (128, 400), (256, 100), (500, 20)]
+    sizes = [(2, 2000), (4, 2000), (8, 2000), (16, 2000), (32, 2000), (64, 1000),
+             (128, 200), (256, 50), (500, 10)]
     logs = []
     for n, count in sizes:
         out = subprocess.run([sys.executable, "-c", _GROWTH_CHILD, str(n), str(count),
