@@ -1,18 +1,21 @@
 # wavenb — build, workbook and test entry points (GNU make).
 #
-#   make .venv       create .venv from environment.txt (full lock) and install wavenb editable
-#   make workbook    execute every notebook (in parallel where the data files allow), in place;
-#                    they write data/ and figures/
+#   make .venv       create .venv from environment.txt (the lock) and install wavenb editable
+#   make workbook    execute the notebooks whose inputs changed (in parallel where the data
+#                    files allow), in place; they write data/ and figures/ (FORCE=1: all)
 #   make deps        regenerate notebooks/deps.mk (which notebook waits for which)
-#   make test        unit tests, doctests and nbval on the notebooks (stored outputs compared),
-#                    in parallel over TEST_JOBS processes
+#   make test        unit tests, doctests and nbval on the notebooks whose inputs changed since
+#                    they last passed (stored outputs compared), pytest-xdist over TEST_JOBS
+#                    workers (FORCE=1: every notebook)
+#   make lab         JupyterLab on the notebooks, from its own .venv-lab (environment-lab.txt)
 #   make test-other-cpu  nbval on every notebook as on another CPU (OTHER_CPU below)
 #   make generate    print the closed-form element from the sympy derivation (src/wavenb/model/_generated.py)
 #   make bench       run every benchmark (benchmarks/run_all.py) into benchmarks/RESULTS.md
 #   make lint        ruff on src, tests, benchmarks
 #   make site        offline HTML site in site/ from the notebooks' stored outputs (no execution)
 #   make browser-test  open every page of site/ in headless Chromium (tests_browser/)
-#   make browser-deps  what browser-test needs: Debian's chromium, playwright in .venv
+#   make browser-deps  what browser-test needs: Debian's chromium, playwright in .venv; says
+#                    what is missing and installs system packages only with INSTALL=1
 #   make clean-venv  remove .venv
 
 SHELL := bash
@@ -28,9 +31,8 @@ BOOTSTRAP_PYTHON ?= $(shell command -v python3.11 2>/dev/null || command -v pyth
 # reports 1 under the OMP_NUM_THREADS=1 exported below, as in a nested make).
 JOBS ?= $(shell getconf _NPROCESSORS_ONLN 2>/dev/null || echo 2)
 # make test's pytest workers: one more than the cores, because a worker running a notebook
-# waits while its kernel computes, so JOBS workers left a core idle part of the time (on the
-# 2-core machine: 73 s with 3 workers against 79 s with 2 and 82 s with 4).  make workbook
-# keeps JOBS: there every process computes (63 s with 2 notebooks at a time, 78 s with 3).
+# waits while its kernel computes, so JOBS workers left a core idle part of the time
+# (benchmarks/RESULTS.md).  make workbook keeps JOBS: there every process computes.
 TEST_JOBS ?= $(shell echo $$(( $(JOBS) + 1 )))
 
 NOTEBOOKS = $(sort $(wildcard notebooks/[0-9][0-9]*_*.ipynb))
@@ -52,19 +54,16 @@ export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 export JUPYTER_PLATFORM_DIRS := 1
-# The venv's kernel spec, after the forked kernels' spec while tools/forked_kernels.py runs a
-# recipe (it names that folder in WAVENB_KERNEL_SPECS).
-export JUPYTER_PATH := $(if $(WAVENB_KERNEL_SPECS),$(WAVENB_KERNEL_SPECS):)$(CURDIR)/$(VENV)/share/jupyter
+# The venv's own kernel spec (python3, installed by make .venv) for the notebook runner.
+export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
 export JUPYTER_PREFER_ENV_PATH := 1
 
-# -p tools.fast_imports: loaded before nbval, it keeps nbformat's jsonschema from compiling an
-# IRI grammar that no notebook check uses (1.7 s in each pytest process; tools/fast_imports.py).
-# --nbval-kernel-name python3: the kernel spec of that name on JUPYTER_PATH, which is the
-# forked kernel under tools/forked_kernels.py run (make test) and the venv's kernel otherwise.
-NBVAL_FLAGS := -p tools.fast_imports --nbval --nbval-kernel-name python3 \
-	--nbval-sanitize-with notebooks/sanitize.cfg -p no:cacheprovider
+# nbval runs each notebook in a kernel of the Python that runs pytest (the venv's).
+NBVAL_FLAGS := --nbval --nbval-current-env --nbval-sanitize-with notebooks/sanitize.cfg \
+	-p no:cacheprovider
 
-.PHONY: .venv workbook test test-other-cpu bench lint clean-venv nb nbval generate site browser-test browser-deps
+.PHONY: .venv workbook test test-other-cpu bench lint clean-venv nb nbval generate site \
+	browser-test browser-deps lab
 
 .venv: $(STAMP)
 
@@ -77,71 +76,68 @@ $(STAMP): environment.txt pyproject.toml
 	$(PY) -m ipykernel install --sys-prefix --name python3
 	touch $@
 
-# make workbook: every notebook, each as a phony target nb-<stem>, run JOBS at a time.  A
-# notebook waits for the notebooks that write the data files it reads; notebooks/deps.mk says
-# which, generated from wavenb.paper.datafiles (make deps; a test keeps it current).  Each
-# notebook is executed in memory and written back atomically (tools/execute_notebook.py), so
-# a failure or Ctrl-C leaves it unchanged; make stops at the first failure, and exits non-zero
-# on Ctrl-C.
-# The notebooks that the others wait for (NB_FIRST, from deps.mk, in an order that respects
-# their own dependencies) run one after another as a single job, nb-first, started first;
-# the other notebooks fill the other job slots meanwhile.  Given separately, make started
-# whichever notebook was next in its list when a slot freed, so the chain every later
-# notebook waits for could sit behind independent ones.  WB_CHAIN=1 selects this form; make
-# nb-<stem> alone runs one notebook.
-# The kernels are forked from one process that has imported the notebooks' libraries
-# (tools/forked_kernels.py: the same outputs, a quarter less CPU; WAVENB_KERNEL_SERVER=off
-# gives ordinary kernels).  benchmarks/RESULTS.md has the measured times.
+# Skipping what has not changed.  A notebook's inputs are its own file, the package's code, the
+# lock and the runner (NB_INPUTS), and the data files it reads, which other notebooks write:
+# notebooks/deps.mk (generated from wavenb.paper.datafiles; make deps; a test keeps it current)
+# says which notebook reads what another writes, as rules over $(NB)<stem>.  make workbook
+# executes a notebook when one of its inputs is newer than its stamp in build/stamps/workbook/
+# (or the stamp is missing, as in a fresh clone); make test runs nbval on a notebook when one
+# of its inputs or a data file is newer than its stamp in build/stamps/nbval/.  FORCE=1 runs
+# them all.  The stamps are git-ignored and written only after success.
+NB_INPUTS  := $(sort $(shell find src/wavenb -name '*.py')) environment.txt tools/execute_notebook.py
+WB_STAMPS  := build/stamps/workbook
+NBV_STAMPS := build/stamps/nbval
+NB_STEMS    = $(basename $(notdir $(NOTEBOOKS)))
+NB := $(WB_STAMPS)/
 -include notebooks/deps.mk
 
-NB_ALL     = $(addprefix nb-,$(basename $(notdir $(NOTEBOOKS))))
-NB_CHAIN   = $(filter $(NB_ALL),$(NB_FIRST))
-NB_REST    = $(filter-out $(NB_CHAIN),$(NB_ALL))
+# make workbook: every notebook whose inputs changed, JOBS at a time; a notebook waits for the
+# notebooks that write the data files it reads.  The notebooks the others wait for (NB_FIRST,
+# from deps.mk, in an order that respects their own dependencies) come first in make's list,
+# so each starts in the slot its predecessor frees and the chain every later notebook waits for
+# never sits behind independent ones.  Each notebook is executed in memory and written back
+# atomically (tools/execute_notebook.py), so a failure or Ctrl-C leaves it unchanged; make
+# stops at the first failure, and exits non-zero on Ctrl-C.  benchmarks/RESULTS.md has the
+# measured times.
 RUN_NOTEBOOK = $(CPU_ENV) $(PY) tools/execute_notebook.py
+WB_GOALS = $(addprefix $(WB_STAMPS)/,$(filter $(NB_STEMS),$(NB_FIRST)) \
+	$(filter-out $(NB_FIRST),$(NB_STEMS)))
 
 workbook: $(STAMP)
 	@if [ -z "$(NOTEBOOKS)" ]; then echo "workbook: no notebooks/NN_*.ipynb yet, nothing to execute"; exit 0; fi
 	@start=$$(date +%s); \
-	$(PY) tools/forked_kernels.py run -- \
-		$(MAKE) --no-print-directory --output-sync=target -j$(JOBS) WB_CHAIN=1 \
-		$(if $(NB_CHAIN),nb-first) $(NB_REST); \
-	echo "workbook: $(words $(NOTEBOOKS)) notebooks in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
+	$(MAKE) --no-print-directory --output-sync=target -j$(JOBS) $(if $(or $(FORCE),$(CPU)),-B) \
+		$(WB_GOALS); \
+	echo "workbook: done in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
 
-.PHONY: $(NB_ALL) nb-first deps
-unexport WB_CHAIN
-ifdef WB_CHAIN
-nb-first:
-	@for nb in $(patsubst nb-%,notebooks/%.ipynb,$(NB_CHAIN)); do $(RUN_NOTEBOOK) "$$nb"; done
-$(NB_CHAIN): nb-first ;
-$(NB_REST): nb-%: notebooks/%.ipynb
+$(WB_STAMPS)/%: notebooks/%.ipynb $(NB_INPUTS)
 	@$(RUN_NOTEBOOK) $<
-else
-$(NB_ALL): nb-%: notebooks/%.ipynb
-	@$(RUN_NOTEBOOK) $<
-endif
+	@mkdir -p $(@D) && touch $@
 
 deps: $(STAMP)
 	$(PY) -m wavenb.paper.datafiles --make > notebooks/deps.mk
 
-# make test: the unit tests, the doctests of the package and strict nbval on every notebook,
-# in one pytest run spread over TEST_JOBS worker processes.  --dist loadscope keeps the cells of a
-# notebook together and in order on one worker (nbval runs them in one kernel).
+# make test: the unit tests, the doctests of the package and strict nbval on the notebooks
+# whose inputs changed (all of them in a fresh clone), in one pytest run spread over TEST_JOBS
+# pytest-xdist workers.  --dist loadscope keeps the cells of a notebook together and in order
+# on one worker (nbval runs them in one kernel).  The stamps of the notebooks checked are
+# written only when the whole run passes.
 # WAVENB_OUTPUTS=check: the notebooks compute and print everything but write no figure or
 # data file (wavenb.io.writes_outputs): nbval compares text, whose figure lines carry a digest
 # of the plotted data, so re-rendering the figures was wasted time, and a test run on a CPU
 # with other round-off leaves data/ as it was.  make workbook writes them.
-# The notebook kernels, and those the runner's tests start, are forked kernels, as in make
-# workbook; make test-other-cpu below uses ordinary ones (and ordinary workers), so the stored
-# outputs are checked both ways.
-# The pytest workers are forked as well, from a second server that has imported what the
-# tests import (run --workers): xdist starts each worker through the command in --tx, which
-# is the launcher, instead of a fresh python (TEST_TX; -n N is the same without it).
-TEST_TX = $(TEST_JOBS)*popen//python=$(PY) -S tools/forked_kernels.py worker
+$(NBV_STAMPS)/%: notebooks/%.ipynb $(NB_INPUTS) notebooks/sanitize.cfg $(wildcard data/*)
+	@echo $<
+nbval-stale: $(addprefix $(NBV_STAMPS)/,$(NB_STEMS))
+.PHONY: nbval-stale
+
 test: $(STAMP)
 	@start=$$(date +%s); \
-	WAVENB_OUTPUTS=check $(PY) tools/forked_kernels.py run --workers -- \
-		$(PY) -m pytest -p no:cacheprovider --tx '$(TEST_TX)' --dist loadscope \
-		$(NBVAL_FLAGS) $(NOTEBOOKS) tests --doctest-modules src/wavenb; \
+	stale=$$($(MAKE) -s --no-print-directory -j1 $(if $(FORCE),-B) nbval-stale); \
+	echo "test: nbval on $$(echo $$stale | wc -w) of $(words $(NOTEBOOKS)) notebooks (the others are unchanged since they passed; FORCE=1 checks all)"; \
+	WAVENB_OUTPUTS=check $(PY) -m pytest -n $(TEST_JOBS) --dist loadscope \
+		$(NBVAL_FLAGS) $$stale tests --doctest-modules src/wavenb; \
+	mkdir -p $(NBV_STAMPS); for nb in $$stale; do touch $(NBV_STAMPS)/$$(basename $$nb .ipynb); done; \
 	echo "test: passed in $$(( $$(date +%s) - start )) s with $(TEST_JOBS) jobs"
 
 # make test-other-cpu: nbval on every notebook with the round-off of another CPU.  The stored

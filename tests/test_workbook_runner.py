@@ -105,54 +105,52 @@ def test_every_dependency_is_a_notebook():
         assert set(deps) <= stems, f"{nb} depends on {set(deps) - stems}, not notebooks"
 
 
-@pytest.mark.parametrize("line", [ln for ln in deps_makefile().splitlines()[3:]
+@pytest.mark.parametrize("line", [ln for ln in deps_makefile().splitlines()
                                   if not ln.startswith(("#", "NB_FIRST = "))])
 def test_deps_lines_have_the_make_shape(line):
     target, _, prereqs = line.partition(": ")
-    assert target.startswith("nb-") and prereqs
-    assert all(p.startswith("nb-") for p in prereqs.split())
+    assert target.startswith("$(NB)") and prereqs
+    assert all(p.startswith("$(NB)") for p in prereqs.split())
+
+
+def _dry_run(*args: str) -> list[str]:
+    """The notebooks a dry run of make would execute, in the order make starts them."""
+    dry = subprocess.run(["make", "-n", "--no-print-directory", "-o", ".venv/.installed", *args],
+                         cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    return [Path(line.split("tools/execute_notebook.py ")[1].split()[0]).stem
+            for line in dry.splitlines() if "tools/execute_notebook.py " in line]
 
 
 def test_the_waited_for_notebooks_start_first_and_in_a_valid_order():
     # Every notebook another waits for is in start_order, each after all it depends on, and
-    # the dry run of make workbook runs them first, one after another as a single job
-    # (nb-first), before every other notebook.
+    # the dry run of make workbook (FORCE=1: every notebook) starts them first, in that order.
     order = notebook_order()
     first = start_order()
     assert set(first) == {dep for deps in order.values() for dep in deps}
     for k, nb in enumerate(first):
         assert set(order.get(nb, ())) <= set(first[:k]), nb
-    dry = subprocess.run(["make", "-n", "-o", ".venv/.installed", "workbook", "JOBS=1"],
-                         cwd=ROOT, capture_output=True, text=True, check=True,
-                         env={**os.environ, "WAVENB_KERNEL_SERVER": "off"}).stdout
-    jobs = []  # the notebooks of each job, in the order make starts the jobs
-    for line in dry.splitlines():
-        if "tools/execute_notebook.py " not in line:
-            continue
-        if line.startswith("for nb in "):
-            jobs.append(line.removeprefix("for nb in ").split(";")[0].split())
-        else:
-            jobs.append([line.split("tools/execute_notebook.py ")[1].split()[0]])
-    stems = [[Path(nb).stem for nb in job] for job in jobs]
-    assert stems[0] == list(first), stems
-    assert all(len(job) == 1 for job in stems[1:]), stems
-    assert sorted(sum(stems, [])) == sorted(
+    stems = _dry_run("workbook", "FORCE=1", "JOBS=1")
+    assert stems[:len(first)] == list(first), stems
+    assert sorted(stems) == sorted(
         p.stem for p in (ROOT / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
 
 
-def test_fast_imports_skips_the_iri_grammar_and_notebooks_still_validate() -> None:
-    # tools/fast_imports.py, imported by the runner and by make test's pytest processes before
-    # nbformat, keeps jsonschema from importing rfc3987_syntax (1.7 s); nbformat must still
-    # read, validate and write every notebook of the workbook unchanged without it.
-    script = (
-        "import sys; sys.path.insert(0, sys.argv[1]); import fast_imports, nbformat\n"
-        "from pathlib import Path\n"
-        "for path in sorted(Path(sys.argv[2]).glob('[0-9][0-9]*_*.ipynb')):\n"
-        "    nb = nbformat.read(path, as_version=4)\n"
-        "    nbformat.validate(nb)\n"
-        "    assert nbformat.writes(nb) + '\\n' == path.read_text(encoding='utf-8'), path\n"
-        "print(sorted(m for m in sys.modules if m.startswith('rfc3987')),"
-        " sys.modules['rfc3987_syntax'])\n")
-    out = subprocess.run([sys.executable, "-c", script, str(ROOT / "tools"),
-                          str(ROOT / "notebooks")], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "['rfc3987_syntax'] None"
+def test_workbook_skips_a_notebook_whose_inputs_are_older_than_its_stamp(tmp_path):
+    # With every stamp newer than every input, make workbook executes nothing; a notebook
+    # made newer than its stamp is executed again, with the notebooks that read its data
+    # (05a writes the scattering data that 05b and, through them, 06 and the rest read).
+    stamps = tmp_path / "stamps"
+    stamps.mkdir()
+    notebooks = sorted((ROOT / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
+    for nb in notebooks:
+        (stamps / nb.stem).touch()
+    future = time.time() + 3600
+    for nb in notebooks:
+        os.utime(stamps / nb.stem, (future, future))
+    assert _dry_run("workbook", "JOBS=1", f"WB_STAMPS={stamps}") == []
+    os.utime(stamps / "05b_fit_reproduction", (0, 0))
+    rerun = _dry_run("workbook", "JOBS=1", f"WB_STAMPS={stamps}")
+    assert rerun[0] == "05b_fit_reproduction"
+    downstream = {nb for nb, deps in notebook_order().items()
+                  if "06_hinf_compensator" in deps} | {"06_hinf_compensator"}
+    assert set(rerun) == {"05b_fit_reproduction"} | downstream, rerun

@@ -25,7 +25,6 @@ USAGE = "usage: python tools/execute_notebook.py NOTEBOOK.ipynb"
 
 def execute(path: Path, timeout: int = 1200) -> float:
     """Execute ``path`` and write it back atomically; return the wall time in seconds."""
-    import fast_imports  # noqa: F401  (before nbformat: 1.7 s less at start-up)
     import nbformat
     from nbconvert.preprocessors import CoalesceStreamsPreprocessor, ExecutePreprocessor
     from traitlets.config import Config
