@@ -210,7 +210,10 @@ DATA_FILES: dict[str, DataFile] = {
 
 
 def lock_hash() -> str:
-    """SHA-256 of the lock file ``environment.txt`` at the repository root.
+    """SHA-256 of the pins of the lock file ``environment.txt`` at the repository root.
+
+    Only the pins count (its ``name==version`` lines, one ``\\n`` after each, in the file's
+    order): a changed comment leaves every data file's provenance as it was.
 
     Returns
     -------
@@ -222,7 +225,10 @@ def lock_hash() -> str:
     >>> lock_hash().startswith("sha256:")
     True
     """
-    digest = hashlib.sha256((repo_root() / "environment.txt").read_bytes()).hexdigest()
+    text = (repo_root() / "environment.txt").read_text(encoding="utf-8")
+    pins = "".join(f"{line.strip()}\n" for line in text.splitlines()
+                   if line.strip() and not line.lstrip().startswith(("#", "-")))
+    digest = hashlib.sha256(pins.encode("utf-8")).hexdigest()
     return f"sha256:{digest}"
 
 
