@@ -176,26 +176,36 @@ clean-venv:
 	rm -rf $(VENV)
 
 # --- offline site and its browser test -------------------------------------------------------
-# MathJax comes from npm into a git-ignored folder and is copied into site/ by the builder.
+# The site's MathJax is the npm package mathjax, pinned here (the README names it): npm installs
+# it into a git-ignored folder and the builder copies it into site/.  The browser test drives
+# Debian's chromium with the playwright package (requirements-browser.txt, into .venv; never
+# 'playwright install', which downloads a browser of its own).  Nothing is installed outside
+# the repository unless INSTALL=1 is given: without it a missing npm or chromium stops make
+# with what is missing and the command that installs it.  .ci/run passes INSTALL=1.
 MATHJAX_VERSION := 3.2.2
 SITE_DEPS       := build/site-deps
 MATHJAX_PKG     := $(SITE_DEPS)/node_modules/mathjax
 MATHJAX_STAMP   := $(MATHJAX_PKG)/.installed-$(MATHJAX_VERSION)
 BROWSER_STAMP   := $(VENV)/.browser-installed
 CHROMIUM        := /usr/bin/chromium
+# $(call need,WHAT,TEST,DEBIAN PACKAGE): run TEST; if it fails, install the package with
+# apt-get under INSTALL=1, else say what is missing and stop.
+need = if ! $(2); then \
+	  if [ "$(INSTALL)" = 1 ]; then echo "installing $(1): apt-get install -y $(3)"; \
+	    apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y $(3); \
+	  else echo "missing: $(1). Install it with 'apt-get install $(3)' (Debian, as root)," \
+	    "or run make again with INSTALL=1 to have it do that." >&2; exit 1; fi; fi
 
 $(MATHJAX_STAMP):
-	@command -v npm >/dev/null || { echo "site: npm is needed to fetch MathJax (Debian: apt-get install npm)" >&2; exit 1; }
+	@$(call need,npm (it fetches the site's MathJax),command -v npm >/dev/null,npm)
 	npm install --prefix $(SITE_DEPS) --no-save --no-package-lock --no-audit --no-fund mathjax@$(MATHJAX_VERSION)
 	touch $@
 
 site: $(STAMP) $(MATHJAX_STAMP)
 	$(PY) tools/build_site.py --mathjax $(MATHJAX_PKG) --out site
 
-# The browser is Debian's chromium (installed only if missing); playwright only drives it, so
-# 'playwright install' (which downloads a browser) is never run.
 $(BROWSER_STAMP): requirements-browser.txt $(STAMP)
-	@if [ ! -x $(CHROMIUM) ]; then apt-get update && apt-get install -y chromium; fi
+	@$(call need,Chromium at $(CHROMIUM) (the browser test drives it),[ -x $(CHROMIUM) ],chromium)
 	$(PY) -m pip install -r requirements-browser.txt -c environment.txt
 	touch $@
 
@@ -203,3 +213,20 @@ browser-deps: $(BROWSER_STAMP)
 
 browser-test: site $(BROWSER_STAMP)
 	$(PY) -m pytest -p no:cacheprovider tests_browser
+
+# --- JupyterLab, in a venv of its own -----------------------------------------------------------
+# Lab (environment-lab.txt: the lock plus JupyterLab) lives apart from .venv, so that make test
+# and make workbook run in the lean lock.
+LAB_VENV  := .venv-lab
+LAB_STAMP := $(LAB_VENV)/.installed
+
+$(LAB_STAMP): environment.txt environment-lab.txt pyproject.toml
+	@test -n "$(BOOTSTRAP_PYTHON)" || { echo "no python3.11 or python3 found" >&2; exit 1; }
+	"$(BOOTSTRAP_PYTHON)" -m venv $(LAB_VENV)
+	$(LAB_VENV)/bin/python -m pip install -r environment-lab.txt
+	$(LAB_VENV)/bin/python -m pip install --no-deps -e .
+	$(LAB_VENV)/bin/python -m ipykernel install --sys-prefix --name python3
+	touch $@
+
+lab: $(LAB_STAMP)
+	JUPYTER_PATH=$(CURDIR)/$(LAB_VENV)/share/jupyter $(LAB_VENV)/bin/jupyter lab notebooks/

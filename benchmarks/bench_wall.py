@@ -1,47 +1,81 @@
-"""Wall time and CPU time of ``make workbook`` and ``make test`` with ``.venv`` in place.
+"""Wall time of ``make workbook`` and ``make test`` against a bare one-cell notebook execution.
 
-Each target runs ``--repeats`` times (default 2) as the Makefile runs it, with forked kernels
-(and, for ``make test``, forked pytest workers: ``tools/forked_kernels.py``), and
-``--ordinary-repeats`` times (default 1) with ordinary ones (``WAVENB_KERNEL_SERVER=off``),
-all runs alternating, each in a subprocess with the
-Makefile's default parallelism (``make workbook`` one notebook per core, ``make test`` one
-pytest worker more).  The table gives the fastest and the slowest wall time, the CPU time of
-the fastest run (user + system, of every process the run waited for, forked kernels
-included) and the number of cores; a shared machine's neighbours move single runs by 10–20 %,
-so compare the rows of one table, not tables of different runs.  Run with ``make bench``
-(which runs every benchmark) or ``.venv/bin/python benchmarks/bench_wall.py``.  It rewrites the
-notebooks, data and figures exactly as ``make workbook`` does.
+The yardstick is the smallest thing the two commands do many times: executing a notebook of
+one cell (``1 + 1``) with the ecosystem's own runner, ``jupyter execute`` (nbclient) in the
+venv, which starts a Python kernel, runs the cell and stops the kernel.  Its time is what the
+machine gives to one notebook's start-up, so ``make workbook`` and ``make test`` are stated as
+multiples of it, measured side by side in one run: each repeat times the bare execution three
+times, then the target.  A shared machine's neighbours move single runs by 10–20 %, so the
+ratios of one table count, not the seconds of different tables.
+
+Each target runs ``--repeats`` times (default 2) with ``FORCE=1`` (every notebook executed or
+checked, as in a fresh clone) and then once as it is (nothing changed since: the notebooks are
+skipped by their stamps, and ``make test`` still runs every unit test and doctest).  The table
+gives the fastest and slowest wall time, the CPU time of the fastest run (user + system of
+every process it waited for), and the fastest run over the median bare execution.  Run with
+``make bench`` (every benchmark) or ``.venv/bin/python benchmarks/bench_wall.py``.  It rewrites
+the notebooks, data and figures exactly as ``make workbook`` does.
 """
 
 from __future__ import annotations
 
 import os
 import resource
+import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-KINDS = {"forked processes": {}, "ordinary processes": {"WAVENB_KERNEL_SERVER": "off"}}
+VENV_BIN = ROOT / ".venv" / "bin"
+TARGETS = ("workbook", "test")
 
 
-def _run(target: str, extra: dict[str, str]) -> tuple[float, float]:
-    """Wall and CPU seconds of one ``make target``."""
+def _env() -> dict[str, str]:
     env = {k: v for k, v in os.environ.items() if not k.startswith(("MAKE", "MFLAGS"))}
-    env.pop("WAVENB_KERNEL_SERVER", None)
-    env.update(extra)
+    env.pop("FORCE", None)
+    return env
+
+
+def _timed(cmd: list[str], what: str, **kwargs) -> tuple[float, float]:
+    """Wall and CPU seconds of one command run to completion (it must succeed)."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    run = subprocess.run(["make", "--no-print-directory", target], cwd=ROOT, env=env,
-                         capture_output=True, text=True)
+    run = subprocess.run(cmd, cwd=ROOT, env=_env(), capture_output=True, text=True, **kwargs)
     seconds = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if run.returncode != 0:
         tail = "\n".join((run.stdout + run.stderr).splitlines()[-30:])
-        raise SystemExit(f"bench_wall: make {target} failed (exit {run.returncode}):\n{tail}")
+        raise SystemExit(f"bench_wall: {what} failed (exit {run.returncode}):\n{tail}")
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return seconds, cpu
+
+
+def bare_notebook(folder: Path) -> Path:
+    """A notebook of one code cell, ``1 + 1``, with the venv's ``python3`` kernel."""
+    import nbformat
+
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1 + 1")])
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
+                                 "language": "python"}
+    path = folder / "bare.ipynb"
+    nbformat.write(nb, path)
+    return path
+
+
+def _bare(path: Path) -> float:
+    env_path = f"{ROOT / '.venv' / 'share' / 'jupyter'}"
+    cmd = ["env", f"JUPYTER_PATH={env_path}", "JUPYTER_PREFER_ENV_PATH=1",
+           "OMP_NUM_THREADS=1", "OPENBLAS_NUM_THREADS=1",
+           str(VENV_BIN / "jupyter-execute"), str(path)]
+    return _timed(cmd, "jupyter execute (bare one-cell notebook)")[0]
+
+
+def _make(target: str, force: bool) -> tuple[float, float]:
+    cmd = ["make", "--no-print-directory", target] + (["FORCE=1"] if force else [])
+    return _timed(cmd, f"make {target}" + (" FORCE=1" if force else ""))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -49,28 +83,29 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=2,
-                        help="runs of each target with forked kernels and workers")
-    parser.add_argument("--ordinary-repeats", type=int, default=1,
-                        help="runs of each target with ordinary kernels and workers")
+                        help="runs of each target with FORCE=1 (every notebook)")
     args = parser.parse_args(argv)
-    cores = os.cpu_count()
-    targets = ("workbook", "test")
-    repeats = {"forked processes": max(1, args.repeats),
-               "ordinary processes": max(0, args.ordinary_repeats)}
-    runs: dict[tuple[str, str], list[tuple[float, float]]] = {
-        (t, k): [] for t in targets for k in KINDS if repeats[k]}
-    for r in range(max(repeats.values())):
-        for kind, extra in KINDS.items():
-            for target in targets:
-                if r < repeats[kind]:
-                    runs[target, kind].append(_run(target, extra))
-    print(f"{'command':<16}{'processes':<20}{'fastest [s]':>12}{'slowest [s]':>12}"
-          f"{'CPU [s]':>9}{'runs':>6}{'cores':>7}")
-    for (target, kind), found in runs.items():
+    bare: list[float] = []
+    runs: dict[tuple[str, str], list[tuple[float, float]]] = {}
+    with tempfile.TemporaryDirectory(prefix="wavenb-bench-") as tmp:
+        path = bare_notebook(Path(tmp))
+        for mode, force, repeats in (("every notebook", True, max(1, args.repeats)),
+                                     ("none changed", False, 1)):
+            for _ in range(repeats):
+                for target in TARGETS:
+                    bare += [_bare(path) for _ in range(3)]
+                    runs.setdefault((target, mode), []).append(_make(target, force))
+    unit = statistics.median(bare)
+    print(f"bare one-cell notebook (jupyter execute): median {unit:.2f} s, "
+          f"range {min(bare):.2f}-{max(bare):.2f} s over {len(bare)} runs; "
+          f"{os.cpu_count()} cores")
+    print(f"{'command':<16}{'notebooks':<17}{'fastest [s]':>12}{'slowest [s]':>12}"
+          f"{'CPU [s]':>9}{'runs':>6}{'x bare':>8}")
+    for (target, mode), found in runs.items():
         walls = [w for w, _ in found]
         cpu = min(found)[1]
-        print(f"{'make ' + target:<16}{kind:<20}{min(walls):>12.1f}{max(walls):>12.1f}"
-              f"{cpu:>9.0f}{len(found):>6}{cores:>7}")
+        print(f"{'make ' + target:<16}{mode:<17}{min(walls):>12.1f}{max(walls):>12.1f}"
+              f"{cpu:>9.0f}{len(found):>6}{min(walls) / unit:>7.1f}x")
     return 0
 
 

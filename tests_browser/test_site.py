@@ -5,7 +5,8 @@ Run with ``make browser-test`` (it builds ``site/`` first). The site is served f
 page the test checks that every image loaded, that the maths was typeset (no ``$...$`` left in
 the visible text, MathJax output present wherever the page's source has maths, no TeX errors),
 that there were no console errors, failed requests or HTTP errors, and saves a full-page
-screenshot to ``site/screenshots/<page>.png``.
+screenshot to ``build/screenshots/<page>.png`` (outside ``site/``, which ``make site`` replaces
+whole).
 
 The browser is Debian's ``/usr/bin/chromium`` (``WAVENB_CHROMIUM`` overrides the path); the
 playwright package only drives it.
@@ -28,7 +29,7 @@ from playwright.sync_api import sync_playwright
 
 ROOT = Path(__file__).resolve().parents[1]
 SITE = ROOT / "site"
-SCREENSHOTS = SITE / "screenshots"
+SCREENSHOTS = ROOT / "build" / "screenshots"
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
 CHROMIUM = os.environ.get("WAVENB_CHROMIUM", "/usr/bin/chromium")
 CHROMIUM_FLAGS = [
@@ -121,6 +122,16 @@ _INSPECT = """() => {
       ok: i.complete && i.naturalWidth > 0,
     })),
     links: Array.from(document.querySelectorAll('a[href]')).map(a => a.getAttribute('href')),
+    navs: Array.from(document.querySelectorAll('nav.wavenb-nav')).map(n => ({
+      where: n.classList.contains('wavenb-bottom') ? 'bottom' : 'top',
+      links: Array.from(n.querySelectorAll('a[href]')).map(a => a.getAttribute('href')),
+      belowAll: n.getBoundingClientRect().top >= Math.max(0, ...Array.from(
+        document.querySelectorAll('.jp-Cell')).map(c => c.getBoundingClientRect().bottom)),
+    })),
+    pres: Array.from(document.querySelectorAll('.jp-OutputArea-output pre')).map(p => ({
+      wordBreak: getComputedStyle(p).wordBreak,
+      overflows: p.scrollWidth > p.clientWidth + 1,
+    })),
   };
 }"""
 
@@ -194,7 +205,7 @@ def test_page(page_name: str, server: str, browser) -> None:
         mathjax_state = page.evaluate(_WAIT_FOR_MATHJAX, TYPESET_TIMEOUT_MS)
         page.wait_for_load_state("networkidle")
         seen = page.evaluate(_INSPECT)
-        SCREENSHOTS.mkdir(exist_ok=True)
+        SCREENSHOTS.mkdir(parents=True, exist_ok=True)
         page.screenshot(path=str(SCREENSHOTS / source.with_suffix(".png").name), full_page=True)
     finally:
         page.close()
@@ -220,9 +231,27 @@ def test_page(page_name: str, server: str, browser) -> None:
     if seen["texErrors"]:
         problems.append(f"MathJax TeX errors: {seen['texErrors'][:3]}")
 
+    powers = re.findall(r"\bs\^-?[\d.]+", seen["text"])
+    if powers:
+        problems.append(f"untypeset powers of s in the visible text: {powers[:3]}")
+
     if page_name == "index.html":
         unlinked = [p for p in PAGES[1:] if p not in seen["links"]]
         if unlinked:
             problems.append(f"index does not link to {unlinked}")
+    else:
+        # The previous/next links at the top and again below the last cell.
+        navs = {n["where"]: n for n in seen["navs"]}
+        if set(navs) != {"top", "bottom"}:
+            problems.append(f"navigation bars found: {sorted(navs)} (want top and bottom)")
+        elif navs["top"]["links"] != navs["bottom"]["links"] or not navs["bottom"]["belowAll"]:
+            problems.append(f"bottom navigation {navs['bottom']} is not the top one "
+                            f"{navs['top']['links']} below the last cell")
+        # Printed lines wrap at spaces inside the page instead of breaking mid-word.
+        broken = [p for p in seen["pres"] if p["wordBreak"] == "break-all"]
+        wide = [p for p in seen["pres"] if p["overflows"]]
+        if broken or wide:
+            problems.append(f"{len(broken)} printed output(s) break mid-word, "
+                            f"{len(wide)} overflow the page")
 
     assert not problems, f"{page_name}:\n  " + "\n  ".join(problems)

@@ -11,7 +11,8 @@ taken from each notebook's first markdown cell. A figure's alt text, which
 ``alt`` attribute of its ``<img>`` (``tools/site_template/notebook.html.j2``; the stock template
 drops it); images without one are listed on standard error. MathJax 3 is copied into
 ``<out>/mathjax/``, and the build fails if any page would still load a script, style sheet,
-font or image from the network.
+font or image from the network.  ``<out>`` is replaced as a whole: nothing else is kept there
+(the browser test writes its screenshots to ``build/screenshots/``, outside the site).
 """
 
 from __future__ import annotations
@@ -161,6 +162,23 @@ def missing_alt_text(page_html: str) -> int:
     return images - sum(1 for a in alts if a.strip() and a != _NO_ALT)
 
 
+# A power of s as the reproduction report prints it in plain text: "s^-1.5", "s^3", "s^0".
+_POWER_OF_S = re.compile(r"\bs\^(-?\d+(?:\.\d+)?)")
+
+
+def typeset_powers(report_html: str) -> str:
+    """Set the report's plain-text powers of ``s`` as superscripts: ``s^-1.5`` → s⁻¹·⁵.
+
+    The report is Markdown that the README quotes verbatim, so it keeps ``s^-1.5``; on the
+    site it is shown as ``<i>s</i><sup>−1.5</sup>`` (with a real minus sign).
+
+    >>> typeset_powers("<td>5.0e-4 s^-1.5</td><td>1 s^0</td>")
+    '<td>5.0e-4 <i>s</i><sup>−1.5</sup></td><td>1 <i>s</i><sup>0</sup></td>'
+    """
+    return _POWER_OF_S.sub(lambda m: f"<i>s</i><sup>{m.group(1).replace('-', '−')}</sup>",
+                           report_html)
+
+
 def discover(notebook_dir: Path) -> list[Path]:
     return sorted(notebook_dir.glob(NOTEBOOK_GLOB))
 
@@ -222,7 +240,8 @@ def build(notebook_dir: Path, report: Path, mathjax_pkg: Path, out: Path) -> lis
                              keep_trailing_newline=True)
     report_sources = [e for e, nb in zip(entries, nbs, strict=True) if "reproduction_report" in
                       "".join(c.source for c in nb.cells if c.cell_type == "code")]
-    report_html = (markdown2html_mistune(report.read_text("utf-8")) if report.is_file()
+    report_html = (typeset_powers(markdown2html_mistune(report.read_text("utf-8")))
+                   if report.is_file()
                    else f"<p><strong>{html.escape(report.name)} is missing: "
                         "run the notebooks (make workbook).</strong></p>")
     index = env.get_template("landing.html.j2").render(

@@ -318,7 +318,7 @@ def plot_fig4(f_hz: Any, lam1: Any, lam2: Any, lam1_c: Any, lam2_c: Any,
     import numpy as np
 
     use_style()
-    fig, (ax, bx) = plt.subplots(2, 1, figsize=(6.4, 5.6), sharex=True)
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=(6.4, 6.6), sharex=True)
     for a in (ax, bx):
         _shade_bands(a, stop_bands)
         if departure_hz is not None:
@@ -332,7 +332,8 @@ def plot_fig4(f_hz: Any, lam1: Any, lam2: Any, lam1_c: Any, lam2_c: Any,
     _ = ax.semilogx(f_hz, np.abs(lam2_c), "C1--", lw=0.8, label=r"$e^{-kl}$ continuous")
     ax.set_ylabel("|λ|")
     ax.set_ylim(-0.03, 1.05)
-    ax.legend(loc="lower left", ncol=2)
+    # Below the panel, between the two: inside it the legend hid λ2 from about 100 to 500 Hz.
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.03), ncol=2, frameon=False)
     ax.set_title("Figure 4: right-going eigenvalues of one element's T")
     _ = bx.semilogx(f_hz, np.angle(lam1) / np.pi, "C0-", label="λ1 element")
     _ = bx.semilogx(f_hz, np.angle(lam1_c) / np.pi, "C1-", lw=0.8, label=r"$e^{-jkl}$ continuous")
