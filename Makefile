@@ -170,7 +170,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/run_all.py
 
 lint: $(STAMP)
-	$(PY) -m ruff check $(wildcard src tests benchmarks tools tests_browser)
+	$(PY) -m ruff check $(wildcard src tests benchmarks tools tests_browser examples)
 
 clean-venv:
 	rm -rf $(VENV)

@@ -1,4 +1,4 @@
-"""Write ``examples/zigzag_frame.npz``: an FE cell file for ``wavenb waves --cell`` and ``frf --cell``.
+"""Write ``examples/zigzag_frame.npz``: an FE cell file for ``wavenb waves --cell`` (and frf).
 
     python examples/write_zigzag_frame.py [PATH]
 

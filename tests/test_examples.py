@@ -40,8 +40,9 @@ def test_wavenb_waves_runs_on_the_example_and_gives_notebook_12s_eigenvalues(tmp
     f = stored["freq_hz"]
     out = tmp_path / "waves.csv"
     run = subprocess.run(
-        [sys.executable, "-m", "wavenb", "waves", "--cell", str(EXAMPLE), "--fmin", repr(float(f[0])),
-         "--fmax", repr(float(f[-1])), "--points", str(f.size), "--out", str(out)],
+        [sys.executable, "-m", "wavenb", "waves", "--cell", str(EXAMPLE),
+         "--fmin", repr(float(f[0])), "--fmax", repr(float(f[-1])), "--points", str(f.size),
+         "--out", str(out)],
         capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr
     got = wio.read_csv(out)
