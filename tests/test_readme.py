@@ -158,3 +158,43 @@ def test_conventions_command_line_defaults_match_the_parser() -> None:
 def test_docs_cite_nothing_outside_the_repository() -> None:
     for text in (README, CONVENTIONS):
         assert "/work/" not in text and "../shared" not in text and "CONVENTIONS.md" not in text
+
+
+def _section(text: str, heading: str) -> str:
+    start = text.index(f"## {heading}\n")
+    end = text.find("\n## ", start + 1)
+    return text[start:end if end >= 0 else None]
+
+
+def test_the_two_commands_section_is_short_and_points_to_the_details() -> None:
+    section = _section(README, "Two commands")
+    lines = [ln for ln in section.splitlines() if ln.strip()]
+    assert len(lines) <= 16, f"'Two commands' has {len(lines)} lines: move details to docs/"
+    assert "docs/workbook.md" in section
+    assert (repo_root() / "docs" / "workbook.md").is_file()
+
+
+def test_no_doc_mentions_the_removed_fork_server() -> None:
+    docs = {"README.md": README, **{f"docs/{p.name}": p.read_text(encoding="utf-8")
+                                    for p in (repo_root() / "docs").glob("*.md")}}
+    for name, text in docs.items():
+        found = re.findall(r"(?i)forked|fork server|forked_kernels|fast_imports|"
+                           r"WAVENB_KERNEL_SERVER|TEST_TX", text)
+        assert not found, f"{name} still mentions {sorted(set(found))}"
+
+
+def test_readme_names_the_pinned_mathjax_package() -> None:
+    makefile = (repo_root() / "Makefile").read_text(encoding="utf-8")
+    version = re.search(r"^MATHJAX_VERSION\s*:=\s*(\S+)$", makefile, flags=re.M).group(1)
+    assert f"`mathjax@{version}`" in README
+
+
+def test_readme_command_line_examples_write_to_git_ignored_paths() -> None:
+    import subprocess
+
+    code = "\n".join(re.findall(r"```sh\n(.*?)```", README, flags=re.S))
+    outs = re.findall(r"--out (\S+)", code)
+    assert outs, "the README's command-line examples write no file"
+    for out in outs:
+        ignored = subprocess.run(["git", "check-ignore", "-q", out], cwd=repo_root())
+        assert ignored.returncode == 0, f"the README's example writes {out}, which git tracks"
