@@ -54,28 +54,23 @@ def test_use_style_sets_deterministic_params() -> None:
     assert rc["pdf.compression"] == plotting.STYLE["pdf.compression"]
 
 
-def test_save_figure_writes_png_and_pdf(tmp_path: Path) -> None:
+def test_save_figure_writes_png_and_pdf_byte_identical_in_process(tmp_path: Path) -> None:
+    # One figure saved twice, and the same figure built again: the same bytes each time, and
+    # files that name no software, carry no date and leave nothing else behind.
     fig = _make_figure()
     try:
         paths = plotting.save_figure(fig, "demo", tmp_path / "out")
+        first = [p.read_bytes() for p in paths]
+        second = [p.read_bytes() for p in plotting.save_figure(fig, "demo", tmp_path / "out")]
     finally:
         plt.close(fig)
     assert paths == [tmp_path / "out" / "demo.png", tmp_path / "out" / "demo.pdf"]
-    png, pdf = (p.read_bytes() for p in paths)
+    png, pdf = first
     assert png.startswith(b"\x89PNG\r\n\x1a\n")
     assert pdf.startswith(b"%PDF-")
     assert b"Software" not in png and b"matplotlib" not in png.lower()
     assert b"/CreationDate" not in pdf and b"/Producer" not in pdf and b"/Creator" not in pdf
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["demo.pdf", "demo.png"]
-
-
-def test_save_figure_byte_identical_in_process(tmp_path: Path) -> None:
-    fig = _make_figure()
-    try:
-        first = [p.read_bytes() for p in plotting.save_figure(fig, "a", tmp_path)]
-        second = [p.read_bytes() for p in plotting.save_figure(fig, "a", tmp_path)]
-    finally:
-        plt.close(fig)
     fig = _make_figure()
     try:
         third = [p.read_bytes() for p in plotting.save_figure(fig, "b", tmp_path)]
@@ -180,20 +175,20 @@ def test_save_figure_default_directory(tmp_path: Path, monkeypatch: pytest.Monke
 def test_show_figure_in_check_mode_writes_nothing_and_shows_the_stored_png(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture) -> None:
     monkeypatch.setenv(wio.OUTPUTS_VARIABLE, "write")
-    fig = _make_figure()
+    fig = _small_figure()
     written = plotting.show_figure(fig, "shown", alt="A demo.", directory=tmp_path)
     stored = [p.read_bytes() for p in written]
     line = capsys.readouterr().out
     (tmp_path / "shown.pdf").unlink()
     monkeypatch.setenv(wio.OUTPUTS_VARIABLE, "check")
-    fig = _make_figure()
+    fig = _small_figure()
     again = plotting.show_figure(fig, "shown", alt="A demo.", directory=tmp_path)
     assert again == written
     assert capsys.readouterr().out == line  # the same text, digest included
     assert not (tmp_path / "shown.pdf").exists()  # nothing written
     assert (tmp_path / "shown.png").read_bytes() == stored[0]
     # a figure never written is rendered in memory for display, and still not written
-    fig = _make_figure()
+    fig = _small_figure()
     plotting.show_figure(fig, "never", alt="A demo.", directory=tmp_path)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["shown.png"]
 
