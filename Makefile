@@ -11,7 +11,7 @@
 #   make test-other-cpu  nbval on every notebook as on another CPU (OTHER_CPU below)
 #   make generate    print the closed-form element from the sympy derivation (src/wavenb/model/_generated.py)
 #   make bench       run every benchmark (benchmarks/run_all.py) into benchmarks/RESULTS.md
-#   make lint        ruff on src, tests, benchmarks
+#   make lint        ruff on src, tests, benchmarks, tools, examples
 #   make site        offline HTML site in site/ from the notebooks' stored outputs (no execution)
 #   make browser-test  open every page of site/ in headless Chromium (tests_browser/)
 #   make browser-deps  what browser-test needs: Debian's chromium, playwright in .venv; says
@@ -31,8 +31,8 @@ BOOTSTRAP_PYTHON ?= $(shell command -v python3.11 2>/dev/null || command -v pyth
 # reports 1 under the OMP_NUM_THREADS=1 exported below, as in a nested make).
 JOBS ?= $(shell getconf _NPROCESSORS_ONLN 2>/dev/null || echo 2)
 # make test's pytest workers: one more than the cores, because a worker running a notebook
-# waits while its kernel computes, so JOBS workers left a core idle part of the time
-# (benchmarks/RESULTS.md).  make workbook keeps JOBS: there every process computes.
+# waits while its kernel computes, so JOBS workers would leave a core idle part of the time.
+# make workbook keeps JOBS: there every process computes.
 TEST_JOBS ?= $(shell echo $$(( $(JOBS) + 1 )))
 
 NOTEBOOKS = $(sort $(wildcard notebooks/[0-9][0-9]*_*.ipynb))
@@ -67,9 +67,10 @@ NBVAL_FLAGS := --nbval --nbval-current-env --nbval-sanitize-with notebooks/sanit
 
 .venv: $(STAMP)
 
+# --clear: the venv is exactly the lock, whatever an older lock had installed there.
 $(STAMP): environment.txt pyproject.toml
 	@test -n "$(BOOTSTRAP_PYTHON)" || { echo "no python3.11 or python3 found" >&2; exit 1; }
-	"$(BOOTSTRAP_PYTHON)" -m venv $(VENV)
+	"$(BOOTSTRAP_PYTHON)" -m venv --clear $(VENV)
 	$(PY) -m pip install --upgrade pip
 	$(PY) -m pip install -r environment.txt
 	$(PY) -m pip install --no-deps -e .
@@ -222,7 +223,7 @@ LAB_STAMP := $(LAB_VENV)/.installed
 
 $(LAB_STAMP): environment.txt environment-lab.txt pyproject.toml
 	@test -n "$(BOOTSTRAP_PYTHON)" || { echo "no python3.11 or python3 found" >&2; exit 1; }
-	"$(BOOTSTRAP_PYTHON)" -m venv $(LAB_VENV)
+	"$(BOOTSTRAP_PYTHON)" -m venv --clear $(LAB_VENV)
 	$(LAB_VENV)/bin/python -m pip install -r environment-lab.txt
 	$(LAB_VENV)/bin/python -m pip install --no-deps -e .
 	$(LAB_VENV)/bin/python -m ipykernel install --sys-prefix --name python3

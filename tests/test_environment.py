@@ -85,4 +85,6 @@ def test_reading_a_notebook_imports_no_iri_grammar() -> None:
     nb = next((ROOT / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
     out = subprocess.run([sys.executable, "-c", script, str(nb)], capture_output=True,
                          text=True, check=True).stdout
-    assert out.strip() == "[]"
+    assert out.strip() == "[]", (
+        f"reading a notebook imported {out.strip()}: this venv has packages the lock does not "
+        "(JupyterLab's?); rebuild it from the lock with 'make clean-venv .venv'")

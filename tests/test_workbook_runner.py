@@ -113,10 +113,17 @@ def test_deps_lines_have_the_make_shape(line):
     assert all(p.startswith("$(NB)") for p in prereqs.split())
 
 
+def _make_env() -> dict[str, str]:
+    """This environment without the calling make's flags (make test FORCE=1 passes FORCE on)."""
+    return {k: v for k, v in os.environ.items()
+            if k not in {"MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES"}}
+
+
 def _dry_run(*args: str) -> list[str]:
     """The notebooks a dry run of make would execute, in the order make starts them."""
     dry = subprocess.run(["make", "-n", "--no-print-directory", "-o", ".venv/.installed", *args],
-                         cwd=ROOT, capture_output=True, text=True, check=True).stdout
+                         cwd=ROOT, capture_output=True, text=True, check=True,
+                         env=_make_env()).stdout
     return [Path(line.split("tools/execute_notebook.py ")[1].split()[0]).stem
             for line in dry.splitlines() if "tools/execute_notebook.py " in line]
 
@@ -154,3 +161,23 @@ def test_workbook_skips_a_notebook_whose_inputs_are_older_than_its_stamp(tmp_pat
     downstream = {nb for nb, deps in notebook_order().items()
                   if "06_hinf_compensator" in deps} | {"06_hinf_compensator"}
     assert set(rerun) == {"05b_fit_reproduction"} | downstream, rerun
+
+
+def _stale(stamps: Path) -> list[str]:
+    """The notebooks make test would check with nbval, given the stamps in ``stamps``."""
+    out = subprocess.run(["make", "-s", "--no-print-directory", "nbval-stale",
+                          f"NBV_STAMPS={stamps}"], cwd=ROOT, capture_output=True, text=True,
+                         check=True, env=_make_env()).stdout
+    return [Path(line).stem for line in out.split()]
+
+
+def test_make_test_checks_only_the_notebooks_changed_since_they_passed(tmp_path):
+    notebooks = sorted(p.stem for p in (ROOT / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
+    assert _stale(tmp_path) == notebooks  # no stamps, as in a fresh clone: every notebook
+    future = time.time() + 3600
+    for nb in notebooks:
+        (tmp_path / nb).touch()
+        os.utime(tmp_path / nb, (future, future))
+    assert _stale(tmp_path) == []
+    os.utime(tmp_path / "09_time_domain", (0, 0))  # older than its notebook and the code
+    assert _stale(tmp_path) == ["09_time_domain"]
