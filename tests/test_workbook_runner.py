@@ -114,9 +114,11 @@ def test_deps_lines_have_the_make_shape(line):
 
 
 def _make_env() -> dict[str, str]:
-    """This environment without the calling make's flags (make test FORCE=1 passes FORCE on)."""
+    """This environment without the calling make's flags and settings (make test FORCE=1
+    exports FORCE to its recipes and passes it on in MAKEFLAGS)."""
     return {k: v for k, v in os.environ.items()
-            if k not in {"MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES"}}
+            if k not in {"MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES", "FORCE", "CPU",
+                         "JOBS", "TEST_JOBS", "INSTALL", "WB_STAMPS", "NBV_STAMPS"}}
 
 
 def _dry_run(*args: str) -> list[str]:
