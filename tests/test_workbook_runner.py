@@ -68,11 +68,14 @@ def test_ctrl_c_stops_with_non_zero_exit_and_changes_nothing(tmp_path, tmp_path_
     # The sleeping cell first leaves a marker outside the notebook's folder; once it is there
     # the whole process group is interrupted, as a terminal's Ctrl-C would.  (A fixed wait
     # of 6 s could end before the kernel had started on a loaded machine.)
+    # The runner's temporary folder is a private one: after Ctrl-C it must hold no
+    # wavenb-kernel-* folder, no socket and no connection file (issue 28).
     marker = tmp_path_factory.mktemp("marker") / "sleeping"
+    temporary = tmp_path_factory.mktemp("runner-tmp")
     path = _notebook(tmp_path, f"import pathlib, time\npathlib.Path({str(marker)!r}).touch()\n"
                                "time.sleep(60)")
     before = path.read_bytes()
-    proc = _run(path)
+    proc = _run(path, env={**os.environ, "TMPDIR": str(temporary)})
     deadline = time.monotonic() + 120
     while not marker.exists():
         assert proc.poll() is None, proc.communicate()
@@ -84,6 +87,8 @@ def test_ctrl_c_stops_with_non_zero_exit_and_changes_nothing(tmp_path, tmp_path_
     assert "the notebook is unchanged" in err
     assert path.read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["case.ipynb"]
+    left = sorted(p.name for p in temporary.iterdir())
+    assert left == [], left  # no wavenb-kernel-* folder, no kernel-*.json
 
 
 def test_runner_refuses_a_missing_notebook(tmp_path):

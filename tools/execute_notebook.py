@@ -40,11 +40,19 @@ def execute(path: Path, timeout: int = 1200) -> float:
     # IPC transport (Unix sockets) rather than TCP on localhost: the kernel is local either
     # way, and over TCP ipykernel warns on every start that the traffic is unencrypted.
     # The sockets' path is absolute: the kernel runs in the notebook's folder, not ours.
+    # The connection file goes there too, so that one folder holds all the kernel leaves in
+    # the temporary folder; Ctrl-C removes it before exiting (_Interrupt.stop).
     with tempfile.TemporaryDirectory(prefix="wavenb-kernel-") as sockets:
-        config = Config({"KernelManager": {"transport": "ipc",
-                                           "ip": os.path.join(sockets, "kernel")}})
-        ExecutePreprocessor(timeout=timeout, kernel_name="python3", record_timing=False,
-                            config=config).preprocess(nb, {"metadata": {"path": str(path.parent)}})
+        _INTERRUPT.folders.append(sockets)
+        config = Config({"KernelManager": {
+            "transport": "ipc", "ip": os.path.join(sockets, "kernel"),
+            "connection_file": os.path.join(sockets, "kernel.json")}})
+        runner = ExecutePreprocessor(timeout=timeout, kernel_name="python3",
+                                     record_timing=False, config=config)
+        try:
+            runner.preprocess(nb, {"metadata": {"path": str(path.parent)}})
+        finally:
+            _INTERRUPT.folders.remove(sockets)
     CoalesceStreamsPreprocessor().preprocess(nb, {})
     # The same bytes as 'jupyter nbconvert --to notebook': nbformat's JSON and a final newline.
     # An interrupt during the write waits for it to finish (see _Interrupt).
@@ -68,6 +76,7 @@ class _Interrupt:
         self.path: Path | None = None
         self.pending = False
         self.writing = False
+        self.folders: list[str] = []  # the kernel's temporary folders, removed on Ctrl-C
 
     def install(self, path: Path) -> None:
         self.path = path
@@ -80,6 +89,10 @@ class _Interrupt:
         self.stop("the notebook is unchanged")
 
     def stop(self, what: str) -> None:
+        import shutil
+
+        for folder in self.folders:  # os._exit skips the TemporaryDirectory's clean-up
+            shutil.rmtree(folder, ignore_errors=True)
         print(f"execute_notebook: {self.path}: interrupted; {what}", file=sys.stderr, flush=True)
         os._exit(130)
 
