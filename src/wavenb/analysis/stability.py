@@ -22,6 +22,14 @@ take the open-loop plant ``H(s) = y_0/u`` of a causal (viscously damped) model, 
    ``Z_c = |g| s^{1/2}`` has ``|arg Z_c| ≤ π/4``.  So ``|arg L| ≤ 3π/4 < π`` and ``F ≠ 0``
    for every ``g < 0``: a phase margin of at least ``π/4``, whatever the gain.
 
+Two helpers turn a structural model into a verdict that depends on the structure alone, not on
+a plotted band: :func:`structure_passivity` checks the premises of check 3 (symmetric ``K``,
+``M``, ``C`` and loss, ``M`` and ``K`` positive definite, ``C`` and the loss positive
+semi-definite) instead of assuming them, and :func:`loss_bracketed_roots` runs check 2 with the
+hysteretic loss replaced by the viscous damping that equals it at every undamped mode's own
+frequency (:func:`modal_loss_damping`), and again with half and twice that damping, so that a
+verdict that hangs on the damping model is reported as not decided.
+
 The fourth check, eigenvalues of the state-space closed loop with an Oustaloup controller, is
 :func:`wavenb.control.statespace.closed_loop` + :func:`wavenb.control.statespace.eigenvalues`.
 """
@@ -51,6 +59,11 @@ __all__ = [
     "PassivityResult",
     "passivity_check",
     "phase_bound",
+    "modal_loss_damping",
+    "StructurePassivity",
+    "structure_passivity",
+    "LossBracketedRoots",
+    "loss_bracketed_roots",
 ]
 
 
@@ -709,3 +722,280 @@ def passivity_check(plant_receptance: ArrayLike, compensator_values: ArrayLike,
     z = -p / (1j * omega)
     return PassivityResult(phase_bound(y), phase_bound(z), phase_bound(z * y),
                            float(np.min(z.real / np.abs(z))))
+
+
+def modal_loss_damping(mass: ArrayLike, stiffness: ArrayLike,
+                       loss: ArrayLike) -> NDArray[np.float64]:
+    """Viscous ``C`` equal to the hysteretic loss ``j L`` at every undamped mode's frequency.
+
+    With the mass-normalised modes ``Φ`` of ``(K, M)`` and their frequencies ``ω_r``,
+    ``C = M Φ W^{-1/2} (Φᵀ L Φ) W^{-1/2} Φᵀ M`` with ``W = diag(ω_r)``: in modal coordinates
+    ``jω_r C_rr = j (Φᵀ L Φ)_rr``, so each mode keeps, at its own resonance, the loss the
+    hysteretic model gives it.  The choice depends on the structure only (never on a plotted
+    band); for ``L = 2ζ K`` it is :func:`wavenb.analysis.modal_damping_matrix` with ``ζ``.
+    ``C`` is positive semi-definite whenever ``L`` is.
+
+    Parameters
+    ----------
+    mass : array_like, (n, n)
+        Symmetric positive definite ``M``.
+    stiffness : array_like, (n, n)
+        Symmetric positive definite ``K``.
+    loss : array_like, (n, n)
+        Symmetric hysteretic part ``L`` (the imaginary part of the complex stiffness).
+
+    Returns
+    -------
+    ndarray, (n, n)
+        Symmetric ``C``.
+
+    Raises
+    ------
+    ValueError
+        If ``M`` or ``K`` is not positive definite (no modal frequencies).
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import modal_loss_damping
+    >>> fe = wn.fe_matrices(paper.beam())
+    >>> C = modal_loss_damping(fe.mass, fe.stiffness, fe.eps * fe.element_stiffness)
+    >>> from scipy.linalg import eigh
+    >>> w2, phi = eigh(fe.stiffness, fe.mass)
+    >>> r = 0                                   # the first mode: ω_r C_rr = (Φᵀ L Φ)_rr
+    >>> hysteretic = phi[:, r] @ (fe.eps * fe.element_stiffness) @ phi[:, r]
+    >>> bool(abs(np.sqrt(w2[r]) * (phi[:, r] @ C @ phi[:, r]) / hysteretic - 1) < 1e-10)
+    True
+    """
+    from scipy.linalg import LinAlgError, eigh
+
+    m = np.asarray(mass, dtype=float)
+    k = np.asarray(stiffness, dtype=float)
+    ell = np.asarray(loss, dtype=float)
+    try:
+        lam, phi = eigh(k, m)
+    except LinAlgError:
+        raise ValueError("mass must be positive definite for modal damping") from None
+    if not lam[0] > 0:
+        raise ValueError(f"stiffness must be positive definite for modal damping, its "
+                         f"smallest modal eigenvalue is {lam[0]:.3g}")
+    root = 1.0 / np.sqrt(np.sqrt(lam))
+    modal = root[:, None] * (phi.T @ ell @ phi) * root[None, :]
+    mp = m @ phi
+    c = mp @ modal @ mp.T
+    return 0.5 * (c + c.T)
+
+
+@dataclass(frozen=True)
+class StructurePassivity:
+    """Outcome of :func:`structure_passivity`.
+
+    Parameters
+    ----------
+    passive : bool or None
+        ``True``: symmetric, ``M`` and ``K`` positive definite, ``C`` and the loss positive
+        semi-definite.  ``False``: symmetric, and one of these fails.  ``None``: ``K``, ``M``,
+        ``C`` or the loss is not symmetric (or ``M``, ``C`` complex), where this test does not
+        apply.
+    reason : str
+        What holds, or the first premise that fails, for a message.
+
+    Examples
+    --------
+    >>> from wavenb.analysis import StructurePassivity
+    >>> StructurePassivity(True, "ok").passive
+    True
+    """
+
+    passive: bool | None
+    reason: str
+
+
+def _symmetric(a: NDArray, rtol: float) -> bool:
+    return bool(np.max(np.abs(a - a.T), initial=0.0) <= rtol * max(np.max(np.abs(a),
+                                                                         initial=0.0), 1e-300))
+
+
+def structure_passivity(mass: ArrayLike, stiffness: ArrayLike, damping: ArrayLike | None = None,
+                        loss: ArrayLike | None = None, rtol: float = 1e-12
+                        ) -> StructurePassivity:
+    """Check the premises of the passivity bound instead of assuming them.
+
+    The model is ``(s² M + s C + K + j L) q = f`` (``L``: the hysteretic part of the
+    stiffness).  It is passive with every mode restrained when ``K``, ``M``, ``C`` and ``L``
+    are real symmetric, ``M`` and ``K`` positive definite (Cholesky) and ``C`` and ``L``
+    positive semi-definite (smallest eigenvalue ``≥ −rtol·‖·‖``).  Only then does a collocated
+    ``P = g s^{3/2}`` with ``g ≤ 0`` keep the loop stable (module docstring, check 3).  A
+    non-symmetric ``K`` or ``M`` (a fluid–structure u–p cell, say) is outside the test: the
+    result is ``None``, not decided.
+
+    Parameters
+    ----------
+    mass, stiffness : array_like, (n, n)
+        ``M`` and ``K`` (complex arrays are allowed; a non-zero imaginary part of ``M`` is
+        outside the test, that of ``K`` belongs in ``loss``).
+    damping : array_like, (n, n), optional
+        Viscous ``C`` (default none).
+    loss : array_like, (n, n), optional
+        Hysteretic ``L`` (default none).
+    rtol : float, optional
+        Relative tolerance of the symmetry and semi-definiteness tests.
+
+    Returns
+    -------
+    StructurePassivity
+        The verdict and its reason.
+
+    Examples
+    --------
+    >>> from wavenb.analysis import structure_passivity
+    >>> K = np.array([[2.0, -1.0], [-1.0, 1.0]])
+    >>> structure_passivity(np.eye(2), K, loss=1e-3 * K).passive
+    True
+    >>> r = structure_passivity(np.eye(2), K, loss=-1e-3 * K)
+    >>> r.passive
+    False
+    >>> print(r.reason)
+    the loss (imaginary stiffness) is not positive semi-definite (smallest eigenvalue -0.00262)
+    >>> structure_passivity(np.eye(2), np.array([[2.0, -1.0], [0.0, 1.0]])).passive is None
+    True
+    """
+    named = {"M": mass, "K": stiffness, "C": damping, "the loss (imaginary stiffness)": loss}
+    arrays = {}
+    for name, value in named.items():
+        if value is None:
+            continue
+        a = np.asarray(value)
+        if not np.all(np.isfinite(a)):
+            return StructurePassivity(False, f"{name} is not finite")
+        if np.iscomplexobj(a) and np.any(a.imag):
+            return StructurePassivity(None, f"{name} is complex: the passivity test does not "
+                                            "apply")
+        a = np.asarray(a.real, dtype=float)
+        if not _symmetric(a, rtol):
+            return StructurePassivity(None, f"{name} is not symmetric: the passivity test "
+                                            "does not apply")
+        arrays[name] = 0.5 * (a + a.T)
+    for name in ("M", "K"):
+        try:
+            np.linalg.cholesky(arrays[name])
+        except np.linalg.LinAlgError:
+            low = float(np.linalg.eigvalsh(arrays[name])[0])
+            what = "a mode with no restoring stiffness" if name == "K" and low >= 0 else ""
+            return StructurePassivity(False, f"{name} is not positive definite (smallest "
+                                             f"eigenvalue {low:.3g}{'; ' + what if what else ''})")
+    for name in ("C", "the loss (imaginary stiffness)"):
+        if name not in arrays or not np.any(arrays[name]):
+            continue
+        a = arrays[name]
+        low = float(np.linalg.eigvalsh(a)[0])
+        if low < -rtol * np.linalg.norm(a, 2):
+            return StructurePassivity(False, f"{name} is not positive semi-definite (smallest "
+                                             f"eigenvalue {low:.3g})")
+    return StructurePassivity(True, "K and M symmetric positive definite, C and the loss "
+                                    "positive semi-definite")
+
+
+LOSS_FACTORS = (0.5, 1.0, 2.0)
+"""Multiples of the modal-loss damping that :func:`loss_bracketed_roots` tries."""
+
+
+@dataclass(frozen=True)
+class LossBracketedRoots:
+    """Outcome of :func:`loss_bracketed_roots`.
+
+    Parameters
+    ----------
+    stable : bool or None
+        The common verdict of every damping tried, or ``None`` if they disagree.
+    unstable_roots : int
+        Closed-loop roots in the closed right half plane with the modal-loss damping itself.
+    counts : tuple of (float, int)
+        ``(factor, unstable roots)`` for every multiple of the modal-loss damping tried (one
+        entry, factor 1, when there is no loss).
+    method : str
+        How it was decided, or why not, for a message.
+
+    Examples
+    --------
+    >>> from wavenb.analysis import LossBracketedRoots
+    >>> LossBracketedRoots(True, 0, ((1.0, 0),), "no loss").stable
+    True
+    """
+
+    stable: bool | None
+    unstable_roots: int
+    counts: tuple[tuple[float, int], ...]
+    method: str
+
+
+def loss_bracketed_roots(fe: FEMatrices, damping: ArrayLike, loss: ArrayLike, gain: float,
+                         exponent: float) -> LossBracketedRoots:
+    """Exact fractional roots with the hysteretic loss as modal viscous damping, bracketed.
+
+    The hysteretic loss ``j L`` has no causal (Laplace-domain) model; the root test of
+    :func:`fractional_roots` needs one.  The substitute is :func:`modal_loss_damping`, chosen
+    from the structure alone: every mode keeps its hysteretic loss at its own frequency.  The
+    test runs with the viscous ``damping`` plus ``κ`` times that substitute for ``κ`` in
+    :data:`LOSS_FACTORS` (½, 1, 2); the verdict stands only if every ``κ`` gives it, otherwise
+    it depends on the damping model and is ``None`` (not decided).  With no loss there is no
+    substitute and one test.
+
+    Parameters
+    ----------
+    fe : FEMatrices
+        Mass and (real) stiffness; ``fe.element_stiffness`` and ``fe.eps`` are not used.
+    damping : array_like, (n, n)
+        The structure's own viscous ``C``.
+    loss : array_like, (n, n)
+        Hysteretic ``L`` (e.g. ``ε K_e``, or ``Im K`` of a cell).
+    gain : float
+        ``g`` of ``P = g s^α``.
+    exponent : float
+        ``α``.
+
+    Returns
+    -------
+    LossBracketedRoots
+        The verdict, the roots with ``κ = 1``, every count, and the method.
+
+    Raises
+    ------
+    ValueError
+        If ``M`` or ``K`` is not positive definite while there is a loss to substitute.
+
+    Examples
+    --------
+    >>> import wavenb as wn
+    >>> from wavenb import paper
+    >>> from wavenb.analysis import loss_bracketed_roots
+    >>> fe = wn.fe_matrices(paper.beam())
+    >>> loss = fe.eps * fe.element_stiffness
+    >>> r = loss_bracketed_roots(fe, np.zeros_like(fe.mass), loss, 1e-6, 1.5)
+    >>> r.stable, r.counts
+    (True, ((0.5, 0), (1.0, 0), (2.0, 0)))
+    >>> loss_bracketed_roots(fe, np.zeros_like(fe.mass), loss, 1.0, 1.5).unstable_roots
+    40
+    """
+    c = np.asarray(damping, dtype=float)
+    ell = np.asarray(loss, dtype=float)
+    if not np.any(ell):
+        roots = fractional_roots(fe, c, gain, exponent)
+        return LossBracketedRoots(roots.unstable == 0, roots.unstable, ((1.0, roots.unstable),),
+                                  "exact fractional roots, Matignon (no hysteretic loss)")
+    substitute = modal_loss_damping(fe.mass, fe.stiffness, ell)
+    counts = tuple((kappa, fractional_roots(fe, c + kappa * substitute, gain,
+                                            exponent).unstable) for kappa in LOSS_FACTORS)
+    main = dict(counts)[1.0]
+    verdicts = {n == 0 for _, n in counts}
+    listed = ", ".join(f"×{kappa:g}: {n}" for kappa, n in counts)
+    model = ("exact fractional roots, Matignon, the hysteretic loss as viscous damping equal "
+             "to it at every undamped mode's frequency")
+    if len(verdicts) == 1:
+        return LossBracketedRoots(main == 0, main, counts,
+                                  f"{model}; the same verdict with that damping ×0.5 and ×2 "
+                                  f"(unstable roots {listed})")
+    return LossBracketedRoots(None, main, counts,
+                              f"{model}: the verdict depends on the damping model (unstable "
+                              f"roots with that damping {listed})")
