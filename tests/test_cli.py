@@ -424,7 +424,7 @@ def test_memory_error_is_one_line():
         "with open('/proc/self/status') as f:\n"
         "    vm = [int(l.split()[1]) for l in f if l.startswith('VmSize')][0] * 1024\n"
         "resource.setrlimit(resource.RLIMIT_AS, (vm + 2**28, vm + 2**28))\n"
-        "sys.exit(cli.main(['frf', '--points', '20000000']))\n")
+        f"sys.exit(cli.main(['frf', '--points', '{cli.MAX_POINTS}']))\n")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           timeout=120)
     assert proc.returncode == 1, proc.stderr
@@ -551,20 +551,22 @@ def test_unstable_subprocess():
 
 @pytest.mark.parametrize("spans, gain", [(3, 23.0), (3, 1e-3), (2, -2300.0), (4, 2300.0)])
 def test_stability_verdict_agrees_with_nyquist(spans, gain):
-    """The CLI's verdict (exact roots) against an independent Nyquist count of the same model."""
+    """The CLI's verdict (exact roots) against an independent Nyquist count of the same model:
+    the hysteretic loss as the viscous damping equal to it at every mode (issue 28)."""
     import wavenb as wn
+    from wavenb.analysis import modal_loss_damping
 
     args = cli.build_parser().parse_args(["frf", "--spans", str(spans), "--gain", str(gain)])
     verdict = cli.closed_loop_stability(args)
     fe = wn.fe_matrices(MultiSpanBeam(spans, paper.BEAM, paper.SUPPORT))
-    damping = wn.viscous_damping(fe, (2 * np.pi * args.fmin, 2 * np.pi * args.fmax),
-                                 kind="rayleigh")
+    damping = modal_loss_damping(fe.mass, fe.stiffness, fe.eps * fe.element_stiffness)
     lam = np.linalg.eigvals(np.block([[np.zeros_like(fe.mass), np.eye(fe.n_dofs)],
                                       [-np.linalg.solve(fe.mass, fe.stiffness),
                                        -np.linalg.solve(fe.mass, damping)]]))
     nyq = wn.nyquist_count(wn.return_difference(fe, damping, fractional_compensator(gain, 1.5)),
                            1e-4, 1e14, poles=lam)
     assert nyq.valid
+    assert verdict.stable is not None
     assert verdict.stable == (nyq.count == 0)
     if verdict.unstable_roots is not None:
         assert verdict.unstable_roots == nyq.count

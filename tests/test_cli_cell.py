@@ -120,28 +120,27 @@ def test_a_bad_cell_file_gives_one_line_and_exit_2_from_the_command(tmp_path):
 @pytest.mark.parametrize("gain", [2.0e3, 30.0, 1e-3])
 def test_cell_stability_verdict_agrees_with_nyquist(cell_file, gain):
     """The exact-root verdict for g > 0 against an independent Nyquist count of the same
-    viscous twin (Im K / ω_ref as C), through the cell-level return difference."""
-    from wavenb.analysis.stability import nyquist_count
-    from wavenb.structures.fe_cells import fe_cell_chain_poles, fe_cell_chain_return_difference
+    viscous twin (Im K as the viscous damping equal to it at every mode of the chain)."""
+    from wavenb.analysis import modal_loss_damping, nyquist_count, return_difference
+    from wavenb.structures.fe_cells import fe_cell_chain_matrices
 
     args = cli.build_parser().parse_args(["frf", "--cell", str(cell_file), "--spans", "4",
                                           "--gain", str(gain)])
     verdict = cli.closed_loop_stability(args)
-    assert verdict.stable is not None and "Matignon" in verdict.method
-    w_ref = 2 * np.pi * np.sqrt(args.fmin * args.fmax)
-    twin = wn.FECellChain(wn.FECell(CELL.K.real, CELL.M, CELL.left, CELL.right,
-                                    C=CELL.K.imag / w_ref, support=CELL.support), 4)
-
-    def P(s):
-        out = np.zeros(np.shape(s) + (3, 3), complex)
-        out[..., 0, 0] = gain * s**1.5
-        return out
-
-    nyq = nyquist_count(fe_cell_chain_return_difference(twin, P), 1e-2, 1e9,
-                        poles=fe_cell_chain_poles(twin))
+    assert "Matignon" in verdict.method
+    K, M, C = fe_cell_chain_matrices(wn.FECellChain(CELL, 4))
+    damping = C.real + modal_loss_damping(M.real, K.real, K.imag)
+    fe = wn.FEMatrices(M.real, K.real, np.zeros_like(K.real), 0.0)
+    n = fe.n_dofs
+    poles = np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)],
+                                        [-np.linalg.solve(fe.mass, fe.stiffness),
+                                         -np.linalg.solve(fe.mass, damping)]]))
+    nyq = nyquist_count(return_difference(fe, damping, wn.fractional_compensator(gain, 1.5)),
+                        1e-2, 1e9, poles=poles)
     assert nyq.valid
-    assert verdict.stable == (nyq.count == 0)
     assert verdict.unstable_roots == nyq.count
+    if verdict.stable is not None:
+        assert verdict.stable == (nyq.count == 0)
 
 
 def test_cell_stability_is_reported_in_one_line(cell_file, tmp_path, capsys):

@@ -11,21 +11,26 @@ frequency in ascending order, every number written with ``%.17g`` (the format of
 :func:`wavenb.io.write_csv`).  The rows are computed and written a chunk of ``CHUNK``
 frequencies at a time, so memory does not grow with ``--points``.  ``--out PATH`` writes
 atomically (:func:`wavenb.io.atomic_open`: a temporary file renamed over the target at the end;
-a symbolic link is written through); standard output (no ``--out``, or ``--out -``) gets the
-text only once the whole response is known, spooled meanwhile in a temporary file.
+a symbolic link is written through; on failure the parent folders it created are removed);
+standard output (no ``--out``, or ``--out -``) and a non-regular ``--out`` (a named pipe,
+``/dev/stdout``, a device) get the text only once the whole response is known, spooled
+meanwhile in a temporary file.  Every argument that can be checked without computing is
+checked before anything is opened.  ``--points`` is at most :data:`MAX_POINTS`.
 
 Failures end with one line on standard error, no traceback, and no output:
 
 * exit status 2 for bad input (a malformed or non-finite number, a rule of the model broken,
   parameters the model cannot evaluate, an unstable loop with ``--require-stable``); the
   message names the flag;
-* exit status 1 for the environment (an unwritable or full output, a closed standard output,
-  no memory, an interrupt).
+* exit status 1 for the environment (an unwritable, read-only or full output, a closed
+  standard output, no memory, an interrupt or SIGTERM; the temporary file is removed).
 
-With ``--gain`` the stability of the closed loop is decided before anything is computed, with
-the exact fractional-root test of :func:`wavenb.analysis.fractional_roots` (Matignon) on the
-FE model of the same beam (with ``--cell``, of the chain of cells), and an unstable loop is
-reported on standard error with the word "unstable" (an error with ``--require-stable``).
+With ``--gain`` the stability of the closed loop is decided before anything is computed, from
+the structure and the gain only (:func:`closed_loop_stability`: passivity, checked, for
+``g ≤ 0``; the exact fractional-root test of :func:`wavenb.analysis.fractional_roots`
+(Matignon) on the FE model of the same beam, or of the chain of cells with ``--cell``, the
+hysteretic loss as modal viscous damping), and an unstable or undecided loop is reported on
+standard error with the word "unstable" or "not decided" (an error with ``--require-stable``).
 """
 
 from __future__ import annotations
@@ -61,6 +66,16 @@ STABILITY_MAX_SPANS = 20
 """Largest ``--spans`` for the exact fractional-root test (its cost grows as ``N³``: about
 5 ms at 10 spans, 0.5 s at 20, 1.3 s at 30 on the workbook's machine)."""
 
+MAX_POINTS = 10**6
+"""Largest ``--points``: the whole output is held (in a temporary file beyond
+:data:`SPOOL_BYTES`) until it is known to be complete, about 60 bytes a row, so at most about
+60 MB."""
+
+SUPPORT_PRODUCT_MAX = 1e307
+"""Largest ``(k1 + t)(k2 + r)`` the wave model's junctions carry in float64 (``t``, ``r``: the
+translational and rotational dynamic stiffness of the two spans at a support, at ``--fmax``);
+the junction's determinant overflows near ``1.8e308``."""
+
 SPOOL_BYTES = 8 * 2**20
 """Standard output is held in memory up to this size, beyond it in a temporary file."""
 
@@ -75,6 +90,16 @@ class CliError(Exception):
 
 class EnvironmentFailure(Exception):
     """A failure of the environment (output, memory): one line on standard error, status 1."""
+
+
+class _Given(argparse.Action):
+    """``store``, and remember that the flag was given (beam flags are refused with --cell)."""
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        setattr(namespace, self.dest, values)
+        given = set(getattr(namespace, "given_beam_flags", ()))
+        given.add(self.option_strings[0])
+        namespace.given_beam_flags = sorted(given)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -121,21 +146,34 @@ def _nonnegative(text: str) -> float:
     return value
 
 
-def _count(minimum: int):
+def _count(minimum: int, maximum: int | None = None):
     def parse(text: str) -> int:
         try:
             value = int(text, 10)
         except ValueError:
             value = _integral_float(text)
+            if value is None and maximum is not None and _beyond(text, maximum):
+                raise argparse.ArgumentTypeError(
+                    f"must be an integer ≤ {maximum}, got {text!r}") from None
             if value is None:
                 raise argparse.ArgumentTypeError(
                     f"expected an integer ≥ {minimum}, got {text!r}") from None
         if value < minimum:
             raise argparse.ArgumentTypeError(f"must be an integer ≥ {minimum}, got {text!r}")
+        if maximum is not None and value > maximum:
+            raise argparse.ArgumentTypeError(f"must be an integer ≤ {maximum}, got {text!r}")
         return value
 
     parse.__name__ = f"integer ≥ {minimum}"
     return parse
+
+
+def _beyond(text: str, maximum: int) -> bool:
+    """``text`` is a number above ``maximum`` (``1e22``, ``inf``): the bound is the message."""
+    try:
+        return float(text) > maximum
+    except ValueError:
+        return False
 
 
 def _integral_float(text: str) -> int | None:
@@ -182,32 +220,39 @@ def build_parser() -> argparse.ArgumentParser:
                      help="lowest frequency in Hz, > 0 (default: %(default)g)")
     frf.add_argument("--fmax", type=_positive, default=1.0e4, metavar="HZ",
                      help="highest frequency in Hz, > fmin (default: %(default)g)")
-    frf.add_argument("--points", type=_count(2), default=2000, metavar="COUNT",
-                     help="number of log-spaced frequencies, both ends included, ≥ 2 "
-                          "(default: %(default)s)")
+    frf.add_argument("--points", type=_count(2, MAX_POINTS), default=2000, metavar="COUNT",
+                     help=f"number of log-spaced frequencies, both ends included, 2 … "
+                          f"{MAX_POINTS} (default: %(default)s)")
     frf.add_argument("--gain", type=_finite, default=None, metavar="G",
                      help="closed loop with the compensator u = G s^(3/2) y_0 + f, G in "
                           "N s^1.5/m, any sign (e.g. --gain -2300); omitted: open loop. "
                           "Its stability is decided first (exact fractional roots of the FE "
-                          f"model, up to {STABILITY_MAX_SPANS} spans; g < 0 is stable by "
-                          "passivity at any size) and an unstable loop is reported on stderr")
+                          f"model, up to {STABILITY_MAX_SPANS} spans, the hysteretic loss as modal "
+                          "viscous damping; g ≤ 0 is stable by passivity at any size, a --cell "
+                          "once it is checked passive) and an unstable or undecided loop is "
+                          "reported on stderr")
     frf.add_argument("--require-stable", dest="require_stable", action="store_true",
                      help="make an unstable (or undecided) closed loop an error: exit status "
                           "2, nothing written")
-    frf.add_argument("--k1", type=_nonnegative, default=PAPER_SUPPORT.k1, metavar="N/M",
+    frf.add_argument("--k1", type=_nonnegative, action=_Given,
+                     default=PAPER_SUPPORT.k1, metavar="N/M",
                      help="deflection spring of every support in N/m, ≥ 0 "
                           "(default: %(default)g)")
-    frf.add_argument("--k2", type=_nonnegative, default=PAPER_SUPPORT.k2, metavar="NM/RAD",
+    frf.add_argument("--k2", type=_nonnegative, action=_Given,
+                     default=PAPER_SUPPORT.k2, metavar="NM/RAD",
                      help="rotational spring of every support in N m/rad, ≥ 0 "
                           "(default: %(default)g)")
-    frf.add_argument("--EI", type=_positive, default=PAPER_BEAM.EI, metavar="NM2",
+    frf.add_argument("--EI", type=_positive, action=_Given,
+                     default=PAPER_BEAM.EI, metavar="NM2",
                      help="bending rigidity in N m², > 0 (default: %(default)g)")
-    frf.add_argument("--rhoA", type=_positive, default=PAPER_BEAM.rhoA, metavar="KG/M",
+    frf.add_argument("--rhoA", type=_positive, action=_Given,
+                     default=PAPER_BEAM.rhoA, metavar="KG/M",
                      help="mass per unit length in kg/m, > 0 (default: %(default)g)")
-    frf.add_argument("--eps", type=_nonnegative, default=PAPER_BEAM.eps, metavar="ETA",
+    frf.add_argument("--eps", type=_nonnegative, action=_Given,
+                     default=PAPER_BEAM.eps, metavar="ETA",
                      help="hysteretic loss factor (stiffness times 1 + j eps), "
                           "dimensionless, ≥ 0 (default: %(default)g)")
-    frf.add_argument("--span-length", dest="span_length", type=_positive,
+    frf.add_argument("--span-length", dest="span_length", type=_positive, action=_Given,
                      default=PAPER_BEAM.length, metavar="M",
                      help="length of one span in m, > 0 (default: %(default)g)")
     frf.add_argument("--out", default=None, metavar="PATH",
@@ -284,6 +329,116 @@ def _parameters(args: argparse.Namespace):
     return beam, support
 
 
+BEAM_FLAGS = ("--EI", "--rhoA", "--span-length", "--eps", "--k1", "--k2")
+"""The flags of the beam; refused with ``--cell`` (the cell file is the structure)."""
+
+
+def _check_support_range(args: argparse.Namespace) -> None:
+    """Refuse supports so stiff that the wave model's junctions overflow float64.
+
+    At a support the junction's dynamic stiffness has the translational entry ``k1 + t`` and
+    the rotational ``k2 + r``, ``t = 2(12 EI/L³ + 13/35 ρA L ω²)``,
+    ``r = 2(4 EI/L + ρA L³ ω²/105)`` at most (two Hermite spans, ``ω`` at ``--fmax``); their
+    product must stay below :data:`SUPPORT_PRODUCT_MAX`.
+    """
+    w = 2.0 * math.pi * args.fmax
+    w2 = w * w  # float products saturate at inf (never OverflowError); inf is "out of range"
+    length = args.span_length
+    cube = length * length * length
+    t = 2.0 * (12.0 * args.EI / cube + 13.0 / 35.0 * args.rhoA * length * w2)
+    r = 2.0 * (4.0 * args.EI / length + args.rhoA * cube * w2 / 105.0)
+    if not (t > 0 and r > 0):
+        return  # underflow to zero: the beam is out of range (the library names the flag)
+    log_limit = math.log10(SUPPORT_PRODUCT_MAX)
+    if (math.log10(args.k1 + t) + math.log10(args.k2 + r) <= log_limit
+            or math.log10(t) + math.log10(r) > log_limit):
+        return  # fits, or the beam itself is out of range (the library names that flag)
+    flag, value, own, other = (("--k2", args.k2, r, args.k1 + t)
+                               if math.log10(args.k2 + r) - math.log10(r)
+                               >= math.log10(args.k1 + t) - math.log10(t)
+                               else ("--k1", args.k1, t, args.k2 + r))
+    fits = 10.0 ** (log_limit - math.log10(other)) - own
+    hint = (f"at most {fits:.3g} fits with the other flags" if fits > 0
+            else "lower both --k1 and --k2")
+    raise CliError(f"{PROG} frf: error: argument {flag}: {value:.6g} is too stiff for float64: "
+                   f"the support's junction in the wave model would overflow up to --fmax "
+                   f"{args.fmax:.6g} Hz ({hint}; a support this stiff is a clamp)")
+
+
+def _regular_input(flag: str, path: str, command: str) -> str:
+    """``path`` for ``--cell``: an existing regular file (a FIFO would block the reader)."""
+    import stat
+
+    try:
+        info = os.stat(path)
+    except FileNotFoundError:
+        raise CliError(f"{PROG} {command}: error: argument {flag}: {path!r} does not "
+                       "exist") from None
+    except OSError as exc:
+        raise CliError(f"{PROG} {command}: error: argument {flag}: cannot read {path!r}: "
+                       f"{_os_reason(exc)}") from None
+    if not stat.S_ISREG(info.st_mode):
+        raise CliError(f"{PROG} {command}: error: argument {flag}: {path!r} is not a regular "
+                       "file (a named pipe, device or folder); give a .npz file")
+    return path
+
+
+def _check_out(out: str | None, inputs: Sequence[tuple[str, str]], command: str) -> None:
+    """Refuse an ``--out`` that is an input (exit 2) or a read-only file (exit 1), up front."""
+    import stat
+
+    if out is None or out == "-":
+        return
+    try:
+        info = os.stat(out)
+    except FileNotFoundError:
+        return  # a new file (parent folders are made, and removed again on failure)
+    except OSError as exc:
+        raise EnvironmentFailure(f"{PROG} {command}: error: cannot write --out {out!r}: "
+                                 f"{_os_reason(exc)}") from None
+    for flag, path in inputs:
+        with contextlib.suppress(OSError):
+            if os.path.samefile(out, path):
+                raise CliError(f"{PROG} {command}: error: argument --out: {out!r} is the {flag} "
+                               "input "
+                               "file; write the output elsewhere")
+    mode = stat.S_IMODE(info.st_mode)
+    if stat.S_ISREG(info.st_mode) and (not mode & 0o222 or not os.access(out, os.W_OK)):
+        # no write bit at all counts even for root, who may write anything: the file is meant
+        # to stay as it is, and the atomic rename would replace it silently
+        raise EnvironmentFailure(f"{PROG} {command}: error: cannot write --out {out!r}: the "
+                                 f"file is read-only (mode {mode:04o}); remove it or make it "
+                                 "writable first")
+
+
+def _validate_frf(args: argparse.Namespace) -> None:
+    """Every check of the ``frf`` arguments that needs no computation, before anything opens.
+
+    Raises
+    ------
+    CliError
+        Bad input, naming the flag.
+    EnvironmentFailure
+        An ``--out`` that cannot be written (read-only).
+    """
+    try:
+        _check_grid(args.fmin, args.fmax, args.points)
+    except ValueError as exc:
+        raise CliError(f"{PROG} frf: error: {_one_line(exc)}") from None
+    inputs: list[tuple[str, str]] = []
+    if getattr(args, "cell", None) is not None:
+        given = getattr(args, "given_beam_flags", [])
+        if given:
+            raise CliError(f"{PROG} frf: error: argument {given[0]}: not allowed with --cell "
+                           f"(the cell file is the structure; its support is the file's "
+                           f"'support' entry), given: {' '.join(given)}")
+        inputs.append(("--cell", _regular_input("--cell", args.cell, "frf")))
+    else:
+        _parameters(args)
+        _check_support_range(args)
+    _check_out(args.out, inputs, "frf")
+
+
 def _context(args: argparse.Namespace) -> str:
     """The flags that define the model, for messages about computations that failed."""
     return (f"--spans {args.spans} --EI {args.EI:.6g} --rhoA {args.rhoA:.6g} "
@@ -326,9 +481,13 @@ def iter_frf(args: argparse.Namespace, progress: bool = False
         finite (naming the flags that define the model and the frequency).
     """
     if getattr(args, "cell", None) is not None:  # a chain of general cells: one batch
-        from .cli_cell import compute_cell_frf
+        from .cli_cell import compute_cell_frf, singular_cell_message
 
-        yield compute_cell_frf(args)
+        try:
+            result = compute_cell_frf(args)
+        except np.linalg.LinAlgError as exc:
+            raise CliError(f"{PROG} frf: error: {singular_cell_message(exc)}") from None
+        yield result
         return
     from .control.compensators import fractional_compensator
     from .paper.example import COMPENSATOR_EXPONENT
@@ -392,15 +551,19 @@ class StabilityVerdict:
 def closed_loop_stability(args: argparse.Namespace) -> StabilityVerdict:
     """Decide the stability of ``u = g s^{3/2} y_0 + f`` on the beam of the flags.
 
+    The verdict depends on the structure and the gain only, never on ``--fmin``/``--fmax``.
+
     * ``g ≤ 0``: stable whatever the size, by the passivity bound of
       :mod:`wavenb.analysis.stability` (a passive structure, ``|arg Z_c| ≤ π/4``,
-      ``|arg L| ≤ 3π/4``).
-    * ``g > 0``, up to :data:`STABILITY_MAX_SPANS` spans: the exact fractional roots of
-      :func:`wavenb.analysis.fractional_roots` (Matignon) of the FE model of the same beam, the
-      hysteretic damping replaced by Rayleigh damping matched to ``ε/2`` at ``--fmin`` and
-      ``--fmax`` (zero for ``ε = 0``);
-    * ``g > 0`` on a chain of general cells (``--cell``): the same exact test on the chain's
-      global FE, :func:`wavenb.cli_cell.cell_closed_loop_stability`;
+      ``|arg L| ≤ 3π/4``).  The beam's premises hold by the parameter rules, which are
+      checked (``EI, ρA > 0`` and ``ε, k1, k2 ≥ 0``: ``K`` and ``M`` positive definite, the
+      loss ``ε K_e`` positive semi-definite); a ``--cell`` is checked matrix by matrix
+      (:func:`wavenb.cli_cell.cell_closed_loop_stability`).
+    * ``g > 0``, up to :data:`STABILITY_MAX_SPANS` spans: the exact fractional roots of the FE
+      model of the same beam, the hysteretic loss ``ε K_e`` replaced by the viscous damping
+      that equals it at every undamped mode's own frequency, and the verdict confirmed with
+      half and twice that damping (:func:`wavenb.analysis.loss_bracketed_roots`); if they
+      disagree, not decided;
     * ``g > 0`` on more spans (or DOFs): not decided.
 
     Parameters
@@ -414,17 +577,17 @@ def closed_loop_stability(args: argparse.Namespace) -> StabilityVerdict:
         The verdict and how it was reached.
     """
     gain = float(args.gain)
-    if gain <= 0.0:
-        return StabilityVerdict(True, None, "passivity bound for g ≤ 0")
     if getattr(args, "cell", None) is not None:
         from .cli_cell import cell_closed_loop_stability
 
         return StabilityVerdict(*cell_closed_loop_stability(args))
+    if gain <= 0.0:
+        return StabilityVerdict(True, None, "passivity bound for g ≤ 0: the beam's EI, rhoA > 0 "
+                                            "and eps, k1, k2 ≥ 0 make it passive")
     if args.spans > STABILITY_MAX_SPANS:
         return StabilityVerdict(None, None, f"the exact root test is limited to "
                                             f"{STABILITY_MAX_SPANS} spans")
-    from .analysis.beam_model import viscous_damping
-    from .analysis.stability import fractional_roots
+    from .analysis.stability import loss_bracketed_roots
     from .paper.example import COMPENSATOR_EXPONENT
     from .structures.chain import MultiSpanBeam
     from .structures.fe import fe_matrices
@@ -432,15 +595,12 @@ def closed_loop_stability(args: argparse.Namespace) -> StabilityVerdict:
     beam, support = _parameters(args)
     try:
         fe = fe_matrices(MultiSpanBeam(args.spans, beam, support))
-        band = (2.0 * np.pi * args.fmin, 2.0 * np.pi * args.fmax)
-        damping = (viscous_damping(fe, band, kind="rayleigh") if fe.eps > 0
-                   else np.zeros_like(fe.mass))
-        roots = fractional_roots(fe, damping, gain, COMPENSATOR_EXPONENT)
+        roots = loss_bracketed_roots(fe, np.zeros_like(fe.mass), fe.eps * fe.element_stiffness,
+                                     gain, COMPENSATOR_EXPONENT)
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
         raise CliError(f"{PROG} frf: error: the stability of the closed loop cannot be "
                        f"decided with {_context(args)}: {_one_line(exc)}") from None
-    return StabilityVerdict(roots.unstable == 0, roots.unstable,
-                            "exact fractional roots of the FE model, Matignon")
+    return StabilityVerdict(roots.stable, roots.unstable_roots, f"{roots.method}, FE model")
 
 
 class _Progress:
@@ -480,15 +640,31 @@ def _rows(freq: NDArray, h: NDArray) -> str:
     return csv_text({"freq_hz": freq, **complex_columns("receptance", h)}, header=False)
 
 
+def _is_stream(out: str) -> bool:
+    """An existing target that is neither a regular file nor a folder: a pipe, a device."""
+    import stat
+
+    try:
+        mode = os.stat(out).st_mode
+    except OSError:
+        return False
+    return not (stat.S_ISREG(mode) or stat.S_ISDIR(mode))
+
+
 @contextlib.contextmanager
 def _sink(out: str | None, command: str = "frf") -> Iterator:
-    """A binary handle for the CSV: an atomic file, or a spool copied to stdout at the end.
+    """A binary handle for the CSV: an atomic file, or a spool copied out at the end.
 
-    A failure raises :class:`EnvironmentFailure`, one line naming ``wavenb <command>``.
+    A regular ``--out`` file is written atomically.  Standard output and a non-regular
+    ``--out`` (a named pipe, ``/dev/stdout``, a device) get nothing until the whole result is
+    known: it is spooled meanwhile, and the target is opened only then (so bad input or a
+    failed computation never blocks on a pipe or sends it part of the rows).  A failure raises
+    :class:`EnvironmentFailure`, one line naming ``wavenb <command>``.
     """
     from .io import atomic_open
 
-    if out is not None and out != "-":
+    named = out is not None and out != "-"
+    if named and not _is_stream(out):
         try:
             with atomic_open(out) as handle:
                 yield handle
@@ -497,6 +673,36 @@ def _sink(out: str | None, command: str = "frf") -> Iterator:
                 f"{PROG} {command}: error: cannot write --out {out!r}: "
                 f"{_os_reason(exc)}") from None
         return
+    target = None if named else _stdout_target(command)
+    where = f"--out {out!r}" if named else "standard output"
+    try:
+        with tempfile.SpooledTemporaryFile(max_size=SPOOL_BYTES, mode="w+b") as spool:
+            yield spool
+            spool.seek(0)
+            if named:
+                with open(out, "wb") as stream:
+                    shutil.copyfileobj(spool, stream, 2**20)
+                return
+            if target is sys.stdout:  # a text stream (no buffer): decode
+                for block in iter(lambda: spool.read(2**20), b""):
+                    target.write(block.decode("ascii"))
+            else:
+                shutil.copyfileobj(spool, target, 2**20)
+            target.flush()
+    except BrokenPipeError:
+        if not named:
+            with contextlib.suppress(OSError, ValueError):
+                devnull = os.open(os.devnull, os.O_WRONLY)
+                os.dup2(devnull, sys.stdout.fileno())
+        raise EnvironmentFailure(f"{PROG} {command}: error: {where} was closed by the "
+                                 "reader (broken pipe)") from None
+    except OSError as exc:
+        raise EnvironmentFailure(f"{PROG} {command}: error: cannot write to {where}: "
+                                 f"{_os_reason(exc)}") from None
+
+
+def _stdout_target(command: str):
+    """Standard output's binary buffer (or the text stream itself), checked to be open."""
     stdout = sys.stdout
     try:
         target = stdout.buffer if hasattr(stdout, "buffer") else None
@@ -512,25 +718,7 @@ def _sink(out: str | None, command: str = "frf") -> Iterator:
     except (AttributeError, ValueError, OSError):
         raise EnvironmentFailure(f"{PROG} {command}: error: cannot write to standard output: it "
                                  "is closed") from None
-    try:
-        with tempfile.SpooledTemporaryFile(max_size=SPOOL_BYTES, mode="w+b") as spool:
-            yield spool
-            spool.seek(0)
-            if target is stdout:  # a text stream (no buffer): decode
-                for block in iter(lambda: spool.read(2**20), b""):
-                    target.write(block.decode("ascii"))
-            else:
-                shutil.copyfileobj(spool, target, 2**20)
-            target.flush()
-    except BrokenPipeError:
-        with contextlib.suppress(OSError, ValueError):
-            devnull = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(devnull, sys.stdout.fileno())
-        raise EnvironmentFailure(f"{PROG} {command}: error: standard output was closed by the "
-                                 "reader (broken pipe)") from None
-    except OSError as exc:
-        raise EnvironmentFailure(f"{PROG} {command}: error: cannot write to standard output: "
-                                 f"{_os_reason(exc)}") from None
+    return target
 
 
 def _os_reason(exc: OSError) -> str:
@@ -538,6 +726,7 @@ def _os_reason(exc: OSError) -> str:
 
 
 def _frf(args: argparse.Namespace) -> int:
+    _validate_frf(args)  # everything checkable, before the stability test and the output
     notes: list[str] = []
     if args.gain is not None:
         verdict = closed_loop_stability(args)
@@ -583,6 +772,36 @@ def main(argv: Sequence[str] | None = None) -> int:
         0 on success; 2 for bad input; 1 for a failure of the environment (output, memory,
         interrupt). A failure prints exactly one line on standard error and writes no output.
     """
+    with _terminate_on_sigterm():
+        return _main(argv)
+
+
+class _Terminated(BaseException):
+    """SIGTERM, raised where the program is (like ``KeyboardInterrupt``), so every ``finally``
+    and ``except BaseException`` cleanup runs (the temporary file of ``--out``, the spool)."""
+
+
+@contextlib.contextmanager
+def _terminate_on_sigterm() -> Iterator[None]:
+    """Turn SIGTERM into :class:`_Terminated` while the command runs (main thread only)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        raise _Terminated
+
+    previous = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _main(argv: Sequence[str] | None) -> int:
     try:
         parser = build_parser()
         try:
@@ -604,6 +823,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _fail(f"{PROG}: error: out of memory", 1)
     except KeyboardInterrupt:
         return _fail(f"{PROG}: error: interrupted", 1)
+    except _Terminated:
+        return _fail(f"{PROG}: error: terminated (SIGTERM); nothing written", 1)
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
         return _fail(f"{PROG} frf: error: {_one_line(exc)}", 2)
 

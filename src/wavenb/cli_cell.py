@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = ["add_cell_arguments", "compute_cell_frf", "compute_waves", "run_waves",
-           "cell_closed_loop_stability", "STABILITY_MAX_DOFS"]
+           "cell_closed_loop_stability", "singular_cell_message", "STABILITY_MAX_DOFS"]
 
 PROG = "wavenb"
 
@@ -42,7 +42,7 @@ def add_cell_arguments(sub: argparse._SubParsersAction, frf: argparse.ArgumentPa
     >>> args.command, args.cell, args.points
     ('waves', 'c.npz', 3)
     """
-    from .cli import _count, _positive
+    from .cli import MAX_POINTS, _count, _positive
 
     frf.add_argument("--cell", default=None, metavar="CELL.npz",
                      help="replace the beam element by a general FE cell (.npz with K, M, "
@@ -60,10 +60,41 @@ def add_cell_arguments(sub: argparse._SubParsersAction, frf: argparse.ArgumentPa
                        help="lowest frequency in Hz, > 0 (default: %(default)g)")
     waves.add_argument("--fmax", type=_positive, default=1.0e4, metavar="HZ",
                        help="highest frequency in Hz, > fmin (default: %(default)g)")
-    waves.add_argument("--points", type=_count(2), default=2000, metavar="COUNT",
-                       help="number of log-spaced frequencies, ≥ 2 (default: %(default)d)")
+    waves.add_argument("--points", type=_count(2, MAX_POINTS), default=2000, metavar="COUNT",
+                       help=f"number of log-spaced frequencies, 2 … {MAX_POINTS} "
+                            "(default: %(default)d)")
     waves.add_argument("--out", default=None, metavar="PATH",
                        help="write the CSV to PATH instead of standard output ('-': stdout)")
+
+
+def singular_cell_message(exc: BaseException) -> str:
+    """The message for a singular matrix met while evaluating a cell: what is singular, and
+    what to do.
+
+    Parameters
+    ----------
+    exc : BaseException
+        The :class:`numpy.linalg.LinAlgError` (or other) raised.
+
+    Returns
+    -------
+    str
+        One line.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> singular_cell_message(np.linalg.LinAlgError("Singular matrix"))[:40]
+    "the cell's coupling block Z_lr (the dyna"
+    """
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    if "singular" not in text.lower():
+        return text
+    return ("the cell's coupling block Z_lr (the dynamic stiffness K − ω² M + jω C between "
+            "its left and right faces) is singular at a frequency of --fmin/--fmax, so its "
+            "transfer matrix does not exist: the faces are not coupled through the cell. "
+            "Check that 'left' and 'right' name the faces and that K or M couples them, or "
+            f"change --fmin/--fmax ({text})")
 
 
 def _cell(path: str):
@@ -122,14 +153,23 @@ def compute_cell_frf(args: argparse.Namespace) -> tuple[NDArray, NDArray]:
 def cell_closed_loop_stability(args: argparse.Namespace) -> tuple[bool | None, int | None, str]:
     """Decide the stability of ``u = g s^{3/2} y + f`` on DOF ``left[0]`` of a cell chain.
 
-    The exact fractional-root test of the beam (:func:`wavenb.analysis.fractional_roots`,
-    Matignon) on the chain's global FE, every DOF kept
+    The chain's global FE, every DOF kept
     (:func:`wavenb.structures.fe_cells.fe_cell_chain_matrices`; DOF 0 is ``left[0]`` of the
-    free face).  The hysteretic part ``j Im K`` has no Laplace-domain model; it is replaced
-    by the viscous ``C = Im K / ω_ref``, equal to it at ``ω_ref = 2π √(f_min f_max)`` (more
-    damping above, less below), added to the cell's own ``C``.  Not decided, with the reason
-    in the message, for a complex ``M`` or ``C`` or more than :data:`STABILITY_MAX_DOFS`
-    DOFs.
+    free face), with ``K = K' + j L`` (``L``: the hysteretic loss).  The verdict depends on
+    the cell and the gain only, never on ``--fmin``/``--fmax``:
+
+    * ``g ≤ 0``: stable by passivity if the cell is checked passive
+      (:func:`wavenb.analysis.structure_passivity`: ``K'``, ``M``, ``C``, ``L`` symmetric,
+      ``M`` and ``K'`` positive definite, ``C`` and ``L`` positive semi-definite).  A cell
+      that fails a premise goes to the exact test below; a non-symmetric (e.g. u–p
+      fluid–structure) or complex-mass cell is not decided.
+    * otherwise the exact fractional-root test (:func:`wavenb.analysis.fractional_roots`,
+      Matignon), ``L`` replaced by the viscous damping equal to it at every undamped mode's
+      frequency and confirmed with half and twice that
+      (:func:`wavenb.analysis.loss_bracketed_roots`).  Not decided, with the reason in the
+      message, for a complex ``M`` or ``C``, a non-symmetric ``K'`` or ``M``, a loss that has
+      no modal substitute (``M`` or ``K'`` not positive definite), a verdict that depends on
+      the damping model, or more than :data:`STABILITY_MAX_DOFS` DOFs.
 
     Parameters
     ----------
@@ -160,27 +200,36 @@ def cell_closed_loop_stability(args: argparse.Namespace) -> tuple[bool | None, i
     >>> stable, roots, _ = cell_closed_loop_stability(args)
     >>> stable, roots            # g > 0 drives each of the 3 modes: a pair of roots each
     (False, 6)
+    >>> args.gain = -10.0
+    >>> cell_closed_loop_stability(args)[:2]
+    (True, None)
     """
-    from .analysis.stability import fractional_roots
+    from .analysis.stability import loss_bracketed_roots, structure_passivity
     from .paper.example import COMPENSATOR_EXPONENT
     from .structures.cell_chain import FECellChain
     from .structures.fe import FEMatrices
     from .structures.fe_cells import fe_cell_chain_matrices
 
     K, M, C = fe_cell_chain_matrices(FECellChain(_cell(args.cell), args.spans))
+    check = structure_passivity(M, K.real, C, K.imag)
+    if float(args.gain) <= 0.0 and check.passive:
+        return True, None, f"passivity bound for g ≤ 0, the cell checked: {check.reason}"
+    why = "" if check.passive else f"; the chain is not passive: {check.reason}"
     if np.any(M.imag) or np.any(C.imag):
         return None, None, ("a complex M or C has no Laplace-domain model, so the exact root "
-                            "test does not apply")
+                            "test does not apply" + why)
+    if check.passive is None:
+        return None, None, (f"{check.reason}, nor does the modal damping of the exact root "
+                            "test")
     if K.shape[0] > STABILITY_MAX_DOFS:
         return None, None, (f"the exact root test is limited to {STABILITY_MAX_DOFS} DOFs, "
-                            f"this chain has {K.shape[0]}")
-    f_ref = float(np.sqrt(args.fmin * args.fmax))
-    damping = C.real + K.imag / (2 * np.pi * f_ref)
+                            f"this chain has {K.shape[0]}" + why)
     fe = FEMatrices(M.real, K.real, np.zeros_like(K.real), 0.0)
-    roots = fractional_roots(fe, damping, float(args.gain), COMPENSATOR_EXPONENT)
-    return (roots.unstable == 0, roots.unstable,
-            f"exact fractional roots of the chain's global FE, Matignon, Im K as viscous "
-            f"damping Im K/ω at {f_ref:.4g} Hz")
+    try:
+        roots = loss_bracketed_roots(fe, C.real, K.imag, float(args.gain), COMPENSATOR_EXPONENT)
+    except ValueError as exc:
+        return None, None, f"the exact root test does not apply: {exc}{why}"
+    return roots.stable, roots.unstable_roots, f"{roots.method}, the chain's global FE{why}"
 
 
 def compute_waves(path: str, fmin: float, fmax: float, points: int
@@ -237,9 +286,10 @@ def run_waves(args: argparse.Namespace) -> int:
     int
         Exit status.
     """
-    from .cli import _sink
+    from .cli import _check_out, _regular_input, _sink
     from .io import complex_columns, csv_text
 
+    _check_out(args.out, [("--cell", _regular_input("--cell", args.cell, "waves"))], "waves")
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
@@ -248,6 +298,9 @@ def run_waves(args: argparse.Namespace) -> int:
         for k in range(lam.shape[1]):
             columns.update(complex_columns(f"lambda{k + 1}", lam[:, k]))
         text = csv_text(columns)
+    except np.linalg.LinAlgError as exc:
+        print(f"{PROG} waves: error: {singular_cell_message(exc)}", file=sys.stderr)
+        return 2
     except ValueError as exc:
         print(f"{PROG} waves: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 2

@@ -87,8 +87,9 @@ def atomic_open(path: str | os.PathLike[str]) -> Iterator[IO[bytes]]:
     -----
     The data go to a temporary file in the target's directory, which is flushed, fsynced and
     renamed over the target with :func:`os.replace` when the ``with`` block ends without an
-    exception. On any exception (``KeyboardInterrupt`` included) the temporary file is removed
-    and the exception propagates. The new file keeps the permission bits of the file it
+    exception. On any exception (``KeyboardInterrupt`` included) the temporary file is removed,
+    and so are the parent folders this call created (if still empty), and the exception
+    propagates. The new file keeps the permission bits of the file it
     replaces, or gets ``0o666 & ~umask``. A target that exists and is not a regular file (a
     character device such as ``/dev/null``, a named pipe) is opened and written in place.
 
@@ -102,21 +103,27 @@ def atomic_open(path: str | os.PathLike[str]) -> Iterator[IO[bytes]]:
     >>> (folder / "rows.csv").read_bytes()
     b'a,b\n1,2\n'
     """
-    target = Path(os.path.realpath(os.fspath(path)))
+    given = os.fspath(path)
     try:
-        info = target.stat()
+        info = os.stat(given)  # through links: /dev/stdout into a pipe is the pipe
     except FileNotFoundError:
         info = None
     if info is not None and stat.S_ISDIR(info.st_mode):
-        raise IsADirectoryError(errno.EISDIR, "is a directory", os.fspath(path))
+        raise IsADirectoryError(errno.EISDIR, "is a directory", given)
     if info is not None and not stat.S_ISREG(info.st_mode):
-        with open(target, "wb") as handle:  # a device or a pipe: nothing to replace
+        with open(given, "wb") as handle:  # a device or a pipe: nothing to replace
             yield handle
         return
-    target.parent.mkdir(parents=True, exist_ok=True)
+    target = Path(os.path.realpath(os.fspath(path)))
+    created = _make_parents(target.parent)
     mode = 0o666 & ~_current_umask() if info is None else info.st_mode & 0o777
 
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    try:
+        fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp",
+                                        dir=target.parent)
+    except BaseException:
+        _remove_folders(created)
+        raise
     try:
         with os.fdopen(fd, "wb") as handle:
             yield handle
@@ -127,8 +134,29 @@ def atomic_open(path: str | os.PathLike[str]) -> Iterator[IO[bytes]]:
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp_name)
+        _remove_folders(created)
         raise
     _fsync_directory(target.parent)
+
+
+def _make_parents(folder: Path) -> list[Path]:
+    """Create ``folder`` and its missing parents; the ones created, innermost first."""
+    missing = []
+    probe = folder
+    while not probe.exists() and probe != probe.parent:
+        missing.append(probe)
+        probe = probe.parent
+    folder.mkdir(parents=True, exist_ok=True)
+    return missing
+
+
+def _remove_folders(created: list[Path]) -> None:
+    """Remove the folders :func:`_make_parents` created (innermost first), if still empty."""
+    for folder in created:
+        try:
+            folder.rmdir()
+        except OSError:
+            return  # not empty (someone else wrote there) or gone: leave it and its parents
 
 
 def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
