@@ -403,3 +403,42 @@ def test_long_chains_by_repeated_squaring_match_the_global_fe():
         ok = _away_from_zeros(h_fe)
         assert np.max(np.abs(h - h_fe)[ok] / np.abs(h_fe[ok])) <= 1e-9
     assert np.all(np.isfinite(wn.FECellChain(cell, 100_000).receptance(om)))
+
+
+def _independent_receptance(chain, omega, digits=30):
+    """``(K − ω²M + jωC)⁻¹₀₀`` of the chain's global FE, built and solved in mpmath here.
+
+    The reference shares nothing with the code it checks beyond the assembled matrices (plain
+    additions of the cell's entries): not the double-double dynamic stiffness of
+    :mod:`wavenb._doubledouble`, not the refined solve, not :mod:`wavenb.reference`
+    (issue 28, item 12).
+    """
+    import mpmath as mp
+
+    K, M, C = fe_cell_chain_matrices(chain)
+    n = K.shape[0]
+    with mp.workdps(digits):
+        w = mp.mpf(float(omega))
+        D = mp.matrix(n, n)
+        for i in range(n):
+            for j in range(n):
+                k, m, c = complex(K[i, j]), complex(M[i, j]), complex(C[i, j])
+                D[i, j] = (mp.mpc(k.real, k.imag) - w**2 * mp.mpc(m.real, m.imag)
+                           + mp.mpc(0, 1) * w * mp.mpc(c.real, c.imag))
+        rhs = mp.matrix([1] + [0] * (n - 1))
+        return complex(mp.lu_solve(D, rhs)[0])
+
+
+def test_viscous_c_reaches_the_wave_model_and_the_fe_reference():
+    """A cell with viscous ``C``: the waves and the refined global FE against a reference that
+    does not use the double-double helper both of them use."""
+    base = wn.zigzag_cell(FRAME, ANGLE, support=SUPPORT)
+    C = 2e-5 * base.K.real + 0.3 * base.M
+    cell = wn.FECell(base.K, base.M, base.left, base.right, C=C, support=SUPPORT)
+    chain = wn.FECellChain(cell, 4)
+    om = np.concatenate([2 * np.pi * np.array([3.0, 170.0, 2500.0]), _resonances(chain)[:2]])
+    exact = np.array([_independent_receptance(chain, w) for w in om])
+    undamped = fe_cell_chain_receptance(wn.FECellChain(base, 4), om)
+    assert np.all(np.abs(undamped - exact) > 1e-4 * np.abs(exact))  # C matters here
+    assert np.all(np.abs(chain.receptance(om) - exact) <= 1e-9 * np.abs(exact))
+    assert np.all(np.abs(fe_cell_chain_receptance(chain, om) - exact) <= 1e-12 * np.abs(exact))
