@@ -2,24 +2,32 @@
 """Mutation checks: break the code on purpose, in a copy, and see which test fails.
 
 Each mutation replaces one exact piece of text in one file of a temporary copy of the
-working tree (the tracked and untracked, not ignored, files of ``git ls-files``), runs its
-pytest selection there with the copy's ``src`` first on ``PYTHONPATH``, and reports
+working tree (the tracked and untracked, not ignored, files of ``git ls-files``, and a link
+to the environment's ``.venv``), runs its pytest selection there with the copy's ``src``
+first on ``PYTHONPATH``, and reports
 
-* ``killed``   — the selection failed (the first failing test is named);
-* ``survived`` — the selection passed although the code was broken: a missing test;
+* ``killed``   — the selection failed; every failing test is listed (``--first-failure``:
+  the first only);
+* ``survived`` — the selection passed although the code was broken: a missing test (or, for
+  a mutation that changes nothing, such as a comment, the right answer);
 * ``stale``    — the text to replace is not found exactly once (the source has moved on:
-  update the mutation, do not read this as a pass).
+  update the mutation, do not read this as a pass);
+* ``error``    — pytest ended otherwise (a timeout, a collection error): not a kill.
 
-The working tree itself is never modified.  With ``--baseline`` each selection is first run
-on an unmodified copy and must pass, so that a kill means the mutation and not a test that
-fails anyway.
+Each mutation states the outcome it should have (``expect``); the tool exits 0 only if every
+outcome is the expected one.
+
+The baseline comes first, always: every selection is run once on an unmodified copy, and if
+any test fails there the tool reports no mutation at all (exit status 2, the failing tests
+listed), since a kill would then say nothing about the mutation.  The working tree itself is
+never modified.
 
 Usage (from the repository root, with the workbook's environment)::
 
     python tools/mutation_check.py                 # every mutation
     python tools/mutation_check.py --list          # what they are
     python tools/mutation_check.py --only a,e      # some of them
-    python tools/mutation_check.py --baseline --only c
+    python tools/mutation_check.py --record docs/mutation-results.md
 
 This is not part of ``make test`` (each mutation runs a test selection; all of them together
 take minutes).  docs/mutation-checks.md records the outcome.
@@ -53,6 +61,8 @@ class Mutation:
     old: str
     new: str
     selection: tuple[str, ...]
+    expect: str = "killed"
+    """The right outcome: ``killed`` for a fault, ``survived`` for a change that is none."""
 
 
 MUTATIONS = [
@@ -116,8 +126,8 @@ MUTATIONS = [
     Mutation(
         "g", "--out - written to a file named '-' again",
         "src/wavenb/cli.py",
-        '    if out is not None and out != "-":\n',
-        "    if out is not None:\n",
+        '    named = out is not None and out != "-"\n',
+        "    named = out is not None\n",
         ("tests/test_cli.py",)),
     Mutation(
         "h", "atomic_open replaces a symbolic link instead of writing through it",
@@ -145,6 +155,45 @@ MUTATIONS = [
         "        return _fail(str(exc), 1)\n",
         "        return _fail(str(exc), 2)\n",
         ("tests/test_cli.py",)),
+    Mutation(
+        "l", "the loss dropped from the command line's stability test of the beam (an "
+             "undamped FE model decides; issue 28, item 12)",
+        "src/wavenb/cli.py",
+        "fe.eps * fe.element_stiffness,\n                                     gain,",
+        "0.0 * fe.element_stiffness,\n                                     gain,",
+        ("tests/test_cli.py", "tests/test_cli_edges.py")),
+    Mutation(
+        "m", "the viscous C dropped in the double-double dynamic stiffness, without "
+             "test_doubledouble: the FE reference must not share the helper it checks "
+             "(issue 28, item 12)",
+        "src/wavenb/_doubledouble.py",
+        "    C = None if C is None or not np.any(C) else np.asarray(C, dtype=complex)\n",
+        "    C = None  # mutation: C dropped\n",
+        (*UNIT, "--ignore=tests/test_doubledouble.py")),
+    Mutation(
+        "n", "g ≤ 0 on a --cell called stable by passivity without checking the cell "
+             "(issue 28, item 1)",
+        "src/wavenb/cli_cell.py",
+        "    if float(args.gain) <= 0.0 and check.passive:\n",
+        "    if float(args.gain) <= 0.0:\n",
+        ("tests/test_cli_cell.py", "tests/test_cli_edges.py")),
+    Mutation(
+        "o", "the beam's loss as Rayleigh damping matched at --fmin and --fmax again: the "
+             "verdict depends on the plotted band (issue 28, item 2)",
+        "src/wavenb/cli.py",
+        "        roots = loss_bracketed_roots(fe, np.zeros_like(fe.mass), "
+        "fe.eps * fe.element_stiffness,\n",
+        "        from .analysis.beam_model import viscous_damping\n"
+        "        roots = loss_bracketed_roots(fe, viscous_damping(fe, (2 * np.pi * args.fmin, "
+        "2 * np.pi * args.fmax), kind=\"rayleigh\"), 0.0 * fe.element_stiffness,\n",
+        ("tests/test_cli.py", "tests/test_cli_edges.py")),
+    Mutation(
+        "z", "no change at all (a comment added): must survive, or the tool reports kills "
+             "that are not there (issue 28, item 11)",
+        "src/wavenb/cli.py",
+        "CHUNK = 1024\n",
+        "CHUNK = 1024  # mutation: a comment, nothing else\n",
+        ("tests/test_cli.py",), expect="survived"),
 ]
 
 
@@ -161,6 +210,9 @@ def _copy_tree(dest: Path) -> None:
         target = dest / os.fsdecode(name)
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(src, target)
+    venv = ROOT / ".venv"
+    if venv.exists():  # make -n in the tests runs recipes that name .venv/bin/python
+        (dest / ".venv").symlink_to(venv.resolve(), target_is_directory=True)
 
 
 def _apply(tree: Path, m: Mutation) -> bool:
@@ -180,10 +232,11 @@ def _apply(tree: Path, m: Mutation) -> bool:
 
 
 def _run(tree: Path, selection: tuple[str, ...], timeout: float,
-         stop: bool = True) -> tuple[int, str]:
+         stop: bool = False, jobs: int = 1) -> tuple[int, str]:
     env = {**os.environ, "PYTHONPATH": str(tree / "src"), "OPENBLAS_NUM_THREADS": "1",
            "OMP_NUM_THREADS": "1", "MPLBACKEND": "Agg", "COLUMNS": "1000"}
-    cmd = [sys.executable, "-m", "pytest", *(["-x"] if stop else []), "-q", "-rf",
+    parallel = ["-p", "xdist", "-n", str(jobs)] if jobs > 1 and not stop else []
+    cmd = [sys.executable, "-m", "pytest", *(["-x"] if stop else []), *parallel, "-q", "-rfE",
            "-p", "no:cacheprovider", *selection]
     try:
         proc = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True,
@@ -204,48 +257,66 @@ def _first_failure(output: str) -> str:
     return names[0] if names else "(no test named; see the output)"
 
 
-def check(m: Mutation, baseline: bool, timeout: float, keep: bool, stop: bool = True) -> dict:
+def _passed(output: str) -> int:
+    """The number of passed tests in pytest's last summary line."""
+    found = re.findall(r"(\d+) passed", output)
+    return int(found[-1]) if found else 0
+
+
+def baseline(selections: list[tuple[str, ...]], timeout: float, jobs: int = 1) -> list[dict]:
+    """Run every selection once on an unmodified copy: ``{selection, passed, failures}``."""
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="wavenb-mutation-baseline-") as tmp:
+        tree = Path(tmp)
+        _copy_tree(tree)
+        for selection in selections:
+            code, out = _run(tree, selection, timeout, stop=False, jobs=jobs)
+            failures = _failures(out)
+            if code != 0 and not failures:
+                failures = [f"pytest exit {code}" + (": timeout" if code == -1 else "")]
+            rows.append({"selection": selection, "passed": _passed(out),
+                         "failures": failures if code != 0 else []})
+    return rows
+
+
+def check(m: Mutation, timeout: float, keep: bool, stop: bool = False, jobs: int = 1) -> dict:
     with tempfile.TemporaryDirectory(prefix=f"wavenb-mutation-{m.key}-") as tmp:
         tree = Path(tmp)
         _copy_tree(tree)
-        if baseline:
-            code, out = _run(tree, m.selection, timeout)
-            if code != 0:
-                return {"key": m.key, "result": "baseline fails",
-                        "test": _first_failure(out), "seconds": 0.0}
         if not _apply(tree, m):
             return {"key": m.key, "result": "stale", "test": f"text not found in {m.path}",
                     "seconds": 0.0}
         start = time.perf_counter()
-        code, out = _run(tree, m.selection, timeout, stop)
+        code, out = _run(tree, m.selection, timeout, stop, jobs)
         seconds = time.perf_counter() - start
         if keep:
             kept = Path(tempfile.mkdtemp(prefix=f"wavenb-mutation-{m.key}-out-"))
             (kept / "pytest.log").write_text(out)
+        names = _failures(out)
         if code == 0:
             return {"key": m.key, "result": "survived", "test": "-", "seconds": seconds}
-        if code in (1,):
-            names = _failures(out)
-            test = _first_failure(out) if stop else f"{len(names)} failed: " + "; ".join(names)
+        if code == 1 and names:
+            test = names[0] if stop else f"{len(names)} failed: " + "; ".join(names)
             return {"key": m.key, "result": "killed", "test": test, "seconds": seconds}
-        return {"key": m.key, "result": f"error (pytest exit {code})",
-                "test": _first_failure(out), "seconds": seconds}
+        what = "timeout" if code == -1 else f"pytest exit {code}"
+        return {"key": m.key, "result": f"error ({what})", "test": _first_failure(out),
+                "seconds": seconds}
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--list", action="store_true", help="list the mutations and exit")
     parser.add_argument("--only", default=None, help="comma-separated keys, e.g. a,c,e")
-    parser.add_argument("--baseline", action="store_true",
-                        help="first check that each selection passes unmodified")
     parser.add_argument("--timeout", type=float, default=1800.0, help="seconds per run")
     parser.add_argument("--keep-logs", action="store_true", help="keep each pytest log")
     parser.add_argument("--record", default=None, metavar="PATH",
                         help="also write the outcome as a Markdown table to PATH (no "
                              "timings: the same code gives the same file)")
-    parser.add_argument("--all-failures", action="store_true",
-                        help="run each selection to the end (no -x) and list every failing "
-                             "test, not only the first")
+    parser.add_argument("--first-failure", action="store_true",
+                        help="stop each selection at its first failure (pytest -x) and name "
+                             "only that test, instead of every test the mutation broke")
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="pytest-xdist workers per selection (default 1)")
     args = parser.parse_args(argv)
     chosen = MUTATIONS
     if args.only:
@@ -256,22 +327,34 @@ def main(argv: list[str] | None = None) -> int:
         chosen = [m for m in MUTATIONS if m.key in keys]
     if args.list:
         for m in chosen:
-            print(f"{m.key:3s} {m.path}: {m.what}\n    pytest {' '.join(m.selection)}")
+            print(f"{m.key:3s} {m.path}: {m.what} (expected: {m.expect})\n"
+                  f"    pytest {' '.join(m.selection)}")
         return 0
-    survived = 0
+    selections = list(dict.fromkeys(m.selection for m in chosen))
+    base = baseline(selections, args.timeout, args.jobs)
+    for row in base:
+        state = "passes" if not row["failures"] else "FAILS: " + "; ".join(row["failures"])
+        print(f"baseline: pytest {' '.join(row['selection'])}: {row['passed']} passed; {state}",
+              flush=True)
+    if any(row["failures"] for row in base):
+        print("mutation_check: the baseline fails, so no mutation is reported (a kill would "
+              "not be the mutation's); fix the failing tests first", file=sys.stderr)
+        return 2
+    unexpected = 0
     rows = []
     for m in chosen:
-        r = check(m, args.baseline, args.timeout, args.keep_logs, not args.all_failures)
-        survived += r["result"] != "killed"
+        r = check(m, args.timeout, args.keep_logs, args.first_failure, args.jobs)
+        r["verdict"] = "as expected" if r["result"] == m.expect else "UNEXPECTED"
+        unexpected += r["verdict"] != "as expected"
         rows.append((m, r))
-        print(f"{r['key']:3s} {r['result']:9s} {r['seconds']:7.1f} s  {r['test']}  — {m.what}",
-              flush=True)
+        print(f"{r['key']:3s} {r['result']:9s} ({r['verdict']}) {r['seconds']:7.1f} s  "
+              f"{r['test']}  — {m.what}", flush=True)
     if args.record:
-        _write_record(Path(args.record), rows, args.all_failures)
-    return 1 if survived else 0
+        _write_record(Path(args.record), rows, base, not args.first_failure)
+    return 1 if unexpected else 0
 
 
-def _write_record(path: Path, rows: list, all_failures: bool) -> None:
+def _write_record(path: Path, rows: list, base: list[dict], all_failures: bool) -> None:
     """The outcome as Markdown, written by this tool (``--record``), not by hand."""
     def cell(text: str) -> str:
         return text.replace("|", "\\|").replace("\n", " ")
@@ -279,14 +362,23 @@ def _write_record(path: Path, rows: list, all_failures: bool) -> None:
     lines = [
         "<!-- written by tools/mutation_check.py --record; do not edit by hand -->",
         "",
-        "| key | file | mutation | pytest selection | result | "
+        "Baseline (every selection on an unmodified copy, run first; a failure there stops "
+        "the tool before any mutation):",
+        "",
+    ]
+    for row in base:
+        lines.append(f"- `pytest {cell(' '.join(row['selection']))}`: {row['passed']} "
+                     "passed, none failed")
+    lines += [
+        "",
+        "| key | file | mutation | pytest selection | expected | result | verdict | "
         + ("failing tests" if all_failures else "first failing test") + " |",
-        "|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for m, r in rows:
         lines.append(f"| {m.key} | `{m.path}` | {cell(m.what)} | "
-                     f"`pytest {cell(' '.join(m.selection))}` | {r['result']} | "
-                     f"{cell(r['test'])} |")
+                     f"`pytest {cell(' '.join(m.selection))}` | {m.expect} | {r['result']} | "
+                     f"{r['verdict']} | {cell(r['test'])} |")
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
