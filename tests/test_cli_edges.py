@@ -70,6 +70,9 @@ def test_structure_passivity_checks_each_premise():
     for what, (m, k, c, loss) in cases.items():
         result = structure_passivity(m, k, c, loss)
         assert result.passive is False and what in result.reason, (what, result)
+    free = structure_passivity(M, ROD, loss=1e-3 * ROD, definite_stiffness=False)
+    assert free.passive is True  # a free cell: K only semi-definite
+    assert structure_passivity(M, ROD).passive is False  # ... which a whole structure is not
     lopsided = K + np.array([[0.0, 1e5], [0.0, 0.0]])  # a u–p cell is not symmetric
     for m, k in ((M, lopsided), (M + np.array([[0.0, 0.1], [0.0, 0.0]]), K)):
         result = structure_passivity(m, k)
@@ -101,30 +104,46 @@ def test_passive_cell_with_gain_below_zero_is_stable(tmp_path, capsys):
     assert code == 0 and err == "" and out.startswith(HEADER)
 
 
-def test_non_symmetric_cell_is_not_decided(tmp_path, capsys, monkeypatch):
-    """A cell with a non-symmetric K (a fluid–structure u–p cell): not decided, not stable.
+@pytest.mark.parametrize("matrix", ["K", "M"])
+def test_non_symmetric_cell_is_not_decided(tmp_path, capsys, monkeypatch, matrix):
+    """A cell with a non-symmetric K or M (a fluid–structure u–p cell): not decided, never
+    "stable by passivity".
 
-    ``FECell`` refuses such a cell today, so its global matrices are made non-symmetric after
-    assembly, where the stability test reads them."""
-    from wavenb.structures import fe_cells
-
-    original = fe_cells.fe_cell_chain_matrices
-
-    def lopsided(chain):
-        K, M, C = original(chain)
-        K = K.copy()
-        K[0, 1] += 0.1 * abs(K[0, 0])
-        return K, M, C
-
-    monkeypatch.setattr(fe_cells, "fe_cell_chain_matrices", lopsided)
-    cell = rod_cell(tmp_path, "up")
-    args = cli.build_parser().parse_args(["frf", "--cell", str(cell), "--spans", "3",
-                                          "--gain", "-10"])
-    verdict = cli.closed_loop_stability(args)
-    assert verdict.stable is None and "not symmetric" in verdict.method
-    code, _, err = main(capsys, "frf", "--cell", cell, "--spans", 3, "--gain", -10,
+    ``FECell`` refuses such a cell today, so a valid cell has one matrix made non-symmetric
+    after its validation, where the stability test reads it."""
+    cell = wn.FECell(ROD * (1 + 1e-3j), np.eye(2), [0], [1])
+    lopsided = getattr(cell, matrix).copy()
+    lopsided[0, 1] += 0.1 * abs(lopsided[0, 0])
+    object.__setattr__(cell, matrix, lopsided)
+    monkeypatch.setattr(cli_cell, "_cell", lambda path: cell)
+    for gain in ("-10", "10"):
+        args = cli.build_parser().parse_args(["frf", "--cell", "any.npz", "--spans", "3",
+                                              "--gain", gain])
+        verdict = cli.closed_loop_stability(args)
+        assert verdict.stable is None and f"{matrix} is not symmetric" in verdict.method
+    path = rod_cell(tmp_path, "up")
+    code, _, err = main(capsys, "frf", "--cell", path, "--spans", 3, "--gain", -10,
                         "--points", 3, "--require-stable")
     assert code == 2 and "not decided" in one_line(err) and "not symmetric" in err
+
+
+def test_large_passive_chain_is_decided_from_the_cell_alone(tmp_path, capsys, monkeypatch):
+    """g ≤ 0 on a chain far beyond the exact test's size: passivity is checked on the cell,
+    and the chain's dense global FE is never built."""
+    from wavenb.structures import fe_cells
+
+    def refuse(chain):
+        raise AssertionError("the global FE was built")
+
+    monkeypatch.setattr(fe_cells, "fe_cell_chain_matrices", refuse)
+    cell = rod_cell(tmp_path, "rod", support=[[3e6]])
+    args = cli.build_parser().parse_args(["frf", "--cell", str(cell), "--spans", "5000",
+                                          "--gain", "-10"])
+    verdict = cli.closed_loop_stability(args)
+    assert verdict.stable is True and "the cell checked" in verdict.method
+    args.gain = 10.0
+    verdict = cli.closed_loop_stability(args)
+    assert verdict.stable is None and "limited to 120 DOFs, this chain has 5000" in verdict.method
 
 
 # --------------------------------------------------------------------------------------

@@ -174,8 +174,8 @@ MUTATIONS = [
         "n", "g ≤ 0 on a --cell called stable by passivity without checking the cell "
              "(issue 28, item 1)",
         "src/wavenb/cli_cell.py",
-        "    if float(args.gain) <= 0.0 and check.passive:\n",
-        "    if float(args.gain) <= 0.0:\n",
+        "    if gain <= 0.0 and check.passive:\n",
+        "    if gain <= 0.0:\n",
         ("tests/test_cli_cell.py", "tests/test_cli_edges.py")),
     Mutation(
         "o", "the beam's loss as Rayleigh damping matched at --fmin and --fmax again: the "
@@ -384,4 +384,9 @@ def _write_record(path: Path, rows: list, base: list[dict], all_failures: bool) 
 
 
 if __name__ == "__main__":
+    import signal
+
+    # SIGTERM unwinds like Ctrl-C: the running pytest is killed (subprocess.run does that on
+    # any exception) and the temporary copies are removed.
+    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(143))
     sys.exit(main())

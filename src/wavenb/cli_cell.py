@@ -210,26 +210,64 @@ def cell_closed_loop_stability(args: argparse.Namespace) -> tuple[bool | None, i
     from .structures.fe import FEMatrices
     from .structures.fe_cells import fe_cell_chain_matrices
 
-    K, M, C = fe_cell_chain_matrices(FECellChain(_cell(args.cell), args.spans))
-    check = structure_passivity(M, K.real, C, K.imag)
-    if float(args.gain) <= 0.0 and check.passive:
+    cell = _cell(args.cell)
+    gain = float(args.gain)
+    dofs = args.spans * (cell.K.shape[0] - cell.n)  # the last face is clamped
+    small = dofs <= STABILITY_MAX_DOFS
+    check = _cell_passivity(cell)
+    if gain <= 0.0 and check.passive:
         return True, None, f"passivity bound for g ≤ 0, the cell checked: {check.reason}"
-    why = "" if check.passive else f"; the chain is not passive: {check.reason}"
+    if check.passive is None:  # not symmetric: neither test applies
+        return None, None, f"{check.reason}, nor does the modal damping of the exact root test"
+    if not small:
+        return None, None, (f"the exact root test is limited to {STABILITY_MAX_DOFS} DOFs, "
+                            f"this chain has {dofs}"
+                            + ("" if check.passive else f"; {check.reason}"))
+    K, M, C = fe_cell_chain_matrices(FECellChain(cell, args.spans))
+    chain_check = structure_passivity(M, K.real, C, K.imag)
+    if gain <= 0.0 and chain_check.passive:
+        return True, None, f"passivity bound for g ≤ 0, the chain checked: {chain_check.reason}"
+    why = "" if chain_check.passive else f"; the chain is not passive: {chain_check.reason}"
     if np.any(M.imag) or np.any(C.imag):
         return None, None, ("a complex M or C has no Laplace-domain model, so the exact root "
                             "test does not apply" + why)
-    if check.passive is None:
-        return None, None, (f"{check.reason}, nor does the modal damping of the exact root "
-                            "test")
-    if K.shape[0] > STABILITY_MAX_DOFS:
-        return None, None, (f"the exact root test is limited to {STABILITY_MAX_DOFS} DOFs, "
-                            f"this chain has {K.shape[0]}" + why)
     fe = FEMatrices(M.real, K.real, np.zeros_like(K.real), 0.0)
     try:
-        roots = loss_bracketed_roots(fe, C.real, K.imag, float(args.gain), COMPENSATOR_EXPONENT)
+        roots = loss_bracketed_roots(fe, C.real, K.imag, gain, COMPENSATOR_EXPONENT)
     except ValueError as exc:
         return None, None, f"the exact root test does not apply: {exc}{why}"
     return roots.stable, roots.unstable_roots, f"{roots.method}, the chain's global FE{why}"
+
+
+def _cell_passivity(cell):
+    """The passivity premises of every chain of ``cell``, checked on the cell alone.
+
+    The chain's ``M``, ``C``, loss and ``Re K`` are sums of the cell's (and the supports') over
+    the cells, so they are symmetric and (semi-)definite when the cell's are (``M``: positive
+    definite; ``C``, the loss, ``Re K`` and the support: semi-definite).  ``Re K`` of the chain
+    is positive definite when the cell clamped at its right face is: a displacement of no
+    strain energy vanishes cell by cell from the clamped end.  Sufficient, not necessary: a cell
+    that fails is tested again on its chain where that is small enough.
+    """
+    from .analysis.stability import StructurePassivity, structure_passivity
+
+    loss = cell.K.imag if np.iscomplexobj(cell.K) else None
+    free = np.setdiff1d(np.arange(cell.K.shape[0]), cell.right)
+    support = cell.support_matrix()
+    checks = (
+        ("the cell", structure_passivity(cell.M, cell.K.real, cell.C, loss,
+                                         definite_stiffness=False)),
+        ("the cell clamped at its right face",
+         structure_passivity(cell.M[np.ix_(free, free)], cell.K.real[np.ix_(free, free)])),
+        ("the support", structure_passivity(np.eye(cell.n), support.real, None, support.imag,
+                                            definite_stiffness=False)),
+    )
+    for name, result in checks:
+        if not result.passive:
+            return StructurePassivity(result.passive, f"{name}: {result.reason}")
+    return StructurePassivity(True, "the cell's M positive definite, its K, C, loss and "
+                                    "support symmetric positive semi-definite, and its K "
+                                    "positive definite with the right face clamped")
 
 
 def compute_waves(path: str, fmin: float, fmax: float, points: int

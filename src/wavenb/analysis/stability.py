@@ -818,8 +818,8 @@ def _symmetric(a: NDArray, rtol: float) -> bool:
 
 
 def structure_passivity(mass: ArrayLike, stiffness: ArrayLike, damping: ArrayLike | None = None,
-                        loss: ArrayLike | None = None, rtol: float = 1e-12
-                        ) -> StructurePassivity:
+                        loss: ArrayLike | None = None, rtol: float = 1e-12,
+                        definite_stiffness: bool = True) -> StructurePassivity:
     """Check the premises of the passivity bound instead of assuming them.
 
     The model is ``(s² M + s C + K + j L) q = f`` (``L``: the hysteretic part of the
@@ -841,6 +841,9 @@ def structure_passivity(mass: ArrayLike, stiffness: ArrayLike, damping: ArrayLik
         Hysteretic ``L`` (default none).
     rtol : float, optional
         Relative tolerance of the symmetry and semi-definiteness tests.
+    definite_stiffness : bool, optional
+        Ask ``K`` to be positive definite (default; every mode restrained), or only positive
+        semi-definite (a free cell, a part of a structure).
 
     Returns
     -------
@@ -877,7 +880,7 @@ def structure_passivity(mass: ArrayLike, stiffness: ArrayLike, damping: ArrayLik
             return StructurePassivity(None, f"{name} is not symmetric: the passivity test "
                                             "does not apply")
         arrays[name] = 0.5 * (a + a.T)
-    for name in ("M", "K"):
+    for name in ("M", "K") if definite_stiffness else ("M",):
         try:
             np.linalg.cholesky(arrays[name])
         except np.linalg.LinAlgError:
@@ -885,7 +888,8 @@ def structure_passivity(mass: ArrayLike, stiffness: ArrayLike, damping: ArrayLik
             what = "a mode with no restoring stiffness" if name == "K" and low >= 0 else ""
             return StructurePassivity(False, f"{name} is not positive definite (smallest "
                                              f"eigenvalue {low:.3g}{'; ' + what if what else ''})")
-    for name in ("C", "the loss (imaginary stiffness)"):
+    semi = ("C", "the loss (imaginary stiffness)") + (() if definite_stiffness else ("K",))
+    for name in semi:
         if name not in arrays or not np.any(arrays[name]):
             continue
         a = arrays[name]
@@ -893,6 +897,9 @@ def structure_passivity(mass: ArrayLike, stiffness: ArrayLike, damping: ArrayLik
         if low < -rtol * np.linalg.norm(a, 2):
             return StructurePassivity(False, f"{name} is not positive semi-definite (smallest "
                                              f"eigenvalue {low:.3g})")
+    if not definite_stiffness:
+        return StructurePassivity(True, "M symmetric positive definite, K, C and the loss "
+                                        "positive semi-definite")
     return StructurePassivity(True, "K and M symmetric positive definite, C and the loss "
                                     "positive semi-definite")
 
