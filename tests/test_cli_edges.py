@@ -219,6 +219,16 @@ def test_supports_that_overflow_are_refused_by_name(tmp_path, capsys, flag):
     assert not out.exists()
 
 
+def test_an_overflow_below_the_upfront_bound_is_refused_by_name(tmp_path, capsys):
+    """Near the spans' resonances the junctions grow beyond the up-front bound: k2 = 9.5e295
+    passes it on this band but overflows at about 922 Hz; the run is refused, not warned."""
+    out = tmp_path / "frf.csv"
+    code, _, err = main(capsys, "frf", "--k2", "9.5e295", "--fmin", "1e-3", "--points", 400,
+                        "--out", out)
+    assert code == 2 and "argument --k2" in one_line(err) and "overflows" in err
+    assert not out.exists()
+
+
 def test_stiff_supports_in_range_are_computed_without_warning(capsys):
     for flags in (["--k2", "1e295"], ["--k1", "1e295"]):
         code, out, err = main(capsys, "frf", *flags, "--points", 5)

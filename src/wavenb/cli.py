@@ -76,6 +76,11 @@ SUPPORT_PRODUCT_MAX = 1e307
 translational and rotational dynamic stiffness of the two spans at a support, at ``--fmax``);
 the junction's determinant overflows near ``1.8e308``."""
 
+SUPPORT_RATIO_MAX = 1e100
+"""A support stiffer than this many times the spans it joins is named as the cause of an
+overflow in the wave model (the junctions' entries grow near the spans' resonances, so the
+up-front bound of :data:`SUPPORT_PRODUCT_MAX` does not catch every case)."""
+
 SPOOL_BYTES = 8 * 2**20
 """Standard output is held in memory up to this size, beyond it in a temporary file."""
 
@@ -338,15 +343,12 @@ def _check_support_range(args: argparse.Namespace) -> None:
 
     At a support the junction's dynamic stiffness has the translational entry ``k1 + t`` and
     the rotational ``k2 + r``, ``t = 2(12 EI/L³ + 13/35 ρA L ω²)``,
-    ``r = 2(4 EI/L + ρA L³ ω²/105)`` at most (two Hermite spans, ``ω`` at ``--fmax``); their
-    product must stay below :data:`SUPPORT_PRODUCT_MAX`.
+    ``r = 2(4 EI/L + ρA L³ ω²/105)`` (two Hermite spans, ``ω`` at ``--fmax``); their product
+    must stay below :data:`SUPPORT_PRODUCT_MAX`.  Near the spans' resonances the entries grow
+    beyond these, so an overflow that still happens in the chunk loop is refused there too
+    (:func:`_overflow_error`).
     """
-    w = 2.0 * math.pi * args.fmax
-    w2 = w * w  # float products saturate at inf (never OverflowError); inf is "out of range"
-    length = args.span_length
-    cube = length * length * length
-    t = 2.0 * (12.0 * args.EI / cube + 13.0 / 35.0 * args.rhoA * length * w2)
-    r = 2.0 * (4.0 * args.EI / length + args.rhoA * cube * w2 / 105.0)
+    t, r = _span_stiffness(args)
     if not (t > 0 and r > 0):
         return  # underflow to zero: the beam is out of range (the library names the flag)
     log_limit = math.log10(SUPPORT_PRODUCT_MAX)
@@ -358,11 +360,43 @@ def _check_support_range(args: argparse.Namespace) -> None:
                                >= math.log10(args.k1 + t) - math.log10(t)
                                else ("--k1", args.k1, t, args.k2 + r))
     fits = 10.0 ** (log_limit - math.log10(other)) - own
-    hint = (f"at most {fits:.3g} fits with the other flags" if fits > 0
-            else "lower both --k1 and --k2")
+    hint = (f"with the other flags it overflows beyond about {fits:.3g}, and may below that "
+            "near the spans' resonances" if fits > 0 else "lower both --k1 and --k2")
     raise CliError(f"{PROG} frf: error: argument {flag}: {value:.6g} is too stiff for float64: "
                    f"the support's junction in the wave model would overflow up to --fmax "
                    f"{args.fmax:.6g} Hz ({hint}; a support this stiff is a clamp)")
+
+
+def _overflow_error(args: argparse.Namespace, freq: NDArray) -> CliError:
+    """A float64 overflow inside the wave model, naming the support flag when a support is
+    what is out of scale (far stiffer than the spans it joins), else the model's flags."""
+    t, r = _span_stiffness(args)
+    ratios = {"--k1": args.k1 / t if t > 0 else math.inf,
+              "--k2": args.k2 / r if r > 0 else math.inf}
+    flag = max(ratios, key=ratios.get)
+    where = f"f = {freq[0]:.6g} … {freq[-1]:.6g} Hz (--fmin/--fmax)"
+    if ratios[flag] > SUPPORT_RATIO_MAX:
+        value = args.k1 if flag == "--k1" else args.k2
+        return CliError(f"{PROG} frf: error: argument {flag}: {value:.6g} is too stiff for "
+                        f"float64: the wave model overflows at {where} (a support this stiff "
+                        f"is a clamp; lower {flag})")
+    return CliError(f"{PROG} frf: error: the model overflows float64 at {where} with "
+                    f"{_context(args)}")
+
+
+def _span_stiffness(args: argparse.Namespace) -> tuple[float, float]:
+    """The largest translational and rotational stiffness of two spans at a support, up to
+    ``--fmax``: ``t = 2(12 EI/L³ + 13/35 ρA L ω²)``, ``r = 2(4 EI/L + ρA L³ ω²/105)``.
+
+    Float products saturate at inf (never OverflowError); inf means out of range.
+    """
+    w = 2.0 * math.pi * args.fmax
+    w2 = w * w
+    length = args.span_length
+    cube = length * length * length
+    t = 2.0 * (12.0 * args.EI / cube + 13.0 / 35.0 * args.rhoA * length * w2)
+    r = 2.0 * (4.0 * args.EI / length + args.rhoA * cube * w2 / 105.0)
+    return t, r
 
 
 def _regular_input(flag: str, path: str, command: str) -> str:
@@ -506,7 +540,10 @@ def iter_frf(args: argparse.Namespace, progress: bool = False
         stop = min(start + CHUNK, args.points)
         freq = frequency_chunk(args.fmin, args.fmax, args.points, start, stop)
         try:
-            h = structure.receptance(2.0 * np.pi * freq, compensator)
+            with np.errstate(over="raise"):  # an overflow means wrong rows, not a warning
+                h = structure.receptance(2.0 * np.pi * freq, compensator)
+        except FloatingPointError:
+            raise _overflow_error(args, freq) from None
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
             raise _computation_error(args, exc, freq) from None
         finite = np.isfinite(h)
