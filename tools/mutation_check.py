@@ -197,11 +197,29 @@ MUTATIONS = [
 ]
 
 
+SKIPPED_OUTSIDE_GIT = {".venv", ".git", "__pycache__", ".pytest_cache", ".ipynb_checkpoints"}
+"""Folders not copied from a tree that is not a git checkout (a copy of this tool's own)."""
+
+
+def _tree_files() -> list[bytes]:
+    """The files to copy: ``git ls-files`` in a checkout; in a copy (no ``.git``, as when
+    ``tests/test_mutation_check.py`` runs inside a mutation's copy) every file but caches."""
+    try:
+        return subprocess.run(
+            ["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+            cwd=ROOT, capture_output=True, check=True).stdout.split(b"\0")
+    except (subprocess.CalledProcessError, FileNotFoundError):
+        if (ROOT / ".git").exists():
+            raise
+    names = []
+    for folder, dirs, files in os.walk(ROOT):
+        dirs[:] = [d for d in dirs if d not in SKIPPED_OUTSIDE_GIT]
+        names += [os.fsencode(os.path.relpath(os.path.join(folder, f), ROOT)) for f in files]
+    return names
+
+
 def _copy_tree(dest: Path) -> None:
-    files = subprocess.run(
-        ["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
-        cwd=ROOT, capture_output=True, check=True).stdout.split(b"\0")
-    for name in files:
+    for name in _tree_files():
         if not name:
             continue
         src = ROOT / os.fsdecode(name)
@@ -235,7 +253,9 @@ def _run(tree: Path, selection: tuple[str, ...], timeout: float,
          stop: bool = False, jobs: int = 1) -> tuple[int, str]:
     env = {**os.environ, "PYTHONPATH": str(tree / "src"), "OPENBLAS_NUM_THREADS": "1",
            "OMP_NUM_THREADS": "1", "MPLBACKEND": "Agg", "COLUMNS": "1000"}
-    parallel = ["-p", "xdist", "-n", str(jobs)] if jobs > 1 and not stop else []
+    # loadfile: a notebook's cells (nbval) and a module's fixtures stay on one worker
+    parallel = (["-p", "xdist", "-n", str(jobs), "--dist", "loadfile"] if jobs > 1 and not stop
+                else [])
     cmd = [sys.executable, "-m", "pytest", *(["-x"] if stop else []), *parallel, "-q", "-rfE",
            "-p", "no:cacheprovider", *selection]
     try:
