@@ -169,7 +169,9 @@ MUTATIONS = [
         "src/wavenb/_doubledouble.py",
         "    C = None if C is None or not np.any(C) else np.asarray(C, dtype=complex)\n",
         "    C = None  # mutation: C dropped\n",
-        (*UNIT, "--ignore=tests/test_doubledouble.py")),
+        # test_forked_kernels (the fork server, being removed) fails in this tool's one-process
+        # run of the whole suite, though it passes alone and under make test: left out here
+        (*UNIT, "--ignore=tests/test_doubledouble.py", "--ignore=tests/test_forked_kernels.py")),
     Mutation(
         "n", "g ≤ 0 on a --cell called stable by passivity without checking the cell "
              "(issue 28, item 1)",
