@@ -47,11 +47,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-UNIT = ("tests", "--ignore=tests/test_docstrings.py", "--ignore=tests/test_forked_kernels.py")
+UNIT = ("tests", "--ignore=tests/test_docstrings.py")
 """The unit tests, without the docstring audit (it fails today for objects still being
-documented, and is no physics test) and without test_forked_kernels (the fork server, being
-removed, whose forked-worker comparison fails in this tool's one-process run of the whole
-suite, though it passes alone and under make test)."""
+documented, and is no physics test)."""
 NBVAL = ["--nbval", "--nbval-current-env", "--nbval-sanitize-with", "notebooks/sanitize.cfg"]
 
 
@@ -171,8 +169,7 @@ MUTATIONS = [
         "src/wavenb/_doubledouble.py",
         "    C = None if C is None or not np.any(C) else np.asarray(C, dtype=complex)\n",
         "    C = None  # mutation: C dropped\n",
-        ("tests", "--ignore=tests/test_docstrings.py", "--ignore=tests/test_doubledouble.py",
-         "--ignore=tests/test_forked_kernels.py")),
+        ("tests", "--ignore=tests/test_docstrings.py", "--ignore=tests/test_doubledouble.py")),
     Mutation(
         "n", "g ≤ 0 on a --cell called stable by passivity without checking the cell "
              "(issue 28, item 1)",
