@@ -228,6 +228,9 @@ def _copy_tree(dest: Path) -> None:
         target = dest / os.fsdecode(name)
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(src, target)
+    # A git repository of its own (no commits), so that tests asking git what it ignores
+    # (git check-ignore reads the copied .gitignore) see what they see in the checkout.
+    subprocess.run(["git", "init", "-q"], cwd=dest, check=True)
     venv = ROOT / ".venv"
     if venv.exists():  # make -n in the tests runs recipes that name .venv/bin/python
         (dest / ".venv").symlink_to(venv.resolve(), target_is_directory=True)
