@@ -44,6 +44,13 @@ interior is condensed in double (the refined solve's cost and memory grow with t
 times the face, and a large cell's own rounding dominates by then)."""
 
 
+SMALL_CELL = 8
+"""DOFs per face up to which a symmetric cell is split through ``T`` and refined on the
+pencil with a Newton step per eigenpair (``O(n⁴)`` per frequency, the most accurate at the
+sharp resonances of long chains of small cells); larger or unsymmetric cells are split once on
+the pencil (:func:`wavenb.waves.pencil.pencil_waves`, ``O(n³)``)."""
+
+
 def _is_symmetric(a: NDArray | None) -> bool:
     if a is None:
         return True
@@ -464,7 +471,10 @@ class FECell:
 
         Ten complex ``2n × 2n`` matrices for the pencil and its eigenvectors, and three
         complex ``N × N`` ones for the dynamic stiffness and its condensation when the cell
-        has interior DOFs (``N`` all DOFs).  Measured peaks, the interpreter included: 286 MB
+        has interior DOFs (``N`` all DOFs); for a small symmetric cell, whose eigenpairs
+        take a Newton step each, eight ``2n × (2n + 1)²`` bordered systems more (1.4 GB
+        for 2000 frequencies at 8 DOFs per face in one chunk without them).  Measured peaks,
+        the interpreter included: 286 MB
         at 500 DOFs per face with 500 interior (1.07 of this), 3.4 GB at 2000 with 2000
         (0.79).
 
@@ -475,7 +485,8 @@ class FECell:
         """
         m = 2 * self.n
         size = self.K.shape[0]
-        return 16 * (10 * m * m + (3 * size * size if self.interior.size else 0))
+        newton = 8 * m * (m + 1) ** 2 if self.symmetric and self.n <= SMALL_CELL else 0
+        return 16 * (10 * m * m + newton + (3 * size * size if self.interior.size else 0))
 
     def transfer_matrix(self, omega: ArrayLike) -> NDArray[np.complex128]:
         """Cell transfer matrix ``T`` (eq. 3) from the condensed impedance.

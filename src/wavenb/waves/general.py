@@ -31,7 +31,7 @@ from .._memory import frequency_chunks, map_chunks
 from .._validation import as_frequencies
 from ..conventions import Q_TILDE
 from ..model.cells import transfer_from_impedance
-from ..model.fe_cell import FECell
+from ..model.fe_cell import SMALL_CELL, FECell
 from .decomposition import (
     WaveDecomposition,
     _decompose,
@@ -78,13 +78,6 @@ def fe_cell_balance(cell: FECell, omega: ArrayLike) -> NDArray[np.float64]:
     d = np.abs(np.diag(cell.K))[cell.left] + om**2 * np.abs(np.diag(cell.M))[cell.left]
     d = np.where(d > 0, d, 1.0)
     return np.concatenate([1 / np.sqrt(d), np.sqrt(d)], axis=-1)
-
-
-SMALL_CELL = 8
-"""DOFs per face up to which a symmetric cell is split through ``T`` and refined on the
-pencil with a Newton step per eigenpair (``O(n⁴)`` per frequency, the most accurate at the
-sharp resonances of long chains of small cells); larger or non-symmetric cells are split
-once on the pencil (:func:`wavenb.waves.pencil.pencil_waves`, ``O(n³)``)."""
 
 
 def fe_cell_waves(cell: FECell, omega: ArrayLike, warn: bool = True, refine: bool = True,
