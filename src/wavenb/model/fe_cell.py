@@ -359,6 +359,13 @@ class FECell:
         return self._symmetric
 
     @property
+    def small(self) -> bool:
+        """Whether the wave split takes the small route: a symmetric cell with at most
+        :data:`SMALL_CELL` DOFs per face, split through ``T`` and refined by a Newton step
+        per eigenpair (every other cell is split once on the pencil)."""
+        return self.symmetric and self.n <= SMALL_CELL
+
+    @property
     def interior(self) -> NDArray[np.intp]:
         """The condensed DOFs (all but ``left`` and ``right``), ascending."""
         return np.setdiff1d(np.arange(self.K.shape[0]), np.r_[self.left, self.right])
@@ -417,8 +424,7 @@ class FECell:
         i = self.interior
         if i.size > DD_INTERIOR_LIMIT or (i.size and not exact):
             d = self.dynamic_stiffness(om)
-            x = np.linalg.solve(d[..., i[:, None], i], d[..., i[:, None], b])
-            return d[..., b[:, None], b] - d[..., b[:, None], i] @ x
+            return d[..., b[:, None], b] - d[..., b[:, None], i] @ self._interior_solve(d)
         d = _dd.dynamic_stiffness(self.K, self.M, self.C, om)
 
         def block(rows: NDArray, cols: NDArray) -> tuple[NDArray, NDArray]:
@@ -460,11 +466,16 @@ class FECell:
         if not i.size:
             return dd[..., b[:, None], b].copy()
         d = self.dynamic_stiffness(om[..., 0, 0])
-        x = np.linalg.solve(d[..., i[:, None], i], d[..., i[:, None], b])
+        x = self._interior_solve(d)
         xbar = np.linalg.solve(np.swapaxes(d[..., i[:, None], i], -1, -2),
                                np.swapaxes(d[..., b[:, None], i], -1, -2)).swapaxes(-1, -2)
         return (dd[..., b[:, None], b] - dd[..., b[:, None], i] @ x
                 - xbar @ dd[..., i[:, None], b] + xbar @ (dd[..., i[:, None], i] @ x))
+
+    def _interior_solve(self, d: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        """``X = D_ii⁻¹ D_ib`` (in double) from the dynamic stiffness ``d`` on all DOFs."""
+        b, i = np.r_[self.left, self.right], self.interior
+        return np.linalg.solve(d[..., i[:, None], i], d[..., i[:, None], b])
 
     def bytes_per_frequency(self) -> int:
         """Working memory of one frequency of the wave split, in bytes (an estimate).
@@ -485,7 +496,7 @@ class FECell:
         """
         m = 2 * self.n
         size = self.K.shape[0]
-        newton = 8 * m * (m + 1) ** 2 if self.symmetric and self.n <= SMALL_CELL else 0
+        newton = 8 * m * (m + 1) ** 2 if self.small else 0
         return 16 * (10 * m * m + newton + (3 * size * size if self.interior.size else 0))
 
     def transfer_matrix(self, omega: ArrayLike) -> NDArray[np.complex128]:

@@ -39,7 +39,7 @@ from ..scattering.general import (
 )
 from ..scattering.twoport import repeat_product
 from ..waves.decomposition import WaveDecomposition, warn_ill_conditioned
-from ..waves.general import SMALL_CELL, fe_cell_balance, fe_cell_waves, frequency_plan, split_waves
+from ..waves.general import fe_cell_balance, fe_cell_waves, frequency_plan, split_waves
 from .chain import KL_SWITCH, Compensator, _compensator_values
 
 __all__ = ["FECellChain", "FECellChainWaves"]
@@ -400,7 +400,7 @@ def _chunk_receptance(chain: FECellChain, omega: NDArray[np.float64]
     # keep their waves (the condensation in double is less accurate there: 1.4e-9 against
     # 1e-9 on 64 zigzag cells).
     low = np.zeros(omega.shape, bool)
-    if not (chain.cell.symmetric and chain.cell.n <= SMALL_CELL):
+    if not chain.cell.small:
         low = np.min(np.abs(np.log(waves.right_eigenvalues)), axis=-1) < KL_SWITCH
     if np.any(low):
         h[low] = condensed_face_receptance(chain, omega[low])[..., 0, 0]

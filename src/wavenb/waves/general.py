@@ -219,11 +219,10 @@ def split_waves(cell: FECell, omega: NDArray[np.float64], refine: bool = True
                 ) -> WaveDecomposition:
     """The waves of one chunk of validated 1-D ``omega``, without chunking or warnings (the
     body of :func:`fe_cell_waves`)."""
-    small = cell.symmetric and cell.n <= SMALL_CELL
     # Only the small route refines its eigenpairs to the accuracy of an exact Z.
-    Z = cell.impedance(omega, exact=small)
+    Z = cell.impedance(omega, exact=cell.small)
     scale = fe_cell_balance(cell, omega)
-    if not small:
+    if not cell.small:
         return pencil_waves(Z, omega, scale, cell.symmetric, warn=False,
                             derivative=lambda hit: cell.impedance_derivative(omega[hit]))
     T = transfer_from_impedance(Z)

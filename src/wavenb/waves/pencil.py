@@ -104,7 +104,6 @@ def pencil_waves(Z: NDArray[np.complex128], omega: NDArray[np.float64],
         Ordered as :func:`wavenb.decompose` orders (right-going by decreasing modulus, then
         the partners); ``condition`` is ``‖V‖₁ ‖V⁻¹‖₁`` of the balanced unit eigenvectors.
     """
-    n = Z.shape[-1] // 2
     A, B = (_balanced(m, scale) for m in _blocks(Z, True))
     sigma = np.full(omega.shape, _SHIFTS[0])
     C = np.linalg.solve(B - _SHIFTS[0] * A, B + _SHIFTS[0] * A)
@@ -143,7 +142,6 @@ def pencil_waves(Z: NDArray[np.complex128], omega: NDArray[np.float64],
         condition=condition, omega=omega, undecided=undecided)
     if warn:
         _warn_ill_conditioned(result, stacklevel=4)
-    assert result.p == n
     return result
 
 
