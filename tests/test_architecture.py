@@ -82,7 +82,7 @@ def _violations(rule_modules: tuple[str, ...], forbidden: tuple[str, ...]) -> li
 
 def test_the_modules_were_found():
     assert "wavenb.waves.decomposition" in modules() and "wavenb.reference.continuous" in modules()
-    assert "wavenb.model.cells" in modules()["wavenb.waves.decomposition"]
+    assert "wavenb.model.parameters" in modules()["wavenb.waves.decomposition"]
 
 
 def test_pipeline_never_imports_reference_paper_or_global_fe():

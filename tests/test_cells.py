@@ -4,8 +4,7 @@ import numpy as np
 import pytest
 
 from wavenb import (
-    CellChain,
-    CondensedCell,
+    MultiSpanBeam,
     chain_impedance,
     condensed_impedance,
     fe_receptance,
@@ -60,14 +59,14 @@ def test_condensed_cell_equals_direct_solve_of_the_chain():
 
 @pytest.mark.parametrize("m", [1, 2, 3])
 def test_cell_chain_wave_model_equals_assembled_mesh(m):
-    chain = CellChain(6, CondensedCell(PAPER_BEAM, m), PAPER_SUPPORT)
+    chain = MultiSpanBeam(6, PAPER_BEAM, PAPER_SUPPORT, elements=m)
     h_wave = chain.receptance(W)
     h_fe = fe_receptance(chain, W)
     assert np.max(np.abs(h_wave - h_fe) / np.abs(h_fe)) < 1e-6
 
 
 def test_m1_chain_equals_structures_fe():
-    chain = CellChain(10, CondensedCell(paper.BEAM, 1), paper.SUPPORT)
+    chain = MultiSpanBeam(10, paper.BEAM, paper.SUPPORT, elements=1)
     P = fractional_compensator(-2000.0, 1.5)
     # receptances of 1e-9 … 1e-6 m/N: relative tolerance only (the default atol=1e-8 would
     # accept a zero result)
@@ -87,18 +86,18 @@ def test_natural_frequencies_converge_to_continuous_beam():
                                                    PAPER_BEAM.length, 10, PAPER_SUPPORT.k1,
                                                    PAPER_SUPPORT.k2, 10)
     errs = [np.max(np.abs(natural_frequencies(
-        CellChain(10, CondensedCell(PAPER_BEAM, m), PAPER_SUPPORT), 10)
+        MultiSpanBeam(10, PAPER_BEAM, PAPER_SUPPORT, elements=m), 10)
                           / ref - 1)) for m in (1, 2, 4)]
     assert errs[0] > errs[1] > errs[2]
     assert errs[2] < 1e-3
     # Rayleigh–Ritz: the FE frequencies bound the exact ones from above.
-    f2 = natural_frequencies(CellChain(10, CondensedCell(PAPER_BEAM, 2), PAPER_SUPPORT), 10)
+    f2 = natural_frequencies(MultiSpanBeam(10, PAPER_BEAM, PAPER_SUPPORT, elements=2), 10)
     assert np.all(f2 >= ref * (1 - 1e-9))
 
 
 def test_noncollocated_fe_feedback_with_sensor_at_node_zero_is_collocated():
     P = fractional_compensator(-2300.0, 1.5)
-    chain = CellChain(10, CondensedCell(paper.BEAM, 1), paper.SUPPORT)
+    chain = MultiSpanBeam(10, paper.BEAM, paper.SUPPORT, elements=1)
     h = fe_receptance(chain, W, P, sensor_node=0)
     np.testing.assert_allclose(h, fe_receptance(paper.beam(), W, P), rtol=1e-12, atol=0)
 
@@ -112,8 +111,8 @@ def test_attenuation_study_shapes_and_sign():
 
 
 def test_invalid_element_count():
-    with pytest.raises(ValueError, match=r"number of elements per cell must be a positive integer"):
-        CondensedCell(PAPER_BEAM, 0)
+    with pytest.raises(ValueError, match=r"elements must be a positive integer"):
+        MultiSpanBeam(3, PAPER_BEAM, PAPER_SUPPORT, elements=0)
 
 
 def test_attenuation_study_open_peaks_do_not_depend_on_round_off_in_the_natural_frequencies():

@@ -300,7 +300,6 @@ def test_extreme_span_length_subprocess_has_no_traceback():
 
 
 MODEL_FAILURES = [
-    (["--EI", "1e300"], "--EI"),             # was "Singular matrix"
     (["--EI", "1e308"], "--EI"),              # no length is representable
     (["--rhoA", "1e300"], "--rhoA"),          # was "T must be finite"
     (["--eps", "1e300"], "--eps"),            # was "could not split the waves … (first index)"
@@ -319,6 +318,17 @@ def test_every_model_failure_names_a_flag(case, flag, tmp_path, capsys):
     assert flag in err
     assert "first index" not in err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_very_stiff_span_is_computed_not_refused(tmp_path):
+    """``--EI 1e300`` once failed ("Singular matrix", then a refusal); the chain's
+    condensation by faces inverts the end stiffness without forming its determinant, so the
+    static compliance ``L³/(3 EI)`` of the cantilever comes out right."""
+    out = tmp_path / "frf.csv"
+    assert cli.main(["frf", "--points", "5", "--EI", "1e300", "--out", str(out)]) == 0
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    length = 10 * 0.4
+    np.testing.assert_allclose(data[:, 1], length**3 / (3 * 1e300), rtol=1e-9, atol=0)
 
 
 def test_non_finite_guard(monkeypatch, tmp_path, capsys):

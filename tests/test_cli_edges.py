@@ -23,6 +23,7 @@ from wavenb.analysis import (
     modal_loss_damping,
     structure_passivity,
 )
+from wavenb.structures.fe_cells import fe_cell_chain_receptance
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 HEADER = "freq_hz,receptance_re,receptance_im"
@@ -219,14 +220,19 @@ def test_supports_that_overflow_are_refused_by_name(tmp_path, capsys, flag):
     assert not out.exists()
 
 
-def test_an_overflow_below_the_upfront_bound_is_refused_by_name(tmp_path, capsys):
-    """Near the spans' resonances the junctions grow beyond the up-front bound: k2 = 9.5e295
-    passes it on this band but overflows at about 922 Hz; the run is refused, not warned."""
+def test_a_support_just_below_the_upfront_bound_is_computed_right(tmp_path, capsys):
+    """k2 = 9.5e295 passes the up-front bound; near the spans' resonances the junction's
+    wave scattering once overflowed there (about 922 Hz) and the run was refused.  Such a
+    support sends the chain to the condensation by faces (the stiff-support switch), which
+    inverts no determinant and so stays finite: the rows agree with the global FE."""
     out = tmp_path / "frf.csv"
     code, _, err = main(capsys, "frf", "--k2", "9.5e295", "--fmin", "1e-3", "--points", 400,
                         "--out", out)
-    assert code == 2 and "argument --k2" in one_line(err) and "overflows" in err
-    assert not out.exists()
+    assert code == 0, err
+    data = np.loadtxt(out, delimiter=",", skiprows=1)[::40]
+    structure = wn.MultiSpanBeam(10, paper.BEAM, wn.SupportParameters(paper.SUPPORT.k1, 9.5e295))
+    h_fe = fe_cell_chain_receptance(structure.chain, 2 * np.pi * data[:, 0])
+    np.testing.assert_allclose(data[:, 1] + 1j * data[:, 2], h_fe, rtol=1e-10, atol=0)
 
 
 def test_stiff_supports_in_range_are_computed_without_warning(capsys):

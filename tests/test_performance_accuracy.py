@@ -107,11 +107,14 @@ def test_other_parameters_at_scale():
 
 
 def test_doubling_equals_node_by_node_recursion():
-    """``R_0`` by repeated squaring equals the node-by-node Riccati recursion."""
+    """``R_0`` by repeated squaring equals the face-by-face Riccati recursion: the free-end
+    receptance from the one (:meth:`receptance`) and from the other
+    (:meth:`node_displacements`, which walks the reflections of :meth:`reflections`)."""
     model = paper.beam(1000).waves(_grid(40))
-    r0 = model.reflections()
-    r_nodes, _ = model.reflections(keep=True)
-    assert np.max(np.abs(r0 - r_nodes[0])) < 1e-9 * np.max(np.abs(r0))
+    assert np.all(model.method == "waves")
+    by_doubling = model.receptance()
+    by_walk = model.node_displacements([0])[..., 0, 0]
+    assert np.max(np.abs(by_walk / by_doubling - 1)) < 1e-9
 
 
 def test_memory_and_time_do_not_grow_with_the_chain():

@@ -244,7 +244,7 @@ def test_wave_model_refuses_bad_frequencies(omega, message) -> None:
     with pytest.raises(ValueError, match=message):
         beam.receptance(omega)
     with pytest.raises(ValueError, match=message):
-        wn.WaveModel(beam, omega)
+        beam.waves(omega).receptance()
 
 
 def test_committed_fig6_is_the_closed_loop_of_the_model_json_gain() -> None:

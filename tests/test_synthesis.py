@@ -5,8 +5,6 @@ import pytest
 
 import wavenb as wn
 from wavenb import (
-    CellChain,
-    CondensedCell,
     analytic_gain_optimum,
     fe_receptance,
     fractional_compensator,
@@ -126,7 +124,7 @@ def test_noncollocated_wave_model_matches_fe():
     w = 2 * np.pi * np.logspace(0, 4, 300)
     P = fractional_compensator(-2300.0, 1.5)
     h = noncollocated_receptance(paper.beam(), w, P, sensor_node=1)
-    chain = CellChain(10, CondensedCell(paper.BEAM, 1), paper.SUPPORT)
+    chain = wn.MultiSpanBeam(10, paper.BEAM, paper.SUPPORT, elements=1)
     h_fe = fe_receptance(chain, w, P, sensor_node=1)
     assert np.max(np.abs(h - h_fe) / np.abs(h_fe)) < 1e-8
     # and the collocated special case equals the wave model's closed loop

@@ -15,7 +15,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import wavenb.structures.chain as chain_module
+import wavenb.waves.general as general_module
 from wavenb import (
     BeamParameters,
     WaveConditioningWarning,
@@ -154,12 +154,12 @@ def test_receptance_fast_equals_eig(monkeypatch):
 
     structure = paper.beam(10)
     fast = structure.receptance(OMEGA)
-    original = chain_module._element_waves
+    original = general_module._element_waves
 
     def lapack(omega, beam, warn=True):
         return original(omega, beam, warn=warn, method="eig")
 
-    monkeypatch.setattr(chain_module, "_element_waves", lapack)
+    monkeypatch.setattr(general_module, "_element_waves", lapack)
     ref = structure.receptance(OMEGA)
     assert np.abs(fast - ref).max() <= 1e-9 * np.abs(ref).max()
     assert np.all(np.abs(fast - ref) <= 1e-8 * np.abs(ref))

@@ -14,11 +14,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import as_frequencies
-from ..model.cells import CondensedCell
+from ..model.fe_cell import beam_cell
 from ..model.parameters import BeamParameters, SupportParameters
 from ..reference import wave_eigenvalues, wavenumber
 from ..structures import Compensator, MultiSpanBeam, natural_frequencies
-from ..waves import cell_waves
+from ..waves import fe_cell_waves
 
 __all__ = ["lambda1_error", "AttenuationStudy", "peak_attenuation_study",
            "noncollocated_receptance"]
@@ -61,7 +61,7 @@ def lambda1_error(omega: ArrayLike, span: BeamParameters, elements: int
     1.25e-04 15.8
     """
     omega = as_frequencies(omega)
-    lam1 = cell_waves(CondensedCell(span, elements), omega, warn=False).lam1
+    lam1 = fe_cell_waves(beam_cell(span, elements), omega, warn=False).lam1
     ref, _ = wave_eigenvalues(omega, span.complex_rigidity, span.rhoA, span.length)
     kl = wavenumber(omega, span.complex_rigidity, span.rhoA) * span.length
     return np.abs(lam1 - ref), -np.angle(lam1) / kl.real - 1.0
@@ -233,7 +233,7 @@ def noncollocated_receptance(structure: Any, omega: ArrayLike, compensator: Any,
     """Free-end ``y_0/f`` from the wave model with ``u = P y_s + f`` (sensor at node ``s``).
 
     With the open-loop receptances ``H_00 = y_0/f`` and ``H_s0 = y_s/f`` (force at node 0)
-    from :meth:`wavenb.structures.WaveModel.node_displacements`, ``y_s = H_s0 (P y_s + f)``
+    from :meth:`wavenb.structures.FECellChainWaves.node_displacements`, ``y_s = H_s0 (P y_s + f)``
     gives ``y_0/f = H_00 / (1 − H_s0 P)``.  The paper's sensor at ``s ≠ n`` (eqs. 19–22).
 
     Parameters

@@ -9,7 +9,7 @@ condensed cells (eqs. 1–4, 28–30).
   :mod:`wavenb.symbolic.codegen` (no sympy at run time).
 """
 
-from .cells import CondensedCell, chain_impedance, condensed_impedance, transfer_from_impedance
+from .cells import chain_impedance, condensed_impedance, transfer_from_impedance
 from .element import (
     dimensionless_transfer_matrix,
     frequency_parameter,
@@ -21,7 +21,7 @@ from .element import (
     transfer_matrix,
     transfer_matrix_laplace,
 )
-from .fe_cell import FECell
+from .fe_cell import FECell, beam_cell
 from .frame import FrameParameters, frame_element_matrices, zigzag_cell
 from .parameters import BeamParameters, SupportParameters
 
@@ -30,6 +30,6 @@ __all__ = [
     "mass_matrix", "stiffness_matrix", "impedance", "frequency_parameter", "state_scaling",
     "dimensionless_transfer_matrix", "transfer_matrix", "transfer_matrix_laplace",
     "support_transfer_matrix",
-    "transfer_from_impedance", "chain_impedance", "condensed_impedance", "CondensedCell",
-    "FECell", "FrameParameters", "frame_element_matrices", "zigzag_cell",
+    "transfer_from_impedance", "chain_impedance", "condensed_impedance",
+    "FECell", "beam_cell", "FrameParameters", "frame_element_matrices", "zigzag_cell",
 ]

@@ -16,7 +16,7 @@ nodes are force free.  The cell's transfer matrix (eqs. 3–4) then comes from t
 solution of eq. (1) for a generic symmetric 4×4 matrix, printed into
 :mod:`wavenb.model._generated`, so there is a single source of truth for the
 impedance → transfer step, and the wave decomposition, scattering and multispan wave model
-are reused unchanged (:class:`wavenb.structures.CellChain`).
+are reused unchanged (:func:`wavenb.model.beam_cell` with ``elements = m``).
 
 With ``m = 1`` the cell is the paper's element; as ``m`` grows the cell converges to the
 continuous Euler–Bernoulli span (:mod:`wavenb.reference`).
@@ -26,12 +26,10 @@ State ordering ``[y, θ, V, M]`` throughout (see :mod:`wavenb.conventions`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import as_frequencies, check_instance, check_positive_int
+from .._validation import as_frequencies, check_positive_int
 from . import _generated as gen
 from .assembly import assemble_chain
 from .element import impedance
@@ -41,7 +39,6 @@ __all__ = [
     "transfer_from_impedance",
     "chain_impedance",
     "condensed_impedance",
-    "CondensedCell",
 ]
 
 
@@ -226,87 +223,3 @@ def condensed_impedance(omega: ArrayLike, span: BeamParameters, elements: int
     z_ib = z[..., i[:, None], b]
     z_ii = z[..., i[:, None], i]
     return z_bb - z_bi @ np.linalg.solve(z_ii, z_ib)
-
-
-@dataclass(frozen=True)
-class CondensedCell:
-    """A span of length ``span.length`` discretised by ``elements`` Hermite elements.
-
-    Parameters
-    ----------
-    span : BeamParameters
-        Material and length of the whole cell (span).
-    elements : int, optional
-        Number of elements ``m ≥ 1``; ``m = 1`` (default) is the paper's element.
-
-    Attributes
-    ----------
-    element : BeamParameters
-        One of the ``m`` elements (length ``span.length / m``).
-
-    Raises
-    ------
-    ValueError
-        If ``span`` is not a :class:`BeamParameters` or ``elements`` not a positive integer.
-
-    Examples
-    --------
-    A condensed span is a cell like any element: its transfer matrix has ``det T = 1`` and
-    equals the product of its elements' transfer matrices (eq. 3 applied ``m`` times):
-
-    >>> import numpy as np
-    >>> import wavenb as wn
-    >>> span = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
-    >>> cell = wn.CondensedCell(span, elements=4)
-    >>> print(f"{cell.element.length:.3f} m")
-    0.100 m
-    >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
-    >>> T = cell.transfer_matrix(omega)
-    >>> bool(np.allclose(np.linalg.det(T), 1.0, rtol=0, atol=1e-9))
-    True
-    >>> T4 = np.linalg.matrix_power(wn.transfer_matrix(omega, cell.element), 4)
-    >>> bool(np.allclose(T, T4, rtol=1e-9, atol=1e-9 * np.abs(T4).max()))
-    True
-    """
-
-    span: BeamParameters
-    elements: int = 1
-
-    def __post_init__(self) -> None:
-        check_instance("span", self.span, BeamParameters)
-        object.__setattr__(self, "elements", _check_elements(self.elements))
-
-    @property
-    def element(self) -> BeamParameters:
-        """One of the ``m`` elements (length ``span.length / m``)."""
-        return _sub_element(self.span, self.elements)
-
-    def impedance(self, omega: ArrayLike) -> NDArray[np.complex128]:
-        """Condensed cell impedance (eq. 1 for the span), see :func:`condensed_impedance`.
-
-        Parameters
-        ----------
-        omega : array_like
-            Angular frequencies in rad/s, any shape, ``ω ≥ 0``.
-
-        Returns
-        -------
-        ndarray, shape (*omega.shape, 4, 4)
-            Complex symmetric impedance on ``[y_0, θ_0, y_m, θ_m]``.
-        """
-        return condensed_impedance(omega, self.span, self.elements)
-
-    def transfer_matrix(self, omega: ArrayLike) -> NDArray[np.complex128]:
-        """Cell transfer matrix (eqs. 3–4) from the condensed impedance.
-
-        Parameters
-        ----------
-        omega : array_like
-            Angular frequencies in rad/s, any shape, ``ω ≥ 0``.
-
-        Returns
-        -------
-        ndarray, shape (*omega.shape, 4, 4)
-            ``[y, θ, V, M]_m = T [y, θ, V, M]_0`` across the span.
-        """
-        return transfer_from_impedance(self.impedance(omega))

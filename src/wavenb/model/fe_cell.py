@@ -30,10 +30,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _doubledouble as _dd
-from .._validation import as_frequencies
+from .._validation import as_frequencies, check_instance, check_positive_int
+from .assembly import assemble_chain
 from .cells import transfer_from_impedance
+from .element import mass_matrix, stiffness_matrix
+from .parameters import BeamParameters, SupportParameters
 
-__all__ = ["FECell"]
+__all__ = ["FECell", "beam_cell"]
 
 _SYMMETRY_RTOL = 1e-10
 """Relative asymmetry ``max|A − Aᵀ| / max|A|`` above which a matrix counts as unsymmetric."""
@@ -141,6 +144,11 @@ class FECell:
         Viscous damping matrix (adds ``jωC``); default none.
     support : array_like, shape (n, n), optional
         Stiffness added at every interior junction of a chain, in face order.
+    beam : BeamParameters, optional
+        The beam span this cell discretises, when it was built by :func:`beam_cell`: its
+        waves then come from the element's closed-form split (one element), and a chain of
+        it condenses where the span is short against the wavelength.  ``None`` for any
+        other cell.
 
     Attributes
     ----------
@@ -187,6 +195,7 @@ class FECell:
     right: NDArray[np.intp]
     C: NDArray[np.complex128] | None = None
     support: NDArray[np.complex128] | None = None
+    beam: BeamParameters | None = None
 
     def __post_init__(self) -> None:
         K = _matrix("K", self.K)
@@ -211,6 +220,16 @@ class FECell:
                             ("support", support)):
             object.__setattr__(self, name, value)
         object.__setattr__(self, "_symmetric", all(_is_symmetric(a) for a in (K, M, C, support)))
+        if self.beam is not None:
+            check_instance("beam", self.beam, BeamParameters)
+            if left.size != 2 or size % 2:
+                raise ValueError(f"beam: a beam cell has the two DOFs [y, θ] per face and two "
+                                 f"per node, got {left.size} per face and {size} in all")
+
+    @property
+    def elements(self) -> int:
+        """Elements of a beam cell (:func:`beam_cell`), from its node count; 0 otherwise."""
+        return self.K.shape[0] // 2 - 1 if self.beam is not None else 0
 
     # -- constructors ---------------------------------------------------------------------
 
@@ -538,3 +557,59 @@ class FECell:
         if self.support is not None:
             arrays["support"] = self.support
         np.savez(Path(path), **arrays)
+
+
+def beam_cell(span: BeamParameters, elements: int = 1,
+              support: SupportParameters | None = None) -> FECell:
+    """The beam span as an :class:`FECell`: ``elements`` Hermite elements (eqs. 28–29).
+
+    The element matrices come from the generated code (:mod:`wavenb.model._generated`);
+    the span's nodes ``0 … m`` carry ``[y, θ]``, node 0 is the left face, node ``m`` the
+    right one and the ``m − 1`` nodes between them are condensed.  ``support`` puts the
+    springs ``diag(k1, k2)`` at every interior junction of a chain.
+
+    Parameters
+    ----------
+    span : BeamParameters
+        Material and length of the whole span, which the elements share equally.
+    elements : int, optional
+        Elements per span ``m ≥ 1`` (default 1, the paper's element).
+    support : SupportParameters, optional
+        Springs at the junctions; default none.
+
+    Returns
+    -------
+    FECell
+        Two DOFs per face, ``2(m + 1)`` in all, with :attr:`FECell.beam` set to ``span``.
+
+    Raises
+    ------
+    ValueError
+        If ``span`` or ``support`` has the wrong type, or ``elements`` is not a positive
+        integer.
+
+    Examples
+    --------
+    A span of three elements is the product of the three elements' transfer matrices:
+
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> span = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
+    >>> cell = wn.beam_cell(span, elements=3)
+    >>> cell.n, cell.elements, cell.interior.tolist()
+    (2, 3, [2, 3, 4, 5])
+    >>> omega = 2 * np.pi * np.array([10.0, 500.0])
+    >>> T3 = np.linalg.matrix_power(wn.transfer_matrix(omega, cell.element), 3)
+    >>> bool(np.allclose(cell.transfer_matrix(omega), T3, rtol=1e-8, atol=1e-8 * abs(T3).max()))
+    True
+    """
+    check_instance("span", span, BeamParameters)
+    m = check_positive_int("elements", elements)
+    element = BeamParameters(span.EI, span.rhoA, span.length / m, span.eps)
+    K = assemble_chain(stiffness_matrix(element), m, clamp_end=False)
+    M = assemble_chain(mass_matrix(element).astype(complex), m, clamp_end=False)
+    springs = None
+    if support is not None:
+        check_instance("support", support, SupportParameters)
+        springs = np.diag([support.k1, support.k2]).astype(complex)
+    return FECell(K, M, [0, 1], [2 * m, 2 * m + 1], support=springs, beam=span)

@@ -1,24 +1,24 @@
 """Structures built from cells: the wave-model chain and the independent global FE.
 
-- :mod:`~wavenb.structures.chain` — :class:`MultiSpanBeam` and :class:`CellChain` solved by
-  waves alone (transitional relation, support scattering, end reflections);
-- :mod:`~wavenb.structures.fe` — the global FE model with every node kept, used only to
-  validate the wave model.
+- :mod:`~wavenb.structures.cell_chain` — :class:`FECellChain`, ``N`` FE cells solved by
+  waves (junction scattering, star products, end reflections), condensed where the waves are
+  not trusted;
+- :mod:`~wavenb.structures.chain` — :class:`MultiSpanBeam`, the paper's beam as a chain of
+  beam cells;
+- :mod:`~wavenb.structures.fe` and :mod:`~wavenb.structures.fe_cells` — the global FE model
+  with every DOF kept, used only to validate the wave model.
 """
 
-from .cell_chain import FECellChain, FECellChainWaves
-from .chain import (
+from .cell_chain import (
     KL_SWITCH,
-    CellChain,
-    CellWaveModel,
     Compensator,
-    MultiSpanBeam,
-    WaveModel,
+    FECellChain,
+    FECellChainWaves,
     low_frequency_mask,
 )
+from .chain import MultiSpanBeam
 from .fe import FEMatrices, fe_dynamic_stiffness, fe_matrices, fe_receptance, natural_frequencies
 
-__all__ = ["Compensator", "MultiSpanBeam", "WaveModel", "CellChain", "CellWaveModel",
-           "KL_SWITCH", "low_frequency_mask",
+__all__ = ["Compensator", "MultiSpanBeam", "KL_SWITCH", "low_frequency_mask",
            "fe_dynamic_stiffness", "fe_receptance", "natural_frequencies", "FEMatrices",
            "fe_matrices", "FECellChain", "FECellChainWaves"]

@@ -18,15 +18,24 @@ node kept, is :mod:`wavenb.structures.fe_cells`.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._memory import map_chunks
-from .._validation import as_frequencies, check_instance, check_positive_int
+from .._validation import (
+    as_frequencies,
+    check_finite_array,
+    check_instance,
+    check_nonnegative_int,
+    check_positive_int,
+)
 from ..conventions import time_averaged_power
 from ..model.fe_cell import FECell
+from ..model.parameters import BeamParameters
 from ..scattering.boundaries import SensorRelation, force_boundary, sensor_relation
 from ..scattering.general import (
     GeneralTwoPort,
@@ -40,9 +49,83 @@ from ..scattering.general import (
 from ..scattering.twoport import repeat_product
 from ..waves.decomposition import WaveDecomposition, warn_ill_conditioned
 from ..waves.general import fe_cell_balance, fe_cell_waves, frequency_plan, split_waves
-from .chain import KL_SWITCH, Compensator, _compensator_values
 
-__all__ = ["FECellChain", "FECellChainWaves"]
+__all__ = ["FECellChain", "FECellChainWaves", "KL_SWITCH", "low_frequency_mask"]
+
+Compensator = Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
+"""A compensator ``u = P(s) y`` as a function of the Laplace variable (array in, array out)."""
+
+
+def _compensator_values(compensator: Compensator, omega: NDArray[np.float64]
+                        ) -> NDArray[np.complex128]:
+    """``P(jω)``, checked: a callable returning finite values of the shape of ``omega``."""
+    if not callable(compensator):
+        raise ValueError(f"compensator must be a function of s, got {compensator!r}")
+    p = check_finite_array("compensator(s)", compensator(1j * omega)).astype(complex)
+    try:
+        return np.broadcast_to(p, omega.shape)
+    except ValueError:
+        raise ValueError(f"compensator(s) must return one value per frequency, of the shape "
+                         f"of omega {omega.shape}, got shape {p.shape}") from None
+
+
+KL_SWITCH = 0.05
+"""Smallest ``|log λ|`` over a cell (``kl`` of a beam span) at which a chain is solved by
+waves; below it the chain is condensed face by face (:func:`condensed_face_receptance`).
+
+For the beam (:func:`low_frequency_mask`, which raises it for stiff supports), measured
+against a 30-digit FE reference (10 spans, spans of 1e-4 m … 1e3 m, loss factor 1e-7,
+supports from none to ``k1 = 1e12 N/m`` or ``k2 = 1e12 N m/rad``): the wave model's relative
+error first exceeds 1e-8 at ``kl ≈ 3e-3`` without supports, and at about ``0.045 κ1^{1/4}``
+and ``0.013 κ2^{1/3}`` with stiff ones; the switch sits a factor 2–20 above those.  For
+large or unsymmetric cells (one pencil solve) the same threshold on ``min |log λ|`` keeps the
+u–p pipe's 10-cell chain within 1e-14 of the global FE at 10 Hz (1.8e-7 by waves alone).
+"""
+
+
+def low_frequency_mask(omega: ArrayLike, beam: BeamParameters, support: ArrayLike
+                       ) -> NDArray[np.bool_]:
+    """Where a chain of beam spans is condensed rather than solved by waves.
+
+    The wave split degenerates as ``kl → 0`` (its four eigenvalues merge at 1), and the
+    support matrix of eq. (30) in balanced wave coordinates grows like ``κ1/(kl)³`` and
+    ``κ2/(kl)``, with ``κ1 = k1 l³/EI`` and ``κ2 = k2 l/EI``.  The waves are used where
+
+    .. math:: kl \\ge \\mathrm{KL\\_SWITCH} \\cdot \\max(1,\\ 2 κ_1^{1/4},\\ 2 κ_2^{1/3}),
+
+    with ``k`` the continuous wavenumber of the (undamped) span and ``l`` its length; below
+    it (and at ``ω = 0``) the exact FE condensation is used.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies (rad/s), ``ω ≥ 0``.
+    beam : BeamParameters
+        The span (its length is ``l``).
+    support : array_like, shape (2, 2)
+        The junction springs ``diag(k1, k2)`` (:meth:`FECell.support_matrix`).
+
+    Returns
+    -------
+    ndarray of bool, shape of ``omega``
+        ``True`` where the condensation is used.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> from wavenb.structures.cell_chain import low_frequency_mask
+    >>> beam = wn.BeamParameters(EI=1.0, rhoA=1.0, length=1.0)
+    >>> low_frequency_mask(np.array([0.0, 1e-4, 1.0]), beam, np.zeros((2, 2)))
+    array([ True,  True, False])
+    """
+    omega = as_frequencies(omega, allow_zero=True)
+    check_instance("beam", beam, BeamParameters)
+    k1, k2 = (float(np.real(v)) for v in np.diagonal(np.asarray(support)))
+    kappa1 = k1 * beam.length**3 / beam.EI
+    kappa2 = k2 * beam.length / beam.EI
+    threshold = KL_SWITCH * max(1.0, 2.0 * kappa1**0.25, 2.0 * kappa2 ** (1.0 / 3.0))
+    return beam.wavenumber(omega) * beam.length < threshold
 
 
 @dataclass(frozen=True, eq=False)
@@ -147,15 +230,24 @@ class FECellChain:
             If ``omega`` is not positive and finite, or the compensator's values are not
             finite or not of the shape of ``omega``.
         """
-        omega = as_frequencies(omega)
+        omega = as_frequencies(omega, allow_zero=True)
         p = None if compensator is None else _compensator_values(compensator, omega)
         flat = omega.reshape(-1)
         parts = frequency_plan(self.cell, flat.size)
         done = map_chunks(_chunk_receptance, [(self, flat[part]) for part in parts], executor)
         h = np.concatenate([chunk[0] for chunk in done])
+        _check_finite_receptance(h, flat)
         warn_ill_conditioned(np.concatenate([chunk[1] for chunk in done]), flat)
         h = h.reshape(omega.shape)
-        return h if p is None else h / (1 - p * h)
+        return h if p is None else h * (1.0 / (1.0 - h * p))
+
+
+def _check_finite_receptance(h: NDArray[np.complex128], omega: NDArray[np.float64]) -> None:
+    if not np.all(np.isfinite(h)):
+        bad = omega[~np.isfinite(h)] / (2 * np.pi)
+        raise ValueError(f"omega: the receptance is not finite at f = {bad[0]:.6g} Hz "
+                         f"({bad.size} frequencies): omega or the structure's parameters "
+                         "(EI, rhoA, length, k1, k2) are beyond what float64 represents")
 
 
 class FECellChainWaves:
@@ -196,14 +288,163 @@ class FECellChainWaves:
     def __init__(self, chain: FECellChain, omega: ArrayLike) -> None:
         check_instance("chain", chain, FECellChain)
         self.chain = chain
-        self.omega = as_frequencies(omega)
-        self.decomposition: WaveDecomposition = fe_cell_waves(chain.cell, self.omega)
-        self._balanced = _balanced_reflection(chain, self.omega, self.decomposition)
+        omega = as_frequencies(omega, allow_zero=True)
+        self._shape = omega.shape  # a scalar ω is computed as a 1-element array
+        self.omega = omega.reshape(-1) if omega.ndim == 0 else omega
+
+    def _check_waves(self, what: str) -> None:
+        if np.any(self.omega == 0):
+            raise ValueError(f"omega: {what} needs ω > 0 (the wave basis has no static "
+                             "limit); receptance() handles ω = 0 by condensation")
+
+    @cached_property
+    def decomposition(self) -> WaveDecomposition:
+        """The ``n`` wave pairs of one cell (eqs. 5–13)."""
+        self._check_waves("the wave decomposition")
+        return fe_cell_waves(self.chain.cell, self.omega)
+
+    @cached_property
+    def _balanced(self) -> tuple[NDArray, NDArray, NDArray]:
+        return _balanced_reflection(self.chain, self.omega, self.decomposition)
+
+    @cached_property
+    def reflection(self) -> NDArray[np.complex128]:
+        """``R_0`` with ``ã_0 = R_0 b̃_0`` at face 0, in the amplitudes of ``decomposition.Y``."""
         d, y_bal, r_hat = self._balanced
-        n = chain.cell.n
+        n = self.chain.cell.n
         norm = np.linalg.norm(self.decomposition.Y / d[..., :, None], axis=-2)
         # Back to the amplitudes of ``decomposition.Y``: a = R b with R = N_a⁻¹ R̂ N_b.
-        self.reflection = r_hat * norm[..., None, :n] / norm[..., n:, None]
+        return r_hat * norm[..., None, :n] / norm[..., n:, None]
+
+    @cached_property
+    def _condensed(self) -> NDArray[np.bool_]:
+        """Where the chain is condensed instead of solved by waves (:attr:`method`)."""
+        low = _condensed_a_priori(self.chain.cell, self.omega)
+        if not self.chain.cell.small and self.chain.cell.beam is None and not np.all(low):
+            waves = type(self)(self.chain, self.omega[~low]).decomposition
+            low[~low] = _coalescing(waves)
+        return low
+
+    @property
+    def method(self) -> NDArray[np.str_]:
+        """The method :meth:`receptance` uses at each frequency, shape of ``omega``:
+        ``"waves"`` (eqs. 14–34) or ``"condensation"`` (the exact FE of the chain by faces,
+        where the wave basis is not trusted: :data:`KL_SWITCH`)."""
+        return np.where(self._condensed, "condensation", "waves").reshape(self._shape)
+
+    def receptance(self, compensator: Compensator | None = None) -> NDArray[np.complex128]:
+        """Receptance ``q/f`` of DOF ``left[0]`` of face 0; closed loop ``u = P y + f``.
+
+        As :meth:`FECellChain.receptance` (waves where trusted, condensation elsewhere,
+        ``ω = 0`` the static compliance), at this object's frequencies.
+
+        Parameters
+        ----------
+        compensator : Compensator, optional
+            ``P(s)``, called with ``s = jω``; ``None`` (default) for the open loop.
+
+        Returns
+        -------
+        ndarray
+            Complex receptance in the units of the cell, the shape of ``omega``.
+        """
+        return self.chain.receptance(self.omega.reshape(self._shape), compensator)
+
+    def reflections(self) -> tuple[list, list]:
+        """The reflection just right of every face and the transmission of every junction.
+
+        Walks the chain face by face from the clamped end (a Riccati recursion, cost linear
+        in ``N``): ``ã_i = R_i b̃_i`` just right of face ``i`` (``i = 0 … N−1``) and
+        ``b̃_i = X_i b̃_i⁻`` across junction ``i`` (``i = 1 … N−1``, ``b̃_i⁻`` just left of
+        it), in the balanced unit-amplitude basis of :meth:`face_receptance`.
+
+        Returns
+        -------
+        R, X : list of ndarray, shape (..., n, n)
+            ``[R_0, …, R_{N−1}]`` and ``[X_1, …, X_{N−1}]``.
+        """
+        d, y_bal, _ = self._balanced
+        junction = _junction(self.chain, self.omega, d, y_bal)
+        lam = self.decomposition.right_eigenvalues
+        r = clamped_load(y_bal)
+        kept, transmissions = [], []
+        for face in range(self.chain.n_spans - 1, -1, -1):
+            r = lam[..., :, None] * r * lam[..., None, :]  # across cell face+1, right to left
+            kept.append(r)
+            if face == 0:
+                break
+            x = np.linalg.solve(np.eye(r.shape[-1]) - junction.r_r @ r, junction.t_lr)
+            transmissions.append(x)
+            r = junction.r_l + junction.t_rl @ r @ x
+        return kept[::-1], transmissions[::-1]
+
+    def node_displacements(self, nodes: Sequence[int] | None = None,
+                           compensator: Compensator | None = None) -> NDArray[np.complex128]:
+        """Face DOFs ``q_i`` at ``nodes`` per unit force on DOF ``left[0]`` of face 0.
+
+        Walks the right-going waves from face 0 through every cell and junction with the
+        reflections of :meth:`reflections`; where the chain is condensed (:attr:`method`),
+        the same walk on the condensed face stiffnesses.  Memory ``O(nf · N)``.
+
+        Parameters
+        ----------
+        nodes : sequence of int, optional
+            Faces ``0 … N`` (default: all of them).
+        compensator : Compensator, optional
+            ``P(s)`` acting on that DOF (``u = P y + f``); ``None`` (default) for the open
+            loop.
+
+        Returns
+        -------
+        ndarray, shape (*omega.shape, len(nodes), n)
+            Complex face displacements per unit disturbance force.
+
+        Raises
+        ------
+        ValueError
+            If a node lies outside ``0 … N`` or the list is empty.
+        """
+        n_spans, n = self.chain.n_spans, self.chain.cell.n
+        nodes = (list(range(n_spans + 1)) if nodes is None
+                 else [check_nonnegative_int("nodes", k) for k in np.ravel(nodes).tolist()])
+        if not nodes:
+            raise ValueError("nodes must not be empty")
+        for k in nodes:
+            if not 0 <= k <= n_spans:
+                raise ValueError(f"node {k} is outside the structure (0 … {n_spans})")
+        low = self._condensed
+        out = np.empty(self.omega.shape + (len(nodes), n), dtype=complex)
+        if np.any(low):
+            out[low] = _condensed_node_displacements(self.chain, self.omega[low], nodes)
+        if not np.all(low):
+            waves = self if not np.any(low) else type(self)(self.chain, self.omega[~low])
+            out[~low] = waves._wave_node_displacements(nodes)
+        if compensator is not None:
+            h = out[..., nodes.index(0), 0] if 0 in nodes else self.receptance().reshape(-1)
+            p = _compensator_values(compensator, self.omega)
+            out = out * (1.0 / (1.0 - h * p))[..., None, None]
+        return out.reshape(self._shape + out.shape[-2:])
+
+    def _wave_node_displacements(self, nodes: list[int]) -> NDArray[np.complex128]:
+        d, y_bal, _ = self._balanced
+        n, n_spans = self.chain.cell.n, self.chain.n_spans
+        reflections, transmissions = self.reflections()
+        lam = self.decomposition.right_eigenvalues
+        f0 = np.zeros(self.omega.shape + (n, 1), complex)
+        f0[..., 0, 0] = 1.0 / d[..., n]
+        m_b, m_a = y_bal[..., :n, :n], y_bal[..., :n, n:]
+        n_b, n_a = y_bal[..., n:, :n], y_bal[..., n:, n:]
+        b = np.linalg.solve(n_b + n_a @ reflections[0], f0)
+        out = np.zeros(self.omega.shape + (len(nodes), n), dtype=complex)
+        for face in range(max(nodes) + 1):
+            if face < n_spans:
+                q = d[..., :n] * ((m_b + m_a @ reflections[face]) @ b)[..., 0]
+                for j, k in enumerate(nodes):
+                    if k == face:
+                        out[..., j, :] = q
+            if face < n_spans - 1:
+                b = transmissions[face] @ (lam[..., :, None] * b)
+        return out
 
     def face_receptance(self) -> NDArray[np.complex128]:
         """``H`` with ``q_0 = H f_0`` at the free face: ``(M_b + M_a R_0)(N_b + N_a R_0)⁻¹``.
@@ -306,13 +547,12 @@ def _balanced_reflection(chain: FECellChain, omega: NDArray[np.float64],
     d = fe_cell_balance(cell, omega)
     y_bal = waves.Y / d[..., :, None]
     y_bal = y_bal / np.linalg.norm(y_bal, axis=-2)[..., None, :]
-    jump = np.broadcast_to(np.eye(2 * n, dtype=complex), y_bal.shape).copy()
-    jump[..., n:, :n] = -cell.support_matrix() * d[..., None, :n] / d[..., n:, None]
+    junction = _junction(chain, omega, d, y_bal)
     lam = waves.right_eigenvalues
     m = n if chain.keep == 0 else max(1, int(np.max(np.sum(np.abs(lam) >= chain.keep, -1))))
     if m == n:
         prop = cell_two_port(lam)
-        repeat = star_general(junction_two_port(y_bal, jump), prop)
+        repeat = star_general(junction, prop)
         whole = star_power_general(repeat, chain.n_spans - 1, prop)
         return d, y_bal, terminate_general(whole, clamped_load(y_bal))
     # The kept waves are the first m (decreasing |λ|).  Between two junctions only they
@@ -320,7 +560,6 @@ def _balanced_reflection(chain: FECellChain, omega: NDArray[np.float64],
     # reflection at face 0 is zero outside them.
     kept = slice(0, m)
     prop = cell_two_port(lam[..., kept])
-    junction = junction_two_port(y_bal, jump)
     repeat = star_general(GeneralTwoPort(*(block[..., kept, kept] for block in junction)), prop)
     whole = star_power_general(repeat, chain.n_spans - 1, prop)
     r_hat = np.zeros(lam.shape + (n,), complex)
@@ -372,7 +611,14 @@ def condensed_face_receptance(chain: FECellChain, omega: ArrayLike) -> NDArray[n
     """
     cell, n = chain.cell, chain.cell.n
     Z = cell.impedance(as_frequencies(omega, allow_zero=True))
-    support = cell.support_matrix()
+    # Equilibrated: face DOF k scaled by s_k = 1/√|Z_kk + Z_n+k,n+k| (both faces alike), so
+    # DOFs of different units (a translation against a rotation of a 1e-5 m span, 1e10
+    # apart) do not cost the pivoted solves their digits; H = S (S A S)⁻¹ S.
+    s = 1 / np.sqrt(np.abs(np.diagonal(Z[..., :n, :n], axis1=-2, axis2=-1)
+                           + np.diagonal(Z[..., n:, n:], axis1=-2, axis2=-1)))
+    s2 = np.concatenate([s, s], axis=-1)
+    Z = s2[..., :, None] * Z * s2[..., None, :]
+    support = s[..., :, None] * cell.support_matrix() * s[..., None, :]
     segment = (Z[..., :n, :n], Z[..., :n, n:], Z[..., n:, :n], Z[..., n:, n:])
 
     def join(left, right):
@@ -384,24 +630,97 @@ def condensed_face_receptance(chain: FECellChain, omega: ArrayLike) -> NDArray[n
         return a1 - b1 @ x1, -b1 @ x2, -bt2 @ x1, c2 - bt2 @ x2
 
     a = repeat_product(join, segment, segment, chain.n_spans - 1)[0]
-    return np.linalg.inv(a)
+    t = s / np.sqrt(np.abs(np.diagonal(a, axis1=-2, axis2=-1)))  # the whole chain's own scale
+    a = (t / s)[..., :, None] * a * (t / s)[..., None, :]
+    return t[..., :, None] * np.linalg.inv(a) * t[..., None, :]
+
+
+def _condensed_a_priori(cell: FECell, omega: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Where a chain of ``cell`` is condensed before any wave split: ``ω = 0``, and for a
+    beam span where it is short against the wavelength (:func:`low_frequency_mask`)."""
+    low = omega == 0
+    if cell.beam is not None:
+        low |= low_frequency_mask(omega, cell.beam, cell.support_matrix())
+    return low
+
+
+def _coalescing(waves: WaveDecomposition) -> NDArray[np.bool_]:
+    """Where some wave barely changes over a cell (``|log λ| < KL_SWITCH``).
+
+    Cells short against a wave's wavelength and decay length bring ``λ`` and ``1/λ``
+    together, and the one-solve pencil split loses digits there (1.8e-7 at 10 Hz on the u–p
+    pipe); such chains are condensed.  Small symmetric cells, split with a Newton step per
+    eigenpair, keep their waves (the condensation in double is less accurate there: 1.4e-9
+    against 1e-9 on 64 zigzag cells).
+    """
+    return np.min(np.abs(np.log(waves.right_eigenvalues)), axis=-1) < KL_SWITCH
+
+
+def _wave_receptance(chain: FECellChain, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
+    """Receptance of DOF ``left[0]`` by waves alone at validated ``ω > 0`` (no condensation,
+    no warnings): what :func:`_chunk_receptance` uses where the waves are trusted."""
+    waves = split_waves(chain.cell, omega)
+    return _face_receptance(chain.cell.n, *_balanced_reflection(chain, omega, waves))[..., 0, 0]
 
 
 def _chunk_receptance(chain: FECellChain, omega: NDArray[np.float64]
                       ) -> tuple[NDArray[np.complex128], NDArray[np.bool_]]:
     """Receptance of DOF ``left[0]`` at one chunk of frequencies, and the flags of
     ill-conditioned splits (module level, so that an executor can pickle it)."""
-    waves = split_waves(chain.cell, omega)
-    h = _face_receptance(chain.cell.n, *_balanced_reflection(chain, omega, waves))[..., 0, 0]
-    # Where some wave barely changes over a cell (|log λ| < KL_SWITCH: cells short against
-    # its wavelength and decay length) a pair λ, 1/λ nearly coalesces and the one-solve
-    # pencil split loses digits (1.8e-7 at 10 Hz on the u–p pipe); there the chain is
-    # condensed instead.  Small symmetric cells, split with a Newton step per eigenpair,
-    # keep their waves (the condensation in double is less accurate there: 1.4e-9 against
-    # 1e-9 on 64 zigzag cells).
-    low = np.zeros(omega.shape, bool)
-    if not chain.cell.small:
-        low = np.min(np.abs(np.log(waves.right_eigenvalues)), axis=-1) < KL_SWITCH
+    cell = chain.cell
+    low = _condensed_a_priori(cell, omega)
+    h = np.empty(omega.shape, dtype=complex)
+    flagged = np.zeros(omega.shape, bool)
+    if not np.all(low):
+        at = np.flatnonzero(~low)
+        waves = split_waves(cell, omega[at])
+        h[at] = _face_receptance(cell.n, *_balanced_reflection(chain, omega[at], waves))[..., 0, 0]
+        late = (np.zeros(at.shape, bool) if cell.small or cell.beam is not None
+                else _coalescing(waves))
+        flagged[at] = waves.ill_conditioned & ~late
+        low[at[late]] = True
     if np.any(low):
         h[low] = condensed_face_receptance(chain, omega[low])[..., 0, 0]
-    return h, waves.ill_conditioned & ~low
+    return h, flagged
+
+
+def _junction(chain: FECellChain, omega: NDArray, d: NDArray, y_bal: NDArray) -> GeneralTwoPort:
+    """The support junction in the balanced unit-amplitude basis of the chain."""
+    n = chain.cell.n
+    jump = np.broadcast_to(np.eye(2 * n, dtype=complex), y_bal.shape).copy()
+    jump[..., n:, :n] = -chain.cell.support_matrix() * d[..., None, :n] / d[..., n:, None]
+    return junction_two_port(y_bal, jump)
+
+
+def _condensed_node_displacements(chain: FECellChain, omega: NDArray[np.float64],
+                                  nodes: Sequence[int]) -> NDArray[np.complex128]:
+    """``q_i`` at faces ``nodes`` per unit force on DOF ``left[0]`` of face 0, exact FE.
+
+    Face-by-face condensation from the clamped face ``N`` (cost linear in ``N``): with
+    ``W_i`` the stiffness at face ``i`` of everything right of it (its support included,
+    none at face 0), ``W_i = K_s + A − B (C + W_{i+1})⁻¹ B̄``, ``q_0 = W_0⁻¹ e_0`` and
+    ``q_{i+1} = −(C + W_{i+1})⁻¹ B̄ q_i``, with the blocks ``[[A, B], [B̄, C]]`` of the cell
+    impedance (:func:`condensed_face_receptance`).
+    """
+    cell, n_spans, n = chain.cell, chain.n_spans, chain.cell.n
+    Z = cell.impedance(omega)
+    a, b, bt, c = Z[..., :n, :n], Z[..., :n, n:], Z[..., n:, :n], Z[..., n:, n:]
+    springs = cell.support_matrix()
+    w = a + springs if n_spans > 1 else a  # W_{N−1}: no support at face 0
+    steps = [None] * n_spans  # steps[i]: q_{i+1} = steps[i] q_i
+    steps[n_spans - 1] = np.zeros_like(a)
+    for face in range(n_spans - 2, -1, -1):
+        x = -np.linalg.solve(c + w, bt)
+        steps[face] = x
+        w = a + b @ x + (springs if face > 0 else 0.0)
+    e0 = np.zeros(omega.shape + (n, 1), complex)
+    e0[..., 0, 0] = 1.0
+    q = np.linalg.solve(w, e0)
+    out = np.zeros(omega.shape + (len(nodes), n), dtype=complex)
+    for face in range(max(nodes) + 1):
+        for j, k in enumerate(nodes):
+            if k == face:
+                out[..., j, :] = q[..., 0]
+        if face < n_spans:
+            q = steps[face] @ q
+    return out

@@ -6,9 +6,8 @@ scattering relation is involved.  It is the reference the wave model is checked 
 the wave model never imports it.
 
 Works for any structure that names its mesh: ``n_spans``, ``support``, ``mesh_element``
-(:class:`~wavenb.model.BeamParameters` of one mesh element) and ``elements_per_span`` —
-:class:`~wavenb.structures.MultiSpanBeam` (one element per span) and
-:class:`~wavenb.structures.CellChain` (``m`` per span).  Node 0 is free, springs sit at the
+(:class:`~wavenb.model.BeamParameters` of one mesh element) and ``elements_per_span``, as
+:class:`~wavenb.structures.MultiSpanBeam` does.  Node 0 is free, springs sit at the
 span nodes ``1 … N−1``, the last node is clamped and removed.
 """
 
@@ -24,7 +23,7 @@ from .._validation import as_frequencies, check_nonnegative_int
 from ..model.assembly import assemble_chain
 from ..model.element import impedance, mass_matrix, stiffness_matrix
 from ..model.parameters import BeamParameters, SupportParameters
-from .chain import Compensator, _compensator_values
+from .cell_chain import Compensator, _compensator_values
 
 __all__ = ["Meshed", "fe_dynamic_stiffness", "fe_receptance", "natural_frequencies",
            "FEMatrices", "fe_matrices"]
@@ -55,7 +54,7 @@ def fe_dynamic_stiffness(structure: Meshed, omega: ArrayLike) -> NDArray[np.comp
 
     Parameters
     ----------
-    structure : MultiSpanBeam or CellChain
+    structure : MultiSpanBeam
         Any structure that names its mesh (``n_spans``, ``support``, ``mesh_element``,
         ``elements_per_span``).
     omega : array_like
@@ -99,7 +98,7 @@ def fe_receptance(structure: Meshed, omega: ArrayLike, compensator: Compensator 
 
     Parameters
     ----------
-    structure : MultiSpanBeam or CellChain
+    structure : MultiSpanBeam
         Any structure that names its mesh.
     omega : array_like
         Angular frequencies in rad/s, any shape, ``ω ≥ 0``.
@@ -219,7 +218,7 @@ def fe_matrices(structure: Meshed) -> FEMatrices:
 
     Parameters
     ----------
-    structure : MultiSpanBeam or CellChain
+    structure : MultiSpanBeam
         Any structure that names its mesh.
 
     Returns
@@ -258,7 +257,7 @@ def natural_frequencies(structure: Meshed, count: int | None = None) -> NDArray[
 
     Parameters
     ----------
-    structure : MultiSpanBeam or CellChain
+    structure : MultiSpanBeam
         The structure.
     count : int, optional
         Return only the lowest ``count`` (``count ≥ 1``); default all of them.

@@ -23,8 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _doubledouble as _dd
 from .._validation import as_frequencies
 from ..model.assembly import assemble_cells
-from .cell_chain import FECellChain
-from .chain import Compensator
+from .cell_chain import Compensator, FECellChain
 
 __all__ = ["fe_cell_chain_matrices", "fe_cell_chain_receptance", "fe_cell_chain_poles",
            "fe_cell_chain_return_difference", "fe_cell_chain_face_receptance", "refined_solve",

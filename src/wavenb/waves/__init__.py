@@ -16,7 +16,6 @@ from .decomposition import (
     WaveConditioningWarning,
     WaveDecomposition,
     alpha_beta,
-    cell_waves,
     chain_relation,
     decompose,
     element_waves,
@@ -42,7 +41,7 @@ from .general import (
 
 __all__ = [
     "CONDITION_WARNING", "POWER_TOLERANCE", "UNIT_TOLERANCE", "WaveConditioningWarning",
-    "WaveDecomposition", "alpha_beta", "chain_relation", "decompose", "element_waves", "cell_waves",
+    "WaveDecomposition", "alpha_beta", "chain_relation", "decompose", "element_waves",
     "real_jordan_propagation", "transition",
     "pair_cosines", "stop_band_edges", "stop_bands", "fe_wavenumbers", "dispersion_error",
     "departure_frequency",

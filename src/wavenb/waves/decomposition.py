@@ -25,7 +25,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._validation import as_frequencies, check_finite_array, check_nonnegative_int
 from ..conventions import real_jordan_matrix, state_balance, time_averaged_power
-from ..model.cells import CondensedCell
 from ..model.element import _transfer_matrix
 from ..model.parameters import BeamParameters
 from ._element_split import element_split
@@ -44,7 +43,6 @@ __all__ = [
     "power_directions",
     "order_waves",
     "element_waves",
-    "cell_waves",
     "real_jordan_propagation",
     "alpha_beta",
     "transition",
@@ -202,7 +200,7 @@ def real_jordan_columns(Y: NDArray[np.complex128], stacked: bool = False
 class WaveDecomposition(WavePairs):
     """Waves of a transfer matrix ``T`` at each frequency (eqs. 5–13).
 
-    The result of :func:`decompose`, :func:`element_waves` and :func:`cell_waves`:
+    The result of :func:`decompose`, :func:`element_waves` and :func:`wavenb.waves.fe_cell_waves`:
     ``[q; f] = Y w`` (eq. 5) with ``w = [b; a]`` the right- and left-going amplitudes
     (eq. 8), and ``[q; f] = Ỹ w̃`` in the real-Jordan basis (eqs. 12–13).
 
@@ -932,52 +930,6 @@ _ELEMENT_MIRROR = np.array([1.0, -1.0, -1.0, 1.0])
 """Signs ``P`` with ``P T P = T⁻¹`` for the beam element: reversing the element (``x → l − x``)
 flips the slope ``θ`` and the shear force ``V`` of ``[y, θ, V, M]`` and keeps ``y`` and ``M``
 (and commutes with the diagonal balance)."""
-
-
-def cell_waves(cell: CondensedCell, omega: ArrayLike, warn: bool = True) -> WaveDecomposition:
-    """Waves of a condensed cell's transfer matrix (eqs. 5–13).
-
-    Balanced like :func:`element_waves`, with the span's continuous wavenumber; the
-    transfer matrix is :meth:`wavenb.model.CondensedCell.transfer_matrix`.
-
-    Parameters
-    ----------
-    cell : CondensedCell
-        The cell (a span of ``m`` elements).
-    omega : array_like
-        Angular frequencies in rad/s, any shape, ``ω > 0``.
-    warn : bool, optional
-        Issue :class:`WaveConditioningWarning` where the split is ill-conditioned (default).
-
-    Returns
-    -------
-    WaveDecomposition
-        The waves of the cell, over the shape of ``omega``.
-
-    Raises
-    ------
-    ValueError
-        If ``omega`` is empty, complex, not finite or not positive.
-
-    Examples
-    --------
-    With more elements per span the evanescent wave approaches the continuous beam's
-    ``e^{−kL}``:
-
-    >>> import numpy as np
-    >>> import wavenb as wn
-    >>> span = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
-    >>> omega = 2 * np.pi * np.array([1000.0])
-    >>> exact = np.exp(-span.wavenumber(omega) * span.length)
-    >>> for m in (1, 4):
-    ...     lam2 = wn.cell_waves(wn.CondensedCell(span, m), omega).lam2
-    ...     print(m, f"{abs(lam2[0]):.6f}", f"{exact[0]:.6f}")
-    1 0.078559 0.075047
-    4 0.075059 0.075047
-    """
-    omega = as_frequencies(omega)
-    scale = state_balance(cell.span.wavenumber(omega), cell.span.EI)
-    return decompose(cell.transfer_matrix(omega), omega=omega, scale=scale, warn=warn)
 
 
 def transition(E_tilde: ArrayLike, n: int) -> NDArray[np.complex128]:

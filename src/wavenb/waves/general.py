@@ -35,6 +35,7 @@ from ..model.fe_cell import SMALL_CELL, FECell
 from .decomposition import (
     WaveDecomposition,
     _decompose,
+    _element_waves,
     _normalise,
     _warn_ill_conditioned,
     decompose,
@@ -219,6 +220,10 @@ def split_waves(cell: FECell, omega: NDArray[np.float64], refine: bool = True
                 ) -> WaveDecomposition:
     """The waves of one chunk of validated 1-D ``omega``, without chunking or warnings (the
     body of :func:`fe_cell_waves`)."""
+    if cell.beam is not None and cell.elements == 1:
+        # One Hermite element: the closed-form split of the element's own quadratic
+        # eigenproblem (eqs. 5–8), which keeps λ accurate where T's eig cancels near λ = 1.
+        return _element_waves(omega, cell.beam, warn=False)
     # Only the small route refines its eigenpairs to the accuracy of an exact Z.
     Z = cell.impedance(omega, exact=cell.small)
     scale = fe_cell_balance(cell, omega)
