@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _doubledouble as _dd
 from .._memory import frequency_chunks, map_chunks
 from .._validation import as_frequencies
-from ..conventions import Q_TILDE
+from ..conventions import Q_TILDE, state_balance
 from ..model.cells import transfer_from_impedance
 from ..model.fe_cell import SMALL_CELL, FECell
 from .decomposition import (
@@ -50,7 +50,8 @@ __all__ = ["fe_cell_balance", "fe_cell_waves", "SMALL_CELL",
 def fe_cell_balance(cell: FECell, omega: ArrayLike) -> NDArray[np.float64]:
     """State balance ``D`` of a cell's face state ``[q; f]``, from its own matrices.
 
-    With ``d_k = |K_kk| + ω²|M_kk|`` (``k`` a left-face DOF, always positive), the balanced
+    For a beam span (:func:`wavenb.model.beam_cell`) it is the beam's own balance
+    ``diag(1, k, EI k³, EI k²)``.  Otherwise, with ``d_k = |K_kk| + ω²|M_kk|`` (``k`` a left-face DOF, always positive), the balanced
     state is ``[q_k √d_k; f_k / √d_k]``: every component has the units of ``√energy``, so
     no unit of the FE model (m, rad, N, N·m) dominates the eigenvectors.  Passed as
     ``scale = [1/√d, √d]`` to :func:`decompose`; it changes only rounding.
@@ -75,6 +76,12 @@ def fe_cell_balance(cell: FECell, omega: ArrayLike) -> NDArray[np.float64]:
     >>> print(np.round(wn.fe_cell_balance(cell, np.array([0.0, 2.0])), 6).tolist())
     [[0.5, 2.0], [0.353553, 2.828427]]
     """
+    if cell.beam is not None:
+        # A beam span: the wavelength-aware balance of the beam's state [y, θ, V, M]
+        # (:func:`wavenb.conventions.state_balance`), which keeps the four components of a
+        # wave comparable down to kl → 0, where |K_kk| would weigh θ against y by 1/l.
+        beam = cell.beam
+        return state_balance(beam.wavenumber(np.asarray(omega, dtype=float)), beam.EI)
     om = np.asarray(omega, dtype=float)[..., None]
     d = np.abs(np.diag(cell.K))[cell.left] + om**2 * np.abs(np.diag(cell.M))[cell.left]
     d = np.where(d > 0, d, 1.0)
