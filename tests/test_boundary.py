@@ -76,10 +76,12 @@ def test_nan_is_refused_by_the_scattering_relations():
         wn.force_boundary(y, wn.SHEAR)
     with pytest.raises(ValueError, match="^input_matrix must be finite"):
         wn.force_boundary(dec.Y_tilde, np.array([[np.nan], [0.0]]))
-    with pytest.raises(ValueError, match="^Y_tilde must be finite"):
-        wn.support_scattering(y, f)
+    with pytest.raises(ValueError, match="^Y must be finite"):
+        wn.junction_two_port(y, f)
+    with pytest.raises(ValueError, match="^jump must be finite"):
+        wn.junction_two_port(dec.Y_tilde, np.where(np.eye(4) > 0, np.nan, f))
     with pytest.raises(ValueError, match="^F must be finite"):
-        wn.support_scattering(dec.Y_tilde, np.where(np.eye(4) > 0, np.nan, f))
+        wn.support_in_waves(dec.Y_tilde, np.where(np.eye(4) > 0, np.nan, f))
     with pytest.raises(ValueError, match="^T must be finite"):
         wn.decompose(np.full((4, 4), np.nan))
 
@@ -174,14 +176,11 @@ def test_cell_counts_go_through_the_one_validator():
     """A whole float such as 3.0 is not a count: every function that takes a number of cells
     (or of star-product repetitions) refuses it with the validator's message naming the
     parameter, like ``_validation.check_nonnegative_int`` (which the chain's own counts use)."""
-    from wavenb.scattering.general import star_power_general
-    from wavenb.scattering.twoport import TwoPort, stack, star_power
+    from wavenb.scattering.twoport import star_power
 
     waves = wn.element_waves(2 * np.pi * np.array([10.0, 100.0]), paper.BEAM)
     T = wn.transfer_matrix(2 * np.pi * np.array([10.0, 100.0]), paper.BEAM)
-    e = stack(waves.E_tilde)
-    zero = np.zeros_like(e)
-    through = TwoPort(zero, e, zero, e)
+    through = wn.cell_two_port(waves.right_eigenvalues)
     end = wn.force_boundary(waves.Y_tilde, wn.SHEAR)
     calls = {
         "n": [lambda v: wn.transition(waves.E_tilde, v),
@@ -190,8 +189,7 @@ def test_cell_counts_go_through_the_one_validator():
               lambda v: wn.product_growth(waves, v),
               lambda v: wn.clamped_free_receptance_product(T, v),
               lambda v: wn.clamped_free_receptance_waves(waves, v),
-              lambda v: star_power(through, v, through),
-              lambda v: star_power_general(None, v, None)],
+              lambda v: star_power(through, v, through)],
         "cells": [lambda v: wn.sensor_relation(waves.Y_tilde, waves.E_tilde, end, v)],
     }
     for name, fns in calls.items():

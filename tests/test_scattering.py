@@ -32,10 +32,10 @@ from wavenb import (
     free_left_end,
     free_right_end,
     impedance,
+    junction_two_port,
     propagating_band,
     sensor_relation,
     support_propagating_coefficients,
-    support_scattering,
     support_transfer_matrix,
     to_complex_waves,
     transfer_matrix,
@@ -145,10 +145,10 @@ def test_property_lossless_support_conserves_power(EI, rhoA, length, kl, k1, k2)
     omega = omega_for_kl(np.array([kl]), beam)
     dec = element_waves(omega, beam)
     F = support_transfer_matrix(SupportParameters(k1, k2))
-    sc = support_scattering(dec.Y_tilde, F)
+    sc = junction_two_port(dec.Y_tilde, F)
     b_t = np.linalg.solve(Q_TILDE, np.array([1.0, 0.0]))[None, :]
-    a_left = (sc.r_left @ b_t[..., None])[..., 0]
-    b_right = (sc.t_left_to_right @ b_t[..., None])[..., 0]
+    a_left = (sc.r_l @ b_t[..., None])[..., 0]
+    b_right = (sc.t_lr @ b_t[..., None])[..., 0]
     left = (dec.Y_tilde @ np.concatenate([b_t, a_left], -1)[..., None])[..., 0]
     right = (dec.Y_tilde @ np.concatenate([b_right, 0 * b_right], -1)[..., None])[..., 0]
     # the states satisfy the support's jump condition
@@ -342,10 +342,10 @@ def test_fig5_csv_round_trip(tmp_path) -> None:
 def test_support_coefficients_independent_of_side() -> None:
     """The support is mirror symmetric: waves from the right see the same |r|, |t|."""
     dec = element_waves(omega_for_kl(PASS_KL), PAPER_BEAM)
-    sc = support_scattering(dec.Y_tilde, support_transfer_matrix(PAPER_SUPPORT))
-    r_l = to_complex_waves(sc.r_left)[..., 0, 0]
-    r_r = to_complex_waves(sc.r_right)[..., 0, 0]
-    t_lr = to_complex_waves(sc.t_left_to_right)[..., 0, 0]
-    t_rl = to_complex_waves(sc.t_right_to_left)[..., 0, 0]
+    sc = junction_two_port(dec.Y_tilde, support_transfer_matrix(PAPER_SUPPORT))
+    r_l = to_complex_waves(sc.r_l)[..., 0, 0]
+    r_r = to_complex_waves(sc.r_r)[..., 0, 0]
+    t_lr = to_complex_waves(sc.t_lr)[..., 0, 0]
+    t_rl = to_complex_waves(sc.t_rl)[..., 0, 0]
     np.testing.assert_allclose(np.abs(r_l), np.abs(r_r), rtol=1e-9)
     np.testing.assert_allclose(np.abs(t_lr), np.abs(t_rl), rtol=1e-9)

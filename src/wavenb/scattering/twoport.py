@@ -1,15 +1,19 @@
-"""Wave two-ports and the Redheffer star product, on stacks of 2 × 2 matrices.
+"""Wave two-ports and the Redheffer star product, for any number ``n`` of wave pairs.
 
 A two-port relates the waves on its two sides by reflections and transmissions::
 
     ã_L = r_l b̃_L + t_rl ã_R,        b̃_R = t_lr b̃_L + r_r ã_R,
 
-the convention of :class:`wavenb.scattering.SupportScattering`.  Two two-ports in a row
-combine by the star product :func:`star`; every entry stays bounded for passive parts, so
-cascades of many cells do not overflow the way a product of transfer matrices does.
+each block ``(..., n, n)``, batched over the leading (frequency) axes.  Two two-ports in a
+row combine by the star product :func:`star`; every block stays bounded for passive parts,
+so cascades of many cells do not overflow the way a product of transfer matrices does.
 
-Stacks are held as ``(2, 2, nf)`` arrays (frequency last, contiguous) and multiplied entry by
-entry: for such small matrices this is much faster than ``np.matmul`` on ``(nf, 2, 2)``.
+- :func:`cell_two_port` — one cell: no reflection, ``E`` both ways (eq. 14);
+- :func:`junction_two_port` — a junction whose state jumps by ``[q; f]⁺ = W [q; f]⁻``
+  (a support, eqs. 30 and 32 for ``n`` DOFs), in the wave basis of the cells;
+- :func:`star`, :func:`star_power`, :func:`terminate` — the star product, its repeated
+  squaring (a chain of ``N`` cells costs ``log N`` products) and the closing of a chain by
+  the reflection of what lies beyond it (:func:`wavenb.scattering.clamped_right_end`, say).
 """
 
 from __future__ import annotations
@@ -20,43 +24,50 @@ from typing import NamedTuple, TypeVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import check_nonnegative_int
+from .._validation import check_finite_array, check_nonnegative_int
 
 T = TypeVar("T")
 
-__all__ = ["TwoPort", "stack", "unstack", "mm2", "inv2", "one_minus", "redheffer", "star",
-           "star_power", "repeat_product", "terminate"]
+__all__ = ["TwoPort", "cell_two_port", "junction_two_port", "star", "star_power",
+           "repeat_product", "terminate"]
 
 
 class TwoPort(NamedTuple):
-    """Reflections and transmissions ``(r_l, t_lr, r_r, t_rl)`` as ``(2, 2, ...)`` stacks.
+    """``ã_L = r_l b̃_L + t_rl ã_R``, ``b̃_R = t_lr b̃_L + r_r ã_R`` on ``(..., n, n)`` blocks.
 
-    ``ã_L = r_l b̃_L + t_rl ã_R`` and ``b̃_R = t_lr b̃_L + r_r ã_R``: a named tuple, so it
-    unpacks in this order.
+    A named tuple, so it unpacks in this order.
 
     Attributes
     ----------
-    r_l : ndarray, shape (2, 2, ...)
+    r_l : ndarray, shape (..., n, n)
         Reflection of waves arriving from the left.
-    t_lr : ndarray, shape (2, 2, ...)
+    t_lr : ndarray, shape (..., n, n)
         Transmission left to right.
-    r_r : ndarray, shape (2, 2, ...)
+    r_r : ndarray, shape (..., n, n)
         Reflection of waves arriving from the right.
-    t_rl : ndarray, shape (2, 2, ...)
+    t_rl : ndarray, shape (..., n, n)
         Transmission right to left.
 
     Examples
     --------
-    One element as a two-port: no reflection, ``Ẽ`` both ways (eq. 14):
+    A support of the paper's beam backed by a clamped end: the waves it sends on and back
+    satisfy the support's transfer relation ``[b̃⁺; ã⁺] = R [b̃⁻; ã⁻]`` (eq. 32):
 
     >>> import numpy as np
     >>> import wavenb as wn
-    >>> from wavenb.scattering.twoport import stack
-    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
-    >>> E = stack(wn.element_waves(2 * np.pi * np.array([10.0, 100.0]), beam).E_tilde)
-    >>> element = wn.TwoPort(np.zeros_like(E), E, np.zeros_like(E), E)
-    >>> element.t_lr.shape
-    (2, 2, 2)
+    >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
+    >>> F = wn.support_transfer_matrix(wn.SupportParameters(k1=1.0e5, k2=1.0e5))
+    >>> waves = wn.element_waves(2 * np.pi * np.array([10.0, 100.0, 1000.0]), beam)
+    >>> port = wn.junction_two_port(waves.Y_tilde, F)
+    >>> r_c = wn.clamped_right_end(waves.Y_tilde)
+    >>> b_minus = np.array([[1.0], [0.3]])
+    >>> b_plus = port.transmission(r_c) @ b_minus
+    >>> a_minus = port.reflection(r_c) @ b_minus
+    >>> right = np.concatenate([b_plus, r_c @ b_plus], axis=-2)
+    >>> left = np.concatenate([np.broadcast_to(b_minus, a_minus.shape), a_minus], axis=-2)
+    >>> R = wn.support_in_waves(waves.Y_tilde, F)
+    >>> bool(np.allclose(right, R @ left, rtol=1e-9, atol=1e-12))
+    True
     """
 
     r_l: NDArray[np.complex128]
@@ -64,87 +75,132 @@ class TwoPort(NamedTuple):
     r_r: NDArray[np.complex128]
     t_rl: NDArray[np.complex128]
 
+    def reflection(self, load: ArrayLike) -> NDArray[np.complex128]:
+        """``ã_L = R b̃_L`` with the right side closed by ``ã_R = load b̃_R``
+        (:func:`terminate`).
 
-def stack(m: ArrayLike) -> NDArray[np.complex128]:
-    """``(..., r, c)`` matrices as a contiguous ``(r, c, ...)`` stack.
+        Parameters
+        ----------
+        load : array_like, shape (..., n, n)
+            Reflection of everything right of the two-port, seen just right of it.
+
+        Returns
+        -------
+        ndarray, shape (..., n, n)
+            ``R = r_l + t_rl load (I − r_r load)⁻¹ t_lr``.
+        """
+        return terminate(self, load)
+
+    def transmission(self, load: ArrayLike) -> NDArray[np.complex128]:
+        """``b̃_R = X b̃_L`` with the right side closed by ``load``:
+        ``X = (I − r_r load)⁻¹ t_lr``.
+
+        Parameters
+        ----------
+        load : array_like, shape (..., n, n)
+            Reflection of everything right of the two-port, seen just right of it.
+
+        Returns
+        -------
+        ndarray, shape (..., n, n)
+            ``X``.
+        """
+        load = np.asarray(load, dtype=complex)
+        return np.linalg.solve(np.eye(load.shape[-1]) - self.r_r @ load, self.t_lr)
+
+
+def cell_two_port(right_eigenvalues: ArrayLike) -> TwoPort:
+    """One cell in its own wave basis: ``b̃_{i+1} = E b̃_i``, ``ã_i = E ã_{i+1}`` (eq. 14).
+
+    Parameters
+    ----------
+    right_eigenvalues : array_like, shape (..., n)
+        ``[λ1, …, λn]`` (right-going, ``|λ| ≤ 1``).
+
+    Returns
+    -------
+    TwoPort
+        ``r = 0``, ``t = diag(λ)`` both ways.
 
     Examples
     --------
     >>> import numpy as np
-    >>> from wavenb.scattering.twoport import stack
-    >>> stack(np.zeros((5, 2, 2))).shape
-    (2, 2, 5)
+    >>> import wavenb as wn
+    >>> print(wn.cell_two_port(np.array([0.5, 0.1])).t_rl.real.tolist())
+    [[0.5, 0.0], [0.0, 0.1]]
     """
-    return np.ascontiguousarray(np.moveaxis(np.asarray(m, dtype=complex), (-2, -1), (0, 1)))
+    lam = np.asarray(right_eigenvalues, dtype=complex)
+    e = lam[..., :, None] * np.eye(lam.shape[-1])
+    zero = np.zeros_like(e)
+    return TwoPort(zero, e, zero, e)
 
 
-def unstack(m: NDArray[np.complex128]) -> NDArray[np.complex128]:
-    """A ``(r, c, ...)`` stack back as ``(..., r, c)`` matrices (inverse of :func:`stack`)."""
-    return np.moveaxis(m, (0, 1), (-2, -1))
+def junction_two_port(Y: ArrayLike, jump: ArrayLike) -> TwoPort:
+    """A junction ``[q; f]⁺ = W [q; f]⁻`` between two cells, in their wave basis.
 
+    With ``[q; f] = Y [b; a]`` on both sides, the wave transfer is ``X = Y⁻¹ W Y``
+    (eq. 32 for a support: :func:`wavenb.scattering.support_in_waves`),
+    ``[b; a]⁺ = X [b; a]⁻``, and its causal form is::
 
-def mm2(a: NDArray[np.complex128], b: NDArray[np.complex128]) -> NDArray[np.complex128]:
-    """``a @ b`` for ``(r, 2, ...)`` and ``(2, m, ...)`` stacks (inner dimension 2).
+        r_l = −X_aa⁻¹ X_ab,  t_rl = X_aa⁻¹,  t_lr = X_bb − X_ba X_aa⁻¹ X_ab,  r_r = X_ba X_aa⁻¹.
+
+    Parameters
+    ----------
+    Y : array_like, shape (..., 2n, 2n)
+        Eigenvector matrix of the cells (any wave basis, e.g. ``Ỹ``).
+    jump : array_like, shape (..., 2n, 2n)
+        State transfer ``W`` across the junction; a support of stiffness ``K_s`` is
+        ``[[I, 0], [−K_s, I]]`` (eq. 30: the springs take ``K_s q`` out of the internal
+        force).
+
+    Returns
+    -------
+    TwoPort
+        The junction's reflections and transmissions.
 
     Examples
     --------
+    A junction with no jump transmits everything and reflects nothing:
+
     >>> import numpy as np
-    >>> from wavenb.scattering.twoport import mm2, stack, unstack
-    >>> a = np.array([[1, 2], [3, 4]])
-    >>> np.allclose(unstack(mm2(stack(a[None]), stack(a[None])))[0], a @ a)
-    True
+    >>> import wavenb as wn
+    >>> Y = np.array([[1.0, 1.0], [-1j, 1j]])
+    >>> port = wn.junction_two_port(Y, np.eye(2))
+    >>> print(abs(port.r_l[0, 0]), port.t_lr[0, 0].real)
+    0.0 1.0
     """
-    batch = a.shape[2:] if a.shape[2:] == b.shape[2:] else np.broadcast_shapes(a.shape[2:],
-                                                                               b.shape[2:])
-    out = np.empty((a.shape[0], b.shape[1]) + batch, dtype=complex)
-    for i in range(a.shape[0]):
-        for k in range(b.shape[1]):
-            np.multiply(a[i, 0], b[0, k], out=out[i, k])
-            out[i, k] += a[i, 1] * b[1, k]
-    return out
+    X = wave_transfer(Y, jump)
+    n = X.shape[-1] // 2
+    x_bb, x_ba = X[..., :n, :n], X[..., :n, n:]
+    x_ab, x_aa = X[..., n:, :n], X[..., n:, n:]
+    t_rl = np.linalg.inv(x_aa)
+    r_l = -t_rl @ x_ab
+    return TwoPort(r_l, x_bb + x_ba @ r_l, x_ba @ t_rl, t_rl)
 
 
-def inv2(a: NDArray[np.complex128]) -> NDArray[np.complex128]:
-    """Inverse of a ``(2, 2, ...)`` stack by the adjugate.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from wavenb.scattering.twoport import inv2, stack, unstack
-    >>> a = np.array([[2.0, 1.0], [1.0, 3.0]])
-    >>> np.allclose(unstack(inv2(stack(a[None])))[0], np.linalg.inv(a))
-    True
-    """
-    out = np.empty_like(a)
-    inv_det = 1.0 / (a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0])
-    np.multiply(a[1, 1], inv_det, out=out[0, 0])
-    np.multiply(a[0, 0], inv_det, out=out[1, 1])
-    np.multiply(a[0, 1], -inv_det, out=out[0, 1])
-    np.multiply(a[1, 0], -inv_det, out=out[1, 0])
-    return out
-
-
-def one_minus(a: NDArray[np.complex128], b: NDArray[np.complex128]) -> NDArray[np.complex128]:
-    """``(I − a b)⁻¹`` for ``(2, 2, ...)`` stacks (the multiple-reflection factor)."""
-    m = mm2(a, b)
-    np.negative(m, out=m)
-    m[0, 0] += 1.0
-    m[1, 1] += 1.0
-    return inv2(m)
+def wave_transfer(Y: ArrayLike, jump: ArrayLike, names: tuple[str, str] = ("Y", "jump")
+                  ) -> NDArray[np.complex128]:
+    """``X = Y⁻¹ W Y``, validated: both finite and square of one size (eq. 32's ``R``)."""
+    y = check_finite_array(names[0], Y).astype(complex)
+    w = check_finite_array(names[1], jump).astype(complex)
+    if y.ndim < 2 or y.shape[-1] != y.shape[-2] or w.shape[-2:] != y.shape[-2:]:
+        raise ValueError(f"{names[0]} and {names[1]} must be square matrices of one size, got "
+                         f"shapes {y.shape} and {w.shape}")
+    return np.linalg.solve(y, w @ y)
 
 
 def star(left: TwoPort, right: TwoPort) -> TwoPort:
-    """Redheffer star product of two two-ports, ``left`` to the left of ``right``.
+    """Redheffer star product ``left ⋆ right`` (eq. 15), ``left`` to the left of ``right``.
 
-    The waves bouncing between the two are summed in closed form,
-    ``(I − r_r^L r_l^R)⁻¹``; every entry stays bounded for passive two-ports.
+    The waves bouncing between the two are summed in closed form, ``(I − r_r^L r_l^R)⁻¹``;
+    every block stays bounded for passive two-ports.
 
     Parameters
     ----------
     left : TwoPort
-        The two-port on the left, ``(2, 2, ...)`` stacks.
+        The two-port on the left.
     right : TwoPort
-        The two-port on the right, stacks broadcastable with ``left``'s.
+        The two-port on the right, blocks broadcastable with ``left``'s.
 
     Returns
     -------
@@ -153,70 +209,25 @@ def star(left: TwoPort, right: TwoPort) -> TwoPort:
 
     Examples
     --------
-    A two-port that only transmits (``r = 0``) composes by multiplying transmissions:
-
     >>> import numpy as np
-    >>> from wavenb.scattering.twoport import TwoPort, star, stack
-    >>> e = stack(np.diag([0.5, 0.25])[None])
-    >>> zero = np.zeros_like(e)
-    >>> chain = star(TwoPort(zero, e, zero, e), TwoPort(zero, e, zero, e))
-    >>> np.diag(chain.t_lr[:, :, 0]).real.tolist()
-    [0.25, 0.0625]
-    """
-    def bounce(ra_r: NDArray, rb_l: NDArray) -> Callable[[NDArray], NDArray]:
-        factor = one_minus(ra_r, rb_l)
-        return lambda rhs: mm2(factor, rhs)
-
-    return TwoPort(*redheffer(left, right, mm2, bounce))
-
-
-def redheffer(left: tuple, right: tuple, mul: Callable[[NDArray, NDArray], NDArray],
-              bounce: Callable[[NDArray, NDArray], Callable[[NDArray], NDArray]]) -> tuple:
-    """The Redheffer star product (eq. 15) for any layout of the four blocks.
-
-    ``mul(a, b)`` is the matrix product of the layout and ``bounce(r_r^L, r_l^R)`` returns
-    the map ``b ↦ (I − r_r^L r_l^R)⁻¹ b`` (the waves bouncing between the two, summed):
-    :func:`star` on ``(2, 2, …)`` stacks and :func:`wavenb.scattering.general.star_general`
-    on ``(…, n, n)`` arrays are this with their own ``mul`` and ``bounce``.
-
-    Parameters
-    ----------
-    left, right : tuple of four arrays
-        ``(r_l, t_lr, r_r, t_rl)`` of the two-ports, ``left`` to the left of ``right``.
-    mul : callable
-        Matrix product of two blocks.
-    bounce : callable
-        ``bounce(r_r^L, r_l^R)``: the multiple-reflection factor, as a map on blocks.
-
-    Returns
-    -------
-    tuple of four arrays
-        ``(r_l, t_lr, r_r, t_rl)`` of the combined two-port.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from wavenb.scattering.twoport import redheffer
-    >>> half = (np.zeros((1, 1)), np.full((1, 1), 0.5), np.zeros((1, 1)), np.full((1, 1), 0.5))
-    >>> inv = lambda ra_r, rb_l: (lambda b: np.linalg.solve(np.eye(1) - ra_r @ rb_l, b))
-    >>> [float(x[0, 0]) for x in redheffer(half, half, np.matmul, inv)]
-    [0.0, 0.25, 0.0, 0.25]
+    >>> import wavenb as wn
+    >>> e = wn.cell_two_port(np.array([0.5, 0.25, 0.1]))
+    >>> print(np.diag(wn.star(e, e).t_lr).real.round(4).tolist())
+    [0.25, 0.0625, 0.01]
     """
     ra_l, ta_lr, ra_r, ta_rl = left
     rb_l, tb_lr, rb_r, tb_rl = right
-    # r_l = ra_l + ta_rl rb_l x, …, each temporary freed once used (fewer fresh pages per
-    # call: the allocator hands big freed blocks back to the system)
-    apply = bounce(ra_r, rb_l)
-    x = apply(ta_lr)
-    y = apply(mul(ra_r, tb_rl))
-    del apply
-    r_l = _plus(mul(ta_rl, mul(rb_l, x)), ra_l)
-    t_lr = mul(tb_lr, x)
+    bounce = np.eye(ra_r.shape[-1]) - ra_r @ rb_l
+    x = np.linalg.solve(bounce, ta_lr)
+    y = np.linalg.solve(bounce, ra_r @ tb_rl)
+    del bounce
+    r_l = _plus(ta_rl @ (rb_l @ x), ra_l)
+    t_lr = tb_lr @ x
     del x
-    r_r = _plus(mul(tb_lr, y), rb_r)
-    back = _plus(mul(rb_l, y), tb_rl)
+    r_r = _plus(tb_lr @ y, rb_r)
+    back = _plus(rb_l @ y, tb_rl)
     del y
-    return r_l, t_lr, r_r, mul(ta_rl, back)
+    return TwoPort(r_l, t_lr, r_r, ta_rl @ back)
 
 
 def _plus(a: NDArray, b: NDArray) -> NDArray:
@@ -228,7 +239,7 @@ def _plus(a: NDArray, b: NDArray) -> NDArray:
 
 
 def star_power(cell: TwoPort, n: int, first: TwoPort) -> TwoPort:
-    """``first ⋆ cell^{⋆n}`` by repeated squaring (cost ``log n`` star products).
+    """``first ⋆ cell^{⋆n}`` by repeated squaring (``O(log n)`` star products).
 
     Parameters
     ----------
@@ -237,7 +248,7 @@ def star_power(cell: TwoPort, n: int, first: TwoPort) -> TwoPort:
     n : int
         Number of repetitions ``n ≥ 0``.
     first : TwoPort
-        The two-port on the far left of the chain.
+        The two-port on the far left.
 
     Returns
     -------
@@ -252,10 +263,9 @@ def star_power(cell: TwoPort, n: int, first: TwoPort) -> TwoPort:
     Examples
     --------
     >>> import numpy as np
-    >>> from wavenb.scattering.twoport import TwoPort, star_power, stack
-    >>> e = stack(np.diag([0.5, 0.5])[None]); zero = np.zeros_like(e)
-    >>> through = TwoPort(zero, e, zero, e)
-    >>> float(star_power(through, 3, through).t_lr[0, 0, 0].real)
+    >>> import wavenb as wn
+    >>> e = wn.cell_two_port(np.array([0.5]))
+    >>> print(wn.star_power(e, 3, e).t_lr[0, 0].real)
     0.0625
     """
     return repeat_product(star, first, cell, check_nonnegative_int("n", n))
@@ -265,15 +275,13 @@ def repeat_product(product: Callable[[T, T], T], first, element: T, n: int,
                    apply: Callable | None = None):
     """``first ∘ element ∘ … ∘ element`` (``n`` copies) for an associative ``product``.
 
-    Repeated squaring: ``O(log n)`` products, whatever ``product`` is (the Redheffer star
-    product of eq. (15)'s chain, its n-wave form, or the condensation of two spans' dynamic
-    stiffness).  The caller validates ``n``.
+    Repeated squaring: ``O(log n)`` products, whatever ``product`` is (the star product of
+    eq. (15)'s chain, or the condensation of two segments' face stiffnesses).  The caller
+    validates ``n``.
 
     With ``apply``, ``first`` is acted on instead: ``apply(element^k, first)`` for each
     power of two ``k`` in ``n`` (smallest first), so ``element^n`` itself is never formed;
-    the powers of one element commute, so the order does not matter.  For the star product
-    and :func:`terminate` this is the reflection of ``element^{⋆n}`` closed by ``first``,
-    at one :func:`terminate` in place of each star product of a power into the result.
+    the powers of one element commute, so the order does not matter.
 
     Parameters
     ----------
@@ -311,10 +319,32 @@ def repeat_product(product: Callable[[T, T], T], first, element: T, n: int,
     return result
 
 
-def terminate(chain: TwoPort, load: NDArray[np.complex128]) -> NDArray[np.complex128]:
+def terminate(chain: TwoPort, load: ArrayLike) -> NDArray[np.complex128]:
     """Reflection seen from the left of ``chain`` closed on the right by ``ã = load b̃``.
 
     ``R = r_l + t_rl load (I − r_r load)⁻¹ t_lr``.
+
+    Parameters
+    ----------
+    chain : TwoPort
+        The chain.
+    load : array_like, shape (..., n, n)
+        Reflection of the right termination.
+
+    Returns
+    -------
+    ndarray, shape (..., n, n)
+        ``ã_L = R b̃_L``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> e = wn.cell_two_port(np.array([0.5]))
+    >>> print(wn.terminate(e, np.array([[-1.0]]))[0, 0].real)
+    -0.25
     """
     r_l, t_lr, r_r, t_rl = chain
-    return r_l + mm2(t_rl, mm2(load, mm2(one_minus(r_r, load), t_lr)))
+    load = np.asarray(load, dtype=complex)
+    eye = np.eye(r_r.shape[-1])
+    return r_l + t_rl @ load @ np.linalg.solve(eye - r_r @ load, t_lr)

@@ -36,17 +36,21 @@ from .._validation import (
 from ..conventions import time_averaged_power
 from ..model.fe_cell import FECell
 from ..model.parameters import BeamParameters
-from ..scattering.boundaries import SensorRelation, force_boundary, sensor_relation
-from ..scattering.general import (
-    GeneralTwoPort,
-    cell_two_port,
-    clamped_load,
-    junction_two_port,
-    star_general,
-    star_power_general,
-    terminate_general,
+from ..scattering.boundaries import (
+    SensorRelation,
+    clamped_right_end,
+    force_boundary,
+    sensor_relation,
 )
-from ..scattering.twoport import repeat_product
+from ..scattering.twoport import (
+    TwoPort,
+    cell_two_port,
+    junction_two_port,
+    repeat_product,
+    star,
+    star_power,
+    terminate,
+)
 from ..waves.decomposition import WaveDecomposition, warn_ill_conditioned
 from ..waves.general import fe_cell_balance, fe_cell_waves, frequency_plan, split_waves
 
@@ -366,7 +370,7 @@ class FECellChainWaves:
         d, y_bal, _ = self._balanced
         junction = _junction(self.chain, self.omega, d, y_bal)
         lam = self.decomposition.right_eigenvalues
-        r = clamped_load(y_bal)
+        r = clamped_right_end(y_bal)
         kept, transmissions = [], []
         for face in range(self.chain.n_spans - 1, -1, -1):
             r = lam[..., :, None] * r * lam[..., None, :]  # across cell face+1, right to left
@@ -552,18 +556,18 @@ def _balanced_reflection(chain: FECellChain, omega: NDArray[np.float64],
     m = n if chain.keep == 0 else max(1, int(np.max(np.sum(np.abs(lam) >= chain.keep, -1))))
     if m == n:
         prop = cell_two_port(lam)
-        repeat = star_general(junction, prop)
-        whole = star_power_general(repeat, chain.n_spans - 1, prop)
-        return d, y_bal, terminate_general(whole, clamped_load(y_bal))
+        repeat = star(junction, prop)
+        whole = star_power(repeat, chain.n_spans - 1, prop)
+        return d, y_bal, terminate(whole, clamped_right_end(y_bal))
     # The kept waves are the first m (decreasing |λ|).  Between two junctions only they
     # travel, so every star product but the junction's own acts on m × m blocks, and the
     # reflection at face 0 is zero outside them.
     kept = slice(0, m)
     prop = cell_two_port(lam[..., kept])
-    repeat = star_general(GeneralTwoPort(*(block[..., kept, kept] for block in junction)), prop)
-    whole = star_power_general(repeat, chain.n_spans - 1, prop)
+    repeat = star(TwoPort(*(block[..., kept, kept] for block in junction)), prop)
+    whole = star_power(repeat, chain.n_spans - 1, prop)
     r_hat = np.zeros(lam.shape + (n,), complex)
-    r_hat[..., kept, kept] = terminate_general(whole, clamped_load(y_bal)[..., kept, kept])
+    r_hat[..., kept, kept] = terminate(whole, clamped_right_end(y_bal)[..., kept, kept])
     return d, y_bal, r_hat
 
 
@@ -684,7 +688,7 @@ def _chunk_receptance(chain: FECellChain, omega: NDArray[np.float64]
     return h, flagged
 
 
-def _junction(chain: FECellChain, omega: NDArray, d: NDArray, y_bal: NDArray) -> GeneralTwoPort:
+def _junction(chain: FECellChain, omega: NDArray, d: NDArray, y_bal: NDArray) -> TwoPort:
     """The support junction in the balanced unit-amplitude basis of the chain."""
     n = chain.cell.n
     jump = np.broadcast_to(np.eye(2 * n, dtype=complex), y_bal.shape).copy()
