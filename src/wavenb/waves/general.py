@@ -54,7 +54,8 @@ def fe_cell_balance(cell: FECell, omega: ArrayLike) -> NDArray[np.float64]:
     ``diag(1, k, EI k³, EI k²)``.  Otherwise, with ``d_k = |K_kk| + ω²|M_kk|`` (``k`` a
     left-face DOF, always positive), the balanced state is ``[q_k √d_k; f_k / √d_k]``: every
     component has the units of ``√energy``, so no unit of the FE model (m, rad, N, N·m)
-    dominates the eigenvectors.  Passed as ``scale = [1/√d, √d]`` to :func:`decompose`; it changes only rounding.
+    dominates the eigenvectors.  Passed as ``scale = [1/√d, √d]`` to :func:`decompose`; it
+    changes only rounding.
 
     Parameters
     ----------
