@@ -14,7 +14,7 @@ import timeit
 import numpy as np
 
 import wavenb as wn
-from wavenb.structures.fe_cells import fe_cell_chain_receptance
+from wavenb.structures.fe import fe_receptance
 
 
 def best(fn, repeat: int = 5) -> float:
@@ -44,9 +44,9 @@ def main() -> None:
         chain = wn.FECellChain(cell, n)
         print(f"chain N = {n:6d}     {best(chain_time(chain, omega), 3):.3f} s")
     chain = wn.FECellChain(cell, 10)
-    t_lu = best(lambda: fe_cell_chain_receptance(chain, omega, refine=False), 3)
+    t_lu = best(lambda: fe_receptance(chain, omega, refine=False), 3)
     print(f"global FE, N = 10   {t_lu:.3f} s (one double LU)")
-    print(f"  refined           {best(lambda: fe_cell_chain_receptance(chain, omega), 3):.3f} s "
+    print(f"  refined           {best(lambda: fe_receptance(chain, omega), 3):.3f} s "
           f"(double-double residuals, the reference)")
 
 

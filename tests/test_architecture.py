@@ -64,7 +64,6 @@ def modules() -> dict[str, set[str]]:
 PIPELINE = ("wavenb.model", "wavenb.waves", "wavenb.scattering", "wavenb.structures.chain",
             "wavenb.structures.cell_chain", "wavenb.control")
 FORBIDDEN_FOR_PIPELINE = ("wavenb.reference", "wavenb.paper", "wavenb.structures.fe",
-                          "wavenb.structures.fe_cells",
                           "wavenb.analysis")
 
 

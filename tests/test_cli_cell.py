@@ -14,7 +14,7 @@ import pytest
 
 import wavenb as wn
 from wavenb import cli, cli_cell
-from wavenb.structures.fe_cells import fe_cell_chain_receptance
+from wavenb.structures.fe import fe_receptance
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 FRAME = wn.FrameParameters(EA=2.4e9, EI=2.0e6, rhoA=89.0, length=0.2, eps=1e-3)
@@ -67,14 +67,14 @@ def test_frf_cell_is_the_chain_receptance(cell_file, tmp_path):
     assert out.read_text().splitlines()[0] == "freq_hz,receptance_re,receptance_im"
     data = np.loadtxt(out, delimiter=",", skiprows=1)
     h = data[:, 1] + 1j * data[:, 2]
-    h_fe = fe_cell_chain_receptance(wn.FECellChain(CELL, 7), 2 * np.pi * data[:, 0])
+    h_fe = fe_receptance(wn.FECellChain(CELL, 7), 2 * np.pi * data[:, 0])
     assert np.allclose(h, h_fe, rtol=1e-8, atol=0)
     closed = run("frf", "--cell", cell_file, "--spans", 7, "--points", 50, "--gain", -2e3,
                  "--out", tmp_path / "c.csv")
     assert closed.returncode == 0, closed.stderr
     hc = np.loadtxt(tmp_path / "c.csv", delimiter=",", skiprows=1)
     P = lambda s: -2e3 * s**1.5  # noqa: E731
-    h_cl = fe_cell_chain_receptance(wn.FECellChain(CELL, 7), 2 * np.pi * hc[:, 0], P)
+    h_cl = fe_receptance(wn.FECellChain(CELL, 7), 2 * np.pi * hc[:, 0], P)
     assert np.allclose(hc[:, 1] + 1j * hc[:, 2], h_cl, rtol=1e-8, atol=0)
 
 
@@ -122,13 +122,13 @@ def test_cell_stability_verdict_agrees_with_nyquist(cell_file, gain):
     """The exact-root verdict for g > 0 against an independent Nyquist count of the same
     viscous twin (Im K as the viscous damping equal to it at every mode of the chain)."""
     from wavenb.analysis import modal_loss_damping, nyquist_count, return_difference
-    from wavenb.structures.fe_cells import fe_cell_chain_matrices
+    from wavenb.structures.fe import fe_chain_matrices
 
     args = cli.build_parser().parse_args(["frf", "--cell", str(cell_file), "--spans", "4",
                                           "--gain", str(gain)])
     verdict = cli.closed_loop_stability(args)
     assert "Matignon" in verdict.method
-    K, M, C = fe_cell_chain_matrices(wn.FECellChain(CELL, 4))
+    K, M, C = fe_chain_matrices(wn.FECellChain(CELL, 4))
     damping = C.real + modal_loss_damping(M.real, K.real, K.imag)
     fe = wn.FEMatrices(M.real, K.real, np.zeros_like(K.real), 0.0)
     n = fe.n_dofs

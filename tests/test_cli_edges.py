@@ -23,7 +23,7 @@ from wavenb.analysis import (
     modal_loss_damping,
     structure_passivity,
 )
-from wavenb.structures.fe_cells import fe_cell_chain_receptance
+from wavenb.structures.fe import fe_receptance
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 HEADER = "freq_hz,receptance_re,receptance_im"
@@ -136,7 +136,7 @@ def test_large_passive_chain_is_decided_from_the_cell_alone(tmp_path, capsys, mo
     def refuse(chain):
         raise AssertionError("the global FE was built")
 
-    monkeypatch.setattr(fe_cells, "fe_cell_chain_matrices", refuse)
+    monkeypatch.setattr(fe_cells, "fe_chain_matrices", refuse)
     cell = rod_cell(tmp_path, "rod", support=[[3e6]])
     args = cli.build_parser().parse_args(["frf", "--cell", str(cell), "--spans", "5000",
                                           "--gain", "-10"])
@@ -231,7 +231,7 @@ def test_a_support_just_below_the_upfront_bound_is_computed_right(tmp_path, caps
     assert code == 0, err
     data = np.loadtxt(out, delimiter=",", skiprows=1)[::40]
     structure = wn.MultiSpanBeam(10, paper.BEAM, wn.SupportParameters(paper.SUPPORT.k1, 9.5e295))
-    h_fe = fe_cell_chain_receptance(structure.chain, 2 * np.pi * data[:, 0])
+    h_fe = fe_receptance(structure.chain, 2 * np.pi * data[:, 0])
     np.testing.assert_allclose(data[:, 1] + 1j * data[:, 2], h_fe, rtol=1e-10, atol=0)
 
 

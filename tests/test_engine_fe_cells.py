@@ -22,7 +22,7 @@ from test_skfem_cells import BAR, PIPE, STEEL, cell_eigenvalues  # noqa: E402
 
 import wavenb as wn  # noqa: E402
 from wavenb.model.skfem_cells import solid_bar_cell, water_pipe_cell  # noqa: E402
-from wavenb.structures.fe_cells import fe_cell_chain_receptance  # noqa: E402
+from wavenb.structures.fe import fe_receptance  # noqa: E402
 
 FREQUENCIES = (100.0, 1000.0, 5000.0)
 
@@ -78,7 +78,7 @@ def test_ten_cell_chain_agrees_with_the_global_fe_within_1e_8(which, request):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", wn.WaveConditioningWarning)
         h = chain.receptance(omega)
-    h_fe = fe_cell_chain_receptance(chain, omega)
+    h_fe = fe_receptance(chain, omega)
     np.testing.assert_allclose(h, h_fe, rtol=1e-8, atol=0)
 
 
@@ -109,7 +109,7 @@ def test_a_reduced_wave_basis_keeps_the_chain_within_1e_8_of_the_global_fe(bar):
         reduced = wn.FECellChain(cell, 10, keep=0.1).receptance(omega)
     kept = np.max(np.sum(np.abs(lam) >= 0.1, axis=-1))
     assert 40 <= kept <= 80
-    h_fe = fe_cell_chain_receptance(wn.FECellChain(cell, 10), omega)
+    h_fe = fe_receptance(wn.FECellChain(cell, 10), omega)
     np.testing.assert_allclose(reduced, h_fe, rtol=1e-8, atol=0)
     assert np.max(np.abs(reduced - full) / np.abs(full)) > 0      # the basis was reduced
 

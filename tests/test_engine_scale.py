@@ -18,7 +18,7 @@ import scipy.linalg
 
 import wavenb as wn
 from wavenb import _memory
-from wavenb.structures.fe_cells import fe_cell_chain_receptance
+from wavenb.structures.fe import fe_receptance
 from wavenb.waves.decomposition import _assign
 from wavenb.waves.general import cell_wave_chunks, frequency_plan
 
@@ -220,7 +220,7 @@ def test_u_p_chain_receptance_agrees_with_the_global_fe():
     chain = wn.FECellChain(up_cell(1e-3), 10)
     omega = 2 * np.pi * np.logspace(1, 3.5, 12)
     h = chain.receptance(omega)
-    h_fe = fe_cell_chain_receptance(chain, omega)
+    h_fe = fe_receptance(chain, omega)
     np.testing.assert_allclose(h, h_fe, rtol=1e-8, atol=0)
 
 

@@ -8,10 +8,10 @@ import scipy.io
 import sympy as sp
 
 import wavenb as wn
-from wavenb.structures.fe_cells import (
-    fe_cell_chain_face_receptance,
-    fe_cell_chain_matrices,
-    fe_cell_chain_receptance,
+from wavenb.structures.fe import (
+    fe_chain_matrices,
+    fe_face_receptance,
+    fe_receptance,
 )
 from wavenb.symbolic import frame as sym_frame
 
@@ -286,7 +286,7 @@ def _resonances(chain, f_max=1e4):
     """Undamped natural frequencies of the chain below ``f_max`` (rad/s): the peaks."""
     import scipy.linalg
 
-    K, M, _ = fe_cell_chain_matrices(chain)
+    K, M, _ = fe_chain_matrices(chain)
     w = np.sort(np.sqrt(scipy.linalg.eigvals(K.real, M.real).real))
     return w[w < 2 * np.pi * f_max]
 
@@ -296,7 +296,7 @@ def test_zigzag_chain_by_waves_matches_the_global_fe():
     chain = wn.FECellChain(cell, 10)
     om = 2 * np.pi * np.geomspace(1, 1e4, 400)
     h = chain.receptance(om)
-    h_fe = fe_cell_chain_receptance(chain, om)          # refined: exact for the double data
+    h_fe = fe_receptance(chain, om)          # refined: exact for the double data
     ok = _away_from_zeros(h_fe)
     assert ok.mean() > 0.9
     assert np.max(np.abs(h - h_fe)[ok] / np.abs(h_fe[ok])) <= 1e-9
@@ -305,7 +305,7 @@ def test_zigzag_chain_by_waves_matches_the_global_fe():
     # and on every resonance peak, where the loss factor amplifies every rounding
     peaks = _resonances(chain)
     assert peaks.size > 30
-    h_pk, h_pk_fe = chain.receptance(peaks), fe_cell_chain_receptance(chain, peaks)
+    h_pk, h_pk_fe = chain.receptance(peaks), fe_receptance(chain, peaks)
     assert np.max(np.abs(h_pk - h_pk_fe) / np.abs(h_pk_fe)) <= 1e-9
     # the whole face receptance matrix is symmetric (reciprocity)
     H = chain.waves(om[::40]).face_receptance()
@@ -316,17 +316,17 @@ def test_refined_global_fe_is_the_30_digit_solution_at_the_resonances():
     cell = wn.zigzag_cell(FRAME, ANGLE, support=SUPPORT)
     chain = wn.FECellChain(cell, 10)
     peaks = _resonances(chain)[[0, 1, 4, 20]]
-    h = fe_cell_chain_receptance(chain, peaks)
+    h = fe_receptance(chain, peaks)
     exact = np.array([_mp_receptance(chain, w) for w in peaks])
     # the refined solve is the exact solution rounded: within one rounding of each part
     assert np.all(np.abs(h - exact) <= 2.3e-16 * np.abs(exact))
     # a single double LU is not, at the first (least damped) resonance
-    plain = fe_cell_chain_receptance(chain, peaks[:1], refine=False)
+    plain = fe_receptance(chain, peaks[:1], refine=False)
     assert abs(plain[0] - exact[0]) > 1e3 * abs(h[0] - exact[0])
     # the closed loop (a compensator in D) and several right-hand sides, the same way
     P = wn.diagonal_fractional([-2.0e5, -3.0e5, -1.5e4], [1.0, 1.0, 1.0])
-    H = fe_cell_chain_face_receptance(chain, peaks[:2], P)
-    H_plain = fe_cell_chain_face_receptance(chain, peaks[:2], P, refine=False)
+    H = fe_face_receptance(chain, peaks[:2], P)
+    H_plain = fe_face_receptance(chain, peaks[:2], P, refine=False)
     assert np.allclose(H, H_plain, rtol=0, atol=1e-9 * np.abs(H).max())
     assert np.allclose(H, H.swapaxes(-1, -2), rtol=0, atol=1e-15 * np.abs(H).max())
 
@@ -334,12 +334,12 @@ def test_refined_global_fe_is_the_30_digit_solution_at_the_resonances():
 def test_refinement_that_cannot_converge_warns():
     cell = wn.FECell(np.array([[1.0, -1.0], [-1.0, 1.0]]), np.eye(2), [0], [1])
     chain = wn.FECellChain(cell, 2)
-    K, M, _ = fe_cell_chain_matrices(chain)
+    K, M, _ = fe_chain_matrices(chain)
     import scipy.linalg
 
     w0 = np.sqrt(np.sort(scipy.linalg.eigvalsh(K.real, M.real))[0])   # D singular to round-off
     with pytest.warns(RuntimeWarning, match="refinement of the global FE did not converge"):
-        fe_cell_chain_receptance(chain, np.array([w0]))
+        fe_receptance(chain, np.array([w0]))
 
 
 def _mp_receptance(chain, omega):
@@ -348,7 +348,7 @@ def _mp_receptance(chain, omega):
 
     from wavenb.reference.extended import mp_dynamic_stiffness, mp_solve
 
-    K, M, _ = fe_cell_chain_matrices(chain)
+    K, M, _ = fe_chain_matrices(chain)
     with mp.workdps(30):
         D = mp_dynamic_stiffness(K, M, omega)
         return complex(mp_solve(D, [1] + [0] * (K.shape[0] - 1))[0])
@@ -365,7 +365,7 @@ def test_waves_stay_accurate_where_the_face_coupling_is_nearly_singular():
     assert np.linalg.cond(Z[:3, 3:]) > 1e7
     exact = _mp_receptance(chain, om[0])
     assert abs(chain.receptance(om)[0] - exact) <= 1e-11 * abs(exact)
-    assert abs(fe_cell_chain_receptance(chain, om)[0] - exact) <= 1e-12 * abs(exact)
+    assert abs(fe_receptance(chain, om)[0] - exact) <= 1e-12 * abs(exact)
 
 
 def test_beam_as_general_cell_reproduces_the_multispan_beam():
@@ -378,13 +378,13 @@ def test_beam_as_general_cell_reproduces_the_multispan_beam():
     chain = wn.FECellChain(beam_cell(np.diag([1e5, 1e5])), 10)
     assert np.allclose(chain.receptance(om, P), wn.MultiSpanBeam(10, BEAM, support)
                        .receptance(om, P), rtol=1e-8, atol=0)
-    assert np.allclose(chain.receptance(om, P), fe_cell_chain_receptance(chain, om, P),
+    assert np.allclose(chain.receptance(om, P), fe_receptance(chain, om, P),
                        rtol=1e-8, atol=0)
 
 
 def test_global_fe_assembly_shares_faces_and_clamps_the_last():
     cell = wn.zigzag_cell(FRAME, ANGLE, support=SUPPORT)
-    K, M, C = fe_cell_chain_matrices(wn.FECellChain(cell, 3))
+    K, M, C = fe_chain_matrices(wn.FECellChain(cell, 3))
     assert K.shape == (3 * 3 + 3 * 3, 3 * 3 + 3 * 3)
     # face 1 gets the right face of cell 1, the left face of cell 2 and the support
     expect = cell.K[6:, 6:] + cell.K[:3, :3] + SUPPORT
@@ -397,7 +397,7 @@ def test_long_chains_by_repeated_squaring_match_the_global_fe():
     om = 2 * np.pi * np.geomspace(1, 1e4, 60)
     for n in (37, 64):                       # odd and power-of-two chains
         chain = wn.FECellChain(cell, n)
-        h, h_fe = chain.receptance(om), fe_cell_chain_receptance(chain, om)
+        h, h_fe = chain.receptance(om), fe_receptance(chain, om)
         ok = _away_from_zeros(h_fe)
         assert np.max(np.abs(h - h_fe)[ok] / np.abs(h_fe[ok])) <= 1e-9
     assert np.all(np.isfinite(wn.FECellChain(cell, 100_000).receptance(om)))
@@ -413,7 +413,7 @@ def _independent_receptance(chain, omega, digits=30):
     """
     import mpmath as mp
 
-    K, M, C = fe_cell_chain_matrices(chain)
+    K, M, C = fe_chain_matrices(chain)
     n = K.shape[0]
     with mp.workdps(digits):
         w = mp.mpf(float(omega))
@@ -436,7 +436,7 @@ def test_viscous_c_reaches_the_wave_model_and_the_fe_reference():
     chain = wn.FECellChain(cell, 4)
     om = np.concatenate([2 * np.pi * np.array([3.0, 170.0, 2500.0]), _resonances(chain)[:2]])
     exact = np.array([_independent_receptance(chain, w) for w in om])
-    undamped = fe_cell_chain_receptance(wn.FECellChain(base, 4), om)
+    undamped = fe_receptance(wn.FECellChain(base, 4), om)
     assert np.all(np.abs(undamped - exact) > 1e-4 * np.abs(exact))  # C matters here
     assert np.all(np.abs(chain.receptance(om) - exact) <= 1e-9 * np.abs(exact))
-    assert np.all(np.abs(fe_cell_chain_receptance(chain, om) - exact) <= 1e-12 * np.abs(exact))
+    assert np.all(np.abs(fe_receptance(chain, om) - exact) <= 1e-12 * np.abs(exact))

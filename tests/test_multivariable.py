@@ -7,10 +7,10 @@ import pytest
 
 import wavenb as wn
 from wavenb.analysis.stability import nyquist_count
-from wavenb.structures.fe_cells import (
-    fe_cell_chain_face_receptance,
-    fe_cell_chain_poles,
-    fe_cell_chain_return_difference,
+from wavenb.structures.fe import (
+    fe_face_receptance,
+    fe_poles,
+    fe_return_difference,
 )
 
 SUPPORT = np.diag([1.0e6, 1.0e5, 1.0e5])
@@ -62,7 +62,7 @@ def test_closed_loop_face_receptance_matches_the_global_fe(waves):
     P = wn.diagonal_fractional([-2.0e6, -8.7e3, -4.4e4], [0.77, 1.26, 0.72])
     H = waves.face_receptance()
     H_cl = wn.closed_loop_face_receptance(H, P(1j * OMEGA))
-    H_fe = fe_cell_chain_face_receptance(CHAIN, OMEGA, P)
+    H_fe = fe_face_receptance(CHAIN, OMEGA, P)
     assert np.allclose(H_cl, H_fe, rtol=0, atol=1e-8 * np.abs(H_fe).max())
     # and eq. (26) with P = 0 is the open-loop scattering, for any shapes
     rel = waves.boundary(np.eye(3), np.eye(3))
@@ -89,20 +89,20 @@ def test_numeric_hinf_design_is_absorbing_and_stable(waves):
     beta = 1e-3 / (2 * np.pi * 500.0)
     viscous = wn.FECellChain(wn.FECell(c0.K, c0.M, c0.left, c0.right, C=beta * c0.K.real,
                                        support=SUPPORT), 10)
-    poles = fe_cell_chain_poles(viscous)
+    poles = fe_poles(viscous)
     assert poles.real.max() < 0
-    stable = nyquist_count(fe_cell_chain_return_difference(viscous, design.compensator),
+    stable = nyquist_count(fe_return_difference(viscous, design.compensator),
                            1e-2, 1e9, poles=poles)
     assert stable.valid and stable.count == 0
     flipped = wn.diagonal_fractional(-design.gains, design.exponents)
-    unstable = nyquist_count(fe_cell_chain_return_difference(viscous, flipped), 1e-2, 1e9,
+    unstable = nyquist_count(fe_return_difference(viscous, flipped), 1e-2, 1e9,
                              poles=poles)
     assert unstable.valid and unstable.count > 0
 
 
 def test_return_difference_needs_a_laplace_model():
     with pytest.raises(ValueError, match="needs real K, M, C"):
-        fe_cell_chain_return_difference(CHAIN, wn.diagonal_fractional([-1.0] * 3, [1.0] * 3))
+        fe_return_difference(CHAIN, wn.diagonal_fractional([-1.0] * 3, [1.0] * 3))
 
 
 @pytest.mark.parametrize("gains, exponents, match", [

@@ -10,7 +10,7 @@ complex arrays whose real and imaginary parts are each a double-double.
 
 Used where cancellation, not the data, would limit a double-precision result: the dynamic
 condensation of an FE cell (:meth:`wavenb.model.FECell.impedance`) and the refined global FE
-reference (:func:`wavenb.structures.fe_cells.refined_solve`).
+reference (:func:`wavenb.structures.fe.refined_solve`).
 """
 
 from __future__ import annotations

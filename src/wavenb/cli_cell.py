@@ -154,7 +154,7 @@ def cell_closed_loop_stability(args: argparse.Namespace) -> tuple[bool | None, i
     """Decide the stability of ``u = g s^{3/2} y + f`` on DOF ``left[0]`` of a cell chain.
 
     The chain's global FE, every DOF kept
-    (:func:`wavenb.structures.fe_cells.fe_cell_chain_matrices`; DOF 0 is ``left[0]`` of the
+    (:func:`wavenb.structures.fe.fe_chain_matrices`; DOF 0 is ``left[0]`` of the
     free face), with ``K = K' + j L`` (``L``: the hysteretic loss).  The verdict depends on
     the cell and the gain only, never on ``--fmin``/``--fmax``:
 
@@ -207,8 +207,7 @@ def cell_closed_loop_stability(args: argparse.Namespace) -> tuple[bool | None, i
     from .analysis.stability import loss_bracketed_roots, structure_passivity
     from .paper.example import COMPENSATOR_EXPONENT
     from .structures.cell_chain import FECellChain
-    from .structures.fe import FEMatrices
-    from .structures.fe_cells import fe_cell_chain_matrices
+    from .structures.fe import FEMatrices, fe_chain_matrices
 
     cell = _cell(args.cell)
     gain = float(args.gain)
@@ -223,7 +222,7 @@ def cell_closed_loop_stability(args: argparse.Namespace) -> tuple[bool | None, i
         return None, None, (f"the exact root test is limited to {STABILITY_MAX_DOFS} DOFs, "
                             f"this chain has {dofs}"
                             + ("" if check.passive else f"; {check.reason}"))
-    K, M, C = fe_cell_chain_matrices(FECellChain(cell, args.spans))
+    K, M, C = fe_chain_matrices(FECellChain(cell, args.spans))
     chain_check = structure_passivity(M, K.real, C, K.imag)
     if gain <= 0.0 and chain_check.passive:
         return True, None, f"passivity bound for g ≤ 0, the chain checked: {chain_check.reason}"

@@ -5,7 +5,7 @@
   not trusted;
 - :mod:`~wavenb.structures.chain` — :class:`MultiSpanBeam`, the paper's beam as a chain of
   beam cells;
-- :mod:`~wavenb.structures.fe` and :mod:`~wavenb.structures.fe_cells` — the global FE model
+- :mod:`~wavenb.structures.fe` and :mod:`~wavenb.structures.fe` — the global FE model
   with every DOF kept, used only to validate the wave model.
 """
 
@@ -17,8 +17,19 @@ from .cell_chain import (
     low_frequency_mask,
 )
 from .chain import MultiSpanBeam
-from .fe import FEMatrices, fe_dynamic_stiffness, fe_matrices, fe_receptance, natural_frequencies
+from .fe import (
+    FEMatrices,
+    fe_chain_matrices,
+    fe_dynamic_stiffness,
+    fe_face_receptance,
+    fe_matrices,
+    fe_poles,
+    fe_receptance,
+    fe_return_difference,
+    natural_frequencies,
+)
 
 __all__ = ["Compensator", "MultiSpanBeam", "KL_SWITCH", "low_frequency_mask",
            "fe_dynamic_stiffness", "fe_receptance", "natural_frequencies", "FEMatrices",
-           "fe_matrices", "FECellChain", "FECellChainWaves"]
+           "fe_matrices", "fe_chain_matrices", "fe_face_receptance", "fe_poles",
+           "fe_return_difference", "FECellChain", "FECellChainWaves"]

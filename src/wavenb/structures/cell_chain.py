@@ -13,7 +13,7 @@ of the Redheffer star product, so the cost grows like ``log N``.  At face 0 the 
 .. math:: q_0 = (M_b + M_a R_0)(N_b + N_a R_0)^{-1} f_0 = H f_0,
 
 the ``n × n`` receptance of the free face.  The independent global FE of the same chain, every
-node kept, is :mod:`wavenb.structures.fe_cells`.
+node kept, is :mod:`wavenb.structures.fe`.
 """
 
 from __future__ import annotations

@@ -1,32 +1,44 @@
-"""The independent global finite-element model of a chain, every node kept (validation).
+"""The independent global finite-element model of a chain, every DOF kept (validation).
 
-The structure is assembled directly from the element matrices of eqs. (28)–(29) and the
-support springs, and solved as one linear system: no transfer matrix, wave, condensation or
-scattering relation is involved.  It is the reference the wave model is checked against, and
-the wave model never imports it.
+The ``N`` cells' full matrices (interior DOFs included) are assembled over their shared
+faces, the junction support is added at faces ``1 … N−1``, face ``N`` is clamped (its DOFs
+removed) and ``D(ω) q = F`` is solved as one linear system, batched over frequency: no
+transfer matrix, wave, condensation or scattering relation is involved.  It is the reference
+the wave model is checked against, and the wave model never imports it.  One code serves any
+chain: an :class:`~wavenb.structures.FECellChain`, or a
+:class:`~wavenb.structures.MultiSpanBeam` through its chain of beam cells.
 
-Works for any structure that names its mesh: ``n_spans``, ``support``, ``mesh_element``
-(:class:`~wavenb.model.BeamParameters` of one mesh element) and ``elements_per_span``, as
-:class:`~wavenb.structures.MultiSpanBeam` does.  Node 0 is free, springs sit at the
-span nodes ``1 … N−1``, the last node is clamped and removed.
+A double-precision LU of ``D`` loses about ``log10 cond(D)`` digits, ~1e-8 relative at the
+lightly damped resonances of the chains in the workbook: more than the wave model is checked
+to.  So by default (``refine=True``) the solution is refined with residuals ``b − D x``
+computed in double-double arithmetic from the exact ``D`` of the double ``K, M, C, ω``
+(:func:`refined_solve`): the result is then the exact solution for the double data, rounded
+(checked against 30-digit mpmath in ``tests/test_fe_cell.py``).
+
+The beam's own assembled matrices with the loss factor kept apart (:func:`fe_matrices`,
+:func:`fe_dynamic_stiffness`, for the state-space and stability models) are built from its
+mesh element: ``n_spans``, ``support``, ``mesh_element`` and ``elements_per_span``.
 """
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .. import _doubledouble as _dd
 from .._validation import as_frequencies, check_nonnegative_int
-from ..model.assembly import assemble_chain
+from ..model.assembly import assemble_cells, assemble_chain
 from ..model.element import impedance, mass_matrix, stiffness_matrix
 from ..model.parameters import BeamParameters, SupportParameters
-from .cell_chain import Compensator, _compensator_values
+from .cell_chain import Compensator, FECellChain, _compensator_values
 
 __all__ = ["Meshed", "fe_dynamic_stiffness", "fe_receptance", "natural_frequencies",
-           "FEMatrices", "fe_matrices"]
+           "FEMatrices", "fe_matrices", "fe_chain_matrices", "fe_face_receptance", "fe_poles",
+           "fe_return_difference", "refined_solve", "REFINED_TOLERANCE"]
 
 
 class Meshed(Protocol):
@@ -87,33 +99,40 @@ def fe_dynamic_stiffness(structure: Meshed, omega: ArrayLike) -> NDArray[np.comp
                           _springs(structure), spring_stride=m)
 
 
-def fe_receptance(structure: Meshed, omega: ArrayLike, compensator: Compensator | None = None,
-                  node: int = 0, sensor_node: int = 0) -> NDArray[np.complex128]:
-    """Receptance ``y_node/f`` (unit force at node 0) of the global FE model, for validation.
+def fe_receptance(structure: Meshed | FECellChain, omega: ArrayLike,
+                  compensator: Compensator | None = None, node: int = 0,
+                  sensor_node: int = 0, refine: bool = True) -> NDArray[np.complex128]:
+    """Receptance of the global FE model with every DOF kept, for validation.
 
-    ``node`` and ``sensor_node`` are span nodes (``0 … N``).  The feedback ``u = P y_sensor``
-    acts at node 0: ``−P(jω)`` enters the dynamic stiffness in row ``y_0``, column
-    ``y_sensor`` (off the diagonal when the sensor is not collocated).  Dense batched solve,
-    memory ``nf · (2Nm)²``: meant for up to a few hundred elements.
+    The displacement of DOF 0 of face ``node`` (a beam: ``y`` at span node ``node``) per
+    unit force on DOF 0 of face 0.  The feedback ``u = P y_sensor`` acts there too: ``−P(jω)``
+    enters the dynamic stiffness in row 0, column ``y_sensor`` (off the diagonal when the
+    sensor is not collocated).  The chain's cells are assembled over their shared faces
+    (:func:`fe_chain_matrices`) and solved densely; ``refine=True`` (default) refines the
+    solution with residuals in double-double (:func:`refined_solve`), so that it is the exact
+    solution for the double data, rounded.
 
     Parameters
     ----------
-    structure : MultiSpanBeam
-        Any structure that names its mesh.
+    structure : MultiSpanBeam or FECellChain
+        The structure (a :class:`MultiSpanBeam` is solved as its :attr:`~MultiSpanBeam.chain`).
     omega : array_like
         Angular frequencies in rad/s, any shape, ``ω ≥ 0``.
     compensator : Compensator, optional
-        ``P(s)``, called with ``s = jω``, closing ``u = P y_sensor`` at node 0; ``None``
+        ``P(s)``, called with ``s = jω``, closing ``u = P y_sensor`` on face 0; ``None``
         (default) for the open loop.
     node : int, optional
-        Span node ``0 … N`` whose displacement is returned (default 0).
+        Face (span node) ``0 … N`` whose displacement is returned (default 0).
     sensor_node : int, optional
-        Span node ``0 … N`` of the feedback sensor (default 0, collocated).
+        Face ``0 … N`` of the feedback sensor (default 0, collocated).
+    refine : bool, optional
+        Iterative refinement in double-double (default); ``False``: one double LU.
 
     Returns
     -------
     ndarray
-        Complex receptance in m/N, the shape of ``omega`` (zero at the clamped node ``N``).
+        Complex receptance in the units of the cell (m/N for the beam), the shape of
+        ``omega`` (zero at the clamped face ``N``).
 
     Raises
     ------
@@ -143,7 +162,8 @@ def fe_receptance(structure: Meshed, omega: ArrayLike, compensator: Compensator 
     ...
     ValueError: node 11 is outside the structure (0 … 10)
     """
-    n, m = structure.n_spans, structure.elements_per_span
+    chain = _chain(structure)
+    n, n_face = chain.n_spans, chain.cell.n
     node = check_nonnegative_int("node", node)
     sensor_node = check_nonnegative_int("sensor_node", sensor_node)
     for name, k in (("node", node), ("sensor_node", sensor_node)):
@@ -152,12 +172,25 @@ def fe_receptance(structure: Meshed, omega: ArrayLike, compensator: Compensator 
     omega = as_frequencies(omega, allow_zero=True)
     if node == n:
         return np.zeros(omega.shape, dtype=complex)
-    kglob = fe_dynamic_stiffness(structure, omega)
+    K, M, C = fe_chain_matrices(chain)
+    extra = None
     if compensator is not None and sensor_node < n:
-        kglob[..., 0, 2 * m * sensor_node] -= _compensator_values(compensator, omega)
-    rhs = np.zeros(omega.shape + (kglob.shape[-1], 1), dtype=complex)
-    rhs[..., 0, 0] = 1.0
-    return np.linalg.solve(kglob, rhs)[..., 2 * m * node, 0]
+        extra = np.zeros(omega.shape + K.shape, complex)
+        extra[..., 0, n_face * sensor_node] = -_compensator_values(compensator, omega)
+    rhs = np.eye(K.shape[0], 1, dtype=complex)
+    x = _solve(K, M, C, omega, rhs, extra, refine)
+    return x[..., n_face * node, 0]
+
+
+def _chain(structure) -> FECellChain:
+    """The chain a structure is solved as (a :class:`FECellChain` is its own)."""
+    if isinstance(structure, FECellChain):
+        return structure
+    chain = getattr(structure, "chain", None)
+    if not isinstance(chain, FECellChain):
+        raise ValueError(f"structure must be an FECellChain or a MultiSpanBeam, got "
+                         f"{type(structure).__name__}")
+    return chain
 
 
 @dataclass(frozen=True)
@@ -299,3 +332,271 @@ def natural_frequencies(structure: Meshed, count: int | None = None) -> NDArray[
               eigvals_only=True)
     f = np.sqrt(np.clip(w2, 0, None)) / (2 * np.pi)
     return f if count is None else f[:count]
+
+
+REFINED_TOLERANCE = 1e-20
+"""Largest last correction ``max |Δx| / max |x|`` at which :func:`refined_solve` counts as
+converged (far below the rounding of ``x`` to double, so the rounded ``x`` is exact)."""
+
+
+def fe_chain_matrices(chain: FECellChain) -> tuple[NDArray, NDArray, NDArray]:
+    """Assembled ``K``, ``M``, ``C`` of the chain, face ``N`` clamped (removed).
+
+    Global DOFs: faces ``0 … N−1`` (``n`` each, face order), then the interior DOFs of
+    cells ``1 … N`` in turn; DOF 0 is ``left[0]`` of face 0.
+
+    Parameters
+    ----------
+    chain : FECellChain
+        The structure.
+
+    Returns
+    -------
+    K, M, C : ndarray
+        Complex square matrices of size ``N n + N n_int`` (``C`` zero without damping).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> from wavenb.structures.fe import fe_chain_matrices
+    >>> cell = wn.FECell(np.array([[1.0, -1.0], [-1.0, 1.0]]), np.eye(2), [0], [1])
+    >>> K, M, C = fe_chain_matrices(wn.FECellChain(cell, 3))
+    >>> print(K.real.astype(int).tolist())
+    [[1, -1, 0], [-1, 2, -1], [0, -1, 2]]
+    """
+    cell, N = chain.cell, chain.n_spans
+
+    def assemble(matrix: NDArray, junction: NDArray | None = None) -> NDArray:
+        return assemble_cells(np.asarray(matrix, dtype=complex), N, cell.left, cell.right,
+                              junction)
+
+    C = np.zeros_like(cell.K, dtype=complex) if cell.C is None else cell.C
+    return assemble(cell.K, cell.support_matrix()), assemble(cell.M), assemble(C)
+
+
+def _solve(K: NDArray, M: NDArray, C: NDArray, om: NDArray, rhs: NDArray,
+           extra: NDArray | None, refine: bool) -> NDArray[np.complex128]:
+    """``x`` of ``(K − ω²M + jωC + X) x = b``: refined in double-double, or one double LU."""
+    if refine:
+        x, correction = refined_solve(K, M, C, om, rhs, extra)
+        bad = np.ravel(~(correction <= REFINED_TOLERANCE))      # NaN counts as bad
+        if np.any(bad):
+            f_hz = np.ravel(np.broadcast_to(om, correction.shape))[bad][0] / (2 * np.pi)
+            warnings.warn(f"refinement of the global FE did not converge at {bad.sum()} "
+                          f"frequencies (first f = {f_hz:.6g} Hz, last correction "
+                          f"{np.ravel(correction)[bad][0]:.1e}): D is too ill-conditioned "
+                          f"for a double LU there", RuntimeWarning, stacklevel=3)
+        return x
+    w = om[..., None, None]
+    D = K - w**2 * M + 1j * w * C
+    if extra is not None:
+        D = D + extra
+    return np.linalg.solve(D, np.broadcast_to(rhs, D.shape[:-1] + rhs.shape[-1:]))
+
+
+def refined_solve(K: ArrayLike, M: ArrayLike, C: ArrayLike, omega: ArrayLike, rhs: ArrayLike,
+                  extra: ArrayLike | None = None
+                  ) -> tuple[NDArray[np.complex128], NDArray[np.float64]]:
+    """Solve ``(K − ω²M + jωC + X) x = b`` to the exact solution for the double data, rounded.
+
+    Iterative refinement: the double LU solution is corrected with residuals ``b − D x``
+    computed in double-double arithmetic (error-free products and sums, Dekker; the ``Dot2``
+    of Ogita, Rump & Oishi) from the exact ``D`` of the double inputs, ``x`` carried as a
+    double-double.  Each sweep divides the error by about ``1/(cond(D) u)``; the sweeps stop
+    when every correction is below :data:`REFINED_TOLERANCE` ``· ‖x‖`` (at most 8).  Plain
+    numpy (no ``long double``), batched over frequency: the loop is over the DOFs of the
+    residual's dot products.
+
+    Parameters
+    ----------
+    K, M, C : array_like, shape (m, m)
+        Stiffness, mass and viscous damping, real or complex.
+    omega : array_like
+        Angular frequencies in rad/s, any shape ``(*F,)``.
+    rhs : array_like, shape (m, c)
+        Right-hand sides ``b``, the same at every frequency.
+    extra : array_like, shape (*F, m, m), optional
+        A matrix added to ``D`` at each frequency and taken as exact (a compensator's
+        ``−E P Eᵀ``).
+
+    Returns
+    -------
+    x : ndarray, shape (*F, m, c)
+        The solution, rounded to double.
+    correction : ndarray, shape (*F,)
+        ``max |Δx| / max |x|`` of the last sweep (≤ :data:`REFINED_TOLERANCE` when
+        converged).
+
+    Examples
+    --------
+    ``K − ω²M`` at ``ω = 1`` is the 2 × 2 matrix ``[[1, −1], [−1, 2]]``, whose inverse's
+    first column is ``[2, 1]``:
+
+    >>> import numpy as np
+    >>> from wavenb.structures.fe import refined_solve
+    >>> K = np.array([[2.0, -1.0], [-1.0, 3.0]])
+    >>> x, corr = refined_solve(K, np.eye(2), np.zeros((2, 2)), np.array([1.0]),
+    ...                         np.array([[1.0], [0.0]]))
+    >>> print(x[0, :, 0].real.tolist(), bool(corr[0] <= 1e-20))
+    [2.0, 1.0] True
+    """
+    om = np.asarray(omega, dtype=float)
+    d = _dd.dynamic_stiffness(np.asarray(K), np.asarray(M), np.asarray(C), om)
+    if extra is not None:
+        d = _dd.add(d, np.asarray(extra, dtype=complex))
+    b = np.broadcast_to(np.asarray(rhs, dtype=complex), om.shape + np.shape(rhs))
+    x, correction = _dd.refined_solve(d, (b, np.zeros_like(b)), tol=REFINED_TOLERANCE)
+    return x[0], correction
+
+
+def _laplace_matrices(chain: FECellChain) -> tuple[NDArray, NDArray, NDArray]:
+    K, M, C = fe_chain_matrices(chain)
+    if np.any(K.imag) or np.any(M.imag) or np.any(C.imag):
+        raise ValueError("the Laplace-domain model needs real K, M, C (a complex K, a "
+                         "hysteretic loss factor, is defined only on s = jω; use a viscous C)")
+    return K.real, M.real, C.real
+
+
+def fe_poles(structure: FECellChain | Meshed) -> NDArray[np.complex128]:
+    """Open-loop poles: roots of ``det(K + sC + s²M) = 0`` (face ``N`` clamped).
+
+    Parameters
+    ----------
+    structure : FECellChain or MultiSpanBeam
+        The structure, with real ``K``, ``M``, ``C``.
+
+    Returns
+    -------
+    ndarray
+        The ``2 n_dof`` eigenvalues ``s`` (first-order companion form), sorted by imaginary
+        part.
+
+    Raises
+    ------
+    ValueError
+        If a matrix is complex (hysteretic damping has no Laplace-domain model).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> from wavenb.structures.fe import fe_poles
+    >>> cell = wn.FECell(np.array([[1.0, -1.0], [-1.0, 1.0]]), np.eye(2), [0], [1])
+    >>> print(np.round(fe_poles(wn.FECellChain(cell, 1)).imag, 6).tolist())
+    [-1.0, 1.0]
+    """
+    import scipy.linalg
+
+    K, M, C = _laplace_matrices(_chain(structure))
+    n = K.shape[0]
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-K, -C]])
+    B = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), M]])
+    lam = scipy.linalg.eigvals(A, B)
+    return lam[np.argsort(lam.imag)]
+
+
+def fe_return_difference(structure: FECellChain | Meshed, compensator: Compensator):
+    """``F(s) = det(I − P(s) H(s))`` of the loop ``u = P(s) q_0`` on all face-0 DOFs.
+
+    ``H(s) = Eᵀ (K + sC + s²M)⁻¹ E`` with ``E`` the face-0 DOFs (the first ``n`` global
+    DOFs); the closed loop's poles in the right half plane are the zeros of ``F`` there
+    (the open loop is stable when ``C`` damps every mode), counted by
+    :func:`wavenb.analysis.stability.nyquist_count`.
+
+    Parameters
+    ----------
+    structure : FECellChain or MultiSpanBeam
+        The structure, with real ``K``, ``M``, ``C``.
+    compensator : Compensator
+        ``P(s)`` returning ``(*s.shape, n, n)``.
+
+    Returns
+    -------
+    callable
+        ``F(s)`` for an array ``s``.
+
+    Raises
+    ------
+    ValueError
+        If a matrix is complex.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> from wavenb.structures.fe import fe_return_difference
+    >>> cell = wn.FECell(np.array([[1.0, -1.0], [-1.0, 1.0]]), np.eye(2), [0], [1])
+    >>> F = fe_return_difference(wn.FECellChain(cell, 1),
+    ...                                     wn.diagonal_fractional([-0.5], [1.0]))
+    >>> print(np.round(F(np.array([2j])), 6).tolist())   # 1 + 0.5·2j/(1 − 4)
+    [(1-0.333333j)]
+    """
+    import scipy.linalg
+
+    chain = _chain(structure)
+    K, M, C = _laplace_matrices(chain)
+    n, size = chain.cell.n, K.shape[0]
+    # State space x = [q; q̇]: H(s) = Eᵀ [I 0] (sB − A)⁻¹ [0; M⁻¹] E, evaluated in modal form
+    # H(s) = Σ_k c_k b_kᵀ / (s − λ_k), so each s costs O(n_dof n²) instead of a dense solve.
+    A = np.block([[np.zeros((size, size)), np.eye(size)],
+                  [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+    lam, V = scipy.linalg.eig(A)
+    B = np.zeros((2 * size, n))
+    B[size:] = np.linalg.solve(M, np.eye(size)[:, :n])
+    left = V[:n, :]                               # Eᵀ [I 0] V
+    right = np.linalg.solve(V, B)                 # V⁻¹ B
+
+    def F(s: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        s = np.asarray(s, dtype=complex)
+        H = (left * (1 / (s[..., None] - lam))[..., None, :]) @ right
+        return np.linalg.det(np.eye(n) - np.asarray(compensator(s), dtype=complex) @ H)
+
+    return F
+
+
+def fe_face_receptance(chain: FECellChain, omega: ArrayLike,
+                                  compensator: Compensator | None = None, refine: bool = True
+                                  ) -> NDArray[np.complex128]:
+    """The ``n × n`` receptance of face 0 from the global FE, open or closed loop.
+
+    With a compensator ``u = P(s) q_0 + f`` on every face-0 DOF (``P`` returns
+    ``(*s.shape, n, n)``), ``(D − E P Eᵀ) q = E f``.
+
+    Parameters
+    ----------
+    chain : FECellChain
+        The structure.
+    omega : array_like
+        Angular frequencies in rad/s, one-dimensional or scalar, ``ω ≥ 0``.
+    compensator : Compensator, optional
+        ``P(s)``; ``None`` for the open loop.
+    refine : bool, optional
+        Iterative refinement in double-double (default), as in
+        :func:`fe_receptance`.
+
+    Returns
+    -------
+    ndarray, shape (*omega.shape, n, n)
+        ``q_0 = H f``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wavenb as wn
+    >>> from wavenb.structures.fe import fe_face_receptance
+    >>> cell = wn.FECell(np.array([[1.0, -1.0], [-1.0, 1.0]]) * 1e6, np.eye(2), [0], [1])
+    >>> chain = wn.FECellChain(cell, 3)
+    >>> omega = np.array([100.0, 300.0])
+    >>> H = chain.waves(omega).face_receptance()
+    >>> bool(np.allclose(fe_face_receptance(chain, omega), H, rtol=1e-9, atol=0))
+    True
+    """
+    om = as_frequencies(omega, allow_zero=True)
+    K, M, C = fe_chain_matrices(chain)
+    n = chain.cell.n
+    extra = None
+    if compensator is not None:
+        extra = np.zeros(om.shape + K.shape, complex)
+        extra[..., :n, :n] = -np.asarray(compensator(1j * om), dtype=complex)
+    return _solve(K, M, C, om, np.eye(K.shape[0], n, dtype=complex), extra, refine)[..., :n, :]
