@@ -131,7 +131,7 @@ def test_non_symmetric_cell_is_not_decided(tmp_path, capsys, monkeypatch, matrix
 def test_large_passive_chain_is_decided_from_the_cell_alone(tmp_path, capsys, monkeypatch):
     """g ≤ 0 on a chain far beyond the exact test's size: passivity is checked on the cell,
     and the chain's dense global FE is never built."""
-    from wavenb.structures import fe_cells
+    from wavenb.structures import fe as fe_cells
 
     def refuse(chain):
         raise AssertionError("the global FE was built")
