@@ -1,7 +1,7 @@
 """Control at the actuated boundary (eqs. 23–27, 37–39, and beyond the paper).
 
-- :mod:`~wavenb.control.powerlaw` — power laws ``c s^α`` and their fits to data;
-- :mod:`~wavenb.control.model` — :class:`FittedModel`, the one power-law plant model;
+- :mod:`~wavenb.control.powerlaw` — power laws ``c s^α``, their fits to data, and
+  :class:`FittedModel`, the one power-law plant model;
 - :mod:`~wavenb.control.compensators` — ``P(s)``, weights, frequency responses;
 - :mod:`~wavenb.control.plant` — eq. (26), the generalized plant of eq. (27), ``σ̄``;
 - :mod:`~wavenb.control.analytic` — the analytic design of eq. (39);
@@ -29,7 +29,6 @@ from .compensators import (
     fractional_compensator,
     power_weight,
 )
-from .model import ENTRY_LAYOUT, ConstantLoopModel, DroppedTerm, FittedModel
 from .multivariable import (
     DiagonalDesign,
     channel_power_sign,
@@ -48,7 +47,11 @@ from .plant import (
     sigma_max,
 )
 from .powerlaw import (
+    ENTRY_LAYOUT,
     ENTRY_NAMES,
+    ConstantLoopModel,
+    DroppedTerm,
+    FittedModel,
     FreeEndModelFit,
     PowerLaw,
     PowerLawFit,

@@ -19,8 +19,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_finite, check_finite_array
-from .model import ConstantLoopModel, FittedModel
 from .plant import closed_loop_map, propagating_reflection, sigma_max
+from .powerlaw import ConstantLoopModel, FittedModel
 
 __all__ = ["CRITERIA", "Design", "analytic_design", "constant_closed_loop", "weight_for_gain",
            "GainOptimum", "analytic_gain_optimum"]

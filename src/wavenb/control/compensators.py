@@ -1,6 +1,6 @@
 """Compensators ``u = P(s) y``: the fractional law of eq. (39), weights, and their responses.
 
-A compensator is a :data:`wavenb.structures.Compensator`, a callable of the Laplace variable.
+A compensator is a :data:`Compensator`, a callable of the Laplace variable.
 Where a frequency response is wanted, :func:`evaluate_compensator` also accepts constants,
 matrices and per-frequency data.
 """
@@ -14,10 +14,17 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_finite, check_finite_array
-from ..structures.chain import Compensator
 
 __all__ = ["Compensator", "CompensatorLike", "Weight", "fractional_compensator",
            "power_weight", "evaluate_compensator", "as_matrix_response"]
+
+Compensator = Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
+"""A compensator ``u = P(s) y`` as a function of the Laplace variable (array in, array out).
+
+The one compensator type of the package: :func:`fractional_compensator` returns one, and every
+closed-loop function accepts one (the structures below control annotate with the same
+``Callable`` of their own, since they may not import control).
+"""
 
 CompensatorLike = Compensator | ArrayLike
 """A compensator or its frequency response: a callable of ``s``, a constant, a matrix, or

@@ -32,7 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_finite_array
-from ..structures.chain import Compensator
+from .compensators import Compensator
 from .plant import _largest_singular_value, closed_loop_map
 
 __all__ = ["diagonal_fractional", "DiagonalDesign", "design_diagonal_hinf",

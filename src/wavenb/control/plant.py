@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._validation import check_finite, check_finite_array
 from ..conventions import Q_TILDE, Q_TILDE_INV
 from .compensators import CompensatorLike, Weight, as_matrix_response, evaluate_compensator
-from .model import FittedModel
+from .powerlaw import FittedModel
 
 __all__ = ["closed_loop_map", "GeneralizedPlant", "sigma_max", "hinf_norm_on_grid",
            "scan_gain", "propagating_reflection", "actuator_power"]

@@ -36,8 +36,7 @@ from .._validation import as_frequencies, check_nonnegative
 from ..model.parameters import BeamParameters
 from ..scattering import SHEAR, force_boundary, sensor_relation
 from ..waves import element_waves
-from .model import FittedModel
-from .powerlaw import PowerLaw
+from .powerlaw import FittedModel, PowerLaw
 from .rational import RationalApproximation, oustaloup
 
 __all__ = [

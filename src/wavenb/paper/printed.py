@@ -10,8 +10,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from ..control.model import FittedModel
-from ..control.powerlaw import PowerLaw
+from ..control.powerlaw import FittedModel, PowerLaw
 
 __all__ = ["PAPER_VALUES", "paper_model", "printed_law"]
 
