@@ -4,7 +4,8 @@ parameter studies.
 - :mod:`~wavenb.analysis.frf` — peaks on very sharp resonances, refined grids, modal damping;
 - :mod:`~wavenb.analysis.beam_model` — the FE beam as a causal state-space model;
 - :mod:`~wavenb.analysis.stability` — Nyquist count, exact fractional roots, passivity;
-- :mod:`~wavenb.analysis.studies` — cell convergence, parameter sweeps, non-collocation;
+- :mod:`~wavenb.analysis.studies` — parameter sweeps, non-collocation;
+- :mod:`~wavenb.analysis.validation` — cell convergence against the continuous reference;
 - :mod:`~wavenb.analysis.free_end` — the exact identities of the actuated free end
   (``S0 + I = 2 V0 nᵀ``, ``S0² = I``);
 - :mod:`~wavenb.analysis.design_space` — absorption, fractional root locus, effort and
@@ -14,8 +15,8 @@ parameter studies.
 from .._lazy import attach
 
 # Every public name is imported from its submodule on first use: the command line's stability
-# check needs two of them, and design_space and studies alone import scipy.optimize and the
-# reference beam (0.4 s).
+# check needs two of them, and the modules that import scipy.optimize or the reference beam
+# (0.4 s) are loaded only when one of their names is asked for.
 _NAMES = {
     "beam_state_space": "beam_model",
     "displacement_field": "beam_model",
@@ -73,7 +74,7 @@ _NAMES = {
     "LossBracketedRoots": "stability",
     "loss_bracketed_roots": "stability",
     "AttenuationStudy": "studies",
-    "lambda1_error": "studies",
+    "lambda1_error": "validation",
     "noncollocated_receptance": "studies",
     "peak_attenuation_study": "studies",
 }

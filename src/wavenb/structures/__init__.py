@@ -11,14 +11,13 @@ from .chain import (
     KL_SWITCH,
     CellChain,
     CellWaveModel,
-    Compensator,
     MultiSpanBeam,
     WaveModel,
     low_frequency_mask,
 )
 from .fe import FEMatrices, fe_dynamic_stiffness, fe_matrices, fe_receptance, natural_frequencies
 
-__all__ = ["Compensator", "MultiSpanBeam", "WaveModel", "CellChain", "CellWaveModel",
+__all__ = ["MultiSpanBeam", "WaveModel", "CellChain", "CellWaveModel",
            "KL_SWITCH", "low_frequency_mask",
            "fe_dynamic_stiffness", "fe_receptance", "natural_frequencies", "FEMatrices",
            "fe_matrices", "FECellChain", "FECellChainWaves"]

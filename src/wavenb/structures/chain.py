@@ -71,15 +71,12 @@ from ..scattering.twoport import (
 from ..waves import WaveDecomposition, cell_waves
 from ..waves.decomposition import _element_waves, real_jordan_columns
 
-__all__ = ["Compensator", "MultiSpanBeam", "WaveModel", "CellChain", "CellWaveModel",
+__all__ = ["MultiSpanBeam", "WaveModel", "CellChain", "CellWaveModel",
            "KL_SWITCH", "low_frequency_mask"]
 
+# The compensator u = P(s) y as this layer's annotations spell it: the public type is
+# wavenb.control.Compensator, and control sits above structures (structures never imports it).
 Compensator = Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
-"""A compensator ``u = P(s) y`` as a function of the Laplace variable (array in, array out).
-
-The one compensator type of the package: :func:`wavenb.control.fractional_compensator`
-returns one, and every closed-loop function accepts one.
-"""
 
 
 def _compensator_values(compensator: Compensator, omega: NDArray[np.float64]
