@@ -38,11 +38,8 @@ from __future__ import annotations
 import argparse
 import contextlib
 import math
-import os
 import re
-import shutil
 import sys
-import tempfile
 import warnings
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -51,12 +48,27 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import __version__
-from ._validation import check_int
+from ._cli_args import (
+    MAX_POINTS,
+    PROG,
+    CliError,
+    EnvironmentFailure,
+    check_grid,
+    check_out,
+    count,
+    finite_number,
+    frequency_chunk,
+    frequency_grid,
+    nonnegative_number,
+    one_line,
+    open_sink,
+    positive_number,
+    regular_input,
+)
 
 __all__ = ["main", "build_parser", "frequency_grid", "frequency_chunk", "iter_frf",
            "compute_frf", "format_csv", "closed_loop_stability", "StabilityVerdict"]
 
-PROG = "wavenb"
 CHUNK = 1024
 """Frequencies per batch: memory stays ``O(CHUNK)`` whatever ``--points`` is."""
 
@@ -66,10 +78,6 @@ STABILITY_MAX_SPANS = 20
 """Largest ``--spans`` for the exact fractional-root test (its cost grows as ``N³``: about
 5 ms at 10 spans, 0.5 s at 20, 1.3 s at 30 on the workbook's machine)."""
 
-MAX_POINTS = 10**6
-"""Largest ``--points``: the whole output is held (in a temporary file beyond
-:data:`SPOOL_BYTES`) until it is known to be complete, about 60 bytes a row, so at most about
-60 MB."""
 
 SUPPORT_PRODUCT_MAX = 1e307
 """Largest ``(k1 + t)(k2 + r)`` the wave model's junctions carry in float64 (``t``, ``r``: the
@@ -81,20 +89,10 @@ SUPPORT_RATIO_MAX = 1e100
 overflow in the wave model (the junctions' entries grow near the spans' resonances, so the
 up-front bound of :data:`SUPPORT_PRODUCT_MAX` does not catch every case)."""
 
-SPOOL_BYTES = 8 * 2**20
-"""Standard output is held in memory up to this size, beyond it in a temporary file."""
 
 FLAGS = {"EI": "--EI", "rhoA": "--rhoA", "length": "--span-length", "eps": "--eps",
          "k1": "--k1", "k2": "--k2"}
 """Library parameter name → command-line flag, for messages."""
-
-
-class CliError(Exception):
-    """Bad input: reported as one line on standard error, exit status 2."""
-
-
-class EnvironmentFailure(Exception):
-    """A failure of the environment (output, memory): one line on standard error, status 1."""
 
 
 class _Given(argparse.Action):
@@ -127,70 +125,6 @@ class _Parser(argparse.ArgumentParser):
 # --------------------------------------------------------------------------------------
 
 
-def _finite(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
-    return value
-
-
-def _positive(text: str) -> float:
-    value = _finite(text)
-    if value <= 0.0:
-        raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
-    return value
-
-
-def _nonnegative(text: str) -> float:
-    value = _finite(text)
-    if value < 0.0:
-        raise argparse.ArgumentTypeError(f"must be non-negative, got {text!r}")
-    return value
-
-
-def _count(minimum: int, maximum: int | None = None):
-    def parse(text: str) -> int:
-        try:
-            value = int(text, 10)
-        except ValueError:
-            value = _integral_float(text)
-            if value is None and maximum is not None and _beyond(text, maximum):
-                raise argparse.ArgumentTypeError(
-                    f"must be an integer ≤ {maximum}, got {text!r}") from None
-            if value is None:
-                raise argparse.ArgumentTypeError(
-                    f"expected an integer ≥ {minimum}, got {text!r}") from None
-        if value < minimum:
-            raise argparse.ArgumentTypeError(f"must be an integer ≥ {minimum}, got {text!r}")
-        if maximum is not None and value > maximum:
-            raise argparse.ArgumentTypeError(f"must be an integer ≤ {maximum}, got {text!r}")
-        return value
-
-    parse.__name__ = f"integer ≥ {minimum}"
-    return parse
-
-
-def _beyond(text: str, maximum: int) -> bool:
-    """``text`` is a number above ``maximum`` (``1e22``, ``inf``): the bound is the message."""
-    try:
-        return float(text) > maximum
-    except ValueError:
-        return False
-
-
-def _integral_float(text: str) -> int | None:
-    """``1e7`` → ``10000000``: a number in exponent notation that is an exact integer."""
-    if not re.fullmatch(r"\+?\d+(\.\d*)?[eE]\+?\d+", text.strip()):
-        return None
-    value = float(text)
-    if not math.isfinite(value) or not value.is_integer() or value > 2.0**53:
-        return None
-    return int(value)
-
-
 # --------------------------------------------------------------------------------------
 # Parser
 # --------------------------------------------------------------------------------------
@@ -219,16 +153,16 @@ def build_parser() -> argparse.ArgumentParser:
             "'freq_hz,receptance_re,receptance_im', one row per frequency, ascending, "
             "%.17g. Bad input: one line on stderr, exit status 2, no output file."),
     )
-    frf.add_argument("--spans", type=_count(1), default=10, metavar="N",
+    frf.add_argument("--spans", type=count(1), default=10, metavar="N",
                      help="number of spans N ≥ 1 (default: %(default)s)")
-    frf.add_argument("--fmin", type=_positive, default=1.0, metavar="HZ",
+    frf.add_argument("--fmin", type=positive_number, default=1.0, metavar="HZ",
                      help="lowest frequency in Hz, > 0 (default: %(default)g)")
-    frf.add_argument("--fmax", type=_positive, default=1.0e4, metavar="HZ",
+    frf.add_argument("--fmax", type=positive_number, default=1.0e4, metavar="HZ",
                      help="highest frequency in Hz, > fmin (default: %(default)g)")
-    frf.add_argument("--points", type=_count(2, MAX_POINTS), default=2000, metavar="COUNT",
+    frf.add_argument("--points", type=count(2, MAX_POINTS), default=2000, metavar="COUNT",
                      help=f"number of log-spaced frequencies, both ends included, 2 … "
                           f"{MAX_POINTS} (default: %(default)s)")
-    frf.add_argument("--gain", type=_finite, default=None, metavar="G",
+    frf.add_argument("--gain", type=finite_number, default=None, metavar="G",
                      help="closed loop with the compensator u = G s^(3/2) y_0 + f, G in "
                           "N s^1.5/m, any sign (e.g. --gain -2300); omitted: open loop. "
                           "Its stability is decided first (exact fractional roots of the FE "
@@ -239,25 +173,25 @@ def build_parser() -> argparse.ArgumentParser:
     frf.add_argument("--require-stable", dest="require_stable", action="store_true",
                      help="make an unstable (or undecided) closed loop an error: exit status "
                           "2, nothing written")
-    frf.add_argument("--k1", type=_nonnegative, action=_Given,
+    frf.add_argument("--k1", type=nonnegative_number, action=_Given,
                      default=PAPER_SUPPORT.k1, metavar="N/M",
                      help="deflection spring of every support in N/m, ≥ 0 "
                           "(default: %(default)g)")
-    frf.add_argument("--k2", type=_nonnegative, action=_Given,
+    frf.add_argument("--k2", type=nonnegative_number, action=_Given,
                      default=PAPER_SUPPORT.k2, metavar="NM/RAD",
                      help="rotational spring of every support in N m/rad, ≥ 0 "
                           "(default: %(default)g)")
-    frf.add_argument("--EI", type=_positive, action=_Given,
+    frf.add_argument("--EI", type=positive_number, action=_Given,
                      default=PAPER_BEAM.EI, metavar="NM2",
                      help="bending rigidity in N m², > 0 (default: %(default)g)")
-    frf.add_argument("--rhoA", type=_positive, action=_Given,
+    frf.add_argument("--rhoA", type=positive_number, action=_Given,
                      default=PAPER_BEAM.rhoA, metavar="KG/M",
                      help="mass per unit length in kg/m, > 0 (default: %(default)g)")
-    frf.add_argument("--eps", type=_nonnegative, action=_Given,
+    frf.add_argument("--eps", type=nonnegative_number, action=_Given,
                      default=PAPER_BEAM.eps, metavar="ETA",
                      help="hysteretic loss factor (stiffness times 1 + j eps), "
                           "dimensionless, ≥ 0 (default: %(default)g)")
-    frf.add_argument("--span-length", dest="span_length", type=_positive, action=_Given,
+    frf.add_argument("--span-length", dest="span_length", type=positive_number, action=_Given,
                      default=PAPER_BEAM.length, metavar="M",
                      help="length of one span in m, > 0 (default: %(default)g)")
     frf.add_argument("--out", default=None, metavar="PATH",
@@ -275,49 +209,6 @@ def build_parser() -> argparse.ArgumentParser:
 # --------------------------------------------------------------------------------------
 
 
-def frequency_grid(fmin: float, fmax: float, points: int) -> NDArray[np.float64]:
-    """``points`` log-spaced frequencies (Hz) from ``fmin`` to ``fmax``, both ends exact.
-
-    The same numbers as :func:`numpy.geomspace`, built by :func:`frequency_chunk`.
-
-    Raises
-    ------
-    ValueError
-        Unless ``0 < fmin < fmax`` are finite and ``points ≥ 2``.
-    """
-    _check_grid(fmin, fmax, points)
-    return frequency_chunk(fmin, fmax, int(points), 0, int(points))
-
-
-def _check_grid(fmin: float, fmax: float, points: int) -> None:
-    if not (math.isfinite(fmin) and math.isfinite(fmax)):
-        raise ValueError(f"fmin and fmax must be finite, got {fmin!r}, {fmax!r}")
-    if fmin <= 0.0:
-        raise ValueError(f"fmin must be positive, got {fmin!r}")
-    if not fmax > fmin:
-        raise ValueError(f"fmax must be greater than fmin, got fmin={fmin!r}, fmax={fmax!r}")
-    check_int("points", points, minimum=2)  # both ends included
-
-
-def frequency_chunk(fmin: float, fmax: float, points: int, start: int,
-                    stop: int) -> NDArray[np.float64]:
-    """Rows ``start … stop−1`` of the log-spaced grid of :func:`frequency_grid`.
-
-    Computed as :func:`numpy.geomspace` computes them (``10**(log10 fmin + k·step)``, the ends
-    set exactly), so chunks put together equal the whole grid bit for bit, and a chunk costs
-    memory for its own rows only.
-    """
-    log_start, log_stop = np.log10(fmin), np.log10(fmax)
-    step = (log_stop - log_start) / (points - 1)
-    k = np.arange(start, stop, dtype=float)
-    freq = np.power(10.0, k * step + log_start)
-    if stop == points and stop > start:
-        freq[-1] = fmax
-    if start == 0 and stop > 0:
-        freq[0] = fmin
-    return freq
-
-
 def _parameters(args: argparse.Namespace):
     """Beam and support from the flags; a library refusal is re-worded with the flag."""
     from .model.parameters import BeamParameters, SupportParameters
@@ -327,7 +218,7 @@ def _parameters(args: argparse.Namespace):
                               eps=args.eps)
         support = SupportParameters(k1=args.k1, k2=args.k2)
     except ValueError as exc:
-        text = _one_line(exc)
+        text = one_line(exc)
         named = [flag for name, flag in FLAGS.items() if re.match(rf"{name}\b", text)]
         flag = named[0] if named else "--EI, --rhoA, --eps"
         raise CliError(f"{PROG} frf: error: argument {flag}: {text}") from None
@@ -399,52 +290,6 @@ def _span_stiffness(args: argparse.Namespace) -> tuple[float, float]:
     return t, r
 
 
-def _regular_input(flag: str, path: str, command: str) -> str:
-    """``path`` for ``--cell``: an existing regular file (a FIFO would block the reader)."""
-    import stat
-
-    try:
-        info = os.stat(path)
-    except FileNotFoundError:
-        raise CliError(f"{PROG} {command}: error: argument {flag}: {path!r} does not "
-                       "exist") from None
-    except OSError as exc:
-        raise CliError(f"{PROG} {command}: error: argument {flag}: cannot read {path!r}: "
-                       f"{_os_reason(exc)}") from None
-    if not stat.S_ISREG(info.st_mode):
-        raise CliError(f"{PROG} {command}: error: argument {flag}: {path!r} is not a regular "
-                       "file (a named pipe, device or folder); give a .npz file")
-    return path
-
-
-def _check_out(out: str | None, inputs: Sequence[tuple[str, str]], command: str) -> None:
-    """Refuse an ``--out`` that is an input (exit 2) or a read-only file (exit 1), up front."""
-    import stat
-
-    if out is None or out == "-":
-        return
-    try:
-        info = os.stat(out)
-    except FileNotFoundError:
-        return  # a new file (parent folders are made, and removed again on failure)
-    except OSError as exc:
-        raise EnvironmentFailure(f"{PROG} {command}: error: cannot write --out {out!r}: "
-                                 f"{_os_reason(exc)}") from None
-    for flag, path in inputs:
-        with contextlib.suppress(OSError):
-            if os.path.samefile(out, path):
-                raise CliError(f"{PROG} {command}: error: argument --out: {out!r} is the {flag} "
-                               "input "
-                               "file; write the output elsewhere")
-    mode = stat.S_IMODE(info.st_mode)
-    if stat.S_ISREG(info.st_mode) and (not mode & 0o222 or not os.access(out, os.W_OK)):
-        # no write bit at all counts even for root, who may write anything: the file is meant
-        # to stay as it is, and the atomic rename would replace it silently
-        raise EnvironmentFailure(f"{PROG} {command}: error: cannot write --out {out!r}: the "
-                                 f"file is read-only (mode {mode:04o}); remove it or make it "
-                                 "writable first")
-
-
 def _validate_frf(args: argparse.Namespace) -> None:
     """Every check of the ``frf`` arguments that needs no computation, before anything opens.
 
@@ -456,9 +301,9 @@ def _validate_frf(args: argparse.Namespace) -> None:
         An ``--out`` that cannot be written (read-only).
     """
     try:
-        _check_grid(args.fmin, args.fmax, args.points)
+        check_grid(args.fmin, args.fmax, args.points)
     except ValueError as exc:
-        raise CliError(f"{PROG} frf: error: {_one_line(exc)}") from None
+        raise CliError(f"{PROG} frf: error: {one_line(exc)}") from None
     inputs: list[tuple[str, str]] = []
     if getattr(args, "cell", None) is not None:
         given = getattr(args, "given_beam_flags", [])
@@ -466,11 +311,11 @@ def _validate_frf(args: argparse.Namespace) -> None:
             raise CliError(f"{PROG} frf: error: argument {given[0]}: not allowed with --cell "
                            f"(the cell file is the structure; its support is the file's "
                            f"'support' entry), given: {' '.join(given)}")
-        inputs.append(("--cell", _regular_input("--cell", args.cell, "frf")))
+        inputs.append(("--cell", regular_input("--cell", args.cell, "frf")))
     else:
         _parameters(args)
         _check_support_range(args)
-    _check_out(args.out, inputs, "frf")
+    check_out(args.out, inputs, "frf")
 
 
 def _context(args: argparse.Namespace) -> str:
@@ -482,7 +327,7 @@ def _context(args: argparse.Namespace) -> str:
 
 def _computation_error(args, exc: BaseException, freq: NDArray) -> CliError:
     """A library failure inside a chunk, as one line that names the flags and frequencies."""
-    text = _one_line(exc)
+    text = one_line(exc)
     index = re.search(r"\(first index (\d+)\)", text)
     if index is not None and int(index.group(1)) < freq.size:
         text = text.replace(index.group(0), f"(first at f = {freq[int(index.group(1))]:.6g} Hz)")
@@ -528,9 +373,9 @@ def iter_frf(args: argparse.Namespace, progress: bool = False
     from .structures.chain import MultiSpanBeam
 
     try:
-        _check_grid(args.fmin, args.fmax, args.points)
+        check_grid(args.fmin, args.fmax, args.points)
     except ValueError as exc:
-        raise CliError(f"{PROG} frf: error: {_one_line(exc)}") from None
+        raise CliError(f"{PROG} frf: error: {one_line(exc)}") from None
     beam, support = _parameters(args)
     structure = MultiSpanBeam(args.spans, beam, support)
     compensator = (None if args.gain is None
@@ -636,7 +481,7 @@ def closed_loop_stability(args: argparse.Namespace) -> StabilityVerdict:
                                      gain, COMPENSATOR_EXPONENT)
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
         raise CliError(f"{PROG} frf: error: the stability of the closed loop cannot be "
-                       f"decided with {_context(args)}: {_one_line(exc)}") from None
+                       f"decided with {_context(args)}: {one_line(exc)}") from None
     return StabilityVerdict(roots.stable, roots.unstable_roots, f"{roots.method}, FE model")
 
 
@@ -677,91 +522,6 @@ def _rows(freq: NDArray, h: NDArray) -> str:
     return csv_text({"freq_hz": freq, **complex_columns("receptance", h)}, header=False)
 
 
-def _is_stream(out: str) -> bool:
-    """An existing target that is neither a regular file nor a folder: a pipe, a device."""
-    import stat
-
-    try:
-        mode = os.stat(out).st_mode
-    except OSError:
-        return False
-    return not (stat.S_ISREG(mode) or stat.S_ISDIR(mode))
-
-
-@contextlib.contextmanager
-def _sink(out: str | None, command: str = "frf") -> Iterator:
-    """A binary handle for the CSV: an atomic file, or a spool copied out at the end.
-
-    A regular ``--out`` file is written atomically.  Standard output and a non-regular
-    ``--out`` (a named pipe, ``/dev/stdout``, a device) get nothing until the whole result is
-    known: it is spooled meanwhile, and the target is opened only then (so bad input or a
-    failed computation never blocks on a pipe or sends it part of the rows).  A failure raises
-    :class:`EnvironmentFailure`, one line naming ``wavenb <command>``.
-    """
-    from .io import atomic_open
-
-    named = out is not None and out != "-"
-    if named and not _is_stream(out):
-        try:
-            with atomic_open(out) as handle:
-                yield handle
-        except OSError as exc:
-            raise EnvironmentFailure(
-                f"{PROG} {command}: error: cannot write --out {out!r}: "
-                f"{_os_reason(exc)}") from None
-        return
-    target = None if named else _stdout_target(command)
-    where = f"--out {out!r}" if named else "standard output"
-    try:
-        with tempfile.SpooledTemporaryFile(max_size=SPOOL_BYTES, mode="w+b") as spool:
-            yield spool
-            spool.seek(0)
-            if named:
-                with open(out, "wb") as stream:
-                    shutil.copyfileobj(spool, stream, 2**20)
-                return
-            if target is sys.stdout:  # a text stream (no buffer): decode
-                for block in iter(lambda: spool.read(2**20), b""):
-                    target.write(block.decode("ascii"))
-            else:
-                shutil.copyfileobj(spool, target, 2**20)
-            target.flush()
-    except BrokenPipeError:
-        if not named:
-            with contextlib.suppress(OSError, ValueError):
-                devnull = os.open(os.devnull, os.O_WRONLY)
-                os.dup2(devnull, sys.stdout.fileno())
-        raise EnvironmentFailure(f"{PROG} {command}: error: {where} was closed by the "
-                                 "reader (broken pipe)") from None
-    except OSError as exc:
-        raise EnvironmentFailure(f"{PROG} {command}: error: cannot write to {where}: "
-                                 f"{_os_reason(exc)}") from None
-
-
-def _stdout_target(command: str):
-    """Standard output's binary buffer (or the text stream itself), checked to be open."""
-    stdout = sys.stdout
-    try:
-        target = stdout.buffer if hasattr(stdout, "buffer") else None
-        if stdout is None or stdout.closed:
-            raise ValueError
-        if target is None:
-            target = stdout
-        else:
-            stdout.flush()
-        if hasattr(target, "fileno"):
-            with contextlib.suppress(OSError, ValueError, AttributeError):
-                os.fstat(target.fileno())  # a closed descriptor 1 fails here
-    except (AttributeError, ValueError, OSError):
-        raise EnvironmentFailure(f"{PROG} {command}: error: cannot write to standard output: it "
-                                 "is closed") from None
-    return target
-
-
-def _os_reason(exc: OSError) -> str:
-    return exc.strerror or _one_line(exc)
-
-
 def _frf(args: argparse.Namespace) -> int:
     _validate_frf(args)  # everything checkable, before the stability test and the output
     notes: list[str] = []
@@ -782,7 +542,7 @@ def _frf(args: argparse.Namespace) -> int:
             notes.append(f"{PROG} frf: warning: {text}")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        with _sink(args.out) as sink:
+        with open_sink(args.out) as sink:
             sink.write((",".join(COLUMNS) + "\n").encode("ascii"))
             for freq, h in iter_frf(args, progress=True):
                 sink.write(_rows(freq, h).encode("ascii"))
@@ -857,18 +617,14 @@ def _main(argv: Sequence[str] | None) -> int:
     except EnvironmentFailure as exc:
         return _fail(str(exc), 1)
     except MemoryError as exc:
-        detail = _one_line(exc) if str(exc) else ""
+        detail = one_line(exc) if str(exc) else ""
         return _fail(f"{PROG}: error: out of memory" + (f": {detail}" if detail else ""), 1)
     except KeyboardInterrupt:
         return _fail(f"{PROG}: error: interrupted", 1)
     except _Terminated:
         return _fail(f"{PROG}: error: terminated (SIGTERM); nothing written", 1)
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-        return _fail(f"{PROG} frf: error: {_one_line(exc)}", 2)
-
-
-def _one_line(exc: BaseException) -> str:
-    return " ".join(str(exc).split()) or type(exc).__name__
+        return _fail(f"{PROG} frf: error: {one_line(exc)}", 2)
 
 
 def _say(line: str) -> None:

@@ -14,6 +14,16 @@ import warnings
 import numpy as np
 from numpy.typing import NDArray
 
+from ._cli_args import (
+    MAX_POINTS,
+    check_out,
+    count,
+    frequency_grid,
+    open_sink,
+    positive_number,
+    regular_input,
+)
+
 __all__ = ["add_cell_arguments", "compute_cell_frf", "compute_waves", "run_waves",
            "cell_closed_loop_stability", "singular_cell_message", "STABILITY_MAX_DOFS"]
 
@@ -42,7 +52,6 @@ def add_cell_arguments(sub: argparse._SubParsersAction, frf: argparse.ArgumentPa
     >>> args.command, args.cell, args.points
     ('waves', 'c.npz', 3)
     """
-    from .cli import MAX_POINTS, _count, _positive
 
     frf.add_argument("--cell", default=None, metavar="CELL.npz",
                      help="replace the beam element by a general FE cell (.npz with K, M, "
@@ -56,11 +65,11 @@ def add_cell_arguments(sub: argparse._SubParsersAction, frf: argparse.ArgumentPa
                     "decreasing modulus, as CSV: freq_hz, lambda1_re, lambda1_im, …, "
                     "lambdan_re, lambdan_im.")
     waves.add_argument("--cell", required=True, metavar="CELL.npz", help="the cell file")
-    waves.add_argument("--fmin", type=_positive, default=1.0, metavar="HZ",
+    waves.add_argument("--fmin", type=positive_number, default=1.0, metavar="HZ",
                        help="lowest frequency in Hz, > 0 (default: %(default)g)")
-    waves.add_argument("--fmax", type=_positive, default=1.0e4, metavar="HZ",
+    waves.add_argument("--fmax", type=positive_number, default=1.0e4, metavar="HZ",
                        help="highest frequency in Hz, > fmin (default: %(default)g)")
-    waves.add_argument("--points", type=_count(2, MAX_POINTS), default=2000, metavar="COUNT",
+    waves.add_argument("--points", type=count(2, MAX_POINTS), default=2000, metavar="COUNT",
                        help=f"number of log-spaced frequencies, 2 … {MAX_POINTS} "
                             "(default: %(default)d)")
     waves.add_argument("--out", default=None, metavar="PATH",
@@ -133,7 +142,6 @@ def compute_cell_frf(args: argparse.Namespace) -> tuple[NDArray, NDArray]:
     >>> print(f"{h[0].real:.4e}")
     1.0000e-06
     """
-    from .cli import frequency_grid
     from .control.compensators import fractional_compensator
     from .paper.example import COMPENSATOR_EXPONENT
     from .structures.cell_chain import FECellChain
@@ -303,7 +311,6 @@ def compute_waves(path: str, fmin: float, fmax: float, points: int
     >>> lam.shape
     (3, 1)
     """
-    from .cli import frequency_grid
     from .waves.decomposition import warn_ill_conditioned
     from .waves.general import cell_wave_chunks
 
@@ -332,10 +339,9 @@ def run_waves(args: argparse.Namespace) -> int:
     int
         Exit status.
     """
-    from .cli import _check_out, _regular_input, _sink
     from .io import complex_columns, csv_text
 
-    _check_out(args.out, [("--cell", _regular_input("--cell", args.cell, "waves"))], "waves")
+    check_out(args.out, [("--cell", regular_input("--cell", args.cell, "waves"))], "waves")
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
@@ -356,6 +362,6 @@ def run_waves(args: argparse.Namespace) -> int:
         if line not in seen:
             seen.add(line)
             print(line, file=sys.stderr)
-    with _sink(args.out, "waves") as sink:  # atomic, through symlinks, '-' is stdout
+    with open_sink(args.out, "waves") as sink:  # atomic, through symlinks, '-' is stdout
         sink.write(text.encode("ascii"))
     return 0
