@@ -11,7 +11,8 @@
 #   make test-other-cpu  nbval on every notebook as on another CPU (OTHER_CPU below)
 #   make generate    print the closed-form element from the sympy derivation (src/wavenb/model/_generated.py)
 #   make bench       run every benchmark (benchmarks/run_all.py) into benchmarks/RESULTS.md
-#   make lint        ruff on src, tests, benchmarks, tools, examples
+#   make lint        ruff on src, tests, benchmarks, tools, examples, and the import contracts
+#                    of pyproject.toml (lint-imports)
 #   make site        offline HTML site in site/ from the notebooks' stored outputs (no execution)
 #   make browser-test  open every page of site/ in headless Chromium (tests_browser/)
 #   make browser-deps  what browser-test needs: Debian's chromium, playwright in .venv; says
@@ -136,6 +137,7 @@ test: $(STAMP)
 	@start=$$(date +%s); \
 	stale=$$($(MAKE) -s --no-print-directory -j1 $(if $(FORCE),-B) nbval-stale); \
 	echo "test: nbval on $$(echo $$stale | wc -w) of $(words $(NOTEBOOKS)) notebooks (the others are unchanged since they passed; FORCE=1 checks all)"; \
+	$(LINT_IMPORTS) > /dev/null || $(LINT_IMPORTS); \
 	WAVENB_OUTPUTS=check $(PY) -m pytest -n $(TEST_JOBS) --dist loadscope \
 		$(NBVAL_FLAGS) $$stale tests --doctest-modules src/wavenb; \
 	mkdir -p $(NBV_STAMPS); for nb in $$stale; do touch $(NBV_STAMPS)/$$(basename $$nb .ipynb); done; \
@@ -170,8 +172,13 @@ generate: $(STAMP)
 bench: $(STAMP)
 	$(PY) benchmarks/run_all.py
 
+# lint-imports: the layers, the reference's fence and no cycles ([tool.importlinter] in
+# pyproject.toml; --no-cache: no cache folder in the tree, and the graph takes under a second).
+LINT_IMPORTS = $(VENV)/bin/lint-imports --no-cache --no-logo
+
 lint: $(STAMP)
 	$(PY) -m ruff check $(wildcard src tests benchmarks tools tests_browser examples)
+	$(LINT_IMPORTS)
 
 clean-venv:
 	rm -rf $(VENV)

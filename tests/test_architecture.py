@@ -1,8 +1,8 @@
 """The package's boundaries, read from the source: import rules, generated code, no paper defaults.
 
-- The wave model, scattering, the chain and control never import the reference, the paper
-  layer or the global FE; the reference imports nothing of the model; nothing outside the
-  paper layer and the CLI imports the paper layer.
+- The import contracts (layers, the reference's fence, independence, no cycle) and the rules
+  import-linter cannot see are in tests/test_import_rules.py.
+- The wave model, scattering, the chain and control never import the global FE.
 - sympy is imported only by :mod:`wavenb.symbolic`; matplotlib only by the plotting layer;
   python-control only where a state-space feature needs it.
 - :mod:`wavenb.model._generated` is exactly what the derivation prints today.
@@ -89,22 +89,10 @@ def test_pipeline_never_imports_reference_paper_or_global_fe():
     assert _violations(PIPELINE, FORBIDDEN_FOR_PIPELINE) == []
 
 
-def test_only_the_paper_layer_and_the_cli_import_the_paper_layer():
-    """The library (plotting and io included) knows no paper and no repository: the paper
-    layer supplies its example and the workbook's folders (figures/ through
-    wavenb.io.set_figure_directory), and the CLI reads the example's defaults."""
-    owners = ("wavenb.paper", "wavenb.cli", "wavenb.cli_cell")
-    bad = [f"{mod} imports {imp}" for mod, imports in modules().items() if not _in(mod, owners)
-           for imp in sorted(imports) if _in(imp, ("wavenb.paper",))]
-    assert bad == []
-
-
-def test_reference_imports_nothing_of_the_model():
-    allowed = ("wavenb.conventions", "wavenb._validation", "wavenb.reference")
-    bad = [f"{mod} imports {imp}" for mod, imports in modules().items()
-           if _in(mod, ("wavenb.reference",))
-           for imp in sorted(imports) if imp.startswith("wavenb") and not _in(imp, allowed)]
-    assert bad == []
+# Nothing outside the paper layer and the CLI imports the paper layer, and the reference
+# imports nothing of the model: the import contracts "layers", "no-paper-below" and
+# "reference-alone" of pyproject.toml (tests/test_import_rules.py checks them, with a deliberate
+# violation of each).
 
 
 @pytest.mark.parametrize(("library", "owners"), [

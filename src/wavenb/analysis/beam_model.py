@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_positive
-from ..model._generated import shape_functions
+from ..model.element import shape_functions
 from ..structures.fe import FEMatrices, Meshed
 
 __all__ = ["viscous_damping", "undamped_frequencies", "receptance", "beam_state_space",

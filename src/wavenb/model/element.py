@@ -27,6 +27,7 @@ __all__ = [
     "transfer_matrix",
     "transfer_matrix_laplace",
     "support_transfer_matrix",
+    "shape_functions",
 ]
 
 
@@ -385,3 +386,19 @@ def support_transfer_matrix(support: SupportParameters) -> NDArray[np.float64]:
            [ 0.e+00, -2.e+04,  0.e+00,  1.e+00]])
     """
     return gen.support_transfer_matrix(support.k1, support.k2)
+
+
+def shape_functions(xi: ArrayLike) -> NDArray[np.float64]:
+    """The element's Hermite shape functions at ``ξ = x/l``, shape ``(4, *xi.shape)``.
+
+    The closed form of the sympy derivation (generated code), for the nodal values
+    ``[y_1, l θ_1, y_2, l θ_2]`` (rotations scaled by ``l``).
+
+    Examples
+    --------
+    >>> from wavenb.model.element import shape_functions
+    >>> shape_functions([0.0, 1.0])[[0, 2]].tolist()  # y_1 at the left node, y_2 at the right
+    [[1.0, 0.0], [0.0, 1.0]]
+    """
+    return gen.shape_functions(xi)
+
