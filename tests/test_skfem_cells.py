@@ -283,7 +283,8 @@ def test_bad_parameters_are_refused_by_name(builder, kwargs, message):
 
 def test_missing_scikit_fem_says_how_to_install_it(monkeypatch):
     monkeypatch.setitem(sys.modules, "skfem", None)
-    with pytest.raises(ImportError, match=r"this needs scikit-fem: pip install wavenb\[fe\]"):
+    message = r"^a scikit-fem cell needs scikit-fem: pip install wavenb\[fe\]$"
+    with pytest.raises(ImportError, match=message):
         solid_bar_cell(**BAR, **STEEL)
 
 

@@ -14,11 +14,13 @@ import os
 from pathlib import Path
 from typing import Any
 
-import matplotlib as mpl
-from matplotlib.figure import Figure
-from matplotlib.layout_engine import TightLayoutEngine
-
+from ._optional import needs
 from .io import atomic_write_bytes, figure_directory, writes_outputs
+
+with needs("plotting", "matplotlib", "plot"):
+    import matplotlib as mpl
+    from matplotlib.figure import Figure
+    from matplotlib.layout_engine import TightLayoutEngine
 
 __all__ = ["COARSE_GID", "DPI", "FIGURE_FORMATS", "ROUNDOFF_GID", "STYLE", "figure_digest",
            "save_figure", "show_figure", "tight_layout", "use_style"]

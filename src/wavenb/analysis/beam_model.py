@@ -22,6 +22,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._optional import needs
 from .._validation import check_positive
 from ..model.element import shape_functions
 from ..structures.fe import FEMatrices, Meshed
@@ -201,7 +202,8 @@ def beam_state_space(fe: FEMatrices, damping: NDArray[np.float64],
     >>> bool(np.allclose(H, receptance(fe, C, 1j * omega), rtol=1e-8, atol=0))
     True
     """
-    import control
+    with needs("the state-space beam", "python-control", "control"):
+        import control
 
     n = fe.n_dofs
     minv = np.linalg.inv(fe.mass)

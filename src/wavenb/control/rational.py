@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._optional import needs
 from .._validation import as_frequencies, check_positive_int
 
 __all__ = ["normalized_oustaloup", "RationalApproximation", "oustaloup", "cascade"]
@@ -167,7 +168,8 @@ class RationalApproximation:
         control.StateSpace
             SISO realisation of ``R(s)`` (imports python-control).
         """
-        import control
+        with needs("a state-space realisation", "python-control", "control"):
+            import control
 
         a, b, c, d = cascade(self.sections())
         return control.ss(a, b * self.gain, c, d * self.gain, name="oustaloup")

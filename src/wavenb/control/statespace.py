@@ -20,11 +20,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-import control
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._optional import needs
 from .._validation import check_nonnegative, check_positive
+
+with needs("state-space modelling", "python-control", "control"):
+    import control
 from .rational import RationalApproximation, cascade, normalized_oustaloup
 
 __all__ = [

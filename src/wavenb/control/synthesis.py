@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._optional import needs
 from .._validation import as_frequencies, check_nonnegative
 from ..model.parameters import BeamParameters
 from ..scattering import SHEAR, force_boundary, sensor_relation
@@ -301,7 +302,8 @@ class RationalPlant:
             If ``W1`` does not have two columns, ``rho`` is negative, or an entry of ``S̃`` or
             ``J`` is not constant.
         """
-        import control
+        with needs("H∞ synthesis", "python-control", "control"):
+            import control
 
         W1 = np.atleast_2d(np.asarray(W1, dtype=float))
         if W1.shape[1] != 2:
@@ -443,7 +445,8 @@ def analytic_controller(gain: float, plant: RationalPlant) -> Any:
     >>> print(f"{sigma:.6f} {sy.hinf_norm(closed, 2 * np.pi * 3.0):.6f}")
     0.707107 0.707107
     """
-    import control
+    with needs("H∞ synthesis", "python-control", "control"):
+        import control
 
     inv = plant._block(plant.model.G.exponent).inverse()
     A, B, C, D = inv.realization()
@@ -479,7 +482,8 @@ def hinf_norm(sys: Any, frequency_scale: float = 1.0) -> float:
     >>> print(f"{hinf_norm(H):.6f} {hinf_norm(H, frequency_scale=100.0):.6f}")
     1.000000 1.000000
     """
-    import control
+    with needs("H∞ synthesis", "python-control", "control"):
+        import control
 
     scaled = control.ss(sys.A / frequency_scale, sys.B / frequency_scale, sys.C, sys.D)
     return float(control.norm(scaled, p="inf", tol=1e-10))
@@ -597,8 +601,9 @@ def synthesize(plant: RationalPlant, W1: ArrayLike, rho: float, rtol: float = 1e
     >>> print(f"gamma = {res.gamma:.4f}, 1/sqrt(2) = {1 / np.sqrt(2):.4f}")
     gamma = 0.7071, 1/sqrt(2) = 0.7071
     """
-    import control
-    from slycot import sb10ad
+    with needs("H∞ synthesis", "python-control and slycot", "control"):
+        import control
+        from slycot import sb10ad
 
     P = plant.generalized_plant(W1, rho)
     wc = 2 * np.pi * np.sqrt(plant.band_hz[0] * plant.band_hz[1])
@@ -696,7 +701,8 @@ def lft_closed_loop(plant: Any, controller: Any) -> Any:
     >>> np.asarray(open_loop.D)[0].round(4).tolist()  # first row of S̃ = [[1, 2], [0, −1]]
     [1.0, 2.0]
     """
-    import control
+    with needs("H∞ synthesis", "python-control", "control"):
+        import control
 
     A, B, C, D = plant.A, plant.B, plant.C, plant.D
     Ak, Bk, Ck, Dk = controller.A, controller.B, controller.C, controller.D

@@ -19,16 +19,15 @@ import math
 
 import numpy as np
 
+from .._optional import needs
 from .faces import ExportCell, cell_from_export
 
 __all__ = ["solid_bar_cell", "water_pipe_cell"]
 
 
 def _skfem():
-    try:
+    with needs("a scikit-fem cell", "scikit-fem", "fe"):
         import skfem
-    except ImportError as exc:
-        raise ImportError("this needs scikit-fem: pip install wavenb[fe]") from exc
     return skfem
 
 

@@ -28,7 +28,10 @@ from __future__ import annotations
 
 from functools import cache
 
-import sympy as sp
+from .._optional import needs
+
+with needs("the symbolic derivation", "sympy", "derive"):
+    import sympy as sp
 
 __all__ = [
     "symbols",
