@@ -29,7 +29,8 @@ import scipy.sparse
 import scipy.sparse.linalg
 from numpy.typing import NDArray
 
-from wavenb import MultiSpanBeam, impedance, support_transfer_matrix, transfer_matrix
+from wavenb import MultiSpanBeam, support_transfer_matrix, transfer_matrix
+from wavenb.model import impedance
 
 Compensator = Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
 

@@ -213,21 +213,17 @@ def test_parameter_classes_have_no_paper_defaults():
 
 # --- the curated namespace -----------------------------------------------------------------
 
-def test_curated_names_are_the_subpackages_public_names():
+def test_curated_names_are_public_names_of_their_subpackages():
+    """Each top-level name is the object its subpackage exports (the face is a subset of the
+    subpackages' ``__all__``, which keep every other public name)."""
     import importlib
 
     from wavenb._names import NAMES
 
-    expected: dict[str, object] = {}
-    for sub in ("conventions", "model", "waves", "scattering", "structures", "control",
-                "analysis"):
+    for name, sub in NAMES.items():
         module = importlib.import_module(f"wavenb.{sub}")
-        for name in module.__all__:
-            obj = getattr(module, name)
-            assert expected.setdefault(name, obj) is obj, f"{name} means two things"
-    assert set(NAMES) == set(expected)
-    for name, obj in expected.items():
-        assert getattr(wavenb, name) is obj
+        assert name in module.__all__, f"{name} is not public in wavenb.{sub}"
+        assert getattr(wavenb, name) is getattr(module, name)
 
 
 def test_unknown_name_is_an_attribute_error():

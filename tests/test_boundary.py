@@ -1,7 +1,7 @@
 """The library's public boundary (issue 13): bad input is refused once, naming the argument.
 
 Complex, NaN, scalar and non-integer arguments; the symplectic pairing checked by
-:func:`wavenb.decompose`; :func:`wavenb.fe_wavenumbers` above the first stop band.
+:func:`wavenb.decompose`; :func:`wavenb.waves.fe_wavenumbers` above the first stop band.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ def _nan_compensator(s):
     lambda w: BEAM.wavenumber(w),
     lambda w: time_averaged_power(w, np.ones((2, 4))),
     lambda w: wn.decompose(wn.transfer_matrix(OMEGA, BEAM), omega=w),
-    lambda w: wn.fe_wavenumbers(w, BEAM),
+    lambda w: wn.waves.fe_wavenumbers(w, BEAM),
 ])
 def test_complex_omega_is_refused(call):
     """A complex ω never loses its imaginary part silently (not even a zero one)."""
@@ -73,7 +73,7 @@ def test_nan_is_refused_by_the_scattering_relations():
     y[0, 1, 2] = np.nan
     f = wn.support_transfer_matrix(paper.SUPPORT)
     with pytest.raises(ValueError, match="^Y_tilde must be finite"):
-        wn.force_boundary(y, wn.SHEAR)
+        wn.force_boundary(y, wn.scattering.SHEAR)
     with pytest.raises(ValueError, match="^input_matrix must be finite"):
         wn.force_boundary(dec.Y_tilde, np.array([[np.nan], [0.0]]))
     with pytest.raises(ValueError, match="^Y_tilde must be finite"):
@@ -112,18 +112,18 @@ def test_counts_and_nodes_must_be_integers():
 
 
 def test_fe_wavenumbers_refuses_every_band_above_the_first_edge():
-    edges = wn.stop_band_edges(BEAM)
+    edges = wn.waves.stop_band_edges(BEAM)
     below = 2 * np.pi * np.array([0.5, 0.999]) * edges[0]
-    k_p, k_e = wn.fe_wavenumbers(below, BEAM)
+    k_p, k_e = wn.waves.fe_wavenumbers(below, BEAM)
     assert np.all(np.isfinite(k_p)) and np.all(k_p * BEAM.length < np.pi)
     # the second pass band (between the first stop band and the next edge) propagates again,
     # and its pair cosines alone would give aliased wavenumbers
     second = 2 * np.pi * np.array([np.sqrt(edges[1] * edges[2])])
-    assert wn.propagating_band(second, BEAM)[0]
+    assert wn.scattering.propagating_band(second, BEAM)[0]
     with pytest.raises(ValueError, match="^omega: fe_wavenumbers is defined in the first pass"):
-        wn.fe_wavenumbers(second, BEAM)
+        wn.waves.fe_wavenumbers(second, BEAM)
     with pytest.raises(ValueError, match="^omega: fe_wavenumbers is defined in the first pass"):
-        wn.fe_wavenumbers(2 * np.pi * np.array([1.001 * edges[0]]), BEAM)
+        wn.waves.fe_wavenumbers(2 * np.pi * np.array([1.001 * edges[0]]), BEAM)
 
 
 def test_decompose_checks_the_symplectic_pairing():
@@ -182,14 +182,14 @@ def test_cell_counts_go_through_the_one_validator():
     e = stack(waves.E_tilde)
     zero = np.zeros_like(e)
     through = TwoPort(zero, e, zero, e)
-    end = wn.force_boundary(waves.Y_tilde, wn.SHEAR)
+    end = wn.force_boundary(waves.Y_tilde, wn.scattering.SHEAR)
     calls = {
         "n": [lambda v: wn.transition(waves.E_tilde, v),
-              lambda v: wn.chain_relation(waves.E_tilde, v),
-              lambda v: wn.chain_product(T, v),
-              lambda v: wn.product_growth(waves, v),
-              lambda v: wn.clamped_free_receptance_product(T, v),
-              lambda v: wn.clamped_free_receptance_waves(waves, v),
+              lambda v: wn.waves.chain_relation(waves.E_tilde, v),
+              lambda v: wn.scattering.chain_product(T, v),
+              lambda v: wn.scattering.product_growth(waves, v),
+              lambda v: wn.scattering.clamped_free_receptance_product(T, v),
+              lambda v: wn.scattering.clamped_free_receptance_waves(waves, v),
               lambda v: star_power(through, v, through),
               lambda v: star_power_general(None, v, None)],
         "cells": [lambda v: wn.sensor_relation(waves.Y_tilde, waves.E_tilde, end, v)],

@@ -6,19 +6,15 @@ import pytest
 from wavenb import (
     CellChain,
     CondensedCell,
-    chain_impedance,
-    condensed_impedance,
     fe_receptance,
     fractional_compensator,
-    impedance,
-    lambda1_error,
     natural_frequencies,
     paper,
-    peak_attenuation_study,
-    transfer_from_impedance,
     transfer_matrix,
 )
 from wavenb import reference as cont
+from wavenb.analysis import lambda1_error, peak_attenuation_study
+from wavenb.model import chain_impedance, condensed_impedance, impedance, transfer_from_impedance
 from wavenb.paper import BEAM as PAPER_BEAM
 from wavenb.paper import SUPPORT as PAPER_SUPPORT
 

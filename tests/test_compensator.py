@@ -27,7 +27,7 @@ def fe_plant() -> wn.GeneralizedPlant:
     f = np.logspace(0, 2, 121)
     w = 2 * np.pi * f
     dec = element_waves(w, PAPER_BEAM)
-    end = wn.force_boundary(dec.Y_tilde, wn.SHEAR)
+    end = wn.force_boundary(dec.Y_tilde, wn.scattering.SHEAR)
     sr = wn.sensor_relation(dec.Y_tilde, dec.E_tilde, end, 0, np.array([[1.0, 0.0]]))
     return wn.GeneralizedPlant(1j * w, sr.S_tilde, sr.V, sr.J, sr.G)
 
@@ -63,7 +63,7 @@ def test_closed_loop_receptance_formula_against_fe_open_loop() -> None:
 def test_zero_compensator_gives_weighted_open_loop_scattering(fe_plant) -> None:
     rng = np.random.default_rng(1)
     W1 = rng.normal(size=(2, 2))
-    W2 = wn.power_weight(3.0e-4, -1.5)
+    W2 = wn.control.power_weight(3.0e-4, -1.5)
     plant = wn.GeneralizedPlant(fe_plant.s, fe_plant.S_tilde, fe_plant.V, fe_plant.J,
                                fe_plant.G, W1, W2)
     D = plant.closed_loop(lambda s: np.zeros_like(s))
@@ -94,10 +94,11 @@ def test_closed_loop_map_solves_the_loop_equations() -> None:
 def test_fractional_compensator_makes_model_loop_frequency_independent(continuous_model) -> None:
     s = 2j * np.pi * np.logspace(0, 4, 9)
     g = -2000.0
-    plant = wn.GeneralizedPlant.from_model(continuous_model, s, W2=wn.power_weight(1e-4, -1.5))
+    plant = wn.GeneralizedPlant.from_model(continuous_model, s,
+                                           W2=wn.control.power_weight(1e-4, -1.5))
     D = plant.closed_loop(wn.fractional_compensator(g, 1.5))
     cm = continuous_model.frequency_independent()
-    expected = wn.constant_closed_loop(cm, g, w2=1e-4)
+    expected = wn.control.constant_closed_loop(cm, g, w2=1e-4)
     np.testing.assert_allclose(D, np.broadcast_to(expected, D.shape), rtol=1e-10, atol=1e-14)
 
 
@@ -127,7 +128,7 @@ def test_continuous_beam_designs_match_hand_derivation(continuous_model) -> None
     v = cont.free_end_power_laws(EI, RHOA)["V"][0]["coefficient"]
     frob = wn.analytic_design(continuous_model, "frobenius")
     assert frob.gain == pytest.approx(-1.5 / v, rel=1e-12)  # κ = −3/8
-    np.testing.assert_allclose(wn.constant_closed_loop(continuous_model.frequency_independent(),
+    np.testing.assert_allclose(wn.control.constant_closed_loop(continuous_model.frequency_independent(),
                                                       frob.gain)[:2],
                                [[-0.5, 0.5], [0.0, -1.0]], atol=1e-12)
     assert wn.analytic_design(continuous_model, "cancel_s11").gain == pytest.approx(-0.5 / v)
@@ -160,8 +161,8 @@ def test_analytic_optimum_minimises_numerical_hinf_norm(fe_plant, continuous_mod
     design = wn.analytic_design(continuous_model, criterion, W1=W1, w2=w2)
     assert design.attained
     plant = wn.GeneralizedPlant(fe_plant.s, fe_plant.S_tilde, fe_plant.V, fe_plant.J,
-                               fe_plant.G, W1, wn.power_weight(w2, -1.5))
-    norms = wn.scan_gain(plant, design.gain * np.array([0.97, 1.0, 1.03]), 1.5, rows)
+                               fe_plant.G, W1, wn.control.power_weight(w2, -1.5))
+    norms = wn.control.scan_gain(plant, design.gain * np.array([0.97, 1.0, 1.03]), 1.5, rows)
     assert norms[1] < norms[0] and norms[1] < norms[2]
     assert norms[1] == pytest.approx(design.value, rel=1e-3)
 
@@ -169,14 +170,14 @@ def test_analytic_optimum_minimises_numerical_hinf_norm(fe_plant, continuous_mod
 def test_actuator_power_sign() -> None:
     w = np.array([3.0, 100.0])
     for g in (-5.0, 2.0):
-        p = wn.actuator_power(wn.fractional_compensator(g, 1.5), w)
+        p = wn.control.actuator_power(wn.fractional_compensator(g, 1.5), w)
         np.testing.assert_allclose(p, g * w**2.5 / (2 * np.sqrt(2)), rtol=1e-12)
 
 
 def test_propagating_reflection_of_free_end_is_lossless() -> None:
     w = 2 * np.pi * np.array([1.0, 50.0])
     S = cont.free_end_scattering(w, EI, RHOA).S
-    np.testing.assert_allclose(np.abs(wn.propagating_reflection(S)), 1.0, rtol=1e-12)
+    np.testing.assert_allclose(np.abs(wn.control.propagating_reflection(S)), 1.0, rtol=1e-12)
 
 
 def test_fitted_model_json_round_trip_and_reduction(continuous_model) -> None:
@@ -211,7 +212,7 @@ def test_peak_finder_finds_exact_peak_of_sharp_mode() -> None:
 
 
 def test_resonance_grid_properties() -> None:
-    f = wn.resonance_grid(1.0, 1e4, 1000, [10.19, 35.5], 1e-7)
+    f = wn.analysis.resonance_grid(1.0, 1e4, 1000, [10.19, 35.5], 1e-7)
     assert f[0] == 1.0 and f[-1] == 1e4 and f.size >= 1000
     assert np.all(np.diff(f) > 0)
     assert 10.19 in f and 35.5 in f
@@ -221,13 +222,13 @@ def test_resonance_grid_properties() -> None:
 @pytest.mark.parametrize("zeta", [0.002, 0.05, 0.3])
 def test_damping_estimator_recovers_synthetic_mode(zeta) -> None:
     f = np.linspace(30.0, 44.0, 301)
-    fit = wn.fit_mode(f, sdof(f, zeta=zeta, b=3e-6), (30.0, 44.0), 37.0, order=2)
+    fit = wn.analysis.fit_mode(f, sdof(f, zeta=zeta, b=3e-6), (30.0, 44.0), 37.0, order=2)
     assert fit.zeta == pytest.approx(zeta, rel=1e-8)
     assert fit.f_n == pytest.approx(37.0, rel=1e-10)
     # three modes, the higher-order model isolates the middle one
     f = np.linspace(25.0, 50.0, 801)
     H = sdof(f, 20.0, 0.1) + sdof(f, 37.0, zeta, a=-2.0) + sdof(f, 60.0, 0.02)
-    fit = wn.fit_mode(f, H, (25.0, 50.0), 37.0, order=6)
+    fit = wn.analysis.fit_mode(f, H, (25.0, 50.0), 37.0, order=6)
     assert fit.zeta == pytest.approx(zeta, rel=1e-6)
     assert fit.residual < 1e-8
 
@@ -236,12 +237,12 @@ def test_half_power_damping_of_light_mode() -> None:
     f = np.linspace(36.0, 38.0, 20001)
     h = sdof(f, zeta=0.005)
     fp, hp = wn.refine_peaks(lambda x: sdof(x, zeta=0.005), [37.0], 0.01)
-    assert wn.half_power_damping(f, h, fp[0], hp[0]) == pytest.approx(0.005, rel=1e-3)
+    assert wn.analysis.half_power_damping(f, h, fp[0], hp[0]) == pytest.approx(0.005, rel=1e-3)
 
 
 def test_peak_reductions_synthetic() -> None:
     f = np.unique(np.concatenate([np.linspace(20, 60, 401), [37.0]]))
-    red = wn.peak_reductions(f, sdof(f, eta=1e-3), sdof(f, zeta=0.1), [37.0])[0]
+    red = wn.analysis.peak_reductions(f, sdof(f, eta=1e-3), sdof(f, zeta=0.1), [37.0])[0]
     expected = 20 * np.log10(abs(sdof(37.0, eta=1e-3)) / abs(sdof(37.0, zeta=0.1)))
     assert red.at_peak_db == pytest.approx(expected, rel=1e-12)
     assert red.peak_to_peak_db <= red.at_peak_db
@@ -260,7 +261,7 @@ def test_validation_errors(continuous_model, fe_plant) -> None:
     with pytest.raises(ValueError, match=r"w2 must be finite"):
         wn.analytic_design(continuous_model, "hinf", w2=np.inf)
     with pytest.raises(ValueError, match=r"w must be finite"):
-        wn.power_weight(np.nan, -1.5)
+        wn.control.power_weight(np.nan, -1.5)
     with pytest.raises(ValueError, match=r"the fit has no entry"):
         wn.FittedModel.from_json({"S": [], "V": [], "J": []})
     bad = continuous_model.to_json()
@@ -273,10 +274,10 @@ def test_validation_errors(continuous_model, fe_plant) -> None:
     with pytest.raises(ValueError, match=r"P must be finite"):
         fe_plant.closed_loop(np.full(fe_plant.s.shape, np.nan))
     with pytest.raises(ValueError, match=r"1 − γ g"):
-        wn.constant_closed_loop(continuous_model.frequency_independent(),
+        wn.control.constant_closed_loop(continuous_model.frequency_independent(),
                                1.0 / continuous_model.G.coefficient)
     with pytest.raises(ValueError, match=r"band \(0\.0, 4\.0\) holds 5 samples, need 14"):
-        wn.fit_mode(np.arange(5.0), np.ones(5), (0.0, 4.0), 2.0)
+        wn.analysis.fit_mode(np.arange(5.0), np.ones(5), (0.0, 4.0), 2.0)
     with pytest.raises(ValueError, match=r"need f_guess >"):
         wn.refine_peaks(lambda f: f, [10.0], 1.5)
     with pytest.raises(ValueError, match=r"V1 = PowerLaw"):

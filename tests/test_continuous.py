@@ -10,8 +10,9 @@ from hypothesis import strategies as st
 from scipy.optimize import brentq
 
 import wavenb as wn
-from wavenb import PowerLaw, fit_power_law_array
+from wavenb import PowerLaw
 from wavenb import reference as cont
+from wavenb.control import fit_power_law_array
 
 EI = 2.0e6
 RHOA = 89.0
@@ -74,7 +75,8 @@ def test_real_jordan_on_imaginary_axis() -> None:
     np.testing.assert_allclose(E[..., 0, 1], -beta, atol=1e-14)
     diag = np.zeros(w.shape + (2, 2), dtype=complex)
     diag[..., 0, 0], diag[..., 1, 1] = lam1, lam2
-    np.testing.assert_allclose(E, wn.Q_TILDE_INV @ diag @ wn.Q_TILDE, atol=1e-14)
+    Q, Q_inv = wn.conventions.Q_TILDE, wn.conventions.Q_TILDE_INV
+    np.testing.assert_allclose(E, Q_inv @ diag @ Q, atol=1e-14)
 
 
 @settings(max_examples=60, deadline=None)
@@ -155,7 +157,7 @@ def test_real_jordan_basis_block_diagonalises() -> None:
     np.testing.assert_allclose(Lt[..., :2, 2:], 0, atol=1e-9)
     np.testing.assert_allclose(Lt[..., 2:, :2], 0, atol=1e-9)
     Q = np.zeros((4, 4), dtype=complex)
-    Q[:2, :2] = Q[2:, 2:] = wn.Q_TILDE
+    Q[:2, :2] = Q[2:, 2:] = wn.conventions.Q_TILDE
     np.testing.assert_allclose(Yt, cont.wave_basis(w, EI, RHOA) @ Q)
 
 
@@ -329,17 +331,17 @@ def test_time_averaged_power_of_waves() -> None:
     w = np.array([10.0, 1e3, 1e4])
     Y = cont.wave_basis(w, EI, RHOA)
     k = cont.wavenumber(w, EI, RHOA).real
-    P = wn.time_averaged_power(w, Y, axis=-2)
+    P = wn.conventions.time_averaged_power(w, Y, axis=-2)
     assert P.shape == (3, 4)
     np.testing.assert_allclose(P[:, 0], w * EI * k**3, rtol=1e-13)
     np.testing.assert_allclose(P[:, 2], -w * EI * k**3, rtol=1e-13)
     np.testing.assert_allclose(P[:, [1, 3]] / P[:, [0]], 0, atol=1e-12)
     # one state per frequency, shape (..., 4)
-    P0 = wn.time_averaged_power(w, Y[..., :, 0])
+    P0 = wn.conventions.time_averaged_power(w, Y[..., :, 0])
     np.testing.assert_allclose(P0, P[:, 0])
     # superposition of a right- and a left-going propagating wave
     b, a = 0.7 - 0.2j, 0.3j
-    Pm = wn.time_averaged_power(w, b * Y[..., 0] + a * Y[..., 2])
+    Pm = wn.conventions.time_averaged_power(w, b * Y[..., 0] + a * Y[..., 2])
     np.testing.assert_allclose(Pm, (abs(b) ** 2 - abs(a) ** 2) * w * EI * k**3, rtol=1e-12)
 
 
@@ -349,10 +351,10 @@ def test_time_averaged_power_evanescent_pair_and_errors() -> None:
     k = cont.wavenumber(w, EI, RHOA).real
     # a decaying/growing evanescent pair carries power (Mace 1984): P = 2 ω EI k³ Im(b conj a)
     b, a = 1.0, 1j
-    P = wn.time_averaged_power(w, b * Y[..., 1] + a * Y[..., 3])
+    P = wn.conventions.time_averaged_power(w, b * Y[..., 1] + a * Y[..., 3])
     np.testing.assert_allclose(abs(P), 2 * w * EI * k**3, rtol=1e-12)
     with pytest.raises(ValueError, match=r"state must have an even length"):
-        wn.time_averaged_power(w, np.ones((1, 3)))
+        wn.conventions.time_averaged_power(w, np.ones((1, 3)))
 
 
 # ---------------------------------------------------------------------------------------------

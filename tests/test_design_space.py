@@ -214,7 +214,7 @@ def test_loop_margins_of_a_known_loop():
 
 
 def test_ideal_controller_has_the_passivity_phase_margin(fe, damping):
-    fn = wn.undamped_frequencies(fe) / (2 * np.pi)
+    fn = wn.analysis.undamped_frequencies(fe) / (2 * np.pi)
     f = np.unique(np.concatenate([np.geomspace(0.1, 1e5, 3000)]
                                  + [x * (1 + 2e-6 * np.tan(np.linspace(-1.5, 1.5, 41)))
                                     for x in fn]))
@@ -291,7 +291,7 @@ def test_conjugate_matched_law_absorbs_everything_where_g_s32_absorbs_half() -> 
     ref = cont.free_end_scattering(w, EI, rhoA)
     P = conjugate_matched_law(w, EI, rhoA)
     S_cl = ref.S[0] + np.outer(ref.V[0], ref.J[0]) * P[0] / (1 - ref.G[0] * P[0])
-    r11 = (wn.Q_TILDE @ S_cl @ wn.Q_TILDE_INV)[0, 0]
+    r11 = (wn.conventions.Q_TILDE @ S_cl @ wn.conventions.Q_TILDE_INV)[0, 0]
     assert abs(r11) < 1e-12
     assert loop_gain_absorption(1j) == pytest.approx(1.0, abs=1e-15)
     x = np.linspace(-10.0, 0.0, 201)

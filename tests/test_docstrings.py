@@ -111,6 +111,8 @@ def _is_exception(obj) -> bool:
 
 
 def _constructor_parameters(cls) -> list[str]:
+    if getattr(cls, "_is_protocol", False):
+        return []  # a typing.Protocol (Compensator) is a type, never constructed
     if dataclasses.is_dataclass(cls):
         return [f.name for f in dataclasses.fields(cls) if f.init]
     init = cls.__dict__.get("__init__")

@@ -88,7 +88,7 @@ def test_rigid_motions_cost_no_strain_energy(beam: wn.BeamParameters) -> None:
 def test_impedance_is_eq2_and_batched() -> None:
     beam = paper.BEAM
     omega = np.array([[0.0, 10.0], [100.0, 1000.0]])
-    z = wn.impedance(omega, beam)
+    z = wn.model.impedance(omega, beam)
     assert z.shape == (2, 2, 4, 4)
     expected = -(omega**2)[..., None, None] * wn.mass_matrix(beam) + wn.stiffness_matrix(beam)
     np.testing.assert_allclose(z, expected, rtol=1e-15)
@@ -132,9 +132,9 @@ def test_transfer_matrix_solves_eq1_numerically() -> None:
     beam = paper.BEAM
     omega = 2 * math.pi * np.array([3.0, 300.0, 3000.0])
     t = wn.transfer_matrix(omega, beam)
-    z = wn.impedance(omega, beam)
+    z = wn.model.impedance(omega, beam)
     rng = np.random.default_rng(1)
-    left = rng.standard_normal(4) * wn.state_scaling(beam)  # a state of physical magnitude
+    left = rng.standard_normal(4) * wn.model.state_scaling(beam)  # a state of physical magnitude
     right = t @ left
     lhs = z @ np.concatenate([np.broadcast_to(left[:2], (3, 2)), right[:, :2]], axis=-1)[..., None]
     rhs = np.concatenate([np.broadcast_to(left[2:], (3, 2)), -right[:, 2:]], axis=-1)
@@ -146,7 +146,7 @@ def test_transfer_matrix_solves_eq1_numerically() -> None:
 def test_transfer_matrix_laplace_on_imaginary_axis() -> None:
     beam = paper.BEAM
     omega = np.array([1.0, 50.0, 5000.0])
-    np.testing.assert_allclose(wn.transfer_matrix_laplace(1j * omega, beam),
+    np.testing.assert_allclose(wn.model.transfer_matrix_laplace(1j * omega, beam),
                                wn.transfer_matrix(omega, beam), rtol=1e-13)
 
 
@@ -158,7 +158,7 @@ def test_transfer_matrix_laplace_on_imaginary_axis() -> None:
 @given(st.floats(1e-3, 1e4), st.floats(-0.2, 0.2))
 def test_dimensionless_transfer_matrix_symplectic(mu_abs: float, phase: float) -> None:
     mu = mu_abs * np.exp(1j * phase)
-    t_hat = wn.dimensionless_transfer_matrix(mu)
+    t_hat = wn.model.dimensionless_transfer_matrix(mu)
     assert symplectic_residual_ok(t_hat, 1e-12)
     assert abs(np.linalg.det(t_hat) - 1.0) <= 1e-14 * np.linalg.cond(t_hat)
 
@@ -168,7 +168,7 @@ def test_transfer_matrix_symplectic_and_unimodular(beam: wn.BeamParameters, mu: 
     t = wn.transfer_matrix(omega_for_mu(mu, beam), beam)
     assert symplectic_residual_ok(t, 1e-12)
     # det is invariant under the diagonal state scaling; judge round-off on the balanced matrix
-    s = wn.state_scaling(beam)
+    s = wn.model.state_scaling(beam)
     balanced = t * s[None, :] / s[:, None]
     assert abs(np.linalg.det(t) - 1.0) <= 1e-14 * np.linalg.cond(balanced)
 
@@ -180,7 +180,7 @@ def test_support_matrix_symplectic_and_unimodular(support: wn.SupportParameters)
     # unit lower triangular, so det F = 1 exactly ...
     assert np.all(np.triu(f, 1) == 0.0) and np.all(np.diag(f) == 1.0)
     # ... and LU agrees on the balanced matrix S⁻¹ F S (springs made dimensionless by a beam)
-    s = wn.state_scaling(paper.BEAM)
+    s = wn.model.state_scaling(paper.BEAM)
     balanced = f * s[None, :] / s[:, None]
     assert abs(np.linalg.det(balanced) - 1.0) <= 1e-15 * np.linalg.cond(balanced)
 
@@ -235,7 +235,7 @@ def test_support_matrix_from_two_element_assembly(omega: float) -> None:
     """
     beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-3)
     support = wn.SupportParameters(k1=4.0e7, k2=3.0e6)
-    z = wn.impedance(np.array(omega), beam)
+    z = wn.model.impedance(np.array(omega), beam)
     glob = np.zeros((6, 6), dtype=complex)
     glob[0:4, 0:4] += z
     glob[2:6, 2:6] += z
@@ -325,8 +325,8 @@ def test_length_range_edges_are_representable_and_tight(EI, rhoA, eps):
     for length in (low * (1 + 1e-9), high * (1 - 1e-9)):
         beam = wn.BeamParameters(EI=EI, rhoA=rhoA, length=length, eps=eps)
         with np.errstate(over="raise", invalid="raise", divide="raise"):  # no overflow
-            parts = [wn.mass_matrix(beam), wn.stiffness_matrix(beam), wn.state_scaling(beam),
-                     np.array([beam.length**4, wn.frequency_parameter(1.0, beam)])]
+            parts = [wn.mass_matrix(beam), wn.stiffness_matrix(beam), wn.model.state_scaling(beam),
+                     np.array([beam.length**4, wn.model.frequency_parameter(1.0, beam)])]
         for part in parts:
             for value in part.real.ravel():  # real parts normal: no underflow either
                 assert value == 0.0 or tiny <= abs(value) <= huge, (length, value)

@@ -50,7 +50,7 @@ def test_bar_waves_agree_with_qz_within_1e_8(bar):
     export, cell = bar
     assert cell.n == 108 and cell.symmetric
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", wn.WaveConditioningWarning)
+        warnings.simplefilter("ignore", wn.waves.WaveConditioningWarning)
         lam = wn.fe_cell_waves(cell, 2 * np.pi * np.array(FREQUENCIES)).eigenvalues
     for k, f in enumerate(FREQUENCIES):
         assert gap(lam[k], cell_eigenvalues(export, f)) <= 1e-8, f
@@ -61,7 +61,7 @@ def test_pipe_waves_agree_with_qz_within_1e_8(pipe):
     assert cell.n == 47 and not cell.symmetric
     rows = np.flatnonzero(export.dof_fields == "p")
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", wn.WaveConditioningWarning)
+        warnings.simplefilter("ignore", wn.waves.WaveConditioningWarning)
         lam = wn.fe_cell_waves(cell, 2 * np.pi * np.array(FREQUENCIES)).eigenvalues
     np.testing.assert_allclose(lam[:, :47] * lam[:, 47:], 1, rtol=0, atol=1e-6)
     for k, f in enumerate(FREQUENCIES):
@@ -76,7 +76,7 @@ def test_ten_cell_chain_agrees_with_the_global_fe_within_1e_8(which, request):
     chain = wn.FECellChain(cell, 10)
     omega = 2 * np.pi * np.geomspace(10.0, 1e4, 7)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", wn.WaveConditioningWarning)
+        warnings.simplefilter("ignore", wn.waves.WaveConditioningWarning)
         h = chain.receptance(omega)
     h_fe = fe_cell_chain_receptance(chain, omega)
     np.testing.assert_allclose(h, h_fe, rtol=1e-8, atol=0)
@@ -103,7 +103,7 @@ def test_a_reduced_wave_basis_keeps_the_chain_within_1e_8_of_the_global_fe(bar):
     _, cell = bar
     omega = 2 * np.pi * np.geomspace(300.0, 1e4, 5)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", wn.WaveConditioningWarning)
+        warnings.simplefilter("ignore", wn.waves.WaveConditioningWarning)
         lam = wn.fe_cell_waves(cell, omega).right_eigenvalues
         full = wn.FECellChain(cell, 10).receptance(omega)
         reduced = wn.FECellChain(cell, 10, keep=0.1).receptance(omega)

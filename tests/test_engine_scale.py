@@ -296,7 +296,7 @@ def test_a_sweep_on_an_executor_gives_the_same_numbers(pool, monkeypatch):
     omega = 2 * np.pi * np.geomspace(5.0, 5e3, 300)
     assert len(frequency_plan(chain.cell, omega.size)) > 1
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", wn.WaveConditioningWarning)
+        warnings.simplefilter("ignore", wn.waves.WaveConditioningWarning)
         here = chain.receptance(omega)
         waves_here = wn.fe_cell_waves(chain.cell, omega).eigenvalues
         kind = ThreadPoolExecutor if pool == "thread" else ProcessPoolExecutor

@@ -45,10 +45,10 @@ def test_condensation_gives_the_element_product():
     # the block formula for any n equals the generated 4x4 closed form used for n = 2
     from wavenb.model.cells import _block_transfer
 
-    Z = wn.impedance(omega, BEAM)
-    assert np.allclose(_block_transfer(Z), wn.transfer_from_impedance(Z), rtol=1e-9, atol=0)
+    Z = wn.model.impedance(omega, BEAM)
+    assert np.allclose(_block_transfer(Z), wn.model.transfer_from_impedance(Z), rtol=1e-9, atol=0)
     with pytest.raises(ValueError, match=r"Z must have shape \(\.\.\., 2n, 2n\)"):
-        wn.transfer_from_impedance(np.ones((3, 3)))
+        wn.model.transfer_from_impedance(np.ones((3, 3)))
 
 
 def test_viscous_damping_adds_j_omega_c():
@@ -184,10 +184,11 @@ def test_real_jordan_form_for_a_chosen_pair():
     Q = wn.real_jordan_pairs(3, pairs)
     Yt = w.Y @ Q
     L = np.linalg.solve(Yt, cell.transfer_matrix(om) @ Yt)
-    Et = wn.real_jordan_pair_blocks(w.right_eigenvalues, pairs)
+    Et = wn.waves.real_jordan_pair_blocks(w.right_eigenvalues, pairs)
     assert np.allclose(L[:, :3, :3], Et, rtol=0, atol=1e-8)
     assert np.allclose(L[:, :3, 3:], 0, atol=1e-8)
-    assert np.allclose(wn.real_jordan_pairs(2, [(0, 1)]), wn.real_jordan_matrix(2), atol=0)
+    assert np.allclose(wn.real_jordan_pairs(2, [(0, 1)]), wn.conventions.real_jordan_matrix(2),
+                       atol=0)
     with pytest.raises(ValueError, match="pairs must be disjoint"):
         wn.real_jordan_pairs(3, [(0, 1), (1, 2)])
 
@@ -197,11 +198,11 @@ def test_conjugate_pairs_are_detected_two_pairs_and_a_real_wave():
     a, b = 0.8 * np.exp(-0.4j), 0.3 * np.exp(1.1j)
     lam = np.array([a, 0.45, b, np.conj(a), np.conj(b)])
     perm = rng.permutation(5)
-    partner = wn.conjugate_partners(lam[perm])
+    partner = wn.waves.conjugate_partners(lam[perm])
     got = {frozenset((int(perm[k]), int(perm[partner[k]]))) for k in range(5)}
     assert got == {frozenset((0, 3)), frozenset((2, 4)), frozenset((1,))}
     # the detected blocks are real, and the similarity Q⁻¹ diag(λ) Q gives them exactly
-    E = wn.real_jordan_pair_blocks(lam)
+    E = wn.waves.real_jordan_pair_blocks(lam)
     assert np.allclose(E.imag, 0, atol=1e-15)
     Q = wn.real_jordan_pairs(5, right_eigenvalues=lam)[:5, :5]
     assert np.allclose(np.linalg.solve(Q, np.diag(lam) @ Q), E, rtol=0, atol=1e-15)
@@ -209,12 +210,12 @@ def test_conjugate_pairs_are_detected_two_pairs_and_a_real_wave():
     assert np.array_equal(wn.real_jordan_pairs(5, [(0, 3), (2, 4)])[:5, :5], Q)
     Q30 = wn.real_jordan_pairs(5, [(3, 0)])
     assert Q30[3, 3] == 1 and Q30[3, 0] == 1j and Q30[0, 3] == 1 and Q30[0, 0] == -1j
-    E30 = wn.real_jordan_pair_blocks(lam, [(3, 0)])
+    E30 = wn.waves.real_jordan_pair_blocks(lam, [(3, 0)])
     assert np.allclose(np.linalg.solve(Q30[:5, :5], np.diag(lam) @ Q30[:5, :5]), E30,
                        rtol=0, atol=1e-15)
     # batched: the pairing may change from one frequency to the next
     batch = np.array([lam, [a, np.conj(a), 0.45, b, 0.2]])
-    assert wn.conjugate_partners(batch).tolist() == [[3, 1, 4, 0, 2], [1, 0, 2, 3, 4]]
+    assert wn.waves.conjugate_partners(batch).tolist() == [[3, 1, 4, 0, 2], [1, 0, 2, 3, 4]]
     assert wn.real_jordan_pairs(5, right_eigenvalues=batch).shape == (2, 10, 10)
 
 
@@ -223,16 +224,16 @@ def test_conjugate_detection_near_degenerate_and_at_the_tolerance():
     d = 1e-11
     # two nearly equal conjugate pairs: each wave takes its own conjugate, not the neighbour's
     lam = np.array([a, a * (1 + d), np.conj(a) * (1 + d), np.conj(a)])
-    assert wn.conjugate_partners(lam).tolist() == [3, 2, 1, 0]
+    assert wn.waves.conjugate_partners(lam).tolist() == [3, 2, 1, 0]
     # a partner off by 1e-10 relative pairs at the default tolerance, one off by 1e-6 does not
-    assert wn.conjugate_partners(np.array([a, np.conj(a) * (1 + 1e-10)])).tolist() == [1, 0]
-    assert wn.conjugate_partners(np.array([a, np.conj(a) * (1 + 1e-6)])).tolist() == [0, 1]
-    assert wn.conjugate_partners(np.array([a, np.conj(a) * (1 + 1e-6)]), rtol=1e-5).tolist() \
+    assert wn.waves.conjugate_partners(np.array([a, np.conj(a) * (1 + 1e-10)])).tolist() == [1, 0]
+    assert wn.waves.conjugate_partners(np.array([a, np.conj(a) * (1 + 1e-6)])).tolist() == [0, 1]
+    assert wn.waves.conjugate_partners(np.array([a, np.conj(a) * (1 + 1e-6)]), rtol=1e-5).tolist() \
         == [1, 0]
     # equal real eigenvalues are their own conjugates but stay 1 × 1
-    assert wn.conjugate_partners(np.array([0.5, 0.5, 0.5 + 1e-12j])).tolist() == [0, 1, 2]
+    assert wn.waves.conjugate_partners(np.array([0.5, 0.5, 0.5 + 1e-12j])).tolist() == [0, 1, 2]
     # a complex wave without its conjugate stays 1 × 1 (its block stays complex)
-    E = wn.real_jordan_pair_blocks(np.array([a, 0.3]))
+    E = wn.waves.real_jordan_pair_blocks(np.array([a, 0.3]))
     assert np.array_equal(E, np.diag([a, 0.3]))
 
 
@@ -243,10 +244,12 @@ def test_conjugate_detection_near_degenerate_and_at_the_tolerance():
     (lambda: wn.real_jordan_pairs(3, [(0, 3)]), "pairs must be disjoint pairs"),
     (lambda: wn.real_jordan_pairs(3, (0, 1)), "pairs must be index pairs"),
     (lambda: wn.real_jordan_pairs(3, 5), "pairs must be a sequence of index pairs"),
-    (lambda: wn.real_jordan_pair_blocks(np.ones(3), [(1, 1)]), "pairs must be disjoint pairs"),
-    (lambda: wn.real_jordan_pair_blocks(np.array([np.nan, 1.0])), "right_eigenvalues must be"),
-    (lambda: wn.conjugate_partners(np.ones(3), rtol=1.5), r"rtol must be in \[0, 1\)"),
-    (lambda: wn.conjugate_partners(np.array([])), "right_eigenvalues must be a non-empty"),
+    (lambda: wn.waves.real_jordan_pair_blocks(np.ones(3), [(1, 1)]),
+     "pairs must be disjoint pairs"),
+    (lambda: wn.waves.real_jordan_pair_blocks(np.array([np.nan, 1.0])),
+     "right_eigenvalues must be"),
+    (lambda: wn.waves.conjugate_partners(np.ones(3), rtol=1.5), r"rtol must be in \[0, 1\)"),
+    (lambda: wn.waves.conjugate_partners(np.array([])), "right_eigenvalues must be a non-empty"),
 ])
 def test_pair_arguments_are_validated(call, match):
     with pytest.raises(ValueError, match=match):
@@ -262,7 +265,7 @@ def test_frame_matrices_from_sympy_are_the_generated_ones():
             sym_frame.c: np.cos(phi), sym_frame.s: np.sin(phi)}
     K_sym = np.array(sym_frame.global_stiffness_matrix().subs(subs).evalf(), dtype=complex)
     M_sym = np.array(sym_frame.global_mass_matrix().subs(subs).evalf(), dtype=float)
-    K, M = wn.frame_element_matrices(FRAME, phi)
+    K, M = wn.model.frame_element_matrices(FRAME, phi)
     assert np.allclose(K, K_sym, rtol=1e-12, atol=1e-12 * np.abs(K).max())
     assert np.allclose(M, M_sym, rtol=1e-12, atol=1e-12 * np.abs(M).max())
     # rigid rotation about node 1 costs no force, at any angle
@@ -324,7 +327,7 @@ def test_refined_global_fe_is_the_30_digit_solution_at_the_resonances():
     plain = fe_cell_chain_receptance(chain, peaks[:1], refine=False)
     assert abs(plain[0] - exact[0]) > 1e3 * abs(h[0] - exact[0])
     # the closed loop (a compensator in D) and several right-hand sides, the same way
-    P = wn.diagonal_fractional([-2.0e5, -3.0e5, -1.5e4], [1.0, 1.0, 1.0])
+    P = wn.control.diagonal_fractional([-2.0e5, -3.0e5, -1.5e4], [1.0, 1.0, 1.0])
     H = fe_cell_chain_face_receptance(chain, peaks[:2], P)
     H_plain = fe_cell_chain_face_receptance(chain, peaks[:2], P, refine=False)
     assert np.allclose(H, H_plain, rtol=0, atol=1e-9 * np.abs(H).max())

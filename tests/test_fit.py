@@ -9,7 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wavenb import PowerLaw, PowerLawFit, fit_power_law, fit_power_law_array, round_exponent
+from wavenb import PowerLaw, fit_power_law
+from wavenb.control import PowerLawFit, fit_power_law_array, round_exponent
 
 OMEGA = 2 * np.pi * np.logspace(0, 4, 500)
 

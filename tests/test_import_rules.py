@@ -199,9 +199,9 @@ VIOLATIONS = {
         "model/cells.py", "from ..control import fractional_compensator\n"
         "from ..scattering import star\n", "layers", shows="wavenb.model.cells -> wavenb.control"),
     # … (b) waves reaching analysis through the lazy namespace …
-    "waves uses wn.peak_reductions": Violation(
+    "waves uses wn.analysis.peak_reductions": Violation(
         "waves/dispersion.py", "def _violation():\n    import wavenb as wn\n\n"
-        "    return wn.peak_reductions\n", None, "lazy_namespace_uses", "imports wavenb"),
+        "    return wn.analysis.peak_reductions\n", None, "lazy_namespace_uses", "imports wavenb"),
     "waves takes a name from the top level": Violation(
         "waves/dispersion.py", "from .. import peak_reductions\n", None, "lazy_namespace_uses",
         "takes peak_reductions"),

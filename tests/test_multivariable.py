@@ -59,9 +59,9 @@ def test_lossless_free_end_reflects_all_propagating_power():
 
 
 def test_closed_loop_face_receptance_matches_the_global_fe(waves):
-    P = wn.diagonal_fractional([-2.0e6, -8.7e3, -4.4e4], [0.77, 1.26, 0.72])
+    P = wn.control.diagonal_fractional([-2.0e6, -8.7e3, -4.4e4], [0.77, 1.26, 0.72])
     H = waves.face_receptance()
-    H_cl = wn.closed_loop_face_receptance(H, P(1j * OMEGA))
+    H_cl = wn.control.closed_loop_face_receptance(H, P(1j * OMEGA))
     H_fe = fe_cell_chain_face_receptance(CHAIN, OMEGA, P)
     assert np.allclose(H_cl, H_fe, rtol=0, atol=1e-8 * np.abs(H_fe).max())
     # and eq. (26) with P = 0 is the open-loop scattering, for any shapes
@@ -74,13 +74,13 @@ def test_closed_loop_face_receptance_matches_the_global_fe(waves):
 def test_numeric_hinf_design_is_absorbing_and_stable(waves):
     rel = waves.boundary(np.eye(3), np.eye(3))
     W_out, W_in = waves.power_weights()
-    design = wn.design_diagonal_hinf(1j * OMEGA, rel.S_tilde, rel.V, rel.J, rel.G,
+    design = wn.control.design_diagonal_hinf(1j * OMEGA, rel.S_tilde, rel.V, rel.J, rel.G,
                                      [-4.6e5, -2.3e3, -1.6e5], [1.0, 1.5, 0.5], W_out, W_in)
     assert design.open_loop == pytest.approx(1.0, abs=2e-3)
     assert design.hinf < 0.6
     assert np.all(design.gains < 0) and np.all((design.exponents > 0) & (design.exponents < 2))
-    assert np.all(wn.channel_power_sign(design.gains, design.exponents) < 0)
-    norms = wn.reflection_norm(rel.S_tilde, rel.V, rel.J, rel.G,
+    assert np.all(wn.control.channel_power_sign(design.gains, design.exponents) < 0)
+    norms = wn.control.reflection_norm(rel.S_tilde, rel.V, rel.J, rel.G,
                                design.compensator(1j * OMEGA), W_out, W_in)
     assert norms.max() == pytest.approx(design.hinf, rel=1e-12)
     # stability of the closed loop on a viscously damped twin (hysteresis has no s-domain)
@@ -94,7 +94,7 @@ def test_numeric_hinf_design_is_absorbing_and_stable(waves):
     stable = nyquist_count(fe_cell_chain_return_difference(viscous, design.compensator),
                            1e-2, 1e9, poles=poles)
     assert stable.valid and stable.count == 0
-    flipped = wn.diagonal_fractional(-design.gains, design.exponents)
+    flipped = wn.control.diagonal_fractional(-design.gains, design.exponents)
     unstable = nyquist_count(fe_cell_chain_return_difference(viscous, flipped), 1e-2, 1e9,
                              poles=poles)
     assert unstable.valid and unstable.count > 0
@@ -102,7 +102,8 @@ def test_numeric_hinf_design_is_absorbing_and_stable(waves):
 
 def test_return_difference_needs_a_laplace_model():
     with pytest.raises(ValueError, match="needs real K, M, C"):
-        fe_cell_chain_return_difference(CHAIN, wn.diagonal_fractional([-1.0] * 3, [1.0] * 3))
+        fe_cell_chain_return_difference(CHAIN,
+                                        wn.control.diagonal_fractional([-1.0] * 3, [1.0] * 3))
 
 
 @pytest.mark.parametrize("gains, exponents, match", [
@@ -111,16 +112,16 @@ def test_return_difference_needs_a_laplace_model():
 ])
 def test_diagonal_fractional_validates(gains, exponents, match):
     with pytest.raises(ValueError, match=match):
-        wn.diagonal_fractional(gains, exponents)
+        wn.control.diagonal_fractional(gains, exponents)
 
 
 def test_design_rejects_non_absorbing_starts(waves):
     rel = waves.boundary(np.eye(3), np.eye(3))
     args = (1j * OMEGA, rel.S_tilde, rel.V, rel.J, rel.G)
     with pytest.raises(ValueError, match="gains0 must be negative"):
-        wn.design_diagonal_hinf(*args, [1.0, -1.0, -1.0], [1.0, 1.0, 1.0])
+        wn.control.design_diagonal_hinf(*args, [1.0, -1.0, -1.0], [1.0, 1.0, 1.0])
     with pytest.raises(ValueError, match=r"exponents0 must lie in \(0, 2\)"):
-        wn.design_diagonal_hinf(*args, [-1.0, -1.0, -1.0], [1.0, 2.0, 1.0])
+        wn.control.design_diagonal_hinf(*args, [-1.0, -1.0, -1.0], [1.0, 2.0, 1.0])
 
 
 @pytest.mark.parametrize("shape", [(1, 2), (2, 1), (1, 1), (2, 2), (3, 3), (2, 3), (5, 2),
@@ -132,7 +133,7 @@ def test_sigma_max_is_the_svd_to_a_few_ulps(shape, scale):
     rng = np.random.default_rng(sum(shape))
     D = scale * (rng.standard_normal((500, *shape)) + 1j * rng.standard_normal((500, *shape)))
     D[0] = 0.0
-    got = wn.sigma_max(D)
+    got = wn.control.sigma_max(D)
     want = np.linalg.svd(D, compute_uv=False)[..., 0]
     assert got[0] == 0.0
     np.testing.assert_allclose(got[1:], want[1:], rtol=8 * np.finfo(float).eps, atol=0)
@@ -143,5 +144,5 @@ def test_sigma_max_where_the_singular_values_meet():
     U = np.array([[1.0, 1.0j], [1.0j, 1.0]]) / np.sqrt(2.0)
     rot = np.array([[np.cos(0.3), -np.sin(0.3)], [np.sin(0.3), np.cos(0.3)]])
     batch = np.stack([U, rot, 3.0 * rot, np.eye(2)])
-    np.testing.assert_allclose(wn.sigma_max(batch), [1.0, 1.0, 3.0, 1.0],
+    np.testing.assert_allclose(wn.control.sigma_max(batch), [1.0, 1.0, 3.0, 1.0],
                                rtol=4 * np.finfo(float).eps, atol=0)

@@ -22,9 +22,9 @@ from wavenb import (
     SupportParameters,
     fe_receptance,
     fractional_compensator,
-    impedance,
     paper,
 )
+from wavenb.model import impedance
 
 GAIN = -2300.0
 F_MIN, F_MAX = 1.0, 1.0e4

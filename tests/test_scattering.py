@@ -12,38 +12,37 @@ from hypothesis import strategies as st
 
 import wavenb as wn
 from wavenb import (
-    ENTRY_NAMES,
-    Q_TILDE,
-    SHEAR,
     BeamParameters,
     MultiSpanBeam,
     PowerLaw,
     SupportParameters,
-    clamped_left_end,
-    clamped_right_end,
-    departure_frequency,
-    dispersion_error,
     element_waves,
-    fe_dynamic_stiffness,
-    fit_coefficient,
-    fit_free_end_model,
     force_boundary,
     free_end_relations,
-    free_left_end,
-    free_right_end,
-    impedance,
-    propagating_band,
     sensor_relation,
-    support_propagating_coefficients,
     support_scattering,
     support_transfer_matrix,
-    to_complex_waves,
     transfer_matrix,
 )
 from wavenb import reference as cont
+from wavenb.control import ENTRY_NAMES, fit_coefficient, fit_free_end_model
+from wavenb.conventions import Q_TILDE
 from wavenb.io import complex_columns, read_csv, read_json, write_csv, write_json
+from wavenb.model import impedance
 from wavenb.paper import BEAM as PAPER_BEAM
 from wavenb.paper import SUPPORT as PAPER_SUPPORT
+from wavenb.scattering import (
+    SHEAR,
+    clamped_left_end,
+    clamped_right_end,
+    free_left_end,
+    free_right_end,
+    propagating_band,
+    support_propagating_coefficients,
+    to_complex_waves,
+)
+from wavenb.structures import fe_dynamic_stiffness
+from wavenb.waves import departure_frequency, dispersion_error
 
 UNDAMPED = BeamParameters(PAPER_BEAM.EI, PAPER_BEAM.rhoA, PAPER_BEAM.length, 0.0)
 
@@ -67,7 +66,7 @@ PASS_KL = np.array([0.05, 0.3, 1.0, 2.0, 2.8, 4.0, 5.5])
 
 
 def power(omega, state):
-    return wn.time_averaged_power(omega, state)
+    return wn.conventions.time_averaged_power(omega, state)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -23,7 +23,7 @@ def fe(beam):
 def test_fe_matrices_reproduce_global_dynamic_stiffness(beam, fe):
     """−ω²M + K(1+jε on the elements) equals the independent global assembly."""
     omega = np.array([0.0, 37.0, 2.0e3, 4.0e4])
-    z = wn.fe_dynamic_stiffness(beam, omega)
+    z = wn.structures.fe_dynamic_stiffness(beam, omega)
     mine = (-(omega**2)[:, None, None] * fe.mass + fe.stiffness
             + 1j * fe.eps * fe.element_stiffness)
     assert np.max(np.abs(mine - z)) <= 1e-12 * np.max(np.abs(z))
@@ -83,7 +83,7 @@ def test_modal_damping_of_single_dof():
 @pytest.mark.parametrize("nu", [0.5, -0.5, 0.3])
 def test_oustaloup_matches_power_inside_band(nu):
     lo, hi = 2 * np.pi * 1e-2, 2 * np.pi * 1e6
-    approx = wn.normalized_oustaloup(nu, (lo, hi), 16)
+    approx = wn.control.normalized_oustaloup(nu, (lo, hi), 16)
     omega = 2 * np.pi * np.geomspace(1.0, 1e4, 500)  # two decades inside each edge
     ratio = approx(1j * omega) / (1j * omega) ** nu
     assert np.max(np.abs(np.abs(ratio) - 1)) < 2e-3
@@ -99,7 +99,7 @@ def test_oustaloup_matches_power_inside_band(nu):
 
 
 def test_oustaloup_fails_outside_band():
-    approx = wn.normalized_oustaloup(0.5, (2 * np.pi * 1.0, 2 * np.pi * 1e3), 6)
+    approx = wn.control.normalized_oustaloup(0.5, (2 * np.pi * 1.0, 2 * np.pi * 1e3), 6)
     omega = np.array([2 * np.pi * 1e5])
     assert abs(approx(1j * omega)[0] / np.sqrt(1j * omega[0]) - 1) > 0.5
 
@@ -150,7 +150,7 @@ def test_energy_balance_undamped(fe):
     f = ss.raised_cosine_pulse(t, 2e-3)
     x, _ = ss.simulate(plant, t, f)
     n = fe.n_dofs
-    energy = wn.mechanical_energy(fe, x[:, :n], x[:, n:])
+    energy = wn.analysis.mechanical_energy(fe, x[:, :n], x[:, n:])
     v0 = x[:, n]
     work = np.sum(0.5 * (f[1:] * v0[1:] + f[:-1] * v0[:-1]) * np.diff(t))
     after = energy[t > 2.5e-3]
@@ -165,7 +165,7 @@ def test_displacement_field_exact_for_cantilever():
     rhs = np.zeros(fe.n_dofs)
     rhs[0] = 1.0
     q = np.linalg.solve(fe.stiffness, rhs)
-    x, y = wn.displacement_field(beam, q, 7)
+    x, y = wn.analysis.displacement_field(beam, q, 7)
     ei, length = beam.beam.EI, beam.length
     exact = (2 * length**3 - 3 * length**2 * x + x**3) / (6 * ei)
     assert np.max(np.abs(y - exact)) < 1e-12 * np.max(np.abs(exact))
@@ -174,7 +174,7 @@ def test_displacement_field_exact_for_cantilever():
 
 def test_input_validation(fe):
     with pytest.raises(ValueError, match=r"nu must be in"):
-        wn.normalized_oustaloup(1.5, (1.0, 10.0), 3)
+        wn.control.normalized_oustaloup(1.5, (1.0, 10.0), 3)
     with pytest.raises(ValueError, match=r"omega_ref must be positive"):
         wn.viscous_damping(fe, -1.0)
     with pytest.raises(ValueError, match=r"need 0 < omega_1 < omega_2"):

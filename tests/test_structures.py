@@ -14,8 +14,6 @@ from wavenb import (
     BeamParameters,
     MultiSpanBeam,
     SupportParameters,
-    WaveConditioningWarning,
-    fe_dynamic_stiffness,
     fe_receptance,
     free_end_relations,
     natural_frequencies,
@@ -28,6 +26,8 @@ from wavenb.io import read_csv, read_json
 from wavenb.paper import BEAM as PAPER_BEAM
 from wavenb.paper import SUPPORT as PAPER_SUPPORT
 from wavenb.paper import data_path
+from wavenb.structures import fe_dynamic_stiffness
+from wavenb.waves import WaveConditioningWarning
 
 PAPER = paper.beam()
 
@@ -244,7 +244,7 @@ def test_wave_model_refuses_bad_frequencies(omega, message) -> None:
     with pytest.raises(ValueError, match=message):
         beam.receptance(omega)
     with pytest.raises(ValueError, match=message):
-        wn.WaveModel(beam, omega)
+        wn.structures.WaveModel(beam, omega)
 
 
 def test_committed_fig6_is_the_closed_loop_of_the_model_json_gain() -> None:

@@ -4,16 +4,9 @@ import numpy as np
 import pytest
 
 import wavenb as wn
-from wavenb import (
-    CellChain,
-    CondensedCell,
-    analytic_gain_optimum,
-    fe_receptance,
-    fractional_compensator,
-    noncollocated_receptance,
-    oustaloup,
-    paper,
-)
+from wavenb import CellChain, CondensedCell, fe_receptance, fractional_compensator, oustaloup, paper
+from wavenb.analysis import noncollocated_receptance
+from wavenb.control import analytic_gain_optimum
 from wavenb.control.synthesis import (
     analytic_controller,
     evaluate_state_space,

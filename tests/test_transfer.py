@@ -6,18 +6,20 @@ import pytest
 from wavenb import (
     MultiSpanBeam,
     SupportParameters,
-    chain_product,
-    chain_relation,
-    clamped_free_receptance_product,
-    clamped_free_receptance_waves,
     element_waves,
     fe_receptance,
     paper,
-    product_growth,
     transfer_matrix,
+)
+from wavenb.scattering import (
+    chain_product,
+    clamped_free_receptance_product,
+    clamped_free_receptance_waves,
+    product_growth,
     transfer_to_scattering,
     wave_transfer,
 )
+from wavenb.waves import chain_relation
 
 BEAM = paper.BEAM
 FREE = SupportParameters(0.0, 0.0)

@@ -10,23 +10,25 @@ from scipy.linalg import eigh
 import wavenb as wn
 from wavenb import (
     BeamParameters,
+    element_waves,
+    mass_matrix,
+    paper,
+    stiffness_matrix,
+    transfer_matrix,
+    transition,
+)
+from wavenb import reference as cont
+from wavenb.waves import (
     WaveConditioningWarning,
     chain_relation,
     continue_eigenvalues,
     departure_frequency,
     dispersion_error,
-    element_waves,
     half_circle_path,
-    mass_matrix,
     pair_cosines,
-    paper,
-    stiffness_matrix,
     stop_band_edges,
     stop_bands,
-    transfer_matrix,
-    transition,
 )
-from wavenb import reference as cont
 
 BEAM = paper.BEAM
 UNDAMPED = dataclasses.replace(paper.BEAM, eps=0.0)
@@ -98,7 +100,7 @@ def test_y_scaling_and_order(waves):
 def test_classification_agrees_with_power_flow(eps):
     beam = dataclasses.replace(paper.BEAM, eps=eps)
     w = element_waves(OMEGA, beam)
-    power = wn.time_averaged_power(OMEGA[:, None], w.Y, axis=-2)
+    power = wn.conventions.time_averaged_power(OMEGA[:, None], w.Y, axis=-2)
     f = OMEGA / (2 * np.pi)
     propagating = np.ones(f.shape, bool)  # pass bands, away from the edges
     for lo, hi in stop_bands(BEAM):

@@ -16,15 +16,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import wavenb.structures.chain as chain_module
-from wavenb import (
-    BeamParameters,
-    WaveConditioningWarning,
-    decompose,
-    element_waves,
-    paper,
-    stop_band_edges,
-    transfer_matrix,
-)
+from wavenb import BeamParameters, decompose, element_waves, paper, transfer_matrix
+from wavenb.waves import WaveConditioningWarning, stop_band_edges
 from wavenb.waves._symplectic4 import (
     FAST_CONDITION_LIMIT,
     FAST_RESIDUAL_LIMIT,

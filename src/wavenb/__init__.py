@@ -1,9 +1,12 @@
 """wavenb — travelling waves of finite-element cells, their scattering, and wave-based
 control, reproducing *A wave-based controller design for general flexible structures*.
 
-``import wavenb as wn`` gives the curated names of the pipeline, loaded on first use so that
-``import wavenb`` itself costs almost nothing; ``from wavenb import paper`` gives the paper's
-example.  The subpackages follow the paper's chain:
+``import wavenb as wn`` gives the pipeline's verbs and value types (``wn.FECell``,
+``wn.element_waves``, ``wn.fractional_compensator``, ``wn.nyquist_count``, …; at most 80
+names with the subpackages), loaded on first use so that ``import wavenb`` itself costs almost
+nothing; every other public name stays in its subpackage (``wn.waves.stop_bands``).
+``from wavenb import paper`` gives the paper's example.  The subpackages follow the paper's
+chain:
 
 - :mod:`wavenb.model` — parameters, the element from generated code, assembly, condensed
   cells (eqs. 1–4, 28–30);
@@ -35,8 +38,8 @@ Examples
 True
 """
 
-from ._lazy import attach
-from ._names import NAMES
+from ._lazy import attach as _attach
+from ._names import NAMES as _NAMES
 
 __version__ = "0.1.0"
 
@@ -44,8 +47,8 @@ _SUBPACKAGES = ("conventions", "model", "waves", "scattering", "structures", "co
                 "analysis")
 _MODULES = {"paper", "reference", "symbolic", "io", "plotting", "cli", *_SUBPACKAGES}
 
-# The curated names are every public name of the pipeline subpackages (their ``__all__``),
-# listed in ``_names.NAMES`` and resolved on first access.
-__getattr__, __dir__ = attach(__name__, NAMES, _MODULES)
+# The curated names (``_names.NAMES``, a part of the pipeline subpackages' ``__all__``) are
+# resolved on first access.
+__getattr__, __dir__ = _attach(__name__, _NAMES, _MODULES)
 
 __all__ = ["__version__"]

@@ -8,7 +8,7 @@ matrices and per-frequency data.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -18,13 +18,26 @@ from .._validation import check_finite, check_finite_array
 __all__ = ["Compensator", "CompensatorLike", "Weight", "fractional_compensator",
            "power_weight", "evaluate_compensator", "as_matrix_response"]
 
-Compensator = Callable[[NDArray[np.complex128]], NDArray[np.complex128]]
-"""A compensator ``u = P(s) y`` as a function of the Laplace variable (array in, array out).
+class Compensator(Protocol):
+    """A compensator ``u = P(s) y``: a function of the Laplace variable (array in, array out).
 
-The one compensator type of the package: :func:`fractional_compensator` returns one, and every
-closed-loop function accepts one (the structures below control annotate with the same
-``Callable`` of their own, since they may not import control).
-"""
+    The one compensator type of the package: :func:`fractional_compensator` returns one, and
+    every closed-loop function accepts one (any callable of that shape is one; the structures
+    below control annotate with a ``Callable`` of their own, since they may not import control).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wavenb.control import Compensator, fractional_compensator
+    >>> P: Compensator = fractional_compensator(-2.0, 1.5)
+    >>> s = 1j * np.array([4.0])
+    >>> bool(np.allclose(P(s), -2.0 * s**1.5, rtol=1e-15, atol=0))
+    True
+    """
+
+    def __call__(self, s: NDArray[np.complex128], /) -> NDArray[np.complex128]:
+        """``P(s)`` at the Laplace variable ``s``, the shape of ``s``."""
+
 
 CompensatorLike = Compensator | ArrayLike
 """A compensator or its frequency response: a callable of ``s``, a constant, a matrix, or

@@ -63,7 +63,7 @@ def diagonal_fractional(gains: ArrayLike, exponents: ArrayLike) -> Compensator:
     --------
     >>> import numpy as np
     >>> import wavenb as wn
-    >>> P = wn.diagonal_fractional([-2.0, -3.0], [1.5, 0.5])
+    >>> P = wn.control.diagonal_fractional([-2.0, -3.0], [1.5, 0.5])
     >>> print(np.round(np.diag(P(np.array([4j]))[0]), 6).tolist())
     [(11.313708-11.313708j), (-4.242641-4.242641j)]
     """
@@ -108,7 +108,7 @@ def reflection_norm(S_tilde: ArrayLike, V: ArrayLike, J: ArrayLike, G: ArrayLike
     >>> import wavenb as wn
     >>> S = np.array([[[0.5, 0.0], [0.0, -1.0]]]); V = np.ones((1, 2, 1))
     >>> J = np.ones((1, 1, 2)); G = np.ones((1, 1, 1))
-    >>> print(wn.reflection_norm(S, V, J, G, np.zeros((1, 1, 1))).tolist())
+    >>> print(wn.control.reflection_norm(S, V, J, G, np.zeros((1, 1, 1))).tolist())
     [1.0]
     """
     D = closed_loop_map(S_tilde, V, J, G, P)
@@ -139,7 +139,7 @@ def channel_power_sign(gains: ArrayLike, exponents: ArrayLike) -> NDArray[np.flo
     Examples
     --------
     >>> import wavenb as wn
-    >>> print(wn.channel_power_sign([-2.0], [1.5]).round(4).tolist())
+    >>> print(wn.control.channel_power_sign([-2.0], [1.5]).round(4).tolist())
     [-1.4142]
     """
     g = np.asarray(gains, dtype=float)
@@ -173,7 +173,7 @@ class DiagonalDesign:
     --------
     >>> import numpy as np
     >>> import wavenb as wn
-    >>> d = wn.DiagonalDesign(np.array([-1.0]), np.array([1.0]), 0.1, 1.0, 10)
+    >>> d = wn.control.DiagonalDesign(np.array([-1.0]), np.array([1.0]), 0.1, 1.0, 10)
     >>> d.compensator(np.array([2j])).shape
     (1, 1, 1)
     """
@@ -238,7 +238,7 @@ def design_diagonal_hinf(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J: Arra
     >>> import wavenb as wn
     >>> s = 1j * np.geomspace(1.0, 10.0, 5)
     >>> one = np.ones((5, 1, 1))
-    >>> d = wn.design_diagonal_hinf(s, 0.9 * one, one / s[:, None, None], one, 0 * one,
+    >>> d = wn.control.design_diagonal_hinf(s, 0.9 * one, one / s[:, None, None], one, 0 * one,
     ...                             [-0.1], [0.5])
     >>> print(np.round(d.gains, 4).tolist(), np.round(d.exponents, 4).tolist())
     [-0.9] [1.0]
@@ -301,7 +301,7 @@ def closed_loop_face_receptance(H: ArrayLike, P: ArrayLike) -> NDArray[np.comple
     --------
     >>> import numpy as np
     >>> import wavenb as wn
-    >>> h = wn.closed_loop_face_receptance(np.array([[2.0]]), np.array([[-1.0]]))
+    >>> h = wn.control.closed_loop_face_receptance(np.array([[2.0]]), np.array([[-1.0]]))
     >>> print(f"{h[0, 0].real:.6f}")
     0.666667
     """

@@ -47,7 +47,7 @@ __all__ = [
 
 def _block_transfer(z: NDArray[np.complex128]) -> NDArray[np.complex128]:
     """``T`` of eq. (3) from the ``n × n`` blocks of ``Z``, any ``n`` (for
-    :func:`wavenb.transfer_from_impedance`; ``Z`` already validated as ``(..., 2n, 2n)``).
+    :func:`wavenb.model.transfer_from_impedance`; ``Z`` already validated as ``(..., 2n, 2n)``).
 
     ``T = [[−Z_lr⁻¹ Z_ll, Z_lr⁻¹], [Z_rr Z_lr⁻¹ Z_ll − Z_rl, −Z_rr Z_lr⁻¹]]``.
     """
@@ -103,13 +103,13 @@ def transfer_from_impedance(Z: ArrayLike) -> NDArray[np.complex128]:
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
-    >>> T = wn.transfer_from_impedance(wn.impedance(omega, beam))
+    >>> T = wn.model.transfer_from_impedance(wn.model.impedance(omega, beam))
     >>> bool(np.allclose(T, wn.transfer_matrix(omega, beam), rtol=1e-10, atol=0))
     True
 
     A rod cell (one DOF per face): ``Z = k [[1, −1], [−1, 1]]`` gives ``q_1 = q_0 − f_0/k``:
 
-    >>> T = wn.transfer_from_impedance(4.0 * np.array([[1.0, -1.0], [-1.0, 1.0]]))
+    >>> T = wn.model.transfer_from_impedance(4.0 * np.array([[1.0, -1.0], [-1.0, 1.0]]))
     >>> print((T.real + 0.0).tolist(), bool(np.all(T.imag == 0)))
     [[1.0, -0.25], [0.0, 1.0]] True
     """
@@ -163,7 +163,7 @@ def chain_impedance(omega: ArrayLike, span: BeamParameters, elements: int
     >>> import numpy as np
     >>> import wavenb as wn
     >>> span = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
-    >>> Z = wn.chain_impedance(2 * np.pi * np.array([0.0, 50.0]), span, 3)
+    >>> Z = wn.model.chain_impedance(2 * np.pi * np.array([0.0, 50.0]), span, 3)
     >>> Z.shape
     (2, 8, 8)
     >>> translation = np.tile([1.0, 0.0], 4)
@@ -210,8 +210,8 @@ def condensed_impedance(omega: ArrayLike, span: BeamParameters, elements: int
     >>> import numpy as np
     >>> import wavenb as wn
     >>> span = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
-    >>> Z4 = wn.condensed_impedance(0.0, span, 4)
-    >>> bool(np.allclose(Z4, wn.impedance(0.0, span), rtol=1e-10, atol=0))
+    >>> Z4 = wn.model.condensed_impedance(0.0, span, 4)
+    >>> bool(np.allclose(Z4, wn.model.impedance(0.0, span), rtol=1e-10, atol=0))
     True
     """
     m = _check_elements(elements)

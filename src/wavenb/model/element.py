@@ -138,7 +138,7 @@ def impedance(omega: ArrayLike, beam: BeamParameters) -> NDArray[np.complex128]:
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
-    >>> Z = wn.impedance(omega, beam)
+    >>> Z = wn.model.impedance(omega, beam)
     >>> Z.shape
     (3, 4, 4)
     >>> expected = -omega[1]**2 * wn.mass_matrix(beam) + wn.stiffness_matrix(beam)
@@ -175,7 +175,7 @@ def frequency_parameter(omega: ArrayLike, beam: BeamParameters) -> NDArray[np.co
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
     >>> omega = 2 * np.pi * 100.0
-    >>> mu = wn.frequency_parameter(omega, beam)
+    >>> mu = wn.model.frequency_parameter(omega, beam)
     >>> kl = beam.wavenumber(omega) * beam.length
     >>> print(f"mu = {mu.real:.6f}, (k l)^4 = {kl**4:.6f}")
     mu = 0.449738, (k l)^4 = 0.449738
@@ -205,7 +205,7 @@ def state_scaling(beam: BeamParameters) -> NDArray[np.complex128]:
     >>> import numpy as np
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
-    >>> print(np.round(wn.state_scaling(beam).real, 6).tolist())
+    >>> print(np.round(wn.model.state_scaling(beam).real, 6).tolist())
     [1.0, 2.5, 31250000.0, 12500000.0]
     """
     ei, length = beam.complex_rigidity, beam.length
@@ -234,7 +234,7 @@ def dimensionless_transfer_matrix(mu: ArrayLike) -> NDArray[np.complex128]:
     --------
     >>> import numpy as np
     >>> import wavenb as wn
-    >>> T_hat = wn.dimensionless_transfer_matrix(np.array([0.1, 10.0, 2.0 + 1.0j]))
+    >>> T_hat = wn.model.dimensionless_transfer_matrix(np.array([0.1, 10.0, 2.0 + 1.0j]))
     >>> T_hat.shape
     (3, 4, 4)
     >>> bool(np.allclose(np.linalg.det(T_hat), 1.0, rtol=0, atol=1e-12))
@@ -288,7 +288,7 @@ def transfer_matrix(omega: ArrayLike, beam: BeamParameters) -> NDArray[np.comple
     >>> bool(np.allclose(np.linalg.det(T), 1.0, rtol=0, atol=1e-9))
     True
     >>> q = np.array([1e-3, 2e-3, -1e-3, 5e-4])        # [y_i, θ_i, y_{i+1}, θ_{i+1}]
-    >>> f = wn.impedance(omega[1], beam) @ q           # [f_i; −f_{i+1}], eq. (1)
+    >>> f = wn.model.impedance(omega[1], beam) @ q           # [f_i; −f_{i+1}], eq. (1)
     >>> right = T[1] @ np.r_[q[:2], f[:2]]
     >>> bool(np.allclose(right, np.r_[q[2:], -f[2:]], rtol=1e-9, atol=0))
     True
@@ -343,12 +343,12 @@ def transfer_matrix_laplace(s: ArrayLike, beam: BeamParameters) -> NDArray[np.co
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0])
-    >>> bool(np.allclose(wn.transfer_matrix_laplace(1j * omega, beam),
+    >>> bool(np.allclose(wn.model.transfer_matrix_laplace(1j * omega, beam),
     ...                  wn.transfer_matrix(omega, beam), rtol=1e-14, atol=0))
     True
     >>> s = np.array([50.0 + 300.0j])
-    >>> bool(np.allclose(wn.transfer_matrix_laplace(s.conj(), beam),
-    ...                  wn.transfer_matrix_laplace(s, beam).conj(), rtol=1e-12, atol=0))
+    >>> bool(np.allclose(wn.model.transfer_matrix_laplace(s.conj(), beam),
+    ...                  wn.model.transfer_matrix_laplace(s, beam).conj(), rtol=1e-12, atol=0))
     True
     """
     s = np.asarray(s, dtype=complex)

@@ -151,8 +151,8 @@ class FECell:
     symmetric : bool
         Whether ``K``, ``M``, ``C`` and ``support`` are all symmetric (``A = Aᵀ`` within
         ``1e-10`` of the largest entry).  The wave split does not need it; the power flow of
-        :func:`wavenb.time_averaged_power` is defined only for a symmetric cell, whose face
-        forces are work-conjugate to its face DOFs.
+        :func:`wavenb.conventions.time_averaged_power` is defined only for a symmetric cell,
+        whose face forces are work-conjugate to its face DOFs.
 
     Raises
     ------

@@ -93,7 +93,7 @@ def frame_element_matrices(frame: FrameParameters, angle: float
     >>> import numpy as np
     >>> import wavenb as wn
     >>> frame = wn.FrameParameters(EA=4.0e8, EI=2.0e6, rhoA=89.0, length=0.2)
-    >>> K, M = wn.frame_element_matrices(frame, 0.3)
+    >>> K, M = wn.model.frame_element_matrices(frame, 0.3)
     >>> bool(np.allclose(K @ [1, 2, 0, 1, 2, 0], 0, atol=1e-6))
     True
     """

@@ -308,7 +308,8 @@ def plot_fig4(f_hz: Any, lam1: Any, lam2: Any, lam1_c: Any, lam2_c: Any,
     >>> lam = wn.element_waves(2 * np.pi * f, paper.BEAM).right_eigenvalues
     >>> lam_c = cont.wave_eigenvalues(2 * np.pi * f, paper.BEAM.EI, paper.BEAM.rhoA,
     ...                               paper.BEAM.length)
-    >>> fig = pfig.plot_fig4(f, lam[:, 0], lam[:, 1], *lam_c, stop_bands=wn.stop_bands(paper.BEAM),
+    >>> fig = pfig.plot_fig4(f, lam[:, 0], lam[:, 1], *lam_c,
+    ...                      stop_bands=wn.waves.stop_bands(paper.BEAM),
     ...                      limits=[(759.0, "a 1 % limit")])
     >>> [ax.get_ylabel() for ax in fig.axes]
     ['|λ|', 'phase / π']

@@ -72,7 +72,7 @@ class WaveBlocks:
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> waves = wn.element_waves(omega, beam)
-    >>> blk = wn.blocks(waves.Y_tilde)
+    >>> blk = wn.scattering.blocks(waves.Y_tilde)
     >>> blk.M_b.shape
     (3, 2, 2)
     >>> top = np.concatenate([blk.M_b, blk.M_a], axis=-1)
@@ -109,7 +109,7 @@ def blocks(Y_tilde: ArrayLike) -> WaveBlocks:
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> waves = wn.element_waves(omega, beam)
-    >>> blk = wn.blocks(waves.Y_tilde)
+    >>> blk = wn.scattering.blocks(waves.Y_tilde)
     >>> print(np.round(blk.M_b[0, 0], 12).tolist())
     [(2+0j), 0j]
     """
@@ -138,7 +138,7 @@ class BoundaryScattering:
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> waves = wn.element_waves(omega, beam)
-    >>> end = wn.force_boundary(waves.Y_tilde, wn.SHEAR)
+    >>> end = wn.force_boundary(waves.Y_tilde, wn.scattering.SHEAR)
     >>> end.S.shape, end.V.shape
     ((3, 2, 2), (3, 2, 1))
     """
@@ -187,7 +187,7 @@ def force_boundary(Y_tilde: ArrayLike, input_matrix: ArrayLike) -> BoundaryScatt
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> waves = wn.element_waves(omega, beam)
-    >>> end = wn.force_boundary(waves.Y_tilde, wn.SHEAR)
+    >>> end = wn.force_boundary(waves.Y_tilde, wn.scattering.SHEAR)
     >>> a = np.array([0.3, -0.2])                     # arriving (left-going) waves
     >>> u = 2.0                                       # shear force in N
     >>> b = end.S @ a + end.V[..., 0] * u
@@ -227,10 +227,11 @@ def free_left_end(Y_tilde: ArrayLike) -> NDArray[np.complex128]:
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> waves = wn.element_waves(omega, beam)
-    >>> S = wn.free_left_end(waves.Y_tilde)
-    >>> bool(np.allclose(S, wn.force_boundary(waves.Y_tilde, wn.SHEAR).S, rtol=1e-15, atol=0))
+    >>> S = wn.scattering.free_left_end(waves.Y_tilde)
+    >>> bool(np.allclose(S, wn.force_boundary(waves.Y_tilde, wn.scattering.SHEAR).S,
+    ...                  rtol=1e-15, atol=0))
     True
-    >>> print(np.round(np.abs(wn.to_complex_waves(S)[:, 0, 0]), 6))
+    >>> print(np.round(np.abs(wn.scattering.to_complex_waves(S)[:, 0, 0]), 6))
     [1. 1. 1.]
     """
     return force_boundary(Y_tilde, np.zeros((np.shape(Y_tilde)[-1] // 2, 0))).S
@@ -256,8 +257,8 @@ def clamped_left_end(Y_tilde: ArrayLike) -> NDArray[np.complex128]:
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> waves = wn.element_waves(omega, beam)
-    >>> S = wn.clamped_left_end(waves.Y_tilde)
-    >>> blk = wn.blocks(waves.Y_tilde)
+    >>> S = wn.scattering.clamped_left_end(waves.Y_tilde)
+    >>> blk = wn.scattering.blocks(waves.Y_tilde)
     >>> a = np.array([[1.0], [0.5]])                  # arriving waves, a column
     >>> q = blk.M_b @ (S @ a) + blk.M_a @ a            # displacement at the end
     >>> bool(np.allclose(q, 0, atol=1e-12))
@@ -287,8 +288,8 @@ def free_right_end(Y_tilde: ArrayLike) -> NDArray[np.complex128]:
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> waves = wn.element_waves(omega, beam)
-    >>> R = wn.free_right_end(waves.Y_tilde)
-    >>> blk = wn.blocks(waves.Y_tilde)
+    >>> R = wn.scattering.free_right_end(waves.Y_tilde)
+    >>> blk = wn.scattering.blocks(waves.Y_tilde)
     >>> b = np.array([[1.0], [0.5]])                  # arriving waves, a column
     >>> f = blk.N_b @ b + blk.N_a @ (R @ b)            # force at the end
     >>> bool(np.allclose(f, 0, atol=1e-6))
@@ -318,8 +319,8 @@ def clamped_right_end(Y_tilde: ArrayLike) -> NDArray[np.complex128]:
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> waves = wn.element_waves(omega, beam)
-    >>> R = wn.clamped_right_end(waves.Y_tilde)
-    >>> blk = wn.blocks(waves.Y_tilde)
+    >>> R = wn.scattering.clamped_right_end(waves.Y_tilde)
+    >>> blk = wn.scattering.blocks(waves.Y_tilde)
     >>> b = np.array([[1.0], [0.5]])                  # arriving waves, a column
     >>> q = blk.M_b @ b + blk.M_a @ (R @ b)            # displacement at the end
     >>> bool(np.allclose(q, 0, atol=1e-12))
@@ -353,7 +354,7 @@ class SensorRelation:
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> waves = wn.element_waves(omega, beam)
-    >>> end = wn.force_boundary(waves.Y_tilde, wn.SHEAR)
+    >>> end = wn.force_boundary(waves.Y_tilde, wn.scattering.SHEAR)
     >>> rel = wn.sensor_relation(waves.Y_tilde, waves.E_tilde, end, cells=2)
     >>> rel.J.shape, rel.G.shape, rel.S_tilde.shape, rel.V.shape
     ((3, 2, 2), (3, 2, 1), (3, 2, 2), (3, 2, 1))
@@ -409,12 +410,12 @@ def sensor_relation(Y_tilde: ArrayLike, E_tilde: ArrayLike, boundary: BoundarySc
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> waves = wn.element_waves(omega, beam)
-    >>> end = wn.force_boundary(waves.Y_tilde, wn.SHEAR)
+    >>> end = wn.force_boundary(waves.Y_tilde, wn.scattering.SHEAR)
     >>> rel = wn.sensor_relation(waves.Y_tilde, waves.E_tilde, end, cells=2)
     >>> a_s, u = np.array([[0.3], [-0.2]]), 1.0          # waves arriving at the sensor
     >>> E2 = wn.transition(waves.E_tilde, 2)
     >>> b_s = E2 @ (end.S @ (E2 @ a_s) + end.V * u)
-    >>> blk = wn.blocks(waves.Y_tilde)
+    >>> blk = wn.scattering.blocks(waves.Y_tilde)
     >>> y = blk.M_b @ b_s + blk.M_a @ a_s
     >>> bool(np.allclose(rel.J @ a_s + rel.G * u, y, rtol=1e-10, atol=0))
     True

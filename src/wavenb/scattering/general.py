@@ -48,7 +48,7 @@ class GeneralTwoPort(NamedTuple):
     --------
     >>> import numpy as np
     >>> import wavenb as wn
-    >>> port = wn.cell_two_port(np.array([[0.5, 0.25j]]))
+    >>> port = wn.scattering.cell_two_port(np.array([[0.5, 0.25j]]))
     >>> port.t_lr.shape
     (1, 2, 2)
     """
@@ -76,7 +76,7 @@ def cell_two_port(right_eigenvalues: ArrayLike) -> GeneralTwoPort:
     --------
     >>> import numpy as np
     >>> import wavenb as wn
-    >>> print(wn.cell_two_port(np.array([0.5, 0.1])).t_rl.real.tolist())
+    >>> print(wn.scattering.cell_two_port(np.array([0.5, 0.1])).t_rl.real.tolist())
     [[0.5, 0.0], [0.0, 0.1]]
     """
     lam = np.asarray(right_eigenvalues, dtype=complex)
@@ -113,7 +113,7 @@ def junction_two_port(Y: ArrayLike, jump: ArrayLike) -> GeneralTwoPort:
     >>> import numpy as np
     >>> import wavenb as wn
     >>> Y = np.array([[1.0, 1.0], [-1j, 1j]])
-    >>> port = wn.junction_two_port(Y, np.eye(2))
+    >>> port = wn.scattering.junction_two_port(Y, np.eye(2))
     >>> print(abs(port.r_l[0, 0]), port.t_lr[0, 0].real)
     0.0 1.0
     """
@@ -149,8 +149,8 @@ def star_general(left: GeneralTwoPort, right: GeneralTwoPort) -> GeneralTwoPort:
     --------
     >>> import numpy as np
     >>> import wavenb as wn
-    >>> e = wn.cell_two_port(np.array([0.5, 0.25, 0.1]))
-    >>> print(np.diag(wn.star_general(e, e).t_lr).real.round(4).tolist())
+    >>> e = wn.scattering.cell_two_port(np.array([0.5, 0.25, 0.1]))
+    >>> print(np.diag(wn.scattering.star_general(e, e).t_lr).real.round(4).tolist())
     [0.25, 0.0625, 0.01]
     """
     def bounce(ra_r: NDArray, rb_l: NDArray):
@@ -186,8 +186,8 @@ def star_power_general(cell: GeneralTwoPort, n: int, first: GeneralTwoPort) -> G
     --------
     >>> import numpy as np
     >>> import wavenb as wn
-    >>> e = wn.cell_two_port(np.array([0.5]))
-    >>> print(wn.star_power_general(e, 3, e).t_lr[0, 0].real)
+    >>> e = wn.scattering.cell_two_port(np.array([0.5]))
+    >>> print(wn.scattering.star_power_general(e, 3, e).t_lr[0, 0].real)
     0.0625
     """
     return repeat_product(star_general, first, cell, check_nonnegative_int("n", n))
@@ -210,7 +210,7 @@ def clamped_load(Y: ArrayLike) -> NDArray[np.complex128]:
     --------
     >>> import numpy as np
     >>> import wavenb as wn
-    >>> print(wn.clamped_load(np.array([[1.0, 1.0], [-1j, 1j]])).real.tolist())
+    >>> print(wn.scattering.clamped_load(np.array([[1.0, 1.0], [-1j, 1j]])).real.tolist())
     [[-1.0]]
     """
     Y = np.asarray(Y, dtype=complex)
@@ -239,8 +239,8 @@ def terminate_general(chain: GeneralTwoPort, load: ArrayLike) -> NDArray[np.comp
     --------
     >>> import numpy as np
     >>> import wavenb as wn
-    >>> e = wn.cell_two_port(np.array([0.5]))
-    >>> print(wn.terminate_general(e, np.array([[-1.0]]))[0, 0].real)
+    >>> e = wn.scattering.cell_two_port(np.array([0.5]))
+    >>> print(wn.scattering.terminate_general(e, np.array([[-1.0]]))[0, 0].real)
     -0.25
     """
     r_l, t_lr, r_r, t_rl = chain

@@ -52,12 +52,13 @@ def support_in_waves(Y_tilde: ArrayLike, F: ArrayLike) -> NDArray[np.complex128]
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
     >>> F = wn.support_transfer_matrix(wn.SupportParameters(k1=1.0e5, k2=1.0e5))
     >>> waves = wn.element_waves(2 * np.pi * np.array([10.0, 100.0, 1000.0]), beam)
-    >>> R = wn.support_in_waves(waves.Y_tilde, F)
+    >>> R = wn.scattering.support_in_waves(waves.Y_tilde, F)
     >>> R.shape
     (3, 4, 4)
     >>> bool(np.allclose(np.linalg.det(R), 1.0, rtol=0, atol=1e-9))      # as det F = 1
     True
-    >>> bool(np.allclose(wn.support_in_waves(waves.Y_tilde, np.eye(4)), np.eye(4), atol=1e-12))
+    >>> bool(np.allclose(wn.scattering.support_in_waves(waves.Y_tilde, np.eye(4)), np.eye(4),
+    ...                  atol=1e-12))
     True
     """
     y = check_finite_array("Y_tilde", Y_tilde).astype(complex)
@@ -172,13 +173,13 @@ def support_scattering(Y_tilde: ArrayLike, F: ArrayLike) -> SupportScattering:
     >>> F = wn.support_transfer_matrix(wn.SupportParameters(k1=1.0e5, k2=1.0e5))
     >>> waves = wn.element_waves(2 * np.pi * np.array([10.0, 100.0, 1000.0]), beam)
     >>> sc = wn.support_scattering(waves.Y_tilde, F)
-    >>> r_c = wn.clamped_right_end(waves.Y_tilde)
+    >>> r_c = wn.scattering.clamped_right_end(waves.Y_tilde)
     >>> b_minus = np.array([[1.0], [0.3]])
     >>> b_plus = sc.transmitted(r_c) @ b_minus
     >>> a_minus = sc.reflection_seen_from_left(r_c) @ b_minus
     >>> right = np.concatenate([b_plus, r_c @ b_plus], axis=-2)
     >>> left = np.concatenate([np.broadcast_to(b_minus, a_minus.shape), a_minus], axis=-2)
-    >>> R = wn.support_in_waves(waves.Y_tilde, F)
+    >>> R = wn.scattering.support_in_waves(waves.Y_tilde, F)
     >>> bool(np.allclose(right, R @ left, rtol=1e-9, atol=1e-12))
     True
     """
@@ -258,7 +259,8 @@ def to_complex_waves(M_tilde: ArrayLike) -> NDArray[np.complex128]:
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> waves = wn.element_waves(2 * np.pi * np.array([10.0, 100.0]), beam)
-    >>> bool(np.allclose(wn.to_complex_waves(waves.E_tilde), waves.E, rtol=0, atol=1e-14))
+    >>> bool(np.allclose(wn.scattering.to_complex_waves(waves.E_tilde), waves.E, rtol=0,
+    ...                  atol=1e-14))
     True
     """
     return Q_TILDE @ np.asarray(M_tilde, dtype=complex) @ Q_TILDE_INV
@@ -298,7 +300,7 @@ def support_propagating_coefficients(Y_tilde: ArrayLike, F: ArrayLike
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
     >>> F = wn.support_transfer_matrix(wn.SupportParameters(k1=1.0e5, k2=1.0e5))
     >>> waves = wn.element_waves(2 * np.pi * np.array([10.0, 100.0, 1000.0]), beam)
-    >>> r, t = wn.support_propagating_coefficients(waves.Y_tilde, F)
+    >>> r, t = wn.scattering.support_propagating_coefficients(waves.Y_tilde, F)
     >>> print(np.round(np.abs(r), 6), np.round(np.abs(t), 6))
     [0.029308 0.00461  0.001851] [0.99957  0.999989 0.999998]
     >>> bool(np.allclose(np.abs(r)**2 + np.abs(t)**2, 1.0, rtol=0, atol=1e-9))
@@ -342,7 +344,7 @@ def propagating_band(omega: ArrayLike, beam: BeamParameters, tolerance: float = 
     >>> import numpy as np
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
-    >>> wn.propagating_band(2 * np.pi * np.array([100.0, 1550.0, 2000.0]), beam).tolist()
+    >>> wn.scattering.propagating_band(2 * np.pi * np.array([100.0, 1550.0, 2000.0]), beam).tolist()
     [True, False, True]
     """
     omega = as_frequencies(omega)

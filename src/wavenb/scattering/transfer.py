@@ -70,7 +70,7 @@ def chain_product(T: ArrayLike, n: int) -> NDArray[np.complex128]:
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> T = wn.transfer_matrix(omega, beam)
-    >>> bool(np.allclose(wn.chain_product(T, 3), T @ T @ T, rtol=1e-12, atol=0))
+    >>> bool(np.allclose(wn.scattering.chain_product(T, 3), T @ T @ T, rtol=1e-12, atol=0))
     True
     """
     return np.linalg.matrix_power(np.asarray(T, dtype=complex), check_nonnegative_int("n", n))
@@ -110,7 +110,8 @@ def product_growth(waves: WaveDecomposition, n: int) -> NDArray[np.float64]:
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> waves = wn.element_waves(omega, beam)
-    >>> print(np.round(wn.product_growth(waves, 10), 2), np.round(wn.product_growth(waves, 200), 1))
+    >>> print(np.round(wn.scattering.product_growth(waves, 10), 2),
+    ...       np.round(wn.scattering.product_growth(waves, 200), 1))
     [ 1.12  3.56 11.05] [ 22.5  71.1 221. ]
     """
     return -check_nonnegative_int("n", n) * np.log10(np.abs(waves.lam2))
@@ -141,7 +142,7 @@ def wave_transfer(M: ArrayLike, waves: WaveDecomposition) -> NDArray[np.complex1
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> waves = wn.element_waves(omega, beam)
-    >>> L = wn.wave_transfer(wn.transfer_matrix(omega, beam), waves)
+    >>> L = wn.scattering.wave_transfer(wn.transfer_matrix(omega, beam), waves)
     >>> bool(np.allclose(L[:, :2, :2], waves.E_tilde, rtol=0, atol=1e-12))
     True
     >>> bool(np.allclose(L[:, :2, 2:], 0, atol=1e-12) and np.allclose(L[:, 2:, :2], 0, atol=1e-12))
@@ -183,9 +184,10 @@ def transfer_to_scattering(W: ArrayLike) -> NDArray[np.complex128]:
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> waves = wn.element_waves(omega, beam)
-    >>> W = wn.wave_transfer(wn.chain_product(wn.transfer_matrix(omega, beam), 5), waves)
-    >>> X = wn.transfer_to_scattering(W)
-    >>> bool(np.allclose(X, wn.chain_relation(waves.E_tilde, 5), rtol=0, atol=1e-9))
+    >>> W = wn.scattering.wave_transfer(
+    ...     wn.scattering.chain_product(wn.transfer_matrix(omega, beam), 5), waves)
+    >>> X = wn.scattering.transfer_to_scattering(W)
+    >>> bool(np.allclose(X, wn.waves.chain_relation(waves.E_tilde, 5), rtol=0, atol=1e-9))
     True
     """
     w = np.asarray(W, dtype=complex)
@@ -242,13 +244,14 @@ def clamped_free_receptance_product(T: ArrayLike, n: int) -> NDArray[np.complex1
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> T = wn.transfer_matrix(omega, beam)
     >>> waves = wn.element_waves(omega, beam)
-    >>> short = wn.clamped_free_receptance_product(T, 5)
-    >>> bool(np.allclose(short, wn.clamped_free_receptance_waves(waves, 5), rtol=1e-9, atol=0))
+    >>> short = wn.scattering.clamped_free_receptance_product(T, 5)
+    >>> bool(np.allclose(short, wn.scattering.clamped_free_receptance_waves(waves, 5),
+    ...                  rtol=1e-9, atol=0))
     True
     >>> high = 2 * np.pi * np.array([5000.0])
     >>> chain = wn.MultiSpanBeam(40, beam, wn.SupportParameters(k1=0.0, k2=0.0))
     >>> fe = wn.fe_receptance(chain, high)
-    >>> long = wn.clamped_free_receptance_product(wn.transfer_matrix(high, beam), 40)
+    >>> long = wn.scattering.clamped_free_receptance_product(wn.transfer_matrix(high, beam), 40)
     >>> bool(np.allclose(long, fe, rtol=1e-6, atol=0))
     False
     """
@@ -302,10 +305,10 @@ def clamped_free_receptance_waves(waves: WaveDecomposition, n: int) -> NDArray[n
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([100.0, 5000.0])
     >>> waves = wn.element_waves(omega, beam)
-    >>> print(np.round(wn.product_growth(waves, 40)[1], 1))
+    >>> print(np.round(wn.scattering.product_growth(waves, 40)[1], 1))
     72.1
     >>> chain = wn.MultiSpanBeam(40, beam, wn.SupportParameters(k1=0.0, k2=0.0))
-    >>> bool(np.allclose(wn.clamped_free_receptance_waves(waves, 40),
+    >>> bool(np.allclose(wn.scattering.clamped_free_receptance_waves(waves, 40),
     ...                  wn.fe_receptance(chain, omega), rtol=1e-9, atol=0))
     True
     """

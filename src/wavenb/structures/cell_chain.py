@@ -4,7 +4,7 @@ The structure: ``N`` copies of an :class:`~wavenb.model.FECell`; the left face o
 cell (face 0) is free and carries the actuators and sensors, the cell's ``support`` acts at
 the interior junctions (faces ``1 … N−1``), and the right face of the last cell (face ``N``)
 is clamped.  The waves of one cell (:func:`wavenb.fe_cell_waves`) propagate by ``E``
-(eq. 14), scatter at each junction (:func:`wavenb.junction_two_port`) and reflect at the
+(eq. 14), scatter at each junction (:func:`wavenb.scattering.junction_two_port`) and reflect at the
 clamped end; the chain ``cell ⋆ (junction ⋆ cell)^{⋆(N−1)}`` is formed by repeated squaring
 of the Redheffer star product, so the cost grows like ``log N``.  At face 0 the reflection
 ``ã_0 = R_0 b̃_0`` closes the wave relations: with ``[q; f] = Y [b; a]`` (blocks
@@ -254,8 +254,8 @@ class FECellChainWaves:
 
         A wave counts as propagating where its attenuation per cell is small against its
         phase, ``|log|λ|| < ratio · |arg λ|``; its amplitude is rescaled to carry unit
-        time-averaged power (:func:`wavenb.time_averaged_power`), and evanescent waves get
-        weight 0.  With ``W_out = diag(√|P_b|)`` and ``W_in = diag(1/√|P_a|)``
+        time-averaged power (:func:`wavenb.conventions.time_averaged_power`), and evanescent
+        waves get weight 0.  With ``W_out = diag(√|P_b|)`` and ``W_in = diag(1/√|P_a|)``
         (propagating waves only), ``W_out D W_in`` maps unit-power incident propagating
         waves to reflected ones: ``σ̄ ≤ 1`` for a passive boundary, ``σ̄²`` the largest
         fraction of incident propagating power reflected as propagating power.

@@ -76,7 +76,7 @@ def fe_dynamic_stiffness(structure: Meshed, omega: ArrayLike) -> NDArray[np.comp
     >>> import numpy as np
     >>> import wavenb as wn
     >>> from wavenb import paper
-    >>> K = wn.fe_dynamic_stiffness(paper.beam(), 2 * np.pi * np.array([0.0, 50.0]))
+    >>> K = wn.structures.fe_dynamic_stiffness(paper.beam(), 2 * np.pi * np.array([0.0, 50.0]))
     >>> K.shape
     (2, 20, 20)
     >>> bool(np.allclose(K, np.swapaxes(K, -1, -2), rtol=0, atol=0))
@@ -133,7 +133,7 @@ def fe_receptance(structure: Meshed, omega: ArrayLike, compensator: Compensator 
     >>> h0 = wn.fe_receptance(structure, 0.0)
     >>> print(f"{h0.real:.6e} m/N")
     2.952849e-06 m/N
-    >>> compliance = np.linalg.inv(wn.fe_dynamic_stiffness(structure, 0.0))
+    >>> compliance = np.linalg.inv(wn.structures.fe_dynamic_stiffness(structure, 0.0))
     >>> h3 = wn.fe_receptance(structure, 0.0, node=3)
     >>> bool(np.isclose(h3, compliance[6, 0], rtol=1e-12, atol=0))
     True
@@ -195,7 +195,8 @@ class FEMatrices:
     (20, (20, 20))
     >>> omega = 2 * np.pi * 50.0
     >>> Z = -omega**2 * fe.mass + fe.stiffness + 1j * fe.eps * fe.element_stiffness
-    >>> bool(np.allclose(Z, wn.fe_dynamic_stiffness(structure, omega), rtol=1e-12, atol=0))
+    >>> bool(np.allclose(Z, wn.structures.fe_dynamic_stiffness(structure, omega), rtol=1e-12,
+    ...                  atol=0))
     True
     """
 

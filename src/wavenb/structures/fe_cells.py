@@ -273,7 +273,7 @@ def fe_cell_chain_return_difference(chain: FECellChain, compensator: Compensator
     >>> from wavenb.structures.fe_cells import fe_cell_chain_return_difference
     >>> cell = wn.FECell(np.array([[1.0, -1.0], [-1.0, 1.0]]), np.eye(2), [0], [1])
     >>> F = fe_cell_chain_return_difference(wn.FECellChain(cell, 1),
-    ...                                     wn.diagonal_fractional([-0.5], [1.0]))
+    ...                                     wn.control.diagonal_fractional([-0.5], [1.0]))
     >>> print(np.round(F(np.array([2j])), 6).tolist())   # 1 + 0.5·2j/(1 − 4)
     [(1-0.333333j)]
     """

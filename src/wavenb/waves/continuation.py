@@ -52,8 +52,8 @@ class EigenvalueContinuation(WavePairs):
     >>> import numpy as np
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
-    >>> path = wn.half_circle_path(2 * np.pi * np.array([100.0]), points=201)
-    >>> cont = wn.continue_eigenvalues(path, beam)
+    >>> path = wn.waves.half_circle_path(2 * np.pi * np.array([100.0]), points=201)
+    >>> cont = wn.waves.continue_eigenvalues(path, beam)
     >>> cont.s.shape, cont.eigenvalues.shape, cont.Y.shape
     ((1, 201), (1, 201, 4), (1, 201, 4, 4))
     """
@@ -90,7 +90,7 @@ def half_circle_path(omega: ArrayLike, points: int = 401) -> NDArray[np.complex1
     --------
     >>> import numpy as np
     >>> import wavenb as wn
-    >>> path = wn.half_circle_path(np.array([2.0, 5.0]), points=5)
+    >>> path = wn.waves.half_circle_path(np.array([2.0, 5.0]), points=5)
     >>> path.shape
     (2, 5)
     >>> print(np.round(path[1, [0, 2, 4]], 6).tolist())          # jω, ω, −jω
@@ -143,8 +143,8 @@ def continue_eigenvalues(path_s: ArrayLike, beam: BeamParameters) -> EigenvalueC
     >>> import numpy as np
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
-    >>> path = wn.half_circle_path(2 * np.pi * np.array([100.0, 500.0]), points=201)
-    >>> cont = wn.continue_eigenvalues(path, beam)
+    >>> path = wn.waves.half_circle_path(2 * np.pi * np.array([100.0, 500.0]), points=201)
+    >>> cont = wn.waves.continue_eigenvalues(path, beam)
     >>> start, end = 0, -1                                  # s = jω and s = −jω
     >>> bool(np.allclose(cont.lam1[:, end], cont.lam2[:, start].conj(), rtol=1e-9, atol=0))
     True

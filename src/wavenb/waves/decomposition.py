@@ -373,7 +373,7 @@ def alpha_beta(lam1: ArrayLike, lam2: ArrayLike) -> tuple[NDArray, NDArray]:
     >>> import numpy as np
     >>> import wavenb as wn
     >>> lam1, lam2 = 0.5 + 0.1j, 0.2 - 0.3j
-    >>> alpha, beta = wn.alpha_beta(lam1, lam2)
+    >>> alpha, beta = wn.waves.alpha_beta(lam1, lam2)
     >>> bool(np.isclose(alpha + 1j * beta, lam1) and np.isclose(alpha - 1j * beta, lam2))
     True
     """
@@ -406,8 +406,9 @@ def real_jordan_propagation(right_eigenvalues: ArrayLike) -> NDArray[np.complex1
     >>> import numpy as np
     >>> import wavenb as wn
     >>> lam = np.array([0.6 - 0.8j, 0.25])
-    >>> E_tilde = wn.real_jordan_propagation(lam)
-    >>> bool(np.allclose(wn.Q_TILDE @ E_tilde @ wn.Q_TILDE_INV, np.diag(lam), rtol=0, atol=1e-15))
+    >>> E_tilde = wn.waves.real_jordan_propagation(lam)
+    >>> Q, Q_inv = wn.conventions.Q_TILDE, wn.conventions.Q_TILDE_INV
+    >>> bool(np.allclose(Q @ E_tilde @ Q_inv, np.diag(lam), rtol=0, atol=1e-15))
     True
     """
     lam = np.asarray(right_eigenvalues, dtype=complex)
@@ -495,7 +496,7 @@ def decompose(T: ArrayLike, omega: ArrayLike | None = None, scale: ArrayLike | N
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
     >>> T = wn.transfer_matrix(omega, beam)
-    >>> scale = wn.state_balance(beam.wavenumber(omega), beam.EI)
+    >>> scale = wn.conventions.state_balance(beam.wavenumber(omega), beam.EI)
     >>> waves = wn.decompose(T, omega=omega, scale=scale)
     >>> lam = waves.eigenvalues
     >>> bool(np.allclose(lam[:, :2] * lam[:, 2:], 1.0, rtol=0, atol=1e-10))   # λ · 1/λ
@@ -549,8 +550,8 @@ def power_directions(lam: NDArray[np.complex128], vec: NDArray[np.complex128],
     """Direction of each wave: ``|λ| < 1`` where the modulus decides, else power flow.
 
     A wave within :data:`UNIT_TOLERANCE` of ``|λ| = 1`` is right-going where its
-    time-averaged power flow (:func:`wavenb.time_averaged_power` of its eigenvector, ``vec``
-    in ``[q; f]`` units) is positive, and undecided where that power is below
+    time-averaged power flow (:func:`wavenb.conventions.time_averaged_power` of its eigenvector,
+    ``vec`` in ``[q; f]`` units) is positive, and undecided where that power is below
     :data:`POWER_TOLERANCE` of its Cauchy–Schwarz bound (a pair coalescing at a stop-band
     edge).  Returns ``right`` and ``decided``, shaped like ``lam``.
     """
@@ -1045,7 +1046,7 @@ def chain_relation(E_tilde: ArrayLike, n: int) -> NDArray[np.complex128]:
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4, eps=1e-7)
     >>> E = wn.element_waves(2 * np.pi * np.array([100.0, 1000.0]), beam).E_tilde
-    >>> X = wn.chain_relation(E, 5)
+    >>> X = wn.waves.chain_relation(E, 5)
     >>> X.shape
     (2, 4, 4)
     >>> E5 = wn.transition(E, 5)

@@ -62,7 +62,7 @@ def pair_cosines(T: ArrayLike) -> tuple[NDArray[np.complex128], NDArray[np.compl
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0, 1000.0])
-    >>> c_large, c_small = wn.pair_cosines(wn.transfer_matrix(omega, beam))
+    >>> c_large, c_small = wn.waves.pair_cosines(wn.transfer_matrix(omega, beam))
     >>> print(np.round(c_small.real, 6), np.round(c_large.real, 6))
     [ 0.966656  0.683104 -0.834744] [1.033719 1.354357 6.403914]
     >>> waves = wn.element_waves(omega, beam)
@@ -138,11 +138,11 @@ def stop_band_edges(beam: BeamParameters, f_max: float = 1e4, f_min: float = 1e-
     >>> import numpy as np
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
-    >>> edges = wn.stop_band_edges(beam, f_max=1e4)
+    >>> edges = wn.waves.stop_band_edges(beam, f_max=1e4)
     >>> print([f"{f:.6g}" for f in edges])
     ['1482.35', '1633.47', '7485.49']
     >>> T = wn.transfer_matrix(2 * np.pi * edges, beam)
-    >>> c_large, c_small = wn.pair_cosines(T)
+    >>> c_large, c_small = wn.waves.pair_cosines(T)
     >>> residual = np.minimum.reduce([abs(abs(c) - 1) for c in (c_large, c_small)])
     >>> bool(np.all(residual < 1e-9))
     True
@@ -197,7 +197,7 @@ def stop_bands(beam: BeamParameters, f_max: float = 1e4, f_min: float = 1e-2
     >>> import numpy as np
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
-    >>> bands = wn.stop_bands(beam, f_max=1e4)
+    >>> bands = wn.waves.stop_bands(beam, f_max=1e4)
     >>> print([(f"{lo:.6g}", f"{hi:.6g}") for lo, hi in bands])
     [('1482.35', '1633.47'), ('7485.49', '10000')]
     >>> inside = 2 * np.pi * np.sqrt(bands[0][0] * bands[0][1])
@@ -265,7 +265,7 @@ def fe_wavenumbers(omega: ArrayLike, beam: BeamParameters
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
     >>> omega = 2 * np.pi * np.array([10.0, 100.0])
-    >>> k_p, k_e = wn.fe_wavenumbers(omega, beam)
+    >>> k_p, k_e = wn.waves.fe_wavenumbers(omega, beam)
     >>> print(np.round(k_p, 5), np.round(k_e, 5), np.round(beam.wavenumber(omega), 5))
     [0.64741 2.04698] [0.64741 2.04697] [0.64741 2.04729]
     >>> lam1 = wn.element_waves(omega, beam).lam1
@@ -317,7 +317,7 @@ def dispersion_error(omega: ArrayLike, beam: BeamParameters
     >>> import numpy as np
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
-    >>> e_p, e_e = wn.dispersion_error(2 * np.pi * np.array([10.0, 100.0]), beam)
+    >>> e_p, e_e = wn.waves.dispersion_error(2 * np.pi * np.array([10.0, 100.0]), beam)
     >>> print([f"{e:.3g}" for e in e_p], [f"{e:.3g}" for e in e_e])
     ['-1.56e-06', '-0.000153'] ['-1.56e-06', '-0.000159']
     >>> print(f"{e_p[1] / e_p[0]:.1f}")
@@ -366,10 +366,10 @@ def departure_frequency(beam: BeamParameters, tolerance: float = 0.01,
     >>> import numpy as np
     >>> import wavenb as wn
     >>> beam = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4)
-    >>> f = wn.departure_frequency(beam, tolerance=0.01)
+    >>> f = wn.waves.departure_frequency(beam, tolerance=0.01)
     >>> print(f"{f:.2f} Hz")
     758.94 Hz
-    >>> e_p, e_e = wn.dispersion_error(2 * np.pi * f, beam)
+    >>> e_p, e_e = wn.waves.dispersion_error(2 * np.pi * f, beam)
     >>> print(f"{max(abs(e_p), abs(e_e)):.6f}")
     0.010000
     """

@@ -71,7 +71,7 @@ def fe_cell_balance(cell: FECell, omega: ArrayLike) -> NDArray[np.float64]:
     >>> import numpy as np
     >>> import wavenb as wn
     >>> cell = wn.FECell(np.array([[4.0, -4.0], [-4.0, 4.0]]), np.eye(2), [0], [1])
-    >>> print(np.round(wn.fe_cell_balance(cell, np.array([0.0, 2.0])), 6).tolist())
+    >>> print(np.round(wn.waves.fe_cell_balance(cell, np.array([0.0, 2.0])), 6).tolist())
     [[0.5, 2.0], [0.353553, 2.828427]]
     """
     om = np.asarray(omega, dtype=float)[..., None]
@@ -443,7 +443,7 @@ def conjugate_partners(right_eigenvalues: ArrayLike, rtol: float = CONJUGATE_RTO
     >>> import numpy as np
     >>> import wavenb as wn
     >>> lam = np.array([0.9 + 0.1j, 0.25, 0.5 - 0.3j, 0.9 - 0.1j, 0.5 + 0.3j])
-    >>> wn.conjugate_partners(lam).tolist()
+    >>> wn.waves.conjugate_partners(lam).tolist()
     [3, 1, 4, 0, 2]
     """
     lam = np.asarray(right_eigenvalues, dtype=complex)
@@ -508,7 +508,7 @@ def real_jordan_pairs(p: int, pairs: Sequence[tuple[int, int]] | None = None,
     ``i < j``) the ``2 × 2`` block ``Q̃`` acts on the amplitudes ``(b_i, b_j)`` and on their
     partners ``(a_i, a_j)``; every other wave keeps a ``1 × 1`` block ``1``.
     ``[q; f] = Y Q w̃`` (eq. 13); with ``pairs = [(0, 1), (2, 3), …]`` it is the paper's
-    ``diag(Q̃, Q̃, …)`` (:func:`wavenb.real_jordan_matrix`).  Without ``pairs`` the
+    ``diag(Q̃, Q̃, …)`` (:func:`wavenb.conventions.real_jordan_matrix`).  Without ``pairs`` the
     complex-conjugate pairs are detected from ``right_eigenvalues``
     (:func:`conjugate_partners`), per frequency.
 
@@ -598,14 +598,15 @@ def real_jordan_pair_blocks(right_eigenvalues: ArrayLike,
     >>> import numpy as np
     >>> import wavenb as wn
     >>> lam = np.array([0.9 + 0.1j, 0.6 - 0.8j, 0.25])
-    >>> E = wn.real_jordan_pair_blocks(lam, [(1, 2)])
+    >>> E = wn.waves.real_jordan_pair_blocks(lam, [(1, 2)])
     >>> Q = wn.real_jordan_pairs(3, [(1, 2)])[:3, :3]
     >>> bool(np.allclose(Q @ E @ np.linalg.inv(Q), np.diag(lam), rtol=0, atol=1e-15))
     True
 
     Detected, a conjugate pair gives a real block:
 
-    >>> print(wn.real_jordan_pair_blocks(np.array([0.25, 0.6 - 0.3j, 0.6 + 0.3j])).real.tolist())
+    >>> lam = np.array([0.25, 0.6 - 0.3j, 0.6 + 0.3j])
+    >>> print(wn.waves.real_jordan_pair_blocks(lam).real.tolist())
     [[0.25, 0.0, 0.0], [0.0, 0.6, 0.3], [0.0, -0.3, 0.6]]
     """
     lam = np.asarray(right_eigenvalues, dtype=complex)

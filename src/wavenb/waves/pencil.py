@@ -8,7 +8,7 @@ eigenproblem ``B y = λ A y`` with
 
 so ``T = A⁻¹ B`` (eq. 4) is never formed: for a solid cell ``Z_lr`` is nearly singular
 (evanescent waves with ``|λ|`` of ``1e-30``) and ``T`` would be useless.  The pencil is
-balanced (rows and columns, :func:`wavenb.fe_cell_balance`) and solved through the Cayley
+balanced (rows and columns, :func:`wavenb.waves.fe_cell_balance`) and solved through the Cayley
 transform ``C = (B − σA)⁻¹ (B + σA)``, whose eigenvalues ``c = (λ + σ)/(λ − σ)`` are all of
 moderate size for ``|σ| = 1`` away from the spectrum: one LAPACK ``eig`` per frequency.
 Of two shifts, the one with the smaller ``max |C|`` is kept.
@@ -88,7 +88,7 @@ def pencil_waves(Z: NDArray[np.complex128], omega: NDArray[np.float64],
     omega : ndarray, shape (...)
         Angular frequencies, ``ω > 0``.
     scale : ndarray, shape (..., 2n)
-        State balance ``[1/√d, √d]`` (:func:`wavenb.fe_cell_balance`).
+        State balance ``[1/√d, √d]`` (:func:`wavenb.waves.fe_cell_balance`).
     symmetric : bool
         Whether the cell is symmetric: undamped waves are then directed by power flow,
         otherwise by causality.
