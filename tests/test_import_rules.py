@@ -67,7 +67,7 @@ def _unit(module: str) -> str:
 
 
 def private_crossings(root: Path = SRC, files: list[Path] | None = None) -> set[str]:
-    """``file:line: importer imports target`` for each private name taken across subpackages.
+    """``importer imports target`` for each private name taken across subpackages.
 
     A name is private when a component of its dotted path after ``wavenb`` starts with ``_``
     (a ``_function``, or anything from a ``_module``).  The private modules directly under the
@@ -75,7 +75,7 @@ def private_crossings(root: Path = SRC, files: list[Path] | None = None) -> set[
     public names may be imported anywhere.
     """
     out = set()
-    for path, module, node, package in _walk_imports(root, files):
+    for _path, module, node, package in _walk_imports(root, files):
         if not isinstance(node, ast.ImportFrom):
             continue
         source = _resolve(node, package)
@@ -89,8 +89,7 @@ def private_crossings(root: Path = SRC, files: list[Path] | None = None) -> set[
             if not private or private == [0] and (len(parts) == 1 or source != "wavenb"):
                 continue  # public, or a public name of a shared private top-level module
             if _unit(target) != _unit(module):
-                rel = path.relative_to(root.parent.parent) if root == SRC else path.name
-                out.add(f"{rel}:{node.lineno}: {module} imports {target}")
+                out.add(f"{module} imports {target}")
     return out
 
 
@@ -143,15 +142,11 @@ def string_imports(root: Path = SRC, files: list[Path] | None = None) -> set[str
 # Known debt in the files the engine refactor owns (structures, scattering, waves): private
 # names that still cross subpackages.  The list may only shrink: a new crossing fails the test,
 # and so does a fixed one until it is struck off here.
-_PRIVATE_DEBT = {
-    "src/wavenb/structures/chain.py:59: wavenb.structures.chain imports "
-    "wavenb.scattering.supports._spring_two_port",
-    "src/wavenb/structures/chain.py:72: wavenb.structures.chain imports "
-    "wavenb.waves.decomposition._element_waves",
-    "src/wavenb/waves/_element_split.py:42: wavenb.waves._element_split imports "
-    "wavenb.model._generated.dimensionless_transfer_entries",
-    "src/wavenb/waves/decomposition.py:29: wavenb.waves.decomposition imports "
-    "wavenb.model.element._transfer_matrix",
+_PRIVATE_DEBT = {  # (no line numbers, so that an edit elsewhere in the file does not move them)
+    "wavenb.structures.chain imports wavenb.scattering.supports._spring_two_port",
+    "wavenb.structures.chain imports wavenb.waves.decomposition._element_waves",
+    "wavenb.waves._element_split imports wavenb.model._generated.dimensionless_transfer_entries",
+    "wavenb.waves.decomposition imports wavenb.model.element._transfer_matrix",
 }
 
 
