@@ -14,8 +14,6 @@ from wavenb import (
     BeamParameters,
     MultiSpanBeam,
     SupportParameters,
-    WaveConditioningWarning,
-    fe_dynamic_stiffness,
     fe_receptance,
     free_end_relations,
     natural_frequencies,
@@ -28,6 +26,8 @@ from wavenb.io import read_csv, read_json
 from wavenb.paper import BEAM as PAPER_BEAM
 from wavenb.paper import SUPPORT as PAPER_SUPPORT
 from wavenb.paper import data_path
+from wavenb.structures import fe_dynamic_stiffness
+from wavenb.waves import WaveConditioningWarning
 
 PAPER = paper.beam()
 

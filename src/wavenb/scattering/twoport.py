@@ -59,13 +59,13 @@ class TwoPort(NamedTuple):
     >>> F = wn.support_transfer_matrix(wn.SupportParameters(k1=1.0e5, k2=1.0e5))
     >>> waves = wn.element_waves(2 * np.pi * np.array([10.0, 100.0, 1000.0]), beam)
     >>> port = wn.junction_two_port(waves.Y_tilde, F)
-    >>> r_c = wn.clamped_right_end(waves.Y_tilde)
+    >>> r_c = wn.scattering.clamped_right_end(waves.Y_tilde)
     >>> b_minus = np.array([[1.0], [0.3]])
     >>> b_plus = port.transmission(r_c) @ b_minus
     >>> a_minus = port.reflection(r_c) @ b_minus
     >>> right = np.concatenate([b_plus, r_c @ b_plus], axis=-2)
     >>> left = np.concatenate([np.broadcast_to(b_minus, a_minus.shape), a_minus], axis=-2)
-    >>> R = wn.support_in_waves(waves.Y_tilde, F)
+    >>> R = wn.scattering.support_in_waves(waves.Y_tilde, F)
     >>> bool(np.allclose(right, R @ left, rtol=1e-9, atol=1e-12))
     True
     """
@@ -341,7 +341,7 @@ def terminate(chain: TwoPort, load: ArrayLike) -> NDArray[np.complex128]:
     >>> import numpy as np
     >>> import wavenb as wn
     >>> e = wn.cell_two_port(np.array([0.5]))
-    >>> print(wn.terminate(e, np.array([[-1.0]]))[0, 0].real)
+    >>> print(wn.scattering.terminate(e, np.array([[-1.0]]))[0, 0].real)
     -0.25
     """
     r_l, t_lr, r_r, t_rl = chain

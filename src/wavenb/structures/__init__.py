@@ -11,7 +11,6 @@
 
 from .cell_chain import (
     KL_SWITCH,
-    Compensator,
     FECellChain,
     FECellChainWaves,
     low_frequency_mask,
@@ -29,7 +28,7 @@ from .fe import (
     natural_frequencies,
 )
 
-__all__ = ["Compensator", "MultiSpanBeam", "KL_SWITCH", "low_frequency_mask",
+__all__ = ["MultiSpanBeam", "KL_SWITCH", "low_frequency_mask",
            "fe_dynamic_stiffness", "fe_receptance", "natural_frequencies", "FEMatrices",
            "fe_matrices", "fe_chain_matrices", "fe_face_receptance", "fe_poles",
            "fe_return_difference", "FECellChain", "FECellChainWaves"]
