@@ -541,7 +541,7 @@ def iter_frf(args: argparse.Namespace, progress: bool = False
         freq = frequency_chunk(args.fmin, args.fmax, args.points, start, stop)
         try:
             with np.errstate(over="raise"):  # an overflow means wrong rows, not a warning
-                h = structure.receptance(2.0 * np.pi * freq, compensator)
+                h = _refined(structure, 2.0 * np.pi * freq, compensator, freq)
         except FloatingPointError:
             raise _overflow_error(args, freq) from None
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
@@ -555,6 +555,18 @@ def iter_frf(args: argparse.Namespace, progress: bool = False
         bar.update(stop)
         yield freq, h
     bar.close()
+
+
+def _refined(structure, omega: NDArray, compensator, freq: NDArray) -> NDArray:
+    """The wave model's ``y_0/f``, refined where its condition asks for it (issue 28 items
+    3–4, :func:`wavenb.structures.refine.refined_receptance`); rows that miss ``1e-8`` (or
+    sit at an undamped pole) are named in a warning with their estimated error."""
+    from .structures.refine import ResonanceAccuracyWarning, refined_receptance
+
+    out = refined_receptance(structure, omega, structure.receptance(omega), compensator)
+    for line in out.warnings(freq):
+        warnings.warn(line, ResonanceAccuracyWarning, stacklevel=2)
+    return out.receptance
 
 
 def compute_frf(args: argparse.Namespace, progress: bool = False) -> tuple[NDArray, NDArray]:
