@@ -21,6 +21,7 @@ from wavenb import (
     paper,
 )
 from wavenb.io import read_csv, write_csv
+from wavenb.structures.refine import refined_receptance
 
 HEADER = "freq_hz,receptance_re,receptance_im"
 
@@ -48,7 +49,8 @@ def _library(freq: np.ndarray, spans: int = 10, gain: float | None = None,
              beam: BeamParameters | None = None, support: SupportParameters | None = None):
     structure = MultiSpanBeam(spans, beam or paper.BEAM, support or paper.SUPPORT)
     comp = None if gain is None else fractional_compensator(gain, 1.5)
-    return structure.receptance(2 * np.pi * freq, comp)
+    # the wave model, refined where its condition asks for it (issue 28 items 3-4)
+    return refined_receptance(structure, 2 * np.pi * freq, compensator=comp).receptance
 
 
 # --------------------------------------------------------------------------------------
@@ -323,14 +325,14 @@ def test_every_model_failure_names_a_flag(case, flag, tmp_path, capsys):
 
 def test_non_finite_guard(monkeypatch, tmp_path, capsys):
     """A receptance with a NaN or an inf is refused, whatever the library lets through."""
-    original = MultiSpanBeam.receptance
+    original = cli._refined   # the printed receptance (the wave model, refined)
 
-    def poisoned(self, omega, compensator=None):
-        h = original(self, omega, compensator)
+    def poisoned(structure, omega, *rest):
+        h = original(structure, omega, *rest)
         h[omega.size // 2] = np.nan if omega.size % 2 else np.inf
         return h
 
-    monkeypatch.setattr(MultiSpanBeam, "receptance", poisoned)
+    monkeypatch.setattr(cli, "_refined", poisoned)
     for points in ("31", "40"):
         out = tmp_path / "frf.csv"
         assert cli.main(["frf", "--points", points, "--out", str(out)]) == 2

@@ -23,6 +23,7 @@ from wavenb.analysis import (
     modal_loss_damping,
     structure_passivity,
 )
+from wavenb.structures.refine import refined_receptance
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 HEADER = "freq_hz,receptance_re,receptance_im"
@@ -238,8 +239,12 @@ def test_stiff_supports_in_range_are_computed_without_warning(capsys):
         support = wn.SupportParameters(k1=float(flags[1]) if flags[0] == "--k1" else 1e5,
                                        k2=float(flags[1]) if flags[0] == "--k2" else 1e5)
         with np.errstate(over="raise", invalid="raise"):
-            h = MultiSpanBeam(10, paper.BEAM, support).receptance(2 * np.pi * rows[:, 0])
-        np.testing.assert_allclose(rows[:, 1] + 1j * rows[:, 2], h, rtol=1e-15, atol=0)
+            structure = MultiSpanBeam(10, paper.BEAM, support)
+            h = structure.receptance(2 * np.pi * rows[:, 0])
+            refined = refined_receptance(structure, 2 * np.pi * rows[:, 0]).receptance
+        # the printed rows are the refined ones (issue 28 items 3-4), near the wave model's
+        np.testing.assert_array_equal(rows[:, 1] + 1j * rows[:, 2], refined)
+        np.testing.assert_allclose(refined, h, rtol=1e-13, atol=0)
 
 
 # --------------------------------------------------------------------------------------
@@ -354,14 +359,14 @@ def test_read_only_target_is_refused_and_kept(tmp_path, capsys):
 
 
 def test_a_failed_run_leaves_no_parent_folders(tmp_path, monkeypatch, capsys):
-    original = MultiSpanBeam.receptance
+    original = cli._refined   # the printed receptance (the wave model, refined)
 
-    def poisoned(self, omega, compensator=None):
-        h = original(self, omega, compensator)
+    def poisoned(*args):
+        h = original(*args)
         h[-1] = np.inf
         return h
 
-    monkeypatch.setattr(MultiSpanBeam, "receptance", poisoned)
+    monkeypatch.setattr(cli, "_refined", poisoned)
     (tmp_path / "kept").mkdir()
     out = tmp_path / "kept" / "new" / "deeper" / "frf.csv"
     code, _, err = main(capsys, "frf", "--points", 5, "--out", out)

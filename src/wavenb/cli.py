@@ -4,7 +4,13 @@ Prints or writes the free-end receptance ``y_0/f`` (m/N) of the N-span beam of
 the README (free at node 0, elastic supports at nodes ``1 … N−1``, clamped at node ``N``),
 open loop or in closed loop with ``u = g s^{3/2} y_0 + f`` (Figure 6), on a log-spaced grid
 that includes both ends.  The response comes from the wave model
-(:meth:`wavenb.structures.MultiSpanBeam.receptance`), batched over frequency in chunks.
+(:meth:`wavenb.structures.MultiSpanBeam.receptance`), batched over frequency in chunks, and is
+recomputed where its condition asks for it (resonances of extreme configurations, and the
+dissipative part ``Im(y/f)`` of a lightly damped beam) from the banded global FE of the same
+beam, refined in double-double (:func:`wavenb.structures.refine.refined_receptance`), so every
+row is within ``1e-8`` of the exact solve of the FE data, each of its parts too; a row that is
+not (or that sits at a pole of an undamped beam) is named in a warning on standard error with
+its estimated error.
 
 Output: CSV with the header ``freq_hz,receptance_re,receptance_im`` and one row per
 frequency in ascending order, every number written with ``%.17g`` (the format of
@@ -215,6 +221,7 @@ def build_parser() -> argparse.ArgumentParser:
             "(force actuator, disturbance force and displacement sensor), elastic supports "
             "k1, k2 at nodes 1..N-1, node N clamped; every span one Hermite element. "
             "Computed with the wave model (reflections combined from the clamped end), "
+            "refined on the global FE in double-double where its condition asks for it, "
             "open loop, or closed loop u = g s^(3/2) y_0 + f with --gain. Output: CSV "
             "'freq_hz,receptance_re,receptance_im', one row per frequency, ascending, "
             "%.17g. Bad input: one line on stderr, exit status 2, no output file."),
