@@ -171,3 +171,16 @@ def test_rows_beyond_the_refinement_limit_are_flagged(monkeypatch):
     assert len(lines) == 1
     assert "not refined: the refinement is limited to 5 spans" in lines[0]
     assert "f = 10.19, 50 Hz" in lines[0] and "estimated relative error up to" in lines[0]
+
+
+def test_the_refinement_is_bounded_and_says_so():
+    """Beyond the allowance of frequencies × spans the rows are flagged, not refined."""
+    structure = paper.beam()
+    freq = np.array([10.19, 50.0, 90.0])
+    out = refined_receptance(structure, 2 * np.pi * freq, max_node_rows=2 * structure.n_spans)
+    assert out.refined.tolist() == [True, True, False]
+    assert out.flagged.tolist() == [False, False, True]
+    (line,) = out.warnings(freq)
+    assert "f = 90 Hz" in line and "not refined" in line
+    assert "of the imaginary part up to" in line   # the wave model's Im: ~u/ε of itself
+    assert out.error[2] > 1e3 * out.error[:2].max()

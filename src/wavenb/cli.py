@@ -548,7 +548,7 @@ def iter_frf(args: argparse.Namespace, progress: bool = False
         freq = frequency_chunk(args.fmin, args.fmax, args.points, start, stop)
         try:
             with np.errstate(over="raise"):  # an overflow means wrong rows, not a warning
-                h = _refined(structure, 2.0 * np.pi * freq, compensator, freq)
+                h = _refined(structure, 2.0 * np.pi * freq, compensator, freq, args.points)
         except FloatingPointError:
             raise _overflow_error(args, freq) from None
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
@@ -564,13 +564,16 @@ def iter_frf(args: argparse.Namespace, progress: bool = False
     bar.close()
 
 
-def _refined(structure, omega: NDArray, compensator, freq: NDArray) -> NDArray:
+def _refined(structure, omega: NDArray, compensator, freq: NDArray, points: int) -> NDArray:
     """The wave model's ``y_0/f``, refined where its condition asks for it (issue 28 items
-    3–4, :func:`wavenb.structures.refine.refined_receptance`); rows that miss ``1e-8`` (or
-    sit at an undamped pole) are named in a warning with their estimated error."""
-    from .structures.refine import ResonanceAccuracyWarning, refined_receptance
+    3–4, :func:`wavenb.structures.refine.refined_receptance`), within the run's share of
+    :data:`~wavenb.structures.refine.REFINE_BUDGET`; rows that miss ``1e-8`` (or sit at an
+    undamped pole) are named in a warning with their estimated error."""
+    from .structures.refine import REFINE_BUDGET, ResonanceAccuracyWarning, refined_receptance
 
-    out = refined_receptance(structure, omega, structure.receptance(omega), compensator)
+    share = REFINE_BUDGET * omega.size // points
+    out = refined_receptance(structure, omega, structure.receptance(omega), compensator,
+                             max_node_rows=share)
     for line in out.warnings(freq):
         warnings.warn(line, ResonanceAccuracyWarning, stacklevel=2)
     return out.receptance

@@ -43,7 +43,7 @@ from .fe import fe_matrices
 
 __all__ = ["ResonanceAccuracyWarning", "RefinedReceptance", "needs_refinement",
            "refined_receptance", "TARGET", "WAVE_GROWTH", "REFINE_MAX_SPANS", "BATCH_NODES",
-           "SWEEPS"]
+           "SWEEPS", "REFINE_BUDGET"]
 
 TARGET = 1e-9
 """Relative accuracy aimed at (a tenth of the ``1e-8`` promised), of ``y/f`` and of each of
@@ -57,8 +57,14 @@ of ``1e12``), taken with a margin."""
 REFINE_MAX_SPANS = 2000
 """Largest ``n_spans`` refined (the block LU is a loop over the nodes); beyond, flagged."""
 
-BATCH_NODES = 2**16
-"""Node-rows (frequencies × nodes) refined at once: about 60 MB of work arrays."""
+REFINE_BUDGET = 2**24
+"""Frequencies × spans checked on the FE in one command-line run (about 10 µs each on the
+workbook's machine, so at most a few minutes): every row of a 10-span beam up to the largest
+``--points``; beyond it, rows that need the refinement are flagged."""
+
+BATCH_NODES = 2**15
+"""Node-rows (frequencies × nodes) refined at once: about 50 MB of work arrays (1.5 kB a
+node-row)."""
 
 SWEEPS = 200
 """Largest number of refinement sweeps: a few where ``cond(D) u ≪ 1``; within a relative
@@ -122,7 +128,8 @@ class RefinedReceptance:
                 f"imaginary part up to {np.max(im_err[finite]):.1e} of itself)")
             if np.any(mask & ~self.refined):
                 bound += (f"; not refined: the refinement is limited to {REFINE_MAX_SPANS} "
-                          "spans")
+                          f"spans and, on the command line, {REFINE_BUDGET:.3g} "
+                          "frequencies × spans a run")
             lines.append(f"y/f at {f.size} frequencies is {what}{bound}: f = {shown} Hz")
         return lines
 
@@ -269,10 +276,11 @@ class _Chain:
             coef.append(np.stack([low, diag, up], axis=3).reshape(rows, n, 2, 6))
         self.a_hi, self.a_lo = coef
         ar, ai = self.a_hi.real, self.a_hi.imag
-        # Re(Ax) = Σ ar vr − ai vi ;  Im(Ax) = Σ ar vi + ai vr  (12 products per output)
-        self.a = np.concatenate([np.concatenate([ar, -ai], -1),
-                                 np.concatenate([ar, ai], -1)], 2)
-        self.a_split = _dd._split(self.a)
+        # Re(Dx) = Σ_j ar_j vr_j − ai_j vi_j,  Im(Dx) = Σ_j ar_j vi_j + ai_j vr_j: the
+        # coefficient of each of the 12 products, for the outputs [Re_0, Re_1, Im_0, Im_1]
+        self.coef = np.concatenate([np.concatenate([ar, ar], 2)[None],
+                                    np.concatenate([-ai, ai], 2)[None]])
+        self.coef = np.moveaxis(self.coef, -1, 0).reshape(12, rows, n, 4)  # [2 j + kind]
         self.norm = np.abs(self.a_hi).sum(axis=-1).max(axis=(1, 2))     # ‖D‖∞
 
     def condition(self) -> NDArray[np.float64]:
@@ -298,9 +306,9 @@ class _Chain:
         """The same chain at the rows ``idx`` only."""
         out = object.__new__(_Chain)
         out.n, out.upper = self.n, self.upper[idx]
-        for name in ("w_inv", "g", "a_hi", "a_lo", "a", "norm"):
+        for name in ("w_inv", "g", "a_hi", "a_lo", "norm"):
             setattr(out, name, getattr(self, name)[idx])
-        out.a_split = tuple(p[idx] for p in self.a_split)
+        out.coef = self.coef[:, idx]
         return out
 
     def solve(self, r: NDArray) -> NDArray:
@@ -317,7 +325,13 @@ class _Chain:
         return x
 
     def residual(self, x: _dd.Pair) -> _dd.Pair:
-        """``e_0 − D x`` in double-double, ``x = (hi, lo)`` of shape ``(rows, n, 2)``."""
+        """``e_0 − D x`` in double-double, ``x = (hi, lo)`` of shape ``(rows, n, 2)``.
+
+        The 12 products ``D_hi x_hi`` of each output are exact (:func:`_dd.two_prod`) and
+        summed by cascaded :func:`_dd.two_sum` (Ogita, Rump & Oishi's ``Sum2``), their
+        errors collected in double; the terms of order ``u`` (``D_lo x_hi``, ``D_hi x_lo``)
+        in double: as accurate as if computed in twice the working precision.
+        """
         x_hi, x_lo = x
         rows, n = x_hi.shape[:2]
 
@@ -326,24 +340,29 @@ class _Chain:
             out[:, 1:, 0], out[:, :, 1], out[:, :-1, 2] = v[:, :-1], v, v[:, 1:]
             return out.reshape(rows, n, 1, 6)
 
-        nb_hi, nb_lo = neighbours(x_hi), neighbours(x_lo)
-        small = (self.a_lo * nb_hi + self.a_hi * nb_lo).sum(axis=-1)  # order-u terms
-        vr, vi = np.broadcast_to(nb_hi.real, self.a_hi.shape), \
-            np.broadcast_to(nb_hi.imag, self.a_hi.shape)
-        v = np.concatenate([np.concatenate([vr, vi], -1), np.concatenate([vi, vr], -1)], 2)
-        b = np.zeros((rows, n, 4))
-        b[:, 0, 0] = 1.0
-        err = np.concatenate([-small.real, -small.imag], -1)
-        s, e = _dd._sum_subtract(b, err, self.a, self.a_split, v)
+        nb_hi = neighbours(x_hi)
+        small = (self.a_lo * nb_hi + self.a_hi * neighbours(x_lo)).sum(axis=-1)
+        s = np.zeros((rows, n, 4))
+        s[:, 0, 0] = 1.0
+        e = np.concatenate([-small.real, -small.imag], -1)
+        vr, vi = nb_hi.real[:, :, 0], nb_hi.imag[:, :, 0]        # (rows, n, 6)
+        for j in range(6):
+            re, im = vr[..., j, None], vi[..., j, None]
+            for kind, v in ((0, np.concatenate([re, re, im, im], -1)),
+                            (1, np.concatenate([im, im, re, re], -1))):
+                p, p_err = _dd.two_prod(self.coef[2 * j + kind], v)
+                s, t = _dd.two_sum(s, -p)
+                e = e + (t - p_err)
         return _dd._complex((s[..., :2], e[..., :2]), (s[..., 2:], e[..., 2:]))
 
 
 def _refine(chain: _Chain) -> tuple[NDArray, NDArray, NDArray]:
-    """Refined ``y_0/f``, the last relative correction, and the singular rows, of a batch.
+    """Refined ``y_0/f``, its estimated relative error, and the singular rows, of a batch.
 
-    Each row is swept until its correction of ``y_0/f`` (and of its imaginary part, relative
-    to itself) is below the last bit of a double, at most :data:`SWEEPS` times; the rows
-    still sweeping are taken apart, so a converged row costs nothing more.
+    Each row is swept until the error its last correction leaves (the correction times the
+    contraction of the sweeps) is below the last bit of a double in ``y_0/f`` and in its
+    imaginary part, at most :data:`SWEEPS` times; the rows still sweeping are taken apart,
+    so a converged row costs nothing more.
     """
     rows, n = chain.g.shape[:2]
     b = np.zeros((rows, n, 2), dtype=complex)
@@ -355,8 +374,9 @@ def _refine(chain: _Chain) -> tuple[NDArray, NDArray, NDArray]:
         singular = ~np.all(np.isfinite(x_hi), axis=(1, 2))
         x_hi[singular] = 0.0
         active = np.flatnonzero(~singular)
-        part = chain.take(active)
+        part = chain if active.size == rows else chain.take(active)
         stalled = np.zeros(active.size, dtype=int)
+        last = np.abs(x_hi[active]).max(axis=(1, 2))     # ‖x_0‖, then ‖Δx‖ of each sweep
         for _ in range(SWEEPS):
             xa = (x_hi[active], x_lo[active])
             r = part.residual(xa)
@@ -366,27 +386,34 @@ def _refine(chain: _Chain) -> tuple[NDArray, NDArray, NDArray]:
             xa = _dd.add(xa, dx)
             x_hi[active], x_lo[active] = xa
             h = np.abs(xa[0][:, 0, 0])
-            corr = np.abs(dx[:, 0, 0]) / np.where(h > 0, h, 1.0)
+            # the error left after this sweep: its correction times the contraction of the
+            # sweeps (‖Δx‖ over the ‖Δx‖ before it; the first over ‖x_0‖), with a margin
+            size = np.abs(dx).max(axis=(1, 2))
+            rate = np.minimum(1.0, 4.0 * size / np.where(last > 0, last, 1.0))
+            last = size
+            left = rate * np.abs(dx[:, 0, 0])
+            corr = left / np.where(h > 0, h, 1.0)
             corr[bad | ~(h > 0)] = np.inf
             # a row whose correction stops shrinking is as close as it gets (D singular to
             # within cond(D) u ≥ 1 of the double LU: near a pole of an undamped beam)
             stalled = np.where(corr < 0.9 * correction[active], 0, stalled + 1)
             correction[active] = corr
-            d_im = np.abs(dx[:, 0, 0].imag)
-            im_ok = (d_im <= _CONVERGED * np.abs(xa[0][:, 0, 0].imag)) | (d_im <= _U**2 * h)
+            im_ok = (left <= _CONVERGED * np.abs(xa[0][:, 0, 0].imag)) | (left <= _U**2 * h)
             going = ~((corr <= _CONVERGED) & im_ok | bad | (stalled >= 3))
             if not np.any(going):
                 break
             if not np.all(going):
                 keep = np.flatnonzero(going)
                 active, part, stalled = active[keep], part.take(keep), stalled[keep]
+                last = last[keep]
     h = x_hi[:, 0, 0] + x_lo[:, 0, 0]
     return h, correction, singular
 
 
 def refined_receptance(structure: MultiSpanBeam, omega: ArrayLike,
                        h_wave: ArrayLike | None = None,
-                       compensator: Compensator | None = None) -> RefinedReceptance:
+                       compensator: Compensator | None = None,
+                       max_node_rows: int | None = None) -> RefinedReceptance:
     """``y_0/f`` to :data:`TARGET`: the wave model, refined where it needs it.
 
     Parameters
@@ -400,6 +427,11 @@ def refined_receptance(structure: MultiSpanBeam, omega: ArrayLike,
     compensator : Compensator, optional
         ``P(s)``: the loop ``u = P y_0 + f`` is closed on the refined open loop,
         ``y/f = H / (1 − H P)``; ``None`` (default) for the open loop.
+    max_node_rows : int, optional
+        At most this many frequencies × spans are checked on the FE (a time bound; the rows
+        the wave model's own values send first); beyond it, rows that need the refinement
+        are flagged, not refined.  Default: no bound.  Nothing is refined beyond
+        :data:`REFINE_MAX_SPANS` spans.
 
     Returns
     -------
@@ -435,39 +467,46 @@ def refined_receptance(structure: MultiSpanBeam, omega: ArrayLike,
     need = needs_refinement(h, eps)
     if eps == 0:
         h = h.real + 0j  # an undamped beam's y/f is real: its imaginary part is round-off
-    error = np.full(w.shape, WAVE_GROWTH * _U)
-    flagged = np.zeros(w.shape, dtype=bool)
+    size = np.abs(h)
+    kappa = (np.maximum(1.0, np.abs(h.imag) / (eps * np.where(size > 0, size, 1)))
+             if eps > 0 else 1.0)
+    error = WAVE_GROWTH * _U * kappa * np.ones(w.shape)   # the wave model's, estimated
     pole = np.zeros(w.shape, dtype=bool)
+    refined = np.zeros(w.shape, dtype=bool)
     n = structure.n_spans
-    if n > REFINE_MAX_SPANS:  # not refined: flagged where the wave model's values ask for it
-        size = np.abs(h)
-        kappa = (np.maximum(1.0, np.abs(h.imag) / (eps * np.where(size > 0, size, 1)))
-                 if eps > 0 else 1.0)
-        error = np.where(need, WAVE_GROWTH * _U * kappa, error)
-        refined = np.zeros(w.shape, dtype=bool)
-        flagged = need
-    else:
+    allowed = 0 if n > REFINE_MAX_SPANS else (
+        w.size if max_node_rows is None else max(0, int(max_node_rows) // n))
+    # the FE check (condition estimate, and refinement where asked): rows the wave model's
+    # own values already send first, then the others, as far as the allowance goes
+    order = np.concatenate([np.flatnonzero(need), np.flatnonzero(~need)])
+    checked = np.sort(order[:allowed])
+    flagged = need.copy()
+    flagged[checked] = False
+    if checked.size:
         blocks = _blocks(structure)
         batch = max(1, BATCH_NODES // n)
-        for start in range(0, w.size, batch):
-            idx = np.arange(start, min(start + batch, w.size))
+        for start in range(0, checked.size, batch):
+            idx = checked[start:start + batch]
             chain = _Chain(blocks, w[idx], n)
-            kappa = chain.condition()
-            error[idx] = np.maximum(error[idx], WAVE_GROWTH * _U * kappa)
-            need[idx] |= WAVE_GROWTH * _U * kappa > TARGET
+            open_ = np.flatnonzero(~need[idx])    # the condition decides these
+            if open_.size:
+                cond = chain.take(open_).condition()
+                error[idx[open_]] = np.maximum(error[idx[open_]], WAVE_GROWTH * _U * cond)
+                need[idx[open_]] = WAVE_GROWTH * _U * cond > TARGET
             sel = np.flatnonzero(need[idx])
             if not sel.size:
                 continue
-            h_ref, correction, singular = _refine(chain.take(sel))
+            h_ref, correction, singular = _refine(chain if sel.size == idx.size
+                                                  else chain.take(sel))
             rows = idx[sel]
             ok = np.isfinite(correction) & ~singular
             h[rows[ok]] = h_ref[ok]
+            refined[rows] = True
             error[rows] = np.where(ok, np.maximum(correction, _U * _U), np.inf)
             # a row whose sweeps stalled with a correction of order 1: D is singular to
             # working precision there (an undamped pole)
             pole[rows] = singular | (correction >= 0.5)
             flagged[rows] = ~ok | (correction > TARGET)
-        refined = need
     if compensator is not None:
         p = _compensator_values(compensator, w)
         h = h * (1.0 / (1.0 - h * p))
