@@ -124,9 +124,10 @@ def test_mode_of_stiff_supports_k_1e12():
     _check(h, mp_receptance(structure, freq))
 
 
-@pytest.mark.parametrize("n_spans", [30, 10])
+@pytest.mark.parametrize("n_spans", [30, 10, 60])
 def test_first_mode_of_the_paper_beam_and_of_30_spans(n_spans):
-    """Issue: 30 spans first mode 9.6e-7, the paper's beam first mode 5.5e-8."""
+    """Issue: 30 spans first mode 9.6e-7, the paper's beam first mode 5.5e-8 (60 spans: the
+    LAPACK band LU of long chains, ``LAPACK_SPANS``)."""
     structure = paper.beam(n_spans)
     f1 = wn.natural_frequencies(structure, count=1)[0]
     freq, h = _cli(structure, f1 * (1 - 1e-9), f1, points=2)

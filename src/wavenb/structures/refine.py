@@ -62,9 +62,14 @@ REFINE_BUDGET = 2**24
 workbook's machine, so at most a few minutes): every row of a 10-span beam up to the largest
 ``--points``; beyond it, rows that need the refinement are flagged."""
 
-BATCH_NODES = 2**15
-"""Node-rows (frequencies × nodes) refined at once: about 50 MB of work arrays (1.5 kB a
-node-row)."""
+BATCH_NODES = 2**14
+"""Node-rows (frequencies × nodes) refined at once: about 60 MB of work arrays (measured
+peak of a run, less the wave model's: 4 kB a node-row)."""
+
+LAPACK_SPANS = 48
+"""From this many spans on, ``D`` is factored by LAPACK's band LU frequency by frequency
+rather than by the block LU batched over the frequencies (whose loop over the nodes costs
+more than LAPACK's call per frequency beyond a few dozen nodes)."""
 
 SWEEPS = 200
 """Largest number of refinement sweeps: a few where ``cond(D) u ≪ 1``; within a relative
@@ -255,17 +260,22 @@ class _Chain:
         upper = _dd_block(blocks.upper, blocks.eps, omega)
         lower = tuple(np.swapaxes(p, -1, -2) for p in upper)
         rows = omega.shape[0]
-        # block LU in double: W_0 = D_00, W_i = D_ii − L W_{i−1}⁻¹ U, G_i = L W_{i−1}⁻¹
+        self.rows = rows
         self.upper = upper[0]
-        self.w_inv = np.empty((rows, n, 2, 2), dtype=complex)
-        self.g = np.zeros((rows, n, 2, 2), dtype=complex)
-        w_inv = _inv2(first[0])
-        self.w_inv[:, 0] = w_inv
-        for i in range(1, n):
-            g = lower[0] @ w_inv
-            self.g[:, i] = g
-            w_inv = _inv2(inner[0] - g @ upper[0])
-            self.w_inv[:, i] = w_inv
+        self.banded = n >= LAPACK_SPANS
+        if self.banded:
+            self._factor_banded(first[0], inner[0], upper[0], lower[0])
+        else:
+            # block LU in double: W_0 = D_00, W_i = D_ii − L W_{i−1}⁻¹ U, G_i = L W_{i−1}⁻¹
+            self.w_inv = np.empty((rows, n, 2, 2), dtype=complex)
+            self.g = np.zeros((rows, n, 2, 2), dtype=complex)
+            w_inv = _inv2(first[0])
+            self.w_inv[:, 0] = w_inv
+            for i in range(1, n):
+                g = lower[0] @ w_inv
+                self.g[:, i] = g
+                w_inv = _inv2(inner[0] - g @ upper[0])
+                self.w_inv[:, i] = w_inv
         # coefficients (rows, n, 2 out, 3 neighbours x_{i−1}, x_i, x_{i+1}, 2 in)
         coef = []
         for part in (0, 1):
@@ -283,6 +293,28 @@ class _Chain:
         self.coef = np.moveaxis(self.coef, -1, 0).reshape(12, rows, n, 4)  # [2 j + kind]
         self.norm = np.abs(self.a_hi).sum(axis=-1).max(axis=(1, 2))     # ‖D‖∞
 
+    def _factor_banded(self, first: NDArray, inner: NDArray, upper: NDArray,
+                       lower: NDArray) -> None:
+        """LAPACK's pivoted band LU (``zgbtrf``) of ``D_hi``, row by row (a long chain: the
+        loop over the nodes runs in LAPACK, the one over the frequencies here)."""
+        from scipy.linalg import lapack
+
+        rows, n = self.rows, self.n
+        m = 2 * n
+        ab = np.zeros((rows, 10, m), dtype=complex)   # kl = ku = 3: entry (i, j) at 6 + i − j
+        for a in range(2):
+            for b in range(2):
+                ab[:, 6 + a - b, b::2] = inner[:, a, b, None]
+                ab[:, 6 + a - b, b] = first[:, a, b]
+                ab[:, 4 + a - b, 2 + b::2] = upper[:, a, b, None]
+                ab[:, 8 + a - b, b:m - 2:2] = lower[:, a, b, None]
+        self.lu = np.empty_like(ab)
+        self.piv = np.empty((rows, m), dtype=np.int32)
+        self.singular = np.zeros(rows, dtype=bool)
+        for r in range(rows):
+            self.lu[r], self.piv[r], info = lapack.zgbtrf(ab[r], 3, 3)
+            self.singular[r] = info != 0
+
     def condition(self) -> NDArray[np.float64]:
         """An estimate of ``cond(D) = ‖D‖ ‖D⁻¹‖`` (∞-norms) per row, from two solves.
 
@@ -291,7 +323,7 @@ class _Chain:
         ``D`` even when node 0 does not move in the offending mode); the one-step estimate
         of the classical condition estimators.
         """
-        rows, n = self.g.shape[:2]
+        rows, n = self.rows, self.n
         rng = np.random.default_rng(20261224)
         r = np.broadcast_to(rng.standard_normal((n, 2)) + 1j * rng.standard_normal((n, 2)),
                             (rows, n, 2))
@@ -305,14 +337,25 @@ class _Chain:
     def take(self, idx: NDArray) -> _Chain:
         """The same chain at the rows ``idx`` only."""
         out = object.__new__(_Chain)
-        out.n, out.upper = self.n, self.upper[idx]
-        for name in ("w_inv", "g", "a_hi", "a_lo", "norm"):
+        out.n, out.upper, out.banded, out.rows = self.n, self.upper[idx], self.banded, idx.size
+        for name in (("lu", "piv", "singular") if self.banded else ("w_inv", "g")) + (
+                "a_hi", "a_lo", "norm"):
             setattr(out, name, getattr(self, name)[idx])
         out.coef = self.coef[:, idx]
         return out
 
     def solve(self, r: NDArray) -> NDArray:
         """``x`` with ``D_hi x = r`` (double), ``r`` of shape ``(rows, n, 2)``."""
+        if self.banded:
+            from scipy.linalg import lapack
+
+            rows, n = r.shape[:2]
+            x = np.empty((rows, 2 * n), dtype=complex)
+            flat = r.reshape(rows, 2 * n)
+            for k in range(rows):
+                x[k] = lapack.zgbtrs(self.lu[k], 3, 3, flat[k], self.piv[k])[0]
+            x[self.singular] = np.inf
+            return x.reshape(rows, n, 2)
         y = np.empty_like(r)
         y[:, 0] = r[:, 0]
         for i in range(1, self.n):
@@ -364,7 +407,7 @@ def _refine(chain: _Chain) -> tuple[NDArray, NDArray, NDArray]:
     imaginary part, at most :data:`SWEEPS` times; the rows still sweeping are taken apart,
     so a converged row costs nothing more.
     """
-    rows, n = chain.g.shape[:2]
+    rows, n = chain.rows, chain.n
     b = np.zeros((rows, n, 2), dtype=complex)
     b[:, 0, 0] = 1.0
     correction = np.full(rows, np.inf)
