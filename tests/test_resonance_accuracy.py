@@ -185,3 +185,23 @@ def test_the_refinement_is_bounded_and_says_so():
     assert "f = 90 Hz" in line and "not refined" in line
     assert "of the imaginary part up to" in line   # the wave model's Im: ~u/ε of itself
     assert out.error[2] > 1e3 * out.error[:2].max()
+
+
+def test_a_row_at_an_exact_pole_is_said_to_be_one(monkeypatch):
+    """D singular to working precision (the LU breaks down): flagged as a pole, by name."""
+    import wavenb.structures.refine as refine
+
+    original = refine._Chain.solve
+
+    def breaks_down(self, r):   # the LU of the first row meets an exactly singular pivot
+        x = original(self, r)
+        x[:1] = np.inf
+        return x
+
+    monkeypatch.setattr(refine._Chain, "solve", breaks_down)
+    freq = np.array([1803.338482679635])
+    out = refined_receptance(_beam(eps=0.0), 2 * np.pi * freq)
+    assert out.pole.tolist() == [True] and out.flagged[0] and np.isinf(out.error[0])
+    (line,) = out.warnings(freq)
+    assert "at a pole of the undamped beam" in line and "f = 1803.338482679635 Hz" in line
+    assert np.all(out.receptance.imag == 0.0)

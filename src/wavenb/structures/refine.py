@@ -419,8 +419,8 @@ def _refine(chain: _Chain) -> tuple[NDArray, NDArray, NDArray]:
         active = np.flatnonzero(~singular)
         part = chain if active.size == rows else chain.take(active)
         stalled = np.zeros(active.size, dtype=int)
-        last = np.abs(x_hi[active]).max(axis=(1, 2))     # ‖x_0‖, then ‖Δx‖ of each sweep
-        for _ in range(SWEEPS):
+        last = np.abs(x_hi[active]).max(axis=(1, 2), initial=0.0)  # ‖x_0‖, then ‖Δx‖
+        for _ in range(SWEEPS if active.size else 0):
             xa = (x_hi[active], x_lo[active])
             r = part.residual(xa)
             dx = part.solve(r[0] + r[1])
