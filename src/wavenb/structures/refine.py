@@ -83,7 +83,7 @@ class ResonanceAccuracyWarning(UserWarning):
 
 
 _U = 2.0**-53
-_CONVERGED = 2.0**-70   # a correction this small (relative) is below the last bit of a double
+_CONVERGED = 2.0**-56   # an error this small (relative) is below an eighth of a double's last bit
 
 
 @dataclass(frozen=True)
