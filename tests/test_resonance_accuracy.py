@@ -32,8 +32,10 @@ DPS = 50
 RTOL = 1e-8
 
 
-def mp_receptance(structure: wn.MultiSpanBeam, freq_hz: np.ndarray) -> np.ndarray:
-    """``y_0/f`` of the FE data of :func:`wavenb.fe_matrices`, solved in ``DPS`` digits."""
+def mp_receptance(structure: wn.MultiSpanBeam, freq_hz: np.ndarray, compensator=None
+                  ) -> np.ndarray:
+    """``y_0/f`` of the FE data of :func:`wavenb.fe_matrices`, solved in ``DPS`` digits;
+    a compensator's ``P(jω)`` (its double) enters as ``−P`` at ``y_0``."""
     fe = wn.fe_matrices(structure)
     n = fe.n_dofs
     out = []
@@ -48,6 +50,9 @@ def mp_receptance(structure: wn.MultiSpanBeam, freq_hz: np.ndarray) -> np.ndarra
                     k, m, ke = fe.stiffness[i, j], fe.mass[i, j], fe.element_stiffness[i, j]
                     row[j] = mpmath.mpc(mpmath.mpf(k) - w2 * mpmath.mpf(m), eps * mpmath.mpf(ke))
                 rows.append(row)
+            if compensator is not None:
+                p = complex(compensator(np.array([2j * np.pi * float(f)]))[0])
+                rows[0][0] -= mpmath.mpc(p.real, p.imag)
             out.append(complex(mp_solve(rows, [1] + [0] * (n - 1))[0]))
     return np.array(out)
 
@@ -57,14 +62,14 @@ def _beam(n=10, length=0.4, k1=1e5, k2=1e5, eps=1e-7) -> wn.MultiSpanBeam:
                             wn.SupportParameters(k1, k2))
 
 
-def _cli(structure: wn.MultiSpanBeam, fmin: float, fmax: float, points: int = 2):
+def _cli(structure: wn.MultiSpanBeam, fmin: float, fmax: float, points: int = 2,
+         extra: tuple[str, ...] = ()):
     b, s = structure.beam, structure.support
     args = build_parser().parse_args(
         ["frf", "--spans", str(structure.n_spans), "--span-length", repr(b.length),
          "--EI", repr(b.EI), "--rhoA", repr(b.rhoA), "--eps", repr(b.eps),
          "--k1", repr(s.k1), "--k2", repr(s.k2), "--fmin", repr(float(fmin)),
-         "--fmax", repr(float(fmax)),
-         "--points", str(points)])
+         "--fmax", repr(float(fmax)), "--points", str(points), *extra])
     with warnings.catch_warnings():
         warnings.simplefilter("error", ResonanceAccuracyWarning)  # nothing may be flagged
         return compute_frf(args)
@@ -99,13 +104,16 @@ def test_fe_data_are_the_exact_element_matrices_rounded():
                 if i < n and j < n:
                     k[i][j] += ei / span**3 * k_hat[a][b] * d[a] * d[b]
                     m[i][j] += rho * span / 420 * m_hat[a][b] * d[a] * d[b]
+    exact_ke = np.array([[float(v) for v in r] for r in k])   # the elements only
     for node in range(1, structure.n_spans):
         k[2 * node][2 * node] += Fraction(structure.support.k1)
         k[2 * node + 1][2 * node + 1] += Fraction(structure.support.k2)
     exact_k = np.array([[float(v) for v in r] for r in k])
     exact_m = np.array([[float(v) for v in r] for r in m])
     np.testing.assert_allclose(fe.stiffness, exact_k, rtol=4.5e-16, atol=0)
+    np.testing.assert_allclose(fe.element_stiffness, exact_ke, rtol=4.5e-16, atol=0)
     np.testing.assert_allclose(fe.mass, exact_m, rtol=4.5e-16, atol=0)
+    assert fe.eps == structure.beam.eps
 
 
 F_TOP_1000 = 0.24181085997750446
@@ -205,3 +213,15 @@ def test_a_row_at_an_exact_pole_is_said_to_be_one(monkeypatch):
     (line,) = out.warnings(freq)
     assert "at a pole of the undamped beam" in line and "f = 1803.338482679635 Hz" in line
     assert np.all(out.receptance.imag == 0.0)
+
+
+def test_the_closed_loop_is_closed_on_the_refined_open_loop():
+    """``--gain``: ``y/f = H / (1 − H P)`` from the refined ``H``, against the FE with ``−P``
+    in the dynamic stiffness, across the open loop's first peak."""
+    from wavenb.control import fractional_compensator
+
+    structure = paper.beam()
+    f1 = wn.natural_frequencies(structure, count=1)[0]
+    freq, h = _cli(structure, f1 * (1 - 1e-6), f1 * (1 + 1e-6), points=3,
+                   extra=("--gain", "-2300"))
+    _check(h, mp_receptance(structure, freq, fractional_compensator(-2300.0, 1.5)))
