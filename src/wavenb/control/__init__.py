@@ -32,10 +32,16 @@ from .compensators import (
 from .model import ENTRY_LAYOUT, ConstantLoopModel, DroppedTerm, FittedModel
 from .multivariable import (
     DiagonalDesign,
+    LocalOptimum,
+    MatchedStart,
+    MultiStartDesign,
     channel_power_sign,
     closed_loop_face_receptance,
     design_diagonal_hinf,
+    design_diagonal_multistart,
+    design_starts,
     diagonal_fractional,
+    matched_start,
     reflection_norm,
 )
 from .plant import (
@@ -79,6 +85,8 @@ __all__ = [
     "RealisableController", "realisable_controller",
     "diagonal_fractional", "DiagonalDesign", "design_diagonal_hinf", "reflection_norm",
     "channel_power_sign", "closed_loop_face_receptance",
+    "LocalOptimum", "MultiStartDesign", "design_starts", "design_diagonal_multistart",
+    "MatchedStart", "matched_start",
 ]
 
 

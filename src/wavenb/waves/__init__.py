@@ -5,7 +5,9 @@ form and the transitional relation (eqs. 5–15).
   :func:`element_waves` of the beam element, ``Ẽ`` and its powers (eqs. 5–15);
 - :mod:`~wavenb.waves.dispersion` — pair cosines, stop bands, the departure from the
   continuous beam;
-- :mod:`~wavenb.waves.continuation` — the analytic continuation behind eq. (9).
+- :mod:`~wavenb.waves.continuation` — the analytic continuation behind eq. (9);
+- :mod:`~wavenb.waves.jordan` — the real-Jordan form of a cell with ``n`` pairs, its pairs
+  found on the real ``s`` axis (eqs. 9–13).
 """
 
 from .continuation import EigenvalueContinuation, continue_eigenvalues, half_circle_path
@@ -39,6 +41,7 @@ from .general import (
     real_jordan_pair_blocks,
     real_jordan_pairs,
 )
+from .jordan import TRACKING_MARGIN, RealJordanForm, cell_real_jordan
 
 __all__ = [
     "CONDITION_WARNING", "POWER_TOLERANCE", "UNIT_TOLERANCE", "WaveConditioningWarning",
@@ -49,4 +52,5 @@ __all__ = [
     "EigenvalueContinuation", "half_circle_path", "continue_eigenvalues",
     "fe_cell_balance", "fe_cell_waves", "conjugate_partners", "CONJUGATE_RTOL",
     "real_jordan_pairs", "real_jordan_pair_blocks",
+    "RealJordanForm", "cell_real_jordan", "TRACKING_MARGIN",
 ]
