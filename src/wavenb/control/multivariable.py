@@ -426,7 +426,21 @@ class MultiStartDesign:
     @property
     def reaching_best(self) -> int:
         """How many starts end at :attr:`best` (:data:`SAME_OPTIMUM`)."""
-        return sum(_same(o, self.best) for o in self.optima)
+        return len(self.reaching(self.best))
+
+    def reaching(self, optimum: LocalOptimum) -> tuple[str, ...]:
+        """The labels of the starts that end at ``optimum`` (:data:`SAME_OPTIMUM`).
+
+        Parameters
+        ----------
+        optimum : LocalOptimum
+            One of :attr:`optima` (or of :attr:`distinct`).
+
+        Returns
+        -------
+        tuple of str
+        """
+        return tuple(o.label for o in self.optima if _same(o, optimum))
 
     @property
     def spread(self) -> tuple[float, float]:
@@ -437,8 +451,9 @@ class MultiStartDesign:
     @property
     def claim(self) -> str:
         """What :attr:`best` is, in words."""
-        return (f"the best of {len(self.optima)} local searches ({len(self.distinct)} distinct "
-                f"local optima); not shown to be global")
+        k = len(self.distinct)
+        return (f"the best of {len(self.optima)} local searches ({k} distinct local "
+                f"{'optimum' if k == 1 else 'optima'}); not shown to be global")
 
     def table(self, names: list[str] | None = None) -> str:
         """A fixed-format table: each start, its norm, the optimum's norm, gains, exponents.
