@@ -167,6 +167,21 @@ def test_multistart_reaches_the_analytic_optimum_of_one_channel():
         assert abs(opt.exponents[0] - a) <= 1e-6
 
 
+def test_effort_weight_of_eq_24_moves_the_optimum_as_derived():
+    # D = [0.9 + g s^{α−1}; w g s^{α−1}] with W2 = w/s: at α = 1 constant, and
+    # σ̄ = √((0.9 + g)² + w² g²) is least at g = −0.9/(1 + w²), where it is 0.9 w/√(1 + w²).
+    w = 0.5
+    s, *blocks = _decoupled()
+    S, V, J, G = (x[:, :1, :1] for x in blocks)
+    W2 = (w / s)[:, None, None]
+    res = wn.design_diagonal_multistart(s, S, V, J, G, wn.design_starts([-0.1], [0.5], 3, 2),
+                                        W2=W2)
+    assert abs(res.best.gains[0] + 0.9 / (1 + w**2)) <= 1e-4
+    assert abs(res.best.exponents[0] - 1.0) <= 1e-4
+    assert abs(res.best.hinf - 0.9 * w / np.sqrt(1 + w**2)) <= 1e-8
+    assert res.open_loop == pytest.approx(0.9, abs=1e-12)
+
+
 def test_multistart_bad_input():
     with pytest.raises(ValueError, match="starts must hold at least one"):
         wn.design_diagonal_multistart(*_decoupled(), [])

@@ -3,8 +3,9 @@
 With ``p`` actuators ``f_0 = B u`` and ``q`` sensors ``y = C q_0`` at a boundary, the wave
 relations (eqs. 16–22) are ``b̃ = S̃ ã + V u`` and ``y = J ã + G u``
 (:meth:`wavenb.structures.FECellChainWaves.boundary`).  With ``u = P y`` the reflected waves
-per incident wave are eq. (26), :func:`wavenb.closed_loop_map` (shape-generic), here with
-``W1 = I`` and ``W2 = O``:
+per incident wave are eq. (26), :func:`wavenb.closed_loop_map` (shape-generic), by default
+with ``W1 = I`` and ``W2 = O`` (``W_out`` is ``W1``; an effort weight ``W2`` of eq. 24 is
+optional in :func:`reflection_norm` and the designs):
 
 .. math:: D(jω) = S̃ + V P (I − G P)^{-1} J .
 
@@ -92,8 +93,10 @@ def diagonal_fractional(gains: ArrayLike, exponents: ArrayLike) -> Compensator:
 
 def reflection_norm(S_tilde: ArrayLike, V: ArrayLike, J: ArrayLike, G: ArrayLike,
                     P: ArrayLike, W_out: ArrayLike | None = None,
-                    W_in: ArrayLike | None = None) -> NDArray[np.float64]:
-    """``σ̄(W_out D(jω) W_in)`` per frequency with ``D`` of eq. (26), ``W1 = I``, ``W2 = O``.
+                    W_in: ArrayLike | None = None, W2: ArrayLike | None = None
+                    ) -> NDArray[np.float64]:
+    """``σ̄(D(jω) W_in)`` per frequency with ``D`` of eq. (26), ``W1 = W_out`` (default ``I``)
+    and ``W2`` (default ``O``).
 
     Parameters
     ----------
@@ -104,11 +107,13 @@ def reflection_norm(S_tilde: ArrayLike, V: ArrayLike, J: ArrayLike, G: ArrayLike
     W_out, W_in : array_like, shape (nf, n, n), optional
         Output and input weights (default the identity), e.g. the power normalisation of
         :meth:`wavenb.structures.FECellChainWaves.power_weights`.
+    W2 : array_like, shape (nf, k, p) or (k, p), optional
+        Weight on the control effort ``u`` (eq. 24); default ``O``.
 
     Returns
     -------
     ndarray, shape (nf,)
-        Largest singular value of the (weighted) reflected-wave map.
+        Largest singular value of the (weighted) map from ``ã`` to ``v = [W_out b̃; W2 u]``.
 
     Examples
     --------
@@ -121,10 +126,13 @@ def reflection_norm(S_tilde: ArrayLike, V: ArrayLike, J: ArrayLike, G: ArrayLike
     >>> print(wn.reflection_norm(S, V, J, G, np.zeros((1, 1, 1))).tolist())
     [1.0]
     """
-    D = closed_loop_map(S_tilde, V, J, G, P)
-    D = D[..., : D.shape[-1], :]       # the W1 rows (W2 = O adds zero rows)
-    if W_out is not None:
-        D = np.asarray(W_out, dtype=complex) @ D
+    if W2 is None:
+        D = closed_loop_map(S_tilde, V, J, G, P)
+        D = D[..., : D.shape[-1], :]       # the W1 rows (W2 = O adds zero rows)
+        if W_out is not None:
+            D = np.asarray(W_out, dtype=complex) @ D
+    else:
+        D = closed_loop_map(S_tilde, V, J, G, P, W1=W_out, W2=W2)
     if W_in is not None:
         D = D @ np.asarray(W_in, dtype=complex)
     return _largest_singular_value(D)
@@ -203,7 +211,8 @@ class DiagonalDesign:
 def design_diagonal_hinf(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J: ArrayLike,
                          G: ArrayLike, gains0: ArrayLike, exponents0: ArrayLike,
                          W_out: ArrayLike | None = None, W_in: ArrayLike | None = None,
-                         order: float = 32.0, maxiter: int = 4000) -> DiagonalDesign:
+                         order: float = 32.0, maxiter: int = 4000,
+                         W2: ArrayLike | None = None) -> DiagonalDesign:
     """Numeric H∞ design of ``P = diag(g_i s^{α_i})`` on a frequency grid (criterion above).
 
     The search (Nelder–Mead, ``scipy.optimize``) runs over ``log(−g_i)`` and
@@ -227,6 +236,8 @@ def design_diagonal_hinf(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J: Arra
         ``r`` of the smooth maximum (default 32).
     maxiter : int, optional
         Iteration limit of the search.
+    W2 : array_like, shape (nf, k, p) or (k, p), optional
+        Weight on the control effort (eq. 24), as in :func:`reflection_norm`; default ``O``.
 
     Returns
     -------
@@ -274,7 +285,7 @@ def design_diagonal_hinf(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J: Arra
 
     def norms(x):
         g, a = unpack(x)
-        return reflection_norm(S_tilde, V, J, G, diagonal_fractional(g, a)(s), W_out, W_in)
+        return reflection_norm(S_tilde, V, J, G, diagonal_fractional(g, a)(s), W_out, W_in, W2)
 
     def objective(x):
         sig = norms(x)
@@ -288,7 +299,7 @@ def design_diagonal_hinf(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J: Arra
                    options={"maxiter": maxiter, "xatol": 1e-6, "fatol": 1e-9})
     g, a = unpack(res.x)
     zero = np.zeros((s.size, V.shape[-1], J.shape[-2]))
-    open_loop = float(reflection_norm(S_tilde, V, J, G, zero, W_out, W_in).max())
+    open_loop = float(reflection_norm(S_tilde, V, J, G, zero, W_out, W_in, W2).max())
     return DiagonalDesign(g, a, float(norms(res.x).max()), open_loop, int(res.nfev))
 
 
@@ -560,7 +571,8 @@ def _check_start(g0: NDArray, a0: NDArray) -> None:
 def design_diagonal_multistart(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J: ArrayLike,
                                G: ArrayLike, starts, W_out: ArrayLike | None = None,
                                W_in: ArrayLike | None = None, order: float = 32.0,
-                               maxiter: int = 4000) -> MultiStartDesign:
+                               maxiter: int = 4000, W2: ArrayLike | None = None
+                               ) -> MultiStartDesign:
     """:func:`design_diagonal_hinf` from several starts; every local optimum kept.
 
     The criterion and the search are those of :func:`design_diagonal_hinf` (Nelder–Mead on
@@ -574,8 +586,8 @@ def design_diagonal_multistart(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J
         As for :func:`design_diagonal_hinf`.
     starts : sequence of (str, array_like, array_like)
         ``(label, gains0, exponents0)`` per start, e.g. :func:`design_starts`.
-    W_out, W_in, order, maxiter
-        As for :func:`design_diagonal_hinf`.
+    W_out, W_in, order, maxiter, W2
+        As for :func:`design_diagonal_hinf` (``W2``: the effort weight of eq. 24).
 
     Returns
     -------
@@ -620,9 +632,9 @@ def design_diagonal_multistart(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J
         a0 = np.asarray(check_finite_array("exponents0", a0), dtype=float)
         _check_start(g0, a0)
         start_norm = float(reflection_norm(S_tilde, V, J, G, diagonal_fractional(g0, a0)(s_arr),
-                                           W_out, W_in).max())
+                                           W_out, W_in, W2).max())
         design = design_diagonal_hinf(s_arr, S_tilde, V, J, G, g0, a0, W_out, W_in,
-                                      order=order, maxiter=maxiter)
+                                      order=order, maxiter=maxiter, W2=W2)
         optima.append(LocalOptimum(str(label), g0, a0, start_norm, design))
     return MultiStartDesign(tuple(optima), optima[0].design.open_loop)
 
