@@ -225,6 +225,13 @@ def cell_real_jordan(cell: FECell, omega: ArrayLike, waves: WaveDecomposition | 
     The pairs are found where the paper's pairing is defined, on the real ``s`` axis, and
     carried to ``s = jω`` along the quarter circle (module docstring).
 
+    Cost: ``points`` condensations and eigenvalue solves of ``T`` per frequency (more where a
+    path is refined), on top of the wave split at ``jω``: for notebook 12's zigzag cell 0.14 s
+    for 60 frequencies.  The path uses ``T`` itself (``Z_lr⁻¹``), so for a large cell with
+    strongly evanescent waves (``|λ|`` near the round-off of the largest) their eigenvalues on
+    the path carry ``T``'s rounding; :attr:`RealJordanForm.axis_conjugacy` and
+    :attr:`RealJordanForm.axis_imaginary` show whether the pairs found are still clean.
+
     Parameters
     ----------
     cell : FECell
