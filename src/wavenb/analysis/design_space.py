@@ -27,7 +27,14 @@ from fractions import Fraction
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import as_frequencies, check_finite, check_finite_array, check_positive
+from .._memory import map_chunks
+from .._validation import (
+    as_frequencies,
+    check_finite,
+    check_finite_array,
+    check_positive,
+    check_positive_int,
+)
 from ..conventions import Q_TILDE, Q_TILDE_INV, time_averaged_power
 from ..model import BeamParameters
 from ..scattering import SHEAR, force_boundary, propagating_band, sensor_relation
@@ -426,7 +433,8 @@ class RootLocus:
 
 def fractional_root_locus(fe: FEMatrices, damping: NDArray[np.float64], gains: ArrayLike,
                           exponent: float, modes: int = 8,
-                          max_denominator: int = 8) -> RootLocus:
+                          max_denominator: int = 8, executor=None,
+                          chunk: int = 16) -> RootLocus:
     """Exact poles of ``(s² M + s C + K) q = e_0 g s^α y_0`` for many gains in one batched call.
 
     The batched companion linearisation of :func:`~wavenb.analysis.fractional_root_scan`
@@ -448,6 +456,14 @@ def fractional_root_locus(fe: FEMatrices, damping: NDArray[np.float64], gains: A
         Number of oscillatory poles kept per gain (default 8).
     max_denominator : int, optional
         Largest ``q`` accepted (default 8).
+    executor : concurrent.futures.Executor, optional
+        Where the gains are solved, ``chunk`` gains a task (anything with ``submit``
+        returning futures, a ``dask.distributed.Client`` among them); default in this
+        process, all gains in one batch.  Every gain's eigenproblem is its own LAPACK call,
+        so the poles do not depend on the chunks or on where they run (with one BLAS thread
+        per worker).
+    chunk : int, optional
+        Gains per task with an ``executor`` (default 16).
 
     Returns
     -------
@@ -479,22 +495,34 @@ def fractional_root_locus(fe: FEMatrices, damping: NDArray[np.float64], gains: A
     if abs(float(frac) - exponent) > 1e-12 or frac < 0 or frac.numerator >= 2 * frac.denominator:
         raise ValueError(f"exponent must be a fraction p/q with 0 ≤ p < 2q, q ≤ "
                          f"{max_denominator}, got {exponent!r}")
-    scan = fractional_root_scan(fe, damping, g, float(frac), max_denominator=max_denominator)
+    chunk = check_positive_int("chunk", chunk)
+    parts = [g] if executor is None else [g[i:i + chunk] for i in range(0, g.size, chunk)]
+    done = map_chunks(_locus_chunk, [(fe, damping, part, float(frac), modes, max_denominator)
+                                     for part in parts], executor)
+    s = np.concatenate([part[0] for part in done])
+    if np.any(np.isnan(s)):
+        raise ValueError(f"fewer than {modes} oscillatory poles at some gain")
+    return RootLocus(g, s, np.concatenate([part[1] for part in done]).astype(np.int64))
+
+
+def _locus_chunk(fe: FEMatrices, damping: NDArray[np.float64], gains: NDArray[np.float64],
+                 exponent: float, modes: int, max_denominator: int
+                 ) -> tuple[NDArray[np.complex128], NDArray[np.int64]]:
+    """The ``modes`` oscillatory poles and the unstable count of each of ``gains`` (module
+    level, so that an executor can pickle it)."""
+    scan = fractional_root_scan(fe, damping, gains, exponent, max_denominator=max_denominator)
     q = scan.q
     arg = np.abs(np.angle(scan.w))
     s = np.where(arg < np.pi / q, scan.w, np.nan) ** q
     s = np.where(s.imag > 0, s, np.nan)
     order = np.argsort(np.where(np.isnan(s), np.inf, np.abs(s)), axis=-1)
-    s = np.take_along_axis(s, order, axis=-1)[:, :modes]
-    if np.any(np.isnan(s)):
-        raise ValueError(f"fewer than {modes} oscillatory poles at some gain")
-    unstable = scan.unstable
-    return RootLocus(g, s, unstable.astype(np.int64))
+    return np.take_along_axis(s, order, axis=-1)[:, :modes], scan.unstable
 
 
 def best_damping_gain(fe: FEMatrices, damping: NDArray[np.float64],
                       bounds: tuple[float, float], modes: slice = slice(1, 8), *,
-                      exponent: float, points: int = 121) -> tuple[float, float]:
+                      exponent: float, points: int = 121,
+                      executor=None) -> tuple[float, float]:
     """The gain in ``bounds`` that maximises the smallest damping ratio of ``modes``.
 
     A batched scan of :func:`fractional_root_locus` over a logarithmic grid of ``|g|``,
@@ -514,6 +542,9 @@ def best_damping_gain(fe: FEMatrices, damping: NDArray[np.float64],
         ``α`` of ``P = g s^α`` (the paper's is ``wavenb.paper.COMPENSATOR_EXPONENT``).
     points : int, optional
         Grid size (default 121).
+    executor : concurrent.futures.Executor, optional
+        Where the grid's gains are solved (:func:`fractional_root_locus`); default in
+        this process.
 
     Returns
     -------
@@ -543,7 +574,8 @@ def best_damping_gain(fe: FEMatrices, damping: NDArray[np.float64],
     sign = np.sign(a)
     x = np.linspace(np.log(abs(a)), np.log(abs(b)), int(points))
     stop = modes.stop if modes.stop is not None else 8
-    loc = fractional_root_locus(fe, damping, sign * np.exp(x), exponent, modes=stop)
+    loc = fractional_root_locus(fe, damping, sign * np.exp(x), exponent, modes=stop,
+                                executor=executor)
     z = np.min(loc.damping_ratio[:, modes], axis=-1)
     k = int(np.clip(np.argmax(z), 1, x.size - 2))
     c2, c1, _ = np.polyfit(x[k - 1:k + 2], z[k - 1:k + 2], 2)

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._memory import map_chunks
 from .._validation import as_frequencies
 from ..model.cells import CondensedCell
 from ..model.parameters import BeamParameters, SupportParameters
@@ -118,7 +119,7 @@ class AttenuationStudy:
 
 def peak_attenuation_study(k_values: ArrayLike, n_values: ArrayLike, compensator: Compensator,
                            band_hz: tuple[float, float],
-                           *, beam: BeamParameters, grid_points: int = 400
+                           *, beam: BeamParameters, grid_points: int = 400, executor=None
                            ) -> AttenuationStudy:
     """Closed-loop peak attenuation of the free-end receptance over a parameter grid.
 
@@ -146,6 +147,13 @@ def peak_attenuation_study(k_values: ArrayLike, n_values: ArrayLike, compensator
         The span (keyword only).
     grid_points : int
         Points of the closed-loop log grid (default 400).
+    executor : concurrent.futures.Executor, optional
+        Where the structures are evaluated, one task per ``(k, N)`` (anything with
+        ``submit`` returning futures: a ``ProcessPoolExecutor``, a
+        ``dask.distributed.Client``); default in this process.  Each task is the same
+        computation wherever it runs, so the numbers do not depend on it (with one BLAS
+        thread per worker).  A process-based executor must be able to pickle
+        ``compensator``: dask does for closures, ``ProcessPoolExecutor`` does not.
 
     Returns
     -------
@@ -168,34 +176,37 @@ def peak_attenuation_study(k_values: ArrayLike, n_values: ArrayLike, compensator
     lo, hi = band_hz
     grid = 2 * np.pi * np.logspace(np.log10(lo), np.log10(hi), int(grid_points))
     shape = (ks.size, ns.size)
-    out = {name: np.zeros(shape) for name in ("op", "cp", "mmin", "mmed")}
-    modes = np.zeros(shape, dtype=int)
-    for i, k in enumerate(ks):
-        for j, n in enumerate(ns):
-            structure = MultiSpanBeam(int(n), beam, SupportParameters(k, k))
-            fn = natural_frequencies(structure)
-            fn = fn[(fn >= lo) & (fn <= hi)]
-            w_modes = 2 * np.pi * fn
-            omega = np.concatenate([w_modes, grid])
-            wm = structure.waves(omega)
-            h_open = np.abs(wm.receptance())
-            h_closed = np.abs(wm.receptance(compensator))
-            nm = fn.size
-            modes[i, j] = nm
-            if nm:
-                h_open[:nm] = _refined_peaks(structure, w_modes, beam.eps)
-            out["op"][i, j] = np.max(h_open[:nm]) if nm else np.max(h_open)
-            out["cp"][i, j] = np.max(h_closed)
-            if nm:
-                per_mode = 20 * np.log10(h_open[:nm] / h_closed[:nm])
-                out["mmin"][i, j] = np.min(per_mode)
-                out["mmed"][i, j] = np.median(per_mode)
-            else:
-                out["mmin"][i, j] = out["mmed"][i, j] = np.nan
-    return AttenuationStudy(k_values=ks, n_values=ns, open_peak=out["op"], closed_peak=out["cp"],
-                            attenuation_db=20 * np.log10(out["op"] / out["cp"]),
-                            mode_attenuation_min_db=out["mmin"],
-                            mode_attenuation_median_db=out["mmed"], modes=modes)
+    points = [(float(k), int(n), compensator, (lo, hi), grid, beam) for k in ks for n in ns]
+    done = np.array(map_chunks(_attenuation_point, points, executor), dtype=float)
+    op, cp, mmin, mmed, nm = (done[:, c].reshape(shape) for c in range(5))
+    return AttenuationStudy(k_values=ks, n_values=ns, open_peak=op, closed_peak=cp,
+                            attenuation_db=20 * np.log10(op / cp),
+                            mode_attenuation_min_db=mmin, mode_attenuation_median_db=mmed,
+                            modes=nm.astype(int))
+
+
+def _attenuation_point(k: float, n: int, compensator: Compensator, band_hz: tuple[float, float],
+                       grid: NDArray[np.float64], beam: BeamParameters
+                       ) -> tuple[float, float, float, float, int]:
+    """One structure of :func:`peak_attenuation_study`: ``(open peak, closed peak, smallest
+    and median per-mode attenuation, modes in the band)`` (module level, so that an executor
+    can pickle it)."""
+    lo, hi = band_hz
+    structure = MultiSpanBeam(n, beam, SupportParameters(k, k))
+    fn = natural_frequencies(structure)
+    fn = fn[(fn >= lo) & (fn <= hi)]
+    w_modes = 2 * np.pi * fn
+    omega = np.concatenate([w_modes, grid])
+    wm = structure.waves(omega)
+    h_open = np.abs(wm.receptance())
+    h_closed = np.abs(wm.receptance(compensator))
+    nm = fn.size
+    if not nm:
+        return float(np.max(h_open)), float(np.max(h_closed)), np.nan, np.nan, 0
+    h_open[:nm] = _refined_peaks(structure, w_modes, beam.eps)
+    per_mode = 20 * np.log10(h_open[:nm] / h_closed[:nm])
+    return (float(np.max(h_open[:nm])), float(np.max(h_closed)), float(np.min(per_mode)),
+            float(np.median(per_mode)), nm)
 
 
 def _refined_peaks(structure: Any, w_modes: NDArray[np.float64], eps: float
