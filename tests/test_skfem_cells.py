@@ -21,6 +21,7 @@ import pytest
 import scipy.linalg as sl
 
 from wavenb.model.faces import cell_from_export
+from wavenb.reference.solids import korteweg_speeds, rectangle_torsion_constant
 
 pytest.importorskip("skfem", reason="the FE cells need scikit-fem (pip install wavenb[fe])")
 
@@ -64,13 +65,6 @@ def propagating_wavenumbers(cell, frequency, count, **kwargs):
     return np.sort_complex(k[k.real > 0])
 
 
-def _torsion_constant(a, b, terms=200):
-    """Saint-Venant torsion constant of an a × b rectangle (a ≥ b), by its series."""
-    n = np.arange(1, 2 * terms, 2)
-    return a * b ** 3 / 3 * (1 - 192 / np.pi ** 5 * (b / a)
-                             * np.sum(np.tanh(n * np.pi * a / (2 * b)) / n ** 5))
-
-
 def _counts(fields):
     names, counts = np.unique(fields, return_counts=True)
     return {str(n): int(c) for n, c in zip(names, counts, strict=True)}
@@ -110,7 +104,8 @@ def test_bar_torsion_speed_converges_to_saint_venant():
     10 × 10 are 0.43 %: the error falls as h², to the closed form."""
     w, h = BAR["width"], BAR["height"]
     G = STEEL["E"] / (2 * (1 + STEEL["nu"]))
-    c_T = np.sqrt(G * _torsion_constant(w, h) / (STEEL["rho"] * w * h * (w * w + h * h) / 12))
+    polar = w * h * (w * w + h * h) / 12
+    c_T = np.sqrt(G * rectangle_torsion_constant(w, h) / (STEEL["rho"] * polar))
     errors = []
     for n in (5, 10):
         cell = solid_bar_cell(w, h, BAR["length"], n, n, **STEEL)
@@ -205,12 +200,10 @@ def test_pipe_fluid_wave_has_the_korteweg_speed():
                                 fluid_density=rho_f)
     assert np.abs(k.imag).max() <= 1e-9 * np.abs(k).max()
     c = 2 * np.pi * f / k.real.max()  # the slower of the two: the fluid wave
-    c_f = np.sqrt(K_f / rho_f)
-    thin = {R: c_f / np.sqrt(1 + 2 * R * K_f / (E * (b - a))) for R in (a, (a + b) / 2)}
-    thick = c_f / np.sqrt(1 + 2 * K_f / E * ((b * b + a * a) / (b * b - a * a) + nu))
-    assert thin[a] / c - 1 == pytest.approx(0.0070, abs=0.0005)
-    assert thin[(a + b) / 2] / c - 1 == pytest.approx(0.0032, abs=0.0005)
-    assert abs(thick / c - 1) < 0.0015
+    speeds = korteweg_speeds(a, b, E, nu, K_f, rho_f)
+    assert speeds.thin_inner / c - 1 == pytest.approx(0.0070, abs=0.0005)
+    assert speeds.thin_mean / c - 1 == pytest.approx(0.0032, abs=0.0005)
+    assert abs(speeds.thick / c - 1) < 0.0015
 
 
 needs_pywfe = pytest.mark.skipif(not PYWFE_PIPE.is_dir(),
