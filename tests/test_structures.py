@@ -260,8 +260,13 @@ def test_committed_fig6_is_the_closed_loop_of_the_model_json_gain() -> None:
     h_open = data["open_re"] + 1j * data["open_im"]
     h_closed = data["closed_re"] + 1j * data["closed_im"]
     beam = paper.beam()
-    np.testing.assert_allclose(h_open, beam.receptance(2 * np.pi * f), rtol=1e-9, atol=0)
-    np.testing.assert_allclose(h_closed, beam.receptance(2 * np.pi * f, P), rtol=1e-9, atol=0)
+    # within the bounds the file states (its values carry the digits of those bounds)
+    tol = paper.DATA_FILES["fig6_frf.csv"].tolerances
+    assert tol["open"].rel <= 1e-3 and tol["closed"].rel <= 1e-8
+    np.testing.assert_allclose(h_open, beam.receptance(2 * np.pi * f), rtol=tol["open"].rel,
+                               atol=0)
+    np.testing.assert_allclose(h_closed, beam.receptance(2 * np.pi * f, P),
+                               rtol=tol["closed"].rel, atol=0)
     # the closed loop really depends on the gain at this tolerance
     P_off = wn.fractional_compensator(1.005 * float(controller["gain"]),
                                       float(controller["exponent"]))

@@ -9,8 +9,9 @@ link stays); a target that exists and is neither a regular file nor a directory 
 named pipe) is written in place, since atomicity has no meaning there.
 
 CSV files follow the README's data-file conventions: one header line, comma separated, one
-row per entry, floats written with ``%.17g`` (exact round trip for float64), ``\\n`` line
-endings, no complex values (split them with :func:`complex_columns`).
+row per entry, floats written with ``%.17g`` (exact round trip for float64) or, given the
+error bound of each value, with the digits that bound leaves (:func:`format_within`), ``\\n``
+line endings, no complex values (split them with :func:`complex_columns`).
 """
 
 from __future__ import annotations
@@ -38,6 +39,8 @@ __all__ = [
     "writes_outputs",
     "complex_columns",
     "csv_text",
+    "format_within",
+    "round_within",
     "read_csv",
     "read_json",
     "write_csv",
@@ -326,6 +329,80 @@ def _as_float_column(name: str, values: ArrayLike) -> np.ndarray:
     return arr
 
 
+#: A printed value's rounding may use at most this fraction of its error bound (half a unit
+#: of its last digit <= ROUNDING_SHARE * bound), so that rounding keeps it within the bound.
+ROUNDING_SHARE = 0.1
+
+
+def format_within(x: float, bound: float) -> str:
+    """``x`` with the decimal digits its error bound leaves, rounded so that the rounding
+    itself stays within a tenth of the bound.
+
+    The last digit kept is the decade ``10**q`` with ``q = floor(log10(2 * ROUNDING_SHARE *
+    bound))``: half a unit of it is at most ``ROUNDING_SHARE * bound``.  A value smaller than
+    half that unit is written ``0``.  A bound of 0 (or not finite) keeps every digit:
+    ``repr(x)``, the shortest text that gives ``x`` back.
+
+    Parameters
+    ----------
+    x : float
+        The value (finite).
+    bound : float
+        Its error bound, in its own unit (absolute), non-negative.
+
+    Returns
+    -------
+    str
+        The value's text, as short as ``%g`` makes it.
+
+    Examples
+    --------
+    >>> from wavenb.io import format_within
+    >>> format_within(2.9790682099556685e-06, 1e-8 * 2.979e-06)   # relative 1e-8
+    '2.97906821e-06'
+    >>> format_within(4.7878743006296379e-18, 1e-14)              # below its bound's digits
+    '0'
+    >>> format_within(0.1 + 0.2, 0.0)
+    '0.30000000000000004'
+    """
+    x = float(x)
+    bound = float(bound)
+    if not bound > 0.0 or not np.isfinite(bound) or x == 0.0:
+        return repr(x + 0.0)
+    q = int(np.floor(np.log10(2.0 * ROUNDING_SHARE * bound)))
+    if abs(x) < 0.5 * 10.0**q:
+        return "0"
+    digits = int(np.floor(np.log10(abs(x)))) - q + 1
+    if digits >= 17:
+        return repr(x)
+    return f"{x:.{max(digits, 1)}g}"
+
+
+def round_within(x: float, bound: float) -> float:
+    """The float that :func:`format_within` writes for ``x``: ``x`` rounded to its bound's digits.
+
+    Parameters
+    ----------
+    x : float
+        The value.
+    bound : float
+        Its error bound (absolute), non-negative.
+
+    Returns
+    -------
+    float
+        The rounded value; ``abs(result - x) <= ROUNDING_SHARE * bound`` (and one unit of the
+        float's last place).
+
+    Examples
+    --------
+    >>> from wavenb.io import round_within
+    >>> round_within(-2305.1579604712438, 1e-6 * 2305.16)
+    -2305.158
+    """
+    return float(format_within(x, bound))
+
+
 def write_csv(path: str | os.PathLike[str], columns: Mapping[str, ArrayLike]) -> Path:
     r"""Write columns of real numbers to a CSV file, deterministically and atomically.
 
@@ -382,7 +459,8 @@ def write_csv(path: str | os.PathLike[str], columns: Mapping[str, ArrayLike]) ->
     return atomic_write_bytes(path, csv_text(columns).encode("ascii"))
 
 
-def csv_text(columns: Mapping[str, ArrayLike], header: bool = True) -> str:
+def csv_text(columns: Mapping[str, ArrayLike], header: bool = True,
+             bounds: Mapping[str, ArrayLike | None] | None = None) -> str:
     r"""The text :func:`write_csv` writes for ``columns``: the one CSV format of the workbook.
 
     Parameters
@@ -393,11 +471,17 @@ def csv_text(columns: Mapping[str, ArrayLike], header: bool = True) -> str:
     header : bool, optional
         Start with the header line ``name1,name2,...`` (default).  Without it the text is
         rows only, for writing a long table chunk by chunk.
+    bounds : mapping of str to array_like or None, optional
+        The error bound of every value of a column (absolute, one per row, or one for the
+        column): the value is written with the digits its bound leaves
+        (:func:`format_within`).  ``None`` for a column (such as a frequency grid, exact by
+        construction) writes its values in full, as the shortest text that gives them back.
+        Without ``bounds`` every value is written with ``%.17g``.
 
     Returns
     -------
     str
-        ASCII lines, each value formatted with ``%.17g``, each line ending with ``\n``.
+        ASCII lines, each line ending with ``\n``.
 
     Raises
     ------
@@ -413,6 +497,11 @@ def csv_text(columns: Mapping[str, ArrayLike], header: bool = True) -> str:
     0.5,3
     >>> csv_text({"a": [1.0]}, header=False)
     '1\n'
+    >>> print(csv_text({"f": [1.0, 2.5], "h": [1 / 3, 2 / 3]}, bounds={"f": None, "h": 1e-4}),
+    ...       end="")
+    f,h
+    1.0,0.33333
+    2.5,0.66667
     """
     if not isinstance(columns, Mapping) or len(columns) == 0:
         raise ValueError("write_csv needs a non-empty mapping of columns")
@@ -425,11 +514,26 @@ def csv_text(columns: Mapping[str, ArrayLike], header: bool = True) -> str:
                 f"column {name!r} has {arr.shape[0]} rows but column {names[0]!r} has {n_rows}"
             )
 
-    fmt = _FLOAT_FORMAT.__mod__
     lines = [",".join(names)] if header else []
-    lines.extend(
-        ",".join(map(fmt, row)) for row in zip(*(arr.tolist() for arr in arrays), strict=True)
-    )
+    if bounds is None:
+        fmt = _FLOAT_FORMAT.__mod__
+        texts = [map(fmt, arr.tolist()) for arr in arrays]
+    else:
+        unknown = set(bounds) - set(names)
+        if unknown:
+            raise ValueError(f"bounds name columns that are not given: {sorted(unknown)}")
+        texts = []
+        for name, arr in zip(names, arrays, strict=True):
+            bound = bounds.get(name)
+            if bound is None:
+                texts.append([repr(v + 0.0) for v in arr.tolist()])
+                continue
+            per_row = np.broadcast_to(np.asarray(bound, dtype=np.float64), arr.shape)
+            if np.any(per_row < 0) or not np.all(np.isfinite(per_row)):
+                raise ValueError(f"bounds of column {name!r} must be finite and non-negative")
+            texts.append([format_within(v, b) for v, b in zip(arr.tolist(), per_row.tolist(),
+                                                               strict=True)])
+    lines.extend(",".join(row) for row in zip(*texts, strict=True))
     return "".join(line + "\n" for line in lines)
 
 

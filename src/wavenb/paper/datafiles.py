@@ -4,9 +4,13 @@ which notebooks read it, and the provenance every file carries.
 :data:`DATA_FILES` is the one registry.  From it
 
 - :func:`save_data` writes a data file with its provenance (the notebook that made it, the
-  package version and a hash of the lock ``environment.txt``) and its units: a CSV gets a
-  sidecar ``<name>.meta.json`` (the CSV itself keeps its single header line), a JSON file a
-  ``"provenance"`` key, a Markdown file a closing comment;
+  package version and a hash of the lock ``environment.txt``), its units and its stated error
+  bounds: a CSV gets a sidecar ``<name>.meta.json`` (the CSV itself keeps its single header
+  line), a JSON file a ``"provenance"`` key, a Markdown file a closing comment;
+- every number is written with the digits its error bound leaves (:class:`Tolerance`,
+  :func:`wavenb.io.format_within`): the bound is stated once here, per column of a CSV or
+  per key of a JSON file, and ``tools/check_outputs.py`` (``make check-outputs``) compares a
+  regenerated file with the committed one within it;
 - ``python -m wavenb.paper.datafiles --make`` prints the Makefile fragment
   ``notebooks/deps.mk`` that orders the notebooks by the files they read, so that
   ``make workbook`` runs independent notebooks in parallel;
@@ -18,6 +22,7 @@ Nothing here is a timestamp, so rewriting a file with the same content gives the
 from __future__ import annotations
 
 import argparse
+import fnmatch
 import hashlib
 import json
 import sys
@@ -26,6 +31,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from .. import __version__
 from .. import io as wio
 from .paths import data_path, repo_root
@@ -33,9 +40,11 @@ from .paths import data_path, repo_root
 __all__ = [
     "DATA_FILES",
     "DataFile",
+    "Tolerance",
     "deps_makefile",
     "lock_hash",
     "notebook_order",
+    "csv_bounds",
     "provenance",
     "readme_map",
     "save_data",
@@ -51,6 +60,82 @@ def _columns(prefixes: Mapping[str, str]) -> dict[str, str]:
         for suffix in _PAIR:
             out[prefix + suffix] = unit
     return out
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """The stated error bound of the values of a data-file column or JSON key.
+
+    A value ``x`` is accurate to ``abs + rel * scale``, ``scale`` being ``|x|``, or the
+    modulus ``|z|`` for the two columns ``<name>_re``, ``<name>_im`` of a complex quantity
+    (the error of a complex number is relative to its modulus, not to each part).  The file
+    writes the value with the digits this bound leaves (:func:`wavenb.io.format_within`:
+    half a unit of the last digit is at most a tenth of the bound), and ``make
+    check-outputs`` accepts a regenerated value that differs from the committed one by at
+    most the bound.
+
+    Parameters
+    ----------
+    rel : float
+        Relative part of the bound.
+    abs : float
+        Absolute part, in the column's unit.
+    basis : str
+        Where the bound comes from: the notebook's check it rests on, or the round-off
+        estimate, and the largest move measured between two CPUs.
+    exact : bool
+        The values are where the others were evaluated (a frequency grid): they are written
+        in full (the shortest text that gives the float back), and ``rel``/``abs`` only say
+        how far a regenerated grid may move (a located peak moves with round-off).
+
+    Examples
+    --------
+    >>> Tolerance(rel=1e-8, abs=1e-12).bound(-2.0) == 1e-12 + 2e-8
+    True
+    """
+
+    rel: float = 0.0
+    abs: float = 0.0
+    basis: str = ""
+    exact: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("rel", "abs"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and np.isfinite(value) and value >= 0):
+                raise ValueError(f"{name} must be a finite non-negative number, got {value!r}")
+        if not self.exact and self.rel == 0 and self.abs == 0:
+            raise ValueError("rel and abs must not both be 0 (use exact=True for a grid)")
+
+    def bound(self, scale: Any) -> Any:
+        """The bound ``abs + rel * |scale|`` (elementwise for an array).
+
+        Parameters
+        ----------
+        scale : float, complex or array_like
+            The value, or its magnitude: its modulus is taken (for a complex quantity the
+            error is relative to the modulus).
+
+        Returns
+        -------
+        float or numpy.ndarray
+            The absolute error bound.
+        """
+        out = self.abs + self.rel * np.abs(np.asarray(scale)).astype(np.float64)
+        return float(out) if out.ndim == 0 else out
+
+    def as_dict(self) -> dict[str, Any]:
+        """The bound as the data files' provenance states it.
+
+        Returns
+        -------
+        dict
+            ``rel``, ``abs``, ``basis`` and, for an exact column, ``exact``.
+        """
+        out: dict[str, Any] = {"rel": self.rel, "abs": self.abs, "basis": self.basis}
+        if self.exact:
+            out["exact"] = True
+        return out
 
 
 @dataclass(frozen=True)
@@ -71,6 +156,12 @@ class DataFile:
         dimensionless.
     description : str
         One sentence on what the file holds.
+    tolerances : dict of str to Tolerance
+        The stated error bound of its values.  CSV: by column, a complex quantity by the
+        prefix of its two columns (``"open"`` for ``open_re``, ``open_im``); every column has
+        one.  JSON: by pattern (:mod:`fnmatch`) over the dotted path of a number
+        (``"fit.S.1.0.coefficient"``), the first match applying; ``"*"`` matches all.  A
+        Markdown file's numbers are printed text, compared to their last digit.
 
     Examples
     --------
@@ -85,6 +176,7 @@ class DataFile:
     readers: tuple[str, ...]
     units: dict[str, str] = field(default_factory=dict)
     description: str = ""
+    tolerances: dict[str, Tolerance] = field(default_factory=dict)
 
     @property
     def path(self) -> Path:
@@ -96,6 +188,106 @@ class DataFile:
         """Path of the sidecar provenance file of a CSV, ``None`` for other kinds."""
         return data_path(self.name + ".meta.json") if self.name.endswith(".csv") else None
 
+    def column_tolerance(self, column: str) -> Tolerance:
+        """The bound of CSV column ``column`` (of its complex quantity for ``_re``/``_im``).
+
+        Parameters
+        ----------
+        column : str
+            A column of the file, e.g. ``"open_re"``.
+
+        Returns
+        -------
+        Tolerance
+            The stated bound.
+
+        Raises
+        ------
+        ValueError
+            If the column has no stated bound.
+        """
+        for key in (column, column.removesuffix("_re").removesuffix("_im")):
+            if key in self.tolerances:
+                return self.tolerances[key]
+        raise ValueError(f"column must have a stated tolerance in {self.name}, got {column!r}")
+
+    def key_tolerance(self, path: str) -> Tolerance:
+        """The bound of the JSON number at dotted ``path`` (the first matching pattern).
+
+        Parameters
+        ----------
+        path : str
+            Dotted path of the number, list indices included (``"controller.gain"``).
+
+        Returns
+        -------
+        Tolerance
+            The bound of the first pattern that matches.
+
+        Raises
+        ------
+        ValueError
+            If no pattern matches.
+        """
+        for pattern, tol in self.tolerances.items():
+            if fnmatch.fnmatchcase(path, pattern):
+                return tol
+        raise ValueError(f"path must match a tolerance pattern of {self.name}, got {path!r}")
+
+
+# --- the stated error bounds (Tolerance): one home, used by save_data and make check-outputs ---
+# Each rests on a check its notebook makes, or on the round-off estimate ε·cond (ε the machine
+# epsilon) where the notebook checks a different quantity; each is at least ten times the
+# largest move measured between this machine's CPU and the emulated older one (make workbook
+# against make workbook CPU=other; docs/cross-cpu.md has the table).
+_LOG_GRID = Tolerance(rel=1e-14, exact=True, basis=(
+    "the log-spaced frequency grid, where the other columns were evaluated: written in full; "
+    "numpy.logspace may differ by a few units of the last place between CPUs (moved: 0)"))
+_S_LIKE = Tolerance(rel=1e-10, abs=1e-15, basis=(
+    "round-off: ε·cond of the eigenvector matrix (cond = 1 at 1 Hz, <= 37.4 on the grid, "
+    "notebook 02) for the entries computed by cancellation: S21, whose floor notebook 05b "
+    "states (2.2e-16 at 1 Hz, where |S21| = 3.2e-11, and notebook 05b's identity "
+    "|S21/S12| / |V2/V1| = 1 holds to 1e-5 there); relative 1e-10 for the entries of the "
+    "stop bands, which grow to 1.6e3 (notebook 05a's hand computation agrees to < 1e-12 at "
+    "100 Hz; moved: 6.2e-13 relative, 1.6e-16 absolute)"))
+_V_LIKE = Tolerance(rel=1e-10, abs=2e-20, basis=(
+    "round-off: V2 is computed by cancellation against V1, so its floor is ε·cond·|V1|, at "
+    "most 9.1e-21 m/N on the grid; relative 1e-10 as for S (moved: 2.1e-13 relative, "
+    "4.2e-21 m/N absolute)"))
+_LAMBDA = Tolerance(abs=4e-9, basis=(
+    "notebook 02 checks max |Y^-1 T Y - diag(λ)| < 1e-9 on the whole grid; by Gershgorin "
+    "every eigenvalue of T then lies within 4 × 1e-9 (a row of four entries) of the computed "
+    "one (|λ| <= 1; moved: 5.9e-16)"))
+_DERIVED = Tolerance(rel=1e-6, basis=(
+    "results derived from the data files above (a fit, an optimum, a root): they move with "
+    "their inputs' bounds and round-off; moved at most 1.7e-7 relative (the fits of S21 and "
+    "V2, whose entries lie nearest their round-off floor), far below the fits' own standard "
+    "errors"))
+
+_FIT_FLOOR = Tolerance(rel=1e-5, basis=(
+    "the fits of S21 and V2, whose entries lie nearest their round-off floor: fig5's S21 and "
+    "V2 are stated to 3e-5 relative at 1 Hz, and their fits (coefficient, exponent, phase, "
+    "residuals, departure above the band) moved by up to 1.7e-6 relative when fig5 was "
+    "rounded to its bounds and by 1.7e-7 between CPUs"))
+_FIT = Tolerance(rel=1e-8, basis=(
+    "the other fits, from fig5 data accurate to 1e-10 relative: the fitted quantities moved "
+    "by up to 3e-9 relative (a free exponent near 0 is a difference) when fig5 was rounded "
+    "to its bounds, by 3.5e-13 between CPUs"))
+_FIT_DIMENSIONLESS = Tolerance(rel=1e-8, abs=1e-10, basis=(
+    "exponents, phase errors and residuals of the fits are dimensionless and some are near "
+    "0 (S11's free exponent, -1e-5): absolute 1e-10 besides the fits' relative 1e-8"))
+_GAIN = Tolerance(rel=1e-9, basis=(
+    "the designed compensator: notebook 06's hand computation of the gain agrees with the "
+    "library to 1.7e-13; the gain moved by 2.2e-11 relative when fig5 was rounded to its "
+    "bounds, by 0 between CPUs; Figure 6's closed loop (relative 1e-8) needs it to better "
+    "than 1e-8"))
+_MODEL = {
+    "fit.S.1.0.*": _FIT_FLOOR, "fit.V.1.*": _FIT_FLOOR,
+    "fit.departure_above_band.S21.*": _FIT_FLOOR, "fit.departure_above_band.V2.*": _FIT_FLOOR,
+    "fit.*.exponent*": _FIT_DIMENSIONLESS, "fit.*.phase_error": _FIT_DIMENSIONLESS,
+    "fit.*.residual_*": _FIT_DIMENSIONLESS,
+    "controller.criteria.*": _DERIVED, "controller.*": _GAIN, "*": _FIT,
+}
 
 _FIG5_UNITS = {"freq_hz": "Hz",
                **_columns({f"S{i}{j}": "1" for i in (1, 2) for j in (1, 2)}),
@@ -112,6 +304,7 @@ DATA_FILES: dict[str, DataFile] = {
             units={"freq_hz": "Hz", **_columns({"lambda1": "1", "lambda2": "1"})},
             description="Right-going eigenvalues λ1, λ2 of one element's transfer matrix "
                         "(Figure 4).",
+            tolerances={"freq_hz": _LOG_GRID, "lambda1": _LAMBDA, "lambda2": _LAMBDA},
         ),
         DataFile(
             "fig5_scattering.csv",
@@ -121,6 +314,9 @@ DATA_FILES: dict[str, DataFile] = {
             description="Free-end scattering S, actuation V, sensor J and G of eqs. (33)–(36) "
                         "in the real-Jordan basis, for a unit shear force at node 0 "
                         "(Figure 5).",
+            tolerances={"freq_hz": _LOG_GRID,
+                        **{n: _S_LIKE for n in ("S11", "S12", "S21", "S22", "J1", "J2")},
+                        **{n: _V_LIKE for n in ("V1", "V2", "G")}},
         ),
         DataFile(
             "model.json",
@@ -137,6 +333,7 @@ DATA_FILES: dict[str, DataFile] = {
             },
             description="The fitted power-law model of the free end and the designed "
                         "compensator gain.",
+            tolerances=_MODEL,
         ),
         DataFile(
             "fig6_frf.csv",
@@ -145,6 +342,23 @@ DATA_FILES: dict[str, DataFile] = {
             units={"freq_hz": "Hz", **_columns({"open": "m/N", "closed": "m/N"})},
             description="Free-end receptance y0/f without and with the compensator "
                         "(Figure 6).",
+            tolerances={
+                "freq_hz": Tolerance(rel=1e-7, exact=True, basis=(
+                    "the data grid: log-spaced points, the located peaks and f_p(1 ± kε) "
+                    "around the open-loop ones, written in full; a broad closed-loop maximum "
+                    "is located only to about √u of its width (moved: 1.25e-8 relative)")),
+                "open": Tolerance(rel=1e-3, basis=(
+                    "notebook 07 checks the wave model against the global FE assembly: "
+                    "relative difference < 1e-3 within 1e4·ε of an open-loop peak, where the "
+                    "FE solve is singular up to ε, and < 1e-8 elsewhere; the bound is the "
+                    "larger (moved: 6.5e-5 relative, on the flank of a peak whose located "
+                    "frequency moved by 4e-12)")),
+                "closed": Tolerance(rel=1e-8, basis=(
+                    "notebook 07 checks the closed loop's wave model against the global FE "
+                    "assembly: relative difference < 1e-8 everywhere (moved: 1.2e-7 "
+                    "relative, at a closed-loop peak whose grid point moved; 1.9e-8 once "
+                    "the grid's move is allowed for)")),
+            },
         ),
         DataFile(
             "reproduction_report.md",
@@ -153,6 +367,9 @@ DATA_FILES: dict[str, DataFile] = {
             units={"table": "each row states its own unit"},
             description="The reproduction report: the paper's numbers against ours, with a "
                         "verdict each; the README carries it verbatim.",
+            tolerances={"*": Tolerance(rel=1e-4, basis=(
+                "printed text: its numbers are compared to one unit of their last printed "
+                "digit; rel is the bound of the values of reproduction_report.json"))},
         ),
         DataFile(
             "reproduction_report.json",
@@ -163,6 +380,12 @@ DATA_FILES: dict[str, DataFile] = {
                            "coefficients as in model.json, levels in dB, frequencies in Hz)"},
             description="The rows of the reproduction report, from which the README's summary "
                         "is generated.",
+            tolerances={
+                "rows.*.value": Tolerance(rel=1e-4, basis=(
+                    "the report prints four significant digits; the values are derived "
+                    "results, one of them a difference of two natural frequencies (0.000323 "
+                    "%) that moved 2.8e-6 relative")),
+                "*": _DERIVED},
         ),
         DataFile(
             "stability_summary.json",
@@ -176,6 +399,7 @@ DATA_FILES: dict[str, DataFile] = {
                              "positive_gain_unstable_roots are counts"},
             description="The closed-loop stability verdicts of notebook 08, from which the "
                         "README's 'beyond the paper' block is generated.",
+            tolerances={"*": _DERIVED},
         ),
         DataFile(
             "design_space.json",
@@ -187,6 +411,7 @@ DATA_FILES: dict[str, DataFile] = {
                    "realisable": "largest real part of a closed-loop eigenvalue in 1/s"},
             description="The design space of notebook 13: the best gains by each criterion, "
                         "absorbed and reflected power, effort, a realisable controller.",
+            tolerances={"*": _DERIVED},
         ),
         DataFile(
             "general_cells_waves.csv",
@@ -196,6 +421,11 @@ DATA_FILES: dict[str, DataFile] = {
                    **_columns({"lambda1": "1", "lambda2": "1", "lambda3": "1"})},
             description="The three right-going wave eigenvalues of the zigzag frame cell, by "
                         "decreasing modulus (what 'wavenb waves --cell' writes).",
+            tolerances={"freq_hz": _LOG_GRID, **{f"lambda{i}": Tolerance(abs=1e-10, basis=(
+                "notebook 12: the library agrees with the hand computation to 2e-15, "
+                "λ·(1/λ) - 1 to 2.2e-16, eigenvector condition number 44.3, so ε·cond is "
+                "1e-14; 1e-10 is the bound the CLI's test holds 'wavenb waves' to (|λ| <= 1; "
+                "moved: 0)")) for i in (1, 2, 3)}},
         ),
         DataFile(
             "general_cells_frf.csv",
@@ -204,6 +434,17 @@ DATA_FILES: dict[str, DataFile] = {
             units={"freq_hz": "Hz", **_columns({"open": "m/N", "closed": "m/N"})},
             description="Receptance X0/F_X at the free face of the ten-cell zigzag frame, "
                         "without and with the diagonal fractional compensator.",
+            tolerances={
+                "freq_hz": _LOG_GRID,
+                "open": Tolerance(rel=1e-9, abs=2e-15, basis=(
+                    "notebook 12 checks the wave model against the refined global FE: "
+                    "<= 1e-9 relative away from antiresonances, 3.0e-10 of the peak "
+                    "(1.1e-6 m/N) everywhere (moved: 4.6e-12 relative)")),
+                "closed": Tolerance(rel=1e-9, abs=3e-18, basis=(
+                    "notebook 12 checks the closed loop's wave model against the global FE: "
+                    "largest difference 6.4e-13 of max |H| (2.8e-9 m/N); bounded here by "
+                    "1e-9 of the value plus 1e-9 of max |H| (moved: 1.9e-13 relative)")),
+            },
         ),
     )
 }
@@ -253,7 +494,8 @@ def provenance(name: str, notebook: str) -> dict[str, Any]:
     -------
     dict
         ``file``, ``description``, ``notebooks`` (every writer of the file, as repository
-        paths), ``wavenb_version``, ``lock`` (:func:`lock_hash`) and ``units``.
+        paths), ``wavenb_version``, ``lock`` (:func:`lock_hash`), ``units`` and
+        ``tolerances`` (the stated error bounds, :class:`Tolerance`).
 
     Raises
     ------
@@ -280,7 +522,63 @@ def provenance(name: str, notebook: str) -> dict[str, Any]:
         "wavenb_version": __version__,
         "lock": lock_hash(),
         "units": dict(entry.units),
+        "tolerances": {key: tol.as_dict() for key, tol in entry.tolerances.items()},
     }
+
+
+def csv_bounds(name: str, columns: Mapping[str, Any]) -> dict[str, Any]:
+    """The error bound of every value of CSV data file ``name``, column by column.
+
+    Parameters
+    ----------
+    name : str
+        A CSV key of :data:`DATA_FILES`.
+    columns : mapping of str to array_like
+        Its columns, as for :func:`save_data`.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray or None
+        Per column, the absolute bound of each row (``abs + rel * scale``, ``scale`` the
+        modulus for the two columns of a complex quantity), or ``None`` for an exact column.
+
+    Examples
+    --------
+    >>> b = csv_bounds("fig6_frf.csv", {"freq_hz": [1.0], "open_re": [3.0], "open_im": [4.0],
+    ...                                 "closed_re": [0.0], "closed_im": [1.0]})
+    >>> b["freq_hz"], float(b["open_im"][0]), float(b["closed_re"][0])
+    (None, 0.005, 1e-08)
+    """
+    entry = _entry(name)
+    out: dict[str, Any] = {}
+    for column, values in columns.items():
+        tol = entry.column_tolerance(column)
+        if tol.exact:
+            out[column] = None
+            continue
+        scale = np.abs(np.asarray(values, dtype=np.float64))
+        if column.endswith(_PAIR):
+            stem = column[:-3]
+            pair = [np.asarray(columns[stem + sfx], dtype=np.float64) for sfx in _PAIR
+                    if stem + sfx in columns]
+            if len(pair) == 2:
+                scale = np.hypot(*pair)
+        out[column] = tol.bound(scale)
+    return out
+
+
+def _round_json(entry: DataFile, obj: Any, path: str = "") -> Any:
+    """``obj`` with every float rounded to the digits of its bound (bools and ints kept)."""
+    if isinstance(obj, Mapping):
+        return {k: _round_json(entry, v, f"{path}.{k}" if path else str(k))
+                for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_round_json(entry, v, f"{path}.{i}" if path else str(i))
+                for i, v in enumerate(obj)]
+    if isinstance(obj, float | np.floating) and not isinstance(obj, bool):
+        tol = entry.key_tolerance(path)
+        return float(obj) if tol.exact else wio.round_within(float(obj), tol.bound(obj))
+    return obj
 
 
 def save_data(name: str, content: Any, *, notebook: str) -> Path:
@@ -302,6 +600,9 @@ def save_data(name: str, content: Any, *, notebook: str) -> Path:
     -------
     pathlib.Path
         The data file written (for a CSV, its sidecar ``<name>.meta.json`` is written too).
+        Every number is written with the digits of its stated bound
+        (:attr:`DataFile.tolerances`, :func:`wavenb.io.format_within`), an exact column in
+        full.
         Under ``WAVENB_OUTPUTS=check`` (``make test``; :func:`wavenb.io.writes_outputs`) the
         content is checked the same way but nothing is written, and the path is returned.
 
@@ -328,12 +629,13 @@ def save_data(name: str, content: Any, *, notebook: str) -> Path:
             raise ValueError(f"content of {name} must have the columns {list(entry.units)}, "
                              f"got {got}")
         # the bytes write_csv and write_json would write, the data file first
-        files = {entry.path: wio.csv_text(content).encode("ascii"),
+        text = wio.csv_text(content, bounds=csv_bounds(name, content))
+        files = {entry.path: text.encode("ascii"),
                  entry.meta_path: wio.json_text(record).encode("utf-8")}
     elif name.endswith(".json"):
         if not isinstance(content, Mapping):
             raise ValueError(f"content of {name} must be a mapping, got {type(content).__name__}")
-        body = {k: v for k, v in content.items() if k != "provenance"}
+        body = _round_json(entry, {k: v for k, v in content.items() if k != "provenance"})
         files = {entry.path: wio.json_text({**body, "provenance": record}).encode("utf-8")}
     else:
         if not isinstance(content, str):
