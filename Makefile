@@ -9,6 +9,8 @@
 #                    workers (FORCE=1: every notebook)
 #   make lab         JupyterLab on the notebooks, from its own .venv-lab (environment-lab.txt)
 #   make test-other-cpu  nbval on every notebook as on another CPU (OTHER_CPU below)
+#   make check-outputs  data/, figures/ and the notebooks' outputs against the committed ones,
+#                    each within its stated tolerance (tools/check_outputs.py)
 #   make generate    print the closed-form element from the sympy derivation (src/wavenb/model/_generated.py)
 #   make bench       run every benchmark (benchmarks/run_all.py) into benchmarks/RESULTS.md
 #   make lint        ruff on src, tests, benchmarks, tools, examples
@@ -62,7 +64,7 @@ export JUPYTER_PREFER_ENV_PATH := 1
 NBVAL_FLAGS := --nbval --nbval-current-env --nbval-sanitize-with notebooks/sanitize.cfg \
 	-p no:cacheprovider
 
-.PHONY: .venv workbook test test-other-cpu bench lint clean-venv nb nbval generate site \
+.PHONY: .venv workbook test test-other-cpu check-outputs bench lint clean-venv nb nbval generate site \
 	browser-test browser-deps lab
 
 .venv: $(STAMP)
@@ -156,6 +158,13 @@ test-other-cpu: $(STAMP)
 	$(OTHER_CPU) WAVENB_OUTPUTS=check $(PY) -m pytest -p no:cacheprovider -n $(TEST_JOBS) \
 		--dist loadscope $(NBVAL_FLAGS) $(NOTEBOOKS); \
 	echo "test-other-cpu: passed in $$(( $$(date +%s) - start )) s with $(TEST_JOBS) jobs"
+
+# make check-outputs: after make workbook (on any CPU), every tracked file of data/, figures/
+# and notebooks/ against its committed version (git HEAD): exit 0 only when every difference
+# is within the file's stated tolerance (wavenb.paper.datafiles.DATA_FILES; the rules for
+# figures and notebook text are in tools/check_outputs.py).  It names each file that moved.
+check-outputs: $(STAMP)
+	$(PY) tools/check_outputs.py
 
 # One notebook at a time while developing: make nb NB=notebooks/05_x.ipynb ; make nbval NB=...
 nb: $(STAMP)
