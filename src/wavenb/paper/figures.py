@@ -25,7 +25,8 @@ _FIG5_UNITS = {"S11": "", "S12": "", "S21": "", "S22": "", "V1": " [m/N]", "V2":
 
 
 def plot_support_scattering(f_hz: Any, r: Any, t: Any, balance: Any | None = None,
-                            title: str = "Propagating wave at one elastic support") -> Figure:
+                            title: str = "Propagating wave at one elastic support",
+                            balance_bound: float = 1e-12) -> Figure:
     """``|r|`` and ``|t|`` of the propagating wave at one support (eq. 32) against frequency.
 
     The support's junction matrix ``R`` of eq. (32) scatters an incident propagating wave
@@ -41,7 +42,11 @@ def plot_support_scattering(f_hz: Any, r: Any, t: Any, balance: Any | None = Non
         Complex reflection and transmission coefficients (dimensionless, NaN where no wave
         propagates), shape ``(nf,)``.
     balance : array_like, optional
-        ``| |r|² + |t|² − 1 |`` of the undamped support, drawn on a second panel.
+        ``| |r|² + |t|² − 1 |`` of the undamped support: a second panel shades where it is
+        below ``balance_bound`` (it is round-off there, and the noise is not drawn) and marks
+        any value above.
+    balance_bound : float, optional
+        The bound the balance is checked against (1e-12).
     title : str, optional
         Title of the first panel.
 
@@ -77,8 +82,20 @@ def plot_support_scattering(f_hz: Any, r: Any, t: Any, balance: Any | None = Non
     ax.set_title(title)
     if balance is not None:
         bx = axes[1, 0]
-        bx.loglog(f_hz, np.maximum(np.asarray(balance, dtype=float), 1e-17),
-                  gid=ROUNDOFF_GID)  # round-off: differs between CPUs, not in the digest
+        # The balance is round-off, which differs between CPUs: the panel shows the bound it
+        # keeps (shaded where it holds), not the noise; a value above the bound is marked.
+        b = np.asarray(balance, dtype=float)
+        f_arr = np.asarray(f_hz, dtype=float)
+        held = np.isfinite(b) & (b < balance_bound)
+        bx.fill_between(f_arr, 1e-17, balance_bound, where=held, color="C0", alpha=0.3,
+                        lw=0, label=f"below {balance_bound:.0e} (round-off, not drawn)")
+        bx.axhline(balance_bound, color="k", lw=0.8, ls=":")
+        over = np.isfinite(b) & ~held
+        if over.any():
+            bx.plot(f_arr[over], b[over], "x", color="C3", label="above the bound")
+        bx.set_xscale("log")
+        bx.set_yscale("log")
+        bx.legend(loc="upper right")
         bx.set_ylabel("| |r|² + |t|² − 1 |  (ε = 0)")
         bx.set_ylim(1e-17, 1e-10)
     axes[-1, 0].set_xlabel("frequency [Hz]")
@@ -472,7 +489,7 @@ def plot_continuation(s_paths: Any, lam1: Any, lam2: Any, lam1_c: Any | None = N
 
 
 def plot_chain_error(f_hz: Any, n_cells: Any, err_product: Any, err_waves: Any,
-                     boundary_n: Any | None = None) -> Figure:
+                     boundary_n: Any | None = None, floor: float = 1e-10) -> Figure:
     """Relative error of the clamped–free chain receptance: ``Tⁿ`` vs eq. (15), vs global FE.
 
     ``err_product`` and ``err_waves`` have shape ``(len(n_cells), len(f_hz))``; non-finite
@@ -491,12 +508,17 @@ def plot_chain_error(f_hz: Any, n_cells: Any, err_product: Any, err_waves: Any,
         Relative error of the eq. (15) receptance, shape ``(nn, nf)``.
     boundary_n : array_like, optional
         The ``n`` at which ``u |λ2|⁻ⁿ = 1e-6`` at each frequency, shape ``(nf,)``, drawn dashed.
+    floor : float, optional
+        Errors below this bound are drawn as one colour, "below the bound", instead of their
+        noise: they are round-off, and below 1e-10 the global FE reference itself may lose
+        digits (notebook 04), so the comparison says nothing there.
 
     Returns
     -------
     matplotlib.figure.Figure
-        Two contour maps of ``log10`` of the errors and their colour bar.  Both maps are
-        round-off errors, which differ visibly between CPUs: their contour sets carry the gid
+        Two contour maps of ``log10`` of the errors, clipped below at ``floor``, and their
+        colour bar.  Both maps are round-off errors, whose contours above the floor move
+        visibly between CPUs: their contour sets carry the gid
         :data:`wavenb.plotting.ROUNDOFF_GID`, so that :func:`wavenb.plotting.figure_digest`
         covers the rest (axes, dashed boundary, colour bar, texts) but not them.
 
@@ -517,11 +539,12 @@ def plot_chain_error(f_hz: Any, n_cells: Any, err_product: Any, err_waves: Any,
 
     use_style()
     fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.8), sharey=True)
-    levels = np.arange(-17, 1)
+    low = int(np.floor(np.log10(floor)))
+    levels = np.arange(low, 1)
     for ax, err, title in zip(axes, (err_product, err_waves),
                               ("plain product Tⁿ", "causal wave form, eq. (15)"), strict=True):
         e = np.asarray(err, dtype=float)
-        e = np.where(np.isfinite(e), np.clip(e, 1e-17, 1.0), 1.0)
+        e = np.where(np.isfinite(e), np.clip(e, 10.0**low, 1.0), 1.0)
         cs = ax.contourf(f_hz, n_cells, np.log10(e), levels=levels, cmap="viridis")
         cs.set_gid(ROUNDOFF_GID)  # round-off errors: their contours move between CPUs
         ax.set_xscale("log")
@@ -534,7 +557,8 @@ def plot_chain_error(f_hz: Any, n_cells: Any, err_product: Any, err_waves: Any,
             ax.set_ylim(min(n_cells), max(n_cells))
             ax.legend(loc="upper right")
     axes[0].set_ylabel("number of cells n")
-    fig.colorbar(cs, ax=axes, label="log10 relative error vs global FE")
+    fig.colorbar(cs, ax=axes, label=f"log10 relative error vs global FE (below {floor:.0e}: "
+                                    "round-off, one colour)")
     return fig
 
 
