@@ -213,10 +213,13 @@ def test_committed_fig5_csv_follows_conventions_and_matches_the_library() -> Non
     f = data["freq_hz"]
     assert f.size >= 1000 and f[0] == 1.0 and f[-1] == 1e4 and np.all(np.diff(f) > 0)
     rel = free_end_relations(2 * np.pi * f, PAPER_BEAM)
+    tol = paper.DATA_FILES["fig5_scattering.csv"].tolerances
     for name, z in rel.columns().items():
         stored = data[f"{name}_re"] + 1j * data[f"{name}_im"]
-        scale = np.abs(z).max() if name in ("S21", "V2") else np.abs(z)
-        assert np.all(np.abs(stored - z) <= 1e-9 * scale)
+        # within the file's stated bound (relative to the modulus; S21 and V2, computed by
+        # cancellation, to 3e-5 of themselves), and no looser than 1e-9 of the largest entry
+        assert tol[name].rel <= (3e-5 if name in ("S21", "V2") else 1e-9), name
+        assert np.all(np.abs(stored - z) <= tol[name].bound(z)), name
 
 
 def test_committed_model_json_fit_reads_as_power_laws() -> None:

@@ -243,17 +243,20 @@ class DataFile:
 _LOG_GRID = Tolerance(rel=1e-14, exact=True, basis=(
     "the log-spaced frequency grid, where the other columns were evaluated: written in full; "
     "numpy.logspace may differ by a few units of the last place between CPUs (moved: 0)"))
-_S_LIKE = Tolerance(rel=1e-10, abs=1e-15, basis=(
-    "round-off: ε·cond of the eigenvector matrix (cond = 1 at 1 Hz, <= 37.4 on the grid, "
-    "notebook 02) for the entries computed by cancellation: S21, whose floor notebook 05b "
-    "states (2.2e-16 at 1 Hz, where |S21| = 3.2e-11, and notebook 05b's identity "
-    "|S21/S12| / |V2/V1| = 1 holds to 1e-5 there); relative 1e-10 for the entries of the "
-    "stop bands, which grow to 1.6e3 (notebook 05a's hand computation agrees to < 1e-12 at "
-    "100 Hz; moved: 6.2e-13 relative, 1.6e-16 absolute)"))
-_V_LIKE = Tolerance(rel=1e-10, abs=2e-20, basis=(
-    "round-off: V2 is computed by cancellation against V1, so its floor is ε·cond·|V1|, at "
-    "most 9.1e-21 m/N on the grid; relative 1e-10 as for S (moved: 2.1e-13 relative, "
-    "4.2e-21 m/N absolute)"))
+_S_LIKE = Tolerance(rel=1e-10, abs=1e-14, basis=(
+    "round-off: relative 1e-10 for entries of order 1 that grow to 1.6e3 in the stop bands "
+    "(notebook 05a's hand computation agrees to < 1e-12 at 100 Hz; moved: 6.2e-13 relative), "
+    "and absolute ε·cond of the eigenvector matrix, at most 8.3e-15 on the grid (cond <= "
+    "37.4, notebook 02), for their small parts"))
+_BY_CANCELLATION = Tolerance(rel=3e-5, basis=(
+    "S21 and V2 are computed by cancellation: their error is the round-off floor ε·cond "
+    "(cond = 1 at 1 Hz, <= 37.4 on the grid) times the entries of order 1 (S) or |V1| (V2), "
+    "largest relative to themselves at 1 Hz, where notebook 05b states their margins above "
+    "the floor, 1.4e5 and 7.2e4 (relative error 7e-6 and 1.4e-5); both grow with frequency "
+    "faster than the floor (moved: 5.1e-6 relative at 1 Hz, 4e-8 at 8 Hz)"))
+_V_LIKE = Tolerance(rel=1e-10, abs=1e-19, basis=(
+    "round-off as for S: relative 1e-10, and absolute ε·cond·|V1| <= 9.1e-21 m/N on the "
+    "grid for the small parts (moved: 2.1e-13 relative)"))
 _LAMBDA = Tolerance(abs=4e-9, basis=(
     "notebook 02 checks max |Y^-1 T Y - diag(λ)| < 1e-9 on the whole grid; by Gershgorin "
     "every eigenvalue of T then lies within 4 × 1e-9 (a row of four entries) of the computed "
@@ -264,11 +267,11 @@ _DERIVED = Tolerance(rel=1e-6, basis=(
     "V2, whose entries lie nearest their round-off floor), far below the fits' own standard "
     "errors"))
 
-_FIT_FLOOR = Tolerance(rel=1e-5, basis=(
-    "the fits of S21 and V2, whose entries lie nearest their round-off floor: fig5's S21 and "
-    "V2 are stated to 3e-5 relative at 1 Hz, and their fits (coefficient, exponent, phase, "
-    "residuals, departure above the band) moved by up to 1.7e-6 relative when fig5 was "
-    "rounded to its bounds and by 1.7e-7 between CPUs"))
+_FIT_FLOOR = Tolerance(rel=1e-4, basis=(
+    "the fits of S21 and V2, whose entries lie nearest their round-off floor: fig5 states "
+    "them to 3e-5 relative, and their fits' small parts (the imaginary part of the "
+    "coefficient, the phase error, the residuals) moved by up to 1.8e-5 relative when fig5 "
+    "was rounded to its bounds, by 1.7e-7 between CPUs"))
 _FIT = Tolerance(rel=1e-8, basis=(
     "the other fits, from fig5 data accurate to 1e-10 relative: the fitted quantities moved "
     "by up to 3e-9 relative (a free exponent near 0 is a difference) when fig5 was rounded "
@@ -315,8 +318,9 @@ DATA_FILES: dict[str, DataFile] = {
                         "in the real-Jordan basis, for a unit shear force at node 0 "
                         "(Figure 5).",
             tolerances={"freq_hz": _LOG_GRID,
-                        **{n: _S_LIKE for n in ("S11", "S12", "S21", "S22", "J1", "J2")},
-                        **{n: _V_LIKE for n in ("V1", "V2", "G")}},
+                        **{n: _S_LIKE for n in ("S11", "S12", "S22", "J1", "J2")},
+                        **{n: _V_LIKE for n in ("V1", "G")},
+                        "S21": _BY_CANCELLATION, "V2": _BY_CANCELLATION},
         ),
         DataFile(
             "model.json",
