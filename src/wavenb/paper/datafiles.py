@@ -282,7 +282,7 @@ _FIT_DIMENSIONLESS = Tolerance(rel=1e-8, abs=1e-10, basis=(
 _GAIN = Tolerance(rel=1e-9, basis=(
     "the designed compensator: notebook 06's hand computation of the gain agrees with the "
     "library to 1.7e-13; the gain moved by 2.2e-11 relative when fig5 was rounded to its "
-    "bounds, by 0 between CPUs; Figure 6's closed loop (relative 1e-8) needs it to better "
+    "bounds, by 0 between CPUs; Figure 6's closed loop (relative 1e-7) needs it to better "
     "than 1e-8"))
 _MODEL = {
     "fit.S.1.0.*": _FIT_FLOOR, "fit.V.1.*": _FIT_FLOOR,
@@ -357,11 +357,13 @@ DATA_FILES: dict[str, DataFile] = {
                     "FE solve is singular up to ε, and < 1e-8 elsewhere; the bound is the "
                     "larger (moved: 6.5e-5 relative, on the flank of a peak whose located "
                     "frequency moved by 4e-12)")),
-                "closed": Tolerance(rel=1e-8, basis=(
+                "closed": Tolerance(rel=1e-7, basis=(
                     "notebook 07 checks the closed loop's wave model against the global FE "
-                    "assembly: relative difference < 1e-8 everywhere (moved: 1.2e-7 "
-                    "relative, at a closed-loop peak whose grid point moved; 1.9e-8 once "
-                    "the grid's move is allowed for)")),
+                    "assembly: relative difference < 1e-8 everywhere; widened to 1e-7 because "
+                    "a closed-loop peak, a grid point, is located only to about 1e-8 relative, "
+                    "which moves the value on that row by up to 1.2e-7 relative between CPUs "
+                    "(make check-outputs allows for the grid's move by the local slope; what "
+                    "is left reached 0.88 of the 1e-8 bound under the emulated CPU)")),
             },
         ),
         DataFile(
@@ -551,7 +553,7 @@ def csv_bounds(name: str, columns: Mapping[str, Any]) -> dict[str, Any]:
     >>> b = csv_bounds("fig6_frf.csv", {"freq_hz": [1.0], "open_re": [3.0], "open_im": [4.0],
     ...                                 "closed_re": [0.0], "closed_im": [1.0]})
     >>> b["freq_hz"], float(b["open_im"][0]), float(b["closed_re"][0])
-    (None, 0.005, 1e-08)
+    (None, 0.005, 1e-07)
     """
     entry = _entry(name)
     out: dict[str, Any] = {}
