@@ -13,7 +13,8 @@ The rules, by kind of file:
   two for the columns ``_re``/``_im`` of a complex quantity).  The frequency column is a grid
   (exact): it may move within its own bound (a located peak moves with round-off), and a value
   of another column may then move by its bound plus the grid's move times the column's local
-  slope (the larger of the two one-sided difference quotients of the committed rows).  The
+  slope (twice the larger of the two one-sided difference quotients of the committed rows: a
+  chord underestimates the tangent near a resonance).  The
   header and the number of rows must be the same.
 - **JSON data files**: every number within the bound of the first pattern its dotted path
   matches; every other leaf (text, booleans, integers, keys) equal.  The provenance is
@@ -63,6 +64,10 @@ from wavenb.paper.datafiles import DATA_FILES  # noqa: E402
 #: A number token: digits with a decimal point and/or an exponent, or an integer; not part of
 #: a word (a hexadecimal digest such as ``6eeaa8917ed2`` is a word).
 NUMBER = re.compile(r"(?<![\w.])[-+−]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+−]?\d+)?(?![\w.])")
+#: The grid's move is allowed for with this multiple of the local slope: the difference
+#: quotient of two grid rows (a chord) underestimates the tangent near a resonance whose width
+#: is comparable with the grid step, by up to about this factor.
+SLOPE_SAFETY = 2.0
 #: The line a notebook prints under each figure it shows.
 DIGEST_LINE = re.compile(r"figure (\S+?)\.(?:png|pdf|svg), data digest ([0-9a-f]+)")
 
@@ -207,7 +212,7 @@ def compare_csv(name: str, old: bytes, new: bytes, result: Result) -> None:
         diff = np.abs(b[column] - a[column])
         bound = tol.bound(np.maximum(_scales(a, column), _scales(b, column)))
         if grid is not None:
-            bound = bound + moves * _slope(a[grid], a[column])
+            bound = bound + SLOPE_SAFETY * moves * _slope(a[grid], a[column])
         _judge(result, column, diff, bound, a[grid] if grid is not None else None)
 
 
