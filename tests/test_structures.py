@@ -213,10 +213,13 @@ def test_committed_fig5_csv_follows_conventions_and_matches_the_library() -> Non
     f = data["freq_hz"]
     assert f.size >= 1000 and f[0] == 1.0 and f[-1] == 1e4 and np.all(np.diff(f) > 0)
     rel = free_end_relations(2 * np.pi * f, PAPER_BEAM)
+    tol = paper.DATA_FILES["fig5_scattering.csv"].tolerances
     for name, z in rel.columns().items():
         stored = data[f"{name}_re"] + 1j * data[f"{name}_im"]
-        scale = np.abs(z).max() if name in ("S21", "V2") else np.abs(z)
-        assert np.all(np.abs(stored - z) <= 1e-9 * scale)
+        # within the file's stated bound (relative to the modulus; S21 and V2, computed by
+        # cancellation, to 3e-5 of themselves), and no looser than 1e-9 of the largest entry
+        assert tol[name].rel <= (3e-5 if name in ("S21", "V2") else 1e-9), name
+        assert np.all(np.abs(stored - z) <= tol[name].bound(z)), name
 
 
 def test_committed_model_json_fit_reads_as_power_laws() -> None:
@@ -260,8 +263,13 @@ def test_committed_fig6_is_the_closed_loop_of_the_model_json_gain() -> None:
     h_open = data["open_re"] + 1j * data["open_im"]
     h_closed = data["closed_re"] + 1j * data["closed_im"]
     beam = paper.beam()
-    np.testing.assert_allclose(h_open, beam.receptance(2 * np.pi * f), rtol=1e-9, atol=0)
-    np.testing.assert_allclose(h_closed, beam.receptance(2 * np.pi * f, P), rtol=1e-9, atol=0)
+    # within the bounds the file states (its values carry the digits of those bounds)
+    tol = paper.DATA_FILES["fig6_frf.csv"].tolerances
+    assert tol["open"].rel <= 1e-3 and tol["closed"].rel <= 1e-7
+    np.testing.assert_allclose(h_open, beam.receptance(2 * np.pi * f), rtol=tol["open"].rel,
+                               atol=0)
+    np.testing.assert_allclose(h_closed, beam.receptance(2 * np.pi * f, P),
+                               rtol=tol["closed"].rel, atol=0)
     # the closed loop really depends on the gain at this tolerance
     P_off = wn.fractional_compensator(1.005 * float(controller["gain"]),
                                       float(controller["exponent"]))
