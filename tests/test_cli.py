@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import wavenb as wn
 from wavenb import (
     BeamParameters,
     MultiSpanBeam,
@@ -302,6 +303,7 @@ def test_extreme_span_length_subprocess_has_no_traceback():
 
 
 MODEL_FAILURES = [
+    (["--EI", "1e300"], "--EI"),             # the certification's double-double overflows
     (["--EI", "1e308"], "--EI"),              # no length is representable
     (["--rhoA", "1e300"], "--rhoA"),          # was "T must be finite"
     (["--eps", "1e300"], "--eps"),            # was "could not split the waves … (first index)"
@@ -322,15 +324,16 @@ def test_every_model_failure_names_a_flag(case, flag, tmp_path, capsys):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_a_very_stiff_span_is_computed_not_refused(tmp_path):
-    """``--EI 1e300`` once failed ("Singular matrix", then a refusal); the chain's
-    condensation by faces inverts the end stiffness without forming its determinant, so the
-    static compliance ``L³/(3 EI)`` of the cantilever comes out right."""
-    out = tmp_path / "frf.csv"
-    assert cli.main(["frf", "--points", "5", "--EI", "1e300", "--out", str(out)]) == 0
-    data = np.loadtxt(out, delimiter=",", skiprows=1)
-    length = 10 * 0.4
-    np.testing.assert_allclose(data[:, 1], length**3 / (3 * 1e300), rtol=1e-9, atol=0)
+def test_a_very_stiff_span_is_computed_by_the_library():
+    """EI = 1e300 once failed in the library ("Singular matrix"); the chain's condensation by
+    faces inverts the end stiffness without forming its determinant, so the static compliance
+    ``L³/(3 EI)`` of the cantilever comes out right.  The command line still refuses the
+    span (MODEL_FAILURES): its certified rows need the global FE in double-double, whose
+    products of such entries overflow."""
+    beam = wn.BeamParameters(EI=1e300, rhoA=89.0, length=0.4, eps=0.0)
+    structure = wn.MultiSpanBeam(10, beam, wn.SupportParameters(1e5, 1e5))
+    h = structure.receptance(2 * np.pi * np.array([1.0, 100.0, 1e4]))
+    np.testing.assert_allclose(h, 4.0**3 / (3 * 1e300), rtol=1e-9, atol=0)
 
 
 def test_non_finite_guard(monkeypatch, tmp_path, capsys):

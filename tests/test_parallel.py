@@ -56,7 +56,7 @@ def test_a_frequency_sweep_on_a_local_cluster_is_bit_identical(client, how, monk
     assert len(frequency_plan(chain.cell, omega.size)) == 4
     executor = client if how == "client" else client.get_executor()
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", wn.WaveConditioningWarning)
+        warnings.simplefilter("ignore", wn.waves.WaveConditioningWarning)
         here = chain.receptance(omega)
         there = chain.receptance(omega, executor=executor)
         waves_here = wn.fe_cell_waves(chain.cell, omega)

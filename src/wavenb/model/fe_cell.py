@@ -599,7 +599,8 @@ def beam_cell(span: BeamParameters, elements: int = 1,
     >>> cell.n, cell.elements, cell.interior.tolist()
     (2, 3, [2, 3, 4, 5])
     >>> omega = 2 * np.pi * np.array([10.0, 500.0])
-    >>> T3 = np.linalg.matrix_power(wn.transfer_matrix(omega, cell.element), 3)
+    >>> element = wn.BeamParameters(EI=2.0e6, rhoA=89.0, length=0.4 / 3, eps=1e-7)
+    >>> T3 = np.linalg.matrix_power(wn.transfer_matrix(omega, element), 3)
     >>> bool(np.allclose(cell.transfer_matrix(omega), T3, rtol=1e-8, atol=1e-8 * abs(T3).max()))
     True
     """

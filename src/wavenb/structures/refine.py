@@ -38,7 +38,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _doubledouble as _dd
 from .._validation import as_frequencies, check_instance
-from .chain import Compensator, MultiSpanBeam, _compensator_values
+from .cell_chain import Compensator, _compensator_values
+from .chain import MultiSpanBeam
 from .fe import fe_matrices
 
 __all__ = ["ResonanceAccuracyWarning", "RefinedReceptance", "needs_refinement",
