@@ -62,7 +62,7 @@ def modules() -> dict[str, set[str]]:
     return {_module_name(p): _imports(p) for p in sorted(SRC.rglob("*.py"))}
 
 PIPELINE = ("wavenb.model", "wavenb.waves", "wavenb.scattering", "wavenb.structures.chain",
-            "wavenb.structures.cell_chain", "wavenb.control")
+            "wavenb.structures.cell_chain", "wavenb.structures.refine", "wavenb.control")
 FORBIDDEN_FOR_PIPELINE = ("wavenb.reference", "wavenb.paper", "wavenb.structures.fe",
                           "wavenb.analysis")
 

@@ -71,7 +71,7 @@ def _hinf_norm():
 def _state_space_beam():
     from wavenb import paper
     from wavenb.analysis import beam_state_space
-    from wavenb.structures import fe_matrices
+    from wavenb.model import fe_matrices
 
     fe = fe_matrices(paper.beam(2))
     return beam_state_space(fe, 0.0 * fe.mass)

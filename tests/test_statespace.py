@@ -23,7 +23,7 @@ def fe(beam):
 def test_fe_matrices_reproduce_global_dynamic_stiffness(beam, fe):
     """−ω²M + K(1+jε on the elements) equals the independent global assembly."""
     omega = np.array([0.0, 37.0, 2.0e3, 4.0e4])
-    z = wn.structures.fe_dynamic_stiffness(beam, omega)
+    z = wn.model.fe_dynamic_stiffness(beam, omega)
     mine = (-(omega**2)[:, None, None] * fe.mass + fe.stiffness
             + 1j * fe.eps * fe.element_stiffness)
     assert np.max(np.abs(mine - z)) <= 1e-12 * np.max(np.abs(z))

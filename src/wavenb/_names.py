@@ -41,8 +41,8 @@ NAMES: dict[str, str] = {
     "FECellChain": "structures",
     "fe_receptance": "structures",
     "fe_face_receptance": "structures",
-    "fe_matrices": "structures",
-    "FEMatrices": "structures",
+    "fe_matrices": "model",
+    "FEMatrices": "model",
     "natural_frequencies": "structures",
     # control: compensators, the power-law model, the designs
     "Compensator": "control",

@@ -492,9 +492,9 @@ def closed_loop_stability(args: argparse.Namespace) -> StabilityVerdict:
         return StabilityVerdict(None, None, f"the exact root test is limited to "
                                             f"{STABILITY_MAX_SPANS} spans")
     from .analysis.stability import loss_bracketed_roots
+    from .model.global_fe import fe_matrices
     from .paper.example import COMPENSATOR_EXPONENT
     from .structures.chain import MultiSpanBeam
-    from .structures.fe import fe_matrices
 
     beam, support = _parameters(args)
     try:

@@ -213,9 +213,10 @@ def cell_closed_loop_stability(args: argparse.Namespace) -> tuple[bool | None, i
     (True, None)
     """
     from .analysis.stability import loss_bracketed_roots, structure_passivity
+    from .model.global_fe import FEMatrices
     from .paper.example import COMPENSATOR_EXPONENT
     from .structures.cell_chain import FECellChain
-    from .structures.fe import FEMatrices, fe_chain_matrices
+    from .structures.fe import fe_chain_matrices
 
     cell = _cell(args.cell)
     gain = float(args.gain)

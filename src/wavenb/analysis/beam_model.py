@@ -25,7 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._optional import needs
 from .._validation import check_positive
 from ..model.element import shape_functions
-from ..structures.fe import FEMatrices, Meshed
+from ..model.global_fe import FEMatrices, Meshed
 
 __all__ = ["viscous_damping", "undamped_frequencies", "receptance", "beam_state_space",
            "mechanical_energy", "displacement_field"]

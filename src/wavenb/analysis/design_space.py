@@ -37,9 +37,9 @@ from .._validation import (
 )
 from ..conventions import Q_TILDE, Q_TILDE_INV, time_averaged_power
 from ..model import BeamParameters
+from ..model.global_fe import FEMatrices, fe_matrices
 from ..scattering import SHEAR, force_boundary, propagating_band, sensor_relation
 from ..structures.chain import MultiSpanBeam
-from ..structures.fe import FEMatrices, fe_matrices
 from ..waves import element_waves
 from .stability import fractional_root_scan
 

@@ -45,7 +45,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.linalg import eigvals
 
 from .._validation import check_finite, check_finite_array
-from ..structures.fe import FEMatrices
+from ..model.global_fe import FEMatrices
 from .beam_model import receptance
 
 __all__ = [

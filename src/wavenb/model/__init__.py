@@ -23,6 +23,7 @@ from .element import (
 )
 from .fe_cell import FECell, beam_cell
 from .frame import FrameParameters, frame_element_matrices, zigzag_cell
+from .global_fe import FEMatrices, Meshed, fe_dynamic_stiffness, fe_matrices
 from .parameters import BeamParameters, SupportParameters
 
 __all__ = [
@@ -31,5 +32,6 @@ __all__ = [
     "dimensionless_transfer_matrix", "transfer_matrix", "transfer_matrix_laplace",
     "support_transfer_matrix",
     "transfer_from_impedance", "chain_impedance", "condensed_impedance",
-    "FECell", "beam_cell", "FrameParameters", "frame_element_matrices", "zigzag_cell",
+    "FECell", "beam_cell", "Meshed", "FEMatrices", "fe_matrices",
+    "fe_dynamic_stiffness", "FrameParameters", "frame_element_matrices", "zigzag_cell",
 ]

@@ -17,11 +17,8 @@ from .cell_chain import (
 )
 from .chain import MultiSpanBeam
 from .fe import (
-    FEMatrices,
     fe_chain_matrices,
-    fe_dynamic_stiffness,
     fe_face_receptance,
-    fe_matrices,
     fe_poles,
     fe_receptance,
     fe_return_difference,
@@ -29,6 +26,5 @@ from .fe import (
 )
 
 __all__ = ["MultiSpanBeam", "KL_SWITCH", "low_frequency_mask",
-           "fe_dynamic_stiffness", "fe_receptance", "natural_frequencies", "FEMatrices",
-           "fe_matrices", "fe_chain_matrices", "fe_face_receptance", "fe_poles",
-           "fe_return_difference", "FECellChain", "FECellChainWaves"]
+           "fe_receptance", "natural_frequencies", "fe_chain_matrices", "fe_face_receptance",
+           "fe_poles", "fe_return_difference", "FECellChain", "FECellChainWaves"]

@@ -38,9 +38,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _doubledouble as _dd
 from .._validation import as_frequencies, check_instance
+from ..model.global_fe import fe_matrices
 from .cell_chain import Compensator, _compensator_values
 from .chain import MultiSpanBeam
-from .fe import fe_matrices
 
 __all__ = ["ResonanceAccuracyWarning", "RefinedReceptance", "needs_refinement",
            "refined_receptance", "TARGET", "WAVE_GROWTH", "REFINE_MAX_SPANS", "BATCH_NODES",
