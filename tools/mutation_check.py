@@ -231,6 +231,11 @@ def _copy_tree(dest: Path) -> None:
     # A git repository of its own (no commits), so that tests asking git what it ignores
     # (git check-ignore reads the copied .gitignore) see what they see in the checkout.
     subprocess.run(["git", "init", "-q"], cwd=dest, check=True)
+    # ... with the unmodified copy as its one commit, so that tests comparing outputs with
+    # git HEAD (make check-outputs) see the files they see in the checkout.
+    subprocess.run(["git", "add", "-A"], cwd=dest, check=True)
+    subprocess.run(["git", "-c", "user.name=mutation_check", "-c", "user.email=none@invalid",
+                    "commit", "-q", "--no-gpg-sign", "-m", "copy"], cwd=dest, check=True)
     venv = ROOT / ".venv"
     if venv.exists():  # make -n in the tests runs recipes that name .venv/bin/python
         (dest / ".venv").symlink_to(venv.resolve(), target_is_directory=True)
