@@ -228,7 +228,7 @@ def _copy_tree(dest: Path) -> None:
         target = dest / os.fsdecode(name)
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(src, target)
-    # A git repository of its own (no commits), so that tests asking git what it ignores
+    # A git repository of its own, so that tests asking git what it ignores
     # (git check-ignore reads the copied .gitignore) see what they see in the checkout.
     subprocess.run(["git", "init", "-q"], cwd=dest, check=True)
     # ... with the unmodified copy as its one commit, so that tests comparing outputs with
