@@ -197,7 +197,7 @@ def noncollocated_receptance(structure: Any, omega: ArrayLike, compensator: Any,
     """Free-end ``y_0/f`` from the wave model with ``u = P y_s + f`` (sensor at node ``s``).
 
     With the open-loop receptances ``H_00 = y_0/f`` and ``H_s0 = y_s/f`` (force at node 0)
-    from :meth:`wavenb.structures.WaveModel.node_displacements`, ``y_s = H_s0 (P y_s + f)``
+    from :meth:`wavenb.structures.FECellChainWaves.node_displacements`, ``y_s = H_s0 (P y_s + f)``
     gives ``y_0/f = H_00 / (1 − H_s0 P)``.  The paper's sensor at ``s ≠ n`` (eqs. 19–22).
 
     Parameters
