@@ -28,7 +28,7 @@ from wavenb import reference as cont
 from wavenb.control import ENTRY_NAMES, fit_coefficient, fit_free_end_model
 from wavenb.conventions import Q_TILDE
 from wavenb.io import complex_columns, read_csv, read_json, write_csv, write_json
-from wavenb.model import impedance
+from wavenb.model import fe_dynamic_stiffness, impedance
 from wavenb.paper import BEAM as PAPER_BEAM
 from wavenb.paper import SUPPORT as PAPER_SUPPORT
 from wavenb.scattering import (
@@ -41,7 +41,6 @@ from wavenb.scattering import (
     support_propagating_coefficients,
     to_complex_waves,
 )
-from wavenb.structures import fe_dynamic_stiffness
 from wavenb.waves import departure_frequency, dispersion_error
 
 UNDAMPED = BeamParameters(PAPER_BEAM.EI, PAPER_BEAM.rhoA, PAPER_BEAM.length, 0.0)

@@ -23,10 +23,10 @@ from wavenb import (
 )
 from wavenb import reference as cont
 from wavenb.io import read_csv, read_json
+from wavenb.model import fe_dynamic_stiffness
 from wavenb.paper import BEAM as PAPER_BEAM
 from wavenb.paper import SUPPORT as PAPER_SUPPORT
 from wavenb.paper import data_path
-from wavenb.structures import fe_dynamic_stiffness
 from wavenb.waves import WaveConditioningWarning
 
 PAPER = paper.beam()
