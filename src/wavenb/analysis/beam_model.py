@@ -3,7 +3,7 @@
 The paper stops at frequency responses and leaves closed-loop stability open (end of
 section 3).  A time-domain, finite-dimensional model is needed both for an eigenvalue proof of
 stability and for time simulation.  It is built from the global FE matrices of
-:func:`wavenb.structures.fe_matrices` (eqs. 28–30 assembled, node ``N`` clamped):
+:func:`wavenb.model.fe_matrices` (eqs. 28–30 assembled, node ``N`` clamped):
 
 * Hysteretic damping ``K_e (1 + jε)`` is not causal (its impulse response starts before the
   impulse), so it has no state-space realisation.  :func:`viscous_damping` returns a causal
@@ -39,7 +39,7 @@ def viscous_damping(fe: FEMatrices, omega_ref: float | tuple[float, float],
     Parameters
     ----------
     fe : FEMatrices
-        From :func:`wavenb.structures.fe_matrices`.
+        From :func:`wavenb.model.fe_matrices`.
     omega_ref : float or (float, float)
         ``kind="stiffness"``: the frequency (rad/s) where ``jω C = jε K_e`` holds exactly, so a
         mode at ``ω_r`` gets ``ζ_r ≈ ε ω_r / (2 ω_ref)`` instead of the hysteretic ``ε/2``.

@@ -10,7 +10,7 @@ any double computation with the round-off of ``y/f`` itself, so it is good to on
 
 Here the receptance is recomputed, where the wave model's own value says it may miss
 ``1e-8`` (:func:`needs_refinement`), from the global FE of the same discretisation
-(:func:`~wavenb.structures.fe.fe_matrices`, every node kept): ``D`` is block tridiagonal in
+(:func:`~wavenb.model.fe_matrices`, every node kept): ``D`` is block tridiagonal in
 the ``2 × 2`` blocks of the nodes, it is factored once in double (block LU, batched over the
 frequencies), and the solution is refined with residuals ``b − D x`` computed in double-double
 from the exact ``D`` of the double data (:mod:`wavenb._doubledouble`: error-free products and
