@@ -217,17 +217,50 @@ def star(left: TwoPort, right: TwoPort) -> TwoPort:
     """
     ra_l, ta_lr, ra_r, ta_rl = left
     rb_l, tb_lr, rb_r, tb_rl = right
-    bounce = np.eye(ra_r.shape[-1]) - ra_r @ rb_l
-    x = np.linalg.solve(bounce, ta_lr)
-    y = np.linalg.solve(bounce, ra_r @ tb_rl)
+    bounce = np.eye(ra_r.shape[-1]) - _mul(ra_r, rb_l)
+    x = _solve(bounce, ta_lr)
+    y = _solve(bounce, _mul(ra_r, tb_rl))
     del bounce
-    r_l = _plus(ta_rl @ (rb_l @ x), ra_l)
-    t_lr = tb_lr @ x
+    r_l = _plus(_mul(ta_rl, _mul(rb_l, x)), ra_l)
+    t_lr = _mul(tb_lr, x)
     del x
-    r_r = _plus(tb_lr @ y, rb_r)
-    back = _plus(rb_l @ y, tb_rl)
+    r_r = _plus(_mul(tb_lr, y), rb_r)
+    back = _plus(_mul(rb_l, y), tb_rl)
     del y
-    return TwoPort(r_l, t_lr, r_r, ta_rl @ back)
+    return TwoPort(r_l, t_lr, r_r, _mul(ta_rl, back))
+
+
+# The 2 × 2 kernel: for two wave pairs (the beam) numpy's batched matmul and solve cost more
+# per tiny matrix than the arithmetic (2.5× and 5× the entry-wise forms on 2000 frequencies);
+# the entry-wise product and Cramer's inverse are the same algebra.  The bounce matrices
+# I − r r' of passive two-ports are well conditioned, so the unpivoted inverse loses nothing.
+
+def _mul(a: NDArray, b: NDArray) -> NDArray:
+    """``a @ b``, entry by entry for ``2 × 2`` blocks."""
+    if a.shape[-2:] != (2, 2) or b.shape[-2:] != (2, 2):
+        return a @ b
+    a00, a01, a10, a11 = a[..., 0, 0], a[..., 0, 1], a[..., 1, 0], a[..., 1, 1]
+    b00, b01, b10, b11 = b[..., 0, 0], b[..., 0, 1], b[..., 1, 0], b[..., 1, 1]
+    return _stacked(a00 * b00 + a01 * b10, a00 * b01 + a01 * b11,
+                    a10 * b00 + a11 * b10, a10 * b01 + a11 * b11)
+
+
+def _stacked(m00: NDArray, m01: NDArray, m10: NDArray, m11: NDArray) -> NDArray:
+    """The ``(..., 2, 2)`` matrix of four entries, stored entry-major (each entry contiguous
+    over the batch), so that the next entry-wise product reads contiguous memory."""
+    m00, m01, m10, m11 = np.broadcast_arrays(m00, m01, m10, m11)
+    out = np.empty((2, 2) + m00.shape, dtype=np.result_type(m00, m01, m10, m11))
+    out[0, 0], out[0, 1], out[1, 0], out[1, 1] = m00, m01, m10, m11
+    return np.moveaxis(out, (0, 1), (-2, -1))
+
+
+def _solve(a: NDArray, b: NDArray) -> NDArray:
+    """``a⁻¹ b``; Cramer's inverse for ``2 × 2`` blocks, LAPACK otherwise."""
+    if a.shape[-2:] != (2, 2) or b.shape[-2:] != (2, 2):
+        return np.linalg.solve(a, b)
+    a00, a01, a10, a11 = a[..., 0, 0], a[..., 0, 1], a[..., 1, 0], a[..., 1, 1]
+    det = a00 * a11 - a01 * a10
+    return _mul(_stacked(a11 / det, -a01 / det, -a10 / det, a00 / det), b)
 
 
 def _plus(a: NDArray, b: NDArray) -> NDArray:
@@ -347,4 +380,4 @@ def terminate(chain: TwoPort, load: ArrayLike) -> NDArray[np.complex128]:
     r_l, t_lr, r_r, t_rl = chain
     load = np.asarray(load, dtype=complex)
     eye = np.eye(r_r.shape[-1])
-    return r_l + t_rl @ load @ np.linalg.solve(eye - r_r @ load, t_lr)
+    return r_l + _mul(_mul(t_rl, load), _solve(eye - _mul(r_r, load), t_lr))

@@ -48,7 +48,6 @@ from ..scattering.twoport import (
     junction_two_port,
     repeat_product,
     star,
-    star_power,
     terminate,
 )
 from ..waves.decomposition import WaveDecomposition, warn_ill_conditioned
@@ -555,20 +554,26 @@ def _balanced_reflection(chain: FECellChain, omega: NDArray[np.float64],
     junction = _junction(chain, omega, d, y_bal)
     lam = waves.right_eigenvalues
     m = n if chain.keep == 0 else max(1, int(np.max(np.sum(np.abs(lam) >= chain.keep, -1))))
+    # R_0 = cell ⋆ (junction ⋆ cell)^{⋆(N−1)} closed by the clamp.  The power is never formed:
+    # each power of two of the repeating part closes the reflection so far (terminate, one in
+    # place of each star product into the result), and the first cell, which reflects
+    # nothing, carries it across as Λ R Λ.
     if m == n:
-        prop = cell_two_port(lam)
-        repeat = star(junction, prop)
-        whole = star_power(repeat, chain.n_spans - 1, prop)
-        return d, y_bal, terminate(whole, clamped_right_end(y_bal))
+        repeat = star(junction, cell_two_port(lam))
+        right = repeat_product(star, clamped_right_end(y_bal), repeat, chain.n_spans - 1,
+                               apply=terminate)
+        return d, y_bal, lam[..., :, None] * right * lam[..., None, :]
     # The kept waves are the first m (decreasing |λ|).  Between two junctions only they
     # travel, so every star product but the junction's own acts on m × m blocks, and the
     # reflection at face 0 is zero outside them.
     kept = slice(0, m)
-    prop = cell_two_port(lam[..., kept])
-    repeat = star(TwoPort(*(block[..., kept, kept] for block in junction)), prop)
-    whole = star_power(repeat, chain.n_spans - 1, prop)
+    lam_k = lam[..., kept]
+    repeat = star(TwoPort(*(block[..., kept, kept] for block in junction)),
+                  cell_two_port(lam_k))
+    right = repeat_product(star, clamped_right_end(y_bal)[..., kept, kept], repeat,
+                           chain.n_spans - 1, apply=terminate)
     r_hat = np.zeros(lam.shape + (n,), complex)
-    r_hat[..., kept, kept] = terminate(whole, clamped_right_end(y_bal)[..., kept, kept])
+    r_hat[..., kept, kept] = lam_k[..., :, None] * right * lam_k[..., None, :]
     return d, y_bal, r_hat
 
 
