@@ -125,7 +125,7 @@ MUTATIONS = [
         ("tests/test_element.py", "tests/test_cli.py")),
     Mutation(
         "g", "--out - written to a file named '-' again",
-        "src/wavenb/cli.py",
+        "src/wavenb/_cli_args.py",
         '    named = out is not None and out != "-"\n',
         "    named = out is not None\n",
         ("tests/test_cli.py",)),
