@@ -143,7 +143,6 @@ def string_imports(root: Path = SRC, files: list[Path] | None = None) -> set[str
 # names that still cross subpackages.  The list may only shrink: a new crossing fails the test,
 # and so does a fixed one until it is struck off here.
 _PRIVATE_DEBT = {  # (no line numbers, so that an edit elsewhere in the file does not move them)
-    "wavenb.waves._element_split imports wavenb.model._generated.dimensionless_transfer_entries",
     "wavenb.waves.decomposition imports wavenb.model.element._transfer_matrix",
 }
 

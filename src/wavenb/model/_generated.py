@@ -19,6 +19,7 @@ __all__ = [
     "mass_matrix",
     "stiffness_matrix",
     "dimensionless_transfer_entries",
+    "element_split_quadratics",
     "support_transfer_matrix",
     "transfer_from_impedance",
     "shape_functions",
@@ -158,6 +159,17 @@ def dimensionless_transfer_entries(mu):
         [(1/2)*_x6*(7*_x0 + 5640*mu + 604800), _x9, _x3, -_x7],
         [-_x9, -1/60*_x6*(_x0 + 4680*mu + 3024000), -_x4, _x8],
     ]
+
+
+def element_split_quadratics(m):
+    """``(a, tau_b, tau_c, rho_b, rho_c)`` of the element's dispersion relation ``a τ² − tau_b τ − tau_c = 0 = a ρ² − rho_b ρ + rho_c`` in ``m = μ/420`` (:func:`wavenb.symbolic.derivation.element_split_quadratics`)."""
+    return (
+        m*(7*m + 12) + 12,  # a
+        28*m*(17*m + 30),  # tau_b
+        -840*m*(m - 6),  # tau_c
+        4*(m*(133*m + 234) + 24),  # rho_b
+        24*(7*m - 2)*(17*m - 4),  # rho_c
+    )
 
 
 def support_transfer_matrix(k1, k2):

@@ -31,6 +31,12 @@ __all__ = [
 ]
 
 
+# The generated inputs of the element's closed-form wave split (wavenb.waves): T̂(μ) as rows
+# of entries, and the dispersion relation's two quadratics in m = μ/420.
+dimensionless_transfer_entries = gen.dimensionless_transfer_entries
+element_split_quadratics = gen.element_split_quadratics
+
+
 def mass_matrix(beam: BeamParameters) -> NDArray[np.float64]:
     """Consistent mass matrix ``M`` of one Hermite cubic element, eq. (28).
 

@@ -46,6 +46,7 @@ __all__ = [
     "mass_matrix",
     "stiffness_matrix",
     "dimensionless_transfer_entries",
+    "element_split_quadratics",
     "support_transfer_matrix",
     "transfer_from_impedance",
     "shape_functions",
@@ -113,6 +114,17 @@ def _vector_function(name: str, exprs: list[sp.Expr], arg: sp.Symbol, doc: str) 
     return "\n".join(lines)
 
 
+def _scalars_function(name: str, exprs: dict[str, sp.Expr], arg: sp.Symbol, doc: str) -> str:
+    """Source of ``def name(arg)`` returning the tuple of ``exprs`` (plain arithmetic, so
+    ``arg`` may be an array or a sympy symbol)."""
+    printer = _Printer()
+    lines = [f"def {name}({arg}):", f'    """{doc}"""', "    return ("]
+    for key, expr in exprs.items():
+        lines.append(f"        {printer.doprint(expr)},  # {key}")
+    lines.append("    )")
+    return "\n".join(lines)
+
+
 def generated_source() -> str:
     """The text of :mod:`wavenb.model._generated`, as the derivation gives it now."""
     z_names = [[f"z{min(i, j)}{max(i, j)}" for j in range(4)] for i in range(4)]
@@ -137,6 +149,11 @@ def generated_source() -> str:
         _matrix_function("dimensionless_transfer_entries", d.dimensionless_transfer_matrix(),
                          [d.mu], "``T̂(μ)`` as rows of entries: ``out[i][j]`` of the shape "
                          "of ``μ`` (eqs. 3–4).", as_entries=True),
+        _scalars_function("element_split_quadratics", d.element_split_quadratics(), d.m_split,
+                          "``(a, tau_b, tau_c, rho_b, rho_c)`` of the element's dispersion "
+                          "relation ``a τ² − tau_b τ − tau_c = 0 = a ρ² − rho_b ρ + rho_c`` in "
+                          "``m = μ/420`` (:func:`wavenb.symbolic.derivation."
+                          "element_split_quadratics`)."),
         _matrix_function("support_transfer_matrix", d.support_transfer_matrix(), [d.k1, d.k2],
                          "Transfer matrix across an elastic support, eq. (30) in the "
                          "ordering ``[y, θ, V, M]``, (..., 4, 4).", "float"),

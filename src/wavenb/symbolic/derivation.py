@@ -46,6 +46,7 @@ __all__ = [
     "transfer_matrix_from_impedance",
     "paper_transfer_matrix",
     "dimensionless_transfer_matrix",
+    "element_split_quadratics",
     "state_scaling",
     "frequency_parameter",
     "support_transfer_matrix",
@@ -199,6 +200,56 @@ def dimensionless_transfer_matrix() -> sp.Matrix:
     """``T̂(μ)`` from ``Ẑ = K̂ − μ M̂`` through eq. (1); ``T = S T̂ S⁻¹`` (eqs. 3–4)."""
     z_hat = dimensionless_stiffness_matrix() - mu * dimensionless_mass_matrix()
     return transfer_matrix_from_impedance(z_hat).applyfunc(sp.factor)
+
+
+m_split = sp.Symbol("m")
+"""``m = μ/420``, the variable of the element's closed-form split."""
+
+
+@cache
+def element_split_quadratics() -> dict[str, sp.Expr]:
+    """The element's dispersion relation as two quadratics, in ``τ = σ − 2`` and ``ρ = σ + 2``.
+
+    ``T̂`` is symplectic, so ``det(λI − T̂)/λ² = σ² − tr(T̂) σ + c₂ − 2`` with ``σ = λ + 1/λ``
+    (eq. 8) and ``c₂`` the sum of ``T̂``'s principal ``2 × 2`` minors.  Over the common
+    denominator ``a`` (in ``m = μ/420``) it reads ``a τ² − tau_b τ − tau_c`` and
+    ``a ρ² − rho_b ρ + rho_c``; the constants are factored, so that where they vanish (a
+    stop-band edge: ``τ = 0`` is ``λ = 1``, ``ρ = 0`` is ``λ = −1``) they are evaluated without
+    cancellation.  :mod:`wavenb.waves._element_split` evaluates them as printed by the code
+    generator.
+
+    Returns
+    -------
+    dict
+        ``a``, ``tau_b``, ``tau_c``, ``rho_b``, ``rho_c``: polynomials in :data:`m_split`.
+    """
+    m = m_split
+    sigma, tau, rho = sp.symbols("sigma tau rho")
+    t_hat = dimensionless_transfer_matrix().subs(mu, 420 * m)
+    c1 = t_hat.trace()
+    c2 = sum(t_hat[i, i] * t_hat[j, j] - t_hat[i, j] * t_hat[j, i]
+             for i in range(4) for j in range(i + 1, 4))
+    char = sigma**2 - c1 * sigma + c2 - 2
+    out = {}
+    for var, shift, signs in ((tau, 2, (-1, -1)), (rho, -2, (-1, 1))):
+        num, den = sp.fraction(sp.cancel(sp.together(char.subs(sigma, var + shift))))
+        a, b, c = sp.Poly(num, var).all_coeffs()
+        scale = sp.Poly(den, m).LC() / sp.Poly(a, m).LC()   # a monic in the same sense as den
+        a, b, c = (sp.expand(x * scale) for x in (a, b, c))
+        name = str(var)
+        out["a"] = _horner(sp.expand(a))
+        out[f"{name}_b"] = _horner(sp.factor(signs[0] * b))
+        out[f"{name}_c"] = _horner(sp.factor(signs[1] * c))
+    return out
+
+
+def _horner(expr: sp.Expr) -> sp.Expr:
+    """Each polynomial factor of ``expr`` in Horner form (fewest roundings when printed)."""
+    if isinstance(expr, sp.Mul):
+        return sp.Mul(*(_horner(f) for f in expr.args), evaluate=False)
+    if isinstance(expr, sp.Pow):
+        return sp.Pow(_horner(expr.base), expr.exp, evaluate=False)
+    return sp.horner(expr) if expr.free_symbols else expr
 
 
 def state_scaling() -> sp.Matrix:

@@ -21,12 +21,15 @@ terms would be at low frequency.  The partner ``1/λ`` flips the sign of ``δ``,
 eigenvector is ``P v``, ``P = diag(1, −1, −1, 1)``.  The state is
 ``[y, θ l, V l³/EI', M l²/EI']`` (``T = S T̂ S⁻¹``, :func:`wavenb.model.element.state_scaling`).
 
-These polynomials in ``m`` were worked out by hand from ``K̂`` and ``M̂``; they live in one
-place, :func:`coefficients`, which takes a sympy symbol as well as an array, and
-``tests/test_symbolic.py`` proves them exact against the sympy derivation's ``T̂(μ)`` (the
-characteristic polynomial in ``τ`` and ``ρ``, and ``T̂ v̂ = λ v̂`` for both roots of a pair,
-modulo the quadratic).  Every call also measures the backward error of its eigenpairs against
-the generated ``T̂`` (in the balanced coordinates of
+The two quadratics (``a``, ``tau_b``, ``tau_c``, ``rho_b``, ``rho_c``) are derived by sympy
+from the derivation's ``T̂(μ)`` (:func:`wavenb.symbolic.derivation.element_split_quadratics`)
+and printed by the code generator into :mod:`wavenb.model._generated`, factored where they
+vanish.  The eigenvector polynomials (``den_*``, ``theta``, ``shear``, ``q``, ``moment_*``)
+were worked out by hand in a form that cancels nothing; they live in one place,
+:func:`coefficients`, which takes a sympy symbol as well as an array, and
+``tests/test_symbolic.py`` proves them exact against ``T̂(μ)`` (``T̂ v̂ = λ v̂`` for both roots
+of a pair, modulo the quadratic).  Every call also measures the backward error of its
+eigenpairs against the generated ``T̂`` (in the balanced coordinates of
 :func:`wavenb.conventions.state_balance`) and returns it with the eigenvector condition
 number, for the caller to send doubtful frequencies to the general split
 (``tests/test_waves_fast.py`` also checks the split against a 40-digit one).
@@ -39,8 +42,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..model._generated import dimensionless_transfer_entries
-from ..model.element import frequency_parameter
+from ..model.element import (
+    dimensionless_transfer_entries,
+    element_split_quadratics,
+    frequency_parameter,
+)
 from ..model.parameters import BeamParameters
 
 __all__ = ["coefficients", "element_split"]
@@ -67,14 +73,14 @@ def coefficients(m: Any) -> dict[str, Any]:
         (``θ̂ D = theta δ``), ``shear`` (``V̂ D = δ (a τ − shear)/2``), ``q``, ``moment_tau``,
         ``moment_rho`` (``M̂ D = −(q τ + moment_tau)/2 = −(q ρ − moment_rho)/2``).
     """
-    a = 12.0 + m * (12.0 + 7.0 * m)
+    a, tau_b, tau_c, rho_b, rho_c = element_split_quadratics(m)
     slope = 2.0 + 3.0 * m
     return {
         "a": a,
-        "tau_b": 28.0 * m * (30.0 + 17.0 * m),
-        "tau_c": 840.0 * m * (6.0 - m),
-        "rho_b": 4.0 * (24.0 + m * (234.0 + 133.0 * m)),
-        "rho_c": 24.0 * (17.0 * m - 4.0) * (7.0 * m - 2.0),
+        "tau_b": tau_b,
+        "tau_c": tau_c,
+        "rho_b": rho_b,
+        "rho_c": rho_c,
         "den_tau": (2.0 * (6.0 - m), slope),
         "den_rho": (2.0 * (2.0 - 7.0 * m), slope),
         "theta": 6.0 + 13.0 * m,
