@@ -20,6 +20,7 @@ __all__ = [
     "stiffness_matrix",
     "dimensionless_transfer_entries",
     "element_split_quadratics",
+    "element_split_eigenvectors",
     "support_transfer_matrix",
     "transfer_from_impedance",
     "shape_functions",
@@ -169,6 +170,21 @@ def element_split_quadratics(m):
         -840*m*(m - 6),  # tau_c
         4*(m*(133*m + 234) + 24),  # rho_b
         24*(7*m - 2)*(17*m - 4),  # rho_c
+    )
+
+
+def element_split_eigenvectors(m):
+    """``(d0, d1, e0, e1, theta, shear, q, moment_tau, moment_rho)`` of the split's eigenvectors in ``m = μ/420`` (:func:`wavenb.symbolic.derivation.element_split_eigenvectors`)."""
+    return (
+        -2*(m - 6),  # den_tau[0]
+        3*m + 2,  # den_tau[1]
+        -2*(7*m - 2),  # den_rho[0]
+        3*m + 2,  # den_rho[1]
+        13*m + 6,  # theta
+        42*m*(3*m + 10),  # shear
+        4*(m*(7*m + 27) + 6),  # q
+        -140*m*(m - 6),  # moment_tau
+        12*(3*m - 4)*(7*m - 2),  # moment_rho
     )
 
 

@@ -35,6 +35,7 @@ __all__ = [
 # of entries, and the dispersion relation's two quadratics in m = μ/420.
 dimensionless_transfer_entries = gen.dimensionless_transfer_entries
 element_split_quadratics = gen.element_split_quadratics
+element_split_eigenvectors = gen.element_split_eigenvectors
 
 
 def mass_matrix(beam: BeamParameters) -> NDArray[np.float64]:

@@ -47,6 +47,7 @@ __all__ = [
     "stiffness_matrix",
     "dimensionless_transfer_entries",
     "element_split_quadratics",
+    "element_split_eigenvectors",
     "support_transfer_matrix",
     "transfer_from_impedance",
     "shape_functions",
@@ -125,6 +126,15 @@ def _scalars_function(name: str, exprs: dict[str, sp.Expr], arg: sp.Symbol, doc:
     return "\n".join(lines)
 
 
+def _flat(exprs: dict) -> dict[str, sp.Expr]:
+    """``exprs`` with each pair ``(c0, c1)`` as two entries, ``name[0]`` and ``name[1]``."""
+    out = {}
+    for key, value in exprs.items():
+        for k, v in enumerate(value) if isinstance(value, tuple) else [(None, value)]:
+            out[key if k is None else f"{key}[{k}]"] = v
+    return out
+
+
 def generated_source() -> str:
     """The text of :mod:`wavenb.model._generated`, as the derivation gives it now."""
     z_names = [[f"z{min(i, j)}{max(i, j)}" for j in range(4)] for i in range(4)]
@@ -154,6 +164,11 @@ def generated_source() -> str:
                           "relation ``a τ² − tau_b τ − tau_c = 0 = a ρ² − rho_b ρ + rho_c`` in "
                           "``m = μ/420`` (:func:`wavenb.symbolic.derivation."
                           "element_split_quadratics`)."),
+        _scalars_function("element_split_eigenvectors", _flat(d.element_split_eigenvectors()),
+                          d.m_split,
+                          "``(d0, d1, e0, e1, theta, shear, q, moment_tau, moment_rho)`` of the "
+                          "split's eigenvectors in ``m = μ/420`` (:func:`wavenb.symbolic."
+                          "derivation.element_split_eigenvectors`)."),
         _matrix_function("support_transfer_matrix", d.support_transfer_matrix(), [d.k1, d.k2],
                          "Transfer matrix across an elastic support, eq. (30) in the "
                          "ordering ``[y, θ, V, M]``, (..., 4, 4).", "float"),

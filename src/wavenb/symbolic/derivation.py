@@ -47,6 +47,7 @@ __all__ = [
     "paper_transfer_matrix",
     "dimensionless_transfer_matrix",
     "element_split_quadratics",
+    "element_split_eigenvectors",
     "state_scaling",
     "frequency_parameter",
     "support_transfer_matrix",
@@ -241,6 +242,67 @@ def element_split_quadratics() -> dict[str, sp.Expr]:
         out[f"{name}_b"] = _horner(sp.factor(signs[0] * b))
         out[f"{name}_c"] = _horner(sp.factor(signs[1] * c))
     return out
+
+
+@cache
+def element_split_eigenvectors() -> dict[str, sp.Expr]:
+    """The eigenvector polynomials of the element's closed-form split, solved from ``T̂(μ)``.
+
+    With ``λ = 1 + τ/2 ± w`` (``w² = τ(τ + 4)/4``, so ``λ + 1/λ = τ + 2``), ``δ = λ − 1/λ`` and
+    ``τ`` a root of its quadratic (:func:`element_split_quadratics`), the eigenvector of ``T̂``
+    is sought in the form (``y = 1`` after dividing by ``D``)
+
+    .. math:: \\hat v = \\bigl[D,\\ θ δ,\\ δ (a τ − s)/2,\\ −(q τ + r)/2\\bigr],
+              \\qquad D = d_0 + d_1 τ,
+
+    and, near ``σ = −2``, the same with ``ρ = τ + 4``: ``D = e_0 + e_1 ρ`` and ``−(q ρ − r')/2``.
+    No entry is a difference of large terms, as the adjugate's would be at low frequency.  The
+    unknowns are polynomials of degree 2 in ``m = μ/420``; ``T̂ v̂ = λ v̂``, reduced modulo
+    ``w²`` and the quadratic, is linear in their coefficients, and the solve is unique (the
+    ``a τ`` of the third entry fixes the scale).
+
+    Returns
+    -------
+    dict
+        ``den_tau`` ``(d_0, d_1)``, ``den_rho`` ``(e_0, e_1)``, ``theta``, ``shear`` (``s``),
+        ``q``, ``moment_tau`` (``r``), ``moment_rho`` (``r'``): polynomials in
+        :data:`m_split`.
+    """
+    m = m_split
+    tau, w = sp.symbols("tau w")
+    quad = element_split_quadratics()
+    a = sp.expand(quad["a"])
+    relation = sp.Poly(a * tau**2 - sp.expand(quad["tau_b"]) * tau - sp.expand(quad["tau_c"]),
+                       tau)
+    t_hat = dimensionless_transfer_matrix().subs(mu, 420 * m)
+    lam, delta = 1 + tau / 2 + w, 2 * w
+
+    def solve(names: list[str], vector) -> dict[str, sp.Expr]:
+        coeffs = {n: sp.symbols(f"{n}_0:3") for n in names}
+        poly = {n: sum(c * m**k for k, c in enumerate(coeffs[n])) for n in names}
+        v = sp.Matrix(vector(poly))
+        equations = []
+        for entry in t_hat * v - lam * v:
+            expr = sp.expand(sp.numer(sp.together(entry)))
+            while sp.Poly(expr, w).degree() > 1:
+                expr = sp.expand(expr.subs(w**2, tau * (tau + 4) / 4))
+            rem = sp.rem(sp.Poly(expr, tau), relation)
+            for c in sp.Poly(rem.as_expr(), w, tau).coeffs():
+                equations += sp.Poly(sp.expand(sp.numer(sp.together(c))), m).coeffs()
+        unknowns = [c for n in names for c in coeffs[n]]
+        (solution,) = sp.solve(equations, unknowns, dict=True)
+        return {n: _horner(sp.factor(poly[n].subs(solution))) for n in names}
+
+    first = solve(["d0", "d1", "theta", "shear", "q", "moment_tau"], lambda p: [
+        p["d0"] + p["d1"] * tau, p["theta"] * delta, delta * (a * tau - p["shear"]) / 2,
+        -(p["q"] * tau + p["moment_tau"]) / 2])
+    rho = tau + 4
+    second = solve(["e0", "e1", "moment_rho"], lambda p: [
+        p["e0"] + p["e1"] * rho, first["theta"] * delta,
+        delta * (a * tau - first["shear"]) / 2, -(first["q"] * rho - p["moment_rho"]) / 2])
+    return {"den_tau": (first["d0"], first["d1"]), "den_rho": (second["e0"], second["e1"]),
+            "theta": first["theta"], "shear": first["shear"], "q": first["q"],
+            "moment_tau": first["moment_tau"], "moment_rho": second["moment_rho"]}
 
 
 def _horner(expr: sp.Expr) -> sp.Expr:

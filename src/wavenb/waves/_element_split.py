@@ -21,14 +21,14 @@ terms would be at low frequency.  The partner ``1/λ`` flips the sign of ``δ``,
 eigenvector is ``P v``, ``P = diag(1, −1, −1, 1)``.  The state is
 ``[y, θ l, V l³/EI', M l²/EI']`` (``T = S T̂ S⁻¹``, :func:`wavenb.model.element.state_scaling`).
 
-The two quadratics (``a``, ``tau_b``, ``tau_c``, ``rho_b``, ``rho_c``) are derived by sympy
-from the derivation's ``T̂(μ)`` (:func:`wavenb.symbolic.derivation.element_split_quadratics`)
-and printed by the code generator into :mod:`wavenb.model._generated`, factored where they
-vanish.  The eigenvector polynomials (``den_*``, ``theta``, ``shear``, ``q``, ``moment_*``)
-were worked out by hand in a form that cancels nothing; they live in one place,
-:func:`coefficients`, which takes a sympy symbol as well as an array, and
-``tests/test_symbolic.py`` proves them exact against ``T̂(μ)`` (``T̂ v̂ = λ v̂`` for both roots
-of a pair, modulo the quadratic).  Every call also measures the backward error of its
+These polynomials in ``m`` are derived by sympy from the derivation's ``T̂(μ)``: the two
+quadratics (:func:`wavenb.symbolic.derivation.element_split_quadratics`) and the eigenvector
+entries, solved in the form above, which cancels nothing
+(:func:`wavenb.symbolic.derivation.element_split_eigenvectors`); the code generator prints
+them into :mod:`wavenb.model._generated`, factored where they vanish and otherwise in Horner
+form.  :func:`coefficients` gathers them; it takes a sympy symbol as well as an array, and
+``tests/test_symbolic.py`` proves them exact against ``T̂(μ)`` again (``T̂ v̂ = λ v̂`` for both
+roots of a pair, modulo the quadratic).  Every call also measures the backward error of its
 eigenpairs against the generated ``T̂`` (in the balanced coordinates of
 :func:`wavenb.conventions.state_balance`) and returns it with the eigenvector condition
 number, for the caller to send doubtful frequencies to the general split
@@ -44,6 +44,7 @@ from numpy.typing import NDArray
 
 from ..model.element import (
     dimensionless_transfer_entries,
+    element_split_eigenvectors,
     element_split_quadratics,
     frequency_parameter,
 )
@@ -74,21 +75,10 @@ def coefficients(m: Any) -> dict[str, Any]:
         ``moment_rho`` (``M̂ D = −(q τ + moment_tau)/2 = −(q ρ − moment_rho)/2``).
     """
     a, tau_b, tau_c, rho_b, rho_c = element_split_quadratics(m)
-    slope = 2.0 + 3.0 * m
-    return {
-        "a": a,
-        "tau_b": tau_b,
-        "tau_c": tau_c,
-        "rho_b": rho_b,
-        "rho_c": rho_c,
-        "den_tau": (2.0 * (6.0 - m), slope),
-        "den_rho": (2.0 * (2.0 - 7.0 * m), slope),
-        "theta": 6.0 + 13.0 * m,
-        "shear": 42.0 * m * (10.0 + 3.0 * m),
-        "q": 24.0 + m * (108.0 + 28.0 * m),
-        "moment_tau": 140.0 * m * (6.0 - m),
-        "moment_rho": 12.0 * (7.0 * m - 2.0) * (3.0 * m - 4.0),
-    }
+    d0, d1, e0, e1, theta, shear, q, moment_tau, moment_rho = element_split_eigenvectors(m)
+    return {"a": a, "tau_b": tau_b, "tau_c": tau_c, "rho_b": rho_b, "rho_c": rho_c,
+            "den_tau": (d0, d1), "den_rho": (e0, e1), "theta": theta, "shear": shear, "q": q,
+            "moment_tau": moment_tau, "moment_rho": moment_rho}
 
 
 def element_split(omega: NDArray, beam: BeamParameters) -> _Split | None:
