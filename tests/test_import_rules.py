@@ -139,12 +139,9 @@ def string_imports(root: Path = SRC, files: list[Path] | None = None) -> set[str
     return out
 
 
-# Known debt in the files the engine refactor owns (structures, scattering, waves): private
-# names that still cross subpackages.  The list may only shrink: a new crossing fails the test,
-# and so does a fixed one until it is struck off here.
-_PRIVATE_DEBT = {  # (no line numbers, so that an edit elsewhere in the file does not move them)
-    "wavenb.waves.decomposition imports wavenb.model.element._transfer_matrix",
-}
+# Private names that cross subpackages: none is left (the list may only stay empty; a new
+# crossing fails the test).
+_PRIVATE_DEBT: set[str] = set()
 
 
 def test_no_private_name_crosses_subpackages_beyond_the_known_debt():

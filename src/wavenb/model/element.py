@@ -300,10 +300,10 @@ def transfer_matrix(omega: ArrayLike, beam: BeamParameters) -> NDArray[np.comple
     >>> bool(np.allclose(right, np.r_[q[2:], -f[2:]], rtol=1e-9, atol=0))
     True
     """
-    return _transfer_matrix(_v.as_frequencies(omega, allow_zero=True), beam)
+    return validated_transfer_matrix(_v.as_frequencies(omega, allow_zero=True), beam)
 
 
-def _transfer_matrix(omega: NDArray, beam: BeamParameters) -> NDArray[np.complex128]:
+def validated_transfer_matrix(omega: NDArray, beam: BeamParameters) -> NDArray[np.complex128]:
     """``S T̂(μ) S⁻¹`` at ``omega`` already validated by the caller (real, or complex ``−js``)."""
     scale = state_scaling(beam)
     t_hat = dimensionless_transfer_matrix(frequency_parameter(omega, beam))
@@ -361,7 +361,7 @@ def transfer_matrix_laplace(s: ArrayLike, beam: BeamParameters) -> NDArray[np.co
     s = np.asarray(s, dtype=complex)
     if s.size == 0 or not np.all(np.isfinite(s)):
         raise ValueError("s must be a non-empty array of finite numbers")
-    return _transfer_matrix(-1j * s, beam)
+    return validated_transfer_matrix(-1j * s, beam)
 
 
 def support_transfer_matrix(support: SupportParameters) -> NDArray[np.float64]:

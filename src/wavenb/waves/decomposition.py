@@ -25,7 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._validation import as_frequencies, check_finite_array, check_nonnegative_int
 from ..conventions import real_jordan_matrix, state_balance, time_averaged_power
-from ..model.element import _transfer_matrix
+from ..model.element import validated_transfer_matrix
 from ..model.parameters import BeamParameters
 from ._element_split import element_split
 from ._symplectic4 import FAST_CONDITION_LIMIT, FAST_RESIDUAL_LIMIT, eigen_split
@@ -812,7 +812,7 @@ def _element_general(omega: NDArray[np.float64], beam: BeamParameters, warn: boo
         scale = state_balance(beam.wavenumber(omega), beam.EI)
         # the element's T (eqs. 3–4) is symplectic by construction (below 1e-15, measured):
         # no TᵀJT check; the reciprocal pairing is still checked by the split
-        T = _transfer_matrix(omega, beam)
+        T = validated_transfer_matrix(omega, beam)
     finite = np.all(np.isfinite(T), axis=(-2, -1)) & np.all(np.isfinite(scale), axis=-1)
     if not np.all(finite):
         w_bad = np.ravel(np.broadcast_to(omega, finite.shape)[~finite])
