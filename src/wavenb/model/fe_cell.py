@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _doubledouble as _dd
 from .._validation import as_frequencies, check_instance, check_positive_int
 from .assembly import assemble_chain
-from .cells import transfer_from_impedance
+from .cells import _sub_element, transfer_from_impedance
 from .element import mass_matrix, stiffness_matrix
 from .parameters import BeamParameters, SupportParameters
 
@@ -606,7 +606,7 @@ def beam_cell(span: BeamParameters, elements: int = 1,
     """
     check_instance("span", span, BeamParameters)
     m = check_positive_int("elements", elements)
-    element = BeamParameters(span.EI, span.rhoA, span.length / m, span.eps)
+    element = _sub_element(span, m)
     K = assemble_chain(stiffness_matrix(element), m, clamp_end=False)
     M = assemble_chain(mass_matrix(element).astype(complex), m, clamp_end=False)
     springs = None

@@ -321,12 +321,23 @@ class FECellChainWaves:
         return r_hat * norm[..., None, :n] / norm[..., n:, None]
 
     @cached_property
+    def _a_priori(self) -> NDArray[np.bool_]:
+        """Where the chain is condensed before any wave split (:func:`_condensed_a_priori`)."""
+        return _condensed_a_priori(self.chain.cell, self.omega)
+
+    @cached_property
+    def _split(self) -> FECellChainWaves:
+        """The wave relations at the frequencies split into waves: this object itself where
+        none is condensed a priori, so that its split is made once."""
+        low = self._a_priori
+        return self if not np.any(low) else type(self)(self.chain, self.omega[~low])
+
+    @cached_property
     def _condensed(self) -> NDArray[np.bool_]:
         """Where the chain is condensed instead of solved by waves (:attr:`method`)."""
-        low = _condensed_a_priori(self.chain.cell, self.omega)
-        if not self.chain.cell.small and self.chain.cell.beam is None and not np.all(low):
-            waves = type(self)(self.chain, self.omega[~low]).decomposition
-            low[~low] = _coalescing(waves)
+        low = self._a_priori.copy()
+        if _condenses_late(self.chain.cell) and not np.all(low):
+            low[~low] = _coalescing(self._split.decomposition)
         return low
 
     @property
@@ -421,7 +432,8 @@ class FECellChainWaves:
         if np.any(low):
             out[low] = _condensed_node_displacements(self.chain, self.omega[low], nodes)
         if not np.all(low):
-            waves = self if not np.any(low) else type(self)(self.chain, self.omega[~low])
+            waves = (self._split if np.array_equal(low, self._a_priori)
+                     else type(self)(self.chain, self.omega[~low]))
             out[~low] = waves._wave_node_displacements(nodes)
         if compensator is not None:
             h = out[..., nodes.index(0), 0] if 0 in nodes else self.receptance().reshape(-1)
@@ -596,7 +608,7 @@ def condensed_face_receptance(chain: FECellChain, omega: ArrayLike) -> NDArray[n
 
     so ``N`` cells take ``O(log N)`` joins.  Clamping face ``N`` leaves ``f_0 = A q_0``.
     This is the exact FE of the chain organised by faces; :meth:`FECellChain.receptance`
-    uses it where the wave basis is not trusted (:data:`wavenb.structures.chain.KL_SWITCH`).
+    uses it where the wave basis is not trusted (:data:`KL_SWITCH`).
 
     Parameters
     ----------
@@ -654,6 +666,13 @@ def _condensed_a_priori(cell: FECell, omega: NDArray[np.float64]) -> NDArray[np.
     return low
 
 
+def _condenses_late(cell: FECell) -> bool:
+    """Whether a chain of ``cell`` is also condensed where its split shows coalescing waves
+    (:func:`_coalescing`): a cell on the pencil route, not a beam span (whose criterion is
+    known a priori) nor a small symmetric cell (whose Newton-refined waves are kept)."""
+    return not cell.small and cell.beam is None
+
+
 def _coalescing(waves: WaveDecomposition) -> NDArray[np.bool_]:
     """Where some wave barely changes over a cell (``|log λ| < KL_SWITCH``).
 
@@ -666,10 +685,12 @@ def _coalescing(waves: WaveDecomposition) -> NDArray[np.bool_]:
     return np.min(np.abs(np.log(waves.right_eigenvalues)), axis=-1) < KL_SWITCH
 
 
-def _wave_receptance(chain: FECellChain, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
+def _wave_receptance(chain: FECellChain, omega: NDArray[np.float64],
+                     waves: WaveDecomposition | None = None) -> NDArray[np.complex128]:
     """Receptance of DOF ``left[0]`` by waves alone at validated ``ω > 0`` (no condensation,
-    no warnings): what :func:`_chunk_receptance` uses where the waves are trusted."""
-    waves = split_waves(chain.cell, omega)
+    no warnings; ``waves`` split here if not given): what :func:`_chunk_receptance` uses
+    where the waves are trusted."""
+    waves = split_waves(chain.cell, omega) if waves is None else waves
     return _face_receptance(chain.cell.n, *_balanced_reflection(chain, omega, waves))[..., 0, 0]
 
 
@@ -684,9 +705,8 @@ def _chunk_receptance(chain: FECellChain, omega: NDArray[np.float64]
     if not np.all(low):
         at = np.flatnonzero(~low)
         waves = split_waves(cell, omega[at])
-        h[at] = _face_receptance(cell.n, *_balanced_reflection(chain, omega[at], waves))[..., 0, 0]
-        late = (np.zeros(at.shape, bool) if cell.small or cell.beam is not None
-                else _coalescing(waves))
+        h[at] = _wave_receptance(chain, omega[at], waves)
+        late = _coalescing(waves) if _condenses_late(cell) else np.zeros(at.shape, bool)
         flagged[at] = waves.ill_conditioned & ~late
         low[at[late]] = True
     if np.any(low):
