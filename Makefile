@@ -139,7 +139,6 @@ test: $(STAMP)
 	@start=$$(date +%s); \
 	stale=$$($(MAKE) -s --no-print-directory -j1 $(if $(FORCE),-B) nbval-stale); \
 	echo "test: nbval on $$(echo $$stale | wc -w) of $(words $(NOTEBOOKS)) notebooks (the others are unchanged since they passed; FORCE=1 checks all)"; \
-	$(LINT_IMPORTS) > /dev/null || $(LINT_IMPORTS); \
 	WAVENB_OUTPUTS=check $(PY) -m pytest -n $(TEST_JOBS) --dist loadscope \
 		$(NBVAL_FLAGS) $$stale tests --doctest-modules src/wavenb; \
 	mkdir -p $(NBV_STAMPS); for nb in $$stale; do touch $(NBV_STAMPS)/$$(basename $$nb .ipynb); done; \

@@ -430,18 +430,27 @@ def test_closed_stdout_is_an_environment_failure():
 
 
 def test_memory_error_is_one_line():
-    """Out of memory (an address-space limit below one oversized chunk): status 1, one line."""
+    """Out of memory (an address-space limit below one oversized chunk): status 1, one line.
+
+    The limit leaves 16 MiB above what the process holds once its modules are imported and
+    BLAS has made its buffers, so the first array of the single 10**6-point chunk (8 MB of
+    frequencies) cannot be had.  A looser limit lets the engine, which bounds its own working
+    memory, compute most of the grid before something fails (a minute, not a second).
+    """
     code = (
         "import resource, sys\n"
+        "import numpy as np\n"
         "from wavenb import cli\n"
         "import wavenb.structures.chain, wavenb.control.compensators, wavenb.io\n"
+        "import wavenb.structures.cell_chain, wavenb.structures.refine\n"
+        "np.linalg.solve(np.eye(8) + 0j, np.ones((3, 8, 8)))\n"
         "cli.CHUNK = 10**9\n"
         "with open('/proc/self/status') as f:\n"
         "    vm = [int(l.split()[1]) for l in f if l.startswith('VmSize')][0] * 1024\n"
-        "resource.setrlimit(resource.RLIMIT_AS, (vm + 2**28, vm + 2**28))\n"
+        "resource.setrlimit(resource.RLIMIT_AS, (vm + 2**24, vm + 2**24))\n"
         f"sys.exit(cli.main(['frf', '--points', '{cli.MAX_POINTS}']))\n")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          timeout=120)
+                          timeout=30)
     assert proc.returncode == 1, proc.stderr
     _one_line_error(proc.stderr)
     assert "out of memory" in proc.stderr and proc.stdout == ""

@@ -19,6 +19,7 @@ source rules, that ``lint-imports`` alone does not).
 from __future__ import annotations
 
 import ast
+import functools
 import os
 import shutil
 import subprocess
@@ -44,12 +45,20 @@ def _module_name(path: Path, root: Path) -> str:
     return ".".join(parts)
 
 
+@functools.lru_cache(maxsize=None)
+def _import_nodes(source: str) -> tuple[ast.AST, ...]:
+    """The import and call nodes of one module's source (parsed once per distinct source)."""
+    return tuple(node for node in ast.walk(ast.parse(source))
+                 if isinstance(node, (ast.Import, ast.ImportFrom, ast.Call)))
+
+
 def _walk_imports(root: Path, files: list[Path] | None = None):
-    """``(path, module, node, package)`` for every node of the package's modules (or ``files``)."""
+    """``(path, module, node, package)`` for every import or call of the package's modules (or
+    ``files``): the only nodes the three rules read."""
     for path in sorted(root.rglob("*.py")) if files is None else files:
         module = _module_name(path, root)
         package = module.split(".") if path.name == "__init__.py" else module.split(".")[:-1]
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        for node in _import_nodes(path.read_text(encoding="utf-8")):
             yield path, module, node, package
 
 
@@ -256,28 +265,38 @@ def clean_copy(tmp_path_factory) -> Path:
     return parent
 
 
+@pytest.fixture(scope="module")
+def violated_copy(tmp_path_factory) -> Path:
+    """A second copy, into which each case writes its violation and then takes it out again."""
+    parent = tmp_path_factory.mktemp("violated") / "src"
+    shutil.copytree(SRC, parent / "wavenb", ignore=shutil.ignore_patterns("__pycache__"))
+    return parent
+
+
 @pytest.mark.parametrize("case", list(VIOLATIONS))
-def test_a_deliberate_violation_is_caught(case, clean_copy, tmp_path):
+def test_a_deliberate_violation_is_caught(case, clean_copy, violated_copy):
     v = VIOLATIONS[case]
-    parent = tmp_path / "src"
-    shutil.copytree(clean_copy, parent)
+    parent = violated_copy
     target = parent / "wavenb" / v.file
-    target.write_text(target.read_text(encoding="utf-8") + "\n\n" + v.code, encoding="utf-8")
-    out = _lint_imports(parent)
+    original = target.read_text(encoding="utf-8")
+    target.write_text(original + "\n\n" + v.code, encoding="utf-8")
+    try:
+        # a contract case: that contract alone breaks, on this import; otherwise no contract does
+        out = _lint_imports(parent, *([v.contract] if v.contract else []))
+        checkers = (private_crossings, lazy_namespace_uses, string_imports)
+        found = {check: check(parent / "wavenb", [target]) for check in checkers}
+    finally:
+        target.write_text(original, encoding="utf-8")
     report = out.stdout + out.stderr
     if v.contract is None:
         assert out.returncode == 0, f"lint-imports was expected to miss {case!r}:\n{report}"
     else:
-        assert out.returncode == 1, f"lint-imports missed {case!r}:\n{report}"
-        one = _lint_imports(parent, v.contract)
-        assert one.returncode == 1 and "1 broken" in one.stdout, one.stdout
-        assert v.shows in one.stdout, one.stdout
-    checkers = (private_crossings, lazy_namespace_uses, string_imports)
+        assert out.returncode == 1 and "1 broken" in out.stdout, f"missed {case!r}:\n{report}"
+        assert v.shows in out.stdout, out.stdout
     for check in checkers:  # on the file changed, against the same file unchanged
-        found = check(parent / "wavenb", [target])
         clean = check(clean_copy / "wavenb", [clean_copy / "wavenb" / v.file])
         if check.__name__ == v.rule:
-            new = found - clean
+            new = found[check] - clean
             assert new and all(v.shows in f for f in new), (case, new)
         else:
-            assert found == clean, (case, check.__name__, found - clean)
+            assert found[check] == clean, (case, check.__name__, found[check] - clean)
