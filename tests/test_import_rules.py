@@ -45,7 +45,7 @@ def _module_name(path: Path, root: Path) -> str:
     return ".".join(parts)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _import_nodes(source: str) -> tuple[ast.AST, ...]:
     """The import and call nodes of one module's source (parsed once per distinct source)."""
     return tuple(node for node in ast.walk(ast.parse(source))
