@@ -5,6 +5,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 import numpy as np
+import pytest
 
 from wavenb import _doubledouble as dd
 
@@ -99,3 +100,27 @@ def test_dynamic_stiffness_is_double_double_accurate_on_every_pattern():
                 assert abs(got_im - im) <= Fraction(1, 10**28) * scale, (f, r, c)
                 if k == mm == cc == 0:
                     assert hi[f, r, c] == 0 and lo[f, r, c] == 0
+
+
+def test_large_matrices_are_factored_once_to_the_same_refined_solution(monkeypatch):
+    # order FACTOR_ONCE and up reuses one LU over the sweeps; the refined result must be the
+    # one that numpy's solve at every sweep gives (both converge to the rounded exact solution)
+    rng = np.random.default_rng(3)
+    m = dd.FACTOR_ONCE
+    A = rng.standard_normal((2, m, m)) + 1j * rng.standard_normal((2, m, m))
+    A[1] += 1e-9 * np.eye(m) - A[1] @ np.outer(np.ones(m), np.ones(m)) / m  # nearly singular
+    b = rng.standard_normal((2, m, 1)) + 0j
+    zero = (np.zeros_like(A), np.zeros_like(b))
+    (x, _), corr = dd.refined_solve((A, zero[0]), (b, zero[1]))
+    monkeypatch.setattr(dd, "FACTOR_ONCE", m + 1)
+    (y, _), corr_y = dd.refined_solve((A, zero[0]), (b, zero[1]))
+    assert np.all(corr <= 1e-20) and np.all(corr_y <= 1e-20)
+    np.testing.assert_allclose(x, y, rtol=0, atol=4e-16 * np.max(np.abs(y)))
+
+
+def test_a_singular_large_matrix_raises_as_numpy_does():
+    m = dd.FACTOR_ONCE
+    A = np.ones((1, m, m), complex)
+    with pytest.raises(np.linalg.LinAlgError, match="Singular matrix"):
+        dd.refined_solve((A, np.zeros_like(A)), (np.ones((1, m, 1), complex),
+                                                 np.zeros((1, m, 1), complex)))

@@ -15,6 +15,9 @@ reference (:func:`wavenb.structures.fe.refined_solve`).
 
 from __future__ import annotations
 
+import warnings
+from collections.abc import Callable
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -196,6 +199,27 @@ def residual(b: Pair, A: Pair | _Operator, x: Pair) -> Pair:
     return _complex((s[..., :m, :], e[..., :m, :]), (s[..., m:, :], e[..., m:, :]))
 
 
+# From this order on, a matrix is factored once and its LU reused by every sweep; below it,
+# numpy's batched solve (which factors again each time) is faster than a loop of LAPACK calls
+# over the batch (measured: order 40 at 2000 frequencies 0.26 s against 0.33 s; order 1080 at
+# 7 frequencies 2.3 s against 0.92 s, for three solves).
+FACTOR_ONCE = 100
+
+
+def _factored(a: NDArray) -> Callable[[NDArray], NDArray]:
+    """``b ↦ a⁻¹ b`` for a batch of square matrices ``a``, factoring them once if large."""
+    if a.shape[-1] < FACTOR_ONCE:
+        return lambda rhs: np.linalg.solve(a, rhs)
+    from scipy.linalg import lu_factor, lu_solve
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")     # an exact zero pivot is raised below, as numpy does
+        lu = lu_factor(a, check_finite=False)
+    if np.any(np.diagonal(lu[0], axis1=-2, axis2=-1) == 0):
+        raise np.linalg.LinAlgError("Singular matrix")
+    return lambda rhs: lu_solve(lu, rhs, check_finite=False)
+
+
 def refined_solve(A: Pair, b: Pair, sweeps: int = 8, tol: float = 1e-20
                   ) -> tuple[Pair, NDArray[np.float64]]:
     """Solve ``A x = b`` (complex double-doubles, batched) by iterative refinement.
@@ -213,14 +237,15 @@ def refined_solve(A: Pair, b: Pair, sweeps: int = 8, tol: float = 1e-20
     a = np.broadcast_to(a, shape + a.shape[-2:])
     op = _Operator((a, np.broadcast_to(A[1], a.shape)))
     b = tuple(np.broadcast_to(v, shape + b[0].shape[-2:]) for v in b)
-    x_hi = np.linalg.solve(a, b[0])
+    solve = _factored(a)
+    x_hi = solve(b[0])
     x_lo = np.zeros_like(x_hi)
     correction = np.full(shape, np.inf)
     for _ in range(sweeps):
         # every entry is swept (masking would copy the prepared operator); converged ones
         # take corrections of round-off size below their own lo part
         r = residual(b, op, (x_hi, x_lo))
-        dx = np.linalg.solve(a, r[0] + r[1])
+        dx = solve(r[0] + r[1])
         x_hi, x_lo = add((x_hi, x_lo), dx)
         size = np.max(np.abs(x_hi), axis=(-2, -1))
         correction = np.max(np.abs(dx), axis=(-2, -1)) / np.where(size > 0, size, 1.0)
