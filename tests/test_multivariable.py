@@ -145,3 +145,26 @@ def test_sigma_max_where_the_singular_values_meet():
     batch = np.stack([U, rot, 3.0 * rot, np.eye(2)])
     np.testing.assert_allclose(wn.control.sigma_max(batch), [1.0, 1.0, 3.0, 1.0],
                                rtol=4 * np.finfo(float).eps, atol=0)
+
+
+def test_reflection_norm_names_a_non_finite_weight():
+    one = np.ones((2, 1, 1), complex)
+    for name in ("W_out", "W_in"):
+        bad = {name: np.full((2, 1, 1), np.nan)}
+        with pytest.raises(ValueError, match=name):
+            wn.control.reflection_norm(one, one, one, 0 * one, 0 * one, **bad)
+
+
+def test_the_design_search_runs_reflection_norms_arithmetic():
+    # the search evaluates D without re-checking its arrays; its reported norm must be what the
+    # public, checking reflection_norm gives for the design found, to the last bit
+    rng = np.random.default_rng(5)
+    s = 1j * np.geomspace(1.0, 100.0, 12)
+    S, V, J = (rng.standard_normal((12, 2, 2)) + 0j for _ in range(3))
+    G = 0.1 * rng.standard_normal((12, 2, 2)) + 0j
+    W = rng.standard_normal((12, 2, 2)) + 0j
+    for W2 in (None, 0.1 * np.eye(2)):
+        d = wn.control.design_diagonal_hinf(s, S, V, J, G, [-1.0, -2.0], [0.5, 1.5], W, W,
+                                            maxiter=200, W2=W2)
+        P = wn.control.diagonal_fractional(d.gains, d.exponents)(s)
+        assert d.hinf == wn.control.reflection_norm(S, V, J, G, P, W, W, W2).max()

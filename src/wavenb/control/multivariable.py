@@ -42,7 +42,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_finite_array
 from .compensators import Compensator
-from .plant import _largest_singular_value, closed_loop_map
+from .plant import _closed_loop_map, _largest_singular_value, closed_loop_map
 
 __all__ = ["diagonal_fractional", "DiagonalDesign", "design_diagonal_hinf",
            "reflection_norm", "channel_power_sign", "closed_loop_face_receptance",
@@ -85,10 +85,14 @@ def diagonal_fractional(gains: ArrayLike, exponents: ArrayLike) -> Compensator:
                          f"{a.shape}")
 
     def P(s: NDArray[np.complex128]) -> NDArray[np.complex128]:
-        s = np.asarray(s, dtype=complex)
-        return (g * s[..., None] ** a)[..., :, None] * np.eye(g.size)
+        return _diagonal(g, a, np.asarray(s, dtype=complex))
 
     return P
+
+
+def _diagonal(g: NDArray, a: NDArray, s: NDArray) -> NDArray[np.complex128]:
+    """``diag(g_i s^{α_i})`` at each ``s``, from arrays already checked."""
+    return (g * s[..., None] ** a)[..., :, None] * np.eye(g.size)
 
 
 def reflection_norm(S_tilde: ArrayLike, V: ArrayLike, J: ArrayLike, G: ArrayLike,
@@ -128,13 +132,23 @@ def reflection_norm(S_tilde: ArrayLike, V: ArrayLike, J: ArrayLike, G: ArrayLike
     """
     if W2 is None:
         D = closed_loop_map(S_tilde, V, J, G, P)
-        D = D[..., : D.shape[-1], :]       # the W1 rows (W2 = O adds zero rows)
-        if W_out is not None:
-            D = np.asarray(W_out, dtype=complex) @ D
     else:
         D = closed_loop_map(S_tilde, V, J, G, P, W1=W_out, W2=W2)
+    W_out, W_in = (None if W is None else np.asarray(check_finite_array(name, W), dtype=complex)
+                   for name, W in (("W_out", W_out), ("W_in", W_in)))
+    return _weighted_norm(D, W_out, W_in, W2 is None)
+
+
+def _weighted_norm(D: NDArray, W_out: NDArray | None, W_in: NDArray | None,
+                   unweighted_rows: bool) -> NDArray[np.float64]:
+    """``σ̄`` of :func:`reflection_norm` from its ``D`` (``W1 = I`` in it when
+    ``unweighted_rows``, and ``W_out`` applied here), on arrays already checked."""
+    if unweighted_rows:
+        D = D[..., : D.shape[-1], :]       # the W1 rows (W2 = O adds zero rows)
+        if W_out is not None:
+            D = W_out @ D
     if W_in is not None:
-        D = D @ np.asarray(W_in, dtype=complex)
+        D = D @ W_in
     return _largest_singular_value(D)
 
 
@@ -283,9 +297,20 @@ def design_diagonal_hinf(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J: Arra
         x = np.clip(x, -200.0, 200.0)       # |g| within e^±200, α within 2·(e^±200 …) of 0, 2
         return -np.exp(x[:p]), 2.0 / (1.0 + np.exp(-x[p:]))
 
+    # validated once here, then every evaluation of the search runs the same arithmetic as
+    # reflection_norm without checking its arrays again
+    W_o, W_i = (None if W is None else np.asarray(check_finite_array(name, W), dtype=complex)
+                for name, W in (("W_out", W_out), ("W_in", W_in)))
+    W_2 = None if W2 is None else np.asarray(check_finite_array("W2", W2), dtype=complex)
+    m = V.shape[-1]
+    reflection_norm(S_tilde, V, J, G, np.zeros((s.size, m, J.shape[-2])), W_out, W_in, W2)
+    eye = np.eye(S_tilde.shape[-1])
+    W1, W2_ = ((eye, np.zeros((m, m))) if W_2 is None else (eye if W_o is None else W_o, W_2))
+
     def norms(x):
         g, a = unpack(x)
-        return reflection_norm(S_tilde, V, J, G, diagonal_fractional(g, a)(s), W_out, W_in, W2)
+        D = _closed_loop_map(S_tilde, V, J, G, _diagonal(g, a, s), W1, W2_)
+        return _weighted_norm(D, W_o, W_i, W_2 is None)
 
     def objective(x):
         sig = norms(x)

@@ -105,6 +105,14 @@ def closed_loop_map(S_tilde: ArrayLike, V: ArrayLike, J: ArrayLike, G: ArrayLike
     W2 = np.zeros((m, m)) if W2 is None else np.asarray(check_finite_array("W2", W2), dtype=complex)
     if W1.shape[-1] != p or W2.shape[-1] != m:
         raise ValueError(f"W1 must have {p} columns and W2 {m}; got {W1.shape}, {W2.shape}")
+    return _closed_loop_map(S_t, V, J, G, P, W1, W2)
+
+
+def _closed_loop_map(S_t: NDArray, V: NDArray, J: NDArray, G: NDArray, P: NDArray, W1: NDArray,
+                     W2: NDArray) -> NDArray[np.complex128]:
+    """:func:`closed_loop_map` on complex arrays already checked, ``W1`` and ``W2`` given:
+    the arithmetic of every evaluation of a design's search, which validates once."""
+    r = J.shape[-2]
     loop = np.linalg.solve(np.eye(r) - G @ P, J)  # y per unit ã
     u = P @ loop  # u per unit ã
     top = W1 @ (S_t + V @ u)
