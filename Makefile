@@ -96,23 +96,36 @@ NB := $(WB_STAMPS)/
 -include notebooks/deps.mk
 
 # make workbook: every notebook whose inputs changed, JOBS at a time; a notebook waits for the
-# notebooks that write the data files it reads.  The notebooks the others wait for (NB_FIRST,
-# from deps.mk, in an order that respects their own dependencies) come first in make's list,
-# so each starts in the slot its predecessor frees and the chain every later notebook waits for
-# never sits behind independent ones.  Each notebook is executed in memory and written back
-# atomically (tools/execute_notebook.py), so a failure or Ctrl-C leaves it unchanged; make
+# notebooks that write the data files it reads.  The notebooks fall in two groups, each made by
+# a sub-make of its own that shares the JOBS slots: those a data file ties together (NB_FIRST,
+# the ones the others wait for, from deps.mk, and NB_WAITING, the ones that wait), and the
+# free ones.  One make over all of them starved the chain every tied notebook waits for
+# (05a, 05b, 06): make goes on down its list when a goal waits, so each free slot went to the
+# next free notebook and 05b started only after 12 and 15 had run.  With two groups, each
+# holds a slot of its own (the chain runs at once and without a break), and the tied group takes
+# the second slot when the free group is done.  Each notebook is executed in memory and written
+# back atomically (tools/execute_notebook.py), so a failure or Ctrl-C leaves it unchanged; make
 # stops at the first failure, and exits non-zero on Ctrl-C.  benchmarks/RESULTS.md has the
 # measured times.
 RUN_NOTEBOOK = $(CPU_ENV) $(PY) tools/execute_notebook.py
-WB_GOALS = $(addprefix $(WB_STAMPS)/,$(filter $(NB_STEMS),$(NB_FIRST)) \
-	$(filter-out $(NB_FIRST),$(NB_STEMS)))
+WB_TIED = $(filter $(NB_STEMS),$(NB_FIRST)) \
+	$(filter-out $(NB_FIRST),$(filter $(NB_STEMS),$(NB_WAITING)))
+WB_FREE = $(filter-out $(NB_FIRST) $(NB_WAITING),$(NB_STEMS))
+WB_MAKE = $(MAKE) --no-print-directory --output-sync=target $(if $(or $(FORCE),$(CPU)),-B)
 
 workbook: $(STAMP)
 	@if [ -z "$(NOTEBOOKS)" ]; then echo "workbook: no notebooks/NN_*.ipynb yet, nothing to execute"; exit 0; fi
 	@start=$$(date +%s); \
-	$(MAKE) --no-print-directory --output-sync=target -j$(JOBS) $(if $(or $(FORCE),$(CPU)),-B) \
-		$(WB_GOALS); \
+	$(MAKE) --no-print-directory -j$(JOBS) workbook-tied workbook-free; \
 	echo "workbook: done in $$(( $$(date +%s) - start )) s with $(JOBS) jobs"
+
+# a group's sub-make on its notebooks' stamps (none: nothing to do, not make's default goal)
+WB_GROUP = $(if $(1),$(WB_MAKE) $(addprefix $(WB_STAMPS)/,$(1)),:)
+workbook-tied: $(STAMP)
+	+@$(call WB_GROUP,$(WB_TIED))
+workbook-free: $(STAMP)
+	+@$(call WB_GROUP,$(WB_FREE))
+.PHONY: workbook-tied workbook-free
 
 $(WB_STAMPS)/%: notebooks/%.ipynb $(NB_INPUTS)
 	@$(RUN_NOTEBOOK) $<

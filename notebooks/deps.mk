@@ -11,5 +11,6 @@ $(NB)10_statespace_hinf: $(NB)06_hinf_compensator
 $(NB)11_generality: $(NB)06_hinf_compensator
 $(NB)13_design_space: $(NB)06_hinf_compensator
 $(NB)14_frf_explorer: $(NB)06_hinf_compensator
-# Started first: the notebooks others wait for, most waited-for first.
+# The notebooks others wait for, most waited-for first, and those that wait.
 NB_FIRST = 05a_scattering_figure5 05b_fit_reproduction 06_hinf_compensator
+NB_WAITING = 05b_fit_reproduction 06_hinf_compensator 07_closed_loop_figure6 08_closed_loop_stability 09_time_domain 10_statespace_hinf 11_generality 13_design_space 14_frf_explorer

@@ -111,7 +111,7 @@ def test_every_dependency_is_a_notebook():
 
 
 @pytest.mark.parametrize("line", [ln for ln in deps_makefile().splitlines()
-                                  if not ln.startswith(("#", "NB_FIRST = "))])
+                                  if not ln.startswith(("#", "NB_FIRST = ", "NB_WAITING = "))])
 def test_deps_lines_have_the_make_shape(line):
     target, _, prereqs = line.partition(": ")
     assert target.startswith("$(NB)") and prereqs
@@ -147,6 +147,22 @@ def test_the_waited_for_notebooks_start_first_and_in_a_valid_order():
     assert stems[:len(first)] == list(first), stems
     assert sorted(stems) == sorted(
         p.stem for p in (ROOT / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
+
+
+def test_the_tied_notebooks_and_the_free_ones_are_two_groups():
+    # make workbook runs the notebooks that data files tie together in one sub-make (the
+    # chain first) and all the others in another; with one job slot the tied group goes first
+    order = notebook_order()
+    tied = set(start_order()) | set(order)
+    stems = _dry_run("workbook", "FORCE=1", "JOBS=1")
+    assert set(stems[:len(tied)]) == tied, stems
+    free = stems[len(tied):]
+    assert free and not set(free) & tied
+    assert not any(set(deps) & set(free) for deps in order.values())
+    dry = subprocess.run(["make", "-n", "--no-print-directory", "-o", ".venv/.installed",
+                          "workbook", "FORCE=1"], cwd=ROOT, capture_output=True, text=True,
+                         check=True, env=_make_env()).stdout
+    assert dry.count("--output-sync=target") == 2, dry   # the two groups' sub-makes
 
 
 def test_workbook_skips_a_notebook_whose_inputs_are_older_than_its_stamp(tmp_path):
