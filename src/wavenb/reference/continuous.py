@@ -31,7 +31,6 @@ from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import brentq
 
 from .._validation import check_positive_int
 from ..conventions import Q_TILDE, Q_TILDE_INV, state_balance
@@ -1408,6 +1407,8 @@ def _polish_natural_frequencies(
         ga, gb = g(a), g(b)
         if not (np.isfinite(ga) and np.isfinite(gb)) or ga * gb > 0:
             continue
+        from scipy.optimize import brentq  # 0.25 s to import: only where a root is sought
+
         out[i] = brentq(g, a, b, xtol=1e-300, rtol=4 * np.finfo(float).eps)
     return out
 
@@ -1419,6 +1420,8 @@ def _polish_natural_frequencies(
 
 def _clamped_free_roots(n: int) -> np.ndarray:
     """First ``n`` roots ``βL`` of ``1 + cos βL cosh βL = 0``, via ``cos x + 1/cosh x = 0``."""
+    from scipy.optimize import brentq
+
     n = check_positive_int("n", n)
 
     def f(x: float) -> float:
