@@ -275,6 +275,10 @@ def element_split_eigenvectors() -> dict[str, sp.Expr]:
     relation = sp.Poly(a * tau**2 - sp.expand(quad["tau_b"]) * tau - sp.expand(quad["tau_c"]),
                        tau)
     t_hat = dimensionless_transfer_matrix().subs(mu, 420 * m)
+    # T̂ = N / d with one polynomial d for every entry: T̂ v − λ v = 0 is N v − d λ v = 0, whose
+    # entries are polynomials (no rational function to bring together at each equation)
+    d = sp.lcm([sp.denom(sp.together(e)) for e in t_hat])
+    n_hat = t_hat.applyfunc(lambda e: sp.cancel(e * d))
     lam, delta = 1 + tau / 2 + w, 2 * w
 
     def solve(names: list[str], vector) -> dict[str, sp.Expr]:
@@ -282,8 +286,8 @@ def element_split_eigenvectors() -> dict[str, sp.Expr]:
         poly = {n: sum(c * m**k for k, c in enumerate(coeffs[n])) for n in names}
         v = sp.Matrix(vector(poly))
         equations = []
-        for entry in t_hat * v - lam * v:
-            expr = sp.expand(sp.numer(sp.together(entry)))
+        for entry in n_hat * v - d * lam * v:
+            expr = sp.expand(entry)
             while sp.Poly(expr, w).degree() > 1:
                 expr = sp.expand(expr.subs(w**2, tau * (tau + 4) / 4))
             rem = sp.rem(sp.Poly(expr, tau), relation)
