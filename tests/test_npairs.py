@@ -29,20 +29,23 @@ def _hand_partner(omega: float, steps: int = 2000) -> list[tuple[int, int]]:
     n = CELL.n
 
     def right_going(s):
-        D = K + s**2 * M
-        Z = D[np.ix_(b, b)] - D[np.ix_(b, i)] @ np.linalg.solve(D[np.ix_(i, i)], D[np.ix_(i, b)])
-        inv = np.linalg.inv(Z[:n, n:])
-        T = np.block([[-inv @ Z[:n, :n], inv], [Z[n:, n:] @ inv @ Z[:n, :n] - Z[n:, :n],
-                                                -Z[n:, n:] @ inv]])
+        # at every s of the array at once (the continuation's steps are independent solves)
+        D = K + np.asarray(s)[..., None, None] ** 2 * M
+        Z = (D[..., b[:, None], b] - D[..., b[:, None], i]
+             @ np.linalg.solve(D[..., i[:, None], i], D[..., i[:, None], b]))
+        inv = np.linalg.inv(Z[..., :n, n:])
+        T = np.block([[-inv @ Z[..., :n, :n], inv],
+                      [Z[..., n:, n:] @ inv @ Z[..., :n, :n] - Z[..., n:, :n],
+                       -Z[..., n:, n:] @ inv]])
         lam = np.linalg.eigvals(T)
-        return lam[np.argsort(np.abs(lam))][:n]
+        return np.take_along_axis(lam, np.argsort(np.abs(lam), axis=-1), axis=-1)[..., :n]
 
     lam = right_going(omega)
     dist = np.abs(lam[:, None] - np.conj(lam[None, :])) + np.diag(np.full(n, np.inf))
     j, k = np.unravel_index(np.argmin(dist), dist.shape)
     assert dist[j, k] < 1e-10 * abs(lam[j])
-    for phi in np.linspace(0, np.pi / 2, steps)[1:-1]:
-        new = right_going(omega * np.exp(1j * phi))
+    path = right_going(omega * np.exp(1j * np.linspace(0, np.pi / 2, steps)[1:-1]))
+    for new in path:
         lam = new[linear_sum_assignment(np.abs(lam[:, None] - new[None, :]))[1]]
     end = wn.fe_cell_waves(CELL, np.array([omega])).right_eigenvalues[0]
     to = linear_sum_assignment(np.abs(lam[:, None] - end[None, :]))[1]
