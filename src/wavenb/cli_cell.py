@@ -312,17 +312,27 @@ def compute_waves(path: str, fmin: float, fmax: float, points: int
     (3, 1)
     """
     from .waves.decomposition import warn_ill_conditioned
-    from .waves.general import cell_wave_chunks
+    from .waves.general import cell_wave_chunks, frequency_plan
+    from .waves.spectrum import cell_spectrum, warn_inaccurate
 
     cell = _cell(path)
     freq = frequency_grid(fmin, fmax, points)
     omega = 2 * np.pi * freq
     lam = np.empty((freq.size, cell.n), complex)
     flagged = np.zeros(freq.size, bool)
-    for part, waves in cell_wave_chunks(cell, omega):   # memory bounded by the chunk
-        lam[part] = waves.right_eigenvalues
-        flagged[part] = waves.ill_conditioned
-    warn_ill_conditioned(flagged, omega)
+    if cell.small or cell.beam is not None:
+        # the library's split (refined eigenpairs), and its eigenvector-condition flag
+        for part, waves in cell_wave_chunks(cell, omega):   # memory bounded by the chunk
+            lam[part] = waves.right_eigenvalues
+            flagged[part] = waves.ill_conditioned
+        warn_ill_conditioned(flagged, omega)
+        return freq, lam
+    # eigenvalues only (wavenb.waves.spectrum), flagged where they are in doubt
+    for part in frequency_plan(cell, omega.size):
+        spectrum = cell_spectrum(cell, omega[part])
+        lam[part] = spectrum.right_eigenvalues
+        flagged[part] = spectrum.flagged
+    warn_inaccurate(flagged, omega)
     return freq, lam
 
 

@@ -35,7 +35,8 @@ from .decomposition import (
     power_directions,
 )
 
-__all__ = ["pencil_waves", "PAIR_CHECK_FLOOR", "CAUSALITY_TOLERANCE"]
+__all__ = ["pencil_waves", "cayley", "cayley_eigenvalues", "PAIR_CHECK_FLOOR",
+           "CAUSALITY_TOLERANCE"]
 
 _SHIFTS = (np.exp(1.1j), np.exp(2.3j))
 """The Cayley shifts tried, on the unit circle and away from ``±1``, ``±j`` and each other's
@@ -76,6 +77,53 @@ def _balanced(M: NDArray, scale: NDArray) -> NDArray:
     return rows[..., :, None] * M * scale[..., None, :]
 
 
+def cayley(A: NDArray, B: NDArray) -> tuple[NDArray, NDArray]:
+    """The Cayley transform ``C = (B − σA)⁻¹ (B + σA)`` of the balanced pencil, and its shift.
+
+    ``σ`` is the first of :data:`_SHIFTS`, or the second where that gives the smaller
+    ``max |C|`` after the first exceeded :data:`_SECOND_SHIFT`.
+
+    Parameters
+    ----------
+    A, B : ndarray, shape (..., 2n, 2n)
+        The balanced pencil ``B y = λ A y``.
+
+    Returns
+    -------
+    C : ndarray, shape (..., 2n, 2n)
+        The transform, whose eigenvalues are ``c = (λ + σ)/(λ − σ)``.
+    sigma : ndarray, shape (...)
+        The shift used at each frequency.
+    """
+    sigma = np.full(A.shape[:-2], _SHIFTS[0])
+    C = np.linalg.solve(B - _SHIFTS[0] * A, B + _SHIFTS[0] * A)
+    size = np.max(np.abs(C), axis=(-2, -1))
+    retry = ~(size <= _SECOND_SHIFT)
+    if np.any(retry):
+        a, b = A[retry], B[retry]
+        with np.errstate(all="ignore"):
+            c2 = np.linalg.solve(b - _SHIFTS[1] * a, b + _SHIFTS[1] * a)
+        better = np.max(np.abs(c2), axis=(-2, -1)) < size[retry]
+        where = np.flatnonzero(retry.ravel())[better]
+        C.reshape((-1,) + C.shape[-2:])[where] = c2[better]
+        sigma.reshape(-1)[where] = _SHIFTS[1]
+    return C, sigma
+
+
+def cayley_eigenvalues(c: NDArray, sigma: NDArray, omega: NDArray) -> NDArray:
+    """``λ = σ (c + 1)/(c − 1)`` from the eigenvalues ``c`` of :func:`cayley`; raises where one
+    is infinite (the faces are not coupled through every DOF), naming the frequency."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lam = sigma[..., None] * (c + 1) / (c - 1)
+    if not np.all(np.isfinite(lam)):
+        bad = np.flatnonzero(~np.all(np.isfinite(lam), axis=-1).ravel())
+        f_hz = np.ravel(np.broadcast_to(omega, lam.shape[:-1]))[bad[0]] / (2 * np.pi)
+        raise ValueError(f"the cell's wave split failed (an infinite eigenvalue: Z_lr and Z_rr "
+                         f"share a null vector, so the faces are not coupled through every "
+                         f"DOF) at {bad.size} frequencies, first f = {f_hz:.6g} Hz")
+    return lam
+
+
 def pencil_waves(Z: NDArray[np.complex128], omega: NDArray[np.float64],
                  scale: NDArray[np.float64], symmetric: bool, derivative=None,
                  warn: bool = True) -> WaveDecomposition:
@@ -105,27 +153,9 @@ def pencil_waves(Z: NDArray[np.complex128], omega: NDArray[np.float64],
         the partners); ``condition`` is ``‖V‖₁ ‖V⁻¹‖₁`` of the balanced unit eigenvectors.
     """
     A, B = (_balanced(m, scale) for m in _blocks(Z, True))
-    sigma = np.full(omega.shape, _SHIFTS[0])
-    C = np.linalg.solve(B - _SHIFTS[0] * A, B + _SHIFTS[0] * A)
-    size = np.max(np.abs(C), axis=(-2, -1))
-    retry = ~(size <= _SECOND_SHIFT)
-    if np.any(retry):
-        a, b = A[retry], B[retry]
-        with np.errstate(all="ignore"):
-            c2 = np.linalg.solve(b - _SHIFTS[1] * a, b + _SHIFTS[1] * a)
-        better = np.max(np.abs(c2), axis=(-2, -1)) < size[retry]
-        where = np.flatnonzero(retry.ravel())[better]
-        C.reshape((-1,) + C.shape[-2:])[where] = c2[better]
-        sigma.reshape(-1)[where] = _SHIFTS[1]
+    C, sigma = cayley(A, B)
     c, V = np.linalg.eig(C)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        lam = sigma[..., None] * (c + 1) / (c - 1)
-    if not np.all(np.isfinite(lam)):
-        bad = np.flatnonzero(~np.all(np.isfinite(lam), axis=-1).ravel())
-        f_hz = np.ravel(np.broadcast_to(omega, lam.shape[:-1]))[bad[0]] / (2 * np.pi)
-        raise ValueError(f"the cell's wave split failed (an infinite eigenvalue: Z_lr and Z_rr "
-                         f"share a null vector, so the faces are not coupled through every "
-                         f"DOF) at {bad.size} frequencies, first f = {f_hz:.6g} Hz")
+    lam = cayley_eigenvalues(c, sigma, omega)
     V_inv = np.linalg.inv(V)
     condition = np.max(np.sum(np.abs(V), axis=-2), axis=-1) * np.max(
         np.sum(np.abs(V_inv), axis=-2), axis=-1)
