@@ -1,6 +1,7 @@
 """Benchmark: the wave engine on cells of real size (issue 24; not run by the tests).
 
-Run with ``.venv/bin/python benchmarks/bench_engine.py``.  Three tables, each measured side by
+Run with ``.venv/bin/python benchmarks/bench_engine.py [TABLE ...]`` (default all three:
+``1 2 3``).  Three tables, each measured side by
 side in one run, so that their ratios hold whatever the machine's speed at the time:
 
 1. **against pywfe**, on the same cells: ``wavenb waves --cell`` as a whole process (start-up,
@@ -8,9 +9,12 @@ side in one run, so that their ratios hold whatever the machine's speed at the t
    same 200 log-spaced frequencies.  pywfe is not a dependency: set ``PYWFE_PYTHON`` to a
    Python that can ``import pywfe`` (and ``PYWFE_DATABASE`` to its database folder for its own
    published pipe), or the table says it was skipped;
-2. **against the floor**, for a cell with 100+ DOFs per face: the in-process wave split
-   against ``numpy.linalg.eigvals`` of as many random complex ``2n × 2n`` matrices, the bare
-   LAPACK call any method must make;
+2. **against the floor**, on each cell: in-process, the library's wave split
+   (:func:`wavenb.waves.general.cell_wave_chunks`, eigenvectors and all: the path of
+   ``wavenb waves`` before) and the eigenvalue path ``wavenb waves`` takes now
+   (:func:`wavenb.waves.spectrum.cell_spectrum`), side by side, against
+   ``numpy.linalg.eigvals`` of as many random complex ``2n × 2n`` matrices, the bare LAPACK
+   call any full-size method must make;
 3. **growth**: time and peak memory (``VmHWM`` of a child process) against the DOFs per
    face of a spring-lattice strip cell, with the fitted slope of ``log time`` against
    ``log n``.
@@ -150,28 +154,46 @@ def against_pywfe(cells: dict[str, Path]) -> None:
 
 
 def against_floor(cells: dict[str, Path]) -> None:
-    import wavenb as wn
+    """Table 2: the library's split and the eigenvalue path of ``wavenb waves`` in-process,
+    side by side, against the floor, on each cell at :data:`GRID`."""
+    import warnings
 
-    path = cells.get("bar_5x5")
-    cell = wn.FECell.from_npz(path) if path else lattice(108)
-    count = 200
-    omega = 2 * np.pi * np.geomspace(10.0, 1e4, count)
-    m = 2 * cell.n
+    import wavenb as wn
+    from wavenb.waves.general import cell_wave_chunks
+    from wavenb.waves.spectrum import cell_spectrum
+
+    fmin, fmax, count = GRID
+    omega = 2 * np.pi * np.geomspace(fmin, fmax, count)
+    named = {name: wn.FECell.from_npz(path) for name, path in cells.items()
+             if name != "bar_10x10"} or {"lattice": lattice(108)}
+    print(f"2. against the floor, in-process, {count} frequencies: the library's split (the "
+          f"path of wavenb waves before), the eigenvalue path of wavenb waves now, and numpy "
+          f"eigvals of {count} random complex 2n x 2n matrices")
+    print(f"   {'cell':<9} {'n':>4} {'library [s]':>12} {'eigenvalues [s]':>16} "
+          f"{'floor [s]':>10} {'library/floor':>14} {'eigenvalues/floor':>18}  routes")
     rng = np.random.default_rng(0)
-    a = rng.standard_normal((count, m, m)) + 1j * rng.standard_normal((count, m, m))
-    wn.fe_cell_waves(cell, omega[:2], warn=False)
-    ours = floor = np.inf
-    for _ in range(2):
-        start = time.perf_counter()
-        wn.fe_cell_waves(cell, omega, warn=False)
-        ours = min(ours, time.perf_counter() - start)
-        start = time.perf_counter()
-        np.linalg.eigvals(a)
-        floor = min(floor, time.perf_counter() - start)
-    print(f"2. against the floor: {'bar_5x5' if path else 'lattice'} cell, n = {cell.n} DOFs per "
-          f"face, {count} frequencies")
-    print(f"   wave split {ours:.2f} s, numpy eigvals of {count} random complex {m} x {m}: "
-          f"{floor:.2f} s, ratio {ours / floor:.2f}x")
+    for name, cell in named.items():
+        m = 2 * cell.n
+        a = rng.standard_normal((count, m, m)) + 1j * rng.standard_normal((count, m, m))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", wn.waves.WaveConditioningWarning)
+            cell_spectrum(cell, omega[:2])
+            library = fast = floor = np.inf
+            for _ in range(2):
+                start = time.perf_counter()
+                for _, waves in cell_wave_chunks(cell, omega):
+                    waves.right_eigenvalues.copy()
+                library = min(library, time.perf_counter() - start)
+                start = time.perf_counter()
+                spectrum = cell_spectrum(cell, omega)
+                fast = min(fast, time.perf_counter() - start)
+                start = time.perf_counter()
+                np.linalg.eigvals(a)
+                floor = min(floor, time.perf_counter() - start)
+        routes = ", ".join(f"{r} {int(np.sum(spectrum.route == r))}"
+                           for r in ("transfer", "pencil", "full"))
+        print(f"   {name:<9} {cell.n:>4} {library:>12.2f} {fast:>16.2f} {floor:>10.2f} "
+              f"{library / floor:>13.2f}x {fast / floor:>17.2f}x  {routes}")
 
 
 _GROWTH_CHILD = r"""
@@ -211,11 +233,15 @@ def growth() -> None:
           f"(an eigen-solve of a 2n x 2n matrix costs n^3)")
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    tables = set(argv if argv is not None else sys.argv[1:]) or {"1", "2", "3"}
     cells = skfem_cells()
-    against_pywfe(cells)
-    against_floor(cells)
-    growth()
+    if "1" in tables:
+        against_pywfe(cells)
+    if "2" in tables:
+        against_floor(cells)
+    if "3" in tables:
+        growth()
 
 
 if __name__ == "__main__":

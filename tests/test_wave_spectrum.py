@@ -115,6 +115,40 @@ def test_undamped_waves_are_directed_as_the_library_directs_them(make):
     assert np.array_equal(fast.flagged, full.undecided)
 
 
+def doubled(cell: wn.FECell) -> wn.FECell:
+    """Two uncoupled copies of ``cell`` side by side: every wave twice, exactly."""
+    size = cell.K.shape[0]
+
+    def two(a):
+        out = np.zeros((2 * size, 2 * size), complex)
+        out[:size, :size] = out[size:, size:] = a
+        return out
+
+    return wn.FECell(two(cell.K), two(cell.M), np.r_[cell.left, cell.left + size],
+                     np.r_[cell.right, cell.right + size])
+
+
+@pytest.mark.parametrize("make", [lambda: lattice_cell(6, loss=0.0), lambda: up_cell()],
+                         ids=["power flow", "causality"])
+def test_a_repeated_undamped_wave_is_directed_by_its_invariant_subspace(make, monkeypatch):
+    cell = doubled(make())
+    assert not cell.small
+    calls = []
+    cluster = spectrum._cluster_direction
+
+    def spy(mu, k, *args):
+        calls.append(k)
+        return cluster(mu, k, *args)
+
+    monkeypatch.setattr(spectrum, "_cluster_direction", spy)
+    omega = 2 * np.pi * np.geomspace(10.0, 3e3, 20)
+    fast = cell_spectrum(cell, omega)
+    full = full_split(cell, omega)
+    assert len(calls) >= 20 and set(calls) == {2}
+    assert np.sum(fast.route == "full") <= 2
+    assert_matches(fast, full, atol=1e-9)
+
+
 def test_the_flag_marks_a_pair_that_misses_reciprocity(bar, monkeypatch):
     _, cell, _ = bar
     omega = 2 * np.pi * np.array([100.0, 1000.0])

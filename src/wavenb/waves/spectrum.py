@@ -40,6 +40,7 @@ measurable power flow or causal rate (``undecided``, as in the library).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -274,66 +275,140 @@ def _directions(lam: NDArray, Zb: NDArray, s: NDArray, omega: NDArray, cell):
     dZ = None
     if not cell.symmetric:
         d = cell.impedance_derivative(omega[hit])
-        dZ = s[hit][:, :, None] * d * s[hit][:, None, :]
+        dZ = np.zeros_like(Zb)
+        dZ[hit] = s[hit][:, :, None] * d * s[hit][:, None, :]
+    # the undamped eigenvalues of each frequency in clusters, each clear of every other
+    # eigenvalue by CLUSTER_GAP; a frequency with a cluster that is not goes to the library
+    lam_h, und = lam[hit], undamped[hit]
+    with np.errstate(all="ignore"):
+        rel = np.abs(lam_h[:, :, None] - lam_h[:, None, :]) / np.abs(lam_h)[:, :, None]
+    diagonal = np.arange(lam.shape[-1])
+    rel[:, diagonal, diagonal] = np.inf
+    close = (rel <= CLUSTER_RTOL) & und[:, :, None] & und[:, None, :]
+    alone = und & ~np.any(close, axis=-1)
+    full[hit] = np.any(alone & ~(np.min(rel, axis=-1) >= CLUSTER_GAP), axis=-1)
+    rows, cols = np.nonzero(alone & ~full[hit][:, None])
+    clusters = [(hit[r], np.array([c]), lam[hit[r], c]) for r, c in zip(rows, cols, strict=True)]
+    for r in np.flatnonzero(np.any(und & ~alone, axis=-1) & ~full[hit]):
+        k = hit[r]
+        members = np.flatnonzero(und[r] & ~alone[r])
+        for cluster in _clusters(lam[k, members]):
+            idx = members[cluster]
+            mu = np.mean(lam[k, idx])
+            others = np.delete(lam[k], idx)
+            if np.min(np.abs(others - mu)) < CLUSTER_GAP * abs(mu):
+                full[k] = True
+                break
+            clusters.append((k, idx, mu))
     rng = np.random.default_rng(0)
-    for j, k in enumerate(hit):
-        verdict = _undamped_directions(lam[k], undamped[k], Zb[k], omega[k],
-                                       None if dZ is None else dZ[j], rng)
-        if verdict is None:
-            full[k] = True
-        else:
-            right[k] = np.where(undamped[k], verdict, right[k])
-            decided[k] = True
+    single = [c for c in clusters if c[1].size == 1]
+    if single:
+        at = np.array([c[0] for c in single])
+        where = np.array([c[1][0] for c in single])
+        clear, verdict = _single_directions(np.array([c[2] for c in single]), Zb[at],
+                                            None if dZ is None else dZ[at], rng)
+        full[at[~clear]] = True
+        right[at, where] = verdict
+    for k, idx, mu in clusters:
+        if idx.size > 1 and not full[k]:
+            verdict = _cluster_direction(mu, idx.size, Zb[k], None if dZ is None else dZ[k],
+                                         rng)
+            if verdict is None:
+                full[k] = True
+            else:
+                right[k, idx] = verdict
+    decided[hit] = True
     return right, decided, full
 
 
-def _undamped_directions(lam, undamped, Zb, omega, dZ, rng):
-    """Direction of each undamped eigenvalue at one frequency (``True``: right-going), or
-    ``None`` where that is not clear-cut."""
+def _quadratic(mu, Zb, derivative: bool = False):
+    """``P(μ) = μ² Z̃_lr + μ (Z̃_ll + Z̃_rr) + Z̃_rl`` (batched; ``derivative``: of ``Z̃'``),
+    and ``∂P/∂λ = 2μ Z̃_lr + Z̃_ll + Z̃_rr``."""
     n = Zb.shape[-1] // 2
-    z_ll, z_lr, z_rl, z_rr = Zb[:n, :n], Zb[:n, n:], Zb[n:, :n], Zb[n:, n:]
-    z_sum = z_ll + z_rr
-    out = np.zeros(lam.size, bool)
-    members = np.flatnonzero(undamped)
-    for cluster in _clusters(lam[members]):
-        idx = members[cluster]
-        mu = np.mean(lam[idx])
-        others = np.delete(lam, idx)
-        if others.size and np.min(np.abs(others - mu)) < CLUSTER_GAP * abs(mu):
-            return None
-        P = mu * mu * z_lr + mu * z_sum + z_rl
-        q = _subspace(P, idx.size, rng)
-        if q is None:
-            return None
-        if dZ is None:
-            # power flow ½ ω Im(qᴴ f), f = (Z̃_ll + μ Z̃_lr) q, as a Hermitian form on the
-            # subspace, against its Cauchy–Schwarz bound ½ ω Σ|f_i||q_i| (balance-free)
-            f = z_ll @ q + mu * (z_lr @ q)
-            gram = q.conj().T @ f
-            form = (gram - gram.conj().T) / 2j
-            bound = np.max(np.sum(np.abs(f) * np.abs(q), axis=0))
-            flow = np.linalg.eigvalsh(form) / bound
-            if not (np.all(flow > CLEAR_MARGIN * POWER_TOLERANCE)
-                    or np.all(flow < -CLEAR_MARGIN * POWER_TOLERANCE)):
-                return None
-            out[idx] = flow[0] > 0
-        else:
-            w = _subspace(P.conj().T, idx.size, rng)
-            if w is None:
-                return None
-            dz_ll, dz_lr, dz_rl, dz_rr = dZ[:n, :n], dZ[:n, n:], dZ[n:, :n], dZ[n:, n:]
-            p_omega = mu * mu * dz_lr + mu * (dz_ll + dz_rr) + dz_rl
-            p_lam = 2 * mu * z_lr + z_sum
-            try:
-                rate = np.linalg.eigvals(-np.linalg.solve(w.conj().T @ p_lam @ q,
-                                                          w.conj().T @ p_omega @ q)) / mu
-            except np.linalg.LinAlgError:
-                return None
-            sure = np.abs(rate.imag) > CLEAR_MARGIN * CAUSALITY_TOLERANCE * np.abs(rate)
-            if not (np.all(sure) and (np.all(rate.imag < 0) or np.all(rate.imag > 0))):
-                return None
-            out[idx] = rate.imag[0] < 0
-    return out
+    m = np.asarray(mu)[..., None, None]
+    z_ll, z_lr, z_rl, z_rr = Zb[..., :n, :n], Zb[..., :n, n:], Zb[..., n:, :n], Zb[..., n:, n:]
+    return m * m * z_lr + m * (z_ll + z_rr) + z_rl, 2 * m * z_lr + z_ll + z_rr
+
+
+def _single_directions(mu, Zb, dZ, rng):
+    """``clear`` and ``right`` for single undamped eigenvalues ``mu`` (batched: one wave
+    each), by three steps of inverse iteration on ``P(μ)``."""
+    n = Zb.shape[-1] // 2
+    P, p_lam = _quadratic(mu, Zb)
+
+    def null(matrix):
+        q = rng.standard_normal(matrix.shape[:-1] + (1,)) + 0j
+        try:
+            with np.errstate(all="ignore"):
+                for _ in range(_STEPS):
+                    q = np.linalg.solve(matrix, q)
+                    q /= np.linalg.norm(q, axis=-2, keepdims=True)
+        except np.linalg.LinAlgError:       # exactly singular somewhere: leave them all
+            return None, np.zeros(matrix.shape[0], bool)
+        with np.errstate(all="ignore"):
+            residual = (np.linalg.norm(matrix @ q, axis=(-2, -1))
+                        / np.linalg.norm(matrix, axis=(-2, -1)))
+        return q, np.isfinite(residual) & (residual <= _RESIDUAL_LIMIT)
+
+    q, ok = null(P)
+    if q is None:
+        return ok, ok
+    if dZ is None:
+        f = Zb[:, :n, :n] @ q + mu[:, None, None] * (Zb[:, :n, n:] @ q)
+        with np.errstate(all="ignore"):
+            flow = (np.sum(np.conj(q) * f, axis=(-2, -1)).imag
+                    / np.sum(np.abs(f) * np.abs(q), axis=(-2, -1)))
+        clear = ok & (np.abs(flow) > CLEAR_MARGIN * POWER_TOLERANCE)
+        return clear, flow > 0
+    w, ok_w = null(np.conj(np.swapaxes(P, -1, -2)))
+    if w is None:
+        return ok_w, ok_w
+    p_omega, _ = _quadratic(mu, dZ)
+    wh = np.conj(np.swapaxes(w, -1, -2))
+    with np.errstate(all="ignore"):
+        rate = -(wh @ p_omega @ q)[:, 0, 0] / (wh @ p_lam @ q)[:, 0, 0] / mu
+    sure = np.abs(rate.imag) > CLEAR_MARGIN * CAUSALITY_TOLERANCE * np.abs(rate)
+    return ok & ok_w & sure, rate.imag < 0
+
+
+def _cluster_direction(mu, k, Zb, dZ, rng):
+    """The direction of a cluster of ``k`` equal undamped eigenvalues ``≈ mu`` at one
+    frequency (``True``: right-going), from its invariant subspace, or ``None`` where that
+    is not clear-cut (the waves of the cluster not all of one direction)."""
+    n = Zb.shape[-1] // 2
+    P, p_lam = _quadratic(mu, Zb)
+    lu = _factor(P)
+    q = None if lu is None else _subspace(P, lu, k, rng)
+    if q is None:
+        return None
+    if dZ is None:
+        # power flow ½ ω Im(qᴴ f), f = (Z̃_ll + μ Z̃_lr) q, as a Hermitian form on the
+        # subspace, against its Cauchy–Schwarz bound ½ ω Σ|f_i||q_i| (balance-free)
+        f = Zb[:n, :n] @ q + mu * (Zb[:n, n:] @ q)
+        gram = q.conj().T @ f
+        flow = np.linalg.eigvalsh((gram - gram.conj().T) / 2j) / np.max(
+            np.sum(np.abs(f) * np.abs(q), axis=0))
+        if np.all(flow > CLEAR_MARGIN * POWER_TOLERANCE):
+            return True
+        if np.all(flow < -CLEAR_MARGIN * POWER_TOLERANCE):
+            return False
+        return None
+    w = _subspace(P, lu, k, rng, adjoint=True)
+    if w is None:
+        return None
+    p_omega, _ = _quadratic(mu, dZ)
+    try:
+        rate = np.linalg.eigvals(-np.linalg.solve(w.conj().T @ p_lam @ q,
+                                                  w.conj().T @ p_omega @ q)) / mu
+    except np.linalg.LinAlgError:
+        return None
+    if not np.all(np.abs(rate.imag) > CLEAR_MARGIN * CAUSALITY_TOLERANCE * np.abs(rate)):
+        return None
+    if np.all(rate.imag < 0):
+        return True
+    if np.all(rate.imag > 0):
+        return False
+    return None
 
 
 def _clusters(values: NDArray) -> list[NDArray]:
@@ -349,27 +424,35 @@ def _clusters(values: NDArray) -> list[NDArray]:
     return [np.flatnonzero(label == g) for g in np.unique(label)]
 
 
-def _subspace(P: NDArray, k: int, rng) -> NDArray | None:
-    """Orthonormal basis of the near-null space of dimension ``k`` of ``P`` (inverse
-    iteration), or ``None`` where it did not converge."""
+def _factor(P: NDArray):
+    """The LU factors of ``P`` (:func:`scipy.linalg.lu_factor`), or ``None``."""
     import scipy.linalg as sl
 
-    n = P.shape[0]
     try:
-        with np.errstate(all="ignore"):
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", sl.LinAlgWarning)      # nearly singular: wanted
             lu = sl.lu_factor(P, check_finite=False)
     except (ValueError, np.linalg.LinAlgError):
         return None
+    return lu if np.all(np.isfinite(lu[0])) else None
+
+
+def _subspace(P: NDArray, lu, k: int, rng, adjoint: bool = False) -> NDArray | None:
+    """Orthonormal basis of the near-null space of dimension ``k`` of ``P`` (of ``Pᴴ`` with
+    ``adjoint``) by inverse iteration on its LU factors ``lu``, or ``None`` where it did not
+    converge."""
+    import scipy.linalg as sl
+
+    n = P.shape[0]
     q = rng.standard_normal((n, k)) + 1j * rng.standard_normal((n, k))
     for _ in range(_STEPS):
         with np.errstate(all="ignore"):
-            q = sl.lu_solve(lu, q, check_finite=False)
+            q = sl.lu_solve(lu, q, trans=2 if adjoint else 0, check_finite=False)
         if not np.all(np.isfinite(q)):
             return None
         q = np.linalg.qr(q)[0]
-    residual = np.linalg.norm(P @ q) / np.linalg.norm(P)
+    residual = np.linalg.norm((P.conj().T if adjoint else P) @ q) / np.linalg.norm(P)
     return q if residual <= _RESIDUAL_LIMIT else None
-
 
 def warn_inaccurate(flagged: NDArray[np.bool_], omega: NDArray, stacklevel: int = 2) -> None:
     """Issue one :class:`~wavenb.waves.WaveConditioningWarning` naming the first frequencies
@@ -385,8 +468,6 @@ def warn_inaccurate(flagged: NDArray[np.bool_], omega: NDArray, stacklevel: int 
         As for :func:`warnings.warn`.
     """
     if np.any(flagged):
-        import warnings
-
         from .decomposition import WaveConditioningWarning
 
         f_hz = np.ravel(omega)[np.flatnonzero(np.ravel(flagged))] / (2 * np.pi)
