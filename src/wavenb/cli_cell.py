@@ -282,6 +282,12 @@ def compute_waves(path: str, fmin: float, fmax: float, points: int
                   ) -> tuple[NDArray, NDArray]:
     """Frequencies (Hz) and the right-going eigenvalues ``(points, n)`` of a cell file.
 
+    A small symmetric cell (or a beam span) is split by the library
+    (:func:`wavenb.waves.general.cell_wave_chunks`), with its warning where the eigenvector
+    matrix is ill-conditioned; any other cell by the eigenvalue path
+    (:func:`wavenb.waves.spectrum.cell_spectrum`, no eigenvectors), with its warning where the
+    eigenvalues are in doubt (:attr:`~wavenb.waves.spectrum.CellSpectrum.flagged`).
+
     Parameters
     ----------
     path : str
