@@ -77,12 +77,30 @@ def test_the_pipe_takes_both_routes_by_the_condition_of_z_lr(pipe):
     assert route.tolist() == ["transfer"] * 3 + ["pencil"] * 2
 
 
+def test_a_coalescing_quartet_sends_the_bar_to_the_pencil(bar, pipe):
+    """Below about 100 Hz the bar's bending near field e^{±kL} lies within 0.03 of λ = 1
+    (T̃ would lose digits there); the pipe's coalescing pairs e^{±jkL} do not count."""
+    assert cell_spectrum(bar[1], 2 * np.pi * np.array([10.0, 50.0, 1000.0])
+                         ).route.tolist() == ["pencil", "pencil", "transfer"]
+    assert cell_spectrum(pipe[1], 2 * np.pi * np.array([10.0])).route.tolist() == ["transfer"]
+
+
+def test_the_quartet_keeps_the_pencils_digits_at_low_frequency(bar):
+    """At 3.3 Hz the pencil is within 2.6e-10 of QZ, T̃ only within 3.4e-9 (measured)."""
+    export, cell, _ = bar
+    omega = 2 * np.pi * np.array([3.31, 1000.0, 2.0])    # unsorted: probed in order of ω
+    fast = cell_spectrum(cell, omega)
+    assert fast.route.tolist() == ["pencil", "transfer", "pencil"]
+    assert gap(fast.eigenvalues[0], cell_eigenvalues(export, 3.31)) <= 1e-9
+
+
 @pytest.mark.parametrize("limit, route", [(0.0, "pencil"), (np.inf, "transfer")])
 @pytest.mark.parametrize("which", ["bar", "pipe"])
 def test_either_route_alone_agrees_with_qz_within_1e_8(limit, route, which, request,
                                                        monkeypatch):
     export, cell, kwargs = request.getfixturevalue(which)
     monkeypatch.setattr(spectrum, "TRANSFER_CONDITION_LIMIT", limit)
+    monkeypatch.setattr(spectrum, "QUARTET_RADIUS", 0.0)
     frequencies = (10.0, 3000.0, 1e4)
     fast = cell_spectrum(cell, 2 * np.pi * np.array(frequencies))
     assert set(fast.route) == {route}

@@ -62,12 +62,24 @@ from .pencil import (
 )
 
 __all__ = ["CellSpectrum", "cell_spectrum", "warn_inaccurate", "TRANSFER_CONDITION_LIMIT",
-           "PAIR_ERROR_LIMIT", "PAIR_ERROR_FLOOR", "CLEAR_MARGIN", "CLUSTER_RTOL", "CLUSTER_GAP"]
+           "PAIR_ERROR_LIMIT", "PAIR_ERROR_FLOOR", "QUARTET_RADIUS", "CLEAR_MARGIN",
+           "CLUSTER_RTOL", "CLUSTER_GAP"]
 
 TRANSFER_CONDITION_LIMIT = 1e6
 """``κ₁(Z̃_lr)`` above which the eigenvalues come from the pencil (the Cayley transform)
 instead of ``T̃``: forming ``T̃`` costs up to ``κ₁`` times the rounding of ``Z̃``, and this
 keeps that below ``1e-10`` relative, two decades under the ``1e-8`` asked of the eigenvalues."""
+
+QUARTET_RADIUS = 0.03
+"""Distance from ``λ = ±1`` within which a radial eigenvalue (a near field ``e^{±kL}``) sends
+the frequency from ``T̃`` to the pencil.  Where a beam-like cell's bending quartet
+``e^{±kL}, e^{±jkL}`` coalesces at ``λ = 1`` (low frequency), the standard eigenvalues of
+``T̃`` lose about ``(1/kL)²`` of their digits while the pencil's do not: measured against QZ
+on the scikit-fem bar with 363 DOFs per face, ``1.6e-8`` at ``kL = 5.3e-3`` (3.3 Hz; the
+pencil ``8.9e-10``), ``5.1e-9`` at ``7.7e-3``, ``5.7e-10`` at ``1.6e-2``, ``0.4e-10`` to
+``1.1e-10`` at ``0.027`` to ``0.035`` (90 Hz to 150 Hz), a hundred times inside the ``1e-8``
+asked.  A coalescing pair ``e^{±jkL}`` (a rod's
+waves, the pipe's fluid) costs no such digits (measured ``≤ 1.5e-9`` down to 0.5 Hz)."""
 
 PAIR_ERROR_LIMIT = 1e-8
 """``|λ λ' − 1|`` of a computed pair above which :attr:`CellSpectrum.flagged` is set."""
@@ -188,8 +200,35 @@ def cell_spectrum(cell, omega: NDArray[np.float64]) -> CellSpectrum:
     route = np.full(F, "pencil", dtype="<U8")
     T, good = _transfer(Zb)
     if np.any(good):
-        lam[good] = np.linalg.eigvals(T[good])
+        # T̃'s eigenvalues lose digits in a group of more than two coalescing at λ = ±1 (the
+        # bending quartet at low frequency): those frequencies go to the pencil.  The
+        # quartet's near field moves away from 1 as ω grows, so the lowest frequencies are
+        # probed first (bisection) and left to the pencil without solving T̃ there; every
+        # T̃ solved is then checked, whatever the order.
+        done = np.zeros(F, bool)
+        at = np.flatnonzero(good)[np.argsort(omega[good], kind="stable")]
+
+        def quartet(i, T=T):
+            k = at[i]
+            lam[k] = np.linalg.eigvals(T[k])
+            done[k] = True
+            return bool(_quartet(lam[k][None])[0])
+
+        low, high = 0, at.size          # the quartet below ``low``; none from ``high`` on
+        if quartet(0):
+            low = 1
+            while low < high:
+                middle = (low + high) // 2
+                if quartet(middle):
+                    low = middle + 1
+                else:
+                    high = middle
+        good[at[:low]] = False
+        rest = good & ~done
+        if np.any(rest):
+            lam[rest] = np.linalg.eigvals(T[rest])
         route[good] = "transfer"
+        good[good] = ~_quartet(lam[good])
     del T
     bad = ~good
     if np.any(bad):
@@ -197,6 +236,7 @@ def cell_spectrum(cell, omega: NDArray[np.float64]) -> CellSpectrum:
         C, sigma = cayley(A, B)
         del A, B
         lam[bad] = cayley_eigenvalues(np.linalg.eigvals(C), sigma, omega[bad])
+        route[bad] = "pencil"
     right, decided, full = _directions(lam, Zb, s, omega, cell)
     undecided = np.zeros(F, bool)
     if np.any(full):
@@ -236,6 +276,19 @@ def _finish(eigenvalues: NDArray, undecided: NDArray, route: NDArray) -> CellSpe
     pair_error = np.max(error, axis=-1)
     return CellSpectrum(eigenvalues=eigenvalues, flagged=(pair_error > PAIR_ERROR_LIMIT)
                         | undecided, pair_error=pair_error, route=route)
+
+
+def _quartet(lam: NDArray) -> NDArray[np.bool_]:
+    """Where some eigenvalue lies within :data:`QUARTET_RADIUS` of ``λ = ±1`` in the radial
+    direction (``|log|λ|| ≥ ½ |λ ∓ 1|``: a near field ``e^{±kL}``, one of a coalescing group of
+    four), rather than along the unit circle (``e^{±jkL}``, a pair)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        radial = np.abs(np.log(np.abs(lam)))
+        near = np.zeros(lam.shape, bool)
+        for point in (1.0, -1.0):
+            distance = np.abs(lam - point)
+            near |= (distance <= QUARTET_RADIUS) & (radial >= 0.5 * distance)
+    return np.any(near, axis=-1)
 
 
 def _transfer(Zb: NDArray) -> tuple[NDArray, NDArray]:
