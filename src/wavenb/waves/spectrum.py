@@ -10,10 +10,13 @@ the eigenvalues only, per frequency:
 1. the impedance ``Z̃ = S Z S`` balanced by :func:`wavenb.waves.fe_cell_balance`
    (``S = diag(1/√d, 1/√d)``, the same balance as the pencil's);
 2. where the coupling block is well conditioned, ``κ₁(Z̃_lr) ≤`` :data:`TRANSFER_CONDITION_LIMIT`,
-   the standard eigenvalues of the balanced transfer matrix
+   the balanced transfer matrix
    ``T̃ = [[−Z̃_lr⁻¹ Z̃_ll, Z̃_lr⁻¹], [Z̃_rr Z̃_lr⁻¹ Z̃_ll − Z̃_rl, −Z̃_rr Z̃_lr⁻¹]]`` (``κ₁`` is
-   exact: ``Z̃_lr⁻¹`` is a block of ``T̃``); elsewhere the pencil, never forming ``Z̃_lr⁻¹``:
-   the eigenvalues of the Cayley transform of :func:`wavenb.waves.pencil.cayley`;
+   exact: ``Z̃_lr⁻¹`` is a block of ``T̃``) and ``T̃`` shows no coalescing quartet (no radial
+   eigenvalue within :data:`QUARTET_RADIUS` of ``±1``, where ``T̃`` loses digits: the bending
+   waves of a solid at low frequency, found by bisection from the lowest frequency), the
+   standard eigenvalues of ``T̃``; elsewhere the pencil, never forming ``Z̃_lr⁻¹``: the
+   eigenvalues of the Cayley transform of :func:`wavenb.waves.pencil.cayley`;
 3. directions as the library's: ``|λ| < 1`` is right-going where ``|log|λ||`` exceeds
    :data:`~wavenb.waves.UNIT_TOLERANCE`; an undamped wave (within it) by its power flow
    (symmetric cell) or causality (any cell), read off the eigenvector of that wave alone,
@@ -33,9 +36,13 @@ Every eigenvalue with ``|λ| ≥ 1e-2`` agrees with an independent QZ solve with
 eigenvector matrix (condition above :data:`~wavenb.waves.CONDITION_WARNING`), which is not
 computed here.  :attr:`CellSpectrum.flagged` marks a frequency where the eigenvalues
 themselves are in doubt: a computed pair with ``|λ| ≥`` :data:`PAIR_ERROR_FLOOR` misses
-``λ λ' = 1`` by more than :data:`PAIR_ERROR_LIMIT` (the two are computed independently, so
-their product is an a-posteriori measure of their error), or an undamped pair had no
-measurable power flow or causal rate (``undecided``, as in the library).
+``λ λ' = 1`` by more than :data:`PAIR_ERROR_LIMIT`, or an undamped pair had no measurable
+power flow or causal rate (``undecided``, as in the library).  The pair test sees the errors
+that ``λ`` and ``λ'`` do not share and is blind to those a coalescing group shares: on the
+bar's ``T̃`` at 2.4 Hz it read ``1.4e-10`` against an error of ``4e-9`` (which is why such
+frequencies are solved on the pencil, step 2).  It is a check of the eigenvalues written, not
+of the eigenvector basis: the library's flag on the same cell may differ (the u–p pipe's
+eigenvector matrix has a condition of ``2e7`` at every frequency, its eigenvalues pass).
 """
 
 from __future__ import annotations
