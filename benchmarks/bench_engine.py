@@ -179,7 +179,7 @@ def against_floor(cells: dict[str, Path]) -> None:
             warnings.simplefilter("ignore", wn.waves.WaveConditioningWarning)
             cell_spectrum(cell, omega[:2])
             library = fast = floor = np.inf
-            for _ in range(2):
+            for _ in range(3):
                 start = time.perf_counter()
                 for _, waves in cell_wave_chunks(cell, omega):
                     waves.right_eigenvalues.copy()
