@@ -105,8 +105,13 @@ def wavenb_process(path: Path) -> float:
 
 def pywfe_in_process(python: str, K: Path, M: Path, dof: Path) -> float | None:
     fmin, fmax, points = GRID
+    env = dict(os.environ)
+    database = os.environ.get("PYWFE_DATABASE")
+    if database:  # a source checkout (…/pywfe/database): its root on the child's path
+        root = str(Path(database).resolve().parents[1])
+        env["PYTHONPATH"] = os.pathsep.join(filter(None, [root, env.get("PYTHONPATH")]))
     out = subprocess.run([python, "-c", _PYWFE_TIMER, str(K), str(M), str(dof), str(fmin),
-                          str(fmax), str(points)], capture_output=True, text=True)
+                          str(fmax), str(points)], capture_output=True, text=True, env=env)
     if out.returncode:
         print(f"  (pywfe failed: {out.stderr.strip().splitlines()[-1:]})")
         return None
