@@ -61,7 +61,6 @@ from .decomposition import (
 from .pencil import (
     CAUSALITY_TOLERANCE,
     PAIR_CHECK_FLOOR,
-    _balanced,
     _blocks,
     cayley,
     cayley_eigenvalues,
@@ -239,7 +238,7 @@ def cell_spectrum(cell, omega: NDArray[np.float64]) -> CellSpectrum:
     del T
     bad = ~good
     if np.any(bad):
-        A, B = (_balanced(m, scale[bad]) for m in _blocks(Z[bad], True))
+        A, B = _blocks(Zb[bad], True)             # the balanced pencil: S Z S, same I
         C, sigma = cayley(A, B)
         del A, B
         lam[bad] = cayley_eigenvalues(np.linalg.eigvals(C), sigma, omega[bad])
