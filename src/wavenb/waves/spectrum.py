@@ -201,7 +201,8 @@ def cell_spectrum(cell, omega: NDArray[np.float64]) -> CellSpectrum:
     Z = _impedance(cell, omega)
     scale = fe_cell_balance(cell, omega)
     s = np.concatenate([scale[:, :n], scale[:, :n]], axis=-1)
-    Zb = s[:, :, None] * Z * s[:, None, :]                      # S Z S
+    Zb = Z * s[:, :, None]                                      # S Z S
+    Zb *= s[:, None, :]
     lam = np.empty((F, 2 * n), complex)
     route = np.full(F, "pencil", dtype="<U8")
     T, good = _transfer(Zb)
@@ -269,10 +270,12 @@ def _impedance(cell, omega: NDArray) -> NDArray:
         return cell.impedance(omega, exact=False)
     b = np.r_[cell.left, cell.right]
     om = omega[:, None, None]
-    Z = cell.K[np.ix_(b, b)] - om**2 * cell.M[np.ix_(b, b)]
+    Z = np.empty(omega.shape + (b.size, b.size), complex)
+    np.multiply(-(om**2), cell.M[np.ix_(b, b)], out=Z)
+    Z += cell.K[np.ix_(b, b)]
     if cell.C is not None:
-        Z = Z + 1j * om * cell.C[np.ix_(b, b)]
-    return Z.astype(complex, copy=False)
+        Z += 1j * om * cell.C[np.ix_(b, b)]
+    return Z
 
 
 def _finish(eigenvalues: NDArray, undecided: NDArray, route: NDArray) -> CellSpectrum:
@@ -308,16 +311,17 @@ def _transfer(Zb: NDArray) -> tuple[NDArray, NDArray]:
             x = np.linalg.solve(z_lr, rhs)
     except np.linalg.LinAlgError:       # an exactly singular Z_lr somewhere: the pencil
         return np.empty((F, m, m), complex), np.zeros(F, bool)
-    g, h = x[..., :n], x[..., n:]
+    h = x[..., n:]                      # Z̃_lr⁻¹ (x = [G, H], G = Z̃_lr⁻¹ Z̃_ll)
     with np.errstate(all="ignore"):
         kappa = (np.max(np.sum(np.abs(z_lr), axis=-2), axis=-1)
                  * np.max(np.sum(np.abs(h), axis=-2), axis=-1))
     good = np.isfinite(kappa) & (kappa <= TRANSFER_CONDITION_LIMIT)
     T = np.empty((F, m, m), complex)
-    T[:, :n, :n] = -g
-    T[:, :n, n:] = h
-    T[:, n:, :n] = z_rr @ g - z_rl
-    T[:, n:, n:] = -(z_rr @ h)
+    T[:, :n, :] = x
+    np.negative(T[:, :n, :n], out=T[:, :n, :n])                 # [−G, H]
+    np.matmul(z_rr, x, out=T[:, n:, :])                         # [Z̃_rr G, Z̃_rr H]
+    T[:, n:, :n] -= z_rl
+    np.negative(T[:, n:, n:], out=T[:, n:, n:])
     return T, good
 
 
@@ -331,21 +335,25 @@ def _directions(lam: NDArray, Zb: NDArray, s: NDArray, omega: NDArray, cell):
     hit = np.flatnonzero(np.any(undamped, axis=-1))
     if hit.size == 0:
         return right, decided, full
+    position = np.full(lam.shape[0], -1)
+    position[hit] = np.arange(hit.size)
     dZ = None
     if not cell.symmetric:
-        d = cell.impedance_derivative(omega[hit])
-        dZ = np.zeros_like(Zb)
-        dZ[hit] = s[hit][:, :, None] * d * s[hit][:, None, :]
+        dZ = cell.impedance_derivative(omega[hit])
+        dZ *= s[hit][:, :, None]
+        dZ *= s[hit][:, None, :]
     # the undamped eigenvalues of each frequency in clusters, each clear of every other
     # eigenvalue by CLUSTER_GAP; a frequency with a cluster that is not goes to the library
     lam_h, und = lam[hit], undamped[hit]
+    rows, cols = np.nonzero(und)               # every undamped eigenvalue, by its row in hit
+    values = lam_h[rows, cols]
     with np.errstate(all="ignore"):
-        rel = np.abs(lam_h[:, :, None] - lam_h[:, None, :]) / np.abs(lam_h)[:, :, None]
-    diagonal = np.arange(lam.shape[-1])
-    rel[:, diagonal, diagonal] = np.inf
-    close = (rel <= CLUSTER_RTOL) & und[:, :, None] & und[:, None, :]
-    alone = und & ~np.any(close, axis=-1)
-    full[hit] = np.any(alone & ~(np.min(rel, axis=-1) >= CLUSTER_GAP), axis=-1)
+        rel = np.abs(lam_h[rows] - values[:, None]) / np.abs(values)[:, None]
+    rel[np.arange(values.size), cols] = np.inf
+    alone = np.zeros_like(und)
+    alone[rows, cols] = ~np.any((rel <= CLUSTER_RTOL) & und[rows], axis=-1)
+    crowded = alone[rows, cols] & ~(np.min(rel, axis=-1) >= CLUSTER_GAP)
+    full[hit[np.unique(rows[crowded])]] = True
     rows, cols = np.nonzero(alone & ~full[hit][:, None])
     clusters = [(hit[r], np.array([c]), lam[hit[r], c]) for r, c in zip(rows, cols, strict=True)]
     for r in np.flatnonzero(np.any(und & ~alone, axis=-1) & ~full[hit]):
@@ -365,13 +373,13 @@ def _directions(lam: NDArray, Zb: NDArray, s: NDArray, omega: NDArray, cell):
         at = np.array([c[0] for c in single])
         where = np.array([c[1][0] for c in single])
         clear, verdict = _single_directions(np.array([c[2] for c in single]), Zb[at],
-                                            None if dZ is None else dZ[at], rng)
+                                            None if dZ is None else dZ[position[at]], rng)
         full[at[~clear]] = True
         right[at, where] = verdict
     for k, idx, mu in clusters:
         if idx.size > 1 and not full[k]:
-            verdict = _cluster_direction(mu, idx.size, Zb[k], None if dZ is None else dZ[k],
-                                         rng)
+            verdict = _cluster_direction(mu, idx.size, Zb[k],
+                                         None if dZ is None else dZ[position[k]], rng)
             if verdict is None:
                 full[k] = True
             else:
