@@ -258,23 +258,16 @@ VIOLATIONS = {
 
 
 @pytest.fixture(scope="module")
-def clean_copy(tmp_path_factory) -> Path:
-    """A copy of the package (its parent folder is returned), without bytecode."""
-    parent = tmp_path_factory.mktemp("clean") / "src"
-    shutil.copytree(SRC, parent / "wavenb", ignore=shutil.ignore_patterns("__pycache__"))
-    return parent
-
-
-@pytest.fixture(scope="module")
 def violated_copy(tmp_path_factory) -> Path:
-    """A second copy, into which each case writes its violation and then takes it out again."""
+    """A copy of the package (its parent folder is returned), without bytecode, into which
+    each case writes its violation and then takes it out again."""
     parent = tmp_path_factory.mktemp("violated") / "src"
     shutil.copytree(SRC, parent / "wavenb", ignore=shutil.ignore_patterns("__pycache__"))
     return parent
 
 
 @pytest.mark.parametrize("case", list(VIOLATIONS))
-def test_a_deliberate_violation_is_caught(case, clean_copy, violated_copy):
+def test_a_deliberate_violation_is_caught(case, violated_copy):
     v = VIOLATIONS[case]
     parent = violated_copy
     target = parent / "wavenb" / v.file
@@ -293,8 +286,8 @@ def test_a_deliberate_violation_is_caught(case, clean_copy, violated_copy):
     else:
         assert out.returncode == 1 and "1 broken" in out.stdout, f"missed {case!r}:\n{report}"
         assert v.shows in out.stdout, out.stdout
-    for check in checkers:  # on the file changed, against the same file unchanged
-        clean = check(clean_copy / "wavenb", [clean_copy / "wavenb" / v.file])
+    for check in checkers:  # on the file changed, against the same file unchanged (the source's)
+        clean = check(SRC, [SRC / v.file])
         if check.__name__ == v.rule:
             new = found[check] - clean
             assert new and all(v.shows in f for f in new), (case, new)
