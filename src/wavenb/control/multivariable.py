@@ -134,9 +134,15 @@ def reflection_norm(S_tilde: ArrayLike, V: ArrayLike, J: ArrayLike, G: ArrayLike
         D = closed_loop_map(S_tilde, V, J, G, P)
     else:
         D = closed_loop_map(S_tilde, V, J, G, P, W1=W_out, W2=W2)
-    W_out, W_in = (None if W is None else np.asarray(check_finite_array(name, W), dtype=complex)
-                   for name, W in (("W_out", W_out), ("W_in", W_in)))
+    W_out, W_in, _ = _checked_weights(W_out, W_in, None)
     return _weighted_norm(D, W_out, W_in, W2 is None)
+
+
+def _checked_weights(W_out, W_in, W2) -> tuple[NDArray | None, NDArray | None, NDArray | None]:
+    """The weights of :func:`reflection_norm` as complex arrays, each checked finite by name
+    (``None`` stays ``None``)."""
+    return tuple(None if W is None else np.asarray(check_finite_array(name, W), dtype=complex)
+                 for name, W in (("W_out", W_out), ("W_in", W_in), ("W2", W2)))
 
 
 def _weighted_norm(D: NDArray, W_out: NDArray | None, W_in: NDArray | None,
@@ -297,13 +303,12 @@ def design_diagonal_hinf(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J: Arra
         x = np.clip(x, -200.0, 200.0)       # |g| within e^±200, α within 2·(e^±200 …) of 0, 2
         return -np.exp(x[:p]), 2.0 / (1.0 + np.exp(-x[p:]))
 
-    # validated once here, then every evaluation of the search runs the same arithmetic as
-    # reflection_norm without checking its arrays again
-    W_o, W_i = (None if W is None else np.asarray(check_finite_array(name, W), dtype=complex)
-                for name, W in (("W_out", W_out), ("W_in", W_in)))
-    W_2 = None if W2 is None else np.asarray(check_finite_array("W2", W2), dtype=complex)
+    # the open loop checks every array and shape once; then every evaluation of the search
+    # runs the same arithmetic as reflection_norm without checking them again
     m = V.shape[-1]
-    reflection_norm(S_tilde, V, J, G, np.zeros((s.size, m, J.shape[-2])), W_out, W_in, W2)
+    zero = np.zeros((s.size, m, J.shape[-2]))
+    open_loop = float(reflection_norm(S_tilde, V, J, G, zero, W_out, W_in, W2).max())
+    W_o, W_i, W_2 = _checked_weights(W_out, W_in, W2)
     eye = np.eye(S_tilde.shape[-1])
     W1, W2_ = ((eye, np.zeros((m, m))) if W_2 is None else (eye if W_o is None else W_o, W_2))
 
@@ -323,8 +328,6 @@ def design_diagonal_hinf(s: ArrayLike, S_tilde: ArrayLike, V: ArrayLike, J: Arra
     res = minimize(objective, x0, method="Nelder-Mead",
                    options={"maxiter": maxiter, "xatol": 1e-6, "fatol": 1e-9})
     g, a = unpack(res.x)
-    zero = np.zeros((s.size, V.shape[-1], J.shape[-2]))
-    open_loop = float(reflection_norm(S_tilde, V, J, G, zero, W_out, W_in, W2).max())
     return DiagonalDesign(g, a, float(norms(res.x).max()), open_loop, int(res.nfev))
 
 
