@@ -126,13 +126,17 @@ def _make_env() -> dict[str, str]:
                          "JOBS", "TEST_JOBS", "INSTALL", "WB_STAMPS", "NBV_STAMPS"}}
 
 
+def _dry_output(*args: str) -> str:
+    """What a dry run of make prints (its recipes, sub-makes included)."""
+    return subprocess.run(["make", "-n", "--no-print-directory", "-o", ".venv/.installed",
+                           *args], cwd=ROOT, capture_output=True, text=True, check=True,
+                          env=_make_env()).stdout
+
+
 def _dry_run(*args: str) -> list[str]:
     """The notebooks a dry run of make would execute, in the order make starts them."""
-    dry = subprocess.run(["make", "-n", "--no-print-directory", "-o", ".venv/.installed", *args],
-                         cwd=ROOT, capture_output=True, text=True, check=True,
-                         env=_make_env()).stdout
     return [Path(line.split("tools/execute_notebook.py ")[1].split()[0]).stem
-            for line in dry.splitlines() if "tools/execute_notebook.py " in line]
+            for line in _dry_output(*args).splitlines() if "tools/execute_notebook.py " in line]
 
 
 def test_the_waited_for_notebooks_start_first_and_in_a_valid_order():
@@ -159,9 +163,7 @@ def test_the_tied_notebooks_and_the_free_ones_are_two_groups():
     free = stems[len(tied):]
     assert free and not set(free) & tied
     assert not any(set(deps) & set(free) for deps in order.values())
-    dry = subprocess.run(["make", "-n", "--no-print-directory", "-o", ".venv/.installed",
-                          "workbook", "FORCE=1"], cwd=ROOT, capture_output=True, text=True,
-                         check=True, env=_make_env()).stdout
+    dry = _dry_output("workbook", "FORCE=1")
     assert dry.count("--output-sync=target") == 2, dry   # the two groups' sub-makes
 
 
