@@ -676,11 +676,17 @@ def warn_ill_conditioned(flagged: NDArray[np.bool_], omega: NDArray | None,
                f"{CONDITION_WARNING:.0e}, or an undamped pair without measurable power flow: "
                f"a reciprocal pair λ, 1/λ coalesces, as at a stop-band edge) at ")
         if omega is not None:
-            f_hz = np.ravel(omega)[where] / (2 * np.pi)
-            msg += "f = " + ", ".join(f"{f:.6g}" for f in f_hz[:5]) + " Hz"
+            msg += first_frequencies(flagged, omega)
         else:
             msg += f"indices {where[:5].tolist()}"
         warnings.warn(msg, WaveConditioningWarning, stacklevel=stacklevel + 1)
+
+
+def first_frequencies(flagged: NDArray[np.bool_], omega: NDArray) -> str:
+    """``"f = f1, …, f5 Hz"``: the first five frequencies (rad/s in ``omega``) where
+    ``flagged`` is set, as a warning names them."""
+    f_hz = np.ravel(omega)[np.flatnonzero(np.ravel(flagged))] / (2 * np.pi)
+    return "f = " + ", ".join(f"{f:.6g}" for f in f_hz[:5]) + " Hz"
 
 
 def _normalise(Y: NDArray) -> NDArray:

@@ -519,12 +519,12 @@ def warn_inaccurate(flagged: NDArray[np.bool_], omega: NDArray, stacklevel: int 
         As for :func:`warnings.warn`.
     """
     if np.any(flagged):
-        from .decomposition import WaveConditioningWarning
+        from .decomposition import WaveConditioningWarning, first_frequencies
 
-        f_hz = np.ravel(omega)[np.flatnonzero(np.ravel(flagged))] / (2 * np.pi)
         warnings.warn(
             f"wave eigenvalues in doubt (a computed pair λ, λ' with |λ| ≥ {PAIR_ERROR_FLOOR:g} "
             f"misses λλ' = 1 by more than {PAIR_ERROR_LIMIT:g}, or an undamped pair without "
-            f"measurable power flow: a pair coalescing, as at a stop-band edge) at f = "
-            + ", ".join(f"{f:.6g}" for f in f_hz[:5]) + f" Hz ({f_hz.size} frequencies)",
+            f"measurable power flow: a pair coalescing, as at a stop-band edge) at "
+            + first_frequencies(flagged, omega)
+            + f" ({np.count_nonzero(flagged)} frequencies)",
             WaveConditioningWarning, stacklevel=stacklevel + 1)
