@@ -443,20 +443,3 @@ def test_viscous_c_reaches_the_wave_model_and_the_fe_reference():
     assert np.all(np.abs(undamped - exact) > 1e-4 * np.abs(exact))  # C matters here
     assert np.all(np.abs(chain.receptance(om) - exact) <= 1e-9 * np.abs(exact))
     assert np.all(np.abs(fe_receptance(chain, om) - exact) <= 1e-12 * np.abs(exact))
-
-
-def test_a_cell_without_interior_dofs_gives_its_face_stiffness_in_double_when_not_exact():
-    # exact=False is the wave path's impedance: in double, K − ω²M + jωC on [left; right] as
-    # it is, within a rounding of the double-double (exact=True) one
-    rng = np.random.default_rng(7)
-    A = rng.standard_normal((4, 4))
-    K, M, C = A @ A.T * (1 + 1e-3j), np.eye(4) + 0.1 * np.ones((4, 4)), 0.01 * np.eye(4)
-    cell = wn.FECell(K, M, np.array([2, 0]), np.array([1, 3]), C=C)
-    omega = np.array([0.5, 3.0])
-    b = np.r_[cell.left, cell.right]
-    w = omega[:, None, None]
-    plain = -(w**2) * M[np.ix_(b, b)] + K[np.ix_(b, b)] + 1j * w * C[np.ix_(b, b)]
-    fast = cell.impedance(omega, exact=False)
-    np.testing.assert_array_equal(fast, plain)
-    exact = cell.impedance(omega)
-    np.testing.assert_allclose(fast, exact, rtol=0, atol=4e-16 * np.abs(exact).max())

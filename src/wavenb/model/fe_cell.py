@@ -431,8 +431,7 @@ class FECell:
         exact : bool, optional
             Condense in double-double and round once (default; up to
             :data:`DD_INTERIOR_LIMIT` interior DOFs), or in double (``False``: for a wave
-            split that is not refined to that accuracy anyway, at a fraction of the cost; a
-            cell without interior DOFs then takes ``K − ω²M + jωC`` on its faces as it is).
+            split that is not refined to that accuracy anyway, at a fraction of the cost).
 
         Returns
         -------
@@ -442,16 +441,7 @@ class FECell:
         om = as_frequencies(omega, allow_zero=True)
         b = np.r_[self.left, self.right]
         i = self.interior
-        if not (i.size or exact):
-            # in double, in one array of the faces' size (no double-double to round)
-            w = om[..., None, None]
-            Z = np.empty(om.shape + (b.size, b.size), complex)
-            np.multiply(-(w**2), self.M[np.ix_(b, b)], out=Z)
-            Z += self.K[np.ix_(b, b)]
-            if self.C is not None:
-                Z += 1j * w * self.C[np.ix_(b, b)]
-            return Z
-        if i.size > DD_INTERIOR_LIMIT or not exact:
+        if i.size > DD_INTERIOR_LIMIT or (i.size and not exact):
             d = self.dynamic_stiffness(om)
             return d[..., b[:, None], b] - d[..., b[:, None], i] @ self._interior_solve(d)
         d = _dd.dynamic_stiffness(self.K, self.M, self.C, om)

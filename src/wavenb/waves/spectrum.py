@@ -198,7 +198,7 @@ def cell_spectrum(cell, omega: NDArray[np.float64]) -> CellSpectrum:
     if cell.small or (cell.beam is not None and cell.elements == 1):
         waves = split_waves(cell, omega)
         return _finish(waves.eigenvalues, waves.undecided, np.full(F, "full"))
-    Z = cell.impedance(omega, exact=False)   # in double: no refinement follows
+    Z = _impedance(cell, omega)
     scale = fe_cell_balance(cell, omega)
     s = np.concatenate([scale[:, :n], scale[:, :n]], axis=-1)
     Zb = Z * s[:, :, None]                                      # S Z S
@@ -260,6 +260,22 @@ def cell_spectrum(cell, omega: NDArray[np.float64]) -> CellSpectrum:
         ordered[full] = waves.eigenvalues
         undecided[full] = waves.undecided
     return _finish(ordered, undecided, route)
+
+
+def _impedance(cell, omega: NDArray) -> NDArray:
+    """``Z`` in double: condensed (:meth:`FECell.impedance`, ``exact=False``), or, for a cell
+    without interior DOFs, ``K − ω²M + jωC`` on the faces alone (``impedance`` would round
+    it from double-double, which this path's eigenvalues do not need)."""
+    if cell.interior.size:
+        return cell.impedance(omega, exact=False)
+    b = np.r_[cell.left, cell.right]
+    om = omega[:, None, None]
+    Z = np.empty(omega.shape + (b.size, b.size), complex)
+    np.multiply(-(om**2), cell.M[np.ix_(b, b)], out=Z)
+    Z += cell.K[np.ix_(b, b)]
+    if cell.C is not None:
+        Z += 1j * om * cell.C[np.ix_(b, b)]
+    return Z
 
 
 def _finish(eigenvalues: NDArray, undecided: NDArray, route: NDArray) -> CellSpectrum:
