@@ -127,8 +127,13 @@ workbook-free: $(STAMP)
 	+@$(call WB_GROUP,$(WB_FREE))
 .PHONY: workbook-tied workbook-free
 
+# A notebook whose execution gives back the stored notebook byte for byte is left untouched, and
+# (on this machine's own CPU, not under CPU=other) its nbval stamp is touched as well: a fresh
+# kernel has just reproduced every stored output exactly, which is more than nbval checks, so
+# make test after make workbook does not execute it again.  Data files that a rerun reproduces
+# keep their times too (wavenb.io.atomic_write_bytes), so they do not make those stamps stale.
 $(WB_STAMPS)/%: notebooks/%.ipynb $(NB_INPUTS)
-	@$(RUN_NOTEBOOK) $<
+	@$(RUN_NOTEBOOK) $< $(if $(CPU),,--reproduced $(NBV_STAMPS)/$*)
 	@mkdir -p $(@D) && touch $@
 
 deps: $(STAMP)

@@ -1,10 +1,18 @@
-"""Execute one notebook and replace it atomically: ``python tools/execute_notebook.py NB.ipynb``.
+"""Execute one notebook and replace it atomically.
+
+Usage: ``python tools/execute_notebook.py NB.ipynb [--reproduced STAMP]``.
 
 The notebook is executed in memory (a fresh ``python3`` kernel started in the notebook's
 folder), its printed streams are coalesced so that the stored text does not depend on how a
 kernel split it into messages, and only then is the result written: to a temporary file beside
 the notebook, flushed to disk and renamed over it (:func:`wavenb.io.atomic_write_text`).  So a
 failed cell, a full disk or Ctrl-C leaves the notebook exactly as it was, never half-written.
+
+When the executed notebook is byte for byte the stored one, the file is left untouched (its
+modification time too), and with ``--reproduced STAMP`` the file ``STAMP`` is touched: the
+stored outputs were just reproduced exactly by a fresh kernel, which is what nbval would check
+(more strictly: nbval compares sanitized text).  ``make workbook`` passes the notebook's nbval
+stamp, so that ``make test`` after it does not execute the notebook a second time.
 
 Exit status: 0 on success; 1 if a cell fails or the file cannot be written (one line on
 stderr saying which); 130 on Ctrl-C.
@@ -20,11 +28,15 @@ import tempfile
 import time
 from pathlib import Path
 
-USAGE = "usage: python tools/execute_notebook.py NOTEBOOK.ipynb"
+USAGE = "usage: python tools/execute_notebook.py NOTEBOOK.ipynb [--reproduced STAMP]"
 
 
-def execute(path: Path, timeout: int = 1200) -> float:
-    """Execute ``path`` and write it back atomically; return the wall time in seconds."""
+def execute(path: Path, timeout: int = 1200) -> tuple[float, bool]:
+    """Execute ``path`` and write it back atomically.
+
+    Returns the wall time in seconds and whether the executed notebook was byte for byte the
+    stored one (then nothing was written).
+    """
     import nbformat
     from nbconvert.preprocessors import CoalesceStreamsPreprocessor, ExecutePreprocessor
     from traitlets.config import Config
@@ -35,7 +47,8 @@ def execute(path: Path, timeout: int = 1200) -> float:
     # The workbook writes every figure and data file, whatever the calling shell exported
     # (make test sets WAVENB_OUTPUTS=check for nbval, which writes none).
     os.environ["WAVENB_OUTPUTS"] = "write"
-    nb = nbformat.read(path, as_version=4)
+    stored = path.read_text(encoding="utf-8")
+    nb = nbformat.reads(stored, as_version=4)
     # IPC transport (Unix sockets) rather than TCP on localhost: the kernel is local either
     # way, and over TCP ipykernel warns on every start that the traffic is unencrypted.
     # The sockets' path is absolute: the kernel runs in the notebook's folder, not ours.
@@ -55,9 +68,12 @@ def execute(path: Path, timeout: int = 1200) -> float:
     CoalesceStreamsPreprocessor().preprocess(nb, {})
     # The same bytes as 'jupyter nbconvert --to notebook': nbformat's JSON and a final newline.
     # An interrupt during the write waits for it to finish (see _Interrupt).
-    with _INTERRUPT.deferred():
-        atomic_write_text(path, nbformat.writes(nb) + "\n")
-    return time.perf_counter() - start
+    text = nbformat.writes(nb) + "\n"
+    reproduced = text == stored
+    if not reproduced:
+        with _INTERRUPT.deferred():
+            atomic_write_text(path, text)
+    return time.perf_counter() - start, reproduced
 
 
 class _Interrupt:
@@ -110,6 +126,9 @@ _INTERRUPT = _Interrupt()
 
 
 def main(argv: list[str]) -> int:
+    stamp = None
+    if len(argv) == 3 and argv[1] == "--reproduced":
+        argv, stamp = argv[:1], Path(argv[2])
     if len(argv) != 1 or not argv[0].endswith(".ipynb"):
         print(USAGE, file=sys.stderr)
         return 2
@@ -119,7 +138,7 @@ def main(argv: list[str]) -> int:
         return 2
     _INTERRUPT.install(path)
     try:
-        seconds = execute(path)
+        seconds, reproduced = execute(path)
     except KeyboardInterrupt:  # only if SIGINT's handler was replaced by someone else
         print(f"execute_notebook: {path}: interrupted; the notebook is unchanged", file=sys.stderr)
         return 130
@@ -134,7 +153,14 @@ def main(argv: list[str]) -> int:
             print(f"execute_notebook: {path}: {type(exc).__name__}: {exc}; "
                   "the notebook is unchanged", file=sys.stderr)
         return 1
-    print(f"workbook: {path} executed in {seconds:.1f} s")
+    if reproduced:
+        print(f"workbook: {path} executed in {seconds:.1f} s, its stored outputs reproduced "
+              "byte for byte")
+        if stamp is not None:
+            stamp.parent.mkdir(parents=True, exist_ok=True)
+            stamp.touch()
+    else:
+        print(f"workbook: {path} executed in {seconds:.1f} s")
     return 0
 
 

@@ -142,6 +142,18 @@ def atomic_open(path: str | os.PathLike[str]) -> Iterator[IO[bytes]]:
     _fsync_directory(target.parent)
 
 
+def _holds(path: str | os.PathLike[str], data: bytes | bytearray | memoryview) -> bool:
+    """Whether ``path`` (through links) is a regular file whose bytes are exactly ``data``."""
+    try:
+        info = os.stat(path)
+    except OSError:
+        return False
+    if not stat.S_ISREG(info.st_mode) or info.st_size != memoryview(data).nbytes:
+        return False
+    with open(path, "rb") as handle:
+        return handle.read() == data
+
+
 def _make_parents(folder: Path) -> list[Path]:
     """Create ``folder`` and its missing parents; the ones created, innermost first."""
     missing = []
@@ -193,6 +205,10 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     removed, the exception propagates, and an existing target is left unchanged. The new file
     keeps the permission bits of the file it replaces, or gets ``0o666 & ~umask``.
 
+    A regular file that already holds exactly ``data`` is left as it is, modification time
+    included: ``make`` compares times, so a rerun that reproduces a data file does not make
+    the checks that read it look out of date (see the Makefile's ``make test``).
+
     Examples
     --------
     >>> import tempfile
@@ -205,6 +221,8 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     """
     if not isinstance(data, bytes | bytearray | memoryview):
         raise TypeError(f"data must be bytes, not {type(data).__name__}")
+    if _holds(path, data):
+        return Path(path)
     with atomic_open(path) as handle:
         handle.write(data)
     return Path(path)
