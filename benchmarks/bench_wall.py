@@ -9,8 +9,12 @@ times, then the target.  A shared machine's neighbours move single runs by 10–
 ratios of one table count, not the seconds of different tables.
 
 Each target runs ``--repeats`` times (default 2) with ``FORCE=1`` (every notebook executed or
-checked, as in a fresh clone) and then once as it is (nothing changed since: the notebooks are
-skipped by their stamps, and ``make test`` still runs every unit test and doctest).  The table
+checked, as in a fresh clone).  Each repeat also times ``make test`` right after ``make
+workbook FORCE=1`` (the README's order; the nbval stamps are removed before the workbook, so
+any notebook nbval skips was skipped because the workbook reproduced it byte for byte), and
+the column ``nbval`` says on how many notebooks nbval ran; ``make test`` always runs every
+unit test and doctest.  At the end ``make workbook`` runs once as it is (nothing changed since:
+every notebook is skipped by its stamp).  The table
 gives the fastest and slowest wall time, the CPU time of the fastest run (user + system of
 every process it waited for), and the fastest run over the median bare execution.  Run with
 ``make bench`` (every benchmark) or ``.venv/bin/python benchmarks/bench_wall.py``.  It rewrites
@@ -30,7 +34,6 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 VENV_BIN = ROOT / ".venv" / "bin"
-TARGETS = ("workbook", "test")
 
 
 def _env() -> dict[str, str]:
@@ -39,8 +42,9 @@ def _env() -> dict[str, str]:
     return env
 
 
-def _timed(cmd: list[str], what: str, **kwargs) -> tuple[float, float]:
-    """Wall and CPU seconds of one command run to completion (it must succeed)."""
+def _timed(cmd: list[str], what: str, **kwargs) -> tuple[float, float, str]:
+    """Wall and CPU seconds of one command run to completion (it must succeed), and its
+    standard output."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     run = subprocess.run(cmd, cwd=ROOT, env=_env(), capture_output=True, text=True, **kwargs)
@@ -50,7 +54,7 @@ def _timed(cmd: list[str], what: str, **kwargs) -> tuple[float, float]:
         tail = "\n".join((run.stdout + run.stderr).splitlines()[-30:])
         raise SystemExit(f"bench_wall: {what} failed (exit {run.returncode}):\n{tail}")
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return seconds, cpu
+    return seconds, cpu, run.stdout
 
 
 def bare_notebook(folder: Path) -> Path:
@@ -73,9 +77,18 @@ def _bare(path: Path) -> float:
     return _timed(cmd, "jupyter execute (bare one-cell notebook)")[0]
 
 
-def _make(target: str, force: bool) -> tuple[float, float]:
+def _make(target: str, force: bool) -> tuple[float, float, str]:
+    """Wall and CPU seconds of ``make target`` and the notebooks it covered ("" for workbook)."""
+    import re
+
     cmd = ["make", "--no-print-directory", target] + (["FORCE=1"] if force else [])
-    return _timed(cmd, f"make {target}" + (" FORCE=1" if force else ""))
+    seconds, cpu, out = _timed(cmd, f"make {target}" + (" FORCE=1" if force else ""))
+    if target == "workbook":
+        return seconds, cpu, ""
+    found = re.search(r"nbval on (\d+) of (\d+) notebooks", out)
+    if found is None:
+        raise SystemExit("bench_wall: make test did not say on how many notebooks nbval ran")
+    return seconds, cpu, f"{found[1]} of {found[2]}"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -85,26 +98,34 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repeats", type=int, default=2,
                         help="runs of each target with FORCE=1 (every notebook)")
     args = parser.parse_args(argv)
+    import shutil
+
     bare: list[float] = []
-    runs: dict[tuple[str, str], list[tuple[float, float]]] = {}
+    runs: dict[tuple[str, str], list[tuple[float, float, str]]] = {}
+
+    def timed(target: str, mode: str, force: bool) -> None:
+        bare.extend(_bare(path) for _ in range(3))
+        runs.setdefault((target, mode), []).append(_make(target, force))
+
     with tempfile.TemporaryDirectory(prefix="wavenb-bench-") as tmp:
         path = bare_notebook(Path(tmp))
-        for mode, force, repeats in (("every notebook", True, max(1, args.repeats)),
-                                     ("none changed", False, 1)):
-            for _ in range(repeats):
-                for target in TARGETS:
-                    bare += [_bare(path) for _ in range(3)]
-                    runs.setdefault((target, mode), []).append(_make(target, force))
+        for _ in range(max(1, args.repeats)):
+            shutil.rmtree(ROOT / "build" / "stamps" / "nbval", ignore_errors=True)
+            timed("workbook", "every notebook", True)
+            timed("test", "after workbook", False)
+            timed("test", "every notebook", True)
+        timed("workbook", "none changed", False)
     unit = statistics.median(bare)
     print(f"bare one-cell notebook (jupyter execute): median {unit:.2f} s, "
           f"range {min(bare):.2f}-{max(bare):.2f} s over {len(bare)} runs; "
           f"{os.cpu_count()} cores")
-    print(f"{'command':<16}{'notebooks':<17}{'fastest [s]':>12}{'slowest [s]':>12}"
+    print(f"{'command':<16}{'notebooks':<17}{'nbval':>9}{'fastest [s]':>12}{'slowest [s]':>12}"
           f"{'CPU [s]':>9}{'runs':>6}{'x bare':>8}")
-    for (target, mode), found in runs.items():
-        walls = [w for w, _ in found]
+    for (target, mode), found in sorted(runs.items(), key=lambda item: item[0][0] != "workbook"):
+        walls = [w for w, _, _ in found]
         cpu = min(found)[1]
-        print(f"{'make ' + target:<16}{mode:<17}{min(walls):>12.1f}{max(walls):>12.1f}"
+        covered = "/".join(sorted({c for _, _, c in found})) or "-"
+        print(f"{'make ' + target:<16}{mode:<17}{covered:>9}{min(walls):>12.1f}{max(walls):>12.1f}"
               f"{cpu:>9.0f}{len(found):>6}{min(walls) / unit:>7.1f}x")
     return 0
 
