@@ -77,6 +77,32 @@ def _bare(path: Path) -> float:
     return _timed(cmd, "jupyter execute (bare one-cell notebook)")[0]
 
 
+def import_notebook(notebook: Path, folder: Path) -> Path:
+    """A notebook of one cell holding the top-level import statements of every code cell of
+    ``notebook`` (and its ``%matplotlib`` line, if any), nothing else: what that notebook pays
+    before it computes anything.  Imports that the package makes lazily on first use are not
+    in it, so its time is a lower bound of that start-up."""
+    import ast
+
+    import nbformat
+
+    lines: list[str] = []
+    for cell in nbformat.read(notebook, as_version=4).cells:
+        if cell.cell_type != "code":
+            continue
+        source = cell.source.splitlines()
+        lines += [line for line in source if line.startswith("%matplotlib")]
+        tree = ast.parse("\n".join(line for line in source if not line.lstrip().startswith("%")))
+        lines += [ast.unparse(node) for node in tree.body
+                  if isinstance(node, ast.Import | ast.ImportFrom)]
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("\n".join(lines))])
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
+                                 "language": "python"}
+    path = folder / f"imports_{notebook.stem}.ipynb"
+    nbformat.write(nb, path)
+    return path
+
+
 def _make(target: str, force: bool) -> tuple[float, float, str]:
     """Wall and CPU seconds of ``make target`` and the notebooks it covered ("" for workbook)."""
     import re
@@ -115,6 +141,8 @@ def main(argv: list[str] | None = None) -> int:
             timed("test", "after workbook", False)
             timed("test", "every notebook", True)
         timed("workbook", "none changed", False)
+        notebooks = sorted((ROOT / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
+        floor = sum(_bare(import_notebook(nb, Path(tmp))) for nb in notebooks)
     unit = statistics.median(bare)
     print(f"bare one-cell notebook (jupyter execute): median {unit:.2f} s, "
           f"range {min(bare):.2f}-{max(bare):.2f} s over {len(bare)} runs; "
@@ -127,6 +155,11 @@ def main(argv: list[str] | None = None) -> int:
         covered = "/".join(sorted({c for _, _, c in found})) or "-"
         print(f"{'make ' + target:<16}{mode:<17}{covered:>9}{min(walls):>12.1f}{max(walls):>12.1f}"
               f"{cpu:>9.0f}{len(found):>6}{min(walls) / unit:>7.1f}x")
+    cores = os.cpu_count() or 1
+    print(f"floor: the {len(notebooks)} notebooks' import statements alone, each in a fresh "
+          f"kernel one after the other: {floor:.1f} s ({floor / unit:.1f}x bare); spread over "
+          f"{cores} cores at best {floor / cores:.1f} s ({floor / cores / unit:.1f}x bare), "
+          "before any notebook computes or draws")
     return 0
 
 
