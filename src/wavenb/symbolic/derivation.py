@@ -272,29 +272,20 @@ def element_split_eigenvectors() -> dict[str, sp.Expr]:
     tau, w = sp.symbols("tau w")
     quad = element_split_quadratics()
     a = sp.expand(quad["a"])
-    relation = sp.Poly(a * tau**2 - sp.expand(quad["tau_b"]) * tau - sp.expand(quad["tau_c"]),
-                       tau)
     t_hat = dimensionless_transfer_matrix().subs(mu, 420 * m)
     # T̂ = N / d with one polynomial d for every entry: T̂ v − λ v = 0 is N v − d λ v = 0, whose
     # entries are polynomials (no rational function to bring together at each equation)
     d = sp.lcm([sp.denom(sp.together(e)) for e in t_hat])
     n_hat = t_hat.applyfunc(lambda e: sp.cancel(e * d))
     lam, delta = 1 + tau / 2 + w, 2 * w
+    relation = (a, sp.expand(quad["tau_b"]), sp.expand(quad["tau_c"]))
 
     def solve(names: list[str], vector) -> dict[str, sp.Expr]:
         coeffs = {n: sp.symbols(f"{n}_0:3") for n in names}
         poly = {n: sum(c * m**k for k, c in enumerate(coeffs[n])) for n in names}
-        v = sp.Matrix(vector(poly))
-        equations = []
-        for entry in n_hat * v - d * lam * v:
-            expr = sp.expand(entry)
-            while sp.Poly(expr, w).degree() > 1:
-                expr = sp.expand(expr.subs(w**2, tau * (tau + 4) / 4))
-            rem = sp.rem(sp.Poly(expr, tau), relation)
-            for c in sp.Poly(rem.as_expr(), w, tau).coeffs():
-                equations += sp.Poly(sp.expand(sp.numer(sp.together(c))), m).coeffs()
         unknowns = [c for n in names for c in coeffs[n]]
-        (solution,) = sp.solve(equations, unknowns, dict=True)
+        solution = _solve_reduced(n_hat, d * lam, sp.Matrix(vector(poly)), (w, tau, m),
+                                  unknowns, relation)
         return {n: _horner(sp.factor(poly[n].subs(solution))) for n in names}
 
     first = solve(["d0", "d1", "theta", "shear", "q", "moment_tau"], lambda p: [
@@ -307,6 +298,63 @@ def element_split_eigenvectors() -> dict[str, sp.Expr]:
     return {"den_tau": (first["d0"], first["d1"]), "den_rho": (second["e0"], second["e1"]),
             "theta": first["theta"], "shear": first["shear"], "q": first["q"],
             "moment_tau": first["moment_tau"], "moment_rho": second["moment_rho"]}
+
+
+def _solve_reduced(n_hat: sp.Matrix, d_lam: sp.Expr, v: sp.Matrix, variables: tuple,
+                   unknowns: list, relation: tuple) -> dict:
+    """The unique ``unknowns`` for which ``N v − (d λ) v`` vanishes modulo ``w² = τ(τ + 4)/4``
+    and ``a τ² − b τ − c = 0`` (``relation = (a, b, c)``, polynomials in ``m``), identically in
+    ``m``; ``v`` is linear in ``unknowns``.
+
+    The arithmetic runs in the sparse polynomial ring ``ℚ[w, τ, m, unknowns]``: ``w²`` is
+    replaced by ``τ(τ + 4)/4`` and the degree in ``τ`` lowered by pseudo-division (each step
+    multiplies by ``a``, which is not zero, so the equations keep their solutions), and each
+    coefficient of ``w^i τ^j m^k`` that is left gives one linear equation, solved exactly by
+    row reduction over ℚ.
+
+    Raises
+    ------
+    ValueError
+        If the equations do not fix every unknown, or contradict each other.
+    """
+    from sympy.polys.domains import QQ
+    from sympy.polys.matrices import DomainMatrix
+    from sympy.polys.rings import ring
+
+    w, tau, m = variables
+    R, w_, _, _, *_ = ring([w, tau, m, *unknowns], QQ)
+    w_squared = R.from_expr(tau * (tau + 4) / 4)
+    ra, rb, rc = (R.from_expr(x) for x in relation)
+    vec = [R.from_expr(sp.expand(e)) for e in v]
+    rows: dict[tuple, list] = {}
+    for i in range(n_hat.rows):
+        e = sum((R.from_expr(n_hat[i, j]) * vec[j] for j in range(n_hat.cols)), R.zero)
+        e -= R.from_expr(sp.expand(d_lam)) * vec[i]
+        by_tau: dict[int, object] = {}  # e = Σ_j by_tau[j] τ^j after w² → τ(τ + 4)/4
+        for monom, c in e.terms():
+            term = R({(0,) + monom[1:]: c}) * w_ ** (monom[0] % 2) * w_squared ** (monom[0] // 2)
+            for sub, cs in term.terms():
+                part = R({sub[:1] + (0,) + sub[2:]: cs})
+                by_tau[sub[1]] = by_tau.get(sub[1], R.zero) + part
+        by_tau = {j: p for j, p in by_tau.items() if p}
+        while by_tau and max(by_tau) >= 2:  # a·e − lead τ^(k−2) (a τ² − b τ − c)
+            k = max(by_tau)
+            lead = by_tau.pop(k)
+            by_tau = {j: ra * p for j, p in by_tau.items()}
+            by_tau[k - 1] = by_tau.get(k - 1, R.zero) + lead * rb
+            by_tau[k - 2] = by_tau.get(k - 2, R.zero) + lead * rc
+            by_tau = {j: p for j, p in by_tau.items() if p}
+        for j, p in by_tau.items():
+            for monom, c in p.terms():
+                u = monom[3:]
+                col = u.index(1) if any(u) else len(unknowns)
+                rows.setdefault((i, j, monom[:3]), [QQ(0)] * (len(unknowns) + 1))[col] += c
+    reduced, pivots = DomainMatrix(list(rows.values()), (len(rows), len(unknowns) + 1),
+                                   QQ).rref()
+    if tuple(pivots) != tuple(range(len(unknowns))):
+        raise ValueError(f"the eigenvector equations do not fix {unknowns} uniquely "
+                         f"(pivots {tuple(pivots)})")
+    return {u: -QQ.to_sympy(reduced[k, len(unknowns)].element) for k, u in enumerate(unknowns)}
 
 
 def _horner(expr: sp.Expr) -> sp.Expr:
