@@ -39,6 +39,27 @@ def pipe():
     return export, wn.FECell(**export)
 
 
+CHAIN_OMEGA = 2 * np.pi * np.geomspace(10.0, 1e4, 4)  # one frequency a decade, 10 Hz … 10 kHz
+
+
+def _ten_cell_chain(cell):
+    """The ten-cell chain's receptance by waves and by the global FE, at :data:`CHAIN_OMEGA`."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", wn.waves.WaveConditioningWarning)
+        h = wn.FECellChain(cell, 10).receptance(CHAIN_OMEGA)
+    return h, fe_receptance(wn.FECellChain(cell, 10), CHAIN_OMEGA)
+
+
+@pytest.fixture(scope="module")
+def bar_chain(bar):
+    return _ten_cell_chain(bar[1])
+
+
+@pytest.fixture(scope="module")
+def pipe_chain(pipe):
+    return _ten_cell_chain(pipe[1])
+
+
 def gap(ours, reference, floor=1e-2):
     """Largest relative distance of our ``|λ| ≥ floor`` eigenvalues to the reference's."""
     ours = ours[np.abs(ours) >= floor]
@@ -72,13 +93,8 @@ def test_pipe_waves_agree_with_qz_within_1e_8(pipe):
 
 @pytest.mark.parametrize("which", ["bar", "pipe"])
 def test_ten_cell_chain_agrees_with_the_global_fe_within_1e_8(which, request):
-    _, cell = request.getfixturevalue(which)
-    chain = wn.FECellChain(cell, 10)
-    omega = 2 * np.pi * np.geomspace(10.0, 1e4, 7)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", wn.waves.WaveConditioningWarning)
-        h = chain.receptance(omega)
-    h_fe = fe_receptance(chain, omega)
+    h, h_fe = request.getfixturevalue(f"{which}_chain")
+    assert h.shape == h_fe.shape and h.shape[0] == CHAIN_OMEGA.size
     np.testing.assert_allclose(h, h_fe, rtol=1e-8, atol=0)
 
 
@@ -97,19 +113,17 @@ def test_the_command_line_runs_the_fe_library_cells(which, command, request, tmp
     assert len(header.split(",")) == (1 + 2 * cell.n if command == "waves" else 3)
 
 
-def test_a_reduced_wave_basis_keeps_the_chain_within_1e_8_of_the_global_fe(bar):
-    """``keep = 0.1`` carries 60 of the bar's 108 wave pairs between junctions (300 Hz …
+def test_a_reduced_wave_basis_keeps_the_chain_within_1e_8_of_the_global_fe(bar, bar_chain):
+    """``keep = 0.1`` carries 60 of the bar's 108 wave pairs between junctions (10 Hz …
     10 kHz); the dropped ones decay by more than 10 over one 1 cm cell."""
     _, cell = bar
-    omega = 2 * np.pi * np.geomspace(300.0, 1e4, 5)
+    full, h_fe = bar_chain
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", wn.waves.WaveConditioningWarning)
-        lam = wn.fe_cell_waves(cell, omega).right_eigenvalues
-        full = wn.FECellChain(cell, 10).receptance(omega)
-        reduced = wn.FECellChain(cell, 10, keep=0.1).receptance(omega)
+        lam = wn.fe_cell_waves(cell, CHAIN_OMEGA).right_eigenvalues
+        reduced = wn.FECellChain(cell, 10, keep=0.1).receptance(CHAIN_OMEGA)
     kept = np.max(np.sum(np.abs(lam) >= 0.1, axis=-1))
     assert 40 <= kept <= 80
-    h_fe = fe_receptance(wn.FECellChain(cell, 10), omega)
     np.testing.assert_allclose(reduced, h_fe, rtol=1e-8, atol=0)
     assert np.max(np.abs(reduced - full) / np.abs(full)) > 0      # the basis was reduced
 
