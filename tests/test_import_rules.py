@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import ast
 import functools
+import json
 import os
 import shutil
 import subprocess
@@ -174,6 +175,43 @@ def _lint_imports(src_parent: Path, *contracts: str) -> subprocess.CompletedProc
     return subprocess.run(args, cwd=src_parent, env=env, capture_output=True, text=True)
 
 
+# lint-imports on every violation in one process (a process each cost 0.35 s, 0.2 s of it
+# starting Python and importing import-linter): import-linter's own entry point, the function
+# the lint-imports command calls, once per case with the case's violation written into the
+# copy and taken out again.  The process imports no wavenb: grimp finds the copy on sys.path.
+_LINT_EACH = """
+import contextlib, io, json, sys
+from pathlib import Path
+from importlinter.cli import lint_imports
+config, parent = sys.argv[1], Path(sys.argv[2])
+results = {}
+for case, (file, code, contracts) in json.loads(sys.stdin.read()).items():
+    target = parent / "wavenb" / file
+    original = target.read_text(encoding="utf-8")
+    target.write_text(original + "\\n\\n" + code, encoding="utf-8")
+    out = io.StringIO()
+    try:
+        with contextlib.redirect_stdout(out):
+            code = lint_imports(config_filename=config, limit_to_contracts=tuple(contracts),
+                                no_cache=True, no_logo=True)
+    finally:
+        target.write_text(original, encoding="utf-8")
+    results[case] = [code, out.getvalue()]
+json.dump(results, sys.stdout)
+"""
+
+
+def _lint_imports_each(src_parent: Path, cases: dict) -> dict[str, tuple[int, str]]:
+    """``{case: (exit status, report)}`` of lint-imports on ``src_parent`` with each case's
+    ``(file, code, contracts)`` appended in turn."""
+    env = {**os.environ, "PYTHONPATH": str(src_parent), "COLUMNS": "200"}
+    done = subprocess.run([sys.executable, "-c", _LINT_EACH, str(ROOT / "pyproject.toml"),
+                           str(src_parent)], input=json.dumps(cases), cwd=src_parent, env=env,
+                          capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr
+    return {case: (code, report) for case, (code, report) in json.loads(done.stdout).items()}
+
+
 def test_the_import_contracts_hold():
     out = _lint_imports(SRC.parent)
     assert out.returncode == 0, out.stdout + out.stderr
@@ -266,26 +304,33 @@ def violated_copy(tmp_path_factory) -> Path:
     return parent
 
 
+@pytest.fixture(scope="module")
+def lint_reports(violated_copy) -> dict[str, tuple[int, str]]:
+    """lint-imports on the copy with each violation alone: ``{case: (status, report)}``."""
+    return _lint_imports_each(violated_copy, {
+        case: (v.file, v.code, [v.contract] if v.contract else [])
+        for case, v in VIOLATIONS.items()})
+
+
 @pytest.mark.parametrize("case", list(VIOLATIONS))
-def test_a_deliberate_violation_is_caught(case, violated_copy):
+def test_a_deliberate_violation_is_caught(case, violated_copy, lint_reports):
     v = VIOLATIONS[case]
     parent = violated_copy
     target = parent / "wavenb" / v.file
     original = target.read_text(encoding="utf-8")
     target.write_text(original + "\n\n" + v.code, encoding="utf-8")
     try:
-        # a contract case: that contract alone breaks, on this import; otherwise no contract does
-        out = _lint_imports(parent, *([v.contract] if v.contract else []))
         checkers = (private_crossings, lazy_namespace_uses, string_imports)
         found = {check: check(parent / "wavenb", [target]) for check in checkers}
     finally:
         target.write_text(original, encoding="utf-8")
-    report = out.stdout + out.stderr
+    # a contract case: that contract alone breaks, on this import; otherwise no contract does
+    status, report = lint_reports[case]
     if v.contract is None:
-        assert out.returncode == 0, f"lint-imports was expected to miss {case!r}:\n{report}"
+        assert status == 0, f"lint-imports was expected to miss {case!r}:\n{report}"
     else:
-        assert out.returncode == 1 and "1 broken" in out.stdout, f"missed {case!r}:\n{report}"
-        assert v.shows in out.stdout, out.stdout
+        assert status == 1 and "1 broken" in report, f"missed {case!r}:\n{report}"
+        assert v.shows in report, report
     for check in checkers:  # on the file changed, against the same file unchanged (the source's)
         clean = check(SRC, [SRC / v.file])
         if check.__name__ == v.rule:
