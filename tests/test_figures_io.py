@@ -33,10 +33,12 @@ def _small_figure() -> Figure:
 
 
 def _make_figure() -> plt.Figure:
+    """The style's fonts, a legend, mathtext and non-ASCII text, on log axes; small (two
+    decades, 40 points), since each save draws it again."""
     plotting.use_style()
-    fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True)
-    f = np.geomspace(1.0, 1e4, 400)
-    h = 1.0 / (1.0 - (f / 300.0) ** 2 + 0.02j * f / 300.0)
+    fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(3.2, 2.4))
+    f = np.geomspace(1.0, 100.0, 40)
+    h = 1.0 / (1.0 - (f / 30.0) ** 2 + 0.02j * f / 30.0)
     ax1.loglog(f, np.abs(h), label=r"$|y_0/f|$")
     ax1.legend()
     ax2.semilogx(f, np.degrees(np.angle(h)))
@@ -90,9 +92,9 @@ _SCRIPT = textwrap.dedent(
     from wavenb import plotting
 
     plotting.use_style()
-    fig, ax = plt.subplots()
-    f = np.geomspace(1.0, 1e4, 300)
-    ax.loglog(f, 1.0 / np.abs(1.0 - (f / 250.0) ** 2 + 1e-3j), label="open")
+    fig, ax = plt.subplots(figsize=(3.2, 2.4))
+    f = np.geomspace(1.0, 100.0, 30)
+    ax.loglog(f, 1.0 / np.abs(1.0 - (f / 25.0) ** 2 + 1e-3j), label="open")
     ax.set_xlabel("frequency / Hz")
     ax.set_ylabel(r"$|y_0/f|$ / m N$^{-1}$")
     ax.legend()
