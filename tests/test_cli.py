@@ -72,15 +72,14 @@ def test_subprocess_default_run_matches_library_and_conventions():
     np.testing.assert_array_equal(h, _library(freq))
 
 
-def test_in_process_equals_subprocess_and_library(capsys):
+def test_in_process_equals_library(capsys):
+    # (the command in a process of its own is test_subprocess_default_run_matches_library_...:
+    # the same main, whose output is the library's there too)
     args = ["frf", "--spans", "37", "--fmin", "2", "--fmax", "5000", "--points", "301",
             "--gain", "-2300"]
     assert cli.main(args) == 0
     out = capsys.readouterr()
     assert out.err == ""
-    proc = _run(*args)
-    assert proc.returncode == 0, proc.stderr
-    assert proc.stdout == out.out
     freq, h = _parse(out.out)
     assert freq.size == 301 and freq[0] == 2.0 and freq[-1] == 5000.0
     np.testing.assert_array_equal(h, _library(freq, spans=37, gain=-2300.0))
@@ -146,21 +145,15 @@ def test_out_file_format(tmp_path, capsys):
     np.testing.assert_array_equal(cols["freq_hz"], freq)
 
 
-def test_help_documents_every_flag():
-    proc = _run("frf", "--help")
-    assert proc.returncode == 0
-    text = " ".join(proc.stdout.split())
+def test_help_documents_every_flag(capsys):
+    assert cli.main(["frf", "--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
     for flag in ("--spans", "--fmin", "--fmax", "--points", "--gain", "--k1", "--k2", "--EI",
                  "--rhoA", "--eps", "--span-length", "--out"):
         assert flag in text
     for unit in ("Hz", "N/m", "N m/rad", "N m²", "kg/m", " m,", "default: 10", "default: 2000",
                  "open loop"):
         assert unit in text
-
-
-def test_help_in_process(capsys):
-    assert cli.main(["frf", "--help"]) == 0
-    assert "--span-length" in capsys.readouterr().out
 
 
 # --------------------------------------------------------------------------------------
@@ -209,8 +202,8 @@ def test_bad_input_in_process(case, existing, tmp_path, capsys):
     assert cli.main(["frf", *case, "--out", str(out)]) == 2
     captured = capsys.readouterr()
     assert captured.out == ""
-    assert captured.err.endswith("\n") and captured.err.count("\n") == 1
-    assert "Traceback" not in captured.err and "error" in captured.err
+    _one_line_error(captured.err)
+    assert "error" in captured.err
     if existing:
         assert out.read_bytes() == b"old content\n" and out.stat().st_mtime == 1_000_000
         assert [p.name for p in tmp_path.iterdir()] == ["frf.csv"]
@@ -218,10 +211,10 @@ def test_bad_input_in_process(case, existing, tmp_path, capsys):
         assert list(tmp_path.iterdir()) == []  # no output, no temporary file either
 
 
-# Every case of BAD runs in-process above; as a command, one refused by the argument parser
-# and one refused by the checks after it (the two ways out of main with status 2).
-@pytest.mark.parametrize("case", [["--spans", "ten"], ["--fmin", "100", "--fmax", "10"]],
-                         ids=_bad_id)
+# Every case of BAD runs in-process above, both ways out of main with status 2 (refused by the
+# argument parser, refused by the checks after it); as a command, one of them: main's status
+# is the process's.
+@pytest.mark.parametrize("case", [["--spans", "ten"]], ids=_bad_id)
 def test_bad_input_subprocess_leaves_existing_file_untouched(case, tmp_path):
     out = tmp_path / "frf.csv"
     out.write_bytes(b"old content\n")
@@ -286,20 +279,12 @@ def _one_line_error(err: str) -> None:
 def test_extreme_span_length_is_bad_input_naming_the_flag(length, tmp_path, capsys):
     out = tmp_path / "frf.csv"
     assert cli.main(["frf", "--span-length", length, "--out", str(out)]) == 2
-    err = capsys.readouterr().err
-    _one_line_error(err)
-    assert "--span-length" in err and "outside" in err
+    # (1e-160 and 1e80 raised ZeroDivisionError and OverflowError before issue 13)
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    _one_line_error(captured.err)
+    assert "--span-length" in captured.err and "outside" in captured.err
     assert list(tmp_path.iterdir()) == []
-
-
-def test_extreme_span_length_subprocess_has_no_traceback():
-    # (1e-160 and 1e80 raised ZeroDivisionError and OverflowError before issue 13; both run
-    # in-process above, and one as the command)
-    for length in ("1e80",):
-        proc = _run("frf", "--points", "3", "--span-length", length)
-        assert proc.returncode == 2 and proc.stdout == ""
-        _one_line_error(proc.stderr)
-        assert "--span-length" in proc.stderr
 
 
 MODEL_FAILURES = [
@@ -317,7 +302,9 @@ MODEL_FAILURES = [
 def test_every_model_failure_names_a_flag(case, flag, tmp_path, capsys):
     out = tmp_path / "frf.csv"
     assert cli.main(["frf", "--points", "50", *case, "--out", str(out)]) == 2
-    err = capsys.readouterr().err
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    err = captured.err
     _one_line_error(err)
     assert flag in err
     assert "first index" not in err
@@ -357,13 +344,6 @@ def test_non_finite_guard(monkeypatch, tmp_path, capsys):
         captured = capsys.readouterr()
         assert captured.out == ""  # nothing reaches standard output either
         _one_line_error(captured.err)
-
-
-def test_non_finite_guard_subprocess():
-    proc = _run("frf", "--points", "5", "--k1", "1e308")
-    assert proc.returncode == 2 and proc.stdout == ""
-    _one_line_error(proc.stderr)
-    assert "--k1" in proc.stderr
 
 
 def test_out_dash_is_standard_output(tmp_path, monkeypatch, capsys):
@@ -411,7 +391,8 @@ def test_file_size_limit_leaves_nothing(tmp_path):
         resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
 
     out = tmp_path / "frf.csv"
-    proc = subprocess.run([sys.executable, "-m", "wavenb", "frf", "--points", "2000",
+    # 200 rows are about 12 kB, three times the limit
+    proc = subprocess.run([sys.executable, "-m", "wavenb", "frf", "--points", "200",
                            "--out", str(out)], capture_output=True, text=True, timeout=120,
                           preexec_fn=limit)
     assert proc.returncode == 1, proc.stderr
@@ -566,8 +547,7 @@ def test_undecided_stability_is_reported(capsys):
 
 
 def test_unstable_subprocess():
-    proc = _run("frf", "--points", "5", "--gain", "2300")
-    assert proc.returncode == 0 and "unstable" in proc.stderr
+    # (the warning alone, status 0: test_unstable_gain_is_reported)
     proc = _run("frf", "--points", "5", "--gain", "2300", "--require-stable")
     assert proc.returncode == 2 and proc.stdout == ""
     _one_line_error(proc.stderr)
