@@ -1,5 +1,6 @@
-"""`wavenb waves --cell` and `wavenb frf --cell`, run as subprocesses (and, where only the
-exit status and the message are checked, through ``cli.main`` in this process)."""
+"""`wavenb waves --cell` and `wavenb frf --cell`, each run once as a subprocess (a file in, a
+file out, a bad file refused without a traceback), and otherwise through ``cli.main`` in this
+process."""
 
 from __future__ import annotations
 
@@ -42,7 +43,7 @@ def cell_file(tmp_path_factory):
     return path
 
 
-def test_waves_writes_n_eigenvalues_by_decreasing_modulus(cell_file, tmp_path):
+def test_waves_writes_n_eigenvalues_by_decreasing_modulus(cell_file, tmp_path, capsys):
     out = tmp_path / "w.csv"
     res = run("waves", "--cell", cell_file, "--fmin", 10, "--fmax", 1000, "--points", 5,
               "--out", out)
@@ -56,11 +57,11 @@ def test_waves_writes_n_eigenvalues_by_decreasing_modulus(cell_file, tmp_path):
     assert np.all(np.diff(np.abs(lam), axis=1) <= 1e-12)
     expect = wn.fe_cell_waves(CELL, 2 * np.pi * data[:, 0]).right_eigenvalues
     assert np.allclose(lam, expect, rtol=1e-15, atol=1e-15)
-    stdout = run("waves", "--cell", cell_file, "--points", 2, "--out", "-")
+    stdout = run_here(capsys, "waves", "--cell", cell_file, "--points", 2, "--out", "-")
     assert stdout.returncode == 0 and stdout.stdout.startswith("freq_hz,lambda1_re")
 
 
-def test_frf_cell_is_the_chain_receptance(cell_file, tmp_path):
+def test_frf_cell_is_the_chain_receptance(cell_file, tmp_path, capsys):
     out = tmp_path / "h.csv"
     res = run("frf", "--cell", cell_file, "--spans", 7, "--points", 50, "--out", out)
     assert res.returncode == 0, res.stderr
@@ -69,8 +70,8 @@ def test_frf_cell_is_the_chain_receptance(cell_file, tmp_path):
     h = data[:, 1] + 1j * data[:, 2]
     h_fe = fe_receptance(wn.FECellChain(CELL, 7), 2 * np.pi * data[:, 0])
     assert np.allclose(h, h_fe, rtol=1e-8, atol=0)
-    closed = run("frf", "--cell", cell_file, "--spans", 7, "--points", 50, "--gain", -2e3,
-                 "--out", tmp_path / "c.csv")
+    closed = run_here(capsys, "frf", "--cell", cell_file, "--spans", 7, "--points", 50,
+                      "--gain", -2e3, "--out", tmp_path / "c.csv")
     assert closed.returncode == 0, closed.stderr
     hc = np.loadtxt(tmp_path / "c.csv", delimiter=",", skiprows=1)
     P = lambda s: -2e3 * s**1.5  # noqa: E731
@@ -78,8 +79,8 @@ def test_frf_cell_is_the_chain_receptance(cell_file, tmp_path):
     assert np.allclose(hc[:, 1] + 1j * hc[:, 2], h_cl, rtol=1e-8, atol=0)
 
 
-def test_without_cell_the_beam_is_unchanged():
-    a = run("frf", "--points", 3, "--spans", 2)
+def test_without_cell_the_beam_is_unchanged(capsys):
+    a = run_here(capsys, "frf", "--points", 3, "--spans", 2)
     assert a.returncode == 0 and a.stdout.count("\n") == 4
 
 
@@ -145,8 +146,8 @@ def test_cell_stability_verdict_agrees_with_nyquist(cell_file, gain):
 
 def test_cell_stability_is_reported_in_one_line(cell_file, tmp_path, capsys):
     out = tmp_path / "h.csv"
-    res = run("frf", "--cell", cell_file, "--spans", 4, "--points", 5, "--gain", 2e3,
-              "--out", out)
+    res = run_here(capsys, "frf", "--cell", cell_file, "--spans", 4, "--points", 5, "--gain",
+                   2e3, "--out", out)
     assert res.returncode == 0 and res.stderr.count("\n") == 1
     assert "is unstable" in res.stderr and "Matignon" in res.stderr
     res = run_here(capsys, "frf", "--cell", cell_file, "--spans", 4, "--points", 5, "--gain",
