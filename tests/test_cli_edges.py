@@ -165,14 +165,15 @@ def test_beam_verdict_does_not_depend_on_fmin_fmax(gain, stable):
     assert len(verdicts) == 1 and verdicts.pop()[0] is stable
 
 
-def test_issue_cases_give_the_band_free_verdict():
+def test_issue_cases_give_the_band_free_verdict(capsys):
     # the issue's two cases: g = 1 on a band far below the modes exited 0, g = 1e-6 on a
-    # wide band reported 16 roots
-    assert run("frf", "--gain", 1, "--fmin", 1e-6, "--fmax", 1e-5, "--points", 3,
-               "--require-stable").returncode == 2
-    proc = run("frf", "--gain", 1e-6, "--fmin", 1e-3, "--fmax", 1e6, "--points", 3,
-               "--require-stable")
-    assert proc.returncode == 0 and proc.stderr == ""
+    # wide band reported 16 roots (main's status is the command's: test_cli's subprocesses)
+    code, out, err = main(capsys, "frf", "--gain", 1, "--fmin", 1e-6, "--fmax", 1e-5,
+                          "--points", 3, "--require-stable")
+    assert code == 2 and out == "" and "unstable" in one_line(err)
+    code, _, err = main(capsys, "frf", "--gain", 1e-6, "--fmin", 1e-3, "--fmax", 1e6,
+                        "--points", 3, "--require-stable")
+    assert code == 0 and err == ""
 
 
 def test_damping_is_what_makes_a_small_positive_gain_stable(capsys):
