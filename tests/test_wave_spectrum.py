@@ -6,8 +6,6 @@ for undamped waves (inverse iteration) exercised on both sides."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
 import warnings
 
 import numpy as np
@@ -176,15 +174,17 @@ def test_the_flag_marks_a_pair_that_misses_reciprocity(bar, monkeypatch):
     assert cell_spectrum(cell, omega).flagged.tolist() == [True, True]
 
 
-def test_the_command_line_warns_by_the_eigenvalue_flag(bar, tmp_path, monkeypatch):
+def test_the_command_line_warns_by_the_eigenvalue_flag(bar, tmp_path, monkeypatch, capsys):
+    # (``wavenb waves --cell`` as a process of its own: test_cli_cell, test_engine_fe_cells)
+    from wavenb import cli
+    from wavenb.cli_cell import compute_waves
+
     _, cell, _ = bar
     path = tmp_path / "bar.npz"
     cell.save_npz(path)
-    args = [sys.executable, "-m", "wavenb", "waves", "--cell", str(path), "--fmin", "100",
-            "--fmax", "1000", "--points", "3", "--out", str(tmp_path / "w.csv")]
-    done = subprocess.run(args, capture_output=True, text=True)
-    assert done.returncode == 0 and done.stderr == ""
-    from wavenb.cli_cell import compute_waves
+    assert cli.main(["waves", "--cell", str(path), "--fmin", "100", "--fmax", "1000",
+                     "--points", "3", "--out", str(tmp_path / "w.csv")]) == 0
+    assert capsys.readouterr().err == ""
 
     monkeypatch.setattr(spectrum, "PAIR_ERROR_LIMIT", 0.0)
     with pytest.warns(wn.waves.WaveConditioningWarning,
