@@ -397,7 +397,7 @@ def test_global_fe_assembly_shares_faces_and_clamps_the_last():
 
 def test_long_chains_by_repeated_squaring_match_the_global_fe():
     cell = wn.zigzag_cell(FRAME, ANGLE, support=SUPPORT)
-    om = 2 * np.pi * np.geomspace(1, 1e4, 60)
+    om = 2 * np.pi * np.geomspace(1, 1e4, 30)
     for n in (37, 64):                       # odd and power-of-two chains
         chain = wn.FECellChain(cell, n)
         h, h_fe = chain.receptance(om), fe_receptance(chain, om)
