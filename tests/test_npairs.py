@@ -21,9 +21,10 @@ def form():
     return wn.waves.cell_real_jordan(CELL, OMEGA)
 
 
-def _hand_partner(omega: float, steps: int = 2000) -> list[tuple[int, int]]:
+def _hand_partner(omega: float, steps: int = 500) -> list[tuple[int, int]]:
     """Plain numpy: split the undamped T on the real axis, find the conjugate pair, follow
-    the eigenvalues along s = ω e^{jφ} by nearest assignment, name the pair at jω."""
+    the eigenvalues along s = ω e^{jφ} by nearest assignment, name the pair at jω (500 steps
+    of the quarter circle: 100 already name the same pairs at every ω of the tests)."""
     K, M = CELL.K.real, CELL.M.real
     b, i = np.r_[CELL.left, CELL.right], CELL.interior
     n = CELL.n
