@@ -23,13 +23,14 @@ from wavenb.control import fractional_compensator
 from wavenb.structures import FECellChain
 from wavenb.waves.general import frequency_plan
 
-distributed = pytest.importorskip(
-    "distributed", reason="the dask cluster test needs dask[distributed] (pip install "
-                          "wavenb[parallel]; environment.txt pins it)")
-
 
 @pytest.fixture(scope="module")
 def client():
+    # Imported here, not at collection: every xdist worker collects this module, one runs it
+    # (0.5 s of imports saved in each of the others).
+    distributed = pytest.importorskip(
+        "distributed", reason="the dask cluster test needs dask[distributed] (pip install "
+                              "wavenb[parallel]; environment.txt pins it)")
     # Two worker processes, one thread each; no dashboard (no port to bind, nothing to serve).
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None, silence_logs=40) as cluster, \
