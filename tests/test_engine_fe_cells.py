@@ -9,8 +9,6 @@ and the global FE of the chain with every DOF kept, refined in double-double.
 
 from __future__ import annotations
 
-import subprocess
-import sys
 import warnings
 
 import numpy as np
@@ -99,15 +97,17 @@ def test_ten_cell_chain_agrees_with_the_global_fe_within_1e_8(which, request):
 
 
 @pytest.mark.parametrize("which, command", [("pipe", "waves"), ("bar", "frf")])
-def test_the_command_line_runs_the_fe_library_cells(which, command, request, tmp_path):
+def test_the_command_line_runs_the_fe_library_cells(which, command, request, tmp_path, capsys):
+    # through cli.main: the commands with a cell run as processes in test_cli_cell
+    from wavenb import cli
+
     _, cell = request.getfixturevalue(which)
     path, out = tmp_path / f"{which}.npz", tmp_path / "out.csv"
     cell.save_npz(path)
-    extra = ["--spans", "10"] if command == "frf" else []
-    done = subprocess.run([sys.executable, "-m", "wavenb", command, "--cell", str(path),
-                           "--points", "4", "--out", str(out), *extra],
-                          capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr
+    extra = ["--spans", "3"] if command == "frf" else []
+    code = cli.main([command, "--cell", str(path), "--points", "4", "--out", str(out), *extra])
+    err = capsys.readouterr().err
+    assert code == 0, err
     header, *rows = out.read_text().splitlines()
     assert len(rows) == 4
     assert len(header.split(",")) == (1 + 2 * cell.n if command == "waves" else 3)
