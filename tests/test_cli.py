@@ -479,7 +479,9 @@ def test_rows_are_computed_and_written_chunk_by_chunk(monkeypatch, tmp_path, cap
 
 
 def test_memory_does_not_grow_with_points(tmp_path, monkeypatch):
-    """Peak Python allocation of a 100-chunk run is that of a 4-chunk run, not 25 times it.
+    """Peak Python allocation of a 50-chunk run is that of a 4-chunk run: it grows by less
+    than a quarter of the 50-chunk output (210 kB), which would sit in memory whole if the
+    rows were not written chunk by chunk (measured: the two peaks within 64 kB of 1.06 MB).
 
     The chunk is made smaller than the default for the test (the claim is about chunks, and
     100 default chunks of 1024 rows took a quarter of a minute under tracemalloc).
@@ -500,9 +502,9 @@ def test_memory_does_not_grow_with_points(tmp_path, monkeypatch):
 
     peak(100)  # imports and caches outside the measurement
     small, small_size = peak(4 * cli.CHUNK)
-    large, large_size = peak(100 * cli.CHUNK)
-    assert large_size > 20 * small_size
-    assert large < 1.5 * small + 2**20, (small, large)  # the output never sits in memory
+    large, large_size = peak(50 * cli.CHUNK)
+    assert large_size > 10 * small_size
+    assert large < small + large_size / 4, (small, large)  # the output never sits in memory
 
 
 # --------------------------------------------------------------------------------------
