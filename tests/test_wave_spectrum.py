@@ -42,6 +42,18 @@ def pipe():
                                           "fluid_density": PIPE["fluid_density"]}
 
 
+_QZ: dict[tuple[int, float], tuple[object, np.ndarray]] = {}
+
+
+def qz(export, frequency, **kwargs):
+    """:func:`test_skfem_cells.cell_eigenvalues`, once per cell and frequency in this module
+    (the same frequencies recur across the routes below; one QZ of the bar is 0.15 s)."""
+    key = (id(export), float(frequency))
+    if key not in _QZ or _QZ[key][0] is not export:   # the export is kept: its id stays its
+        _QZ[key] = export, cell_eigenvalues(export, frequency, **kwargs)
+    return _QZ[key][1]
+
+
 def full_split(cell, omega):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", wn.waves.WaveConditioningWarning)
@@ -63,7 +75,7 @@ def test_the_eigenvalues_agree_with_qz_and_the_full_split_within_1e_8(which, fre
     fast = cell_spectrum(cell, omega)
     assert_matches(fast, full_split(cell, omega))
     for k, f in enumerate(frequencies):
-        assert gap(fast.eigenvalues[k], cell_eigenvalues(export, f, **kwargs)) <= 1e-8, f
+        assert gap(fast.eigenvalues[k], qz(export, f, **kwargs)) <= 1e-8, f
     assert "full" not in fast.route               # undamped waves directed here, not redone
     assert not np.any(fast.flagged)
     assert np.max(fast.pair_error) <= spectrum.PAIR_ERROR_LIMIT
@@ -89,7 +101,7 @@ def test_the_quartet_keeps_the_pencils_digits_at_low_frequency(bar):
     omega = 2 * np.pi * np.array([3.31, 1000.0, 2.0])    # unsorted: probed in order of ω
     fast = cell_spectrum(cell, omega)
     assert fast.route.tolist() == ["pencil", "transfer", "pencil"]
-    assert gap(fast.eigenvalues[0], cell_eigenvalues(export, 3.31)) <= 1e-9
+    assert gap(fast.eigenvalues[0], qz(export, 3.31)) <= 1e-9
 
 
 @pytest.mark.parametrize("limit, route", [(0.0, "pencil"), (np.inf, "transfer")])
@@ -103,7 +115,7 @@ def test_either_route_alone_agrees_with_qz_within_1e_8(limit, route, which, requ
     fast = cell_spectrum(cell, 2 * np.pi * np.array(frequencies))
     assert set(fast.route) == {route}
     for k, f in enumerate(frequencies):
-        assert gap(fast.eigenvalues[k], cell_eigenvalues(export, f, **kwargs)) <= 1e-8, f
+        assert gap(fast.eigenvalues[k], qz(export, f, **kwargs)) <= 1e-8, f
 
 
 @pytest.mark.parametrize("which", ["bar", "pipe"])
