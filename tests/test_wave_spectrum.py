@@ -6,8 +6,6 @@ for undamped waves (inverse iteration) exercised on both sides."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
 import warnings
 
 import numpy as np
@@ -44,6 +42,18 @@ def pipe():
                                           "fluid_density": PIPE["fluid_density"]}
 
 
+_QZ: dict[tuple[int, float], tuple[object, np.ndarray]] = {}
+
+
+def qz(export, frequency, **kwargs):
+    """:func:`test_skfem_cells.cell_eigenvalues`, once per cell and frequency in this module
+    (the same frequencies recur across the routes below; one QZ of the bar is 0.15 s)."""
+    key = (id(export), float(frequency))
+    if key not in _QZ or _QZ[key][0] is not export:   # the export is kept: its id stays its
+        _QZ[key] = export, cell_eigenvalues(export, frequency, **kwargs)
+    return _QZ[key][1]
+
+
 def full_split(cell, omega):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", wn.waves.WaveConditioningWarning)
@@ -65,7 +75,7 @@ def test_the_eigenvalues_agree_with_qz_and_the_full_split_within_1e_8(which, fre
     fast = cell_spectrum(cell, omega)
     assert_matches(fast, full_split(cell, omega))
     for k, f in enumerate(frequencies):
-        assert gap(fast.eigenvalues[k], cell_eigenvalues(export, f, **kwargs)) <= 1e-8, f
+        assert gap(fast.eigenvalues[k], qz(export, f, **kwargs)) <= 1e-8, f
     assert "full" not in fast.route               # undamped waves directed here, not redone
     assert not np.any(fast.flagged)
     assert np.max(fast.pair_error) <= spectrum.PAIR_ERROR_LIMIT
@@ -91,7 +101,7 @@ def test_the_quartet_keeps_the_pencils_digits_at_low_frequency(bar):
     omega = 2 * np.pi * np.array([3.31, 1000.0, 2.0])    # unsorted: probed in order of ω
     fast = cell_spectrum(cell, omega)
     assert fast.route.tolist() == ["pencil", "transfer", "pencil"]
-    assert gap(fast.eigenvalues[0], cell_eigenvalues(export, 3.31)) <= 1e-9
+    assert gap(fast.eigenvalues[0], qz(export, 3.31)) <= 1e-9
 
 
 @pytest.mark.parametrize("limit, route", [(0.0, "pencil"), (np.inf, "transfer")])
@@ -105,7 +115,7 @@ def test_either_route_alone_agrees_with_qz_within_1e_8(limit, route, which, requ
     fast = cell_spectrum(cell, 2 * np.pi * np.array(frequencies))
     assert set(fast.route) == {route}
     for k, f in enumerate(frequencies):
-        assert gap(fast.eigenvalues[k], cell_eigenvalues(export, f, **kwargs)) <= 1e-8, f
+        assert gap(fast.eigenvalues[k], qz(export, f, **kwargs)) <= 1e-8, f
 
 
 @pytest.mark.parametrize("which", ["bar", "pipe"])
@@ -176,15 +186,17 @@ def test_the_flag_marks_a_pair_that_misses_reciprocity(bar, monkeypatch):
     assert cell_spectrum(cell, omega).flagged.tolist() == [True, True]
 
 
-def test_the_command_line_warns_by_the_eigenvalue_flag(bar, tmp_path, monkeypatch):
+def test_the_command_line_warns_by_the_eigenvalue_flag(bar, tmp_path, monkeypatch, capsys):
+    # (``wavenb waves --cell`` as a process of its own: test_cli_cell, test_engine_fe_cells)
+    from wavenb import cli
+    from wavenb.cli_cell import compute_waves
+
     _, cell, _ = bar
     path = tmp_path / "bar.npz"
     cell.save_npz(path)
-    args = [sys.executable, "-m", "wavenb", "waves", "--cell", str(path), "--fmin", "100",
-            "--fmax", "1000", "--points", "3", "--out", str(tmp_path / "w.csv")]
-    done = subprocess.run(args, capture_output=True, text=True)
-    assert done.returncode == 0 and done.stderr == ""
-    from wavenb.cli_cell import compute_waves
+    assert cli.main(["waves", "--cell", str(path), "--fmin", "100", "--fmax", "1000",
+                     "--points", "3", "--out", str(tmp_path / "w.csv")]) == 0
+    assert capsys.readouterr().err == ""
 
     monkeypatch.setattr(spectrum, "PAIR_ERROR_LIMIT", 0.0)
     with pytest.warns(wn.waves.WaveConditioningWarning,
