@@ -55,28 +55,26 @@ def test_a_link_to_the_same_bytes_is_left_alone(tmp_path):
     assert link.is_symlink() and target.stat().st_mtime == OLD
 
 
-def _run(path: Path, stamp: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, str(RUNNER), str(path), "--reproduced", str(stamp)],
-                          capture_output=True, text=True, timeout=120)
-
-
-def test_the_runner_stamps_a_notebook_only_when_it_reproduces(tmp_path):
-    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("print(6 * 7)")])
+def test_the_runner_stamps_a_notebook_that_it_reproduces(tmp_path):
+    # the stored output is what a fresh kernel prints, written as the runner writes (nbformat's
+    # JSON and a final newline); a notebook that is not reproduced gets no stamp
+    # (test_workbook_runner.test_success_writes_outputs)
+    cell = nbformat.v4.new_code_cell("print(6 * 7)", execution_count=1, outputs=[
+        nbformat.v4.new_output("stream", name="stdout", text="42\n")])
+    nb = nbformat.v4.new_notebook(cells=[cell])
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
                                  "language": "python"}
+    from ipykernel.ipkernel import IPythonKernel  # what the kernel reports of itself
+
+    nb.metadata["language_info"] = IPythonKernel.language_info
     path = tmp_path / "case.ipynb"
-    nbformat.write(nb, path)
-    stamp = tmp_path / "stamps" / "case"
-
-    first = _run(path, stamp)  # no stored output yet: written, not stamped
-    assert first.returncode == 0, first.stderr
-    assert "reproduced" not in first.stdout and not stamp.exists()
-    assert nbformat.read(path, as_version=4).cells[0].outputs[0]["text"] == "42\n"
-
+    path.write_text(nbformat.writes(nb) + "\n", encoding="utf-8")
     os.utime(path, (OLD, OLD))
-    again = _run(path, stamp)  # the stored output is what a fresh kernel prints
-    assert again.returncode == 0, again.stderr
-    assert "reproduced byte for byte" in again.stdout
+    stamp = tmp_path / "stamps" / "case"
+    run = subprocess.run([sys.executable, str(RUNNER), str(path), "--reproduced", str(stamp)],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert "reproduced byte for byte" in run.stdout
     assert stamp.exists() and path.stat().st_mtime == OLD
 
 

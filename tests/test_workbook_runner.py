@@ -34,23 +34,26 @@ def _notebook(tmp_path: Path, source: str) -> Path:
     return path
 
 
-def _run(path: Path, **kwargs) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, str(RUNNER), str(path)], stdout=subprocess.PIPE,
+def _run(path: Path, *args: str, **kwargs) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, str(RUNNER), str(path), *args], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, start_new_session=True, **kwargs)
 
 
 def test_success_writes_outputs(tmp_path):
     # The kernel renders figures (WAVENB_OUTPUTS=write) even when the caller exported
     # 'check', as make test does for nbval.
+    # The stored notebook had no outputs, so it was not reproduced: no nbval stamp.
     path = _notebook(tmp_path, "import os\nprint(os.environ.get('WAVENB_OUTPUTS'))")
-    proc = _run(path, env=dict(os.environ, WAVENB_OUTPUTS="check"))
+    stamp = tmp_path.parent / f"{tmp_path.name}-stamp"
+    proc = _run(path, "--reproduced", str(stamp), env=dict(os.environ, WAVENB_OUTPUTS="check"))
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 0, err
-    assert "executed in" in out
+    assert "executed in" in out and "reproduced" not in out
     nb = nbformat.read(path, as_version=4)
     assert nb.cells[0].outputs[0]["text"] == "42\n"
     assert nb.cells[1].outputs[0]["text"] == "write\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["case.ipynb"]
+    assert not stamp.exists()
 
 
 def test_failing_cell_leaves_the_notebook_unchanged(tmp_path):
