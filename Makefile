@@ -33,13 +33,12 @@ BOOTSTRAP_PYTHON ?= $(shell command -v python3.11 2>/dev/null || command -v pyth
 # Parallel jobs for make workbook and make test (one per core by default; not nproc, which
 # reports 1 under the OMP_NUM_THREADS=1 exported below, as in a nested make).
 JOBS ?= $(shell getconf _NPROCESSORS_ONLN 2>/dev/null || echo 2)
-# make test's pytest workers (TEST_JOBS= overrides): with notebooks to check, one more than the
-# cores, because a worker running a notebook waits while its kernel computes, so JOBS workers
-# would leave a core idle part of the time; with none, JOBS, since each worker imports and
-# collects the whole suite (the unit tests alone took 112 s of CPU on 2 workers, 133 s on 3).
-# make workbook keeps JOBS: there every process computes.
-NB_TEST_JOBS = $(or $(TEST_JOBS),$(shell echo $$(( $(JOBS) + 1 ))))
-UNIT_TEST_JOBS = $(or $(TEST_JOBS),$(JOBS))
+# make test's pytest workers: one per core, as for make workbook.  One more (the choice until
+# now, on the idea that a worker running a notebook leaves its core idle while the kernel
+# computes) was slower here: make test FORCE=1 took 98 s wall and 188 s CPU with 3 workers
+# against 86 s and 157 s with 2, and the unit tests alone 133 s CPU against 112 s: every worker
+# imports and collects the whole suite, and three processes compete for two cores.
+TEST_JOBS ?= $(JOBS)
 
 NOTEBOOKS = $(sort $(wildcard notebooks/[0-9][0-9]*_*.ipynb))
 
@@ -143,8 +142,8 @@ deps: $(STAMP)
 	$(PY) -m wavenb.paper.datafiles --make > notebooks/deps.mk
 
 # make test: the unit tests, the doctests of the package and strict nbval on the notebooks
-# whose inputs changed (all of them in a fresh clone), in one pytest run spread over pytest-xdist
-# workers (NB_TEST_JOBS or UNIT_TEST_JOBS above).  --dist loadscope keeps the cells of a
+# whose inputs changed (all of them in a fresh clone), in one pytest run spread over TEST_JOBS
+# pytest-xdist workers.  --dist loadscope keeps the cells of a
 # notebook together and in order on one worker (nbval runs them in one kernel).  The stamps of
 # the notebooks checked are written only when the whole run passes.
 # WAVENB_OUTPUTS=check: the notebooks compute and print everything but write no figure or
@@ -160,11 +159,10 @@ test: $(STAMP)
 	@start=$$(date +%s); \
 	stale=$$($(MAKE) -s --no-print-directory -j1 $(if $(FORCE),-B) nbval-stale); \
 	echo "test: nbval on $$(echo $$stale | wc -w) of $(words $(NOTEBOOKS)) notebooks (the others are unchanged since they passed; FORCE=1 checks all)"; \
-	jobs=$$(if [ -n "$$stale" ]; then echo $(NB_TEST_JOBS); else echo $(UNIT_TEST_JOBS); fi); \
-	WAVENB_OUTPUTS=check $(PY) -m pytest -n $$jobs --dist loadscope \
+	WAVENB_OUTPUTS=check $(PY) -m pytest -n $(TEST_JOBS) --dist loadscope \
 		$(NBVAL_FLAGS) $$stale tests --doctest-modules src/wavenb; \
 	mkdir -p $(NBV_STAMPS); for nb in $$stale; do touch $(NBV_STAMPS)/$$(basename $$nb .ipynb); done; \
-	echo "test: passed in $$(( $$(date +%s) - start )) s with $$jobs jobs"
+	echo "test: passed in $$(( $$(date +%s) - start )) s with $(TEST_JOBS) jobs"
 
 # make test-other-cpu: nbval on every notebook with the round-off of another CPU.  The stored
 # outputs must pass nbval on any x86-64 CPU, and a CPU change alters the last bits of sums and
@@ -178,9 +176,9 @@ OTHER_CPU := OPENBLAS_CORETYPE=SandyBridge NPY_DISABLE_CPU_FEATURES="X86_V3 X86_
 CPU_ENV = $(if $(filter other,$(CPU)),$(OTHER_CPU))
 test-other-cpu: $(STAMP)
 	@start=$$(date +%s); \
-	$(OTHER_CPU) WAVENB_OUTPUTS=check $(PY) -m pytest -p no:cacheprovider -n $(NB_TEST_JOBS) \
+	$(OTHER_CPU) WAVENB_OUTPUTS=check $(PY) -m pytest -p no:cacheprovider -n $(TEST_JOBS) \
 		--dist loadscope $(NBVAL_FLAGS) $(NOTEBOOKS); \
-	echo "test-other-cpu: passed in $$(( $$(date +%s) - start )) s with $(NB_TEST_JOBS) jobs"
+	echo "test-other-cpu: passed in $$(( $$(date +%s) - start )) s with $(TEST_JOBS) jobs"
 
 # make check-outputs: after make workbook (on any CPU), every tracked file of data/, figures/
 # and notebooks/ against its committed version (git HEAD): exit 0 only when every difference
