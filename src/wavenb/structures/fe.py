@@ -23,6 +23,7 @@ mesh element: ``n_spans``, ``support``, ``mesh_element`` and ``elements_per_span
 from __future__ import annotations
 
 import warnings
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -38,7 +39,7 @@ __all__ = ["fe_receptance", "natural_frequencies", "fe_chain_matrices", "fe_face
 
 
 def fe_receptance(structure: Meshed | FECellChain, omega: ArrayLike,
-                  compensator: Compensator | None = None, node: int = 0,
+                  compensator: Compensator | None = None, node: int | Sequence[int] = 0,
                   sensor_node: int = 0, refine: bool = True) -> NDArray[np.complex128]:
     """Receptance of the global FE model with every DOF kept, for validation.
 
@@ -59,8 +60,9 @@ def fe_receptance(structure: Meshed | FECellChain, omega: ArrayLike,
     compensator : Compensator, optional
         ``P(s)``, called with ``s = jω``, closing ``u = P y_sensor`` on face 0; ``None``
         (default) for the open loop.
-    node : int, optional
-        Face (span node) ``0 … N`` whose displacement is returned (default 0).
+    node : int or sequence of int, optional
+        Face (span node) ``0 … N`` whose displacement is returned (default 0), or several
+        faces, all from the one solve.
     sensor_node : int, optional
         Face ``0 … N`` of the feedback sensor (default 0, collocated).
     refine : bool, optional
@@ -70,7 +72,8 @@ def fe_receptance(structure: Meshed | FECellChain, omega: ArrayLike,
     -------
     ndarray
         Complex receptance in the units of the cell (m/N for the beam), the shape of
-        ``omega`` (zero at the clamped face ``N``).
+        ``omega`` (zero at the clamped face ``N``); for a sequence of ``k`` faces,
+        ``omega.shape + (k,)``, face by face.
 
     Raises
     ------
@@ -95,6 +98,8 @@ def fe_receptance(structure: Meshed | FECellChain, omega: ArrayLike,
     True
     >>> bool(np.isclose(compliance[6, 0], compliance[0, 6], rtol=1e-12, atol=0))
     True
+    >>> bool(np.all(wn.fe_receptance(structure, 0.0, node=[0, 3]) == [h0, h3]))
+    True
     >>> wn.fe_receptance(structure, 1.0, node=11)
     Traceback (most recent call last):
     ...
@@ -102,14 +107,18 @@ def fe_receptance(structure: Meshed | FECellChain, omega: ArrayLike,
     """
     chain = _chain(structure)
     n, n_face = chain.n_spans, chain.cell.n
-    node = check_nonnegative_int("node", node)
-    sensor_node = check_nonnegative_int("sensor_node", sensor_node)
-    for name, k in (("node", node), ("sensor_node", sensor_node)):
+    several = np.ndim(node) > 0
+    named = [(f"node[{i}]", k) for i, k in enumerate(node)] if several else [("node", node)]
+    named.append(("sensor_node", sensor_node))
+    checked = [check_nonnegative_int(name, k) for name, k in named]
+    for (name, _), k in zip(named, checked, strict=True):
         if k > n:
             raise ValueError(f"{name} {k} is outside the structure (0 … {n})")
+    *nodes, sensor_node = checked
     omega = as_frequencies(omega, allow_zero=True)
-    if node == n:
-        return np.zeros(omega.shape, dtype=complex)
+    if all(k == n for k in nodes):
+        out = np.zeros(omega.shape + (len(nodes),), dtype=complex)
+        return out if several else out[..., 0]
     K, M, C = fe_chain_matrices(chain)
     extra = None
     if compensator is not None and sensor_node < n:
@@ -117,7 +126,10 @@ def fe_receptance(structure: Meshed | FECellChain, omega: ArrayLike,
         extra[..., 0, n_face * sensor_node] = -_compensator_values(compensator, omega)
     rhs = np.eye(K.shape[0], 1, dtype=complex)
     x = _solve(K, M, C, omega, rhs, extra, refine)
-    return x[..., n_face * node, 0]
+    # the clamped face N has no DOF: its displacement is zero
+    out = np.stack([x[..., n_face * k, 0] if k < n else np.zeros(omega.shape, complex)
+                    for k in nodes], axis=-1)
+    return out if several else out[..., 0]
 
 
 def _chain(structure) -> FECellChain:
