@@ -145,8 +145,7 @@ def test_node_displacements_and_closed_loop_at_low_frequency(n):
     model = structure.waves(omega)
     for c in (None, comp):
         q = model.node_displacements(list(range(n + 1)), c)[..., 0]
-        ref = np.stack([wn.fe_receptance(structure, omega, c, node=k) for k in range(n + 1)],
-                       axis=-1)
+        ref = wn.fe_receptance(structure, omega, c, node=range(n + 1))
         scale = np.abs(ref).max(axis=-1, keepdims=True)
         assert np.all(np.abs(q - ref) <= 1e-10 * scale)
         h = model.receptance(c)

@@ -79,7 +79,7 @@ def test_wave_model_equals_fe_in_the_stop_bands() -> None:
 def test_wave_model_equals_fe_at_interior_nodes(f_hz: float) -> None:
     omega = np.array([2 * np.pi * f_hz])
     q = PAPER.waves(omega).node_displacements()
-    y_fe = np.stack([fe_receptance(PAPER, omega, node=k) for k in range(PAPER.n_spans + 1)], -1)
+    y_fe = fe_receptance(PAPER, omega, node=range(PAPER.n_spans + 1))
     scale = np.max(np.abs(y_fe))
     np.testing.assert_allclose(q[..., 0], y_fe, rtol=0, atol=1e-9 * scale)
     assert np.all(q[..., -1, :] == 0)  # clamped end
