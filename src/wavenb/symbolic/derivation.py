@@ -326,10 +326,11 @@ def _solve_reduced(n_hat: sp.Matrix, d_lam: sp.Expr, v: sp.Matrix, variables: tu
     w_squared = R.from_expr(tau * (tau + 4) / 4)
     ra, rb, rc = (R.from_expr(x) for x in relation)
     vec = [R.from_expr(sp.expand(e)) for e in v]
+    dl = R.from_expr(sp.expand(d_lam))
     rows: dict[tuple, list] = {}
     for i in range(n_hat.rows):
         e = sum((R.from_expr(n_hat[i, j]) * vec[j] for j in range(n_hat.cols)), R.zero)
-        e -= R.from_expr(sp.expand(d_lam)) * vec[i]
+        e -= dl * vec[i]
         by_tau: dict[int, object] = {}  # e = Σ_j by_tau[j] τ^j after w² → τ(τ + 4)/4
         for monom, c in e.terms():
             term = R({(0,) + monom[1:]: c}) * w_ ** (monom[0] % 2) * w_squared ** (monom[0] // 2)
