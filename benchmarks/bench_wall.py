@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import os
 import resource
+import shutil
 import statistics
 import subprocess
 import sys
@@ -57,24 +58,29 @@ def _timed(cmd: list[str], what: str, **kwargs) -> tuple[float, float, str]:
     return seconds, cpu, run.stdout
 
 
-def bare_notebook(folder: Path) -> Path:
-    """A notebook of one code cell, ``1 + 1``, with the venv's ``python3`` kernel."""
+def _one_cell_notebook(source: str, path: Path) -> Path:
+    """Write a notebook of one code cell, ``source``, with the venv's ``python3`` kernel."""
     import nbformat
 
-    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1 + 1")])
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(source)])
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
                                  "language": "python"}
-    path = folder / "bare.ipynb"
     nbformat.write(nb, path)
     return path
 
 
-def _bare(path: Path) -> float:
+def bare_notebook(folder: Path) -> Path:
+    """A notebook of one code cell, ``1 + 1``, with the venv's ``python3`` kernel."""
+    return _one_cell_notebook("1 + 1", folder / "bare.ipynb")
+
+
+def _execute(path: Path) -> float:
+    """Wall seconds of ``jupyter execute`` on the notebook ``path`` in the venv."""
     env_path = f"{ROOT / '.venv' / 'share' / 'jupyter'}"
     cmd = ["env", f"JUPYTER_PATH={env_path}", "JUPYTER_PREFER_ENV_PATH=1",
            "OMP_NUM_THREADS=1", "OPENBLAS_NUM_THREADS=1",
            str(VENV_BIN / "jupyter-execute"), str(path)]
-    return _timed(cmd, "jupyter execute (bare one-cell notebook)")[0]
+    return _timed(cmd, f"jupyter execute {path.name}")[0]
 
 
 def import_notebook(notebook: Path, folder: Path) -> Path:
@@ -95,12 +101,7 @@ def import_notebook(notebook: Path, folder: Path) -> Path:
         tree = ast.parse("\n".join(line for line in source if not line.lstrip().startswith("%")))
         lines += [ast.unparse(node) for node in tree.body
                   if isinstance(node, ast.Import | ast.ImportFrom)]
-    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("\n".join(lines))])
-    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
-                                 "language": "python"}
-    path = folder / f"imports_{notebook.stem}.ipynb"
-    nbformat.write(nb, path)
-    return path
+    return _one_cell_notebook("\n".join(lines), folder / f"imports_{notebook.stem}.ipynb")
 
 
 def _make(target: str, force: bool) -> tuple[float, float, str]:
@@ -124,13 +125,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repeats", type=int, default=2,
                         help="runs of each target with FORCE=1 (every notebook)")
     args = parser.parse_args(argv)
-    import shutil
-
     bare: list[float] = []
     runs: dict[tuple[str, str], list[tuple[float, float, str]]] = {}
 
     def timed(target: str, mode: str, force: bool) -> None:
-        bare.extend(_bare(path) for _ in range(3))
+        bare.extend(_execute(path) for _ in range(3))
         runs.setdefault((target, mode), []).append(_make(target, force))
 
     with tempfile.TemporaryDirectory(prefix="wavenb-bench-") as tmp:
@@ -142,7 +141,7 @@ def main(argv: list[str] | None = None) -> int:
             timed("test", "every notebook", True)
         timed("workbook", "none changed", False)
         notebooks = sorted((ROOT / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
-        floor = sum(_bare(import_notebook(nb, Path(tmp))) for nb in notebooks)
+        floor = sum(_execute(import_notebook(nb, Path(tmp))) for nb in notebooks)
     unit = statistics.median(bare)
     print(f"bare one-cell notebook (jupyter execute): median {unit:.2f} s, "
           f"range {min(bare):.2f}-{max(bare):.2f} s over {len(bare)} runs; "
