@@ -143,9 +143,9 @@ deps: $(STAMP)
 
 # make test: the unit tests, the doctests of the package and strict nbval on the notebooks
 # whose inputs changed (all of them in a fresh clone), in one pytest run spread over TEST_JOBS
-# pytest-xdist workers.  --dist loadscope keeps the cells of a
-# notebook together and in order on one worker (nbval runs them in one kernel).  The stamps of
-# the notebooks checked are written only when the whole run passes.
+# pytest-xdist workers.  --dist loadscope keeps the cells of a notebook together and in order
+# on one worker (nbval runs them in one kernel).  The stamps of the notebooks checked are
+# written only when the whole run passes.
 # WAVENB_OUTPUTS=check: the notebooks compute and print everything but write no figure or
 # data file (wavenb.io.writes_outputs): nbval compares text, whose figure lines carry a digest
 # of the plotted data, so re-rendering the figures was wasted time, and a test run on a CPU

@@ -521,6 +521,7 @@ def _subspace(P: NDArray, lu, k: int, rng, adjoint: bool = False) -> NDArray | N
     residual = np.linalg.norm((P.conj().T if adjoint else P) @ q) / np.linalg.norm(P)
     return q if residual <= _RESIDUAL_LIMIT else None
 
+
 def warn_inaccurate(flagged: NDArray[np.bool_], omega: NDArray, stacklevel: int = 2) -> None:
     """Issue one :class:`~wavenb.waves.WaveConditioningWarning` naming the first frequencies
     where :attr:`CellSpectrum.flagged` is set (``stacklevel`` counted from this function).
